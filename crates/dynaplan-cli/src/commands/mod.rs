@@ -1,0 +1,29 @@
+//! One module per subcommand, plus the shared argument parsers.
+
+pub mod demo;
+pub mod envs;
+pub mod robot;
+pub mod scene;
+
+/// Any error a command reports: printed as one line.
+pub type CmdResult = Result<(), Box<dyn std::error::Error>>;
+
+/// Prints a value as pretty JSON on stdout.
+pub fn print_json(value: &impl serde::Serialize) -> CmdResult {
+    println!("{}", serde_json::to_string_pretty(value)?);
+    Ok(())
+}
+
+/// Parses `NAME=VALUE` pairs of frozen joints.
+pub fn parse_frozen(
+    specs: &[String],
+) -> Result<std::collections::BTreeMap<String, f64>, Box<dyn std::error::Error>> {
+    let mut out = std::collections::BTreeMap::new();
+    for s in specs {
+        let (name, value) = s
+            .split_once('=')
+            .ok_or_else(|| format!("--freeze `{s}` is not of the form JOINT=VALUE"))?;
+        out.insert(name.to_string(), dynaplan_robot::pose::parse_scalar(value)?);
+    }
+    Ok(out)
+}

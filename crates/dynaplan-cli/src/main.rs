@@ -1,0 +1,45 @@
+//! `dynaplan`: the command-line tool of the dynaplan workspace.
+//!
+//! Thin by design: argument parsing and printing only; the work is done by the library crates.
+//! JSON goes to stdout; an error is one readable line on stderr and a non-zero exit status.
+
+mod commands;
+
+use clap::{Parser, Subcommand};
+
+/// Motion planning for robot arms among moving obstacles.
+#[derive(Parser)]
+#[command(name = "dynaplan", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the environment presets.
+    Envs(commands::envs::EnvsArgs),
+    /// Inspect a robot or measure distances between two copies of it.
+    #[command(subcommand)]
+    Robot(commands::robot::RobotCommand),
+    /// Check a scene file (a world and the configurations and motions to check in it).
+    #[command(subcommand)]
+    Scene(commands::scene::SceneCommand),
+    /// The first thing to run: inspect a shipped robot and check a shipped scene.
+    Demo(commands::demo::DemoArgs),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Envs(a) => commands::envs::run(a),
+        Command::Robot(c) => commands::robot::run(c),
+        Command::Scene(c) => commands::scene::run(c),
+        Command::Demo(a) => commands::demo::run(a),
+    };
+    if let Err(e) = result {
+        let line = e.to_string().replace('\n', " ");
+        eprintln!("dynaplan: error: {line}");
+        std::process::exit(1);
+    }
+}

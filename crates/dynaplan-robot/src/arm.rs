@@ -1,0 +1,325 @@
+//! An arm: its kinematic chain, its link collision shapes, and the compiled `f32` model that
+//! places every shape in the world for a configuration without allocating.
+
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Vector3};
+use parry3d::shape::SharedShape;
+
+use crate::chain::{JointMotion, JointValue, KinematicChain};
+use crate::error::Result;
+use crate::geometry::LinkShape;
+use crate::geometry::narrow;
+use crate::geometry::placed::{Frame, LocalShape, PlacedShape};
+use crate::geometry::primitives::{M3, V3};
+
+/// How a compiled joint moves its child.
+#[derive(Clone, Copy)]
+enum FastMotion {
+    Fixed,
+    /// `origin.rot · R(θ) = origin.rot + sin θ · b + (1 − cos θ) · c` (Rodrigues).
+    Revolute {
+        b: M3,
+        c: M3,
+    },
+    Prismatic {
+        axis: V3,
+    },
+}
+
+#[derive(Clone, Copy)]
+struct FastJoint {
+    origin: Frame,
+    motion: FastMotion,
+    value: JointValue,
+}
+
+impl FastJoint {
+    #[inline]
+    fn child_frame(&self, parent: &Frame, q: &[f64]) -> Frame {
+        let value = match self.value {
+            JointValue::None => 0.0,
+            JointValue::Dof(i) => q[i],
+            JointValue::Constant(v) => v,
+            JointValue::Mimic {
+                dof,
+                multiplier,
+                offset,
+            } => multiplier * q[dof] + offset,
+        } as f32;
+        let local = match self.motion {
+            FastMotion::Fixed => self.origin,
+            FastMotion::Revolute { b, c } => {
+                let (s, cos) = value.sin_cos();
+                Frame {
+                    rot: self.origin.rot + b * s + c * (1.0 - cos),
+                    pos: self.origin.pos,
+                }
+            }
+            FastMotion::Prismatic { axis } => Frame {
+                rot: self.origin.rot,
+                pos: self.origin.pos + self.origin.rot * axis * value,
+            },
+        };
+        parent.then(&local)
+    }
+}
+
+fn cross_matrix(a: &Vector3<f64>) -> M3 {
+    let a = a.cast::<f32>();
+    M3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+}
+
+/// A robot arm: kinematic chain plus per-link collision shapes.
+#[derive(Clone)]
+pub struct Arm {
+    name: String,
+    chain: KinematicChain,
+    link_shapes: Vec<Vec<LinkShape>>,
+    source: Option<PathBuf>,
+    joints: Vec<FastJoint>,
+    local: Vec<LocalShape>,
+    /// For link `i`, its compiled shapes are `local[shape_start[i]..shape_start[i + 1]]`.
+    shape_start: Vec<usize>,
+}
+
+impl std::fmt::Debug for Arm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Arm")
+            .field("name", &self.name)
+            .field("dof", &self.chain.dof())
+            .field("links", &self.chain.link_names())
+            .field("shapes", &self.local.len())
+            .finish()
+    }
+}
+
+impl Arm {
+    /// Builds an arm from a chain and one list of collision shapes per chain link.
+    pub fn new(name: String, chain: KinematicChain, link_shapes: Vec<Vec<LinkShape>>) -> Arm {
+        assert_eq!(
+            link_shapes.len(),
+            chain.link_count(),
+            "one shape list per link"
+        );
+        let joints = chain
+            .joints()
+            .iter()
+            .map(|j| {
+                let origin = Frame::from_isometry(&j.origin);
+                let motion = match j.motion {
+                    JointMotion::Fixed => FastMotion::Fixed,
+                    JointMotion::Revolute { axis } => {
+                        let k = cross_matrix(&axis);
+                        FastMotion::Revolute {
+                            b: origin.rot * k,
+                            c: origin.rot * k * k,
+                        }
+                    }
+                    JointMotion::Prismatic { axis } => FastMotion::Prismatic {
+                        axis: axis.into_inner().cast::<f32>(),
+                    },
+                };
+                let motion = match (motion, j.value) {
+                    // a frozen joint is a fixed joint at its value
+                    (FastMotion::Fixed, _) | (_, JointValue::Constant(_)) => {
+                        let fixed = Frame::from_isometry(&j.transform(j.resolve(&[])));
+                        return FastJoint {
+                            origin: fixed,
+                            motion: FastMotion::Fixed,
+                            value: JointValue::None,
+                        };
+                    }
+                    (m, _) => m,
+                };
+                FastJoint {
+                    origin,
+                    motion,
+                    value: j.value,
+                }
+            })
+            .collect();
+        let mut local = Vec::new();
+        let mut shape_start = vec![0];
+        for shapes in &link_shapes {
+            local.extend(shapes.iter().map(LocalShape::compile));
+            shape_start.push(local.len());
+        }
+        Arm {
+            name,
+            chain,
+            link_shapes,
+            source: None,
+            joints,
+            local,
+            shape_start,
+        }
+    }
+
+    pub(crate) fn set_source(&mut self, path: PathBuf) {
+        self.source = Some(path);
+    }
+
+    /// The URDF file the arm was loaded from, if any.
+    pub fn source(&self) -> Option<&Path> {
+        self.source.as_deref()
+    }
+
+    /// The robot's name (`<robot name>`).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The kinematic chain.
+    pub fn chain(&self) -> &KinematicChain {
+        &self.chain
+    }
+
+    /// Number of degrees of freedom.
+    pub fn dof(&self) -> usize {
+        self.chain.dof()
+    }
+
+    /// Collision shapes of each chain link, in link order.
+    pub fn link_shapes(&self) -> &[Vec<LinkShape>] {
+        &self.link_shapes
+    }
+
+    /// Total number of collision shapes.
+    pub fn shape_count(&self) -> usize {
+        self.local.len()
+    }
+
+    /// Forward kinematics in `f64` (see [`KinematicChain::forward_kinematics`]).
+    pub fn forward_kinematics(
+        &self,
+        q: &[f64],
+        base: &Isometry3<f64>,
+    ) -> Result<Vec<Isometry3<f64>>> {
+        self.chain.forward_kinematics(q, base)
+    }
+
+    /// Calls `f(link_index, frame)` for every link in chain order (`f32` fast path, `q` must be
+    /// valid). Stops early when `f` breaks.
+    #[inline]
+    pub(crate) fn for_each_link_frame(
+        &self,
+        q: &[f64],
+        base: &Frame,
+        mut f: impl FnMut(usize, &Frame) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        let mut frame = *base;
+        f(0, &frame)?;
+        for (i, j) in self.joints.iter().enumerate() {
+            frame = j.child_frame(&frame, q);
+            f(i + 1, &frame)?;
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// Calls `f(link_index, shape)` for every collision shape placed at `q` (fast path, `q` must
+    /// be valid), base link first. Stops early when `f` breaks. No allocation.
+    #[inline]
+    pub(crate) fn for_each_placed_shape<'a>(
+        &'a self,
+        q: &[f64],
+        base: &Frame,
+        mut f: impl FnMut(usize, PlacedShape<&'a SharedShape>) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        self.for_each_link_frame(q, base, |link, frame| {
+            for shape in &self.local[self.shape_start[link]..self.shape_start[link + 1]] {
+                f(link, shape.place(frame))?;
+            }
+            ControlFlow::Continue(())
+        })
+    }
+
+    /// All collision shapes placed at `q` with their link index (allocates; for distance queries).
+    pub(crate) fn placed_shapes(
+        &self,
+        q: &[f64],
+        base: &Frame,
+    ) -> Vec<(usize, PlacedShape<&SharedShape>)> {
+        let mut out = Vec::with_capacity(self.local.len());
+        let _ = self.for_each_placed_shape(q, base, |link, s| {
+            out.push((link, s));
+            ControlFlow::Continue(())
+        });
+        out
+    }
+
+    /// World positions of the non-root link origins at `q`, appended to `out` as `f32` triples
+    /// (the obstacle token of the learned planner).
+    pub(crate) fn link_origins_into(&self, q: &[f64], base: &Frame, out: &mut Vec<f32>) {
+        let _ = self.for_each_link_frame(q, base, |link, frame| {
+            if link > 0 {
+                out.extend_from_slice(&[frame.pos.x, frame.pos.y, frame.pos.z]);
+            }
+            ControlFlow::Continue(())
+        });
+    }
+
+    /// Number of `f32` values [`Arm::link_origins_into`] appends (3 per non-root link).
+    pub fn token_size(&self) -> usize {
+        3 * (self.chain.link_count() - 1)
+    }
+
+    /// Minimum distance between any shape of this arm at (`base`, `q`) and any shape of
+    /// `other` at (`other_base`, `other_q`); zero when they touch or overlap.
+    pub fn distance_to_arm(
+        &self,
+        base: &Isometry3<f64>,
+        q: &[f64],
+        other: &Arm,
+        other_base: &Isometry3<f64>,
+        other_q: &[f64],
+    ) -> Result<f64> {
+        self.chain.validate(q)?;
+        other.chain.validate(other_q)?;
+        let mine = self.placed_shapes(q, &Frame::from_isometry(base));
+        let theirs = other.placed_shapes(other_q, &Frame::from_isometry(other_base));
+        let mut best = f32::INFINITY;
+        for (_, a) in &mine {
+            for (_, b) in &theirs {
+                best = best.min(narrow::distance(a, b));
+            }
+        }
+        Ok(best as f64)
+    }
+
+    /// Pairs of links whose collisions are ignored in self-collision checks: adjacent links and
+    /// links that already touch at the all-zero (or mid-limit) configuration, as MoveIt's setup
+    /// assistant disables "adjacent" and "default" collisions.
+    pub(crate) fn self_collision_pairs(&self) -> Vec<(usize, usize)> {
+        let home: Vec<f64> = self
+            .chain
+            .dofs()
+            .iter()
+            .map(|d| {
+                if d.lower <= 0.0 && 0.0 <= d.upper {
+                    0.0
+                } else {
+                    0.5 * (d.lower + d.upper)
+                }
+            })
+            .collect();
+        let placed = self.placed_shapes(&home, &Frame::IDENTITY);
+        let n = self.chain.link_count();
+        let mut pairs = Vec::new();
+        for i in 0..n {
+            for j in (i + 2)..n {
+                let touching = placed.iter().filter(|(l, _)| *l == i).any(|(_, a)| {
+                    placed
+                        .iter()
+                        .filter(|(l, _)| *l == j)
+                        .any(|(_, b)| a.aabb.overlaps(&b.aabb) && narrow::intersects(a, b))
+                });
+                if !touching {
+                    pairs.push((i, j));
+                }
+            }
+        }
+        pairs
+    }
+}

@@ -1,0 +1,442 @@
+//! Environment presets: the paper's six environments (and any a user adds) as TOML data files
+//! under `fixtures/envs/`, and the loaded [`Environment`] that samples obstacle bases and cuboids
+//! and builds worlds.
+//!
+//! A preset says which URDFs the ego and the obstacle arms are, which joints are frozen, how
+//! obstacle bases and cuboids are drawn, the speed, the horizon and the lengths of obstacle
+//! trajectories and start–goal pairs. Sampling problems from it is the roadmap crate's business;
+//! this module provides the per-element draws, each from a caller-given seeded RNG.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+
+use crate::arm::Arm;
+use crate::error::{Result, RobotError};
+use crate::fixtures::fixtures_dir;
+use crate::pose::{PoseSpec, de_scalar, de_scalar_array};
+use crate::spec::{ArmLibrary, ArmSpec, ObstacleSpec, TrajectorySpec, WorldSpec, read_data_file};
+use crate::world::{Cuboid, ObstacleArm, World, WorldBuilder};
+
+/// How an obstacle arm's base pose is drawn.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum BaseDistribution {
+    /// Always the same pose.
+    Fixed {
+        /// The pose.
+        pose: PoseSpec,
+    },
+    /// Polar placement: `r ~ U[radius]`, `a ~ U[angle]`, `x₀ ~ U[x_offset]`; the base is at
+    /// `(x₀ + r cos a, r sin a, z)` with yaw `yaw_offset + a`, redrawn until `y > min_y`.
+    Polar {
+        /// Range of the radius.
+        #[serde(deserialize_with = "de_scalar_array")]
+        radius: [f64; 2],
+        /// Range of the angle (radians).
+        #[serde(deserialize_with = "de_scalar_array")]
+        angle: [f64; 2],
+        /// Range of an extra offset along x.
+        #[serde(default, deserialize_with = "de_scalar_array")]
+        x_offset: [f64; 2],
+        /// Height of the base.
+        #[serde(default, deserialize_with = "de_scalar")]
+        z: f64,
+        /// Redraw until the base's y exceeds this.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        min_y: Option<f64>,
+        /// Yaw added to the drawn angle.
+        #[serde(default, deserialize_with = "de_scalar")]
+        yaw_offset: f64,
+    },
+}
+
+/// How static cuboids are drawn.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CuboidDistribution {
+    /// Inclusive range of the number of cuboids.
+    pub count: [usize; 2],
+    /// Range of each half extent.
+    #[serde(deserialize_with = "de_scalar_array")]
+    pub half_extent: [f64; 2],
+    /// Range of each centre coordinate.
+    #[serde(deserialize_with = "de_scalar_array")]
+    pub center: [f64; 2],
+    /// Draws per cuboid before giving up on placing it.
+    #[serde(default = "default_cuboid_tries")]
+    pub max_tries: usize,
+}
+
+fn default_cuboid_tries() -> usize {
+    100
+}
+
+impl Default for CuboidDistribution {
+    fn default() -> Self {
+        Self {
+            count: [0, 0],
+            half_extent: [0.1, 0.2],
+            center: [-0.5, 0.6],
+            max_tries: default_cuboid_tries(),
+        }
+    }
+}
+
+/// The ego arm of a preset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PresetEgo {
+    /// Which arm.
+    pub arm: ArmSpec,
+    /// Its base pose.
+    #[serde(default)]
+    pub base: PoseSpec,
+}
+
+/// An obstacle arm of a preset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PresetObstacle {
+    /// Which arm.
+    pub arm: ArmSpec,
+    /// How its base is drawn.
+    pub base: BaseDistribution,
+}
+
+/// An environment preset as written in `fixtures/envs/NAME.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvPreset {
+    /// Short name (`2arms`, `kuka7`, ...).
+    pub name: String,
+    /// One line for humans.
+    #[serde(default)]
+    pub description: String,
+    /// Horizon `T` in steps; obstacle trajectories have `T` poses.
+    pub horizon: usize,
+    /// Ego and obstacle speed per step (configuration-space distance).
+    #[serde(deserialize_with = "de_scalar")]
+    pub speed: f64,
+    /// Joint-space length of an obstacle trajectory.
+    #[serde(deserialize_with = "de_scalar")]
+    pub trajectory_length: f64,
+    /// Joint-space distance between start and goal.
+    #[serde(deserialize_with = "de_scalar")]
+    pub start_goal_distance: f64,
+    /// The ego arm.
+    pub ego: PresetEgo,
+    /// The obstacle arms.
+    #[serde(default)]
+    pub obstacles: Vec<PresetObstacle>,
+    /// The static cuboids.
+    #[serde(default)]
+    pub cuboids: CuboidDistribution,
+}
+
+impl EnvPreset {
+    /// Reads a preset file; relative URDF paths are taken relative to it.
+    pub fn load(path: &Path) -> Result<EnvPreset> {
+        let mut p: EnvPreset = read_data_file(path)?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        p.ego.arm.rebase(dir);
+        for o in &mut p.obstacles {
+            o.arm.rebase(dir);
+        }
+        p.validate(&path.display().to_string())?;
+        Ok(p)
+    }
+
+    fn validate(&self, ctx: &str) -> Result<()> {
+        let err = |r: String| Err(RobotError::spec(ctx.to_string(), r));
+        if self.horizon == 0 {
+            return err("horizon must be at least 1".into());
+        }
+        for (what, v) in [
+            ("speed", self.speed),
+            ("trajectory_length", self.trajectory_length),
+            ("start_goal_distance", self.start_goal_distance),
+        ] {
+            if !(v.is_finite() && v >= 0.0) || (what == "speed" && v == 0.0) {
+                return err(format!("{what} {v} must be a positive number"));
+            }
+        }
+        let c = &self.cuboids;
+        if c.count[0] > c.count[1]
+            || c.half_extent[0] > c.half_extent[1]
+            || c.center[0] > c.center[1]
+        {
+            return err("cuboid ranges must be written [low, high]".into());
+        }
+        if c.half_extent[0] <= 0.0 && c.count[1] > 0 {
+            return err("cuboid half extents must be positive".into());
+        }
+        for (i, o) in self.obstacles.iter().enumerate() {
+            if let BaseDistribution::Polar {
+                radius,
+                angle,
+                x_offset,
+                ..
+            } = &o.base
+                && (radius[0] > radius[1] || angle[0] > angle[1] || x_offset[0] > x_offset[1])
+            {
+                return err(format!(
+                    "obstacle {i}: base ranges must be written [low, high]"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The names of the presets shipped in `fixtures/envs/`, sorted.
+pub fn known_environments() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(fixtures_dir().join("envs"))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| {
+            let p = e.path();
+            (p.extension()? == "toml").then(|| p.file_stem()?.to_str().map(str::to_string))?
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+/// The preset file for `name_or_path`: an existing file path, or a shipped preset name.
+pub fn preset_path(name_or_path: &str) -> Result<PathBuf> {
+    let as_path = Path::new(name_or_path);
+    if as_path.is_file() {
+        return Ok(as_path.to_path_buf());
+    }
+    let shipped = fixtures_dir()
+        .join("envs")
+        .join(format!("{name_or_path}.toml"));
+    if shipped.is_file() {
+        return Ok(shipped);
+    }
+    Err(RobotError::UnknownEnvironment {
+        name: name_or_path.to_string(),
+        known: known_environments().join(", "),
+    })
+}
+
+fn uniform(rng: &mut impl Rng, range: [f64; 2]) -> f64 {
+    range[0] + (range[1] - range[0]) * rng.random::<f64>()
+}
+
+/// A preset with its arms loaded.
+#[derive(Debug, Clone)]
+pub struct Environment {
+    preset: EnvPreset,
+    ego: Arc<Arm>,
+    ego_base: Isometry3<f64>,
+    obstacle_arms: Vec<Arc<Arm>>,
+}
+
+impl Environment {
+    /// Loads a shipped preset by name (or a preset file by path) and its arms.
+    pub fn load(name_or_path: &str, library: &ArmLibrary) -> Result<Environment> {
+        let preset = EnvPreset::load(&preset_path(name_or_path)?)?;
+        Self::from_preset(preset, library)
+    }
+
+    /// Loads the arms of a preset.
+    pub fn from_preset(preset: EnvPreset, library: &ArmLibrary) -> Result<Environment> {
+        let ego = library.get(&preset.ego.arm)?;
+        let ego_base = preset.ego.base.to_isometry()?;
+        let obstacle_arms = preset
+            .obstacles
+            .iter()
+            .map(|o| library.get(&o.arm))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Environment {
+            preset,
+            ego,
+            ego_base,
+            obstacle_arms,
+        })
+    }
+
+    /// The preset.
+    pub fn preset(&self) -> &EnvPreset {
+        &self.preset
+    }
+
+    /// The preset's name.
+    pub fn name(&self) -> &str {
+        &self.preset.name
+    }
+
+    /// The ego arm.
+    pub fn ego(&self) -> &Arc<Arm> {
+        &self.ego
+    }
+
+    /// The ego's base pose.
+    pub fn ego_base(&self) -> &Isometry3<f64> {
+        &self.ego_base
+    }
+
+    /// The obstacle arms, in preset order.
+    pub fn obstacle_arms(&self) -> &[Arc<Arm>] {
+        &self.obstacle_arms
+    }
+
+    /// The ego's degrees of freedom.
+    pub fn dof(&self) -> usize {
+        self.ego.dof()
+    }
+
+    /// Size of one obstacle token (3 per non-root link of every obstacle arm).
+    pub fn token_size(&self) -> usize {
+        self.obstacle_arms.iter().map(|a| a.token_size()).sum()
+    }
+
+    /// Draws obstacle arm `i`'s base pose.
+    pub fn sample_obstacle_base(&self, i: usize, rng: &mut impl Rng) -> Result<Isometry3<f64>> {
+        let o = self.preset.obstacles.get(i).ok_or_else(|| {
+            RobotError::spec(self.name(), format!("there is no obstacle arm {i}"))
+        })?;
+        match &o.base {
+            BaseDistribution::Fixed { pose } => pose.to_isometry(),
+            BaseDistribution::Polar {
+                radius,
+                angle,
+                x_offset,
+                z,
+                min_y,
+                yaw_offset,
+            } => {
+                const TRIES: usize = 10_000;
+                for _ in 0..TRIES {
+                    let r = uniform(rng, *radius);
+                    let a = uniform(rng, *angle);
+                    let x0 = uniform(rng, *x_offset);
+                    let (x, y) = (x0 + r * a.cos(), r * a.sin());
+                    if min_y.is_some_and(|m| y <= m) {
+                        continue;
+                    }
+                    return Ok(Isometry3::from_parts(
+                        Translation3::new(x, y, *z),
+                        UnitQuaternion::from_euler_angles(0.0, 0.0, yaw_offset + a),
+                    ));
+                }
+                Err(RobotError::spec(
+                    self.name(),
+                    format!("obstacle {i}: no base with y > {min_y:?} in {TRIES} draws"),
+                ))
+            }
+        }
+    }
+
+    /// Draws the number of cuboids.
+    pub fn sample_cuboid_count(&self, rng: &mut impl Rng) -> usize {
+        let [lo, hi] = self.preset.cuboids.count;
+        if lo == hi {
+            lo
+        } else {
+            rng.random_range(lo..=hi)
+        }
+    }
+
+    /// Draws one axis-aligned cuboid (callers reject it against starts, goals and obstacles).
+    pub fn sample_cuboid(&self, rng: &mut impl Rng) -> Cuboid {
+        let c = &self.preset.cuboids;
+        let center = [
+            uniform(rng, c.center),
+            uniform(rng, c.center),
+            uniform(rng, c.center),
+        ];
+        let half = [
+            uniform(rng, c.half_extent),
+            uniform(rng, c.half_extent),
+            uniform(rng, c.half_extent),
+        ];
+        Cuboid::axis_aligned(center, half)
+    }
+
+    /// The plain-data world for given obstacle bases, trajectories and cuboids.
+    pub fn world_spec(
+        &self,
+        obstacle_bases: &[Isometry3<f64>],
+        trajectories: &[Vec<Vec<f64>>],
+        cuboids: &[Cuboid],
+    ) -> Result<WorldSpec> {
+        let n = self.preset.obstacles.len();
+        if obstacle_bases.len() != n || trajectories.len() != n {
+            return Err(RobotError::spec(
+                self.name(),
+                format!(
+                    "{n} obstacle arms, but {} bases and {} trajectories given",
+                    obstacle_bases.len(),
+                    trajectories.len()
+                ),
+            ));
+        }
+        Ok(WorldSpec {
+            ego: self.preset.ego.arm.clone(),
+            ego_base: self.preset.ego.base,
+            obstacles: self
+                .preset
+                .obstacles
+                .iter()
+                .zip(obstacle_bases)
+                .zip(trajectories)
+                .map(|((o, base), traj)| ObstacleSpec {
+                    arm: o.arm.clone(),
+                    base: PoseSpec::from_isometry(base),
+                    trajectory: TrajectorySpec::Poses(traj.clone()),
+                })
+                .collect(),
+            cuboids: cuboids.to_vec(),
+            horizon: self.preset.horizon,
+            speed: self.preset.speed,
+            self_collision: false,
+        })
+    }
+
+    /// Builds the world for given obstacle bases, trajectories and cuboids.
+    pub fn world(
+        &self,
+        obstacle_bases: &[Isometry3<f64>],
+        trajectories: &[Vec<Vec<f64>>],
+        cuboids: &[Cuboid],
+    ) -> Result<World> {
+        let n = self.obstacle_arms.len();
+        if obstacle_bases.len() != n || trajectories.len() != n {
+            return Err(RobotError::spec(
+                self.name(),
+                format!(
+                    "{n} obstacle arms, but {} bases and {} trajectories given",
+                    obstacle_bases.len(),
+                    trajectories.len()
+                ),
+            ));
+        }
+        let mut b = WorldBuilder::new(Arc::clone(&self.ego))
+            .ego_base(self.ego_base)
+            .horizon(self.preset.horizon)
+            .speed(self.preset.speed);
+        for ((arm, base), traj) in self
+            .obstacle_arms
+            .iter()
+            .zip(obstacle_bases)
+            .zip(trajectories)
+        {
+            b = b.obstacle(ObstacleArm {
+                arm: Arc::clone(arm),
+                base: *base,
+                trajectory: traj.clone(),
+            });
+        }
+        for c in cuboids {
+            b = b.cuboid(c.clone());
+        }
+        b.build()
+    }
+}

@@ -1,0 +1,164 @@
+//! The typed errors of this crate: every way user input (URDF files, meshes, configurations,
+//! scene and preset files) can be unusable, each naming the element and the reason.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong when loading robots, building worlds or querying them.
+#[derive(Debug, thiserror::Error)]
+pub enum RobotError {
+    /// A file could not be read from disk.
+    #[error("cannot read {path}: {reason}")]
+    Io {
+        /// The file that could not be read.
+        path: PathBuf,
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// The URDF text is not well-formed XML or does not follow the URDF schema.
+    #[error("malformed URDF{}: {reason}", source_suffix(.source_path))]
+    UrdfSyntax {
+        /// The file the text came from, if any.
+        source_path: Option<PathBuf>,
+        /// The parser's reason.
+        reason: String,
+    },
+    /// A joint names a parent or child link that the URDF does not define.
+    #[error("URDF joint `{joint}` names {role} link `{link}`, which is not defined")]
+    MissingLink {
+        /// The joint's name.
+        joint: String,
+        /// `parent` or `child`.
+        role: &'static str,
+        /// The missing link's name.
+        link: String,
+    },
+    /// A joint type this crate cannot model as part of a serial arm (floating, planar, spherical).
+    #[error(
+        "URDF joint `{joint}` has unsupported type `{kind}` (revolute, continuous, prismatic and fixed are supported)"
+    )]
+    UnsupportedJoint {
+        /// The joint's name.
+        joint: String,
+        /// The joint type as written in the URDF.
+        kind: String,
+    },
+    /// A joint whose values make no sense (zero axis, inverted limits, bad mimic, ...).
+    #[error("URDF joint `{joint}`: {reason}")]
+    InvalidJoint {
+        /// The joint's name.
+        joint: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The link/joint tree cannot be turned into a serial chain.
+    #[error("URDF kinematic tree: {0}")]
+    KinematicTree(String),
+    /// A collision element with unusable geometry (non-positive size, NaN, degenerate mesh).
+    #[error("URDF link `{link}`: collision geometry {reason}")]
+    InvalidGeometry {
+        /// The link that owns the collision element.
+        link: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A mesh file referenced by a collision element does not exist.
+    #[error("URDF link `{link}`: mesh `{uri}` not found (resolved to {})", .resolved.display())]
+    MissingMesh {
+        /// The link that owns the collision element.
+        link: String,
+        /// The filename as written in the URDF.
+        uri: String,
+        /// Where it was looked for.
+        resolved: PathBuf,
+    },
+    /// A `package://NAME/...` URI whose package could not be found.
+    #[error(
+        "URDF link `{link}`: cannot resolve `{uri}`: package `{package}` is not in the package map and no directory of that name was found above the URDF (pass --package {package}=DIR)"
+    )]
+    UnknownPackage {
+        /// The link that owns the collision element.
+        link: String,
+        /// The filename as written in the URDF.
+        uri: String,
+        /// The package name.
+        package: String,
+    },
+    /// A mesh file exists but could not be parsed or is unusable.
+    #[error("URDF link `{link}`: cannot load mesh {}: {reason}", .path.display())]
+    MeshLoad {
+        /// The link that owns the collision element.
+        link: String,
+        /// The resolved mesh path.
+        path: PathBuf,
+        /// The loader's reason.
+        reason: String,
+    },
+    /// A joint asked to be frozen is unknown or not movable.
+    #[error("cannot freeze joint `{joint}`: {reason}")]
+    FreezeJoint {
+        /// The requested joint name.
+        joint: String,
+        /// Why it cannot be frozen.
+        reason: String,
+    },
+    /// A configuration with the wrong number of values.
+    #[error("configuration has {got} values but the arm has {expected} degrees of freedom")]
+    Dimension {
+        /// The arm's number of degrees of freedom.
+        expected: usize,
+        /// The number of values given.
+        got: usize,
+    },
+    /// A configuration holding NaN or an infinity.
+    #[error("configuration value {index} is not a finite number ({value})")]
+    NonFinite {
+        /// Index of the offending value.
+        index: usize,
+        /// The value itself.
+        value: f64,
+    },
+    /// A scene, world or environment description that cannot be used.
+    #[error("{context}: {reason}")]
+    Spec {
+        /// Which file or element.
+        context: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// An environment preset name that matches no shipped or given preset.
+    #[error("unknown environment `{name}` (known: {known})")]
+    UnknownEnvironment {
+        /// The requested name.
+        name: String,
+        /// Comma-separated list of the known names.
+        known: String,
+    },
+}
+
+fn source_suffix(path: &Option<PathBuf>) -> String {
+    match path {
+        Some(p) => format!(" {}", p.display()),
+        None => String::new(),
+    }
+}
+
+impl RobotError {
+    /// Builds an [`RobotError::Io`] from a path and an I/O error.
+    pub fn io(path: impl Into<PathBuf>, err: &std::io::Error) -> Self {
+        Self::Io {
+            path: path.into(),
+            reason: err.to_string(),
+        }
+    }
+
+    /// Builds an [`RobotError::Spec`] from a context and a reason.
+    pub fn spec(context: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self::Spec {
+            context: context.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Result alias of this crate.
+pub type Result<T, E = RobotError> = std::result::Result<T, E>;

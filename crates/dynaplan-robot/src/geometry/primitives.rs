@@ -1,0 +1,271 @@
+//! The specialised narrow phase: exact closest distances between segments (capsules and balls)
+//! and between a segment and a box, in `f32`.
+//!
+//! These are the hot shape pairs of every collision check (capsule–capsule costs ≈ 30 ns here,
+//! parry's general test ≈ 300 ns). They are property-tested against parry3d, which stays the
+//! reference and handles every other pair.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// A 3-vector in the collision model's precision.
+pub type V3 = Vector3<f32>;
+/// A 3×3 matrix in the collision model's precision.
+pub type M3 = Matrix3<f32>;
+
+/// An axis-aligned bounding box, the broad phase of every pair test.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aabb {
+    /// Smallest corner.
+    pub min: V3,
+    /// Largest corner.
+    pub max: V3,
+}
+
+impl Aabb {
+    /// The empty box (the identity of [`Aabb::merge`]).
+    pub const EMPTY: Aabb = Aabb {
+        min: V3::new(f32::INFINITY, f32::INFINITY, f32::INFINITY),
+        max: V3::new(f32::NEG_INFINITY, f32::NEG_INFINITY, f32::NEG_INFINITY),
+    };
+
+    /// Whether the two boxes overlap (touching counts).
+    #[inline]
+    pub fn overlaps(&self, other: &Aabb) -> bool {
+        self.min.x <= other.max.x
+            && other.min.x <= self.max.x
+            && self.min.y <= other.max.y
+            && other.min.y <= self.max.y
+            && self.min.z <= other.max.z
+            && other.min.z <= self.max.z
+    }
+
+    /// The smallest box holding both.
+    #[inline]
+    pub fn merge(&self, other: &Aabb) -> Aabb {
+        Aabb {
+            min: self.min.inf(&other.min),
+            max: self.max.sup(&other.max),
+        }
+    }
+
+    /// The box around a ball.
+    #[inline]
+    pub fn around_ball(center: V3, radius: f32) -> Aabb {
+        let r = V3::repeat(radius);
+        Aabb {
+            min: center - r,
+            max: center + r,
+        }
+    }
+}
+
+/// A segment swept by a ball: a capsule, or a ball when `a == b`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Round {
+    /// First end of the core segment.
+    pub a: V3,
+    /// Second end of the core segment.
+    pub b: V3,
+    /// Radius of the swept ball.
+    pub r: f32,
+}
+
+impl Round {
+    /// The shape's bounding box.
+    #[inline]
+    pub fn aabb(&self) -> Aabb {
+        let r = V3::repeat(self.r);
+        Aabb {
+            min: self.a.inf(&self.b) - r,
+            max: self.a.sup(&self.b) + r,
+        }
+    }
+}
+
+/// An oriented box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Obb {
+    /// Centre in world coordinates.
+    pub center: V3,
+    /// Rotation whose columns are the box axes in world coordinates.
+    pub rot: M3,
+    /// Half extents along the box axes.
+    pub half: V3,
+}
+
+impl Obb {
+    /// The box's bounding box.
+    #[inline]
+    pub fn aabb(&self) -> Aabb {
+        let ext = self.rot.abs() * self.half;
+        Aabb {
+            min: self.center - ext,
+            max: self.center + ext,
+        }
+    }
+}
+
+#[inline]
+fn clamp01(x: f32) -> f32 {
+    x.clamp(0.0, 1.0)
+}
+
+/// Squared distance between segments `[p1, q1]` and `[p2, q2]` (either may be a point).
+#[inline]
+pub fn segment_segment_distance_sq(p1: V3, q1: V3, p2: V3, q2: V3) -> f32 {
+    const EPS: f32 = 1e-12;
+    let d1 = q1 - p1;
+    let d2 = q2 - p2;
+    let r = p1 - p2;
+    let a = d1.dot(&d1);
+    let e = d2.dot(&d2);
+    let f = d2.dot(&r);
+    let (s, t);
+    if a <= EPS && e <= EPS {
+        return r.dot(&r);
+    }
+    if a <= EPS {
+        s = 0.0;
+        t = clamp01(f / e);
+    } else {
+        let c = d1.dot(&r);
+        if e <= EPS {
+            t = 0.0;
+            s = clamp01(-c / a);
+        } else {
+            let b = d1.dot(&d2);
+            let denom = a * e - b * b;
+            // Nearly parallel segments: any s works for the infinite lines; start from s = 0 and
+            // let the clamping below find the closest pair.
+            let s0 = if denom > 1e-6 * a * e {
+                clamp01((b * f - c * e) / denom)
+            } else {
+                0.0
+            };
+            let t0 = (b * s0 + f) / e;
+            if t0 < 0.0 {
+                t = 0.0;
+                s = clamp01(-c / a);
+            } else if t0 > 1.0 {
+                t = 1.0;
+                s = clamp01((b - c) / a);
+            } else {
+                t = t0;
+                s = s0;
+            }
+        }
+    }
+    let c1 = p1 + d1 * s;
+    let c2 = p2 + d2 * t;
+    (c1 - c2).norm_squared()
+}
+
+/// Squared distance from point `p` to the box `[-half, half]` (zero inside).
+#[inline]
+pub fn point_box_distance_sq(p: V3, half: V3) -> f32 {
+    let mut d = 0.0;
+    for i in 0..3 {
+        let excess = p[i].abs() - half[i];
+        if excess > 0.0 {
+            d += excess * excess;
+        }
+    }
+    d
+}
+
+/// Squared distance between segment `[p0, p1]` and the origin-centred box `[-half, half]`.
+///
+/// The squared distance along the segment is a convex piecewise quadratic in the segment
+/// parameter, with pieces separated where the segment crosses a slab plane. Each piece is
+/// minimised in closed form and the true distance evaluated there: exact up to rounding.
+pub fn segment_box_distance_sq(p0: V3, p1: V3, half: V3) -> f32 {
+    let d = p1 - p0;
+    let mut breaks = [0.0f32; 8];
+    let mut n = 1;
+    breaks[0] = 0.0;
+    for i in 0..3 {
+        if d[i] != 0.0 {
+            for bound in [-half[i], half[i]] {
+                let s = (bound - p0[i]) / d[i];
+                if s > 0.0 && s < 1.0 {
+                    breaks[n] = s;
+                    n += 1;
+                }
+            }
+        }
+    }
+    breaks[n] = 1.0;
+    n += 1;
+    let breaks = &mut breaks[..n];
+    // insertion sort of at most 8 values
+    for i in 1..breaks.len() {
+        let mut j = i;
+        while j > 0 && breaks[j - 1] > breaks[j] {
+            breaks.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    let mut best = point_box_distance_sq(p0, half).min(point_box_distance_sq(p1, half));
+    for w in breaks.windows(2) {
+        let (s0, s1) = (w[0], w[1]);
+        if s1 <= s0 {
+            continue;
+        }
+        let mid = 0.5 * (s0 + s1);
+        let (mut qa, mut qb) = (0.0f32, 0.0f32);
+        for i in 0..3 {
+            let x = p0[i] + mid * d[i];
+            let e = if x > half[i] {
+                p0[i] - half[i]
+            } else if x < -half[i] {
+                p0[i] + half[i]
+            } else {
+                continue;
+            };
+            qa += d[i] * d[i];
+            qb += 2.0 * d[i] * e;
+        }
+        if qa > 0.0 {
+            let s = (-qb / (2.0 * qa)).clamp(s0, s1);
+            best = best.min(point_box_distance_sq(p0 + d * s, half));
+        } else {
+            // constant on this piece: the inside of every slab it crosses
+            best = best.min(point_box_distance_sq(p0 + d * mid, half));
+        }
+    }
+    best
+}
+
+/// Squared distance between the core segment of `round` and the box `obb` (radius not removed).
+#[inline]
+pub fn round_box_core_distance_sq(round: &Round, obb: &Obb) -> f32 {
+    let rt = obb.rot.transpose();
+    let a = rt * (round.a - obb.center);
+    let b = rt * (round.b - obb.center);
+    segment_box_distance_sq(a, b, obb.half)
+}
+
+/// Whether two round shapes overlap (touching counts).
+#[inline]
+pub fn round_round_intersect(x: &Round, y: &Round) -> bool {
+    let rr = x.r + y.r;
+    segment_segment_distance_sq(x.a, x.b, y.a, y.b) <= rr * rr
+}
+
+/// Distance between two round shapes, zero when they overlap.
+#[inline]
+pub fn round_round_distance(x: &Round, y: &Round) -> f32 {
+    (segment_segment_distance_sq(x.a, x.b, y.a, y.b).sqrt() - x.r - y.r).max(0.0)
+}
+
+/// Whether a round shape and a box overlap (touching counts).
+#[inline]
+pub fn round_box_intersect(x: &Round, obb: &Obb) -> bool {
+    round_box_core_distance_sq(x, obb) <= x.r * x.r
+}
+
+/// Distance between a round shape and a box, zero when they overlap.
+#[inline]
+pub fn round_box_distance(x: &Round, obb: &Obb) -> f32 {
+    (round_box_core_distance_sq(x, obb).sqrt() - x.r).max(0.0)
+}

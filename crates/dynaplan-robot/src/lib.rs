@@ -1,0 +1,56 @@
+//! # dynaplan-robot
+//!
+//! Robot arms from URDF, forward kinematics, link collision shapes, and a *counted* collision
+//! world over discrete time — the ground every dynaplan planner stands on.
+//!
+//! ## The model
+//!
+//! * An [`Arm`] is a serial [`KinematicChain`] loaded from URDF ([`load_arm`]): revolute,
+//!   continuous, prismatic and fixed joints; chosen joints can be frozen (this is how Kuka-4DoF
+//!   and Kuka-5DoF are made from the 7-DoF iiwa) and mimic joints follow their leader. Each link
+//!   carries the [`LinkShape`]s of its `<collision>` elements: spheres, capsules, cylinders,
+//!   boxes and meshes (convex hulls by default, as pybullet does, or exact triangle meshes).
+//! * A [`World`] places the ego arm at a base pose among obstacle arms that follow joint
+//!   trajectories over integer time steps (holding their last pose after the end) and static
+//!   [`Cuboid`]s. Obstacle shapes are placed once per time step when the world is built.
+//! * The core query is [`World::is_free`]: is the ego at `q` free of collision at step `t`?
+//!   Motions ([`World::check_motion`], [`World::check_wait`]) check one interpolated pose per
+//!   step. **Every** configuration-time query counts one collision check and every motion one
+//!   edge check, in atomic [`CheckCounters`] that stay exact when planners share a world across
+//!   threads; [`World::fork`] gives the same geometry fresh counters.
+//!
+//! ## Speed
+//!
+//! Capsules, balls and boxes — the shapes of the shipped arms and the static obstacles — are
+//! tested by specialised closed-form routines ([`geometry::primitives`]); cylinders and meshes are
+//! first filtered by a bounding capsule (and an inner capsule that proves contact), then handed to
+//! parry3d, which is also the reference the specialised routines are property-tested against.
+//! Configurations are `f64`; the collision model works in `f32`.
+//!
+//! ## Environments
+//!
+//! [`EnvPreset`]s describe the paper's six environments (`2arms`, `3arms`, `kuka4`, `kuka5`,
+//! `kuka7`, `kuka3arms`) as TOML data under `fixtures/envs/`, and [`WorldSpec`] is the plain-data
+//! description of one concrete world (scene files, problem exports).
+
+pub mod arm;
+pub mod chain;
+pub mod env;
+pub mod error;
+pub mod fixtures;
+pub mod geometry;
+pub mod pose;
+pub mod spec;
+pub mod urdf;
+pub mod world;
+
+pub use arm::Arm;
+pub use chain::{Dof, JointType, KinematicChain};
+pub use env::{EnvPreset, Environment};
+pub use error::{Result, RobotError};
+pub use geometry::{LinkShape, MeshMode, ShapeGeometry};
+pub use spec::{ArmLibrary, ArmSpec, WorldSpec};
+pub use urdf::{PackageMap, UrdfOptions, load_arm, load_arm_from_str};
+pub use world::{
+    CheckCounters, CheckCounts, Cuboid, MotionCheck, ObstacleArm, World, WorldBuilder,
+};

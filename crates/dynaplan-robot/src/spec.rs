@@ -1,0 +1,392 @@
+//! Plain-data descriptions of arms and worlds (TOML or JSON), and a library that loads each
+//! distinct arm once.
+//!
+//! A [`WorldSpec`] names robots by URDF path (relative paths are relative to the file holding
+//! the spec), with frozen joints, base poses, obstacle joint trajectories, cuboids, the speed and
+//! the horizon: everything needed to rebuild a [`World`] exactly.
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use serde::{Deserialize, Serialize};
+
+use crate::arm::Arm;
+use crate::error::{Result, RobotError};
+use crate::geometry::MeshMode;
+use crate::pose::{PoseSpec, de_scalar};
+use crate::urdf::{PackageMap, UrdfOptions, load_arm};
+use crate::world::{Cuboid, ObstacleArm, World, WorldBuilder, interpolate_into};
+
+/// Which URDF, and how to make an arm of it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmSpec {
+    /// Path of the URDF file.
+    pub urdf: PathBuf,
+    /// Joints held at constant values.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub frozen: BTreeMap<String, f64>,
+    /// Directories of `package://` packages.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub packages: BTreeMap<String, PathBuf>,
+    /// First link of the chain (default: the URDF's root).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub root_link: Option<String>,
+    /// Last link of the chain (default: the only leaf).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_link: Option<String>,
+    /// How meshes become collision shapes.
+    #[serde(default, skip_serializing_if = "is_default_mesh_mode")]
+    pub mesh_mode: MeshMode,
+}
+
+fn is_default_mesh_mode(m: &MeshMode) -> bool {
+    *m == MeshMode::default()
+}
+
+impl ArmSpec {
+    /// A spec for `urdf` with nothing frozen.
+    pub fn new(urdf: impl Into<PathBuf>) -> Self {
+        Self {
+            urdf: urdf.into(),
+            frozen: BTreeMap::new(),
+            packages: BTreeMap::new(),
+            root_link: None,
+            tip_link: None,
+            mesh_mode: MeshMode::default(),
+        }
+    }
+
+    /// The loader options this spec stands for.
+    pub fn options(&self) -> UrdfOptions {
+        let mut packages = PackageMap::new();
+        for (k, v) in &self.packages {
+            packages.insert(k.clone(), v.clone());
+        }
+        UrdfOptions {
+            packages,
+            mesh_mode: self.mesh_mode,
+            root_link: self.root_link.clone(),
+            tip_link: self.tip_link.clone(),
+            frozen: self.frozen.clone(),
+        }
+    }
+
+    /// Makes relative paths relative to `dir`.
+    pub fn rebase(&mut self, dir: &Path) {
+        if self.urdf.is_relative() {
+            self.urdf = dir.join(&self.urdf);
+        }
+        for p in self.packages.values_mut() {
+            if p.is_relative() {
+                *p = dir.join(&*p);
+            }
+        }
+    }
+}
+
+/// Loads each distinct [`ArmSpec`] once and shares the arm (thread-safe).
+#[derive(Debug, Default)]
+pub struct ArmLibrary {
+    arms: Mutex<HashMap<String, Arc<Arm>>>,
+}
+
+impl ArmLibrary {
+    /// An empty library.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The arm for `spec`, loading it on first use.
+    pub fn get(&self, spec: &ArmSpec) -> Result<Arc<Arm>> {
+        let mut key_spec = spec.clone();
+        if let Ok(p) = key_spec.urdf.canonicalize() {
+            key_spec.urdf = p;
+        }
+        let key = serde_json::to_string(&key_spec).expect("arm specs serialise");
+        if let Some(arm) = self.lock().get(&key) {
+            return Ok(Arc::clone(arm));
+        }
+        let arm = Arc::new(load_arm(&spec.urdf, &spec.options())?);
+        Ok(Arc::clone(self.lock().entry(key).or_insert(arm)))
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<String, Arc<Arm>>> {
+        // a panic elsewhere cannot leave the map half-written: recover it
+        self.arms.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+/// An obstacle arm's trajectory: explicit poses, or a straight joint-space line.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum TrajectorySpec {
+    /// One configuration per time step.
+    Poses(Vec<Vec<f64>>),
+    /// `steps` poses evenly spaced from `from` to `to` (both included).
+    Line {
+        /// First pose (time 0).
+        from: Vec<f64>,
+        /// Last pose (time `steps − 1`).
+        to: Vec<f64>,
+        /// Number of poses.
+        steps: usize,
+    },
+}
+
+impl TrajectorySpec {
+    /// The poses, one per time step.
+    pub fn poses(&self) -> Result<Vec<Vec<f64>>> {
+        match self {
+            TrajectorySpec::Poses(p) => Ok(p.clone()),
+            TrajectorySpec::Line { from, to, steps } => {
+                if from.len() != to.len() {
+                    return Err(RobotError::spec(
+                        "trajectory",
+                        format!("`from` has {} values, `to` {}", from.len(), to.len()),
+                    ));
+                }
+                Ok(straight_line(from, to, *steps))
+            }
+        }
+    }
+}
+
+/// `steps` configurations evenly spaced from `from` to `to`, both included.
+pub fn straight_line(from: &[f64], to: &[f64], steps: usize) -> Vec<Vec<f64>> {
+    (0..steps)
+        .map(|k| {
+            let s = if steps <= 1 {
+                0.0
+            } else {
+                k as f64 / (steps - 1) as f64
+            };
+            from.iter().zip(to).map(|(a, b)| a + s * (b - a)).collect()
+        })
+        .collect()
+}
+
+/// One obstacle arm of a [`WorldSpec`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleSpec {
+    /// The arm.
+    pub arm: ArmSpec,
+    /// Its base pose.
+    #[serde(default)]
+    pub base: PoseSpec,
+    /// Its joint trajectory.
+    pub trajectory: TrajectorySpec,
+}
+
+/// A concrete world as plain data.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldSpec {
+    /// The ego arm.
+    pub ego: ArmSpec,
+    /// The ego's base pose.
+    #[serde(default)]
+    pub ego_base: PoseSpec,
+    /// Moving obstacle arms.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// Static cuboids.
+    #[serde(default)]
+    pub cuboids: Vec<Cuboid>,
+    /// Planning horizon `T` in steps.
+    pub horizon: usize,
+    /// Ego speed, configuration-space distance per step (a number or `"1/19"`).
+    #[serde(deserialize_with = "de_scalar")]
+    pub speed: f64,
+    /// Whether ego self-collision is checked.
+    #[serde(default)]
+    pub self_collision: bool,
+}
+
+impl WorldSpec {
+    /// Makes every relative path relative to `dir`.
+    pub fn rebase(&mut self, dir: &Path) {
+        self.ego.rebase(dir);
+        for o in &mut self.obstacles {
+            o.arm.rebase(dir);
+        }
+    }
+
+    /// Builds the world, loading arms through `library`.
+    pub fn build(&self, library: &ArmLibrary) -> Result<World> {
+        let ego = library.get(&self.ego)?;
+        let mut b = WorldBuilder::new(ego)
+            .ego_base(self.ego_base.to_isometry()?)
+            .horizon(self.horizon)
+            .speed(self.speed)
+            .self_collision(self.self_collision);
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let ctx = |e: RobotError| RobotError::spec(format!("obstacle {i}"), e.to_string());
+            b = b.obstacle(ObstacleArm {
+                arm: library.get(&o.arm)?,
+                base: o.base.to_isometry().map_err(ctx)?,
+                trajectory: o.trajectory.poses().map_err(ctx)?,
+            });
+        }
+        for c in &self.cuboids {
+            b = b.cuboid(c.clone());
+        }
+        b.build()
+    }
+}
+
+/// Reads a TOML (`.toml`) or JSON (anything else) file into `T`, naming the file in errors.
+pub fn read_data_file<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
+    let text = std::fs::read_to_string(path).map_err(|e| RobotError::io(path, &e))?;
+    let ctx = path.display().to_string();
+    if path.extension().is_some_and(|e| e == "toml") {
+        toml::from_str(&text).map_err(|e| RobotError::spec(ctx, e.message().to_string()))
+    } else {
+        serde_json::from_str(&text).map_err(|e| RobotError::spec(ctx, e.to_string()))
+    }
+}
+
+/// A scene file: a world plus the checks to run on it (`dynaplan scene check`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// A line saying what the scene shows.
+    #[serde(default)]
+    pub description: String,
+    /// The world.
+    pub world: WorldSpec,
+    /// Checks to run.
+    #[serde(default, rename = "check")]
+    pub checks: Vec<SceneCheck>,
+}
+
+/// One check of a scene file: a configuration over time, or a motion.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneCheck {
+    /// A name for the report.
+    pub name: String,
+    /// The ego configuration (the start, for a motion).
+    pub q: Vec<f64>,
+    /// For a motion: where the ego moves to, starting at `start_time`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to: Option<Vec<f64>>,
+    /// For a motion: the step it starts at.
+    #[serde(default)]
+    pub start_time: usize,
+}
+
+impl SceneFile {
+    /// Loads a scene file (TOML or JSON), resolving paths relative to it.
+    pub fn load(path: &Path) -> Result<SceneFile> {
+        let mut scene: SceneFile = read_data_file(path)?;
+        scene.world.rebase(path.parent().unwrap_or(Path::new(".")));
+        Ok(scene)
+    }
+}
+
+/// What one scene check found.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CheckReport {
+    /// The check's name.
+    pub name: String,
+    /// `pose` (a configuration held over the horizon) or `motion`.
+    pub kind: String,
+    /// For a pose: whether it is free at each step `0..T`; for a motion: whether each pose
+    /// checked was free (the last one is the collision, if any).
+    pub free: Vec<bool>,
+    /// The first time step in collision, if any.
+    pub first_collision_time: Option<usize>,
+    /// Smallest clearance (metres) over the checked steps.
+    pub min_clearance: f64,
+    /// For a motion: its duration in steps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub steps: Option<usize>,
+}
+
+/// The result of running a scene file's checks.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SceneReport {
+    /// The scene's description.
+    pub description: String,
+    /// The ego robot's name.
+    pub ego: String,
+    /// Its degrees of freedom.
+    pub dof: usize,
+    /// Number of obstacle arms.
+    pub obstacle_arms: usize,
+    /// Number of cuboids.
+    pub cuboids: usize,
+    /// Horizon in steps.
+    pub horizon: usize,
+    /// One report per check.
+    pub checks: Vec<CheckReport>,
+    /// Checks counted while running (clearance queries included).
+    pub counts: crate::world::CheckCounts,
+}
+
+impl SceneFile {
+    /// Runs every check on `world` (built from this file's spec).
+    pub fn run(&self, world: &World) -> Result<SceneReport> {
+        let start = world.counts();
+        let mut checks = Vec::with_capacity(self.checks.len());
+        for c in &self.checks {
+            let ctx =
+                |e: RobotError| RobotError::spec(format!("check `{}`", c.name), e.to_string());
+            let report = match &c.to {
+                None => {
+                    let mut free = Vec::with_capacity(world.horizon());
+                    let mut min_clearance = f64::INFINITY;
+                    for t in 0..world.horizon() {
+                        free.push(world.is_free(&c.q, t).map_err(ctx)?);
+                        min_clearance = min_clearance.min(world.clearance(&c.q, t).map_err(ctx)?);
+                    }
+                    CheckReport {
+                        name: c.name.clone(),
+                        kind: "pose".into(),
+                        first_collision_time: free.iter().position(|f| !f),
+                        free,
+                        min_clearance,
+                        steps: None,
+                    }
+                }
+                Some(to) => {
+                    let m = world.check_motion(&c.q, to, c.start_time).map_err(ctx)?;
+                    let checked = m.collision.map_or(m.steps + 1, |k| k + 1);
+                    let mut free = vec![true; checked];
+                    if m.collision.is_some() {
+                        free[checked - 1] = false;
+                    }
+                    let mut min_clearance = f64::INFINITY;
+                    let mut q = c.q.clone();
+                    for k in 0..checked {
+                        interpolate_into(&c.q, to, k, m.steps, &mut q);
+                        min_clearance =
+                            min_clearance.min(world.clearance(&q, c.start_time + k).map_err(ctx)?);
+                    }
+                    CheckReport {
+                        name: c.name.clone(),
+                        kind: "motion".into(),
+                        free,
+                        first_collision_time: m.collision.map(|k| c.start_time + k),
+                        min_clearance,
+                        steps: Some(m.steps),
+                    }
+                }
+            };
+            checks.push(report);
+        }
+        Ok(SceneReport {
+            description: self.description.clone(),
+            ego: world.ego().name().to_string(),
+            dof: world.dof(),
+            obstacle_arms: world.obstacles().len(),
+            cuboids: world.cuboids().len(),
+            horizon: world.horizon(),
+            checks,
+            counts: world.counts().since(&start),
+        })
+    }
+}

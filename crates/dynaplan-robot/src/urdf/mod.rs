@@ -1,0 +1,496 @@
+//! Loading a serial arm from URDF (through urdf-rs): choosing the chain, resolving joint types,
+//! limits, frozen and mimic joints, and reading each link's `<collision>` elements.
+//!
+//! Tags urdf-rs does not model (`<gazebo>`, `<transmission>`, `<safety_controller>`,
+//! `<self_collision_checking>`, ...) are ignored.
+
+mod mesh;
+mod resolve;
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+
+pub use resolve::PackageMap;
+
+use crate::arm::Arm;
+use crate::chain::{ChainJoint, JointMotion, JointType, JointValue, KinematicChain};
+use crate::error::{Result, RobotError};
+use crate::geometry::{LinkShape, MeshMode, ShapeGeometry};
+
+/// How to turn a URDF into an [`Arm`].
+#[derive(Debug, Clone, Default)]
+pub struct UrdfOptions {
+    /// Directories of the packages named by `package://` URIs.
+    pub packages: PackageMap,
+    /// How meshes become collision shapes (convex hulls by default).
+    pub mesh_mode: MeshMode,
+    /// The chain's first link (default: the tree's root).
+    pub root_link: Option<String>,
+    /// The chain's last link (default: the only leaf below the root).
+    pub tip_link: Option<String>,
+    /// Movable joints to hold at a constant value (they stop being degrees of freedom).
+    pub frozen: BTreeMap<String, f64>,
+}
+
+/// Loads an arm from a URDF file. Relative mesh paths are resolved against the file's directory.
+pub fn load_arm(path: impl AsRef<Path>, options: &UrdfOptions) -> Result<Arm> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|e| RobotError::io(path, &e))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut arm = build(&text, Some(path), dir, options)?;
+    arm.set_source(path.to_path_buf());
+    Ok(arm)
+}
+
+/// Loads an arm from URDF text; relative mesh paths are resolved against `base_dir`.
+pub fn load_arm_from_str(text: &str, base_dir: &Path, options: &UrdfOptions) -> Result<Arm> {
+    build(text, None, base_dir, options)
+}
+
+fn build(text: &str, source: Option<&Path>, dir: &Path, options: &UrdfOptions) -> Result<Arm> {
+    let robot = urdf_rs::read_from_string(text).map_err(|e| RobotError::UrdfSyntax {
+        source_path: source.map(Path::to_path_buf),
+        reason: e.to_string(),
+    })?;
+    let chain = select_chain(&robot, options)?;
+    let joints = resolve_joints(&robot, &chain, options)?;
+    let mut mesh_cache: HashMap<(PathBuf, [u64; 3]), ShapeGeometry> = HashMap::new();
+    let mut link_shapes = Vec::with_capacity(chain.links.len());
+    for &li in &chain.links {
+        link_shapes.push(link_collision(
+            &robot.links[li],
+            dir,
+            options,
+            &mut mesh_cache,
+        )?);
+    }
+    let link_names = chain
+        .links
+        .iter()
+        .map(|&i| robot.links[i].name.clone())
+        .collect();
+    let kin = KinematicChain::new(link_names, joints);
+    Ok(Arm::new(robot.name.clone(), kin, link_shapes))
+}
+
+/// The chosen chain: link indices root→tip and the joint indices between them.
+struct ChainIndices {
+    links: Vec<usize>,
+    joints: Vec<usize>,
+}
+
+fn select_chain(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<ChainIndices> {
+    if robot.links.is_empty() {
+        return Err(RobotError::KinematicTree("the URDF defines no link".into()));
+    }
+    let mut link_index: HashMap<&str, usize> = HashMap::new();
+    for (i, l) in robot.links.iter().enumerate() {
+        if link_index.insert(l.name.as_str(), i).is_some() {
+            return Err(RobotError::KinematicTree(format!(
+                "link `{}` is defined twice",
+                l.name
+            )));
+        }
+    }
+    let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
+    for (ji, j) in robot.joints.iter().enumerate() {
+        let parent =
+            *link_index
+                .get(j.parent.link.as_str())
+                .ok_or_else(|| RobotError::MissingLink {
+                    joint: j.name.clone(),
+                    role: "parent",
+                    link: j.parent.link.clone(),
+                })?;
+        let child =
+            *link_index
+                .get(j.child.link.as_str())
+                .ok_or_else(|| RobotError::MissingLink {
+                    joint: j.name.clone(),
+                    role: "child",
+                    link: j.child.link.clone(),
+                })?;
+        if let Some(other) = parent_joint[child] {
+            return Err(RobotError::KinematicTree(format!(
+                "link `{}` is the child of two joints (`{}` and `{}`)",
+                j.child.link, robot.joints[other].name, j.name
+            )));
+        }
+        parent_joint[child] = Some(ji);
+        children[parent].push(ji);
+    }
+    let root = match &options.root_link {
+        Some(name) => *link_index.get(name.as_str()).ok_or_else(|| {
+            RobotError::KinematicTree(format!("root link `{name}` is not defined"))
+        })?,
+        None => {
+            let roots: Vec<usize> = (0..robot.links.len())
+                .filter(|&i| parent_joint[i].is_none())
+                .collect();
+            match roots.as_slice() {
+                [r] => *r,
+                [] => {
+                    return Err(RobotError::KinematicTree(
+                        "every link has a parent: the joints form a cycle".into(),
+                    ));
+                }
+                many => {
+                    return Err(RobotError::KinematicTree(format!(
+                        "{} links have no parent ({}); the URDF is not one tree",
+                        many.len(),
+                        names(robot, many)
+                    )));
+                }
+            }
+        }
+    };
+    let tip = match &options.tip_link {
+        Some(name) => *link_index.get(name.as_str()).ok_or_else(|| {
+            RobotError::KinematicTree(format!("tip link `{name}` is not defined"))
+        })?,
+        None => {
+            // leaves below the root
+            let mut leaves = Vec::new();
+            let mut stack = vec![root];
+            let mut seen = vec![false; robot.links.len()];
+            while let Some(l) = stack.pop() {
+                if std::mem::replace(&mut seen[l], true) {
+                    continue;
+                }
+                if children[l].is_empty() {
+                    leaves.push(l);
+                }
+                for &ji in &children[l] {
+                    stack.push(link_index[robot.joints[ji].child.link.as_str()]);
+                }
+            }
+            leaves.sort_unstable();
+            match leaves.as_slice() {
+                [l] => *l,
+                many => {
+                    return Err(RobotError::KinematicTree(format!(
+                        "{} leaf links below `{}` ({}); choose the chain's tip link",
+                        many.len(),
+                        robot.links[root].name,
+                        names(robot, many)
+                    )));
+                }
+            }
+        }
+    };
+    let mut links = vec![tip];
+    let mut joints = Vec::new();
+    let mut cur = tip;
+    while cur != root {
+        let Some(ji) = parent_joint[cur] else {
+            return Err(RobotError::KinematicTree(format!(
+                "tip link `{}` is not below root link `{}`",
+                robot.links[tip].name, robot.links[root].name
+            )));
+        };
+        joints.push(ji);
+        cur = link_index[robot.joints[ji].parent.link.as_str()];
+        if links.len() > robot.links.len() {
+            return Err(RobotError::KinematicTree("the joints form a cycle".into()));
+        }
+        links.push(cur);
+    }
+    links.reverse();
+    joints.reverse();
+    Ok(ChainIndices { links, joints })
+}
+
+fn names(robot: &urdf_rs::Robot, links: &[usize]) -> String {
+    links
+        .iter()
+        .map(|&i| format!("`{}`", robot.links[i].name))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn pose_to_isometry(pose: &urdf_rs::Pose) -> Option<Isometry3<f64>> {
+    let [x, y, z] = pose.xyz.0;
+    let [r, p, yaw] = pose.rpy.0;
+    if [x, y, z, r, p, yaw].iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    Some(Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(r, p, yaw),
+    ))
+}
+
+fn resolve_joints(
+    robot: &urdf_rs::Robot,
+    chain: &ChainIndices,
+    options: &UrdfOptions,
+) -> Result<Vec<ChainJoint>> {
+    let invalid = |joint: &str, reason: String| RobotError::InvalidJoint {
+        joint: joint.to_string(),
+        reason,
+    };
+    // the frozen names must all be movable joints of the chain
+    for (name, value) in &options.frozen {
+        let Some(j) = chain
+            .joints
+            .iter()
+            .map(|&ji| &robot.joints[ji])
+            .find(|j| &j.name == name)
+        else {
+            return Err(RobotError::FreezeJoint {
+                joint: name.clone(),
+                reason: "no joint of that name in the chain".into(),
+            });
+        };
+        if j.joint_type == urdf_rs::JointType::Fixed {
+            return Err(RobotError::FreezeJoint {
+                joint: name.clone(),
+                reason: "it is a fixed joint".into(),
+            });
+        }
+        if j.mimic.is_some() {
+            return Err(RobotError::FreezeJoint {
+                joint: name.clone(),
+                reason: "it is a mimic joint; freeze the joint it follows".into(),
+            });
+        }
+        if !value.is_finite() {
+            return Err(RobotError::FreezeJoint {
+                joint: name.clone(),
+                reason: format!("value {value} is not finite"),
+            });
+        }
+    }
+    let mut out: Vec<ChainJoint> = Vec::with_capacity(chain.joints.len());
+    let mut dof = 0usize;
+    for &ji in &chain.joints {
+        let j = &robot.joints[ji];
+        let origin = pose_to_isometry(&j.origin)
+            .ok_or_else(|| invalid(&j.name, "origin holds a non-finite value".into()))?;
+        let axis = || -> Result<Unit<Vector3<f64>>> {
+            let v = Vector3::from(j.axis.xyz.0);
+            if !v.iter().all(|c| c.is_finite()) || v.norm() < 1e-12 {
+                return Err(invalid(
+                    &j.name,
+                    format!("axis {:?} is zero or not finite", j.axis.xyz.0),
+                ));
+            }
+            Ok(Unit::new_normalize(v))
+        };
+        let (joint_type, motion) = match j.joint_type {
+            urdf_rs::JointType::Revolute => {
+                (JointType::Revolute, JointMotion::Revolute { axis: axis()? })
+            }
+            urdf_rs::JointType::Continuous => (
+                JointType::Continuous,
+                JointMotion::Revolute { axis: axis()? },
+            ),
+            urdf_rs::JointType::Prismatic => (
+                JointType::Prismatic,
+                JointMotion::Prismatic { axis: axis()? },
+            ),
+            urdf_rs::JointType::Fixed => (JointType::Fixed, JointMotion::Fixed),
+            ref other => {
+                return Err(RobotError::UnsupportedJoint {
+                    joint: j.name.clone(),
+                    kind: format!("{other:?}").to_lowercase(),
+                });
+            }
+        };
+        let limits = match joint_type {
+            JointType::Fixed => (0.0, 0.0),
+            JointType::Continuous => (-std::f64::consts::PI, std::f64::consts::PI),
+            JointType::Revolute | JointType::Prismatic => {
+                let (lo, hi) = (j.limit.lower, j.limit.upper);
+                if lo.is_nan() || hi.is_nan() {
+                    return Err(invalid(&j.name, "limit is NaN".into()));
+                }
+                if lo > hi {
+                    return Err(invalid(
+                        &j.name,
+                        format!("lower limit {lo} is above upper limit {hi}"),
+                    ));
+                }
+                if joint_type == JointType::Revolute {
+                    // URDF 1.2: an omitted limit is infinite; sample a full turn then
+                    (lo.max(-std::f64::consts::PI), hi.min(std::f64::consts::PI))
+                } else if !lo.is_finite() || !hi.is_finite() {
+                    return Err(invalid(
+                        &j.name,
+                        "a prismatic joint needs finite limits".into(),
+                    ));
+                } else {
+                    (lo, hi)
+                }
+            }
+        };
+        let value = if joint_type == JointType::Fixed {
+            JointValue::None
+        } else if j.mimic.is_some() {
+            // resolved below, once every leader's value is known
+            JointValue::None
+        } else if let Some(&v) = options.frozen.get(&j.name) {
+            if v < limits.0 - 1e-9 || v > limits.1 + 1e-9 {
+                return Err(RobotError::FreezeJoint {
+                    joint: j.name.clone(),
+                    reason: format!(
+                        "value {v} is outside the limits [{}, {}]",
+                        limits.0, limits.1
+                    ),
+                });
+            }
+            JointValue::Constant(v)
+        } else {
+            dof += 1;
+            JointValue::Dof(dof - 1)
+        };
+        out.push(ChainJoint {
+            name: j.name.clone(),
+            joint_type,
+            origin,
+            motion,
+            value,
+            limits,
+        });
+    }
+    // mimic joints follow a leader in the chain (possibly through other mimic joints)
+    for (pos, &ji) in chain.joints.iter().enumerate() {
+        let j = &robot.joints[ji];
+        let Some(_) = &j.mimic else { continue };
+        if out[pos].joint_type == JointType::Fixed {
+            continue;
+        }
+        let (mut multiplier, mut offset) = (1.0f64, 0.0f64);
+        let mut cur = j;
+        let mut hops = 0;
+        let value = loop {
+            let m = cur.mimic.as_ref().expect("checked above");
+            let mul = m.multiplier.unwrap_or(1.0);
+            let off = m.offset.unwrap_or(0.0);
+            if !mul.is_finite() || !off.is_finite() {
+                return Err(invalid(
+                    &j.name,
+                    "mimic multiplier or offset is not finite".into(),
+                ));
+            }
+            // value = mul * leader + off, composed with what we have so far
+            offset += multiplier * off;
+            multiplier *= mul;
+            let Some(lpos) = chain
+                .joints
+                .iter()
+                .position(|&k| robot.joints[k].name == m.joint)
+            else {
+                return Err(invalid(
+                    &j.name,
+                    format!("mimics joint `{}`, which is not in the chain", m.joint),
+                ));
+            };
+            let leader = &robot.joints[chain.joints[lpos]];
+            if leader.mimic.is_some() {
+                hops += 1;
+                if hops > chain.joints.len() {
+                    return Err(invalid(&j.name, "mimic joints form a cycle".into()));
+                }
+                cur = leader;
+                continue;
+            }
+            break match out[lpos].value {
+                JointValue::Dof(dof) => JointValue::Mimic {
+                    dof,
+                    multiplier,
+                    offset,
+                },
+                JointValue::Constant(v) => JointValue::Constant(multiplier * v + offset),
+                _ => {
+                    return Err(invalid(
+                        &j.name,
+                        format!("mimics joint `{}`, which does not move", m.joint),
+                    ));
+                }
+            };
+        };
+        out[pos].value = value;
+    }
+    Ok(out)
+}
+
+type MeshCache = HashMap<(PathBuf, [u64; 3]), ShapeGeometry>;
+
+fn link_collision(
+    link: &urdf_rs::Link,
+    dir: &Path,
+    options: &UrdfOptions,
+    cache: &mut MeshCache,
+) -> Result<Vec<LinkShape>> {
+    let bad = |reason: String| RobotError::InvalidGeometry {
+        link: link.name.clone(),
+        reason,
+    };
+    let positive = |what: &str, v: f64| -> Result<f64> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(bad(format!("{what} {v} must be a positive number")))
+        }
+    };
+    let mut shapes = Vec::with_capacity(link.collision.len());
+    for c in &link.collision {
+        let origin = pose_to_isometry(&c.origin)
+            .ok_or_else(|| bad("origin holds a non-finite value".into()))?;
+        let geometry = match &c.geometry {
+            urdf_rs::Geometry::Sphere { radius } => ShapeGeometry::Sphere {
+                radius: positive("sphere radius", *radius)?,
+            },
+            urdf_rs::Geometry::Capsule { radius, length } => {
+                if !length.is_finite() || *length < 0.0 {
+                    return Err(bad(format!("capsule length {length} must be ≥ 0")));
+                }
+                ShapeGeometry::Capsule {
+                    radius: positive("capsule radius", *radius)?,
+                    half_length: 0.5 * length,
+                }
+            }
+            urdf_rs::Geometry::Cylinder { radius, length } => ShapeGeometry::Cylinder {
+                radius: positive("cylinder radius", *radius)?,
+                half_length: 0.5 * positive("cylinder length", *length)?,
+            },
+            urdf_rs::Geometry::Box { size } => {
+                let [x, y, z] = size.0;
+                ShapeGeometry::Box {
+                    half_extents: Vector3::new(
+                        0.5 * positive("box size x", x)?,
+                        0.5 * positive("box size y", y)?,
+                        0.5 * positive("box size z", z)?,
+                    ),
+                }
+            }
+            urdf_rs::Geometry::Mesh { filename, scale } => {
+                let path = options.packages.resolve(filename, dir, &link.name)?;
+                if !path.is_file() {
+                    return Err(RobotError::MissingMesh {
+                        link: link.name.clone(),
+                        uri: filename.clone(),
+                        resolved: path,
+                    });
+                }
+                let scale = scale.as_ref().map(|s| s.0).unwrap_or([1.0; 3]);
+                let key = (path.clone(), scale.map(f64::to_bits));
+                match cache.get(&key) {
+                    Some(g) => g.clone(),
+                    None => {
+                        let g =
+                            mesh::load_mesh_geometry(&path, scale, options.mesh_mode, &link.name)?;
+                        cache.insert(key, g.clone());
+                        g
+                    }
+                }
+            }
+        };
+        shapes.push(LinkShape { origin, geometry });
+    }
+    Ok(shapes)
+}

@@ -1,0 +1,451 @@
+//! The world over discrete time: the ego arm at its base, obstacle arms following joint
+//! trajectories, static cuboids, and the counted queries every planner goes through.
+//!
+//! Time is an integer step `t`. Obstacle arm `i` is at pose `trajectory[min(t, Tᵢ − 1)]`: it
+//! holds its last pose after its trajectory ends. Obstacle link shapes, their bounding boxes and
+//! the obstacle tokens are computed once per time step when the world is built; a query only
+//! places the ego's shapes and walks a two-level bounding-box hierarchy (per obstacle arm, then
+//! per shape) before any narrow-phase test.
+
+mod counters;
+mod motion;
+
+use std::ops::ControlFlow;
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use parry3d::shape::SharedShape;
+
+pub use counters::{CheckCounters, CheckCounts};
+pub use motion::{MotionCheck, distance, interpolate_into};
+
+use crate::arm::Arm;
+use crate::chain::validate_configuration;
+use crate::error::{Result, RobotError};
+use crate::geometry::narrow;
+use crate::geometry::placed::{Frame, PlacedShape, placed_box, to_owned_shape};
+use crate::geometry::primitives::Aabb;
+
+/// An obstacle arm: an arm at a base pose following a joint trajectory over time steps.
+#[derive(Debug, Clone)]
+pub struct ObstacleArm {
+    /// The arm.
+    pub arm: Arc<Arm>,
+    /// Pose of the arm's root link in the world.
+    pub base: Isometry3<f64>,
+    /// Joint configuration at time steps `0..trajectory.len()`; held after the last.
+    pub trajectory: Vec<Vec<f64>>,
+}
+
+/// A static box obstacle.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Cuboid {
+    /// Centre in world coordinates.
+    pub center: [f64; 3],
+    /// Half the size along the box's own axes.
+    pub half_extents: [f64; 3],
+    /// Roll, pitch, yaw of the box axes (zero: axis-aligned).
+    #[serde(default)]
+    pub rpy: [f64; 3],
+}
+
+impl Cuboid {
+    /// An axis-aligned cuboid.
+    pub fn axis_aligned(center: [f64; 3], half_extents: [f64; 3]) -> Cuboid {
+        Cuboid {
+            center,
+            half_extents,
+            rpy: [0.0; 3],
+        }
+    }
+
+    fn placed(&self) -> PlacedShape<SharedShape> {
+        let rot = UnitQuaternion::from_euler_angles(self.rpy[0], self.rpy[1], self.rpy[2])
+            .to_rotation_matrix()
+            .into_inner()
+            .cast::<f32>();
+        placed_box(
+            Vector3::from(self.center).cast::<f32>(),
+            rot,
+            Vector3::from(self.half_extents).cast::<f32>(),
+        )
+    }
+}
+
+/// Shapes at one time step, grouped (one group per obstacle arm) under a bounding box each.
+#[derive(Clone, Default)]
+struct ShapeGroups {
+    shapes: Vec<PlacedShape<SharedShape>>,
+    /// `(bounding box, start, end)` of each group in `shapes`.
+    groups: Vec<(Aabb, usize, usize)>,
+}
+
+impl ShapeGroups {
+    fn push_group(&mut self, shapes: impl IntoIterator<Item = PlacedShape<SharedShape>>) {
+        let start = self.shapes.len();
+        self.shapes.extend(shapes);
+        let aabb = self.shapes[start..]
+            .iter()
+            .fold(Aabb::EMPTY, |acc, s| acc.merge(&s.aabb));
+        if self.shapes.len() > start {
+            self.groups.push((aabb, start, self.shapes.len()));
+        }
+    }
+
+    #[inline]
+    fn hits(&self, shape: &PlacedShape<&SharedShape>) -> bool {
+        self.groups.iter().any(|&(aabb, start, end)| {
+            shape.aabb.overlaps(&aabb)
+                && self.shapes[start..end]
+                    .iter()
+                    .any(|o| shape.aabb.overlaps(&o.aabb) && narrow::intersects(shape, o))
+        })
+    }
+
+    fn distance(&self, shape: &PlacedShape<&SharedShape>) -> f32 {
+        self.shapes
+            .iter()
+            .map(|o| narrow::distance(shape, o))
+            .fold(f32::INFINITY, f32::min)
+    }
+}
+
+/// The immutable part of a world, shared between counter views.
+struct Scene {
+    ego: Arc<Arm>,
+    ego_base: Isometry3<f64>,
+    ego_frame: Frame,
+    obstacles: Vec<ObstacleArm>,
+    cuboids: Vec<Cuboid>,
+    horizon: usize,
+    speed: f64,
+    /// Link pairs tested for self-collision, `None` when self-collision is off.
+    self_pairs: Option<Vec<(usize, usize)>>,
+    statics: ShapeGroups,
+    /// Obstacle shapes at each time step `0..slices.len()`.
+    slices: Vec<ShapeGroups>,
+    token_size: usize,
+    /// `token_size` values per time step.
+    tokens: Vec<f32>,
+}
+
+/// A world with counted collision queries. Cloning shares the counters; [`World::fork`] shares
+/// the geometry with fresh counters.
+#[derive(Clone)]
+pub struct World {
+    scene: Arc<Scene>,
+    counters: Arc<CheckCounters>,
+}
+
+impl std::fmt::Debug for World {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("World")
+            .field("ego", &self.scene.ego.name())
+            .field("obstacles", &self.scene.obstacles.len())
+            .field("cuboids", &self.scene.cuboids.len())
+            .field("horizon", &self.scene.horizon)
+            .field("speed", &self.scene.speed)
+            .finish()
+    }
+}
+
+/// Builds a [`World`] step by step.
+#[derive(Debug, Clone)]
+pub struct WorldBuilder {
+    ego: Arc<Arm>,
+    ego_base: Isometry3<f64>,
+    obstacles: Vec<ObstacleArm>,
+    cuboids: Vec<Cuboid>,
+    horizon: usize,
+    speed: f64,
+    self_collision: bool,
+}
+
+impl WorldBuilder {
+    /// Starts a world around `ego` at the identity base, with the paper's horizon (40 steps) and
+    /// speed (1/19 rad per step).
+    pub fn new(ego: Arc<Arm>) -> Self {
+        Self {
+            ego,
+            ego_base: Isometry3::identity(),
+            obstacles: Vec::new(),
+            cuboids: Vec::new(),
+            horizon: 40,
+            speed: 1.0 / 19.0,
+            self_collision: false,
+        }
+    }
+
+    /// Sets the ego's base pose.
+    pub fn ego_base(mut self, base: Isometry3<f64>) -> Self {
+        self.ego_base = base;
+        self
+    }
+
+    /// Adds an obstacle arm.
+    pub fn obstacle(mut self, obstacle: ObstacleArm) -> Self {
+        self.obstacles.push(obstacle);
+        self
+    }
+
+    /// Adds a static cuboid.
+    pub fn cuboid(mut self, cuboid: Cuboid) -> Self {
+        self.cuboids.push(cuboid);
+        self
+    }
+
+    /// Sets the planning horizon `T` (steps `0..T`).
+    pub fn horizon(mut self, horizon: usize) -> Self {
+        self.horizon = horizon;
+        self
+    }
+
+    /// Sets the ego's speed in configuration-space distance per step.
+    pub fn speed(mut self, speed: f64) -> Self {
+        self.speed = speed;
+        self
+    }
+
+    /// Turns ego self-collision checking on or off (off by default, as in the paper).
+    pub fn self_collision(mut self, on: bool) -> Self {
+        self.self_collision = on;
+        self
+    }
+
+    /// Validates the description and precomputes every time step.
+    pub fn build(self) -> Result<World> {
+        if !(self.speed.is_finite() && self.speed > 0.0) {
+            return Err(RobotError::spec(
+                "world",
+                format!("speed {} must be a positive number", self.speed),
+            ));
+        }
+        if self.horizon == 0 {
+            return Err(RobotError::spec("world", "horizon must be at least 1 step"));
+        }
+        if !iso_is_finite(&self.ego_base) {
+            return Err(RobotError::spec("world", "ego base pose is not finite"));
+        }
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let ctx = format!("obstacle arm {i} (`{}`)", o.arm.name());
+            if o.trajectory.is_empty() {
+                return Err(RobotError::spec(ctx, "trajectory is empty"));
+            }
+            if !iso_is_finite(&o.base) {
+                return Err(RobotError::spec(ctx, "base pose is not finite"));
+            }
+            for (t, q) in o.trajectory.iter().enumerate() {
+                validate_configuration(q, o.arm.dof()).map_err(|e| {
+                    RobotError::spec(format!("{ctx}, trajectory step {t}"), e.to_string())
+                })?;
+            }
+        }
+        for (i, c) in self.cuboids.iter().enumerate() {
+            let ok = c.center.iter().chain(&c.rpy).all(|v| v.is_finite())
+                && c.half_extents.iter().all(|v| v.is_finite() && *v > 0.0);
+            if !ok {
+                return Err(RobotError::spec(
+                    format!("cuboid {i}"),
+                    "centre and rotation must be finite and half extents positive",
+                ));
+            }
+        }
+        let steps = self
+            .obstacles
+            .iter()
+            .map(|o| o.trajectory.len())
+            .max()
+            .unwrap_or(1);
+        let frames: Vec<Frame> = self
+            .obstacles
+            .iter()
+            .map(|o| Frame::from_isometry(&o.base))
+            .collect();
+        let mut slices = Vec::with_capacity(steps);
+        let token_size: usize = self.obstacles.iter().map(|o| o.arm.token_size()).sum();
+        let mut tokens = Vec::with_capacity(steps * token_size);
+        for t in 0..steps {
+            let mut slice = ShapeGroups::default();
+            for (o, frame) in self.obstacles.iter().zip(&frames) {
+                let q = &o.trajectory[t.min(o.trajectory.len() - 1)];
+                let mut shapes = Vec::with_capacity(o.arm.shape_count());
+                let _ = o.arm.for_each_placed_shape(q, frame, |_, s| {
+                    shapes.push(to_owned_shape(s));
+                    ControlFlow::Continue(())
+                });
+                slice.push_group(shapes);
+                o.arm.link_origins_into(q, frame, &mut tokens);
+            }
+            slices.push(slice);
+        }
+        let mut statics = ShapeGroups::default();
+        statics.push_group(self.cuboids.iter().map(Cuboid::placed));
+        let self_pairs = self.self_collision.then(|| self.ego.self_collision_pairs());
+        Ok(World {
+            scene: Arc::new(Scene {
+                ego_frame: Frame::from_isometry(&self.ego_base),
+                ego: self.ego,
+                ego_base: self.ego_base,
+                obstacles: self.obstacles,
+                cuboids: self.cuboids,
+                horizon: self.horizon,
+                speed: self.speed,
+                self_pairs,
+                statics,
+                slices,
+                token_size,
+                tokens,
+            }),
+            counters: Arc::new(CheckCounters::new()),
+        })
+    }
+}
+
+fn iso_is_finite(iso: &Isometry3<f64>) -> bool {
+    iso.translation.vector.iter().all(|v| v.is_finite())
+        && iso.rotation.coords.iter().all(|v| v.is_finite())
+}
+
+impl World {
+    /// The ego arm.
+    pub fn ego(&self) -> &Arc<Arm> {
+        &self.scene.ego
+    }
+
+    /// The ego's base pose.
+    pub fn ego_base(&self) -> &Isometry3<f64> {
+        &self.scene.ego_base
+    }
+
+    /// The ego's number of degrees of freedom.
+    pub fn dof(&self) -> usize {
+        self.scene.ego.dof()
+    }
+
+    /// The obstacle arms.
+    pub fn obstacles(&self) -> &[ObstacleArm] {
+        &self.scene.obstacles
+    }
+
+    /// The static cuboids.
+    pub fn cuboids(&self) -> &[Cuboid] {
+        &self.scene.cuboids
+    }
+
+    /// The planning horizon `T`: plans live in steps `0..T`.
+    pub fn horizon(&self) -> usize {
+        self.scene.horizon
+    }
+
+    /// The ego's speed (configuration-space distance per step).
+    pub fn speed(&self) -> f64 {
+        self.scene.speed
+    }
+
+    /// Whether ego self-collision is checked.
+    pub fn self_collision(&self) -> bool {
+        self.scene.self_pairs.is_some()
+    }
+
+    /// The counters every query of this world (and of its clones) adds to.
+    pub fn counters(&self) -> &CheckCounters {
+        &self.counters
+    }
+
+    /// A snapshot of the counters.
+    pub fn counts(&self) -> CheckCounts {
+        self.counters.snapshot()
+    }
+
+    /// The same geometry with fresh counters (for counting one planner apart from others).
+    pub fn fork(&self) -> World {
+        World {
+            scene: Arc::clone(&self.scene),
+            counters: Arc::new(CheckCounters::new()),
+        }
+    }
+
+    /// Checks that `q` is a valid ego configuration.
+    pub fn validate(&self, q: &[f64]) -> Result<()> {
+        validate_configuration(q, self.dof())
+    }
+
+    /// Is the ego at `q` free of collision at time step `t`? Counts one collision check.
+    pub fn is_free(&self, q: &[f64], t: usize) -> Result<bool> {
+        self.validate(q)?;
+        self.counters.add_collision_checks(1);
+        Ok(!self.collides_unchecked(q, t))
+    }
+
+    /// The collision test itself: `q` already validated, nothing counted.
+    fn collides_unchecked(&self, q: &[f64], t: usize) -> bool {
+        let s = &*self.scene;
+        let slice = &s.slices[t.min(s.slices.len() - 1)];
+        let hit = s.ego.for_each_placed_shape(q, &s.ego_frame, |_, shape| {
+            if s.statics.hits(&shape) || slice.hits(&shape) {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        });
+        if hit.is_break() {
+            return true;
+        }
+        match &s.self_pairs {
+            None => false,
+            Some(pairs) => {
+                let placed = s.ego.placed_shapes(q, &s.ego_frame);
+                pairs.iter().any(|&(i, j)| {
+                    placed.iter().filter(|(l, _)| *l == i).any(|(_, a)| {
+                        placed
+                            .iter()
+                            .filter(|(l, _)| *l == j)
+                            .any(|(_, b)| a.aabb.overlaps(&b.aabb) && narrow::intersects(a, b))
+                    })
+                })
+            }
+        }
+    }
+
+    /// Minimum distance between the ego at `q` and every obstacle (arms at `t`, cuboids); zero
+    /// when in contact. Counts one collision check. Infinite in an empty world.
+    pub fn clearance(&self, q: &[f64], t: usize) -> Result<f64> {
+        self.validate(q)?;
+        self.counters.add_collision_checks(1);
+        let s = &*self.scene;
+        let slice = &s.slices[t.min(s.slices.len() - 1)];
+        let mut best = f32::INFINITY;
+        let _ = s.ego.for_each_placed_shape(q, &s.ego_frame, |_, shape| {
+            best = best
+                .min(s.statics.distance(&shape))
+                .min(slice.distance(&shape));
+            ControlFlow::Continue(())
+        });
+        Ok(best as f64)
+    }
+
+    /// Number of `f32` values in one obstacle token (3 per non-root obstacle link).
+    pub fn token_size(&self) -> usize {
+        self.scene.token_size
+    }
+
+    /// The obstacle token at time `t`: world positions of every obstacle arm's non-root link
+    /// origins, concatenated over obstacle arms. Times past the trajectories are clipped.
+    pub fn obstacle_tokens(&self, t: usize) -> &[f32] {
+        let s = &*self.scene;
+        let t = t.min(s.slices.len() - 1);
+        &s.tokens[t * s.token_size..(t + 1) * s.token_size]
+    }
+
+    /// Obstacle arm `i`'s configuration at time `t` (held after its trajectory ends).
+    pub fn obstacle_configuration(&self, i: usize, t: usize) -> Option<&[f64]> {
+        let o = self.scene.obstacles.get(i)?;
+        Some(&o.trajectory[t.min(o.trajectory.len() - 1)])
+    }
+}
+
+// Worlds are shared between planner threads.
+const _: () = {
+    const fn is_send_sync<T: Send + Sync>() {}
+    is_send_sync::<World>();
+};

@@ -1,0 +1,114 @@
+//! Motion validation over time: an edge from `qa` to `qb` starting at `t₀`, or a wait.
+//!
+//! Moving from `qa` to `qb` takes `Δ = ceil(‖qb − qa‖₂ / speed)` steps; interpolated pose
+//! `k = 0..=Δ` (`qa + k/Δ · (qb − qa)`) is checked at time `t₀ + k`, stopping at the first
+//! collision. Each motion counts one edge check plus one collision check per pose checked.
+
+use super::World;
+use crate::error::Result;
+
+/// Relative slack on `‖qb − qa‖ / speed` before rounding up, so that an edge exactly `n` steps
+/// long (such as the reference's 39/19 rad at 1/19 rad per step) is not made `n + 1` by rounding.
+const STEP_SLACK: f64 = 1e-9;
+
+/// Largest number of degrees of freedom interpolated in a stack buffer.
+const STACK_DOF: usize = 16;
+
+/// The outcome of a motion check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct MotionCheck {
+    /// Duration of the motion in steps (`Δ`; the number of poses is `Δ + 1`).
+    pub steps: usize,
+    /// Index `k` of the first colliding pose (at time `t₀ + k`), `None` when the motion is free.
+    pub collision: Option<usize>,
+}
+
+impl MotionCheck {
+    /// Whether every pose of the motion is free.
+    pub fn is_free(&self) -> bool {
+        self.collision.is_none()
+    }
+}
+
+impl World {
+    /// Steps needed to cover configuration-space distance `distance` at the world's speed.
+    pub fn steps_for_distance(&self, distance: f64) -> usize {
+        let x = distance / self.speed();
+        (x - STEP_SLACK * x.max(1.0)).ceil().max(0.0) as usize
+    }
+
+    /// `Δ` for a motion from `from` to `to` (both validated).
+    pub fn motion_steps(&self, from: &[f64], to: &[f64]) -> Result<usize> {
+        self.validate(from)?;
+        self.validate(to)?;
+        Ok(self.steps_for_distance(distance(from, to)))
+    }
+
+    /// Checks the ego moving from `from` to `to` starting at step `t0`.
+    pub fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck> {
+        let steps = self.motion_steps(from, to)?;
+        self.counters().add_edge_check();
+        let n = self.dof();
+        let mut stack = [0.0f64; STACK_DOF];
+        let mut heap = Vec::new();
+        let q: &mut [f64] = if n <= STACK_DOF {
+            &mut stack[..n]
+        } else {
+            heap.resize(n, 0.0);
+            &mut heap
+        };
+        let mut checked = 0u64;
+        let mut collision = None;
+        for k in 0..=steps {
+            interpolate_into(from, to, k, steps, q);
+            checked += 1;
+            if self.collides_unchecked(q, t0 + k) {
+                collision = Some(k);
+                break;
+            }
+        }
+        self.counters().add_collision_checks(checked);
+        Ok(MotionCheck { steps, collision })
+    }
+
+    /// Checks the ego waiting at `q` from step `from_t` to step `to_t` (both included).
+    pub fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck> {
+        self.validate(q)?;
+        self.counters().add_edge_check();
+        let steps = to_t.saturating_sub(from_t);
+        let mut checked = 0u64;
+        let mut collision = None;
+        for k in 0..=steps {
+            checked += 1;
+            if self.collides_unchecked(q, from_t + k) {
+                collision = Some(k);
+                break;
+            }
+        }
+        self.counters().add_collision_checks(checked);
+        Ok(MotionCheck { steps, collision })
+    }
+}
+
+/// Writes interpolated pose `k` of a `steps`-step motion from `from` to `to` into `out`
+/// (`from` when `steps == 0`).
+#[inline]
+pub fn interpolate_into(from: &[f64], to: &[f64], k: usize, steps: usize, out: &mut [f64]) {
+    if steps == 0 {
+        out.copy_from_slice(from);
+    } else {
+        let s = k as f64 / steps as f64;
+        for ((o, a), b) in out.iter_mut().zip(from).zip(to) {
+            *o = a + s * (b - a);
+        }
+    }
+}
+
+/// Euclidean distance between two configurations of equal length.
+pub fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
+}
