@@ -38,6 +38,12 @@ fn main() {
         Command::Demo(a) => commands::demo::run(a),
     };
     if let Err(e) = result {
+        if e
+            .downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+        {
+            return;
+        }
         let line = e.to_string().replace('\n', " ");
         eprintln!("dynaplan: error: {line}");
         std::process::exit(1);

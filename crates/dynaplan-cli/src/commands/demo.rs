@@ -5,7 +5,7 @@ use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::{UrdfOptions, load_arm};
 use nalgebra::Isometry3;
 
-use super::CmdResult;
+use super::{CmdResult, outln};
 use super::scene::{check_scene, print_report};
 
 /// Arguments of `dynaplan demo`.
@@ -22,7 +22,7 @@ pub fn run(_args: DemoArgs) -> CmdResult {
         let arm = load_arm(&path, &UrdfOptions::default())?;
         let poses = arm.forward_kinematics(&vec![0.0; arm.dof()], &Isometry3::identity())?;
         let tip = poses.last().expect("a chain has a link").translation.vector;
-        println!(
+        outln!(
             "robot `{}` ({}): {} DoF, {} links, {} collision shapes, tip at q = 0: ({:.3}, {:.3}, {:.3})",
             arm.name(),
             path.display(),
@@ -36,8 +36,8 @@ pub fn run(_args: DemoArgs) -> CmdResult {
     }
     for scene in ["scenes/2arms_crossing.toml", "scenes/kuka7_cuboids.toml"] {
         let path = fixture(scene);
-        println!("\nscene {}:", path.display());
-        print_report(&check_scene(&path)?);
+        outln!("\nscene {}:", path.display());
+        print_report(&check_scene(&path)?)?;
     }
     Ok(())
 }

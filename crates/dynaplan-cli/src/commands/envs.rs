@@ -5,7 +5,7 @@ use dynaplan_robot::env::known_environments;
 use dynaplan_robot::{ArmLibrary, Environment};
 use serde::Serialize;
 
-use super::{CmdResult, print_json};
+use super::{CmdResult, outln, print_json};
 
 /// Arguments of `dynaplan envs`.
 #[derive(Args)]
@@ -41,12 +41,12 @@ pub fn run(args: EnvsArgs) -> CmdResult {
     if args.json {
         return print_json(&rows);
     }
-    println!(
+    outln!(
         "{:<10} {:>4} {:>9} {:>6}  description",
         "name", "dof", "obstacles", "token"
     );
     for r in rows {
-        println!(
+        outln!(
             "{:<10} {:>4} {:>9} {:>6}  {}",
             r.name, r.dof, r.obstacle_arms, r.token_size, r.description
         );

@@ -5,12 +5,22 @@ pub mod envs;
 pub mod robot;
 pub mod scene;
 
+/// `println!` that returns the write error instead of panicking (a closed pipe ends the
+/// command quietly; see `main`).
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($arg)*)?
+    }};
+}
+pub(crate) use outln;
+
 /// Any error a command reports: printed as one line.
 pub type CmdResult = Result<(), Box<dyn std::error::Error>>;
 
 /// Prints a value as pretty JSON on stdout.
 pub fn print_json(value: &impl serde::Serialize) -> CmdResult {
-    println!("{}", serde_json::to_string_pretty(value)?);
+    outln!("{}", serde_json::to_string_pretty(value)?);
     Ok(())
 }
 

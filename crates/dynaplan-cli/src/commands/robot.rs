@@ -8,7 +8,7 @@ use dynaplan_robot::{MeshMode, PackageMap, UrdfOptions, load_arm};
 use nalgebra::Isometry3;
 use serde::Serialize;
 
-use super::{CmdResult, parse_frozen, print_json};
+use super::{CmdResult, outln, parse_frozen, print_json};
 
 /// The robot subcommands.
 #[derive(Subcommand)]
@@ -145,16 +145,16 @@ fn inspect(args: InspectArgs) -> CmdResult {
     if args.json {
         return print_json(&report);
     }
-    println!("robot `{}`: {} degrees of freedom", report.name, report.dof);
+    outln!("robot `{}`: {} degrees of freedom", report.name, report.dof);
     for j in &report.joints {
-        println!(
+        outln!(
             "  joint {:<16} {:<10} [{:.4}, {:.4}]",
             j.name, j.joint_type, j.lower, j.upper
         );
     }
-    println!("link poses at q = {q:?}:");
+    outln!("link poses at q = {q:?}:");
     for l in &report.links {
-        println!(
+        outln!(
             "  {:<16} at ({:+.4}, {:+.4}, {:+.4})  shapes: {}",
             l.name,
             l.position[0],
@@ -212,7 +212,7 @@ fn distance(args: DistanceArgs) -> CmdResult {
     if args.json {
         return print_json(&report);
     }
-    println!(
+    outln!(
         "distance {:.6} m ({})",
         report.distance,
         if report.in_collision {

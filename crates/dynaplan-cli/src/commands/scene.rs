@@ -6,7 +6,7 @@ use clap::{Args, Subcommand};
 use dynaplan_robot::ArmLibrary;
 use dynaplan_robot::spec::{SceneFile, SceneReport};
 
-use super::{CmdResult, print_json};
+use super::{CmdResult, outln, print_json};
 
 /// The scene subcommands.
 #[derive(Subcommand)]
@@ -33,9 +33,9 @@ pub fn check_scene(path: &std::path::Path) -> Result<SceneReport, Box<dyn std::e
 }
 
 /// Prints a scene report as a table.
-pub fn print_report(report: &SceneReport) {
-    println!("{}", report.description);
-    println!(
+pub fn print_report(report: &SceneReport) -> CmdResult {
+    outln!("{}", report.description);
+    outln!(
         "ego `{}` ({} DoF), {} obstacle arm(s), {} cuboid(s), horizon {} steps",
         report.ego, report.dof, report.obstacle_arms, report.cuboids, report.horizon
     );
@@ -45,15 +45,16 @@ pub fn print_report(report: &SceneReport) {
             Some(t) => format!("collides at t = {t}"),
             None => "free".to_string(),
         };
-        println!(
+        outln!(
             "  {:<24} {:<6} {:<20} min clearance {:.3} m  |{}|",
             c.name, c.kind, verdict, c.min_clearance, timeline
         );
     }
-    println!(
+    outln!(
         "{} collision checks, {} edge checks",
         report.counts.collision_checks, report.counts.edge_checks
     );
+    Ok(())
 }
 
 /// Runs a scene subcommand.
@@ -64,8 +65,7 @@ pub fn run(cmd: SceneCommand) -> CmdResult {
             if a.json {
                 print_json(&report)
             } else {
-                print_report(&report);
-                Ok(())
+                print_report(&report)
             }
         }
     }

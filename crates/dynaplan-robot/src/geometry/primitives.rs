@@ -269,3 +269,208 @@ pub fn round_box_intersect(x: &Round, obb: &Obb) -> bool {
 pub fn round_box_distance(x: &Round, obb: &Obb) -> f32 {
     (round_box_core_distance_sq(x, obb).sqrt() - x.r).max(0.0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::narrow;
+    use crate::geometry::placed::{PlacedShape, ShapeKind};
+    use nalgebra::{Rotation3, Unit};
+    use parry3d::shape::SharedShape;
+    use proptest::prelude::*;
+
+    fn v(x: f32, y: f32, z: f32) -> V3 {
+        V3::new(x, y, z)
+    }
+
+    #[test]
+    fn parallel_segments_distance() {
+        let d = segment_segment_distance_sq(v(0., 0., 0.), v(1., 0., 0.), v(0.5, 1., 0.), v(2., 1., 0.));
+        assert!((d - 1.0).abs() < 1e-6);
+        // collinear, disjoint
+        let d = segment_segment_distance_sq(v(0., 0., 0.), v(1., 0., 0.), v(3., 0., 0.), v(4., 0., 0.));
+        assert!((d - 4.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn crossing_segments_touch() {
+        let d = segment_segment_distance_sq(v(-1., 0., 0.), v(1., 0., 0.), v(0., -1., 0.), v(0., 1., 0.));
+        assert!(d < 1e-12);
+    }
+
+    #[test]
+    fn point_segments_degenerate() {
+        let d = segment_segment_distance_sq(v(0., 0., 0.), v(0., 0., 0.), v(0., 3., 4.), v(0., 3., 4.));
+        assert!((d - 25.0).abs() < 1e-5);
+        let d = segment_segment_distance_sq(v(0., 0., 0.), v(0., 0., 0.), v(-1., 1., 0.), v(1., 1., 0.));
+        assert!((d - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn segment_box_hand_cases() {
+        let h = v(1., 1., 1.);
+        // through the box
+        assert_eq!(segment_box_distance_sq(v(-3., 0., 0.), v(3., 0., 0.), h), 0.0);
+        // parallel to a face, 1 away
+        assert!((segment_box_distance_sq(v(-3., 2., 0.), v(3., 2., 0.), h) - 1.0).abs() < 1e-6);
+        // passing an edge diagonally: closest to the edge x = 1, y = 1
+        let d = segment_box_distance_sq(v(3., 1., -5.), v(1., 3., 5.), h);
+        assert!((d - 2.0).abs() < 1e-5, "{d}");
+        // towards a corner, stopping short
+        let d = segment_box_distance_sq(v(5., 5., 5.), v(2., 2., 2.), h);
+        assert!((d - 3.0).abs() < 1e-5, "{d}");
+    }
+
+    fn arb_point() -> impl Strategy<Value = V3> {
+        (-1.0f32..1.0, -1.0f32..1.0, -1.0f32..1.0).prop_map(|(x, y, z)| v(x, y, z))
+    }
+
+    fn arb_round() -> impl Strategy<Value = Round> {
+        (arb_point(), arb_point(), 0.01f32..0.3, any::<bool>()).prop_map(|(a, b, r, ball)| Round {
+            a,
+            b: if ball { a } else { b },
+            r,
+        })
+    }
+
+    fn arb_obb() -> impl Strategy<Value = Obb> {
+        (
+            arb_point(),
+            arb_point(),
+            -3.0f32..3.0,
+            (0.05f32..0.5, 0.05f32..0.5, 0.05f32..0.5),
+        )
+            .prop_map(|(center, axis, angle, (hx, hy, hz))| {
+                let axis = if axis.norm() < 1e-3 { v(0., 0., 1.) } else { axis };
+                Obb {
+                    center,
+                    rot: Rotation3::from_axis_angle(&Unit::new_normalize(axis), angle).into_inner(),
+                    half: v(hx, hy, hz),
+                }
+            })
+    }
+
+    fn placed(kind: ShapeKind<SharedShape>) -> PlacedShape<SharedShape> {
+        let aabb = match &kind {
+            ShapeKind::Round(r) => r.aabb(),
+            ShapeKind::Box(b) => b.aabb(),
+            ShapeKind::Exact(e) => e.outer.aabb(),
+        };
+        PlacedShape { aabb, kind }
+    }
+
+    /// Boundary band in which parry's boolean answer may differ from the exact one.
+    const PARRY_TOLERANCE: f32 = 1e-3;
+    /// parry's `distance` is GJK-based: errors up to ≈ 7e-3 m were seen on capsule pairs here
+    /// (brute force agreed with ours), so distances are compared loosely and exactly by
+    /// brute force below.
+    const PARRY_DISTANCE_TOLERANCE: f32 = 2e-2;
+
+    /// Minimum over a grid of point pairs: an upper bound within `grid error` of the truth.
+    fn brute_force_segment_distance(p1: V3, q1: V3, p2: V3, q2: V3, n: usize) -> f32 {
+        let mut best = f32::INFINITY;
+        for i in 0..=n {
+            let a = p1 + (q1 - p1) * (i as f32 / n as f32);
+            for j in 0..=n {
+                let b = p2 + (q2 - p2) * (j as f32 / n as f32);
+                best = best.min((a - b).norm());
+            }
+        }
+        best
+    }
+
+    fn brute_force_segment_box_distance(p0: V3, p1: V3, half: V3, n: usize) -> f32 {
+        (0..=n)
+            .map(|i| point_box_distance_sq(p0 + (p1 - p0) * (i as f32 / n as f32), half).sqrt())
+            .fold(f32::INFINITY, f32::min)
+    }
+
+    #[test]
+    fn regression_parry_capsule_distance_is_approximate() {
+        // brute force over 1500² point pairs gives 0.442628 for this pair; ours must match it
+        let x = Round {
+            a: v(-0.50259084, -0.17156102, -0.68970114),
+            b: v(0.9330357, 0.41793555, 0.302995),
+            r: 0.283521,
+        };
+        let y = Round {
+            a: v(-0.20933987, 0.0, 0.5697573),
+            b: v(-0.5990374, -0.31075755, 0.086404674),
+            r: 0.01,
+        };
+        assert!((round_round_distance(&x, &y) - 0.442628).abs() < 2e-6);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(1000))]
+
+        #[test]
+        fn round_round_matches_parry(x in arb_round(), y in arb_round()) {
+            let px = placed(ShapeKind::Round(x));
+            let py = placed(ShapeKind::Round(y));
+            let ours = round_round_distance(&x, &y);
+            let parry = narrow::parry_distance(&px, &py);
+            prop_assert!((ours - parry).abs() < PARRY_DISTANCE_TOLERANCE, "ours {ours} parry {parry}");
+            let n = 300;
+            let brute = brute_force_segment_distance(x.a, x.b, y.a, y.b, n) - x.r - y.r;
+            let grid = ((x.b - x.a).norm() + (y.b - y.a).norm()) / n as f32;
+            prop_assert!(ours <= brute.max(0.0) + 1e-5, "ours {ours} brute {brute}");
+            prop_assert!(ours >= brute.max(0.0) - grid - 1e-5, "ours {ours} brute {brute}");
+            // away from the boundary, the boolean answers agree
+            let core = segment_segment_distance_sq(x.a, x.b, y.a, y.b).sqrt();
+            if (core - x.r - y.r).abs() > PARRY_TOLERANCE {
+                prop_assert_eq!(round_round_intersect(&x, &y), narrow::parry_intersects(&px, &py));
+            }
+        }
+
+        #[test]
+        fn round_box_matches_parry(x in arb_round(), b in arb_obb()) {
+            let px = placed(ShapeKind::Round(x));
+            let pb = placed(ShapeKind::Box(b));
+            let ours = round_box_distance(&x, &b);
+            let parry = narrow::parry_distance(&px, &pb);
+            prop_assert!((ours - parry).abs() < PARRY_DISTANCE_TOLERANCE, "ours {ours} parry {parry}");
+            let rt = b.rot.transpose();
+            let (la, lb) = (rt * (x.a - b.center), rt * (x.b - b.center));
+            let n = 3000;
+            let brute = brute_force_segment_box_distance(la, lb, b.half, n) - x.r;
+            let grid = (x.b - x.a).norm() / n as f32;
+            prop_assert!(ours <= brute.max(0.0) + 1e-5, "ours {ours} brute {brute}");
+            prop_assert!(ours >= brute.max(0.0) - grid - 1e-5, "ours {ours} brute {brute}");
+            let core = round_box_core_distance_sq(&x, &b).sqrt();
+            if (core - x.r).abs() > PARRY_TOLERANCE {
+                prop_assert_eq!(round_box_intersect(&x, &b), narrow::parry_intersects(&px, &pb));
+            }
+        }
+
+        #[test]
+        fn distances_are_symmetric(x in arb_round(), y in arb_round(), b in arb_obb()) {
+            let (dxy, dyx) = (
+                segment_segment_distance_sq(x.a, x.b, y.a, y.b),
+                segment_segment_distance_sq(y.a, y.b, x.a, x.b),
+            );
+            prop_assert!((dxy - dyx).abs() <= 1e-6 * (1.0 + dxy), "{dxy} vs {dyx}");
+            let px = placed(ShapeKind::Round(x));
+            let pb = placed(ShapeKind::Box(b));
+            prop_assert_eq!(narrow::distance(&px, &pb), narrow::distance(&pb, &px));
+            prop_assert_eq!(narrow::intersects(&px, &pb), narrow::intersects(&pb, &px));
+        }
+
+        #[test]
+        fn aabb_contains_shape(x in arb_round(), b in arb_obb()) {
+            // every point of the core segment lies inside the box shrunk by the radius
+            let bb = x.aabb();
+            for s in [0.0f32, 0.3, 1.0] {
+                let p = x.a + (x.b - x.a) * s;
+                prop_assert!((0..3).all(|i| p[i] - x.r >= bb.min[i] - 1e-6 && p[i] + x.r <= bb.max[i] + 1e-6));
+            }
+            let ob = b.aabb();
+            for corner in 0..8 {
+                let sign = |bit: usize| if corner & (1 << bit) == 0 { -1.0 } else { 1.0 };
+                let local = v(sign(0) * b.half.x, sign(1) * b.half.y, sign(2) * b.half.z);
+                let p = b.rot * local + b.center;
+                prop_assert!((0..3).all(|i| p[i] >= ob.min[i] - 1e-5 && p[i] <= ob.max[i] + 1e-5));
+            }
+        }
+    }
+}

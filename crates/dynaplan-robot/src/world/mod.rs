@@ -407,6 +407,25 @@ impl World {
         }
     }
 
+    /// The same question as [`World::is_free`] answered by parry3d alone, pair by pair, with no
+    /// bounding boxes and no specialised tests: the reference the fast path is tested against.
+    /// Self-collision is not included. Counts one collision check.
+    pub fn is_free_reference(&self, q: &[f64], t: usize) -> Result<bool> {
+        self.validate(q)?;
+        self.counters.add_collision_checks(1);
+        let s = &*self.scene;
+        let slice = &s.slices[t.min(s.slices.len() - 1)];
+        let ego = s.ego.placed_shapes(q, &s.ego_frame);
+        let hit = ego.iter().any(|(_, a)| {
+            slice
+                .shapes
+                .iter()
+                .chain(&s.statics.shapes)
+                .any(|b| narrow::parry_intersects(a, b))
+        });
+        Ok(!hit)
+    }
+
     /// Minimum distance between the ego at `q` and every obstacle (arms at `t`, cuboids); zero
     /// when in contact. Counts one collision check. Infinite in an empty world.
     pub fn clearance(&self, q: &[f64], t: usize) -> Result<f64> {
