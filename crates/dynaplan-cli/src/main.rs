@@ -38,8 +38,7 @@ fn main() {
         Command::Demo(a) => commands::demo::run(a),
     };
     if let Err(e) = result {
-        if e
-            .downcast_ref::<std::io::Error>()
+        if e.downcast_ref::<std::io::Error>()
             .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
         {
             return;

@@ -5,8 +5,8 @@ use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::{UrdfOptions, load_arm};
 use nalgebra::Isometry3;
 
-use super::{CmdResult, outln};
 use super::scene::{check_scene, print_report};
+use super::{CmdResult, outln};
 
 /// Arguments of `dynaplan demo`.
 #[derive(Args)]

@@ -43,12 +43,19 @@ pub fn run(args: EnvsArgs) -> CmdResult {
     }
     outln!(
         "{:<10} {:>4} {:>9} {:>6}  description",
-        "name", "dof", "obstacles", "token"
+        "name",
+        "dof",
+        "obstacles",
+        "token"
     );
     for r in rows {
         outln!(
             "{:<10} {:>4} {:>9} {:>6}  {}",
-            r.name, r.dof, r.obstacle_arms, r.token_size, r.description
+            r.name,
+            r.dof,
+            r.obstacle_arms,
+            r.token_size,
+            r.description
         );
     }
     Ok(())

@@ -149,7 +149,10 @@ fn inspect(args: InspectArgs) -> CmdResult {
     for j in &report.joints {
         outln!(
             "  joint {:<16} {:<10} [{:.4}, {:.4}]",
-            j.name, j.joint_type, j.lower, j.upper
+            j.name,
+            j.joint_type,
+            j.lower,
+            j.upper
         );
     }
     outln!("link poses at q = {q:?}:");

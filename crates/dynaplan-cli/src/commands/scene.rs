@@ -37,7 +37,11 @@ pub fn print_report(report: &SceneReport) -> CmdResult {
     outln!("{}", report.description);
     outln!(
         "ego `{}` ({} DoF), {} obstacle arm(s), {} cuboid(s), horizon {} steps",
-        report.ego, report.dof, report.obstacle_arms, report.cuboids, report.horizon
+        report.ego,
+        report.dof,
+        report.obstacle_arms,
+        report.cuboids,
+        report.horizon
     );
     for c in &report.checks {
         let timeline: String = c.free.iter().map(|f| if *f { '.' } else { 'X' }).collect();
@@ -47,12 +51,17 @@ pub fn print_report(report: &SceneReport) -> CmdResult {
         };
         outln!(
             "  {:<24} {:<6} {:<20} min clearance {:.3} m  |{}|",
-            c.name, c.kind, verdict, c.min_clearance, timeline
+            c.name,
+            c.kind,
+            verdict,
+            c.min_clearance,
+            timeline
         );
     }
     outln!(
         "{} collision checks, {} edge checks",
-        report.counts.collision_checks, report.counts.edge_checks
+        report.counts.collision_checks,
+        report.counts.edge_checks
     );
     Ok(())
 }

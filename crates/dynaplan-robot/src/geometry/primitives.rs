@@ -285,24 +285,41 @@ mod tests {
 
     #[test]
     fn parallel_segments_distance() {
-        let d = segment_segment_distance_sq(v(0., 0., 0.), v(1., 0., 0.), v(0.5, 1., 0.), v(2., 1., 0.));
+        let d = segment_segment_distance_sq(
+            v(0., 0., 0.),
+            v(1., 0., 0.),
+            v(0.5, 1., 0.),
+            v(2., 1., 0.),
+        );
         assert!((d - 1.0).abs() < 1e-6);
         // collinear, disjoint
-        let d = segment_segment_distance_sq(v(0., 0., 0.), v(1., 0., 0.), v(3., 0., 0.), v(4., 0., 0.));
+        let d =
+            segment_segment_distance_sq(v(0., 0., 0.), v(1., 0., 0.), v(3., 0., 0.), v(4., 0., 0.));
         assert!((d - 4.0).abs() < 1e-6);
     }
 
     #[test]
     fn crossing_segments_touch() {
-        let d = segment_segment_distance_sq(v(-1., 0., 0.), v(1., 0., 0.), v(0., -1., 0.), v(0., 1., 0.));
+        let d = segment_segment_distance_sq(
+            v(-1., 0., 0.),
+            v(1., 0., 0.),
+            v(0., -1., 0.),
+            v(0., 1., 0.),
+        );
         assert!(d < 1e-12);
     }
 
     #[test]
     fn point_segments_degenerate() {
-        let d = segment_segment_distance_sq(v(0., 0., 0.), v(0., 0., 0.), v(0., 3., 4.), v(0., 3., 4.));
+        let d =
+            segment_segment_distance_sq(v(0., 0., 0.), v(0., 0., 0.), v(0., 3., 4.), v(0., 3., 4.));
         assert!((d - 25.0).abs() < 1e-5);
-        let d = segment_segment_distance_sq(v(0., 0., 0.), v(0., 0., 0.), v(-1., 1., 0.), v(1., 1., 0.));
+        let d = segment_segment_distance_sq(
+            v(0., 0., 0.),
+            v(0., 0., 0.),
+            v(-1., 1., 0.),
+            v(1., 1., 0.),
+        );
         assert!((d - 1.0).abs() < 1e-6);
     }
 
@@ -310,7 +327,10 @@ mod tests {
     fn segment_box_hand_cases() {
         let h = v(1., 1., 1.);
         // through the box
-        assert_eq!(segment_box_distance_sq(v(-3., 0., 0.), v(3., 0., 0.), h), 0.0);
+        assert_eq!(
+            segment_box_distance_sq(v(-3., 0., 0.), v(3., 0., 0.), h),
+            0.0
+        );
         // parallel to a face, 1 away
         assert!((segment_box_distance_sq(v(-3., 2., 0.), v(3., 2., 0.), h) - 1.0).abs() < 1e-6);
         // passing an edge diagonally: closest to the edge x = 1, y = 1
@@ -341,7 +361,11 @@ mod tests {
             (0.05f32..0.5, 0.05f32..0.5, 0.05f32..0.5),
         )
             .prop_map(|(center, axis, angle, (hx, hy, hz))| {
-                let axis = if axis.norm() < 1e-3 { v(0., 0., 1.) } else { axis };
+                let axis = if axis.norm() < 1e-3 {
+                    v(0., 0., 1.)
+                } else {
+                    axis
+                };
                 Obb {
                     center,
                     rot: Rotation3::from_axis_angle(&Unit::new_normalize(axis), angle).into_inner(),

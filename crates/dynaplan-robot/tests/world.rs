@@ -1,0 +1,282 @@
+//! The world over time: the fast collision path against parry alone, clearance, motions,
+//! counting, obstacle tokens, holding the last pose, and self-collision.
+
+use std::sync::Arc;
+
+use dynaplan_robot::fixtures::fixture;
+use dynaplan_robot::spec::straight_line;
+use dynaplan_robot::world::distance;
+use dynaplan_robot::{
+    Arm, Cuboid, ObstacleArm, RobotError, UrdfOptions, World, WorldBuilder, load_arm,
+};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use proptest::prelude::*;
+
+fn arm(rel: &str) -> Arc<Arm> {
+    Arc::new(load_arm(fixture(rel), &UrdfOptions::default()).unwrap())
+}
+
+const PLANAR: &str = "robots/planar_2dof/planar_2dof.urdf";
+const IIWA: &str = "robots/iiwa_description/urdf/iiwa7.urdf";
+const IIWA_MESH: &str = "robots/iiwa_description/urdf/iiwa7_mesh.urdf";
+
+fn pose(x: f64, y: f64, yaw: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(x, y, 0.0),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, yaw),
+    )
+}
+
+/// A 2arms-like world: the obstacle sweeps through the ego's plane.
+fn planar_world() -> World {
+    let a = arm(PLANAR);
+    WorldBuilder::new(Arc::clone(&a))
+        .ego_base(pose(0.0, 0.0, std::f64::consts::FRAC_PI_2))
+        .obstacle(ObstacleArm {
+            arm: a,
+            base: pose(1.2, 0.6, 0.0),
+            trajectory: straight_line(&[0.0, 0.0], &[1.9, 0.78], 40),
+        })
+        .build()
+        .unwrap()
+}
+
+/// A kuka7-like world with cuboids; `ego` and obstacle from `urdf`.
+fn kuka_world(urdf: &str) -> World {
+    let a = arm(urdf);
+    WorldBuilder::new(Arc::clone(&a))
+        .obstacle(ObstacleArm {
+            arm: a,
+            base: pose(0.52, 0.1, std::f64::consts::PI),
+            trajectory: straight_line(&[0.0; 7], &[0.3, 0.7, 0.0, 0.3, 0.0, 0.5, 0.0], 40),
+        })
+        .cuboid(Cuboid::axis_aligned([-0.4, 0.4, 0.3], [0.15, 0.15, 0.15]))
+        .cuboid(Cuboid {
+            center: [0.0, -0.5, 0.5],
+            half_extents: [0.1, 0.15, 0.1],
+            rpy: [0.3, 0.0, 0.5],
+        })
+        .cuboid(Cuboid::axis_aligned([0.3, 0.3, 1.0], [0.1, 0.1, 0.1]))
+        .cuboid(Cuboid::axis_aligned([-0.2, -0.3, 1.1], [0.2, 0.1, 0.1]))
+        .build()
+        .unwrap()
+}
+
+fn limits(world: &World) -> Vec<std::ops::RangeInclusive<f64>> {
+    world
+        .ego()
+        .chain()
+        .dofs()
+        .iter()
+        .map(|d| d.lower..=d.upper)
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn fast_path_matches_parry_planar(q in limits(&planar_world()), t in 0usize..45) {
+        let w = planar_world();
+        prop_assert_eq!(w.is_free(&q, t).unwrap(), w.is_free_reference(&q, t).unwrap());
+    }
+
+    #[test]
+    fn fast_path_matches_parry_kuka(q in limits(&kuka_world(IIWA)), t in 0usize..45) {
+        let w = kuka_world(IIWA);
+        prop_assert_eq!(w.is_free(&q, t).unwrap(), w.is_free_reference(&q, t).unwrap());
+    }
+
+    #[test]
+    fn fast_path_matches_parry_meshes(q in limits(&kuka_world(IIWA)), t in 0usize..45) {
+        let w = kuka_world(IIWA_MESH);
+        prop_assert_eq!(w.is_free(&q, t).unwrap(), w.is_free_reference(&q, t).unwrap());
+    }
+
+    /// With capsules and boxes every distance is exact: in collision ⇔ clearance zero.
+    #[test]
+    fn in_collision_iff_zero_clearance(q in limits(&kuka_world(IIWA)), t in 0usize..40) {
+        let w = kuka_world(IIWA);
+        let free = w.is_free(&q, t).unwrap();
+        let clearance = w.clearance(&q, t).unwrap();
+        prop_assume!(clearance == 0.0 || clearance > 1e-5);
+        prop_assert_eq!(free, clearance > 0.0, "clearance {}", clearance);
+    }
+
+    #[test]
+    fn arm_distance_is_symmetric(qa in limits(&kuka_world(IIWA)), qb in limits(&kuka_world(IIWA))) {
+        let a = arm(IIWA);
+        let (ba, bb) = (pose(0.0, 0.0, 0.0), pose(0.6, 0.1, 2.5));
+        let d1 = a.distance_to_arm(&ba, &qa, &a, &bb, &qb).unwrap();
+        let d2 = a.distance_to_arm(&bb, &qb, &a, &ba, &qa).unwrap();
+        prop_assert!((d1 - d2).abs() < 1e-6, "{} vs {}", d1, d2);
+    }
+
+    /// The counters count exactly what the documentation says, operation by operation.
+    #[test]
+    fn counters_count_exactly(ops in proptest::collection::vec((0u8..4, 0usize..40, 0.0f64..3.14, 0.0f64..3.14), 1..30)) {
+        let w = planar_world();
+        let (mut cc, mut ec) = (0u64, 0u64);
+        for (kind, t, a, b) in ops {
+            let q = [a, b];
+            match kind {
+                0 => { w.is_free(&q, t).unwrap(); cc += 1; }
+                1 => { w.clearance(&q, t).unwrap(); cc += 1; }
+                2 => {
+                    let m = w.check_motion(&q, &[b, a], t).unwrap();
+                    ec += 1;
+                    cc += m.collision.map_or(m.steps + 1, |k| k + 1) as u64;
+                }
+                _ => {
+                    let m = w.check_wait(&q, t, t + 3).unwrap();
+                    ec += 1;
+                    cc += m.collision.map_or(4, |k| k + 1) as u64;
+                }
+            }
+            // invalid input counts nothing
+            prop_assert!(w.is_free(&[a], t).is_err());
+        }
+        let c = w.counts();
+        prop_assert_eq!((c.collision_checks, c.edge_checks), (cc, ec));
+    }
+}
+
+#[test]
+fn counters_are_exact_across_threads_and_forks() {
+    let w = planar_world();
+    std::thread::scope(|s| {
+        for i in 0..4 {
+            let w = &w;
+            s.spawn(move || {
+                for k in 0..1000 {
+                    let q = [(k % 100) as f64 * 0.03, i as f64 * 0.5];
+                    w.is_free(&q, k % 40).unwrap();
+                }
+            });
+        }
+    });
+    assert_eq!(w.counts().collision_checks, 4000);
+    let forked = w.fork();
+    forked.is_free(&[0.0, 0.0], 0).unwrap();
+    assert_eq!(forked.counts().collision_checks, 1);
+    assert_eq!(w.counts().collision_checks, 4000);
+    let clone = w.clone();
+    clone.check_motion(&[0.0, 0.0], &[0.0, 0.0], 0).unwrap();
+    assert_eq!(w.counts().edge_checks, 1, "clones share counters");
+    assert_eq!(w.counters().reset().collision_checks, 4001);
+    assert_eq!(w.counts().collision_checks, 0);
+}
+
+#[test]
+fn motion_duration_and_first_collision() {
+    let w = planar_world();
+    assert_eq!(w.steps_for_distance(39.0 / 19.0), 39);
+    assert_eq!(w.steps_for_distance(39.0 / 19.0 + 1e-6), 40);
+    assert_eq!(w.steps_for_distance(0.0), 0);
+    let a = [0.2, 0.2];
+    let b = [1.4, 0.8];
+    let steps = w.steps_for_distance(distance(&a, &b));
+    assert_eq!(w.motion_steps(&a, &b).unwrap(), steps);
+    // the motion stops at its first colliding pose, which is the first colliding interpolated
+    // pose checked one by one
+    let m = w.check_motion(&a, &b, 0).unwrap();
+    let first = (0..=steps).find(|&k| {
+        let s = k as f64 / steps as f64;
+        let q = [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])];
+        !w.is_free(&q, k).unwrap()
+    });
+    assert_eq!(m.steps, steps);
+    assert_eq!(m.collision, first);
+    assert!(m.collision.is_some(), "the scene's swing collides");
+    // a wait is checked at every step of its interval
+    let before = w.counts();
+    let wait = w.check_wait(&[0.0, 0.0], 5, 9).unwrap();
+    assert!(wait.is_free());
+    assert_eq!(w.counts().since(&before).collision_checks, 5);
+    // bad input
+    assert!(matches!(
+        w.check_motion(&a, &[f64::NAN, 0.0], 0),
+        Err(RobotError::NonFinite { .. })
+    ));
+}
+
+#[test]
+fn obstacles_hold_their_last_pose() {
+    let w = planar_world();
+    assert_eq!(w.obstacle_tokens(39), w.obstacle_tokens(1000));
+    assert_ne!(w.obstacle_tokens(0), w.obstacle_tokens(39));
+    for q in [[1.0, 0.0], [0.6, 2.0], [0.3, 0.3], [1.2, 0.5]] {
+        assert_eq!(w.is_free(&q, 39).unwrap(), w.is_free(&q, 500).unwrap());
+    }
+    assert_eq!(
+        w.obstacle_configuration(0, 100).unwrap(),
+        w.obstacle_configuration(0, 39).unwrap()
+    );
+}
+
+#[test]
+fn tokens_are_obstacle_link_origins() {
+    let w = kuka_world(IIWA);
+    assert_eq!(w.token_size(), 21);
+    let o = &w.obstacles()[0];
+    for t in [0usize, 17, 39] {
+        let poses = o.arm.forward_kinematics(&o.trajectory[t], &o.base).unwrap();
+        let expected: Vec<f32> = poses[1..]
+            .iter()
+            .flat_map(|p| {
+                p.translation
+                    .vector
+                    .iter()
+                    .map(|v| *v as f32)
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        let got = w.obstacle_tokens(t);
+        assert_eq!(got.len(), expected.len());
+        for (g, e) in got.iter().zip(&expected) {
+            assert!((g - e).abs() < 1e-5, "{g} vs {e}");
+        }
+    }
+}
+
+#[test]
+fn self_collision_is_optional_and_skips_adjacent_links() {
+    let a = arm(PLANAR);
+    let off = WorldBuilder::new(Arc::clone(&a)).build().unwrap();
+    let on = WorldBuilder::new(a).self_collision(true).build().unwrap();
+    assert!(!off.self_collision() && on.self_collision());
+    // folded back: the tip ball lies on the first link
+    let folded = [0.5, 3.1];
+    assert!(off.is_free(&folded, 0).unwrap());
+    assert!(!on.is_free(&folded, 0).unwrap());
+    // straight: adjacent links touch at their joints but are not checked
+    assert!(on.is_free(&[0.0, 0.0], 0).unwrap());
+    assert!(on.is_free(&[1.0, 1.0], 0).unwrap());
+}
+
+#[test]
+fn invalid_worlds_are_typed_errors() {
+    let a = arm(PLANAR);
+    let bad_speed = WorldBuilder::new(Arc::clone(&a)).speed(0.0).build();
+    assert!(matches!(bad_speed, Err(RobotError::Spec { .. })));
+    let empty = WorldBuilder::new(Arc::clone(&a))
+        .obstacle(ObstacleArm {
+            arm: Arc::clone(&a),
+            base: pose(1.0, 1.0, 0.0),
+            trajectory: vec![],
+        })
+        .build();
+    assert!(matches!(empty, Err(RobotError::Spec { .. })));
+    let wrong_dim = WorldBuilder::new(Arc::clone(&a))
+        .obstacle(ObstacleArm {
+            arm: Arc::clone(&a),
+            base: pose(1.0, 1.0, 0.0),
+            trajectory: vec![vec![0.0; 3]],
+        })
+        .build();
+    assert!(matches!(wrong_dim, Err(RobotError::Spec { .. })));
+    let bad_box = WorldBuilder::new(a)
+        .cuboid(Cuboid::axis_aligned([0.0; 3], [0.1, -0.1, 0.1]))
+        .build();
+    assert!(matches!(bad_box, Err(RobotError::Spec { .. })));
+}
