@@ -5,13 +5,13 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Vector3};
-use parry3d::shape::SharedShape;
+use std::sync::Arc;
 
 use crate::chain::{JointMotion, JointValue, KinematicChain};
 use crate::error::Result;
 use crate::geometry::LinkShape;
 use crate::geometry::narrow;
-use crate::geometry::placed::{Frame, LocalShape, PlacedShape};
+use crate::geometry::placed::{ExactShape, Frame, LocalShape, PlacedShape};
 use crate::geometry::primitives::{M3, V3};
 
 /// How a compiled joint moves its child.
@@ -218,18 +218,22 @@ impl Arm {
         ControlFlow::Continue(())
     }
 
-    /// Calls `f(link_index, shape)` for every collision shape placed at `q` (fast path, `q` must
-    /// be valid), base link first. Stops early when `f` breaks. No allocation.
+    /// Calls `f(link_index, shape)` for every collision shape of links `from_link..` placed at
+    /// `q` (fast path, `q` must be valid), base side first. Stops early when `f` breaks. No
+    /// allocation.
     #[inline]
     pub(crate) fn for_each_placed_shape<'a>(
         &'a self,
         q: &[f64],
         base: &Frame,
-        mut f: impl FnMut(usize, PlacedShape<&'a SharedShape>) -> ControlFlow<()>,
+        from_link: usize,
+        mut f: impl FnMut(usize, PlacedShape<&'a ExactShape>) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
         self.for_each_link_frame(q, base, |link, frame| {
-            for shape in &self.local[self.shape_start[link]..self.shape_start[link + 1]] {
-                f(link, shape.place(frame))?;
+            if link >= from_link {
+                for shape in &self.local[self.shape_start[link]..self.shape_start[link + 1]] {
+                    f(link, shape.place(frame))?;
+                }
             }
             ControlFlow::Continue(())
         })
@@ -240,13 +244,41 @@ impl Arm {
         &self,
         q: &[f64],
         base: &Frame,
-    ) -> Vec<(usize, PlacedShape<&SharedShape>)> {
+    ) -> Vec<(usize, PlacedShape<&ExactShape>)> {
         let mut out = Vec::with_capacity(self.local.len());
-        let _ = self.for_each_placed_shape(q, base, |link, s| {
+        let _ = self.for_each_placed_shape(q, base, 0, |link, s| {
             out.push((link, s));
             ControlFlow::Continue(())
         });
         out
+    }
+
+    /// All collision shapes placed at `q`, holding shared handles on their parry parts (for
+    /// shapes precomputed once and kept, such as obstacle timelines).
+    pub(crate) fn placed_shapes_owned(
+        &self,
+        q: &[f64],
+        base: &Frame,
+    ) -> Vec<PlacedShape<Arc<ExactShape>>> {
+        let mut out = Vec::with_capacity(self.local.len());
+        let _ = self.for_each_link_frame(q, base, |link, frame| {
+            out.extend(
+                self.local[self.shape_start[link]..self.shape_start[link + 1]]
+                    .iter()
+                    .map(|s| s.place_owned(frame)),
+            );
+            ControlFlow::Continue(())
+        });
+        out
+    }
+
+    /// The first link whose pose depends on the configuration: links before it never move
+    /// relative to the base.
+    pub(crate) fn first_moving_link(&self) -> usize {
+        self.joints
+            .iter()
+            .position(|j| !matches!(j.value, JointValue::None))
+            .map_or(self.joints.len() + 1, |i| i + 1)
     }
 
     /// World positions of the non-root link origins at `q`, appended to `out` as `f32` triples

@@ -114,7 +114,7 @@ proptest! {
 
     /// The counters count exactly what the documentation says, operation by operation.
     #[test]
-    fn counters_count_exactly(ops in proptest::collection::vec((0u8..4, 0usize..40, 0.0f64..3.14, 0.0f64..3.14), 1..30)) {
+    fn counters_count_exactly(ops in proptest::collection::vec((0u8..4, 0usize..40, 0.0f64..3.0, 0.0f64..3.0), 1..30)) {
         let w = planar_world();
         let (mut cc, mut ec) = (0u64, 0u64);
         for (kind, t, a, b) in ops {

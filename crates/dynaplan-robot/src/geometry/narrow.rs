@@ -5,9 +5,9 @@ use std::borrow::Borrow;
 
 use parry3d::math::Pose;
 use parry3d::query;
-use parry3d::shape::{Ball, Capsule, Cuboid, Shape, SharedShape};
+use parry3d::shape::{Ball, Capsule, Cuboid, Shape};
 
-use super::placed::{Frame, PlacedShape, ShapeKind, to_parry, translation_pose};
+use super::placed::{ExactShape, Frame, PlacedShape, ShapeKind, to_parry, translation_pose};
 use super::primitives::{
     Obb, Round, round_box_distance, round_box_intersect, round_round_distance,
     round_round_intersect,
@@ -53,7 +53,7 @@ fn box_as_parry(b: &Obb) -> (Pose, Temp) {
 }
 
 /// Calls `f` with the parry pose and shape of a placed shape.
-fn with_parry<S: Borrow<SharedShape>, R>(
+fn with_parry<S: Borrow<ExactShape>, R>(
     p: &PlacedShape<S>,
     f: impl FnOnce(&Pose, &dyn Shape) -> R,
 ) -> R {
@@ -66,12 +66,12 @@ fn with_parry<S: Borrow<SharedShape>, R>(
             let (pose, t) = box_as_parry(b);
             f(&pose, t.shape())
         }
-        ShapeKind::Exact(e) => f(&e.pose.to_pose(), e.shape.borrow().as_ref()),
+        ShapeKind::Exact(e) => f(&e.pose().to_pose(), e.shape().as_ref()),
     }
 }
 
 /// parry's answer for a pair. A pair parry cannot handle counts as colliding (the safe answer).
-pub fn parry_intersects<A: Borrow<SharedShape>, B: Borrow<SharedShape>>(
+pub fn parry_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> bool {
@@ -85,7 +85,7 @@ pub fn parry_intersects<A: Borrow<SharedShape>, B: Borrow<SharedShape>>(
 }
 
 /// parry's distance for a pair (zero when they overlap). An unsupported pair reports zero.
-pub fn parry_distance<A: Borrow<SharedShape>, B: Borrow<SharedShape>>(
+pub fn parry_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> f32 {
@@ -100,7 +100,7 @@ pub fn parry_distance<A: Borrow<SharedShape>, B: Borrow<SharedShape>>(
 
 /// Whether two placed shapes overlap (touching counts). Bounding boxes are not tested here.
 #[inline]
-pub fn intersects<A: Borrow<SharedShape>, B: Borrow<SharedShape>>(
+pub fn intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> bool {
@@ -114,7 +114,7 @@ pub fn intersects<A: Borrow<SharedShape>, B: Borrow<SharedShape>>(
 }
 
 /// The slow path: at least one exact shape, or two boxes.
-fn exact_intersects<A: Borrow<SharedShape>, B: Borrow<SharedShape>>(
+fn exact_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> bool {
@@ -131,9 +131,9 @@ fn exact_intersects<A: Borrow<SharedShape>, B: Borrow<SharedShape>>(
     }
     // Inner shapes overlapping: the shapes overlap.
     let overlapping = match (x.inner(), y.inner(), &x.kind, &y.kind) {
-        (Some(a), Some(b), _, _) => round_round_intersect(a, b),
+        (Some(a), Some(b), _, _) => round_round_intersect(&a, &b),
         (Some(a), None, _, ShapeKind::Box(b)) | (None, Some(a), ShapeKind::Box(b), _) => {
-            round_box_intersect(a, b)
+            round_box_intersect(&a, b)
         }
         _ => false,
     };
@@ -144,7 +144,7 @@ fn exact_intersects<A: Borrow<SharedShape>, B: Borrow<SharedShape>>(
 }
 
 /// Distance between two placed shapes, zero when they overlap.
-pub fn distance<A: Borrow<SharedShape>, B: Borrow<SharedShape>>(
+pub fn distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> f32 {

@@ -7,6 +7,7 @@
 //! [`PlacedShape`] in world coordinates with its bounding box.
 
 use std::borrow::Borrow;
+use std::sync::Arc;
 
 use nalgebra::{Isometry3, Vector3};
 use parry3d::math::{Matrix, Pose, Rotation, Vector};
@@ -69,17 +70,52 @@ pub fn to_parry(v: &V3) -> Vector {
     Vector::new(v.x, v.y, v.z)
 }
 
-/// An exact parry shape with its bounding and inner round shapes.
+/// The link-frame part of an exact shape: the parry shape, its pose in the link, and a round
+/// shape contained in it (in the link frame), if one is useful.
+pub struct ExactShape {
+    /// The parry shape.
+    pub shape: SharedShape,
+    /// Pose of the parry shape in the link frame.
+    pub local: Frame,
+    /// A round shape contained in the exact shape, in the link frame.
+    pub inner: Option<Round>,
+}
+
+/// An exact parry shape placed in the world with its bounding round shape.
+///
+/// Only the bounding shape is placed eagerly: the inner shape and the parry pose are computed
+/// when a pair is not settled by the bounding shapes (most pairs are).
 #[derive(Clone)]
 pub struct Exact<S> {
-    /// Pose of the parry shape.
-    pub pose: Frame,
-    /// The parry shape.
-    pub shape: S,
-    /// A round shape containing the exact shape.
+    /// Frame of the link the shape is attached to.
+    pub link: Frame,
+    /// The link-frame part (`&ExactShape` or `Arc<ExactShape>`).
+    pub part: S,
+    /// A round shape containing the exact shape, in the world.
     pub outer: Round,
-    /// A round shape contained in the exact shape, if one is useful.
-    pub inner: Option<Round>,
+}
+
+impl<S: Borrow<ExactShape>> Exact<S> {
+    /// Pose of the parry shape in the world.
+    #[inline]
+    pub fn pose(&self) -> Frame {
+        self.link.then(&self.part.borrow().local)
+    }
+
+    /// The parry shape.
+    #[inline]
+    pub fn shape(&self) -> &SharedShape {
+        &self.part.borrow().shape
+    }
+
+    /// The inner round shape in the world.
+    #[inline]
+    pub fn inner(&self) -> Option<Round> {
+        self.part
+            .borrow()
+            .inner
+            .map(|r| place_round(&self.link, &r))
+    }
 }
 
 /// The kinds of shape the narrow phase distinguishes.
@@ -102,7 +138,7 @@ pub struct PlacedShape<S> {
     pub kind: ShapeKind<S>,
 }
 
-impl<S: Borrow<SharedShape>> PlacedShape<S> {
+impl<S: Borrow<ExactShape>> PlacedShape<S> {
     /// A round shape that contains this one, if any (boxes have none).
     #[inline]
     pub fn outer(&self) -> Option<&Round> {
@@ -115,19 +151,27 @@ impl<S: Borrow<SharedShape>> PlacedShape<S> {
 
     /// A round shape contained in this one, if any.
     #[inline]
-    pub fn inner(&self) -> Option<&Round> {
+    pub fn inner(&self) -> Option<Round> {
         match &self.kind {
-            ShapeKind::Round(r) => Some(r),
+            ShapeKind::Round(r) => Some(*r),
             ShapeKind::Box(_) => None,
-            ShapeKind::Exact(e) => e.inner.as_ref(),
+            ShapeKind::Exact(e) => e.inner(),
         }
     }
+}
+
+/// A compiled link shape (link frame, `f32`).
+#[derive(Clone)]
+enum LocalKind {
+    Round(Round),
+    Box(Obb),
+    Exact { part: Arc<ExactShape>, outer: Round },
 }
 
 /// A link shape compiled for fast placement (link frame, `f32`).
 #[derive(Clone)]
 pub struct LocalShape {
-    kind: ShapeKind<SharedShape>,
+    kind: LocalKind,
 }
 
 fn round_along_z(frame: &Frame, half: f32, r: f32) -> Round {
@@ -138,12 +182,21 @@ fn round_along_z(frame: &Frame, half: f32, r: f32) -> Round {
     }
 }
 
+#[inline]
+fn place_round(link: &Frame, r: &Round) -> Round {
+    Round {
+        a: link.point(&r.a),
+        b: link.point(&r.b),
+        r: r.r,
+    }
+}
+
 impl LocalShape {
     /// Compiles a link shape. Sizes were validated when the shape was loaded.
     pub fn compile(shape: &LinkShape) -> LocalShape {
         let frame = Frame::from_isometry(&shape.origin);
         let kind = match &shape.geometry {
-            ShapeGeometry::Sphere { radius } => ShapeKind::Round(Round {
+            ShapeGeometry::Sphere { radius } => LocalKind::Round(Round {
                 a: frame.pos,
                 b: frame.pos,
                 r: *radius as f32,
@@ -151,8 +204,8 @@ impl LocalShape {
             ShapeGeometry::Capsule {
                 radius,
                 half_length,
-            } => ShapeKind::Round(round_along_z(&frame, *half_length as f32, *radius as f32)),
-            ShapeGeometry::Box { half_extents } => ShapeKind::Box(Obb {
+            } => LocalKind::Round(round_along_z(&frame, *half_length as f32, *radius as f32)),
+            ShapeGeometry::Box { half_extents } => LocalKind::Box(Obb {
                 center: frame.pos,
                 rot: frame.rot,
                 half: half_extents.cast::<f32>(),
@@ -176,12 +229,14 @@ impl LocalShape {
                         r: h,
                     }
                 };
-                ShapeKind::Exact(Exact {
-                    pose: frame.then(&y_to_z),
-                    shape: SharedShape::cylinder(h, r),
+                LocalKind::Exact {
+                    part: Arc::new(ExactShape {
+                        shape: SharedShape::cylinder(h, r),
+                        local: frame.then(&y_to_z),
+                        inner: Some(inner),
+                    }),
                     outer: round_along_z(&frame, h, r),
-                    inner: Some(inner),
-                })
+                }
             }
             ShapeGeometry::Mesh {
                 shape,
@@ -191,16 +246,18 @@ impl LocalShape {
             } => {
                 let c: Vector3<f32> = bounding_center.cast::<f32>();
                 let centre = frame.point(&c);
-                ShapeKind::Exact(Exact {
-                    pose: frame,
-                    shape: shape.clone(),
+                LocalKind::Exact {
+                    part: Arc::new(ExactShape {
+                        shape: shape.clone(),
+                        local: frame,
+                        inner: None,
+                    }),
                     outer: Round {
                         a: centre,
                         b: centre,
                         r: *bounding_radius as f32,
                     },
-                    inner: None,
-                })
+                }
             }
         };
         LocalShape { kind }
@@ -208,20 +265,16 @@ impl LocalShape {
 
     /// Places the shape with its link at `link` (a world frame), borrowing any parry shape.
     #[inline]
-    pub fn place<'a>(&'a self, link: &Frame) -> PlacedShape<&'a SharedShape> {
+    pub fn place<'a>(&'a self, link: &Frame) -> PlacedShape<&'a ExactShape> {
         match &self.kind {
-            ShapeKind::Round(r) => {
-                let r = Round {
-                    a: link.point(&r.a),
-                    b: link.point(&r.b),
-                    r: r.r,
-                };
+            LocalKind::Round(r) => {
+                let r = place_round(link, r);
                 PlacedShape {
                     aabb: r.aabb(),
                     kind: ShapeKind::Round(r),
                 }
             }
-            ShapeKind::Box(b) => {
+            LocalKind::Box(b) => {
                 let b = Obb {
                     center: link.point(&b.center),
                     rot: link.rot * b.rot,
@@ -232,44 +285,44 @@ impl LocalShape {
                     kind: ShapeKind::Box(b),
                 }
             }
-            ShapeKind::Exact(e) => {
-                let place_round = |r: &Round| Round {
-                    a: link.point(&r.a),
-                    b: link.point(&r.b),
-                    r: r.r,
-                };
-                let outer = place_round(&e.outer);
+            LocalKind::Exact { part, outer } => {
+                let outer = place_round(link, outer);
                 PlacedShape {
                     aabb: outer.aabb(),
                     kind: ShapeKind::Exact(Exact {
-                        pose: link.then(&e.pose),
-                        shape: &e.shape,
+                        link: *link,
+                        part: &**part,
                         outer,
-                        inner: e.inner.as_ref().map(place_round),
                     }),
                 }
             }
         }
     }
-}
 
-/// Turns a borrowed placed shape into one that owns its parry shape (for precomputed timelines).
-pub fn to_owned_shape(p: PlacedShape<&SharedShape>) -> PlacedShape<SharedShape> {
-    let kind = match p.kind {
-        ShapeKind::Round(r) => ShapeKind::Round(r),
-        ShapeKind::Box(b) => ShapeKind::Box(b),
-        ShapeKind::Exact(e) => ShapeKind::Exact(Exact {
-            pose: e.pose,
-            shape: e.shape.clone(),
-            outer: e.outer,
-            inner: e.inner,
-        }),
-    };
-    PlacedShape { aabb: p.aabb, kind }
+    /// Places the shape and keeps a shared handle on its parry part (for precomputed timelines).
+    pub fn place_owned(&self, link: &Frame) -> PlacedShape<Arc<ExactShape>> {
+        let placed = self.place(link);
+        let kind = match (placed.kind, &self.kind) {
+            (ShapeKind::Round(r), _) => ShapeKind::Round(r),
+            (ShapeKind::Box(b), _) => ShapeKind::Box(b),
+            (ShapeKind::Exact(e), LocalKind::Exact { part, .. }) => ShapeKind::Exact(Exact {
+                link: e.link,
+                part: Arc::clone(part),
+                outer: e.outer,
+            }),
+            (ShapeKind::Exact(_), _) => {
+                unreachable!("an exact placement comes from an exact shape")
+            }
+        };
+        PlacedShape {
+            aabb: placed.aabb,
+            kind,
+        }
+    }
 }
 
 /// A placed static box (a cuboid obstacle).
-pub fn placed_box(center: V3, rot: M3, half: V3) -> PlacedShape<SharedShape> {
+pub fn placed_box(center: V3, rot: M3, half: V3) -> PlacedShape<Arc<ExactShape>> {
     let b = Obb { center, rot, half };
     PlacedShape {
         aabb: b.aabb(),

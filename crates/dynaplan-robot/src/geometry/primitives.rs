@@ -274,10 +274,11 @@ pub fn round_box_distance(x: &Round, obb: &Obb) -> f32 {
 mod tests {
     use super::*;
     use crate::geometry::narrow;
+    use crate::geometry::placed::ExactShape;
     use crate::geometry::placed::{PlacedShape, ShapeKind};
     use nalgebra::{Rotation3, Unit};
-    use parry3d::shape::SharedShape;
     use proptest::prelude::*;
+    use std::sync::Arc;
 
     fn v(x: f32, y: f32, z: f32) -> V3 {
         V3::new(x, y, z)
@@ -374,7 +375,7 @@ mod tests {
             })
     }
 
-    fn placed(kind: ShapeKind<SharedShape>) -> PlacedShape<SharedShape> {
+    fn placed(kind: ShapeKind<Arc<ExactShape>>) -> PlacedShape<Arc<ExactShape>> {
         let aabb = match &kind {
             ShapeKind::Round(r) => r.aabb(),
             ShapeKind::Box(b) => b.aabb(),

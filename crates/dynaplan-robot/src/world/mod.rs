@@ -14,7 +14,6 @@ use std::ops::ControlFlow;
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
-use parry3d::shape::SharedShape;
 
 pub use counters::{CheckCounters, CheckCounts};
 pub use motion::{MotionCheck, distance, interpolate_into};
@@ -23,7 +22,7 @@ use crate::arm::Arm;
 use crate::chain::validate_configuration;
 use crate::error::{Result, RobotError};
 use crate::geometry::narrow;
-use crate::geometry::placed::{Frame, PlacedShape, placed_box, to_owned_shape};
+use crate::geometry::placed::{ExactShape, Frame, PlacedShape, placed_box};
 use crate::geometry::primitives::Aabb;
 
 /// An obstacle arm: an arm at a base pose following a joint trajectory over time steps.
@@ -59,7 +58,7 @@ impl Cuboid {
         }
     }
 
-    fn placed(&self) -> PlacedShape<SharedShape> {
+    fn placed(&self) -> PlacedShape<Arc<ExactShape>> {
         let rot = UnitQuaternion::from_euler_angles(self.rpy[0], self.rpy[1], self.rpy[2])
             .to_rotation_matrix()
             .into_inner()
@@ -75,13 +74,13 @@ impl Cuboid {
 /// Shapes at one time step, grouped (one group per obstacle arm) under a bounding box each.
 #[derive(Clone, Default)]
 struct ShapeGroups {
-    shapes: Vec<PlacedShape<SharedShape>>,
+    shapes: Vec<PlacedShape<Arc<ExactShape>>>,
     /// `(bounding box, start, end)` of each group in `shapes`.
     groups: Vec<(Aabb, usize, usize)>,
 }
 
 impl ShapeGroups {
-    fn push_group(&mut self, shapes: impl IntoIterator<Item = PlacedShape<SharedShape>>) {
+    fn push_group(&mut self, shapes: impl IntoIterator<Item = PlacedShape<Arc<ExactShape>>>) {
         let start = self.shapes.len();
         self.shapes.extend(shapes);
         let aabb = self.shapes[start..]
@@ -93,7 +92,7 @@ impl ShapeGroups {
     }
 
     #[inline]
-    fn hits(&self, shape: &PlacedShape<&SharedShape>) -> bool {
+    fn hits(&self, shape: &PlacedShape<&ExactShape>) -> bool {
         self.groups.iter().any(|&(aabb, start, end)| {
             shape.aabb.overlaps(&aabb)
                 && self.shapes[start..end]
@@ -102,7 +101,7 @@ impl ShapeGroups {
         })
     }
 
-    fn distance(&self, shape: &PlacedShape<&SharedShape>) -> f32 {
+    fn distance(&self, shape: &PlacedShape<&ExactShape>) -> f32 {
         self.shapes
             .iter()
             .map(|o| narrow::distance(shape, o))
@@ -122,6 +121,10 @@ struct Scene {
     /// Link pairs tested for self-collision, `None` when self-collision is off.
     self_pairs: Option<Vec<(usize, usize)>>,
     statics: ShapeGroups,
+    /// The ego's first link that moves with the configuration.
+    moving_from: usize,
+    /// Whether the ego's fixed links (before `moving_from`) collide at each step.
+    fixed_links_hit: Vec<bool>,
     /// Obstacle shapes at each time step `0..slices.len()`.
     slices: Vec<ShapeGroups>,
     token_size: usize,
@@ -250,6 +253,8 @@ impl WorldBuilder {
                 ));
             }
         }
+        let mut statics = ShapeGroups::default();
+        statics.push_group(self.cuboids.iter().map(Cuboid::placed));
         let steps = self
             .obstacles
             .iter()
@@ -268,22 +273,36 @@ impl WorldBuilder {
             let mut slice = ShapeGroups::default();
             for (o, frame) in self.obstacles.iter().zip(&frames) {
                 let q = &o.trajectory[t.min(o.trajectory.len() - 1)];
-                let mut shapes = Vec::with_capacity(o.arm.shape_count());
-                let _ = o.arm.for_each_placed_shape(q, frame, |_, s| {
-                    shapes.push(to_owned_shape(s));
-                    ControlFlow::Continue(())
-                });
-                slice.push_group(shapes);
+                slice.push_group(o.arm.placed_shapes_owned(q, frame));
                 o.arm.link_origins_into(q, frame, &mut tokens);
             }
             slices.push(slice);
         }
-        let mut statics = ShapeGroups::default();
-        statics.push_group(self.cuboids.iter().map(Cuboid::placed));
         let self_pairs = self.self_collision.then(|| self.ego.self_collision_pairs());
+        // The ego's links before its first moving joint never move: settle them once per step.
+        let ego_frame = Frame::from_isometry(&self.ego_base);
+        let moving_from = self.ego.first_moving_link();
+        let any_q = vec![0.0; self.ego.dof()];
+        let fixed_shapes: Vec<_> = self
+            .ego
+            .placed_shapes(&any_q, &ego_frame)
+            .into_iter()
+            .filter(|(link, _)| *link < moving_from)
+            .map(|(_, s)| s)
+            .collect();
+        let fixed_links_hit = slices
+            .iter()
+            .map(|slice| {
+                fixed_shapes
+                    .iter()
+                    .any(|s| statics.hits(s) || slice.hits(s))
+            })
+            .collect();
         Ok(World {
             scene: Arc::new(Scene {
-                ego_frame: Frame::from_isometry(&self.ego_base),
+                ego_frame,
+                moving_from,
+                fixed_links_hit,
                 ego: self.ego,
                 ego_base: self.ego_base,
                 obstacles: self.obstacles,
@@ -380,14 +399,20 @@ impl World {
     /// The collision test itself: `q` already validated, nothing counted.
     fn collides_unchecked(&self, q: &[f64], t: usize) -> bool {
         let s = &*self.scene;
-        let slice = &s.slices[t.min(s.slices.len() - 1)];
-        let hit = s.ego.for_each_placed_shape(q, &s.ego_frame, |_, shape| {
-            if s.statics.hits(&shape) || slice.hits(&shape) {
-                ControlFlow::Break(())
-            } else {
-                ControlFlow::Continue(())
-            }
-        });
+        let step = t.min(s.slices.len() - 1);
+        if s.fixed_links_hit[step] {
+            return true;
+        }
+        let slice = &s.slices[step];
+        let hit = s
+            .ego
+            .for_each_placed_shape(q, &s.ego_frame, s.moving_from, |_, shape| {
+                if s.statics.hits(&shape) || slice.hits(&shape) {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            });
         if hit.is_break() {
             return true;
         }
@@ -434,7 +459,7 @@ impl World {
         let s = &*self.scene;
         let slice = &s.slices[t.min(s.slices.len() - 1)];
         let mut best = f32::INFINITY;
-        let _ = s.ego.for_each_placed_shape(q, &s.ego_frame, |_, shape| {
+        let _ = s.ego.for_each_placed_shape(q, &s.ego_frame, 0, |_, shape| {
             best = best
                 .min(s.statics.distance(&shape))
                 .min(slice.distance(&shape));

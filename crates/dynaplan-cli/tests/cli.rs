@@ -1,0 +1,222 @@
+//! The command line as users and scripts see it: JSON shapes on stdout, one error line on
+//! stderr and a non-zero exit status.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn fixtures() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures"))
+}
+
+fn dynaplan(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dynaplan"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = dynaplan(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn fails_with_one_line(args: &[&str], needle: &str) {
+    let out = dynaplan(args);
+    assert!(!out.status.success(), "{args:?} should fail");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(err.contains(needle), "{err}");
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn envs_json() {
+    let v = json(&["envs", "--json"]);
+    let envs = v.as_array().unwrap();
+    assert_eq!(envs.len(), 6);
+    let kuka3 = envs.iter().find(|e| e["name"] == "kuka3arms").unwrap();
+    assert_eq!(kuka3["dof"], 7);
+    assert_eq!(kuka3["obstacle_arms"], 2);
+    assert_eq!(kuka3["token_size"], 42);
+}
+
+#[test]
+fn robot_inspect_json() {
+    let urdf = fixtures().join("robots/planar_2dof/planar_2dof.urdf");
+    let v = json(&[
+        "robot",
+        "inspect",
+        urdf.to_str().unwrap(),
+        "--q",
+        "1.5707963267948966,0",
+        "--json",
+    ]);
+    assert_eq!(v["name"], "planar_2dof");
+    assert_eq!(v["dof"], 2);
+    assert_eq!(v["joints"][0]["name"], "joint1");
+    assert_eq!(v["joints"][0]["type"], "revolute");
+    // the URDF says 3.14, not π
+    assert_eq!(v["joints"][1]["upper"].as_f64(), "3.14".parse::<f64>().ok());
+    let tip = &v["links"][3];
+    assert_eq!(tip["name"], "tip");
+    let p: Vec<f64> = tip["position"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(
+        (p[1] + 1.5).abs() < 1e-9 && (p[2] - 0.2).abs() < 1e-9,
+        "{p:?}"
+    );
+    assert_eq!(tip["quaternion_xyzw"].as_array().unwrap().len(), 4);
+    // default q is zeros; negative values parse
+    let v = json(&["robot", "inspect", urdf.to_str().unwrap(), "--json"]);
+    assert_eq!(v["links"][3]["position"][2], 1.7);
+}
+
+#[test]
+fn robot_inspect_with_frozen_joints_and_packages() {
+    let urdf = fixtures().join("robots/iiwa_description/urdf/iiwa7_mesh.urdf");
+    let pkg = format!(
+        "iiwa_description={}",
+        fixtures().join("robots/iiwa_description").display()
+    );
+    let v = json(&[
+        "robot",
+        "inspect",
+        urdf.to_str().unwrap(),
+        "--package",
+        &pkg,
+        "--freeze",
+        "iiwa_joint_6=0",
+        "--freeze",
+        "iiwa_joint_7=0",
+        "--q",
+        "0,-0.5,0,1,0",
+        "--json",
+    ]);
+    assert_eq!(v["dof"], 5);
+    assert_eq!(v["links"].as_array().unwrap().len(), 8);
+}
+
+#[test]
+fn robot_distance_json() {
+    let urdf = fixtures().join("robots/iiwa_description/urdf/iiwa7.urdf");
+    let u = urdf.to_str().unwrap();
+    let q = "0,0,0,0,0,0,0";
+    // two upright iiwas 1 m apart: the widest parts are the base capsules (r = 0.1)
+    let v = json(&[
+        "robot",
+        "distance",
+        u,
+        "--base-a",
+        "0 0 0 0 0 0 1",
+        "--q-a",
+        q,
+        "--base-b",
+        "1 0 0 0 0 0 1",
+        "--q-b",
+        q,
+        "--json",
+    ]);
+    assert!((v["distance"].as_f64().unwrap() - 0.8).abs() < 1e-6, "{v}");
+    assert_eq!(v["in_collision"], false);
+    let v = json(&[
+        "robot",
+        "distance",
+        u,
+        "--base-a",
+        "0 0 0 0 0 0 1",
+        "--q-a",
+        q,
+        "--base-b",
+        "0.1 0 0 0 0 0 1",
+        "--q-b",
+        q,
+        "--json",
+    ]);
+    assert_eq!(v["distance"], 0.0);
+    assert_eq!(v["in_collision"], true);
+}
+
+#[test]
+fn scene_check_json() {
+    let scene = fixtures().join("scenes/2arms_crossing.toml");
+    let v = json(&["scene", "check", scene.to_str().unwrap(), "--json"]);
+    let checks = v["checks"].as_array().unwrap();
+    assert_eq!(checks[0]["name"], "upright");
+    assert_eq!(checks[0]["first_collision_time"], Value::Null);
+    assert!(checks[1]["first_collision_time"].as_u64().is_some());
+    assert!(v["counts"]["collision_checks"].as_u64().unwrap() > 0);
+}
+
+#[test]
+fn demo_runs() {
+    let out = dynaplan(&["demo"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("planar_2dof") && text.contains("collision checks"),
+        "{text}"
+    );
+}
+
+#[test]
+fn bad_input_is_one_line_and_nonzero() {
+    let urdf = fixtures().join("robots/planar_2dof/planar_2dof.urdf");
+    let u = urdf.to_str().unwrap();
+    fails_with_one_line(
+        &["robot", "inspect", u, "--q", "0,0,0", "--json"],
+        "3 values but the arm has 2",
+    );
+    fails_with_one_line(
+        &["robot", "inspect", u, "--q", "0,nan", "--json"],
+        "not a number",
+    );
+    fails_with_one_line(
+        &["robot", "inspect", "/no/such.urdf", "--json"],
+        "/no/such.urdf",
+    );
+    fails_with_one_line(
+        &[
+            "robot",
+            "distance",
+            u,
+            "--base-a",
+            "0 0 0",
+            "--q-a",
+            "0,0",
+            "--base-b",
+            "0 0 0 0 0 0 1",
+            "--q-b",
+            "0,0",
+        ],
+        "expected 7",
+    );
+    let dir = std::env::temp_dir().join(format!("dynaplan-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let broken = dir.join("broken.urdf");
+    std::fs::write(&broken, "<robot name='x'><link name='a'>").unwrap();
+    fails_with_one_line(
+        &["robot", "inspect", broken.to_str().unwrap()],
+        "malformed URDF",
+    );
+    let mesh = dir.join("mesh.urdf");
+    std::fs::write(&mesh, r#"<robot name="m"><link name="l"><collision><geometry><mesh filename="gone.stl"/></geometry></collision></link></robot>"#).unwrap();
+    fails_with_one_line(&["robot", "inspect", mesh.to_str().unwrap()], "gone.stl");
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, "[world]\nhorizon = 'x'\n").unwrap();
+    fails_with_one_line(&["scene", "check", scene.to_str().unwrap()], "scene.toml");
+}
