@@ -292,7 +292,7 @@ impl Arm {
         });
     }
 
-    /// Number of `f32` values [`Arm::link_origins_into`] appends (3 per non-root link).
+    /// Size of this arm's obstacle token: 3 `f32` values (a world position) per non-root link.
     pub fn token_size(&self) -> usize {
         3 * (self.chain.link_count() - 1)
     }
