@@ -1,8 +1,6 @@
-//! # dynaplan
+#![doc = include_str!("../README.md")]
 //!
-//! Motion planning for robot arms among moving obstacles. This facade crate re-exports the
-//! workspace's crates so that one dependency gives the whole system; depend on a single crate
-//! (such as `dynaplan-robot`) to keep builds small.
+//! ## Crates
 //!
 //! * [`robot`]: URDF arms, forward kinematics, collision shapes and the counted world over time.
 
