@@ -22,7 +22,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         options.frozen.insert("iiwa_joint_7".into(), 0.0);
     }
     let arm = load_arm(&path, &options)?;
-    println!("{}: {} degrees of freedom, {} collision shapes", arm.name(), arm.dof(), arm.shape_count());
+    println!(
+        "{}: {} degrees of freedom, {} collision shapes",
+        arm.name(),
+        arm.dof(),
+        arm.shape_count()
+    );
 
     // forward kinematics: the world pose of every link
     let q = vec![0.3; arm.dof()];

@@ -33,7 +33,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let reaching = [1.0, 0.0];
     let timeline: String = (0..world.horizon())
-        .map(|t| if world.is_free(&reaching, t).unwrap() { '.' } else { 'X' })
+        .map(|t| {
+            if world.is_free(&reaching, t).unwrap() {
+                '.'
+            } else {
+                'X'
+            }
+        })
         .collect();
     println!("q = {reaching:?} over time: |{timeline}|");
 
@@ -47,6 +53,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     );
     let c = world.counts();
-    println!("{} collision checks, {} edge checks", c.collision_checks, c.edge_checks);
+    println!(
+        "{} collision checks, {} edge checks",
+        c.collision_checks, c.edge_checks
+    );
     Ok(())
 }
