@@ -117,6 +117,12 @@ fn within_limits(arm: &Arm) -> impl Strategy<Value = Vec<f64>> + use<> {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig {
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
     #[test]
     fn fk_keeps_link_lengths(q in within_limits(&iiwa()), p in within_limits(&planar())) {
         for (arm, q) in [(iiwa(), q), (planar(), p)] {

@@ -72,25 +72,62 @@ fn limits(world: &World) -> Vec<std::ops::RangeInclusive<f64>> {
         .collect()
 }
 
+/// Deterministic property tests: a fixed seed, no failure files.
+fn config(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
+/// Whether `q` is near contact: within 2 mm of an obstacle, or within 5e-3 rad of a
+/// configuration where the fast answer flips. Only there may the two answers legitimately
+/// differ: parry's GJK intersection tests err by up to ≈ 1 mm near contact (see
+/// `regression_parry_capsule_box_intersection_tolerance`), our closed forms do not.
+fn near_boundary(w: &World, q: &[f64], t: usize) -> bool {
+    if w.clearance(q, t).unwrap() < 2e-3 {
+        return true;
+    }
+    let here = w.is_free(q, t).unwrap();
+    (0..q.len()).any(|i| {
+        [-5e-3, 5e-3].iter().any(|d| {
+            let mut p = q.to_vec();
+            p[i] += d;
+            w.is_free(&p, t).unwrap() != here
+        })
+    })
+}
+
+fn assert_matches_parry(w: &World, q: &[f64], t: usize) -> Result<(), TestCaseError> {
+    let fast = w.is_free(q, t).unwrap();
+    let reference = w.is_free_reference(q, t).unwrap();
+    prop_assert!(
+        fast == reference || near_boundary(w, q, t),
+        "fast {} parry {}",
+        fast,
+        reference
+    );
+    Ok(())
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(400))]
+    #![proptest_config(config(std::env::var("STRESS").map_or(400, |_| 20000)))]
 
     #[test]
     fn fast_path_matches_parry_planar(q in limits(&planar_world()), t in 0usize..45) {
-        let w = planar_world();
-        prop_assert_eq!(w.is_free(&q, t).unwrap(), w.is_free_reference(&q, t).unwrap());
+        assert_matches_parry(&planar_world(), &q, t)?;
     }
 
     #[test]
     fn fast_path_matches_parry_kuka(q in limits(&kuka_world(IIWA)), t in 0usize..45) {
-        let w = kuka_world(IIWA);
-        prop_assert_eq!(w.is_free(&q, t).unwrap(), w.is_free_reference(&q, t).unwrap());
+        assert_matches_parry(&kuka_world(IIWA), &q, t)?;
     }
 
     #[test]
     fn fast_path_matches_parry_meshes(q in limits(&kuka_world(IIWA)), t in 0usize..45) {
-        let w = kuka_world(IIWA_MESH);
-        prop_assert_eq!(w.is_free(&q, t).unwrap(), w.is_free_reference(&q, t).unwrap());
+        assert_matches_parry(&kuka_world(IIWA_MESH), &q, t)?;
     }
 
     /// With capsules and boxes every distance is exact: in collision ⇔ clearance zero.
@@ -279,4 +316,24 @@ fn invalid_worlds_are_typed_errors() {
         .cuboid(Cuboid::axis_aligned([0.0; 3], [0.1, -0.1, 0.1]))
         .build();
     assert!(matches!(bad_box, Err(RobotError::Spec { .. })));
+}
+
+/// The property tests above are only as good as their mix of outcomes: make sure random
+/// configurations both collide and don't, in every test world.
+#[test]
+fn random_queries_cover_both_outcomes() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+    for w in [planar_world(), kuka_world(IIWA), kuka_world(IIWA_MESH)] {
+        let dofs = w.ego().chain().dofs().to_vec();
+        let mut colliding = 0;
+        for _ in 0..400 {
+            let q: Vec<f64> = dofs
+                .iter()
+                .map(|d| rng.random_range(d.lower..=d.upper))
+                .collect();
+            colliding += usize::from(!w.is_free(&q, rng.random_range(0..40)).unwrap());
+        }
+        assert!((8..392).contains(&colliding), "{colliding} of 400 collide");
+    }
 }

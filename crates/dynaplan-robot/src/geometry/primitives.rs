@@ -426,8 +426,33 @@ mod tests {
         assert!((round_round_distance(&x, &y) - 0.442628).abs() < 2e-6);
     }
 
+    #[test]
+    fn regression_parry_capsule_box_intersection_tolerance() {
+        // An iiwa wrist capsule 0.83 mm from a cuboid (brute force in f64 over 20 000 points of
+        // the core segment: 0.000826 m). parry's GJK intersection test reports contact here; the
+        // closed form must not.
+        let capsule = Round {
+            a: v(-0.397_926_85, -0.232_310_8, 0.930_284_7),
+            b: v(-0.415_837_63, -0.155_506_55, 0.948_759_3),
+            r: 0.06,
+        };
+        let cuboid = Obb {
+            center: v(-0.2, -0.3, 1.1),
+            rot: M3::identity(),
+            half: v(0.2, 0.1, 0.1),
+        };
+        let d = round_box_distance(&capsule, &cuboid);
+        assert!((d - 0.000_826).abs() < 2e-5, "{d}");
+        assert!(!round_box_intersect(&capsule, &cuboid));
+    }
+
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(1000))]
+        #![proptest_config(ProptestConfig {
+            cases: 1000,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        })]
 
         #[test]
         fn round_round_matches_parry(x in arb_round(), y in arb_round()) {
