@@ -16,7 +16,7 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 pub use counters::{CheckCounters, CheckCounts};
-pub use motion::{MotionCheck, distance, interpolate_into};
+pub use motion::{MotionCheck, distance, interpolate_into, steps_for_distance};
 
 use crate::arm::Arm;
 use crate::chain::validate_configuration;

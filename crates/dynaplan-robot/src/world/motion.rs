@@ -33,8 +33,7 @@ impl MotionCheck {
 impl World {
     /// Steps needed to cover configuration-space distance `distance` at the world's speed.
     pub fn steps_for_distance(&self, distance: f64) -> usize {
-        let x = distance / self.speed();
-        (x - STEP_SLACK * x.max(1.0)).ceil().max(0.0) as usize
+        steps_for_distance(distance, self.speed())
     }
 
     /// `Δ` for a motion from `from` to `to` (both validated).
@@ -88,6 +87,13 @@ impl World {
         self.counters().add_collision_checks(checked);
         Ok(MotionCheck { steps, collision })
     }
+}
+
+/// Steps needed to cover configuration-space distance `distance` at `speed` per step:
+/// `ceil(distance / speed)`, with a relative slack of 1e-9 against rounding.
+pub fn steps_for_distance(distance: f64, speed: f64) -> usize {
+    let x = distance / speed;
+    (x - STEP_SLACK * x.max(1.0)).ceil().max(0.0) as usize
 }
 
 /// Writes interpolated pose `k` of a `steps`-step motion from `from` to `to` into `out`
