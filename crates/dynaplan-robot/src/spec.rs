@@ -73,6 +73,14 @@ impl ArmSpec {
         }
     }
 
+    /// Rewrites every path (the URDF and the package directories) with `f`.
+    pub fn map_paths(&mut self, f: &dyn Fn(&Path) -> PathBuf) {
+        self.urdf = f(&self.urdf);
+        for p in self.packages.values_mut() {
+            *p = f(p);
+        }
+    }
+
     /// Makes relative paths relative to `dir`.
     pub fn rebase(&mut self, dir: &Path) {
         if self.urdf.is_relative() {
@@ -211,6 +219,14 @@ impl WorldSpec {
         self.ego.rebase(dir);
         for o in &mut self.obstacles {
             o.arm.rebase(dir);
+        }
+    }
+
+    /// Rewrites every arm's paths with `f` (see [`ArmSpec::map_paths`]).
+    pub fn map_paths(&mut self, f: &dyn Fn(&Path) -> PathBuf) {
+        self.ego.map_paths(f);
+        for o in &mut self.obstacles {
+            o.arm.map_paths(f);
         }
     }
 

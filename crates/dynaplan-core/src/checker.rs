@@ -1,0 +1,72 @@
+//! The collision-checking interface planners see: state validity over time, motion validation,
+//! counters, and the obstacle observations a learned planner reads.
+
+use std::sync::Arc;
+
+use dynaplan_robot::{CheckCounts, MotionCheck, RobotError, World};
+
+/// State validity and motion validation over discrete time, counted.
+///
+/// A planner reaches the world only through this trait, so every collision check it makes is
+/// counted (see [`World`]'s counting rules). Implementations must be thread-safe.
+pub trait CollisionChecker: Send + Sync {
+    /// The ego's degrees of freedom.
+    fn dof(&self) -> usize;
+    /// Horizon `T`: obstacles move during steps `0..T` and hold still afterwards.
+    fn horizon(&self) -> usize;
+    /// Ego speed (configuration-space distance per step).
+    fn speed(&self) -> f64;
+    /// Checks that `q` is a configuration of the ego (dimension, finite, inside the limits).
+    /// Not a collision check.
+    fn validate(&self, q: &[f64]) -> Result<(), RobotError>;
+    /// Is the ego at `q` free at step `t`? One collision check.
+    fn is_free(&self, q: &[f64], t: usize) -> Result<bool, RobotError>;
+    /// Checks the motion `from → to` starting at `t0`: one edge check plus its poses.
+    fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck, RobotError>;
+    /// Checks waiting at `q` from `from_t` to `to_t` (both included).
+    fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck, RobotError>;
+    /// Checks counted so far.
+    fn counts(&self) -> CheckCounts;
+    /// The same checker with fresh counters.
+    fn fork(&self) -> Arc<dyn CollisionChecker>;
+    /// Size of one obstacle token.
+    fn token_size(&self) -> usize;
+    /// The obstacle token at step `t` (not a collision check).
+    fn obstacle_tokens(&self, t: usize) -> &[f32];
+}
+
+impl CollisionChecker for World {
+    fn dof(&self) -> usize {
+        World::dof(self)
+    }
+    fn horizon(&self) -> usize {
+        World::horizon(self)
+    }
+    fn speed(&self) -> f64 {
+        World::speed(self)
+    }
+    fn validate(&self, q: &[f64]) -> Result<(), RobotError> {
+        World::validate(self, q)
+    }
+    fn is_free(&self, q: &[f64], t: usize) -> Result<bool, RobotError> {
+        World::is_free(self, q, t)
+    }
+    fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck, RobotError> {
+        World::check_motion(self, from, to, t0)
+    }
+    fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck, RobotError> {
+        World::check_wait(self, q, from_t, to_t)
+    }
+    fn counts(&self) -> CheckCounts {
+        World::counts(self)
+    }
+    fn fork(&self) -> Arc<dyn CollisionChecker> {
+        Arc::new(World::fork(self))
+    }
+    fn token_size(&self) -> usize {
+        World::token_size(self)
+    }
+    fn obstacle_tokens(&self, t: usize) -> &[f32] {
+        World::obstacle_tokens(self, t)
+    }
+}

@@ -1,0 +1,105 @@
+//! Plans, their statistics, and the ways planning fails.
+
+use serde::{Deserialize, Serialize};
+
+/// The ego at a roadmap vertex at a time step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Waypoint {
+    /// The roadmap vertex.
+    pub vertex: u32,
+    /// The step at which the ego is at `vertex` (arrives, or has waited until).
+    pub time: usize,
+}
+
+/// A path through the roadmap in time.
+///
+/// Consecutive waypoints either share a vertex (the ego waits there from the first time to the
+/// second) or are joined by a roadmap edge whose duration is the difference of their times.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Plan {
+    /// The waypoints, the first at the start vertex and start time, the last at the goal.
+    pub waypoints: Vec<Waypoint>,
+}
+
+impl Plan {
+    /// A plan from its waypoints.
+    pub fn new(waypoints: Vec<Waypoint>) -> Plan {
+        Plan { waypoints }
+    }
+
+    /// The step at which the plan reaches its last waypoint (`None` for an empty plan).
+    pub fn arrival_time(&self) -> Option<usize> {
+        self.waypoints.last().map(|w| w.time)
+    }
+
+    /// Steps from the first waypoint to the last (0 for an empty plan).
+    pub fn duration(&self) -> usize {
+        match (self.waypoints.first(), self.waypoints.last()) {
+            (Some(a), Some(b)) => b.time.saturating_sub(a.time),
+            _ => 0,
+        }
+    }
+
+    /// The vertices visited in order, a wait counted once.
+    pub fn vertices(&self) -> Vec<u32> {
+        let mut out: Vec<u32> = Vec::with_capacity(self.waypoints.len());
+        for w in &self.waypoints {
+            if out.last() != Some(&w.vertex) {
+                out.push(w.vertex);
+            }
+        }
+        out
+    }
+
+    /// Merges consecutive waits at one vertex into one, keeping every move.
+    pub fn compact(mut self) -> Plan {
+        let mut out: Vec<Waypoint> = Vec::with_capacity(self.waypoints.len());
+        for w in self.waypoints.drain(..) {
+            let n = out.len();
+            if n >= 2 && out[n - 1].vertex == w.vertex && out[n - 2].vertex == w.vertex {
+                out[n - 1] = w;
+            } else {
+                out.push(w);
+            }
+        }
+        Plan { waypoints: out }
+    }
+}
+
+/// What planning one problem cost.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct PlanStats {
+    /// Configuration-time collision checks.
+    pub collision_checks: u64,
+    /// Motion validations (edges and waits tried).
+    pub edge_checks: u64,
+    /// Search states expanded (popped and expanded, or steps taken by a greedy planner).
+    pub expanded_states: u64,
+    /// Wall-clock time in milliseconds.
+    pub wall_ms: f64,
+}
+
+/// Why a planner returned no plan.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error, Serialize, Deserialize)]
+pub enum PlanFailure {
+    /// The search space was exhausted without reaching the goal.
+    #[error("no collision-free path to the goal exists on the roadmap")]
+    NoPath,
+    /// A greedy planner had no admissible edge left.
+    #[error("dead end at vertex {vertex}, step {time}")]
+    DeadEnd {
+        /// Where the planner got stuck.
+        vertex: u32,
+        /// When.
+        time: usize,
+    },
+    /// The planner's step or expansion budget ran out.
+    #[error("gave up after {0} steps")]
+    Budget(u64),
+    /// The start itself collides at the start time.
+    #[error("the start vertex collides at the start time")]
+    StartInCollision,
+    /// The problem could not be planned at all (such as a configuration the world rejects).
+    #[error("invalid problem: {0}")]
+    Invalid(String),
+}

@@ -1,0 +1,166 @@
+//! A planning problem: a roadmap in a world, a start vertex at a start time, a goal vertex.
+
+use std::sync::Arc;
+
+use crate::checker::CollisionChecker;
+use crate::roadmap::Roadmap;
+
+/// Why a problem cannot be formed.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ProblemError {
+    /// The roadmap's configurations do not have the ego's dimension.
+    #[error("roadmap vertices have {roadmap} values but the ego has {ego} degrees of freedom")]
+    Dimension {
+        /// Roadmap dimension.
+        roadmap: usize,
+        /// Ego degrees of freedom.
+        ego: usize,
+    },
+    /// The start or goal names a vertex the roadmap does not have.
+    #[error("{what} vertex {vertex} is not in the roadmap ({len} vertices)")]
+    Vertex {
+        /// "start" or "goal".
+        what: &'static str,
+        /// The vertex asked for.
+        vertex: u32,
+        /// Number of vertices.
+        len: usize,
+    },
+    /// A roadmap vertex the world rejects (outside the joint limits, say).
+    #[error("roadmap vertex {vertex}: {message}")]
+    BadVertex {
+        /// The vertex.
+        vertex: u32,
+        /// The world's reason.
+        message: String,
+    },
+}
+
+/// A problem: plan from `start` at `start_time` to `goal` on `roadmap`, checking against
+/// `checker`.
+#[derive(Clone)]
+pub struct Problem {
+    roadmap: Arc<Roadmap>,
+    checker: Arc<dyn CollisionChecker>,
+    start: u32,
+    goal: u32,
+    start_time: usize,
+}
+
+impl std::fmt::Debug for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Problem")
+            .field("vertices", &self.roadmap.len())
+            .field("start", &self.start)
+            .field("goal", &self.goal)
+            .field("start_time", &self.start_time)
+            .finish()
+    }
+}
+
+impl Problem {
+    /// A problem, after checking that the roadmap fits the world and names both vertices.
+    pub fn new(
+        roadmap: Arc<Roadmap>,
+        checker: Arc<dyn CollisionChecker>,
+        start: u32,
+        goal: u32,
+        start_time: usize,
+    ) -> Result<Problem, ProblemError> {
+        if roadmap.dof() != checker.dof() {
+            return Err(ProblemError::Dimension {
+                roadmap: roadmap.dof(),
+                ego: checker.dof(),
+            });
+        }
+        for (what, vertex) in [("start", start), ("goal", goal)] {
+            if vertex as usize >= roadmap.len() {
+                return Err(ProblemError::Vertex {
+                    what,
+                    vertex,
+                    len: roadmap.len(),
+                });
+            }
+        }
+        Ok(Problem {
+            roadmap,
+            checker,
+            start,
+            goal,
+            start_time,
+        })
+    }
+
+    /// Checks every roadmap vertex against the world's limits (one validation each, no
+    /// collision check); planners may then assume the vertices are valid.
+    pub fn validate_vertices(&self) -> Result<(), ProblemError> {
+        for v in 0..self.roadmap.len() as u32 {
+            self.checker
+                .validate(self.roadmap.vertex(v))
+                .map_err(|e| ProblemError::BadVertex {
+                    vertex: v,
+                    message: e.to_string(),
+                })?;
+        }
+        Ok(())
+    }
+
+    /// The roadmap.
+    pub fn roadmap(&self) -> &Roadmap {
+        &self.roadmap
+    }
+
+    /// The shared roadmap.
+    pub fn roadmap_arc(&self) -> &Arc<Roadmap> {
+        &self.roadmap
+    }
+
+    /// The collision checker (counted).
+    pub fn checker(&self) -> &dyn CollisionChecker {
+        &*self.checker
+    }
+
+    /// The shared collision checker.
+    pub fn checker_arc(&self) -> &Arc<dyn CollisionChecker> {
+        &self.checker
+    }
+
+    /// The start vertex.
+    pub fn start(&self) -> u32 {
+        self.start
+    }
+
+    /// The goal vertex.
+    pub fn goal(&self) -> u32 {
+        self.goal
+    }
+
+    /// The step at which the ego is at the start vertex.
+    pub fn start_time(&self) -> usize {
+        self.start_time
+    }
+
+    /// The horizon `T` of the world.
+    pub fn horizon(&self) -> usize {
+        self.checker.horizon()
+    }
+
+    /// The same problem with fresh collision counters (sharing roadmap and world).
+    pub fn fork(&self) -> Problem {
+        Problem {
+            checker: self.checker.fork(),
+            ..self.clone()
+        }
+    }
+
+    /// The same problem from another start vertex and time (such as the middle of a rollout).
+    pub fn with_start(&self, start: u32, start_time: usize) -> Result<Problem, ProblemError> {
+        Problem::new(
+            self.roadmap.clone(),
+            self.checker.clone(),
+            start,
+            self.goal,
+            start_time,
+        )
+    }
+}

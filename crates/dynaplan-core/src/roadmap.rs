@@ -1,0 +1,260 @@
+//! A roadmap: configurations and the edges between them, each with its duration in steps.
+//!
+//! Edges are stored as compressed adjacency lists. A self-loop (an edge from a vertex to itself,
+//! length 0) stands for waiting one step.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use dynaplan_robot::world::{distance, steps_for_distance};
+
+/// An edge out of a vertex.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Edge {
+    /// The target vertex.
+    pub to: u32,
+    /// Duration in steps, `ceil(length / speed)`, at least 1 (a self-loop waits one step).
+    pub steps: u32,
+    /// Euclidean length in configuration space.
+    pub length: f64,
+}
+
+/// What a shortest-path computation on the roadmap minimises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EdgeMetric {
+    /// Edge durations in steps.
+    Steps,
+    /// Euclidean edge lengths.
+    Length,
+}
+
+/// Why a roadmap cannot be built.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum RoadmapError {
+    /// The vertex array is not a whole number of configurations.
+    #[error("{values} vertex values are not a multiple of the dimension {dof}")]
+    Shape {
+        /// Number of values given.
+        values: usize,
+        /// The dimension.
+        dof: usize,
+    },
+    /// A vertex holds NaN or an infinity.
+    #[error("vertex {0} holds a value that is not finite")]
+    NonFinite(usize),
+    /// An edge names a vertex that does not exist.
+    #[error("edge {from} → {to} names a vertex that does not exist ({vertices} vertices)")]
+    BadEdge {
+        /// Source vertex.
+        from: usize,
+        /// Target vertex.
+        to: usize,
+        /// Number of vertices.
+        vertices: usize,
+    },
+    /// The speed is not a positive number.
+    #[error("speed {0} must be a positive number")]
+    Speed(f64),
+    /// More vertices than a `u32` can index.
+    #[error("too many vertices ({0})")]
+    TooLarge(usize),
+}
+
+/// A graph over ego configurations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Roadmap {
+    dof: usize,
+    vertices: Vec<f64>,
+    offsets: Vec<usize>,
+    edges: Vec<Edge>,
+}
+
+impl Roadmap {
+    /// Builds a roadmap from `dof`-dimensional vertices (flattened) and adjacency lists.
+    /// Edge durations are `max(1, ceil(length / speed))`. Duplicate edges in a list are merged; lists
+    /// are sorted by target.
+    pub fn new(
+        dof: usize,
+        vertices: Vec<f64>,
+        adjacency: &[Vec<u32>],
+        speed: f64,
+    ) -> Result<Roadmap, RoadmapError> {
+        if dof == 0 || vertices.len() % dof != 0 {
+            return Err(RoadmapError::Shape {
+                values: vertices.len(),
+                dof,
+            });
+        }
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(RoadmapError::Speed(speed));
+        }
+        let n = vertices.len() / dof;
+        if u32::try_from(n).is_err() {
+            return Err(RoadmapError::TooLarge(n));
+        }
+        if let Some(i) = (0..n).find(|&i| {
+            vertices[i * dof..(i + 1) * dof]
+                .iter()
+                .any(|v| !v.is_finite())
+        }) {
+            return Err(RoadmapError::NonFinite(i));
+        }
+        let mut offsets = Vec::with_capacity(n + 1);
+        let mut edges = Vec::new();
+        offsets.push(0);
+        for v in 0..n {
+            let mut list: Vec<u32> = adjacency.get(v).cloned().unwrap_or_default();
+            list.sort_unstable();
+            list.dedup();
+            for &to in &list {
+                if to as usize >= n {
+                    return Err(RoadmapError::BadEdge {
+                        from: v,
+                        to: to as usize,
+                        vertices: n,
+                    });
+                }
+                let length = distance(
+                    &vertices[v * dof..(v + 1) * dof],
+                    &vertices[to as usize * dof..(to as usize + 1) * dof],
+                );
+                edges.push(Edge {
+                    to,
+                    // at least one step: a self-loop is a one-step wait, and two distinct
+                    // vertices at the same configuration still take a step to traverse
+                    steps: steps_for_distance(length, speed).max(1) as u32,
+                    length,
+                });
+            }
+            offsets.push(edges.len());
+        }
+        Ok(Roadmap {
+            dof,
+            vertices,
+            offsets,
+            edges,
+        })
+    }
+
+    /// Number of vertices.
+    pub fn len(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// Whether there is no vertex.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Dimension of the configurations.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// Configuration of vertex `v`.
+    #[inline]
+    pub fn vertex(&self, v: u32) -> &[f64] {
+        let v = v as usize;
+        &self.vertices[v * self.dof..(v + 1) * self.dof]
+    }
+
+    /// All vertices, flattened.
+    pub fn vertices(&self) -> &[f64] {
+        &self.vertices
+    }
+
+    /// The edges out of `v`, sorted by target (self-loop included if present).
+    #[inline]
+    pub fn neighbors(&self, v: u32) -> &[Edge] {
+        let v = v as usize;
+        &self.edges[self.offsets[v]..self.offsets[v + 1]]
+    }
+
+    /// The edge `from → to`, if any.
+    pub fn edge(&self, from: u32, to: u32) -> Option<&Edge> {
+        let list = self.neighbors(from);
+        list.binary_search_by_key(&to, |e| e.to)
+            .ok()
+            .map(|i| &list[i])
+    }
+
+    /// Total number of directed edges (self-loops included).
+    pub fn edge_count(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// Largest number of edges out of one vertex.
+    pub fn max_degree(&self) -> usize {
+        (0..self.len())
+            .map(|v| self.neighbors(v as u32).len())
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// Adjacency lists (targets only), e.g. for serialisation.
+    pub fn adjacency(&self) -> Vec<Vec<u32>> {
+        (0..self.len())
+            .map(|v| self.neighbors(v as u32).iter().map(|e| e.to).collect())
+            .collect()
+    }
+
+    /// Shortest-path distance from every vertex to `goal` under `metric`, ignoring obstacles and
+    /// time (Dijkstra on the reversed graph; `f64::INFINITY` where the goal is unreachable).
+    pub fn distances_to(&self, goal: u32, metric: EdgeMetric) -> Vec<f64> {
+        let n = self.len();
+        // reverse adjacency
+        let mut rev: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
+        for v in 0..n {
+            for e in self.neighbors(v as u32) {
+                if e.to as usize != v {
+                    let w = match metric {
+                        EdgeMetric::Steps => e.steps as f64,
+                        EdgeMetric::Length => e.length,
+                    };
+                    rev[e.to as usize].push((v as u32, w));
+                }
+            }
+        }
+        let mut dist = vec![f64::INFINITY; n];
+        if goal as usize >= n {
+            return dist;
+        }
+        dist[goal as usize] = 0.0;
+        let mut heap = BinaryHeap::new();
+        heap.push(MinItem(0.0, goal));
+        while let Some(MinItem(d, v)) = heap.pop() {
+            if d > dist[v as usize] {
+                continue;
+            }
+            for &(u, w) in &rev[v as usize] {
+                let nd = d + w;
+                if nd < dist[u as usize] {
+                    dist[u as usize] = nd;
+                    heap.push(MinItem(nd, u));
+                }
+            }
+        }
+        dist
+    }
+}
+
+/// Heap item ordered by smallest distance first, then smallest vertex.
+#[derive(PartialEq)]
+struct MinItem(f64, u32);
+
+impl Eq for MinItem {}
+
+impl PartialOrd for MinItem {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for MinItem {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .0
+            .total_cmp(&self.0)
+            .then_with(|| other.1.cmp(&self.1))
+    }
+}

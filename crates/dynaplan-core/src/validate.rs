@@ -1,0 +1,139 @@
+//! The plan validator: re-simulates a plan pose by pose, independently of the planner.
+
+use dynaplan_robot::world::interpolate_into;
+
+use crate::plan::{Plan, Waypoint};
+use crate::problem::Problem;
+
+/// What is wrong with a plan.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PlanViolation {
+    /// The plan has no waypoint.
+    #[error("the plan is empty")]
+    Empty,
+    /// The first waypoint is not the start vertex at the start time.
+    #[error("the plan starts at vertex {} step {}, not at the problem's start", .0.vertex, .0.time)]
+    WrongStart(Waypoint),
+    /// The last waypoint is not the goal vertex.
+    #[error("the plan ends at vertex {0}, not at the goal")]
+    WrongGoal(u32),
+    /// A waypoint names a vertex the roadmap does not have.
+    #[error("waypoint {index} names vertex {vertex}, which is not in the roadmap")]
+    UnknownVertex {
+        /// Waypoint index.
+        index: usize,
+        /// The vertex.
+        vertex: u32,
+    },
+    /// Two consecutive waypoints at different vertices with no edge between them.
+    #[error("no roadmap edge {from} → {to} (waypoint {index})")]
+    MissingEdge {
+        /// Index of the second waypoint.
+        index: usize,
+        /// Source vertex.
+        from: u32,
+        /// Target vertex.
+        to: u32,
+    },
+    /// Time does not advance by the edge's duration (or a wait goes backwards).
+    #[error("waypoint {index}: {from} → {to} takes {expected} steps, the plan gives {given}")]
+    WrongDuration {
+        /// Index of the second waypoint.
+        index: usize,
+        /// Source vertex.
+        from: u32,
+        /// Target vertex.
+        to: u32,
+        /// The edge's duration (at least 1 for a wait).
+        expected: usize,
+        /// The time difference in the plan.
+        given: i64,
+    },
+    /// A pose of the plan collides.
+    #[error("collision at step {time} on the way to waypoint {index}")]
+    Collision {
+        /// Index of the waypoint being approached (0: the start pose).
+        index: usize,
+        /// The step at which the ego collides.
+        time: usize,
+    },
+    /// The world rejected a configuration.
+    #[error("the world rejected a configuration: {0}")]
+    Checker(String),
+}
+
+/// Re-simulates `plan` on `problem`: every edge exists with the stated duration, waits go
+/// forward in time, and every interpolated pose is free at its time. The checks are made on a
+/// fork of the problem's checker, so they are not added to any planner's counts.
+pub fn validate_plan(problem: &Problem, plan: &Plan) -> Result<(), PlanViolation> {
+    let roadmap = problem.roadmap();
+    let checker = problem.checker().fork();
+    let ws = &plan.waypoints;
+    let first = *ws.first().ok_or(PlanViolation::Empty)?;
+    if first.vertex != problem.start() || first.time != problem.start_time() {
+        return Err(PlanViolation::WrongStart(first));
+    }
+    for (index, w) in ws.iter().enumerate() {
+        if w.vertex as usize >= roadmap.len() {
+            return Err(PlanViolation::UnknownVertex {
+                index,
+                vertex: w.vertex,
+            });
+        }
+    }
+    let last = ws[ws.len() - 1];
+    if last.vertex != problem.goal() {
+        return Err(PlanViolation::WrongGoal(last.vertex));
+    }
+    let free = |q: &[f64], time: usize, index: usize| -> Result<(), PlanViolation> {
+        match checker.is_free(q, time) {
+            Ok(true) => Ok(()),
+            Ok(false) => Err(PlanViolation::Collision { index, time }),
+            Err(e) => Err(PlanViolation::Checker(e.to_string())),
+        }
+    };
+    free(roadmap.vertex(first.vertex), first.time, 0)?;
+    let mut q = vec![0.0; roadmap.dof()];
+    for index in 1..ws.len() {
+        let (a, b) = (ws[index - 1], ws[index]);
+        let given = b.time as i64 - a.time as i64;
+        if a.vertex == b.vertex {
+            if given < 1 {
+                return Err(PlanViolation::WrongDuration {
+                    index,
+                    from: a.vertex,
+                    to: b.vertex,
+                    expected: 1,
+                    given,
+                });
+            }
+            for t in a.time + 1..=b.time {
+                free(roadmap.vertex(a.vertex), t, index)?;
+            }
+            continue;
+        }
+        let edge = roadmap
+            .edge(a.vertex, b.vertex)
+            .ok_or(PlanViolation::MissingEdge {
+                index,
+                from: a.vertex,
+                to: b.vertex,
+            })?;
+        let steps = edge.steps as usize;
+        if given != steps as i64 {
+            return Err(PlanViolation::WrongDuration {
+                index,
+                from: a.vertex,
+                to: b.vertex,
+                expected: steps,
+                given,
+            });
+        }
+        let (qa, qb) = (roadmap.vertex(a.vertex), roadmap.vertex(b.vertex));
+        for k in 1..=steps {
+            interpolate_into(qa, qb, k, steps, &mut q);
+            free(&q, a.time + k, index)?;
+        }
+    }
+    Ok(())
+}

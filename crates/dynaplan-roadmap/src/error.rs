@@ -1,0 +1,75 @@
+//! Errors of roadmap building, problem generation and problem files.
+
+use std::path::PathBuf;
+
+use dynaplan_core::{ProblemError, RoadmapError};
+use dynaplan_robot::RobotError;
+
+/// Why a roadmap, a problem or a problem file could not be made or read.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The robot, the world or an environment preset.
+    #[error(transparent)]
+    Robot(#[from] RobotError),
+    /// The roadmap's vertices or edges.
+    #[error(transparent)]
+    Roadmap(#[from] RoadmapError),
+    /// The problem's start, goal or dimension.
+    #[error(transparent)]
+    Problem(#[from] ProblemError),
+    /// Reading or writing a file.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What failed.
+        source: std::io::Error,
+    },
+    /// A file that is not a problem set, or a problem that does not parse.
+    #[error("{}: {message}", path.display())]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// A problem set written by an unsupported version of the format.
+    #[error("{}: problem-set format version {found} is not supported (this build reads version {supported})", path.display())]
+    Version {
+        /// The file.
+        path: PathBuf,
+        /// Version in the file.
+        found: u32,
+        /// Version this build reads.
+        supported: u32,
+    },
+    /// A record whose checksum or contents are wrong.
+    #[error("{}: record {index} at byte {offset} is corrupt: {message}", path.display())]
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// Record number.
+        index: usize,
+        /// Byte offset of the record.
+        offset: u64,
+        /// What is wrong.
+        message: String,
+    },
+    /// A problem index past the end of a set.
+    #[error("problem {index} does not exist: the set holds {len} problems")]
+    Index {
+        /// Index asked for.
+        index: usize,
+        /// Problems in the set.
+        len: usize,
+    },
+    /// Generation gave up.
+    #[error("generation failed: {0}")]
+    Generation(String),
+    /// A problem's roadmap is given neither as edges nor as a connection rule.
+    #[error("the roadmap has neither `edges` nor a `connection` rule")]
+    NoEdges,
+}
+
+/// Result with this crate's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,259 @@
+//! Problem-set files: a versioned header, then one checksummed record per problem.
+//!
+//! Layout (all integers little-endian):
+//!
+//! ```text
+//! magic    "DYNAPLAN-PROBLEMS\n"            18 bytes
+//! version  u32                              FORMAT_VERSION
+//! header   u32 length, u32 CRC-32, JSON     SetHeader
+//! records  u32 length, u32 CRC-32, JSON     ProblemSpec, repeated to the end of the file
+//! ```
+//!
+//! Records are appended one at a time and flushed, so an interrupted generation leaves every
+//! finished problem readable; a record cut off at the end of the file is reported (and dropped
+//! when the set is resumed), a record whose checksum fails is an error.
+
+use std::fs::{File, OpenOptions};
+use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::generate::GeneratorConfig;
+use crate::spec::ProblemSpec;
+
+/// The bytes every problem-set file starts with.
+pub const MAGIC: &[u8; 18] = b"DYNAPLAN-PROBLEMS\n";
+/// The format version this build writes and reads.
+pub const FORMAT_VERSION: u32 = 1;
+/// Largest record accepted (guards against reading garbage lengths).
+const MAX_RECORD: u32 = 1 << 30;
+
+/// What a problem set is: how its problems were made.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SetHeader {
+    /// Environment name (or a label for imported problems).
+    pub env: String,
+    /// Seed of the set (problem `i` has seed `problem_seed(set_seed, i)`), if generated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub set_seed: Option<u64>,
+    /// Whether only problems Dijkstra-H fails (and SIPP solves) were kept.
+    #[serde(default)]
+    pub hard: bool,
+    /// Generator settings, if generated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generator: Option<GeneratorConfig>,
+    /// Program and version that wrote the file.
+    pub created_by: String,
+}
+
+/// A problem set read from a file.
+#[derive(Debug, Clone)]
+pub struct ProblemSet {
+    /// The header.
+    pub header: SetHeader,
+    /// The problems, in file order.
+    pub problems: Vec<ProblemSpec>,
+    /// Bytes of a record cut off at the end of the file (0 when the file is whole).
+    pub truncated_bytes: u64,
+    /// Byte offset just past the last whole record.
+    pub valid_len: u64,
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+    move |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn format(path: &Path, message: impl Into<String>) -> Error {
+    Error::Format {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// Reads one `length, crc, bytes` frame; `Ok(None)` at a clean end, `Err(Ok(n))` for a frame
+/// cut off after `n` bytes.
+fn read_frame(bytes: &[u8], at: usize) -> std::result::Result<Option<(&[u8], u32, usize)>, usize> {
+    let rest = &bytes[at..];
+    if rest.is_empty() {
+        return Ok(None);
+    }
+    if rest.len() < 8 {
+        return Err(rest.len());
+    }
+    let len = u32::from_le_bytes(rest[0..4].try_into().expect("4 bytes"));
+    let crc = u32::from_le_bytes(rest[4..8].try_into().expect("4 bytes"));
+    let end = 8usize.saturating_add(len as usize);
+    if len > MAX_RECORD || rest.len() < end {
+        return Err(rest.len());
+    }
+    Ok(Some((&rest[8..end], crc, at + end)))
+}
+
+impl ProblemSet {
+    /// Reads a problem-set file.
+    pub fn read(path: &Path) -> Result<ProblemSet> {
+        let mut bytes = Vec::new();
+        File::open(path)
+            .and_then(|mut f| f.read_to_end(&mut bytes))
+            .map_err(io(path))?;
+        if bytes.len() < MAGIC.len() + 4 || &bytes[..MAGIC.len()] != MAGIC {
+            return Err(format(
+                path,
+                "not a dynaplan problem-set file (bad magic bytes)",
+            ));
+        }
+        let version = u32::from_le_bytes(
+            bytes[MAGIC.len()..MAGIC.len() + 4]
+                .try_into()
+                .expect("4 bytes"),
+        );
+        if version != FORMAT_VERSION {
+            return Err(Error::Version {
+                path: path.to_path_buf(),
+                found: version,
+                supported: FORMAT_VERSION,
+            });
+        }
+        let at = MAGIC.len() + 4;
+        let (body, crc, mut at) = match read_frame(&bytes, at) {
+            Ok(Some(f)) => f,
+            _ => return Err(format(path, "the header is cut off")),
+        };
+        if crc32fast::hash(body) != crc {
+            return Err(format(path, "the header's checksum does not match"));
+        }
+        let header: SetHeader =
+            serde_json::from_slice(body).map_err(|e| format(path, format!("header: {e}")))?;
+        let mut problems = Vec::new();
+        let mut truncated_bytes = 0;
+        loop {
+            match read_frame(&bytes, at) {
+                Ok(None) => break,
+                Err(n) => {
+                    truncated_bytes = n as u64;
+                    break;
+                }
+                Ok(Some((body, crc, next))) => {
+                    let corrupt = |message: String| Error::Corrupt {
+                        path: path.to_path_buf(),
+                        index: problems.len(),
+                        offset: at as u64,
+                        message,
+                    };
+                    if crc32fast::hash(body) != crc {
+                        return Err(corrupt("checksum does not match".into()));
+                    }
+                    let spec: ProblemSpec =
+                        serde_json::from_slice(body).map_err(|e| corrupt(e.to_string()))?;
+                    problems.push(spec);
+                    at = next;
+                }
+            }
+        }
+        Ok(ProblemSet {
+            header,
+            problems,
+            truncated_bytes,
+            valid_len: at as u64,
+        })
+    }
+
+    /// Problem `index`, or an error naming the set's size.
+    pub fn get(&self, index: usize) -> Result<&ProblemSpec> {
+        self.problems.get(index).ok_or(Error::Index {
+            index,
+            len: self.problems.len(),
+        })
+    }
+
+    /// Number of problems.
+    pub fn len(&self) -> usize {
+        self.problems.len()
+    }
+
+    /// Whether the set holds no problem.
+    pub fn is_empty(&self) -> bool {
+        self.problems.is_empty()
+    }
+}
+
+/// Appends problems to a problem-set file, one flushed record at a time.
+#[derive(Debug)]
+pub struct ProblemSetWriter {
+    path: PathBuf,
+    out: BufWriter<File>,
+    written: usize,
+}
+
+fn frame(body: &[u8]) -> Vec<u8> {
+    let mut v = Vec::with_capacity(body.len() + 8);
+    v.extend_from_slice(&(body.len() as u32).to_le_bytes());
+    v.extend_from_slice(&crc32fast::hash(body).to_le_bytes());
+    v.extend_from_slice(body);
+    v
+}
+
+impl ProblemSetWriter {
+    /// Creates (or replaces) `path` with `header` and no problem.
+    pub fn create(path: &Path, header: &SetHeader) -> Result<ProblemSetWriter> {
+        let mut out = BufWriter::new(File::create(path).map_err(io(path))?);
+        let body = serde_json::to_vec(header).map_err(|e| format(path, e.to_string()))?;
+        out.write_all(MAGIC)
+            .and_then(|_| out.write_all(&FORMAT_VERSION.to_le_bytes()))
+            .and_then(|_| out.write_all(&frame(&body)))
+            .and_then(|_| out.flush())
+            .map_err(io(path))?;
+        Ok(ProblemSetWriter {
+            path: path.to_path_buf(),
+            out,
+            written: 0,
+        })
+    }
+
+    /// Opens an existing set to append to, dropping a record cut off at its end. Returns the
+    /// writer and the set as read.
+    pub fn resume(path: &Path) -> Result<(ProblemSetWriter, ProblemSet)> {
+        let set = ProblemSet::read(path)?;
+        let mut f = OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(io(path))?;
+        f.set_len(set.valid_len).map_err(io(path))?;
+        f.seek(SeekFrom::End(0)).map_err(io(path))?;
+        Ok((
+            ProblemSetWriter {
+                path: path.to_path_buf(),
+                out: BufWriter::new(f),
+                written: set.problems.len(),
+            },
+            set,
+        ))
+    }
+
+    /// Appends one problem and flushes it to the file.
+    pub fn write(&mut self, spec: &ProblemSpec) -> Result<()> {
+        let body = serde_json::to_vec(spec).map_err(|e| format(&self.path, e.to_string()))?;
+        self.out
+            .write_all(&frame(&body))
+            .and_then(|_| self.out.flush())
+            .map_err(io(&self.path))?;
+        self.written += 1;
+        Ok(())
+    }
+
+    /// Problems in the file so far.
+    pub fn len(&self) -> usize {
+        self.written
+    }
+
+    /// Whether the file holds no problem yet.
+    pub fn is_empty(&self) -> bool {
+        self.written == 0
+    }
+}

@@ -1,0 +1,162 @@
+//! Lazy SIPP: A* over (vertex, time) that checks nothing until a state is popped.
+//!
+//! Successors are generated optimistically: moving along an edge arrives `steps` later, as if
+//! the edge and its target were free, and waiting one step arrives one step later, as if the
+//! vertex stayed free. Only when a state is popped is the motion into it checked (the edge's
+//! poses, or the single pose of a wait); a state that fails is dropped, and the later
+//! departures that would replace it are already in the queue as successors of the waits before
+//! it. The safe intervals SIPP computes up front are thereby never computed at all: the queue
+//! discovers only the pieces of them the search needs.
+//!
+//! Optimality: a state's cost is its time, and an edge is either free (cost as assumed) or
+//! absent, so popping in `f = t + h` order and checking on pop is exact A* on the
+//! time-expanded graph, the graph SIPP searches in compressed form — the arrival time equals
+//! SIPP's. What this costs: the time-expanded graph has a state per (vertex, step) where SIPP
+//! has one per safe interval, so where the search must wait out an obstacle it pops more
+//! states than SIPP expands (each a motion check of its own), and in the worst case (a goal
+//! behind a long blockade) it can check more than SIPP does. From `T − 1` on the world is
+//! static, so arrivals at a vertex at or after `T − 1` are one state, and nobody waits there.
+
+use dynaplan_core::{Plan, PlanFailure, Planner, PlannerOutput, Problem, Waypoint};
+
+use crate::queue::{OpenList, step_heuristic};
+
+/// Lazy SIPP (lazy A* on the time-expanded roadmap).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LazySipp;
+
+struct Node {
+    vertex: u32,
+    time: usize,
+    parent: Option<usize>,
+}
+
+impl Planner for LazySipp {
+    fn name(&self) -> &str {
+        "lazy-sipp"
+    }
+
+    fn plan(&self, problem: &Problem) -> PlannerOutput {
+        match search(problem) {
+            Ok((result, expanded)) => PlannerOutput {
+                result,
+                expanded_states: expanded,
+            },
+            Err(e) => PlannerOutput {
+                result: Err(PlanFailure::Invalid(e.to_string())),
+                expanded_states: 0,
+            },
+        }
+    }
+}
+
+type SearchResult = Result<(Result<Plan, PlanFailure>, u64), dynaplan_core::RobotError>;
+
+fn search(problem: &Problem) -> SearchResult {
+    let roadmap = problem.roadmap();
+    let checker = problem.checker();
+    let last = problem.horizon().saturating_sub(1);
+    let t0 = problem.start_time();
+    let h = step_heuristic(roadmap, problem.goal());
+    let Some(h0) = h[problem.start() as usize] else {
+        return Ok((Err(PlanFailure::NoPath), 0));
+    };
+    // closed[(v, t)] for t < last, and closed_static[v] for t ≥ last
+    let slots = last.saturating_sub(t0).max(1);
+    let mut closed = vec![false; roadmap.len() * slots];
+    let mut closed_static = vec![false; roadmap.len()];
+    let mut is_closed = |v: u32, t: usize, set: bool| -> bool {
+        let cell = if t >= last {
+            &mut closed_static[v as usize]
+        } else {
+            &mut closed[v as usize * slots + (t - t0)]
+        };
+        let was = *cell;
+        if set {
+            *cell = true;
+        }
+        was
+    };
+    let mut nodes = vec![Node {
+        vertex: problem.start(),
+        time: t0,
+        parent: None,
+    }];
+    let mut open = OpenList::default();
+    open.push(t0 + h0, t0, 0);
+    let mut expanded = 0u64;
+    while let Some(id) = open.pop() {
+        let (v, t) = (nodes[id].vertex, nodes[id].time);
+        if is_closed(v, t, false) {
+            continue;
+        }
+        // the lazy check of the motion into this state
+        let free = match nodes[id].parent {
+            None => checker.is_free(roadmap.vertex(v), t)?,
+            Some(p) => {
+                let (pv, pt) = (nodes[p].vertex, nodes[p].time);
+                if pv == v {
+                    checker.check_wait(roadmap.vertex(v), t, t)?.is_free()
+                } else {
+                    checker
+                        .check_motion(roadmap.vertex(pv), roadmap.vertex(v), pt)?
+                        .is_free()
+                }
+            }
+        };
+        if !free {
+            if nodes[id].parent.is_none() {
+                return Ok((Err(PlanFailure::StartInCollision), expanded));
+            }
+            continue;
+        }
+        is_closed(v, t, true);
+        if v == problem.goal() {
+            return Ok((Ok(reconstruct(&nodes, id)), expanded));
+        }
+        expanded += 1;
+        for e in roadmap.neighbors(v) {
+            if e.to == v {
+                continue;
+            }
+            let Some(hu) = h[e.to as usize] else { continue };
+            let arrival = t + e.steps as usize;
+            if is_closed(e.to, arrival, false) {
+                continue;
+            }
+            nodes.push(Node {
+                vertex: e.to,
+                time: arrival,
+                parent: Some(id),
+            });
+            open.push(arrival + hu, arrival, nodes.len() - 1);
+        }
+        if t < last && !is_closed(v, t + 1, false) {
+            let hv = h[v as usize].unwrap_or(0);
+            nodes.push(Node {
+                vertex: v,
+                time: t + 1,
+                parent: Some(id),
+            });
+            open.push(t + 1 + hv, t + 1, nodes.len() - 1);
+        }
+    }
+    Ok((Err(PlanFailure::NoPath), expanded))
+}
+
+fn reconstruct(nodes: &[Node], mut id: usize) -> Plan {
+    let mut rev = Vec::new();
+    loop {
+        let n = &nodes[id];
+        rev.push(Waypoint {
+            vertex: n.vertex,
+            time: n.time,
+        });
+        match n.parent {
+            Some(p) => id = p,
+            None => break,
+        }
+    }
+    rev.reverse();
+    Plan::new(rev).compact()
+}
