@@ -25,6 +25,16 @@ enum Command {
     /// Check a scene file (a world and the configurations and motions to check in it).
     #[command(subcommand)]
     Scene(commands::scene::SceneCommand),
+    /// Draw a problem set for an environment preset.
+    Generate(commands::generate::GenerateArgs),
+    /// Plan one problem of a set.
+    Plan(commands::plan::PlanArgs),
+    /// Run planners over a problem set and report success, path time and checks.
+    Eval(commands::eval::EvalArgs),
+    /// Write one problem of a set as plain JSON.
+    Export(commands::interop::ExportArgs),
+    /// Build a problem set from problem JSON files.
+    Import(commands::interop::ImportArgs),
     /// The first thing to run: inspect a shipped robot and check a shipped scene.
     Demo(commands::demo::DemoArgs),
 }
@@ -36,6 +46,11 @@ fn main() {
         Command::Robot(c) => commands::robot::run(c),
         Command::Scene(c) => commands::scene::run(c),
         Command::Demo(a) => commands::demo::run(a),
+        Command::Generate(a) => commands::generate::run(a),
+        Command::Plan(a) => commands::plan::run(a),
+        Command::Eval(a) => commands::eval::run(a),
+        Command::Export(a) => commands::interop::export(a),
+        Command::Import(a) => commands::interop::import(a),
     };
     if let Err(e) = result {
         if e.downcast_ref::<std::io::Error>()

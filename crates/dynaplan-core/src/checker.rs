@@ -23,6 +23,14 @@ pub trait CollisionChecker: Send + Sync {
     fn is_free(&self, q: &[f64], t: usize) -> Result<bool, RobotError>;
     /// Checks the motion `from → to` starting at `t0`: one edge check plus its poses.
     fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck, RobotError>;
+    /// Checks only the interior poses `1..Δ` of the motion `from → to` starting at `t0`, for a
+    /// planner that already knows both end poses are free: one edge check plus its poses.
+    fn check_motion_interior(
+        &self,
+        from: &[f64],
+        to: &[f64],
+        t0: usize,
+    ) -> Result<MotionCheck, RobotError>;
     /// Checks waiting at `q` from `from_t` to `to_t` (both included).
     fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck, RobotError>;
     /// Checks counted so far.
@@ -53,6 +61,14 @@ impl CollisionChecker for World {
     }
     fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck, RobotError> {
         World::check_motion(self, from, to, t0)
+    }
+    fn check_motion_interior(
+        &self,
+        from: &[f64],
+        to: &[f64],
+        t0: usize,
+    ) -> Result<MotionCheck, RobotError> {
+        World::check_motion_interior(self, from, to, t0)
     }
     fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck, RobotError> {
         World::check_wait(self, q, from_t, to_t)

@@ -6,8 +6,10 @@
 //! no step goes straight back to the previous vertex; no vertex is visited twice. Candidates are
 //! tried best first, each checked as a motion starting at `t`; the first free one is taken.
 //! Without backtracking, a vertex with no free candidate is a dead end. With backtracking
-//! (top-k), only the `k` best candidates of a vertex are tried, and when all fail the rollout
-//! returns to the previous vertex and tries its next candidate.
+//! (top-k), a rollout that gets stuck returns to the previous vertex and continues with its next
+//! free candidate; each vertex is left along at most `k` of its candidates (collisions do not
+//! count), so the first descent is exactly the rollout without backtracking and backtracking
+//! only adds successes.
 
 use crate::plan::{Plan, PlanFailure, Waypoint};
 use crate::planner::PlannerOutput;
@@ -24,7 +26,7 @@ pub trait EdgeRanker {
 /// How a rollout searches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RolloutConfig {
-    /// `Some(k)`: try the `k` best candidates of each vertex and backtrack when they all fail.
+    /// `Some(k)`: backtrack when stuck, leaving each vertex along at most `k` free candidates.
     pub backtrack_top_k: Option<usize>,
     /// Most motion checks (candidate attempts) before giving up.
     pub max_attempts: u64,
@@ -45,6 +47,8 @@ struct Frame {
     prev: Option<u32>,
     candidates: Vec<Edge>,
     next: usize,
+    /// Candidates this frame has descended along.
+    taken: usize,
 }
 
 /// Rolls out from the problem's start, ranking edges with `ranker`.
@@ -91,10 +95,7 @@ pub fn rollout(
                 }
             })
             .collect();
-        let mut order = ranker.rank(problem, at, &allowed);
-        if let Some(k) = config.backtrack_top_k {
-            order.truncate(k);
-        }
+        let order = ranker.rank(problem, at, &allowed);
         let candidates = order
             .into_iter()
             .filter_map(|i| allowed.get(i).copied())
@@ -104,6 +105,7 @@ pub fn rollout(
             prev,
             candidates,
             next: 0,
+            taken: 0,
         });
     };
     push(&mut stack, start, None, false, &visited, ranker);
@@ -119,7 +121,8 @@ pub fn rollout(
                 expanded_states: expanded,
             };
         }
-        if frame.next >= frame.candidates.len() {
+        let spent = config.backtrack_top_k.is_some_and(|k| frame.taken >= k);
+        if frame.next >= frame.candidates.len() || spent {
             if config.backtrack_top_k.is_none() {
                 let at = frame.at;
                 return fail(
@@ -150,6 +153,7 @@ pub fn rollout(
             Ok(c) if c.is_free() => {
                 let waited = edge.to == at.vertex;
                 let prev = if waited { frame.prev } else { Some(at.vertex) };
+                frame.taken += 1;
                 let next = Waypoint {
                     vertex: edge.to,
                     time: at.time + edge.steps as usize,

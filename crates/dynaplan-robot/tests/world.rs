@@ -225,6 +225,23 @@ fn motion_duration_and_first_collision() {
     assert_eq!(m.steps, steps);
     assert_eq!(m.collision, first);
     assert!(m.collision.is_some(), "the scene's swing collides");
+    // the interior check skips both end poses: same first collision when it is inside, and
+    // Δ − 1 checks for a free motion
+    let inner = w.check_motion_interior(&a, &b, 0).unwrap();
+    let first_inner = (1..steps).find(|&k| {
+        let s = k as f64 / steps as f64;
+        let q = [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])];
+        !w.is_free(&q, k).unwrap()
+    });
+    assert_eq!(inner.collision, first_inner);
+    let (c, d) = ([0.1, 0.1], [0.3, 0.1]);
+    let before = w.counts();
+    let free = w.check_motion_interior(&c, &d, 30).unwrap();
+    let n = w.steps_for_distance(distance(&c, &d));
+    if free.is_free() {
+        assert_eq!(w.counts().since(&before).collision_checks, n as u64 - 1);
+    }
+    assert_eq!(w.counts().since(&before).edge_checks, 1);
     // a wait is checked at every step of its interval
     let before = w.counts();
     let wait = w.check_wait(&[0.0, 0.0], 5, 9).unwrap();

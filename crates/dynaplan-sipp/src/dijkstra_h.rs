@@ -12,7 +12,7 @@ use dynaplan_core::{
 /// Dijkstra-H, optionally with top-k backtracking.
 #[derive(Debug, Clone, Copy)]
 pub struct DijkstraH {
-    /// `Some(k)`: backtrack over the `k` best edges of each vertex (paper: 5).
+    /// `Some(k)`: backtrack when stuck, leaving each vertex along at most `k` edges (paper: 5).
     pub backtrack_top_k: Option<usize>,
     /// Most edge attempts before giving up.
     pub max_attempts: u64,

@@ -8,6 +8,11 @@
 //! it. The safe intervals SIPP computes up front are thereby never computed at all: the queue
 //! discovers only the pieces of them the search needs.
 //!
+//! The pose at each (vertex, step) is remembered once checked, and is checked before the edge
+//! into it, so an obstacle sitting on a vertex is found once for all the motions that end
+//! there; of an edge only the interior poses are then checked (its start pose was checked when
+//! its source state was popped).
+//!
 //! Optimality: a state's cost is its time, and an edge is either free (cost as assumed) or
 //! absent, so popping in `f = t + h` order and checking on pop is exact A* on the
 //! time-expanded graph, the graph SIPP searches in compressed form — the arrival time equals
@@ -77,6 +82,21 @@ fn search(problem: &Problem) -> SearchResult {
         }
         was
     };
+    // what is known of each (vertex, step): 0 unknown, 1 free, 2 in collision; steps from
+    // `last` on share one cell (the world is static there)
+    let cols = last.saturating_sub(t0) + 1;
+    let mut known = vec![0u8; roadmap.len() * cols];
+    let mut point_free = |v: u32, t: usize| -> Result<bool, dynaplan_core::RobotError> {
+        let cell = &mut known[v as usize * cols + (t.min(last) - t0.min(last))];
+        if *cell == 0 {
+            *cell = if checker.is_free(roadmap.vertex(v), t)? {
+                1
+            } else {
+                2
+            };
+        }
+        Ok(*cell == 1)
+    };
     let mut nodes = vec![Node {
         vertex: problem.start(),
         time: t0,
@@ -91,19 +111,19 @@ fn search(problem: &Problem) -> SearchResult {
             continue;
         }
         // the lazy check of the motion into this state
-        let free = match nodes[id].parent {
-            None => checker.is_free(roadmap.vertex(v), t)?,
-            Some(p) => {
-                let (pv, pt) = (nodes[p].vertex, nodes[p].time);
-                if pv == v {
-                    checker.check_wait(roadmap.vertex(v), t, t)?.is_free()
-                } else {
-                    checker
-                        .check_motion(roadmap.vertex(pv), roadmap.vertex(v), pt)?
-                        .is_free()
+        // the end pose first (remembered, and shared by every motion into it), then the
+        // interior of the edge; the start pose was checked when the parent was popped
+        let free = point_free(v, t)?
+            && match nodes[id].parent {
+                None => true,
+                Some(p) => {
+                    let (pv, pt) = (nodes[p].vertex, nodes[p].time);
+                    pv == v
+                        || checker
+                            .check_motion_interior(roadmap.vertex(pv), roadmap.vertex(v), pt)?
+                            .is_free()
                 }
-            }
-        };
+            };
         if !free {
             if nodes[id].parent.is_none() {
                 return Ok((Err(PlanFailure::StartInCollision), expanded));

@@ -8,7 +8,8 @@
 //! (admissible and consistent, as every edge takes at least its own number of steps), and ends
 //! when the goal is popped, so the arrival time is optimal on the roadmap.
 //!
-//! Departures later than `max(g, T − 1)` are never tried: from `T − 1` on the world is static,
+//! Both end poses of a motion lie in safe intervals already, so only its interior poses are
+//! checked. Departures later than `max(g, T − 1)` are never tried: from `T − 1` on the world is static,
 //! so a later departure meets the same obstacles.
 
 use dynaplan_core::{Plan, PlanFailure, Planner, PlannerOutput, Problem, Waypoint};
@@ -125,7 +126,8 @@ fn search(problem: &Problem) -> SearchResult {
                     if arrival >= best[ukey] {
                         break;
                     }
-                    let m = checker.check_motion(qv, roadmap.vertex(e.to), dep)?;
+                    // both end poses lie in safe intervals: only the interior is unknown
+                    let m = checker.check_motion_interior(qv, roadmap.vertex(e.to), dep)?;
                     if m.is_free() {
                         best[ukey] = arrival;
                         nodes.push(Node {

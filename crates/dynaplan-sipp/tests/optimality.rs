@@ -29,31 +29,59 @@ fn check_env(env: &str, samples: usize, k: usize, cases: u32) {
             let instance = common::any_problem(&generator, seed);
             // also plan from a later start time (as DAgger queries SIPP mid-rollout)
             let problem = if start_time > 0 {
-                instance.problem.with_start(instance.problem.start(), start_time).unwrap()
+                instance
+                    .problem
+                    .with_start(instance.problem.start(), start_time)
+                    .unwrap()
             } else {
                 instance.problem.clone()
             };
             let brute = run_planner(&BruteForce, &problem);
             let sipp = run_planner(&Sipp, &problem);
             let lazy = run_planner(&LazySipp, &problem);
-            prop_assert_eq!(sipp.arrival_time(), brute.arrival_time(), "SIPP vs brute force, seed {}", seed);
+            prop_assert_eq!(
+                sipp.arrival_time(),
+                brute.arrival_time(),
+                "SIPP vs brute force, seed {}",
+                seed
+            );
             if let Ok(plan) = &sipp.result {
                 solved.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                if plan.waypoints.windows(2).any(|w| w[0].vertex == w[1].vertex) {
+                if plan
+                    .waypoints
+                    .windows(2)
+                    .any(|w| w[0].vertex == w[1].vertex)
+                {
                     waited.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 }
             }
-            prop_assert_eq!(lazy.arrival_time(), brute.arrival_time(), "lazy SIPP vs brute force, seed {}", seed);
+            prop_assert_eq!(
+                lazy.arrival_time(),
+                brute.arrival_time(),
+                "lazy SIPP vs brute force, seed {}",
+                seed
+            );
             for (name, out) in [("brute", &brute), ("sipp", &sipp), ("lazy", &lazy)] {
                 if let Ok(plan) = &out.result {
-                    prop_assert!(validate_plan(&problem, plan).is_ok(), "{} plan invalid: {:?}", name, validate_plan(&problem, plan));
+                    prop_assert!(
+                        validate_plan(&problem, plan).is_ok(),
+                        "{} plan invalid: {:?}",
+                        name,
+                        validate_plan(&problem, plan)
+                    );
                 }
             }
             for p in [DijkstraH::new(), DijkstraH::with_backtracking()] {
                 let out = run_planner(&p, &problem);
                 if let Ok(plan) = &out.result {
-                    prop_assert!(validate_plan(&problem, plan).is_ok(), "{} plan invalid", p.name());
-                    let best = sipp.arrival_time().expect("SIPP solves whatever a greedy planner solves");
+                    prop_assert!(
+                        validate_plan(&problem, plan).is_ok(),
+                        "{} plan invalid",
+                        p.name()
+                    );
+                    let best = sipp
+                        .arrival_time()
+                        .expect("SIPP solves whatever a greedy planner solves");
                     prop_assert!(plan.arrival_time().unwrap() >= best);
                 }
             }
@@ -63,7 +91,10 @@ fn check_env(env: &str, samples: usize, k: usize, cases: u32) {
     let (solved, waited) = (solved.into_inner(), waited.into_inner());
     eprintln!("{env}: {solved}/{cases} solvable, {waited} of them with a wait");
     // the test means something only if many problems are solvable and some need waiting
-    assert!(solved * 3 >= cases, "{env}: only {solved} of {cases} problems solvable");
+    assert!(
+        solved * 3 >= cases,
+        "{env}: only {solved} of {cases} problems solvable"
+    );
 }
 
 #[test]
@@ -89,8 +120,18 @@ fn same_problem_same_counts() {
     for p in [&Sipp as &dyn Planner, &LazySipp, &DijkstraH::new()] {
         let (x, y) = (run_planner(p, &a.problem), run_planner(p, &b.problem));
         assert_eq!(x.result, y.result, "{}", p.name());
-        assert_eq!(x.stats.collision_checks, y.stats.collision_checks, "{}", p.name());
+        assert_eq!(
+            x.stats.collision_checks,
+            y.stats.collision_checks,
+            "{}",
+            p.name()
+        );
         assert_eq!(x.stats.edge_checks, y.stats.edge_checks, "{}", p.name());
-        assert_eq!(x.stats.expanded_states, y.stats.expanded_states, "{}", p.name());
+        assert_eq!(
+            x.stats.expanded_states,
+            y.stats.expanded_states,
+            "{}",
+            p.name()
+        );
     }
 }

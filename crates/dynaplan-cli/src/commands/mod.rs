@@ -2,6 +2,11 @@
 
 pub mod demo;
 pub mod envs;
+pub mod eval;
+pub mod generate;
+pub mod interop;
+pub mod plan;
+pub mod progress;
 pub mod robot;
 pub mod scene;
 
@@ -36,4 +41,17 @@ pub fn parse_frozen(
         out.insert(name.to_string(), dynaplan_robot::pose::parse_scalar(value)?);
     }
     Ok(out)
+}
+
+/// The planner called `name`, or an error listing the known names.
+pub fn planner_named(
+    name: &str,
+) -> Result<Box<dyn dynaplan_core::Planner>, Box<dyn std::error::Error>> {
+    dynaplan_sipp::planner_by_name(name).ok_or_else(|| {
+        format!(
+            "unknown planner `{name}` (known: {})",
+            dynaplan_sipp::PLANNER_NAMES.join(", ")
+        )
+        .into()
+    })
 }

@@ -43,9 +43,33 @@ impl World {
         Ok(self.steps_for_distance(distance(from, to)))
     }
 
-    /// Checks the ego moving from `from` to `to` starting at step `t0`.
+    /// Checks the ego moving from `from` to `to` starting at step `t0`: every pose `0..=Δ`.
     pub fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck> {
         let steps = self.motion_steps(from, to)?;
+        Ok(self.check_poses(from, to, t0, steps, 0..=steps))
+    }
+
+    /// Checks only the interior poses `1..Δ` of the motion from `from` to `to` starting at
+    /// `t0`, for planners that already know both end poses are free at their times (a motion
+    /// of one step has no interior pose and costs only its edge check).
+    pub fn check_motion_interior(
+        &self,
+        from: &[f64],
+        to: &[f64],
+        t0: usize,
+    ) -> Result<MotionCheck> {
+        let steps = self.motion_steps(from, to)?;
+        Ok(self.check_poses(from, to, t0, steps, 1..=steps.saturating_sub(1)))
+    }
+
+    fn check_poses(
+        &self,
+        from: &[f64],
+        to: &[f64],
+        t0: usize,
+        steps: usize,
+        poses: std::ops::RangeInclusive<usize>,
+    ) -> MotionCheck {
         self.counters().add_edge_check();
         let n = self.dof();
         let mut stack = [0.0f64; STACK_DOF];
@@ -58,7 +82,7 @@ impl World {
         };
         let mut checked = 0u64;
         let mut collision = None;
-        for k in 0..=steps {
+        for k in poses {
             interpolate_into(from, to, k, steps, q);
             checked += 1;
             if self.collides_unchecked(q, t0 + k) {
@@ -67,7 +91,7 @@ impl World {
             }
         }
         self.counters().add_collision_checks(checked);
-        Ok(MotionCheck { steps, collision })
+        MotionCheck { steps, collision }
     }
 
     /// Checks the ego waiting at `q` from step `from_t` to step `to_t` (both included).

@@ -4,8 +4,8 @@
 
 use std::sync::{Arc, OnceLock};
 
-use dynaplan_robot::{ArmLibrary, Environment};
 use dynaplan_roadmap::{Connection, GeneratorConfig, Instance, ProblemGenerator, Verdict};
+use dynaplan_robot::{ArmLibrary, Environment};
 
 fn library() -> Arc<ArmLibrary> {
     static LIB: OnceLock<Arc<ArmLibrary>> = OnceLock::new();

@@ -1,0 +1,84 @@
+//! `dynaplan eval`: run planners over a problem set and report the paper's metrics.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use dynaplan_roadmap::ProblemSet;
+use dynaplan_robot::ArmLibrary;
+
+use super::{CmdResult, outln, planner_named, print_json, progress};
+
+/// Arguments of `dynaplan eval`.
+#[derive(Args)]
+pub struct EvalArgs {
+    /// Problem-set file.
+    #[arg(long)]
+    problems: PathBuf,
+    /// Comma-separated planners.
+    #[arg(
+        long,
+        default_value = "sipp,lazy-sipp,dijkstra-h,dijkstra-h-bt",
+        value_delimiter = ','
+    )]
+    planners: Vec<String>,
+    /// Random groups the success-rate deviation is computed over.
+    #[arg(long, default_value_t = 5)]
+    groups: usize,
+    /// Seed of the grouping.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Evaluate only the first N problems.
+    #[arg(long)]
+    limit: Option<usize>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Runs `dynaplan eval`.
+pub fn run(a: EvalArgs) -> CmdResult {
+    let planners = a
+        .planners
+        .iter()
+        .map(|n| planner_named(n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut set = ProblemSet::read(&a.problems)?;
+    if let Some(n) = a.limit {
+        set.problems.truncate(n);
+    }
+    if set.is_empty() {
+        return Err(format!("{} holds no problem", a.problems.display()).into());
+    }
+    let library = ArmLibrary::new();
+    let instances = dynaplan_eval::load_instances(&set, &library)?;
+    let problems: Vec<_> = instances.iter().map(|i| i.problem.clone()).collect();
+    let pb = progress::bar(problems.len(), "evaluating", a.quiet);
+    let runs = dynaplan_eval::run_all(&problems, &planners, &|n| pb.set_position(n as u64));
+    pb.finish_and_clear();
+    // the optimum: stored with the problem, else SIPP's if it was run
+    let sipp_index = a.planners.iter().position(|n| n == "sipp");
+    let optimal: Vec<Option<usize>> = (0..problems.len())
+        .map(|i| {
+            set.problems[i]
+                .sipp_arrival
+                .map(|t| t - set.problems[i].start_time)
+                .or_else(|| sipp_index.and_then(|p| runs[p][i].duration))
+        })
+        .collect();
+    let report = dynaplan_eval::summarise(
+        &set.header.env,
+        &a.planners,
+        &runs,
+        &optimal,
+        a.groups,
+        a.seed,
+    );
+    if a.json {
+        return print_json(&report);
+    }
+    outln!("{}", dynaplan_eval::table::render(&report).trim_end());
+    Ok(())
+}

@@ -1,0 +1,128 @@
+//! `dynaplan generate`: draw a problem set for an environment preset.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use clap::Args;
+use dynaplan_roadmap::{
+    Connection, GeneratorConfig, ProblemGenerator, ProblemSetWriter, SetHeader, TrajectoryShape,
+};
+use dynaplan_robot::{ArmLibrary, Environment};
+
+use super::{CmdResult, outln, progress};
+
+/// Arguments of `dynaplan generate`.
+#[derive(Args)]
+pub struct GenerateArgs {
+    /// Environment preset name (see `dynaplan envs`) or preset file.
+    #[arg(long)]
+    env: String,
+    /// Number of problems.
+    #[arg(long, default_value_t = 100)]
+    count: usize,
+    /// Seed of the set (problem i is drawn from a seed derived from it and i).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Keep only problems Dijkstra-H fails and SIPP solves (the paper's hard set).
+    #[arg(long)]
+    hard: bool,
+    /// Roadmap samples besides start and goal.
+    #[arg(long, default_value_t = 1000)]
+    vertices: usize,
+    /// Nearest neighbours per vertex.
+    #[arg(long, default_value_t = 50)]
+    k: usize,
+    /// Connect all pairs within this radius instead of k nearest neighbours.
+    #[arg(long)]
+    radius: Option<f64>,
+    /// Reject roadmap samples that touch a static cuboid.
+    #[arg(long)]
+    reject_static: bool,
+    /// Obstacle trajectories through this many random waypoints instead of straight lines.
+    #[arg(long)]
+    waypoints: Option<usize>,
+    /// Output problem-set file. An existing set with the same settings is resumed.
+    #[arg(long)]
+    out: PathBuf,
+    /// Replace an existing file instead of resuming it.
+    #[arg(long)]
+    force: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Runs `dynaplan generate`.
+pub fn run(a: GenerateArgs) -> CmdResult {
+    let library = Arc::new(ArmLibrary::new());
+    let env = Environment::load(&a.env, &library)?;
+    let config = GeneratorConfig {
+        samples: a.vertices,
+        connection: match a.radius {
+            Some(radius) => Connection::RDisc { radius },
+            None => Connection::Knn { k: a.k },
+        },
+        reject_static: a.reject_static,
+        trajectory: match a.waypoints {
+            Some(segments) => TrajectoryShape::Waypoints { segments },
+            None => TrajectoryShape::Straight,
+        },
+        ..GeneratorConfig::default()
+    };
+    let header = SetHeader {
+        env: env.name().to_string(),
+        set_seed: Some(a.seed),
+        hard: a.hard,
+        generator: Some(config.clone()),
+        created_by: format!("dynaplan {}", env!("CARGO_PKG_VERSION")),
+    };
+    let generator = ProblemGenerator::new(env, config, library)?;
+    let (mut writer, mut done) = if a.out.exists() && !a.force {
+        let (writer, set) = ProblemSetWriter::resume(&a.out)?;
+        let mut theirs = set.header.clone();
+        theirs.created_by.clone_from(&header.created_by);
+        if theirs != header {
+            return Err(format!(
+                "{} holds a set made with other settings; pass --force to replace it",
+                a.out.display()
+            )
+            .into());
+        }
+        let n = set.len();
+        (writer, n)
+    } else {
+        (ProblemSetWriter::create(&a.out, &header)?, 0)
+    };
+    if done > a.count {
+        return Err(format!(
+            "{} already holds {done} problems, more than --count {}",
+            a.out.display(),
+            a.count
+        )
+        .into());
+    }
+    let accept = dynaplan_eval::acceptance(a.hard);
+    let label = format!(
+        "generating {}{}",
+        header.env,
+        if a.hard { " (hard)" } else { "" }
+    );
+    let pb = progress::bar(a.count, &label, a.quiet);
+    pb.set_position(done as u64);
+    // chunks keep the file in index order and lose at most one chunk when interrupted
+    let chunk = 4 * rayon::current_num_threads().max(1);
+    while done < a.count {
+        let end = (done + chunk).min(a.count);
+        let base = done;
+        let specs = generator.generate(a.seed, done..end, &accept, &|n| {
+            pb.set_position((base + n) as u64)
+        })?;
+        for s in &specs {
+            writer.write(s)?;
+        }
+        done = end;
+    }
+    pb.finish_and_clear();
+    outln!("wrote {} problems to {}", writer.len(), a.out.display());
+    Ok(())
+}

@@ -1,0 +1,96 @@
+//! `dynaplan export` and `dynaplan import`: single problems as plain JSON, for other tools.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use dynaplan_roadmap::{ProblemSet, ProblemSetWriter, ProblemSpec, SetHeader};
+use dynaplan_robot::ArmLibrary;
+
+use super::{CmdResult, outln};
+
+/// Arguments of `dynaplan export`.
+#[derive(Args)]
+pub struct ExportArgs {
+    /// Problem-set file.
+    #[arg(long)]
+    problems: PathBuf,
+    /// Index of the problem.
+    #[arg(long, default_value_t = 0)]
+    index: usize,
+    /// Write JSON (the only format; the flag is for explicitness).
+    #[arg(long)]
+    json: bool,
+    /// Output file (default: stdout).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// Runs `dynaplan export`.
+pub fn export(a: ExportArgs) -> CmdResult {
+    let set = ProblemSet::read(&a.problems)?;
+    let spec = set.get(a.index)?.with_explicit_edges(&ArmLibrary::new())?;
+    let text = serde_json::to_string_pretty(&spec)?;
+    match a.out {
+        Some(path) => {
+            std::fs::write(&path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?
+        }
+        None => outln!("{text}"),
+    }
+    Ok(())
+}
+
+/// Arguments of `dynaplan import`.
+#[derive(Args)]
+pub struct ImportArgs {
+    /// Problem JSON files (as `dynaplan export` writes them).
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Output problem-set file.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// Runs `dynaplan import`.
+pub fn import(a: ImportArgs) -> CmdResult {
+    let library = ArmLibrary::new();
+    let mut specs = Vec::new();
+    for path in &a.files {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut spec: ProblemSpec =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        // relative paths (other than `@fixtures/…`) are relative to the JSON file
+        let dir = path
+            .parent()
+            .map(std::path::Path::to_path_buf)
+            .unwrap_or_default();
+        spec.world.map_paths(&|p| {
+            if p.is_absolute() || p.starts_with(dynaplan_robot::fixtures::FIXTURES_PREFIX) {
+                p.to_path_buf()
+            } else {
+                dir.join(p)
+            }
+        });
+        spec.instantiate(&library)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        spec.make_portable();
+        specs.push(spec);
+    }
+    let env = specs[0].env.clone();
+    let header = SetHeader {
+        env: if specs.iter().all(|s| s.env == env) {
+            env
+        } else {
+            "mixed".into()
+        },
+        set_seed: None,
+        hard: false,
+        generator: None,
+        created_by: format!("dynaplan {} import", env!("CARGO_PKG_VERSION")),
+    };
+    let mut writer = ProblemSetWriter::create(&a.out, &header)?;
+    for s in &specs {
+        writer.write(s)?;
+    }
+    outln!("wrote {} problems to {}", writer.len(), a.out.display());
+    Ok(())
+}

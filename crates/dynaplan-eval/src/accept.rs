@@ -1,0 +1,23 @@
+//! Which drawn problems a problem set keeps: those SIPP solves (the paper's random sets), or
+//! those SIPP solves and Dijkstra-H fails (the paper's hard sets).
+
+use dynaplan_core::{Planner, run_planner};
+use dynaplan_roadmap::{Instance, Verdict};
+use dynaplan_sipp::{DijkstraH, Sipp};
+
+/// The acceptance test of a problem set: keeps SIPP-solvable problems, and with `hard` only
+/// those Dijkstra-H fails. Records SIPP's arrival time.
+pub fn acceptance(hard: bool) -> impl Fn(&Instance) -> Verdict + Sync {
+    move |instance: &Instance| {
+        let sipp = run_planner(&Sipp, &instance.problem);
+        let Some(arrival) = sipp.arrival_time() else {
+            return Verdict::Reject;
+        };
+        if hard && DijkstraH::new().plan(&instance.problem).result.is_ok() {
+            return Verdict::Reject;
+        }
+        Verdict::Keep {
+            sipp_arrival: Some(arrival),
+        }
+    }
+}
