@@ -3,5 +3,14 @@
 //! ## Crates
 //!
 //! * [`robot`]: URDF arms, forward kinematics, collision shapes and the counted world over time.
+//! * [`core`]: the seams — roadmaps, problems, plans, the planner and checker traits, the
+//!   plan validator, greedy rollouts.
+//! * [`roadmap`]: sampling, k-NN graphs, problem generation, problem-set files.
+//! * [`sipp`]: safe intervals, SIPP, lazy SIPP, Dijkstra-H, brute force.
+//! * [`eval`]: planners over problem sets, the paper's metrics, tables.
 
+pub use dynaplan_core as core;
+pub use dynaplan_eval as eval;
+pub use dynaplan_roadmap as roadmap;
 pub use dynaplan_robot as robot;
+pub use dynaplan_sipp as sipp;

@@ -67,6 +67,9 @@ pub struct Roadmap {
     vertices: Vec<f64>,
     offsets: Vec<usize>,
     edges: Vec<Edge>,
+    /// Whether every edge `u → v` has its reverse `v → u` (then distances *to* a vertex are
+    /// distances *from* it, and no reversed graph is needed).
+    symmetric: bool,
 }
 
 impl Roadmap {
@@ -128,12 +131,20 @@ impl Roadmap {
             }
             offsets.push(edges.len());
         }
-        Ok(Roadmap {
+        let mut roadmap = Roadmap {
             dof,
             vertices,
             offsets,
             edges,
-        })
+            symmetric: false,
+        };
+        roadmap.symmetric = (0..n as u32).all(|v| {
+            roadmap
+                .neighbors(v)
+                .iter()
+                .all(|e| roadmap.edge(e.to, v).is_some())
+        });
+        Ok(roadmap)
     }
 
     /// Number of vertices.
@@ -178,6 +189,11 @@ impl Roadmap {
             .map(|i| &list[i])
     }
 
+    /// Whether every edge has its reverse.
+    pub fn is_symmetric(&self) -> bool {
+        self.symmetric
+    }
+
     /// Total number of directed edges (self-loops included).
     pub fn edge_count(&self) -> usize {
         self.edges.len()
@@ -202,19 +218,22 @@ impl Roadmap {
     /// time (Dijkstra on the reversed graph; `f64::INFINITY` where the goal is unreachable).
     pub fn distances_to(&self, goal: u32, metric: EdgeMetric) -> Vec<f64> {
         let n = self.len();
-        // reverse adjacency
-        let mut rev: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
-        for v in 0..n {
-            for e in self.neighbors(v as u32) {
-                if e.to as usize != v {
-                    let w = match metric {
-                        EdgeMetric::Steps => e.steps as f64,
-                        EdgeMetric::Length => e.length,
-                    };
-                    rev[e.to as usize].push((v as u32, w));
+        let weight = |e: &Edge| match metric {
+            EdgeMetric::Steps => e.steps as f64,
+            EdgeMetric::Length => e.length,
+        };
+        // the reversed graph, unless the roadmap is its own reverse
+        let rev: Option<Vec<Vec<(u32, f64)>>> = (!self.symmetric).then(|| {
+            let mut rev = vec![Vec::new(); n];
+            for v in 0..n {
+                for e in self.neighbors(v as u32) {
+                    if e.to as usize != v {
+                        rev[e.to as usize].push((v as u32, weight(e)));
+                    }
                 }
             }
-        }
+            rev
+        });
         let mut dist = vec![f64::INFINITY; n];
         if goal as usize >= n {
             return dist;
@@ -226,12 +245,20 @@ impl Roadmap {
             if d > dist[v as usize] {
                 continue;
             }
-            for &(u, w) in &rev[v as usize] {
+            let mut relax = |u: u32, w: f64| {
                 let nd = d + w;
                 if nd < dist[u as usize] {
                     dist[u as usize] = nd;
                     heap.push(MinItem(nd, u));
                 }
+            };
+            match &rev {
+                Some(rev) => rev[v as usize].iter().for_each(|&(u, w)| relax(u, w)),
+                None => self
+                    .neighbors(v)
+                    .iter()
+                    .filter(|e| e.to != v)
+                    .for_each(|e| relax(e.to, weight(e))),
             }
         }
         dist

@@ -1,0 +1,94 @@
+//! Planner benchmarks on `2arms` and `kuka7` (1000 samples, k = 50, T = 40): one group
+//! measured in collision checks (exact, see `support/check_count.rs`), one in wall time. Each
+//! iteration plans the next of 16 SIPP-solvable problems.
+//!
+//! `cargo bench --bench planners` (add `-- checks` or `-- wall` for one group).
+
+#[path = "support/check_count.rs"]
+mod check_count;
+
+use std::cell::Cell;
+use std::sync::Arc;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use dynaplan::core::{Planner, Problem, run_planner};
+use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, problem_seed};
+use dynaplan::robot::{ArmLibrary, Environment};
+use dynaplan::sipp::{DijkstraH, LazySipp, Sipp};
+
+const PROBLEMS: usize = 16;
+const ENVS: &[&str] = &["2arms", "kuka7"];
+
+fn problems(env: &str) -> Vec<Problem> {
+    let library = Arc::new(ArmLibrary::new());
+    let env = Environment::load(env, &library).expect("shipped preset");
+    let generator =
+        ProblemGenerator::new(env, GeneratorConfig::default(), library).expect("generator");
+    let accept = dynaplan::eval::acceptance(false);
+    (0..PROBLEMS)
+        .map(|i| {
+            generator
+                .generate_one(problem_seed(2026, i), &accept)
+                .expect("problem")
+                .1
+                .problem
+        })
+        .collect()
+}
+
+fn planners() -> Vec<Box<dyn Planner>> {
+    vec![
+        Box::new(Sipp),
+        Box::new(LazySipp),
+        Box::new(DijkstraH::new()),
+    ]
+}
+
+fn cycle<'a>(problems: &'a [Problem], next: &Cell<usize>) -> &'a Problem {
+    let i = next.get();
+    next.set((i + 1) % problems.len());
+    &problems[i]
+}
+
+fn checks(c: &mut Criterion<check_count::CollisionChecks>) {
+    for env in ENVS {
+        let set = problems(env);
+        let mut group = c.benchmark_group(format!("checks/{env}"));
+        for p in planners() {
+            let next = Cell::new(0);
+            group.bench_function(p.name(), |b| {
+                b.iter(|| {
+                    let out = run_planner(p.as_ref(), cycle(&set, &next));
+                    check_count::record(out.stats.collision_checks);
+                })
+            });
+        }
+        group.finish();
+    }
+}
+
+fn wall(c: &mut Criterion) {
+    for env in ENVS {
+        let set = problems(env);
+        let mut group = c.benchmark_group(format!("wall/{env}"));
+        for p in planners() {
+            let next = Cell::new(0);
+            group.bench_function(p.name(), |b| {
+                b.iter(|| run_planner(p.as_ref(), cycle(&set, &next)))
+            });
+        }
+        group.finish();
+    }
+}
+
+criterion_group! {
+    name = by_checks;
+    config = Criterion::default().with_measurement(check_count::CollisionChecks).sample_size(16);
+    targets = checks
+}
+criterion_group! {
+    name = by_wall;
+    config = Criterion::default().sample_size(20);
+    targets = wall
+}
+criterion_main!(by_checks, by_wall);
