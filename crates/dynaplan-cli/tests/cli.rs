@@ -220,3 +220,291 @@ fn bad_input_is_one_line_and_nonzero() {
     std::fs::write(&scene, "[world]\nhorizon = 'x'\n").unwrap();
     fails_with_one_line(&["scene", "check", scene.to_str().unwrap()], "scene.toml");
 }
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("dynaplan-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn generate_small(out: &std::path::Path, extra: &[&str]) {
+    let mut args = vec![
+        "generate",
+        "--env",
+        "2arms",
+        "--count",
+        "4",
+        "--seed",
+        "7",
+        "--vertices",
+        "150",
+        "--k",
+        "15",
+        "--quiet",
+        "--out",
+    ];
+    args.push(out.to_str().unwrap());
+    args.extend_from_slice(extra);
+    let o = dynaplan(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn generate_plan_eval_export_import() {
+    let dir = scratch("pipeline");
+    let set = dir.join("set.dps");
+    generate_small(&set, &[]);
+    let s = set.to_str().unwrap();
+
+    // SIPP solves every problem of a set, at the arrival time stored with it
+    for i in 0..4 {
+        let v = json(&[
+            "plan",
+            "--problems",
+            s,
+            "--index",
+            &i.to_string(),
+            "--planner",
+            "sipp",
+            "--json",
+        ]);
+        assert_eq!(v["success"], true);
+        assert_eq!(v["valid"], true);
+        assert_eq!(v["arrival_time"], v["sipp_arrival"]);
+        assert!(v["stats"]["collision_checks"].as_u64().unwrap() > 0);
+        let lazy = json(&[
+            "plan",
+            "--problems",
+            s,
+            "--index",
+            &i.to_string(),
+            "--planner",
+            "lazy-sipp",
+            "--json",
+        ]);
+        assert_eq!(lazy["arrival_time"], v["arrival_time"]);
+    }
+
+    let e = json(&[
+        "eval",
+        "--problems",
+        s,
+        "--planners",
+        "sipp,lazy-sipp,dijkstra-h",
+        "--groups",
+        "2",
+        "--quiet",
+        "--json",
+    ]);
+    assert_eq!(e["env"], "2arms");
+    assert_eq!(e["problems"], 4);
+    let sipp = &e["planners"]["sipp"];
+    assert_eq!(sipp["success_rate"], 1.0);
+    assert_eq!(sipp["path_time_ratio"], 1.0);
+    assert_eq!(e["planners"]["lazy-sipp"]["path_time_ratio"], 1.0);
+    let dh = &e["planners"]["dijkstra-h"];
+    assert!(dh["success_rate"].as_f64().unwrap() <= 1.0);
+    for key in [
+        "success_rate_std",
+        "collision_checks",
+        "edge_checks",
+        "wall_ms",
+    ] {
+        assert!(sipp.get(key).is_some(), "{key}");
+    }
+    // the same set evaluates to the same counts
+    let again = json(&[
+        "eval",
+        "--problems",
+        s,
+        "--planners",
+        "sipp,lazy-sipp,dijkstra-h",
+        "--groups",
+        "2",
+        "--quiet",
+        "--json",
+    ]);
+    for p in ["sipp", "lazy-sipp", "dijkstra-h"] {
+        assert_eq!(
+            e["planners"][p]["collision_checks"],
+            again["planners"][p]["collision_checks"]
+        );
+    }
+    // the table names every planner
+    let table = dynaplan(&["eval", "--problems", s, "--quiet"]);
+    let text = String::from_utf8_lossy(&table.stdout);
+    for p in ["sipp", "lazy-sipp", "dijkstra-h", "dijkstra-h-bt"] {
+        assert!(text.contains(p), "{text}");
+    }
+
+    // export → import gives the same problem
+    let j = dir.join("p1.json");
+    let o = dynaplan(&[
+        "export",
+        "--problems",
+        s,
+        "--index",
+        "1",
+        "--json",
+        "--out",
+        j.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let exported: Value = serde_json::from_str(&std::fs::read_to_string(&j).unwrap()).unwrap();
+    assert!(exported["roadmap"]["edges"].is_array());
+    assert_eq!(exported["world"]["horizon"], 40);
+    let back = dir.join("back.dps");
+    let o = dynaplan(&[
+        "import",
+        j.to_str().unwrap(),
+        "--out",
+        back.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let a = json(&["plan", "--problems", s, "--index", "1", "--json"]);
+    let b = json(&[
+        "plan",
+        "--problems",
+        back.to_str().unwrap(),
+        "--index",
+        "0",
+        "--json",
+    ]);
+    assert_eq!(a["plan"], b["plan"]);
+    assert_eq!(
+        a["stats"]["collision_checks"],
+        b["stats"]["collision_checks"]
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn generation_resumes_and_hard_sets_defeat_dijkstra_h() {
+    let dir = scratch("resume");
+    let full = dir.join("full.dps");
+    generate_small(&full, &[]);
+    // a set cut in the middle of a record resumes to the same file
+    let cut = dir.join("cut.dps");
+    let bytes = std::fs::read(&full).unwrap();
+    std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).unwrap();
+    generate_small(&cut, &[]);
+    assert_eq!(std::fs::read(&cut).unwrap(), bytes);
+    // other settings are refused unless forced
+    let o = dynaplan(&[
+        "generate",
+        "--env",
+        "2arms",
+        "--count",
+        "4",
+        "--seed",
+        "8",
+        "--vertices",
+        "150",
+        "--k",
+        "15",
+        "--quiet",
+        "--out",
+        cut.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--force"));
+
+    let hard = dir.join("hard.dps");
+    let mut args = vec![
+        "generate",
+        "--env",
+        "2arms",
+        "--count",
+        "2",
+        "--seed",
+        "1",
+        "--hard",
+        "--quiet",
+        "--vertices",
+        "300",
+        "--k",
+        "20",
+        "--out",
+    ];
+    args.push(hard.to_str().unwrap());
+    let o = dynaplan(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let e = json(&[
+        "eval",
+        "--problems",
+        hard.to_str().unwrap(),
+        "--planners",
+        "sipp,dijkstra-h",
+        "--quiet",
+        "--json",
+    ]);
+    assert_eq!(e["planners"]["sipp"]["success_rate"], 1.0);
+    assert_eq!(e["planners"]["dijkstra-h"]["success_rate"], 0.0);
+    assert_eq!(e["planners"]["dijkstra-h"]["path_time_ratio"], Value::Null);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn planning_input_errors_are_one_line() {
+    let dir = scratch("errors");
+    let set = dir.join("set.dps");
+    generate_small(&set, &[]);
+    let s = set.to_str().unwrap();
+    fails_with_one_line(
+        &["plan", "--problems", s, "--index", "99"],
+        "does not exist",
+    );
+    fails_with_one_line(
+        &["plan", "--problems", s, "--planner", "rrt"],
+        "unknown planner",
+    );
+    fails_with_one_line(
+        &["eval", "--problems", s, "--planners", "sipp,astar"],
+        "unknown planner",
+    );
+    fails_with_one_line(
+        &[
+            "generate",
+            "--env",
+            "mars",
+            "--out",
+            dir.join("x.dps").to_str().unwrap(),
+        ],
+        "mars",
+    );
+    let missing = dir.join("missing.dps");
+    fails_with_one_line(
+        &["plan", "--problems", missing.to_str().unwrap()],
+        "missing.dps",
+    );
+    // a corrupt record
+    let mut bytes = std::fs::read(&set).unwrap();
+    let n = bytes.len();
+    bytes[n - 20] ^= 0x21;
+    let bad = dir.join("bad.dps");
+    std::fs::write(&bad, &bytes).unwrap();
+    fails_with_one_line(
+        &["eval", "--problems", bad.to_str().unwrap(), "--quiet"],
+        "corrupt",
+    );
+    // not a problem set
+    let json_file = dir.join("x.dps");
+    std::fs::write(&json_file, "{}").unwrap();
+    fails_with_one_line(
+        &["plan", "--problems", json_file.to_str().unwrap()],
+        "not a dynaplan problem-set file",
+    );
+    // an import of a malformed problem
+    let p = dir.join("p.json");
+    std::fs::write(&p, "{\"env\": \"x\"}").unwrap();
+    fails_with_one_line(
+        &[
+            "import",
+            p.to_str().unwrap(),
+            "--out",
+            dir.join("o.dps").to_str().unwrap(),
+        ],
+        "p.json",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,6 +1,7 @@
 //! Drawing planning problems for an environment preset, as the paper's reference does.
 //!
-//! One problem from one seed: obstacle bases; obstacle trajectories (straight joint-space lines
+//! Configurations are drawn inside the joint limits, narrowed to the preset's `sample_range`
+//! when it has one. One problem from one seed: obstacle bases; obstacle trajectories (straight joint-space lines
 //! of the preset's length sampled into `T` poses, or a polyline through random waypoints);
 //! a start free at `t = 0` and a goal the preset's distance away, free at `t = T − 1`; cuboids
 //! redrawn while they touch the start, the goal or an obstacle arm anywhere on its trajectory
@@ -118,11 +119,12 @@ impl ProblemGenerator {
         if let Connection::Knn { k: 0 } = config.connection {
             return Err(Error::Generation("k must be at least 1".into()));
         }
-        let ego_box = JointBox::of_chain(env.ego().chain());
+        let range = env.preset().sample_range;
+        let ego_box = JointBox::of_chain(env.ego().chain()).intersect(range);
         let obstacle_boxes = env
             .obstacle_arms()
             .iter()
-            .map(|a| JointBox::of_chain(a.chain()))
+            .map(|a| JointBox::of_chain(a.chain()).intersect(range))
             .collect();
         Ok(ProblemGenerator {
             env,

@@ -23,6 +23,24 @@ impl JointBox {
         JointBox::new(chain.lower_limits(), chain.upper_limits())
     }
 
+    /// These limits narrowed to `[lo, hi]` on every joint (a joint whose limits miss the range
+    /// keeps its own limits).
+    pub fn intersect(&self, range: Option<[f64; 2]>) -> JointBox {
+        let Some([lo, hi]) = range else {
+            return self.clone();
+        };
+        let (lower, upper) = self
+            .lower
+            .iter()
+            .zip(&self.upper)
+            .map(|(&l, &u)| {
+                let (a, b) = (l.max(lo), u.min(hi));
+                if a <= b { (a, b) } else { (l, u) }
+            })
+            .unzip();
+        JointBox { lower, upper }
+    }
+
     /// Number of joints.
     pub fn dof(&self) -> usize {
         self.lower.len()

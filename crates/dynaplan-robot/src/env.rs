@@ -135,6 +135,24 @@ pub struct EnvPreset {
     /// The static cuboids.
     #[serde(default)]
     pub cuboids: CuboidDistribution,
+    /// A joint range `[lo, hi]` that ego configurations (roadmap samples, start, goal) and
+    /// obstacle trajectories are drawn in, intersected with each joint's limits (the reference
+    /// draws the iiwa's joints in `[0, π]`). Default: the joint limits.
+    #[serde(
+        default,
+        deserialize_with = "de_opt_range",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub sample_range: Option<[f64; 2]>,
+}
+
+#[derive(Deserialize)]
+struct ScalarRange(#[serde(deserialize_with = "crate::pose::de_scalar_array")] [f64; 2]);
+
+fn de_opt_range<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Option<[f64; 2]>, D::Error> {
+    Ok(Option::<ScalarRange>::deserialize(d)?.map(|r| r.0))
 }
 
 impl EnvPreset {
@@ -162,6 +180,13 @@ impl EnvPreset {
         ] {
             if !(v.is_finite() && v >= 0.0) || (what == "speed" && v == 0.0) {
                 return err(format!("{what} {v} must be a positive number"));
+            }
+        }
+        if let Some([lo, hi]) = self.sample_range {
+            if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                return err(format!(
+                    "sample_range [{lo}, {hi}] must be finite and written [low, high]"
+                ));
             }
         }
         let c = &self.cuboids;

@@ -1,7 +1,13 @@
-//! `dynaplan demo`: inspect a shipped robot and check a shipped scene.
+//! `dynaplan demo`: inspect the shipped robots, check the shipped scenes, and plan one problem
+//! of each of two environments with every planner.
+
+use std::sync::Arc;
 
 use clap::Args;
+use dynaplan_core::{run_planner, validate_plan};
+use dynaplan_roadmap::{GeneratorConfig, ProblemGenerator, problem_seed};
 use dynaplan_robot::fixtures::fixture;
+use dynaplan_robot::{ArmLibrary, Environment};
 use dynaplan_robot::{UrdfOptions, load_arm};
 use nalgebra::Isometry3;
 
@@ -38,6 +44,48 @@ pub fn run(_args: DemoArgs) -> CmdResult {
         let path = fixture(scene);
         outln!("\nscene {}:", path.display());
         print_report(&check_scene(&path)?)?;
+    }
+    let library = Arc::new(ArmLibrary::new());
+    for env in ["2arms", "kuka7"] {
+        let generator = ProblemGenerator::new(
+            Environment::load(env, &library)?,
+            GeneratorConfig::default(),
+            library.clone(),
+        )?;
+        let accept = dynaplan_eval::acceptance(false);
+        let (spec, instance) = generator.generate_one(problem_seed(0, 0), &accept)?;
+        outln!(
+            "\nplanning in {env}: {} roadmap vertices, start and goal {:.3} rad apart (seed {})",
+            instance.problem.roadmap().len(),
+            dynaplan_robot::world::distance(
+                instance.problem.roadmap().vertex(spec.start),
+                instance.problem.roadmap().vertex(spec.goal)
+            ),
+            spec.seed
+        );
+        for name in dynaplan_sipp::PLANNER_NAMES
+            .iter()
+            .filter(|n| **n != "brute-force")
+        {
+            let planner = super::planner_named(name)?;
+            let out = run_planner(planner.as_ref(), &instance.problem);
+            let verdict = match &out.result {
+                Ok(plan) => match validate_plan(&instance.problem, plan) {
+                    Ok(()) => format!(
+                        "arrives at step {} (valid)",
+                        plan.arrival_time().unwrap_or(0)
+                    ),
+                    Err(v) => format!("INVALID PLAN: {v}"),
+                },
+                Err(f) => format!("fails: {f}"),
+            };
+            outln!(
+                "  {name:<14} {verdict:<28} {:>7} collision checks {:>6} edge checks {:>8.2} ms",
+                out.stats.collision_checks,
+                out.stats.edge_checks,
+                out.stats.wall_ms
+            );
+        }
     }
     Ok(())
 }

@@ -41,6 +41,10 @@ pub struct GenerateArgs {
     /// Obstacle trajectories through this many random waypoints instead of straight lines.
     #[arg(long)]
     waypoints: Option<usize>,
+    /// Draws per problem before giving up (default: 1000, or 100000 with --hard, where most
+    /// draws are easy for Dijkstra-H).
+    #[arg(long)]
+    max_attempts: Option<u32>,
     /// Output problem-set file. An existing set with the same settings is resumed.
     #[arg(long)]
     out: PathBuf,
@@ -67,6 +71,9 @@ pub fn run(a: GenerateArgs) -> CmdResult {
             Some(segments) => TrajectoryShape::Waypoints { segments },
             None => TrajectoryShape::Straight,
         },
+        max_attempts: a
+            .max_attempts
+            .unwrap_or(if a.hard { 100_000 } else { 1000 }),
         ..GeneratorConfig::default()
     };
     let header = SetHeader {
