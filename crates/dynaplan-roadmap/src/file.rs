@@ -45,6 +45,9 @@ pub struct SetHeader {
     /// Generator settings, if generated.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub generator: Option<GeneratorConfig>,
+    /// The environment preset the problems were drawn from (paths portable), if generated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub preset: Option<dynaplan_robot::EnvPreset>,
     /// Program and version that wrote the file.
     pub created_by: String,
 }

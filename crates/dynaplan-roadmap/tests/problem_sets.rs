@@ -33,6 +33,7 @@ fn header() -> SetHeader {
         set_seed: Some(3),
         hard: false,
         generator: Some(small()),
+        preset: None,
         created_by: "test".into(),
     }
 }

@@ -168,6 +168,14 @@ impl EnvPreset {
         Ok(p)
     }
 
+    /// Rewrites every arm's paths with `f` (see [`ArmSpec::map_paths`]).
+    pub fn map_paths(&mut self, f: &dyn Fn(&Path) -> PathBuf) {
+        self.ego.arm.map_paths(f);
+        for o in &mut self.obstacles {
+            o.arm.map_paths(f);
+        }
+    }
+
     fn validate(&self, ctx: &str) -> Result<()> {
         let err = |r: String| Err(RobotError::spec(ctx.to_string(), r));
         if self.horizon == 0 {

@@ -81,6 +81,11 @@ pub fn run(a: GenerateArgs) -> CmdResult {
         set_seed: Some(a.seed),
         hard: a.hard,
         generator: Some(config.clone()),
+        preset: Some({
+            let mut p = env.preset().clone();
+            p.map_paths(&|p| dynaplan_robot::fixtures::to_portable(p));
+            p
+        }),
         created_by: format!("dynaplan {}", env!("CARGO_PKG_VERSION")),
     };
     let generator = ProblemGenerator::new(env, config, library)?;

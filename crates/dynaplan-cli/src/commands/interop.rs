@@ -85,6 +85,7 @@ pub fn import(a: ImportArgs) -> CmdResult {
         set_seed: None,
         hard: false,
         generator: None,
+        preset: None,
         created_by: format!("dynaplan {} import", env!("CARGO_PKG_VERSION")),
     };
     let mut writer = ProblemSetWriter::create(&a.out, &header)?;
