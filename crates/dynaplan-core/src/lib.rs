@@ -9,7 +9,7 @@
 //! * [`Plan`]: vertices with arrival times, waits explicit; [`PlanStats`] its cost.
 //! * [`Planner`]: plans a problem, or fails with a typed [`PlanFailure`]; [`run_planner`] runs
 //!   one with fresh counters and a clock.
-//! * [`rollout`]: greedy stepping with the learned planner's rules and optional top-k
+//! * [`mod@rollout`]: greedy stepping with the learned planner's rules and optional top-k
 //!   backtracking, shared by Dijkstra-H and GNN-TE; an [`EdgeRanker`] orders the edges.
 //! * [`validate_plan`]: re-simulates a plan independently of the planner that made it.
 

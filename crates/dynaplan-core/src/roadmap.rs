@@ -82,7 +82,7 @@ impl Roadmap {
         adjacency: &[Vec<u32>],
         speed: f64,
     ) -> Result<Roadmap, RoadmapError> {
-        if dof == 0 || vertices.len() % dof != 0 {
+        if dof == 0 || !vertices.len().is_multiple_of(dof) {
             return Err(RoadmapError::Shape {
                 values: vertices.len(),
                 dof,

@@ -35,7 +35,7 @@ pub const MAX_TREE_DOF: usize = 12;
 /// Adjacency lists (sorted, no duplicates, self-loop included) for flattened `dof`-dimensional
 /// `vertices` under `connection`.
 pub fn connect(dof: usize, vertices: &[f64], connection: Connection) -> Vec<Vec<u32>> {
-    let n = if dof == 0 { 0 } else { vertices.len() / dof };
+    let n = vertices.len().checked_div(dof).unwrap_or(0);
     let adj: Vec<Vec<u32>> = match dof {
         1 => by_tree::<1>(vertices, connection),
         2 => by_tree::<2>(vertices, connection),

@@ -79,9 +79,12 @@ fn format(path: &Path, message: impl Into<String>) -> Error {
     }
 }
 
-/// Reads one `length, crc, bytes` frame; `Ok(None)` at a clean end, `Err(Ok(n))` for a frame
-/// cut off after `n` bytes.
-fn read_frame(bytes: &[u8], at: usize) -> std::result::Result<Option<(&[u8], u32, usize)>, usize> {
+/// A frame's body, its stored checksum, and the offset just past it.
+type Frame<'a> = (&'a [u8], u32, usize);
+
+/// Reads one `length, crc, bytes` frame; `Ok(None)` at a clean end, `Err(n)` for a frame cut
+/// off after `n` bytes.
+fn read_frame(bytes: &[u8], at: usize) -> std::result::Result<Option<Frame<'_>>, usize> {
     let rest = &bytes[at..];
     if rest.is_empty() {
         return Ok(None);

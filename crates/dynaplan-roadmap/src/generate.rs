@@ -211,14 +211,14 @@ impl ProblemGenerator {
         let mut rejected = 0usize;
         while drawn < self.config.samples {
             let q = self.ego_box.sample(&mut rng);
-            if let Some(w) = &static_world {
-                if !w.is_free(&q, 0)? {
-                    rejected += 1;
-                    if rejected > 100 * self.config.samples.max(1) {
-                        return Ok(None);
-                    }
-                    continue;
+            if let Some(w) = &static_world
+                && !w.is_free(&q, 0)?
+            {
+                rejected += 1;
+                if rejected > 100 * self.config.samples.max(1) {
+                    return Ok(None);
                 }
+                continue;
             }
             flat.extend_from_slice(&q);
             drawn += 1;

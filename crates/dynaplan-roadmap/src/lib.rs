@@ -3,11 +3,11 @@
 //! Where planning problems come from:
 //!
 //! * [`sampling`]: uniform configurations inside joint limits, and points a given distance away.
-//! * [`connect`]: k-nearest-neighbour (k-d tree) or r-disc edges, symmetric, with self-loops.
+//! * [`mod@connect`]: k-nearest-neighbour (k-d tree) or r-disc edges, symmetric, with self-loops.
 //! * [`generate`]: problems for an environment preset drawn from one seed each, as the paper's
 //!   reference draws them, in parallel.
 //! * [`spec`]: a problem as plain data ([`ProblemSpec`]) and its concrete [`Instance`].
-//! * [`file`]: versioned, checksummed, appendable problem-set files.
+//! * [`mod@file`]: versioned, checksummed, appendable problem-set files.
 //!
 //! The roadmap type itself lives in `dynaplan-core` so that planners need not depend on
 //! this crate.

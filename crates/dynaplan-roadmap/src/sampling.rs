@@ -113,7 +113,7 @@ mod tests {
 
     #[test]
     fn samples_stay_inside_and_distance_is_exact() {
-        let b = JointBox::new(vec![0.0, -1.0, 2.0], vec![3.14, 1.0, 2.5]);
+        let b = JointBox::new(vec![0.0, -1.0, 2.0], vec![3.0, 1.0, 2.5]);
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         for _ in 0..1000 {
             let q = b.sample(&mut rng);

@@ -190,12 +190,12 @@ impl EnvPreset {
                 return err(format!("{what} {v} must be a positive number"));
             }
         }
-        if let Some([lo, hi]) = self.sample_range {
-            if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-                return err(format!(
-                    "sample_range [{lo}, {hi}] must be finite and written [low, high]"
-                ));
-            }
+        if let Some([lo, hi]) = self.sample_range
+            && !(lo.is_finite() && hi.is_finite() && lo <= hi)
+        {
+            return err(format!(
+                "sample_range [{lo}, {hi}] must be finite and written [low, high]"
+            ));
         }
         let c = &self.cuboids;
         if c.count[0] > c.count[1]

@@ -1,7 +1,7 @@
 //! Dijkstra-H (paper, Algorithm 3): greedy descent of the static graph distance to the goal,
 //! each edge checked at the current time, the next best tried on a collision.
 //!
-//! It steps with the learned planner's rules (see [`dynaplan_core::rollout`]), so it terminates:
+//! It steps with the learned planner's rules (see [`mod@dynaplan_core::rollout`]), so it terminates:
 //! at most one wait in a row, no step straight back, no revisits. **Dijkstra-H w. BT** tries the
 //! five best edges of each vertex and backtracks when they all fail.
 

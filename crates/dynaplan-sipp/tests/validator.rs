@@ -9,10 +9,10 @@ fn solved() -> (Problem, Plan) {
     let generator = common::generator("2arms", 200, 20);
     for seed in 0.. {
         let instance = common::any_problem(&generator, seed);
-        if let Ok(plan) = run_planner(&Sipp, &instance.problem).result {
-            if plan.waypoints.len() >= 3 {
-                return (instance.problem, plan);
-            }
+        if let Ok(plan) = run_planner(&Sipp, &instance.problem).result
+            && plan.waypoints.len() >= 3
+        {
+            return (instance.problem, plan);
         }
     }
     unreachable!()
