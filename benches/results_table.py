@@ -38,17 +38,22 @@ def table(d, suffix, title):
         ("path time ratio", lambda s: pct(s["path_time_ratio"])),
         ("collision checks (mean, common successes)", lambda s: num(s["collision_checks"])),
         ("edge checks (mean, common successes)", lambda s: num(s["edge_checks"])),
+        ("collision checks (mean, the planner's own successes)", lambda s: num(s["collision_checks_own"])),
         ("collision checks (median, all problems)", lambda s: num(s["collision_checks_median"], 0)),
         ("wall ms (mean, common successes)", lambda s: num(s["wall_ms"], 2)),
+        ("wall ms (mean, the planner's own successes)", lambda s: num(s["wall_ms_own"], 2)),
         ("wall ms (median, all problems)", lambda s: num(s["wall_ms_median"], 2)),
     ]
     for label, f in rows:
+        cells = {(p, e): (f(reports[e]["planners"][p]) if p in reports[e]["planners"] else "–")
+                 for p in PLANNERS for e in envs}
+        if all(c == "–" for c in cells.values()):
+            continue  # e.g. rows over common successes on hard sets, where Dijkstra-H solves none
         print(f"**{label}**\n")
         print("| planner | " + " | ".join(envs) + " |")
         print("|---|" + "---|" * len(envs))
         for p in PLANNERS:
-            cells = [f(reports[e]["planners"][p]) if p in reports[e]["planners"] else "–" for e in envs]
-            print(f"| {p} | " + " | ".join(cells) + " |")
+            print(f"| {p} | " + " | ".join(cells[(p, e)] for e in envs) + " |")
         print()
 
 

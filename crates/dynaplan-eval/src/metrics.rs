@@ -41,6 +41,10 @@ pub struct PlannerSummary {
     pub collision_checks_median: Option<f64>,
     /// Mean collision checks over all problems (successes and failures).
     pub collision_checks_all: Option<f64>,
+    /// Mean collision checks over the problems this planner solved.
+    pub collision_checks_own: Option<f64>,
+    /// Mean wall time in milliseconds over the problems this planner solved.
+    pub wall_ms_own: Option<f64>,
     /// Plans returned that failed validation (should be 0).
     pub invalid_plans: usize,
 }
@@ -145,6 +149,12 @@ pub fn summarise(
                     r.iter().map(|x| x.stats.collision_checks as f64).collect(),
                 ),
                 collision_checks_all: mean(r.iter().map(|x| x.stats.collision_checks as f64)),
+                collision_checks_own: mean(
+                    r.iter()
+                        .filter(|x| x.success)
+                        .map(|x| x.stats.collision_checks as f64),
+                ),
+                wall_ms_own: mean(r.iter().filter(|x| x.success).map(|x| x.stats.wall_ms)),
                 invalid_plans: r.iter().filter(|x| x.invalid_plan).count(),
             },
         );
@@ -195,6 +205,8 @@ mod tests {
         assert!((b.path_time_ratio.unwrap() - 1.1).abs() < 1e-12);
         assert!((b.success_rate - 2.0 / 3.0).abs() < 1e-12);
         assert_eq!(b.success_rate_std, None); // one group
+        assert_eq!(b.collision_checks_own, Some(20.0)); // problems 0 and 2, b's own
+        assert_eq!(b.collision_checks_all, Some(15.0));
     }
 
     #[test]

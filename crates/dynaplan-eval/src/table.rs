@@ -18,6 +18,7 @@ pub fn render(report: &EvalReport) -> String {
         "± std",
         "time ratio",
         "coll. checks",
+        "(own succ.)",
         "edge checks",
         "expanded",
         "wall ms",
@@ -32,6 +33,7 @@ pub fn render(report: &EvalReport) -> String {
             pct(s.success_rate_std),
             pct(s.path_time_ratio),
             num(s.collision_checks, 1),
+            num(s.collision_checks_own, 1),
             num(s.edge_checks, 1),
             num(s.expanded_states, 1),
             num(s.wall_ms, 3),
@@ -42,7 +44,7 @@ pub fn render(report: &EvalReport) -> String {
         .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
         .collect();
     let mut out = format!(
-        "{}: {} problems, {} solved by every planner (checks, expansions and mean wall time are over those)\n",
+        "{}: {} problems, {} solved by every planner (checks, expansions and mean wall time are over those; \"own succ.\": over the planner's own successes)\n",
         report.env, report.problems, report.common_successes
     );
     for (i, r) in rows.iter().enumerate() {
