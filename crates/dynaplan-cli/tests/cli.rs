@@ -285,7 +285,7 @@ fn generate_plan_eval_export_import() {
         assert_eq!(lazy["arrival_time"], v["arrival_time"]);
     }
 
-    let e = json(&[
+    let eval_args = [
         "eval",
         "--problems",
         s,
@@ -295,7 +295,8 @@ fn generate_plan_eval_export_import() {
         "2",
         "--quiet",
         "--json",
-    ]);
+    ];
+    let e = json(&eval_args);
     assert_eq!(e["env"], "2arms");
     assert_eq!(e["problems"], 4);
     let sipp = &e["planners"]["sipp"];
@@ -313,17 +314,7 @@ fn generate_plan_eval_export_import() {
         assert!(sipp.get(key).is_some(), "{key}");
     }
     // the same set evaluates to the same counts
-    let again = json(&[
-        "eval",
-        "--problems",
-        s,
-        "--planners",
-        "sipp,lazy-sipp,dijkstra-h",
-        "--groups",
-        "2",
-        "--quiet",
-        "--json",
-    ]);
+    let again = json(&eval_args);
     for p in ["sipp", "lazy-sipp", "dijkstra-h"] {
         assert_eq!(
             e["planners"][p]["collision_checks"],

@@ -9,6 +9,8 @@ use std::collections::BTreeMap;
 
 use dynaplan_core::{Plan, PlanFailure, Planner, PlannerOutput, Problem, Waypoint};
 
+use crate::queue::{SearchResult, into_output};
+
 /// Brute-force time-expanded search (tests only: it checks every reachable state).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct BruteForce;
@@ -19,20 +21,9 @@ impl Planner for BruteForce {
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
-        match search(problem) {
-            Ok((result, expanded)) => PlannerOutput {
-                result,
-                expanded_states: expanded,
-            },
-            Err(e) => PlannerOutput {
-                result: Err(PlanFailure::Invalid(e.to_string())),
-                expanded_states: 0,
-            },
-        }
+        into_output(search(problem))
     }
 }
-
-type SearchResult = Result<(Result<Plan, PlanFailure>, u64), dynaplan_core::RobotError>;
 
 fn search(problem: &Problem) -> SearchResult {
     let roadmap = problem.roadmap();

@@ -24,7 +24,7 @@
 
 use dynaplan_core::{Plan, PlanFailure, Planner, PlannerOutput, Problem, Waypoint};
 
-use crate::queue::{OpenList, step_heuristic};
+use crate::queue::{OpenList, SearchResult, into_output, step_heuristic};
 
 /// Lazy SIPP (lazy A* on the time-expanded roadmap).
 #[derive(Debug, Clone, Copy, Default)]
@@ -42,20 +42,9 @@ impl Planner for LazySipp {
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
-        match search(problem) {
-            Ok((result, expanded)) => PlannerOutput {
-                result,
-                expanded_states: expanded,
-            },
-            Err(e) => PlannerOutput {
-                result: Err(PlanFailure::Invalid(e.to_string())),
-                expanded_states: 0,
-            },
-        }
+        into_output(search(problem))
     }
 }
-
-type SearchResult = Result<(Result<Plan, PlanFailure>, u64), dynaplan_core::RobotError>;
 
 fn search(problem: &Problem) -> SearchResult {
     let roadmap = problem.roadmap();

@@ -58,3 +58,24 @@ pub(crate) fn step_heuristic(roadmap: &dynaplan_core::Roadmap, goal: u32) -> Vec
         .map(|d| d.is_finite().then_some(d as usize))
         .collect()
 }
+
+/// What a search returns: a plan or a failure with the states it expanded, or an error of the
+/// world (a configuration it rejects).
+pub(crate) type SearchResult = Result<
+    (Result<dynaplan_core::Plan, dynaplan_core::PlanFailure>, u64),
+    dynaplan_core::RobotError,
+>;
+
+/// A search's result as a planner's output (a world error becomes `PlanFailure::Invalid`).
+pub(crate) fn into_output(result: SearchResult) -> dynaplan_core::PlannerOutput {
+    match result {
+        Ok((result, expanded_states)) => dynaplan_core::PlannerOutput {
+            result,
+            expanded_states,
+        },
+        Err(e) => dynaplan_core::PlannerOutput {
+            result: Err(dynaplan_core::PlanFailure::Invalid(e.to_string())),
+            expanded_states: 0,
+        },
+    }
+}

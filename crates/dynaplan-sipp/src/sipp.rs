@@ -14,7 +14,7 @@
 
 use dynaplan_core::{Plan, PlanFailure, Planner, PlannerOutput, Problem, Waypoint};
 
-use crate::queue::{OpenList, step_heuristic};
+use crate::queue::{OpenList, SearchResult, into_output, step_heuristic};
 use crate::safe_intervals::{FOREVER, SafeIntervals};
 
 /// SIPP with precomputed safe intervals.
@@ -36,20 +36,9 @@ impl Planner for Sipp {
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
-        match search(problem) {
-            Ok((plan, expanded)) => PlannerOutput {
-                result: plan,
-                expanded_states: expanded,
-            },
-            Err(e) => PlannerOutput {
-                result: Err(PlanFailure::Invalid(e.to_string())),
-                expanded_states: 0,
-            },
-        }
+        into_output(search(problem))
     }
 }
-
-type SearchResult = Result<(Result<Plan, PlanFailure>, u64), dynaplan_core::RobotError>;
 
 fn search(problem: &Problem) -> SearchResult {
     let roadmap = problem.roadmap();
