@@ -67,7 +67,7 @@ pub fn run(_args: DemoArgs) -> CmdResult {
             .iter()
             .filter(|n| **n != "brute-force")
         {
-            let planner = super::planner_named(name)?;
+            let planner = super::planner_named(name, env, &super::ModelArgs::default())?;
             let out = run_planner(planner.as_ref(), &instance.problem);
             let verdict = match &out.result {
                 Ok(plan) => match validate_plan(&instance.problem, plan) {

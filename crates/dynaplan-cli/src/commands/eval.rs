@@ -36,16 +36,18 @@ pub struct EvalArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    #[command(flatten)]
+    models: super::ModelArgs,
 }
 
 /// Runs `dynaplan eval`.
 pub fn run(a: EvalArgs) -> CmdResult {
+    let mut set = ProblemSet::read(&a.problems)?;
     let planners = a
         .planners
         .iter()
-        .map(|n| planner_named(n))
+        .map(|n| planner_named(n, &set.header.env, &a.models))
         .collect::<Result<Vec<_>, _>>()?;
-    let mut set = ProblemSet::read(&a.problems)?;
     if let Some(n) = a.limit {
         set.problems.truncate(n);
     }

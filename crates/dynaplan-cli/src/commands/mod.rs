@@ -43,15 +43,73 @@ pub fn parse_frozen(
     Ok(out)
 }
 
-/// The planner called `name`, or an error listing the known names.
+/// Where learned planners come from: a checkpoint, or the environment's shipped model.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ModelArgs {
+    /// GNN-TE checkpoint (`NAME.json` + `NAME.bpk`); default: the environment's shipped model
+    /// in fixtures/models/.
+    #[arg(long)]
+    pub model: Option<std::path::PathBuf>,
+    /// burn backend for learned planners: flex, ndarray, or auto (burn's default device, a GPU
+    /// when one is compiled in; `BURN_DEVICE` picks).
+    #[arg(long, default_value = "flex")]
+    pub backend: String,
+}
+
+impl Default for ModelArgs {
+    fn default() -> Self {
+        ModelArgs {
+            model: None,
+            backend: "flex".into(),
+        }
+    }
+}
+
+/// Names of every planner the command line knows.
+pub fn planner_names() -> Vec<&'static str> {
+    let mut names = dynaplan_sipp::PLANNER_NAMES.to_vec();
+    names.extend(["gnn-te", "gnn-te-bt"]);
+    names
+}
+
+/// The planner called `name` for problems of environment `env`, or an error listing the known
+/// names (or saying which model is missing).
 pub fn planner_named(
     name: &str,
+    env: &str,
+    models: &ModelArgs,
 ) -> Result<Box<dyn dynaplan_core::Planner>, Box<dyn std::error::Error>> {
-    dynaplan_sipp::planner_by_name(name).ok_or_else(|| {
-        format!(
+    if let Some(p) = dynaplan_sipp::planner_by_name(name) {
+        return Ok(p);
+    }
+    if name != "gnn-te" && name != "gnn-te-bt" {
+        return Err(format!(
             "unknown planner `{name}` (known: {})",
-            dynaplan_sipp::PLANNER_NAMES.join(", ")
+            planner_names().join(", ")
         )
-        .into()
-    })
+        .into());
+    }
+    let backend: dynaplan_gnn::ComputeBackend = models.backend.parse()?;
+    let device = backend.device();
+    let path = match &models.model {
+        Some(p) => p.clone(),
+        None => {
+            let p = dynaplan_robot::fixtures::fixture(&format!("models/{env}.json"));
+            if !p.is_file() {
+                return Err(format!(
+                    "no trained GNN-TE model is shipped for `{env}` (looked for {}); pass --model CHECKPOINT",
+                    p.display()
+                )
+                .into());
+            }
+            p
+        }
+    };
+    let (model, manifest) = dynaplan_gnn::load_checkpoint(&path, Some(env), &device)?;
+    let planner = dynaplan_gnn::GnnTePlanner::new(model, manifest.config, device);
+    Ok(Box::new(if name == "gnn-te-bt" {
+        planner.with_backtracking(5)
+    } else {
+        planner
+    }))
 }

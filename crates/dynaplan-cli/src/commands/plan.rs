@@ -19,12 +19,14 @@ pub struct PlanArgs {
     /// Index of the problem in the set.
     #[arg(long, default_value_t = 0)]
     index: usize,
-    /// Planner: sipp, lazy-sipp, dijkstra-h, dijkstra-h-bt, brute-force.
+    /// Planner: sipp, lazy-sipp, dijkstra-h, dijkstra-h-bt, brute-force, gnn-te, gnn-te-bt.
     #[arg(long, default_value = "sipp")]
     planner: String,
     /// Print JSON.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    models: super::ModelArgs,
 }
 
 #[derive(Serialize)]
@@ -45,9 +47,9 @@ struct PlanReport {
 
 /// Runs `dynaplan plan`.
 pub fn run(a: PlanArgs) -> CmdResult {
-    let planner = planner_named(&a.planner)?;
     let set = ProblemSet::read(&a.problems)?;
     let spec = set.get(a.index)?;
+    let planner = planner_named(&a.planner, &spec.env, &a.models)?;
     let instance = spec.instantiate(&ArmLibrary::new())?;
     let out = run_planner(planner.as_ref(), &instance.problem);
     let valid = match &out.result {

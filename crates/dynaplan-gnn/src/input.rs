@@ -1,0 +1,134 @@
+//! A problem as the network sees it: vertex and edge features, a fixed-width neighbour table,
+//! and the obstacle token sequence.
+//!
+//! Shapes (N vertices, K the largest out-degree, T the horizon, d the ego's DoF, o the token
+//! size):
+//!
+//! * node features `[N, 4d]`: `[v, v_goal, v − v_goal, (v − v_goal)²]`;
+//! * neighbour table `[N, K]`: the targets of each vertex's edges in roadmap order (self-loop
+//!   included), padded with the vertex itself; `valid[N, K]` marks the real slots;
+//! * edge features `[N·K, 3d]`: `[v_j − v_i, v_j, v_i]` (zeros in padding);
+//! * obstacle tokens `[T, o]`: the obstacle links' world positions at each step.
+
+use dynaplan_core::Problem;
+
+/// The network's input, as plain arrays.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraphInput {
+    /// Vertices `N`.
+    pub vertices: usize,
+    /// Slots per vertex `K` (the largest out-degree).
+    pub slots: usize,
+    /// Ego degrees of freedom `d`.
+    pub dof: usize,
+    /// Horizon `T`.
+    pub horizon: usize,
+    /// Token size `o`.
+    pub token_size: usize,
+    /// `[N, 4d]` node features.
+    pub node_features: Vec<f32>,
+    /// `[N, K]` neighbour table (padding: the vertex itself).
+    pub neighbors: Vec<i64>,
+    /// `[N, K]` whether a slot is a real edge.
+    pub valid: Vec<bool>,
+    /// `[N·K, 3d]` edge features.
+    pub edge_features: Vec<f32>,
+    /// `[T, o]` obstacle tokens.
+    pub tokens: Vec<f32>,
+}
+
+impl GraphInput {
+    /// The input for `problem` (its goal vertex marks the goal features).
+    pub fn from_problem(problem: &Problem) -> GraphInput {
+        let r = problem.roadmap();
+        let checker = problem.checker();
+        let (n, d) = (r.len(), r.dof());
+        let k = r.max_degree().max(1);
+        let goal = r.vertex(problem.goal());
+        let mut node_features = Vec::with_capacity(n * 4 * d);
+        for v in 0..n as u32 {
+            let q = r.vertex(v);
+            node_features.extend(q.iter().map(|&x| x as f32));
+            node_features.extend(goal.iter().map(|&x| x as f32));
+            node_features.extend(q.iter().zip(goal).map(|(a, b)| (a - b) as f32));
+            node_features.extend(q.iter().zip(goal).map(|(a, b)| ((a - b) * (a - b)) as f32));
+        }
+        let mut neighbors = vec![0i64; n * k];
+        let mut valid = vec![false; n * k];
+        let mut edge_features = vec![0.0f32; n * k * 3 * d];
+        for v in 0..n {
+            let qi = r.vertex(v as u32);
+            let edges = r.neighbors(v as u32);
+            for s in 0..k {
+                let slot = v * k + s;
+                match edges.get(s) {
+                    Some(e) => {
+                        neighbors[slot] = e.to as i64;
+                        valid[slot] = true;
+                        let qj = r.vertex(e.to);
+                        let f = &mut edge_features[slot * 3 * d..(slot + 1) * 3 * d];
+                        for i in 0..d {
+                            f[i] = (qj[i] - qi[i]) as f32;
+                            f[d + i] = qj[i] as f32;
+                            f[2 * d + i] = qi[i] as f32;
+                        }
+                    }
+                    None => neighbors[slot] = v as i64,
+                }
+            }
+        }
+        let horizon = checker.horizon();
+        let token_size = checker.token_size();
+        let mut tokens = Vec::with_capacity(horizon * token_size);
+        for t in 0..horizon {
+            tokens.extend_from_slice(checker.obstacle_tokens(t));
+        }
+        GraphInput {
+            vertices: n,
+            slots: k,
+            dof: d,
+            horizon,
+            token_size,
+            node_features,
+            neighbors,
+            valid,
+            edge_features,
+            tokens,
+        }
+    }
+
+    /// The same input with `slots ≥ self.slots` slots per vertex (more padding).
+    pub fn padded_to(&self, slots: usize) -> GraphInput {
+        let (n, k, d) = (self.vertices, self.slots, self.dof);
+        let slots = slots.max(k);
+        let mut out = GraphInput {
+            slots,
+            neighbors: Vec::with_capacity(n * slots),
+            valid: Vec::with_capacity(n * slots),
+            edge_features: Vec::with_capacity(n * slots * 3 * d),
+            ..self.clone()
+        };
+        for v in 0..n {
+            out.neighbors
+                .extend_from_slice(&self.neighbors[v * k..(v + 1) * k]);
+            out.neighbors
+                .extend(std::iter::repeat_n(v as i64, slots - k));
+            out.valid.extend_from_slice(&self.valid[v * k..(v + 1) * k]);
+            out.valid.extend(std::iter::repeat_n(false, slots - k));
+            out.edge_features
+                .extend_from_slice(&self.edge_features[v * k * 3 * d..(v + 1) * k * 3 * d]);
+            out.edge_features
+                .extend(std::iter::repeat_n(0.0, (slots - k) * 3 * d));
+        }
+        out
+    }
+
+    /// The slot of edge `from → to` in the neighbour table, if the edge exists.
+    pub fn slot_of(&self, from: u32, to: u32) -> Option<usize> {
+        let row = &self.neighbors[from as usize * self.slots..(from as usize + 1) * self.slots];
+        let valid = &self.valid[from as usize * self.slots..(from as usize + 1) * self.slots];
+        row.iter()
+            .zip(valid)
+            .position(|(&u, &ok)| ok && u == to as i64)
+    }
+}

@@ -1,0 +1,32 @@
+//! # dynaplan-gnn
+//!
+//! GNN-TE (Zhang et al., NeurIPS 2022) in burn, as a [`dynaplan_core::Planner`].
+//!
+//! * [`input`]: a problem as arrays — vertex and edge features, a fixed-width neighbour table
+//!   (the roadmap's degree padded and masked), the obstacle token sequence.
+//! * [`temporal`]: the sinusoidal temporal encoding TE(t).
+//! * [`attention`]: attention of vertices or edges over the obstacle sequence.
+//! * [`model`]: the network — Stage 1 global encoder ([`GnnTe::encode`]), Stage 2 local edge
+//!   scorer ([`GnnTe::score`]), the ablation switches.
+//! * [`planner`]: [`GnnTePlanner`]: encode once, then greedy stepping on the scores with the
+//!   learned planner's rules, optionally with top-k backtracking.
+//! * [`loss`]: the imitation loss on an expert's path.
+//! * [`checkpoint`]: weights (burnpack) with a manifest of configuration and environment.
+//! * [`backend`]: flex (default) or ndarray; burn picks the backend by the device at run time.
+
+pub mod attention;
+pub mod backend;
+pub mod checkpoint;
+pub mod input;
+pub mod loss;
+pub mod mlp;
+pub mod model;
+pub mod planner;
+pub mod temporal;
+
+pub use backend::ComputeBackend;
+pub use checkpoint::{CheckpointError, Manifest, load_checkpoint, save_checkpoint};
+pub use input::GraphInput;
+pub use loss::{Decision, decisions, imitation_loss};
+pub use model::{Ablation, Encoding, GnnTe, GnnTeConfig, GraphTensors};
+pub use planner::GnnTePlanner;

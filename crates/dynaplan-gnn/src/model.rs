@@ -1,0 +1,321 @@
+//! The GNN-TE network: obstacle encoder with temporal encoding, Stage 1 global encoder, Stage 2
+//! local edge scorer.
+//!
+//! Shapes: N vertices, K slots per vertex, T steps, C width, d DoF, o token size,
+//! w window half-width.
+//!
+//! ```text
+//! obstacles   𝒪 = g_o(O) + TE          [T, o] → [T, C]
+//! vertices    x = g_x(node features)   [N, 4d] → [N, C]     then attention blocks over 𝒪
+//! edges       y = g_y(edge features)   [N·K, 3d] → [N·K, C] then attention blocks over 𝒪
+//! message passing, L loops, shared weights, max aggregation over the K slots:
+//!     x_i  = max(x_i,  max_j f_x(x_j − x_i, x_j, x_i, y_ij))
+//!     y_ij = max(y_ij, f_y(x_j − x_i, x_j, x_i))
+//! local planner at (v, t): score_e = f_p(y_e, 𝒪_{t−w}, …, 𝒪_{t+w})   [K, C + (2w+1)C] → [K]
+//! ```
+//!
+//! The first layers of `f_x` and `f_y` are never applied to a concatenation: their weight is
+//! split by input block, so `W·[x_j − x_i, x_j, x_i] = x_j(W_a + W_b) + x_i(W_c − W_a)` costs two
+//! `[N, C] × [C, C]` products and a gather instead of an `[N·K, 3C] × [3C, C]` product.
+
+use burn::config::Config;
+use burn::module::Module;
+use burn::tensor::{Bool, Device, Int, Tensor, TensorData};
+use serde::{Deserialize, Serialize};
+
+use crate::attention::{ObstacleAttention, ObstacleAttentionConfig};
+use crate::input::GraphInput;
+use crate::mlp::{Mlp, MlpConfig};
+use crate::temporal::temporal_encoding;
+
+/// A large negative number standing for −∞ in masks (finite, so gradients stay finite).
+const NEG: f32 = -1.0e9;
+
+/// Which parts of the network are switched on (the paper's ablations).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Ablation {
+    /// Add TE(t) to the encoded obstacle tokens.
+    pub temporal_encoding: bool,
+    /// Stage 1 attends over the obstacle sequence (off: obstacles only in Stage 2).
+    pub global_obstacles: bool,
+    /// Stage 2 sees the encoded obstacle tokens of its window (off: only TE of the window).
+    pub local_obstacles: bool,
+}
+
+impl Default for Ablation {
+    fn default() -> Self {
+        Ablation {
+            temporal_encoding: true,
+            global_obstacles: true,
+            local_obstacles: true,
+        }
+    }
+}
+
+/// Configuration of [`GnnTe`].
+#[derive(Config, Debug, PartialEq)]
+pub struct GnnTeConfig {
+    /// Ego degrees of freedom `d`.
+    pub dof: usize,
+    /// Obstacle token size `o`.
+    pub token_size: usize,
+    /// Horizon `T` the temporal-encoding table covers (times beyond are clipped to `T − 1`).
+    #[config(default = 40)]
+    pub horizon: usize,
+    /// Embedding width `C`.
+    #[config(default = 32)]
+    pub width: usize,
+    /// Attention blocks for vertices and for edges (each).
+    #[config(default = 3)]
+    pub attention_blocks: usize,
+    /// Message-passing loops at inference.
+    #[config(default = 5)]
+    pub loops: usize,
+    /// Half-width `w` of the Stage 2 time window.
+    #[config(default = 2)]
+    pub window: usize,
+    /// Frequency base ω of the temporal encoding.
+    #[config(default = 10000.0)]
+    pub te_base: f64,
+    /// Hidden widths of the Stage 2 scorer.
+    #[config(default = "vec![64, 32, 32]")]
+    pub scorer_hidden: Vec<usize>,
+    /// Parts switched on.
+    #[config(default = "Ablation::default()")]
+    pub ablation: Ablation,
+}
+
+impl GnnTeConfig {
+    /// "GNN-basic" of the paper: no attention, no temporal encoding, only the current step in
+    /// Stage 2.
+    pub fn basic(dof: usize, token_size: usize) -> GnnTeConfig {
+        GnnTeConfig::new(dof, token_size)
+            .with_window(0)
+            .with_ablation(Ablation {
+                temporal_encoding: false,
+                global_obstacles: false,
+                local_obstacles: true,
+            })
+    }
+
+    /// Initialises the network.
+    pub fn init(&self, device: &Device) -> GnnTe {
+        let c = self.width;
+        let blocks = |n| {
+            (0..n)
+                .map(|_| ObstacleAttentionConfig::new().with_width(c).init(device))
+                .collect()
+        };
+        let n_blocks = if self.ablation.global_obstacles {
+            self.attention_blocks
+        } else {
+            0
+        };
+        let mut scorer = vec![c + (2 * self.window + 1) * c];
+        scorer.extend_from_slice(&self.scorer_hidden);
+        scorer.push(1);
+        GnnTe {
+            obstacle_encoder: MlpConfig::new(vec![self.token_size, c, c]).init(device),
+            node_encoder: MlpConfig::new(vec![4 * self.dof, c, c]).init(device),
+            edge_encoder: MlpConfig::new(vec![3 * self.dof, c, c]).init(device),
+            vertex_attention: blocks(n_blocks),
+            edge_attention: blocks(n_blocks),
+            node_message: MlpConfig::new(vec![4 * c, c, c]).init(device),
+            edge_update: MlpConfig::new(vec![3 * c, c, c]).init(device),
+            scorer: MlpConfig::new(scorer).init(device),
+        }
+    }
+}
+
+/// The GNN-TE network.
+#[derive(Module, Debug)]
+pub struct GnnTe {
+    obstacle_encoder: Mlp,
+    node_encoder: Mlp,
+    edge_encoder: Mlp,
+    vertex_attention: Vec<ObstacleAttention>,
+    edge_attention: Vec<ObstacleAttention>,
+    node_message: Mlp,
+    edge_update: Mlp,
+    scorer: Mlp,
+}
+
+/// A problem's tensors on a device.
+#[derive(Debug, Clone)]
+pub struct GraphTensors {
+    /// `[N, 4d]`.
+    pub nodes: Tensor<2>,
+    /// `[N·K, 3d]`.
+    pub edges: Tensor<2>,
+    /// `[N·K]` target vertex of each slot.
+    pub neighbors: Tensor<1, Int>,
+    /// `[N·K, 1]`: 0 for a real slot, a large negative number for padding.
+    pub padding: Tensor<2>,
+    /// `[T, o]`.
+    pub tokens: Tensor<2>,
+    /// `[T, C]` temporal encoding.
+    pub te: Tensor<2>,
+    /// N.
+    pub vertices: usize,
+    /// K.
+    pub slots: usize,
+}
+
+impl GraphTensors {
+    /// Moves `input` to `device`, with a temporal encoding of width `width` and base `base`.
+    pub fn new(input: &GraphInput, width: usize, base: f64, device: &Device) -> GraphTensors {
+        let (n, k, d) = (input.vertices, input.slots, input.dof);
+        let f = |v: &[f32], shape: [usize; 2]| {
+            Tensor::<2>::from_data(TensorData::new(v.to_vec(), shape), device)
+        };
+        let padding: Vec<f32> = input
+            .valid
+            .iter()
+            .map(|&ok| if ok { 0.0 } else { NEG })
+            .collect();
+        GraphTensors {
+            nodes: f(&input.node_features, [n, 4 * d]),
+            edges: f(&input.edge_features, [n * k, 3 * d]),
+            neighbors: Tensor::<1, Int>::from_data(
+                TensorData::new(input.neighbors.clone(), [n * k]),
+                device,
+            ),
+            padding: f(&padding, [n * k, 1]),
+            tokens: f(&input.tokens, [input.horizon, input.token_size]),
+            te: f(
+                &temporal_encoding(input.horizon, width, base),
+                [input.horizon, width],
+            ),
+            vertices: n,
+            slots: k,
+        }
+    }
+
+    /// `[N, K]` mask of padding slots.
+    pub fn padding_mask(&self) -> Tensor<2, Bool> {
+        self.padding
+            .clone()
+            .reshape([self.vertices, self.slots])
+            .lower_elem(-1.0)
+    }
+}
+
+/// The output of Stage 1, reused by every Stage 2 step of a plan.
+#[derive(Debug, Clone)]
+pub struct Encoding {
+    /// `[N, C]` vertex embeddings.
+    pub x: Tensor<2>,
+    /// `[N, K, C]` edge embeddings by slot.
+    pub y: Tensor<3>,
+    /// `[T, C]` encoded obstacle tokens 𝒪 (with TE when it is on).
+    pub obstacles: Tensor<2>,
+    /// `[T, C]` temporal encoding.
+    pub te: Tensor<2>,
+    /// `[N·K, 1]` padding offsets.
+    pub padding: Tensor<2>,
+}
+
+impl GnnTe {
+    /// Stage 1: encodes a problem with `loops` message-passing rounds.
+    pub fn encode(&self, g: &GraphTensors, config: &GnnTeConfig, loops: usize) -> Encoding {
+        let (n, k) = (g.vertices, g.slots);
+        let mut obstacles = self.obstacle_encoder.forward(g.tokens.clone()); // [T, C]
+        if config.ablation.temporal_encoding {
+            obstacles = obstacles + g.te.clone();
+        }
+        let mut x = self.node_encoder.forward(g.nodes.clone()); // [N, C]
+        let mut y = self.edge_encoder.forward(g.edges.clone()); // [N·K, C]
+        for block in &self.vertex_attention {
+            x = block.forward(x, obstacles.clone());
+        }
+        for block in &self.edge_attention {
+            y = block.forward(y, obstacles.clone());
+        }
+        let c = x.dims()[1];
+        for _ in 0..loops {
+            // node messages: f_x(x_j − x_i, x_j, x_i, y_ij), fused first layer
+            let (w, b) = self.node_message.first_layer();
+            let (wa, wb, wc, wd) = (
+                w.clone().slice([0..c, 0..c]),
+                w.clone().slice([c..2 * c, 0..c]),
+                w.clone().slice([2 * c..3 * c, 0..c]),
+                w.slice([3 * c..4 * c, 0..c]),
+            );
+            let from_j = x
+                .clone()
+                .matmul(wa.clone() + wb)
+                .select(0, g.neighbors.clone());
+            let from_i = repeat_rows(x.clone().matmul(wc - wa), k);
+            let mut first = from_j + from_i + y.clone().matmul(wd);
+            if let Some(b) = b {
+                first = first + b.unsqueeze::<2>();
+            }
+            let messages = self.node_message.forward_after_first(first) + g.padding.clone();
+            let aggregated = messages.reshape([n, k, c]).max_dim(1).reshape([n, c]);
+            x = x.max_pair(aggregated);
+            // edge update: f_y(x_j − x_i, x_j, x_i), fused first layer
+            let (w, b) = self.edge_update.first_layer();
+            let (wa, wb, wc) = (
+                w.clone().slice([0..c, 0..c]),
+                w.clone().slice([c..2 * c, 0..c]),
+                w.slice([2 * c..3 * c, 0..c]),
+            );
+            let from_j = x
+                .clone()
+                .matmul(wa.clone() + wb)
+                .select(0, g.neighbors.clone());
+            let from_i = repeat_rows(x.clone().matmul(wc - wa), k);
+            let mut first = from_j + from_i;
+            if let Some(b) = b {
+                first = first + b.unsqueeze::<2>();
+            }
+            y = y.max_pair(self.edge_update.forward_after_first(first));
+        }
+        Encoding {
+            x,
+            y: y.reshape([n, k, c]),
+            obstacles,
+            te: g.te.clone(),
+            padding: g.padding.clone(),
+        }
+    }
+
+    /// Stage 2: scores of the `K` slots of vertex `v` at step `t` → `[K]`; padding slots get a
+    /// large negative score.
+    pub fn score(&self, enc: &Encoding, config: &GnnTeConfig, v: usize, t: usize) -> Tensor<1> {
+        let [_, k, c] = enc.y.dims();
+        let horizon = enc.obstacles.dims()[0];
+        let device = enc.y.device();
+        let w = config.window as i64;
+        let times: Vec<i64> = (-w..=w)
+            .map(|d| (t as i64 + d).clamp(0, horizon as i64 - 1))
+            .collect();
+        let idx =
+            Tensor::<1, Int>::from_data(TensorData::new(times.clone(), [times.len()]), &device);
+        let source = if config.ablation.local_obstacles {
+            enc.obstacles.clone()
+        } else {
+            enc.te.clone()
+        };
+        let window = source.select(0, idx).reshape([1, times.len() * c]); // [1, (2w+1)C]
+        let y_v = enc.y.clone().slice([v..v + 1, 0..k, 0..c]).reshape([k, c]);
+        let (wt, b) = self.scorer.first_layer();
+        let hidden = wt.dims()[1];
+        let w_y = wt.clone().slice([0..c, 0..hidden]);
+        let w_win = wt.slice([c..c + times.len() * c, 0..hidden]);
+        let mut first = y_v.matmul(w_y) + window.matmul(w_win);
+        if let Some(b) = b {
+            first = first + b.unsqueeze::<2>();
+        }
+        let pad = enc.padding.clone().slice([v * k..(v + 1) * k, 0..1]);
+        (self.scorer.forward_after_first(first) + pad).reshape([k])
+    }
+}
+
+/// `[N, C] → [N·K, C]`, each row repeated `k` times in place.
+fn repeat_rows(x: Tensor<2>, k: usize) -> Tensor<2> {
+    let [n, c] = x.dims();
+    x.unsqueeze_dim::<3>(1)
+        .expand([n, k, c])
+        .reshape([n * k, c])
+}

@@ -1,0 +1,288 @@
+//! The network's contracts: shapes, the temporal encoding, permutation invariance, padding,
+//! determinism, learning on one problem, checkpoints, and the planner's plans.
+
+use std::sync::Arc;
+
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::optim::{AdamConfig, GradientsParams};
+use burn::tensor::{Device, Tensor};
+use dynaplan_core::{Planner, Problem, Roadmap, run_planner, validate_plan};
+use dynaplan_gnn::{
+    ComputeBackend, GnnTe, GnnTeConfig, GnnTePlanner, GraphInput, GraphTensors, Manifest,
+    decisions, imitation_loss, load_checkpoint, save_checkpoint,
+};
+use dynaplan_roadmap::{Connection, GeneratorConfig, ProblemGenerator};
+use dynaplan_robot::{ArmLibrary, Environment};
+use dynaplan_sipp::Sipp;
+
+fn problem(env: &str, samples: usize, k: usize, seed: u64) -> Problem {
+    let lib = Arc::new(ArmLibrary::new());
+    let env = Environment::load(env, &lib).unwrap();
+    let g = ProblemGenerator::new(
+        env,
+        GeneratorConfig {
+            samples,
+            connection: Connection::Knn { k },
+            ..GeneratorConfig::default()
+        },
+        lib,
+    )
+    .unwrap();
+    g.generate_one(seed, &dynaplan_eval_like_accept)
+        .unwrap()
+        .1
+        .problem
+}
+
+/// Keeps problems SIPP solves.
+fn dynaplan_eval_like_accept(i: &dynaplan_roadmap::Instance) -> dynaplan_roadmap::Verdict {
+    match run_planner(&Sipp, &i.problem).arrival_time() {
+        Some(t) => dynaplan_roadmap::Verdict::Keep {
+            sipp_arrival: Some(t),
+        },
+        None => dynaplan_roadmap::Verdict::Reject,
+    }
+}
+
+fn config_for(p: &Problem) -> GnnTeConfig {
+    GnnTeConfig::new(p.roadmap().dof(), p.checker().token_size()).with_horizon(p.horizon())
+}
+
+fn scores(
+    model: &GnnTe,
+    config: &GnnTeConfig,
+    input: &GraphInput,
+    device: &Device,
+    v: usize,
+    t: usize,
+) -> Vec<f32> {
+    let g = GraphTensors::new(input, config.width, config.te_base, device);
+    let enc = model.encode(&g, config, 3);
+    model
+        .score(&enc, config, v, t)
+        .into_data()
+        .try_to_vec::<f32>()
+        .unwrap()
+}
+
+#[test]
+fn shapes_of_each_stage_on_both_backends() {
+    let p = problem("2arms", 60, 8, 1);
+    let config = config_for(&p);
+    let input = GraphInput::from_problem(&p);
+    for backend in [ComputeBackend::Flex, ComputeBackend::NdArray] {
+        let device = backend.device();
+        let model = config.init(&device);
+        let g = GraphTensors::new(&input, config.width, config.te_base, &device);
+        let enc = model.encode(&g, &config, 2);
+        assert_eq!(enc.x.dims(), [62, 32]);
+        assert_eq!(enc.y.dims(), [62, input.slots, 32]);
+        assert_eq!(enc.obstacles.dims(), [40, 32]);
+        assert_eq!(input.token_size, 9);
+        let s = model.score(&enc, &config, 0, 45); // past the horizon: clipped
+        assert_eq!(s.dims(), [input.slots]);
+        let v: Vec<f32> = s.into_data().try_to_vec::<f32>().unwrap();
+        let real = p.roadmap().neighbors(0).len();
+        assert!(
+            v[..real].iter().all(|x| x.is_finite() && x.abs() < 1e6),
+            "{backend:?}"
+        );
+        assert!(v[real..].iter().all(|&x| x < -1e8), "padding must score −∞");
+    }
+}
+
+#[test]
+fn same_weights_and_input_give_the_same_scores() {
+    let p = problem("2arms", 60, 8, 2);
+    let config = config_for(&p);
+    let device = ComputeBackend::Flex.device();
+    let model = config.init(&device);
+    let input = GraphInput::from_problem(&p);
+    assert_eq!(
+        scores(&model, &config, &input, &device, 3, 7),
+        scores(&model, &config, &input, &device, 3, 7)
+    );
+    // and the scores depend on time (the temporal encoding and the window reach them)
+    assert_ne!(
+        scores(&model, &config, &input, &device, 3, 0),
+        scores(&model, &config, &input, &device, 3, 20)
+    );
+}
+
+#[test]
+fn padding_never_changes_a_score() {
+    let p = problem("3arms", 50, 6, 3);
+    let config = config_for(&p);
+    let device = ComputeBackend::Flex.device();
+    let model = config.init(&device);
+    let input = GraphInput::from_problem(&p);
+    let padded = input.padded_to(input.slots + 7);
+    for v in [0usize, 5, 17] {
+        let a = scores(&model, &config, &input, &device, v, 9);
+        let b = scores(&model, &config, &padded, &device, v, 9);
+        let real = p.roadmap().neighbors(v as u32).len();
+        for s in 0..real {
+            assert!(
+                (a[s] - b[s]).abs() < 1e-5,
+                "vertex {v} slot {s}: {} vs {}",
+                a[s],
+                b[s]
+            );
+        }
+    }
+}
+
+#[test]
+fn relabelling_the_vertices_relabels_the_scores() {
+    let p = problem("2arms", 60, 8, 4);
+    let r = p.roadmap();
+    let n = r.len();
+    // a fixed permutation: new index of old vertex v
+    let perm: Vec<u32> = (0..n as u32).map(|v| (v * 37 + 11) % n as u32).collect();
+    assert_eq!(
+        {
+            let mut s = perm.clone();
+            s.sort();
+            s.dedup();
+            s.len()
+        },
+        n
+    );
+    let mut vertices = vec![0.0; n * r.dof()];
+    let mut adjacency = vec![Vec::new(); n];
+    for v in 0..n as u32 {
+        let nv = perm[v as usize] as usize;
+        vertices[nv * r.dof()..(nv + 1) * r.dof()].copy_from_slice(r.vertex(v));
+        adjacency[nv] = r.neighbors(v).iter().map(|e| perm[e.to as usize]).collect();
+    }
+    let speed = p.checker().speed();
+    let permuted = Roadmap::new(r.dof(), vertices, &adjacency, speed).unwrap();
+    let q = Problem::new(
+        Arc::new(permuted),
+        p.checker_arc().clone(),
+        perm[p.start() as usize],
+        perm[p.goal() as usize],
+        0,
+    )
+    .unwrap();
+    let config = config_for(&p);
+    let device = ComputeBackend::Flex.device();
+    let model = config.init(&device);
+    let (a_in, b_in) = (GraphInput::from_problem(&p), GraphInput::from_problem(&q));
+    for v in [0u32, 9, 33] {
+        let a = scores(&model, &config, &a_in, &device, v as usize, 5);
+        let b = scores(
+            &model,
+            &config,
+            &b_in,
+            &device,
+            perm[v as usize] as usize,
+            5,
+        );
+        for e in p.roadmap().neighbors(v) {
+            let sa = a[a_in.slot_of(v, e.to).unwrap()];
+            let sb = b[b_in.slot_of(perm[v as usize], perm[e.to as usize]).unwrap()];
+            assert!((sa - sb).abs() < 1e-4, "edge {v}→{}: {sa} vs {sb}", e.to);
+        }
+    }
+}
+
+struct CountParams(usize);
+impl ModuleVisitor for CountParams {
+    fn visit_float<const D: usize>(&mut self, _: &Param<Tensor<D>>) {
+        self.0 += 1;
+    }
+}
+
+#[test]
+fn a_few_adam_steps_on_one_problem_drive_the_imitation_loss_down() {
+    let p = problem("2arms", 80, 10, 5);
+    let plan = run_planner(&Sipp, &p).result.unwrap();
+    let config = config_for(&p);
+    let device = ComputeBackend::Flex.device().autodiff();
+    let mut model = config.init(&device);
+    let input = GraphInput::from_problem(&p);
+    let expert = decisions(&input, &plan).unwrap();
+    assert!(!expert.is_empty());
+    let g = GraphTensors::new(&input, config.width, config.te_base, &device);
+    let mut optim = AdamConfig::new().init();
+    let mut losses = Vec::new();
+    for step in 0..40 {
+        let enc = model.encode(&g, &config, 2);
+        let loss = imitation_loss(&model, &config, &enc, &expert);
+        losses.push(loss.clone().into_scalar::<f32>());
+        let grads = GradientsParams::from_grads(loss.backward(), &model);
+        if step == 0 {
+            let mut count = CountParams(0);
+            model.visit(&mut count);
+            assert_eq!(grads.len(), count.0, "every parameter gets a gradient");
+        }
+        model = optim.step(5e-3, model, grads);
+    }
+    let (first, last) = (losses[0], *losses.last().unwrap());
+    assert!(last < 0.7 * first, "loss {first} → {last}: {losses:?}");
+}
+
+#[test]
+fn checkpoints_round_trip_and_refuse_the_wrong_thing() {
+    let p = problem("2arms", 40, 6, 6);
+    let config = config_for(&p);
+    let device = ComputeBackend::Flex.device();
+    let model = config.init(&device);
+    let input = GraphInput::from_problem(&p);
+    let before = scores(&model, &config, &input, &device, 2, 3);
+    let dir = std::env::temp_dir().join(format!("dynaplan-ckpt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("m");
+    let manifest = Manifest {
+        format: dynaplan_gnn::checkpoint::CHECKPOINT_FORMAT,
+        env: "2arms".into(),
+        config: config.clone(),
+        notes: "test".into(),
+    };
+    save_checkpoint(model, &manifest, &path).unwrap();
+    let (loaded, m) = load_checkpoint(&path, Some("2arms"), &device).unwrap();
+    assert_eq!(m.config, config);
+    assert_eq!(scores(&loaded, &config, &input, &device, 2, 3), before);
+
+    let e = load_checkpoint(&path, Some("kuka7"), &device).unwrap_err();
+    assert!(e.to_string().contains("trained for `2arms`"), "{e}");
+    // a manifest whose shape does not match the weights
+    let mut other = manifest.clone();
+    other.config = config.clone().with_width(16);
+    std::fs::write(dir.join("m.json"), serde_json::to_string(&other).unwrap()).unwrap();
+    let e = load_checkpoint(&path, None, &device).unwrap_err();
+    assert!(e.to_string().contains("do not fit"), "{e}");
+    // corrupt weights
+    std::fs::write(
+        dir.join("m.json"),
+        serde_json::to_string(&manifest).unwrap(),
+    )
+    .unwrap();
+    std::fs::write(dir.join("m.bpk"), b"garbage").unwrap();
+    assert!(load_checkpoint(&path, None, &device).is_err());
+    // a corrupt manifest
+    std::fs::write(dir.join("m.json"), "{").unwrap();
+    let e = load_checkpoint(&path, None, &device).unwrap_err();
+    assert!(e.to_string().contains("manifest"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn an_untrained_planner_returns_valid_plans_or_a_failure() {
+    let device = ComputeBackend::Flex.device();
+    for seed in 0..4 {
+        let p = problem("2arms", 80, 10, 10 + seed);
+        let config = config_for(&p);
+        let planner = GnnTePlanner::new(config.init(&device), config.clone(), device.clone());
+        let bt =
+            GnnTePlanner::new(config.init(&device), config, device.clone()).with_backtracking(5);
+        for pl in [&planner as &dyn Planner, &bt] {
+            let out = run_planner(pl, &p);
+            if let Ok(plan) = &out.result {
+                assert_eq!(validate_plan(&p, plan), Ok(()));
+            }
+            assert!(out.stats.edge_checks > 0);
+        }
+    }
+}
