@@ -7,7 +7,9 @@
 //! * node features `[N, 4d]`: `[v, v_goal, v − v_goal, (v − v_goal)²]`;
 //! * neighbour table `[N, K]`: the targets of each vertex's edges in roadmap order (self-loop
 //!   included), padded with the vertex itself; `valid[N, K]` marks the real slots;
-//! * edge features `[N·K, 3d]`: `[v_j − v_i, v_j, v_i]` (zeros in padding);
+//! * edge features `[E, 3d]` of the E real edges only: `[v_j − v_i, v_j, v_i]`, and
+//!   `slot_edges[N·K]`, the real edge in each slot (`E` for padding), so that the costly
+//!   per-edge stages run on real edges and only message passing sees the padded table;
 //! * obstacle tokens `[T, o]`: the obstacle links' world positions at each step.
 
 use dynaplan_core::Problem;
@@ -31,8 +33,12 @@ pub struct GraphInput {
     pub neighbors: Vec<i64>,
     /// `[N, K]` whether a slot is a real edge.
     pub valid: Vec<bool>,
-    /// `[N·K, 3d]` edge features.
+    /// `[E, 3d]` features of the real edges, in slot order.
     pub edge_features: Vec<f32>,
+    /// `[N·K]`: index of the real edge in each slot, `E` (one past the last) for padding.
+    pub slot_edges: Vec<i64>,
+    /// `E`, the number of real edges.
+    pub edges: usize,
     /// `[T, o]` obstacle tokens.
     pub tokens: Vec<f32>,
 }
@@ -55,7 +61,9 @@ impl GraphInput {
         }
         let mut neighbors = vec![0i64; n * k];
         let mut valid = vec![false; n * k];
-        let mut edge_features = vec![0.0f32; n * k * 3 * d];
+        let mut edge_features = Vec::with_capacity(r.edge_count() * 3 * d);
+        let mut slot_edges = vec![r.edge_count() as i64; n * k];
+        let mut real = 0usize;
         for v in 0..n {
             let qi = r.vertex(v as u32);
             let edges = r.neighbors(v as u32);
@@ -66,12 +74,11 @@ impl GraphInput {
                         neighbors[slot] = e.to as i64;
                         valid[slot] = true;
                         let qj = r.vertex(e.to);
-                        let f = &mut edge_features[slot * 3 * d..(slot + 1) * 3 * d];
-                        for i in 0..d {
-                            f[i] = (qj[i] - qi[i]) as f32;
-                            f[d + i] = qj[i] as f32;
-                            f[2 * d + i] = qi[i] as f32;
-                        }
+                        edge_features.extend(qj.iter().zip(qi).map(|(b, a)| (b - a) as f32));
+                        edge_features.extend(qj.iter().map(|&x| x as f32));
+                        edge_features.extend(qi.iter().map(|&x| x as f32));
+                        slot_edges[slot] = real as i64;
+                        real += 1;
                     }
                     None => neighbors[slot] = v as i64,
                 }
@@ -93,32 +100,34 @@ impl GraphInput {
             neighbors,
             valid,
             edge_features,
+            slot_edges,
+            edges: real,
             tokens,
         }
     }
 
     /// The same input with `slots ≥ self.slots` slots per vertex (more padding).
     pub fn padded_to(&self, slots: usize) -> GraphInput {
-        let (n, k, d) = (self.vertices, self.slots, self.dof);
+        let (n, k) = (self.vertices, self.slots);
         let slots = slots.max(k);
         let mut out = GraphInput {
             slots,
             neighbors: Vec::with_capacity(n * slots),
             valid: Vec::with_capacity(n * slots),
-            edge_features: Vec::with_capacity(n * slots * 3 * d),
+            slot_edges: Vec::with_capacity(n * slots),
             ..self.clone()
         };
         for v in 0..n {
+            let row = v * k..(v + 1) * k;
             out.neighbors
-                .extend_from_slice(&self.neighbors[v * k..(v + 1) * k]);
+                .extend_from_slice(&self.neighbors[row.clone()]);
             out.neighbors
                 .extend(std::iter::repeat_n(v as i64, slots - k));
-            out.valid.extend_from_slice(&self.valid[v * k..(v + 1) * k]);
+            out.valid.extend_from_slice(&self.valid[row.clone()]);
             out.valid.extend(std::iter::repeat_n(false, slots - k));
-            out.edge_features
-                .extend_from_slice(&self.edge_features[v * k * 3 * d..(v + 1) * k * 3 * d]);
-            out.edge_features
-                .extend(std::iter::repeat_n(0.0, (slots - k) * 3 * d));
+            out.slot_edges.extend_from_slice(&self.slot_edges[row]);
+            out.slot_edges
+                .extend(std::iter::repeat_n(self.edges as i64, slots - k));
         }
         out
     }

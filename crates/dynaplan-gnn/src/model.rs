@@ -7,7 +7,8 @@
 //! ```text
 //! obstacles   𝒪 = g_o(O) + TE          [T, o] → [T, C]
 //! vertices    x = g_x(node features)   [N, 4d] → [N, C]     then attention blocks over 𝒪
-//! edges       y = g_y(edge features)   [N·K, 3d] → [N·K, C] then attention blocks over 𝒪
+//! edges       y = g_y(edge features)   [E, 3d] → [E, C]     then attention blocks over 𝒪,
+//!                                      then scattered into the padded table [N·K, C]
 //! message passing, L loops, shared weights, max aggregation over the K slots:
 //!     x_i  = max(x_i,  max_j f_x(x_j − x_i, x_j, x_i, y_ij))
 //!     y_ij = max(y_ij, f_y(x_j − x_i, x_j, x_i))
@@ -145,8 +146,10 @@ pub struct GnnTe {
 pub struct GraphTensors {
     /// `[N, 4d]`.
     pub nodes: Tensor<2>,
-    /// `[N·K, 3d]`.
+    /// `[E, 3d]` real edges.
     pub edges: Tensor<2>,
+    /// `[N·K]` real edge of each slot (`E`: padding, a zero row).
+    pub slot_edges: Tensor<1, Int>,
     /// `[N·K]` target vertex of each slot.
     pub neighbors: Tensor<1, Int>,
     /// `[N·K, 1]`: 0 for a real slot, a large negative number for padding.
@@ -175,7 +178,11 @@ impl GraphTensors {
             .collect();
         GraphTensors {
             nodes: f(&input.node_features, [n, 4 * d]),
-            edges: f(&input.edge_features, [n * k, 3 * d]),
+            edges: f(&input.edge_features, [input.edges, 3 * d]),
+            slot_edges: Tensor::<1, Int>::from_data(
+                TensorData::new(input.slot_edges.clone(), [n * k]),
+                device,
+            ),
             neighbors: Tensor::<1, Int>::from_data(
                 TensorData::new(input.neighbors.clone(), [n * k]),
                 device,
@@ -224,7 +231,7 @@ impl GnnTe {
             obstacles = obstacles + g.te.clone();
         }
         let mut x = self.node_encoder.forward(g.nodes.clone()); // [N, C]
-        let mut y = self.edge_encoder.forward(g.edges.clone()); // [N·K, C]
+        let mut y = self.edge_encoder.forward(g.edges.clone()); // [E, C]
         for block in &self.vertex_attention {
             x = block.forward(x, obstacles.clone());
         }
@@ -232,6 +239,9 @@ impl GnnTe {
             y = block.forward(y, obstacles.clone());
         }
         let c = x.dims()[1];
+        // real edges into the padded table: padding slots take a zero row (masked below)
+        let zero = Tensor::<2>::zeros([1, c], &y.device());
+        let mut y = Tensor::cat(vec![y, zero], 0).select(0, g.slot_edges.clone()); // [N·K, C]
         for _ in 0..loops {
             // node messages: f_x(x_j − x_i, x_j, x_i, y_ij), fused first layer
             let (w, b) = self.node_message.first_layer();
