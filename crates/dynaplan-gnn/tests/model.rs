@@ -286,3 +286,54 @@ fn an_untrained_planner_returns_valid_plans_or_a_failure() {
         }
     }
 }
+
+#[test]
+fn every_ablation_builds_encodes_and_scores() {
+    use dynaplan_gnn::Ablation;
+    let p = problem("2arms", 40, 6, 7);
+    let base = config_for(&p);
+    let device = ComputeBackend::Flex.device();
+    let input = GraphInput::from_problem(&p);
+    let full = base.init(&device).num_params();
+    let variants = [
+        base.clone().with_ablation(Ablation {
+            temporal_encoding: false,
+            ..Ablation::default()
+        }),
+        base.clone().with_ablation(Ablation {
+            global_obstacles: false,
+            ..Ablation::default()
+        }),
+        base.clone().with_ablation(Ablation {
+            local_obstacles: false,
+            ..Ablation::default()
+        }),
+        GnnTeConfig::basic(base.dof, base.token_size),
+    ];
+    for config in variants {
+        let model = config.init(&device);
+        if !config.ablation.global_obstacles {
+            assert!(
+                model.num_params() < full,
+                "no attention blocks without global obstacles"
+            );
+        }
+        let s = scores(&model, &config, &input, &device, 1, 4);
+        assert_eq!(s.len(), input.slots);
+        assert!(
+            s[..p.roadmap().neighbors(1).len()]
+                .iter()
+                .all(|x| x.is_finite())
+        );
+    }
+    // without local obstacles the window is TE only: scores still move with time
+    let config = base.with_ablation(Ablation {
+        local_obstacles: false,
+        ..Ablation::default()
+    });
+    let model = config.init(&device);
+    assert_ne!(
+        scores(&model, &config, &input, &device, 1, 0),
+        scores(&model, &config, &input, &device, 1, 30)
+    );
+}
