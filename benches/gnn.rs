@@ -1,7 +1,7 @@
 //! GNN-TE benchmarks (untrained weights: speed does not depend on their values): Stage 1
 //! encode, and a whole plan, on a `2arms` and a `kuka7` problem (1000 samples, k = 50), on the
 //! flex and ndarray backends; SIPP and lazy SIPP on the same problems for the wall-time
-//! comparison.
+//! comparison, and the kuka7 problem again with the convex-hull mesh collision model.
 //!
 //! `cargo bench --bench gnn`
 
@@ -13,6 +13,29 @@ use dynaplan::gnn::{ComputeBackend, GnnTeConfig, GnnTePlanner, GraphInput, Graph
 use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, problem_seed};
 use dynaplan::robot::{ArmLibrary, Environment};
 use dynaplan::sipp::{LazySipp, Sipp};
+
+/// The same problem with the iiwa's convex-hull mesh model for the ego and the obstacle.
+fn with_hulls(p: &Problem, env: &str) -> Problem {
+    let library = ArmLibrary::new();
+    let env = Environment::load(env, &library).expect("shipped preset");
+    let generator =
+        ProblemGenerator::new(env, GeneratorConfig::default(), Arc::new(ArmLibrary::new()))
+            .expect("generator");
+    let accept = dynaplan::eval::acceptance(false);
+    let (spec, _) = generator
+        .generate_one(problem_seed(2026, 0), &accept)
+        .expect("problem");
+    let mut world = spec.world.clone();
+    world.map_paths(&|p| dynaplan::robot::fixtures::from_portable(p));
+    let mesh = dynaplan::robot::fixtures::fixture("robots/iiwa_description/urdf/iiwa7_mesh.urdf");
+    world.ego.urdf = mesh.clone();
+    for o in &mut world.obstacles {
+        o.arm.urdf = mesh.clone();
+    }
+    let world: Arc<dyn dynaplan::core::CollisionChecker> =
+        Arc::new(world.build(&library).expect("mesh world"));
+    Problem::new(p.roadmap_arc().clone(), world, p.start(), p.goal(), 0).expect("same roadmap")
+}
 
 fn problem(env: &str) -> Problem {
     let library = Arc::new(ArmLibrary::new());
@@ -53,6 +76,26 @@ fn bench(c: &mut Criterion) {
         }
         for (name, planner) in [("sipp", &Sipp as &dyn Planner), ("lazy-sipp", &LazySipp)] {
             group.bench_function(name, |b| b.iter(|| run_planner(planner, &p)));
+        }
+        if env == "kuka7" {
+            let hulls = with_hulls(&p, env);
+            let device = ComputeBackend::Flex.device();
+            let planner = GnnTePlanner::new(config.init(&device), config.clone(), device);
+            group.bench_function("hulls_plan_flex", |b| {
+                b.iter(|| run_planner(&planner, &hulls))
+            });
+            for (name, planner) in [
+                ("hulls_sipp", &Sipp as &dyn Planner),
+                ("hulls_lazy-sipp", &LazySipp),
+            ] {
+                let out = run_planner(planner, &hulls);
+                eprintln!(
+                    "{name}: {} collision checks, arrival {:?}",
+                    out.stats.collision_checks,
+                    out.arrival_time()
+                );
+                group.bench_function(name, |b| b.iter(|| run_planner(planner, &hulls)));
+            }
         }
         group.finish();
     }
