@@ -261,7 +261,11 @@ impl GnnTe {
                 first = first + b.unsqueeze::<2>();
             }
             let messages = self.node_message.forward_after_first(first) + g.padding.clone();
-            let aggregated = messages.reshape([n, k, c]).max_dim(1).reshape([n, c]);
+            let aggregated = messages
+                .reshape([n, k, c])
+                .swap_dims(1, 2)
+                .max_dim(2)
+                .reshape([n, c]);
             x = x.max_pair(aggregated);
             // edge update: f_y(x_j − x_i, x_j, x_i), fused first layer
             let (w, b) = self.edge_update.first_layer();
