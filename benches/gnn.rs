@@ -10,21 +10,12 @@ use std::sync::Arc;
 use criterion::{Criterion, criterion_group, criterion_main};
 use dynaplan::core::{Planner, Problem, run_planner};
 use dynaplan::gnn::{ComputeBackend, GnnTeConfig, GnnTePlanner, GraphInput, GraphTensors};
-use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, problem_seed};
+use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, ProblemSpec, problem_seed};
 use dynaplan::robot::{ArmLibrary, Environment};
 use dynaplan::sipp::{LazySipp, Sipp};
 
 /// The same problem with the iiwa's convex-hull mesh model for the ego and the obstacle.
-fn with_hulls(p: &Problem, env: &str) -> Problem {
-    let library = ArmLibrary::new();
-    let env = Environment::load(env, &library).expect("shipped preset");
-    let generator =
-        ProblemGenerator::new(env, GeneratorConfig::default(), Arc::new(ArmLibrary::new()))
-            .expect("generator");
-    let accept = dynaplan::eval::acceptance(false);
-    let (spec, _) = generator
-        .generate_one(problem_seed(2026, 0), &accept)
-        .expect("problem");
+fn with_hulls(p: &Problem, spec: &ProblemSpec) -> Problem {
     let mut world = spec.world.clone();
     world.map_paths(&|p| dynaplan::robot::fixtures::from_portable(p));
     let mesh = dynaplan::robot::fixtures::fixture("robots/iiwa_description/urdf/iiwa7_mesh.urdf");
@@ -33,26 +24,25 @@ fn with_hulls(p: &Problem, env: &str) -> Problem {
         o.arm.urdf = mesh.clone();
     }
     let world: Arc<dyn dynaplan::core::CollisionChecker> =
-        Arc::new(world.build(&library).expect("mesh world"));
+        Arc::new(world.build(&ArmLibrary::new()).expect("mesh world"));
     Problem::new(p.roadmap_arc().clone(), world, p.start(), p.goal(), 0).expect("same roadmap")
 }
 
-fn problem(env: &str) -> Problem {
+fn problem(env: &str) -> (ProblemSpec, Problem) {
     let library = Arc::new(ArmLibrary::new());
     let env = Environment::load(env, &library).expect("shipped preset");
     let generator =
         ProblemGenerator::new(env, GeneratorConfig::default(), library).expect("generator");
     let accept = dynaplan::eval::acceptance(false);
-    generator
+    let (spec, instance) = generator
         .generate_one(problem_seed(2026, 0), &accept)
-        .expect("problem")
-        .1
-        .problem
+        .expect("problem");
+    (spec, instance.problem)
 }
 
 fn bench(c: &mut Criterion) {
     for env in ["2arms", "kuka7"] {
-        let p = problem(env);
+        let (spec, p) = problem(env);
         let config =
             GnnTeConfig::new(p.roadmap().dof(), p.checker().token_size()).with_horizon(p.horizon());
         let mut group = c.benchmark_group(format!("gnn/{env}"));
@@ -78,7 +68,7 @@ fn bench(c: &mut Criterion) {
             group.bench_function(name, |b| b.iter(|| run_planner(planner, &p)));
         }
         if env == "kuka7" {
-            let hulls = with_hulls(&p, env);
+            let hulls = with_hulls(&p, &spec);
             let device = ComputeBackend::Flex.device();
             let planner = GnnTePlanner::new(config.init(&device), config.clone(), device);
             group.bench_function("hulls_plan_flex", |b| {

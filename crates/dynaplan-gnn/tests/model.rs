@@ -28,20 +28,10 @@ fn problem(env: &str, samples: usize, k: usize, seed: u64) -> Problem {
         lib,
     )
     .unwrap();
-    g.generate_one(seed, &dynaplan_eval_like_accept)
+    g.generate_one(seed, &dynaplan_eval::acceptance(false))
         .unwrap()
         .1
         .problem
-}
-
-/// Keeps problems SIPP solves.
-fn dynaplan_eval_like_accept(i: &dynaplan_roadmap::Instance) -> dynaplan_roadmap::Verdict {
-    match run_planner(&Sipp, &i.problem).arrival_time() {
-        Some(t) => dynaplan_roadmap::Verdict::Keep {
-            sipp_arrival: Some(t),
-        },
-        None => dynaplan_roadmap::Verdict::Reject,
-    }
 }
 
 fn config_for(p: &Problem) -> GnnTeConfig {

@@ -75,7 +75,8 @@ fn problems_match_the_presets_model() {
         let step = dynaplan_robot::world::distance(&w[0], &w[1]);
         assert!((step - 1.0 / 19.0).abs() < 1e-9);
     }
-    assert!((2..=4).contains(&world.cuboids().len()) || world.cuboids().len() < 2);
+    // the preset draws 2–4; a cuboid that finds no free place is left out
+    assert!(world.cuboids().len() <= 4);
     // edges symmetric, with self-loops, durations ceil(length · 19)
     assert!(r.is_symmetric());
     for v in 0..r.len() as u32 {
