@@ -1,6 +1,6 @@
 //! GNN-TE benchmarks (untrained weights: speed does not depend on their values): Stage 1
 //! encode, and a whole plan, on a `2arms` and a `kuka7` problem (1000 samples, k = 50), on the
-//! flex and ndarray backends; SIPP and lazy SIPP on the same problems for the wall-time
+//! fused CPU engine and burn's flex and ndarray backends; SIPP and lazy SIPP on the same problems for the wall-time
 //! comparison, and the kuka7 problem again with the convex-hull mesh collision model.
 //!
 //! `cargo bench --bench gnn`
@@ -9,7 +9,9 @@ use std::sync::Arc;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dynaplan::core::{Planner, Problem, run_planner};
-use dynaplan::gnn::{ComputeBackend, GnnTeConfig, GnnTePlanner, GraphInput, GraphTensors};
+use dynaplan::gnn::{
+    ComputeBackend, FusedGnnTe, GnnTeConfig, GnnTePlanner, GraphInput, GraphTensors,
+};
 use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, ProblemSpec, problem_seed};
 use dynaplan::robot::{ArmLibrary, Environment};
 use dynaplan::sipp::{LazySipp, Sipp};
@@ -47,6 +49,16 @@ fn bench(c: &mut Criterion) {
             GnnTeConfig::new(p.roadmap().dof(), p.checker().token_size()).with_horizon(p.horizon());
         let mut group = c.benchmark_group(format!("gnn/{env}"));
         group.sample_size(10);
+        {
+            let model = config.init(&ComputeBackend::Fused.device());
+            let fused = FusedGnnTe::new(&model, &config);
+            let input = GraphInput::from_problem(&p);
+            group.bench_function("encode_fused", |b| {
+                b.iter(|| fused.encode(&input, config.loops))
+            });
+            let planner = GnnTePlanner::fused(&model, config.clone());
+            group.bench_function("plan_fused", |b| b.iter(|| run_planner(&planner, &p)));
+        }
         for backend in [ComputeBackend::Flex, ComputeBackend::NdArray] {
             let device = backend.device();
             let model = config.init(&device);
@@ -70,7 +82,12 @@ fn bench(c: &mut Criterion) {
         if env == "kuka7" {
             let hulls = with_hulls(&p, &spec);
             let device = ComputeBackend::Flex.device();
-            let planner = GnnTePlanner::new(config.init(&device), config.clone(), device);
+            let model = config.init(&device);
+            let fused = GnnTePlanner::fused(&model, config.clone());
+            group.bench_function("hulls_plan_fused", |b| {
+                b.iter(|| run_planner(&fused, &hulls))
+            });
+            let planner = GnnTePlanner::new(model, config.clone(), device);
             group.bench_function("hulls_plan_flex", |b| {
                 b.iter(|| run_planner(&planner, &hulls))
             });

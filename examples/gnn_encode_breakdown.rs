@@ -1,13 +1,14 @@
 //! Where GNN-TE's Stage 1 spends its time on a `2arms` problem (1000 samples, k = 50): the
 //! encode with and without the attention blocks and the message-passing loops (untrained
-//! weights; speed does not depend on them). Best of three runs, flex backend.
+//! weights; speed does not depend on them). Best of three runs, burn's flex backend and the fused
+//! CPU engine.
 //!
 //! `cargo run --release --example gnn_encode_breakdown [ENV]`
 
 use std::sync::Arc;
 use std::time::Instant;
 
-use dynaplan::gnn::{ComputeBackend, GnnTeConfig, GraphInput, GraphTensors};
+use dynaplan::gnn::{ComputeBackend, FusedGnnTe, GnnTeConfig, GraphInput, GraphTensors};
 use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, problem_seed};
 use dynaplan::robot::{ArmLibrary, Environment};
 
@@ -42,7 +43,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let _ = enc.y.slice([0..1, 0..1, 0..1]).into_data();
             best = best.min(start.elapsed().as_secs_f64() * 1e3);
         }
-        println!("attention blocks {blocks}, loops {loops}: {best:.1} ms");
+        let fused = FusedGnnTe::new(&model, &config);
+        let mut best_fused = f64::MAX;
+        for _ in 0..3 {
+            let start = Instant::now();
+            let enc = fused.encode(&input, loops);
+            std::hint::black_box(&enc);
+            best_fused = best_fused.min(start.elapsed().as_secs_f64() * 1e3);
+        }
+        println!(
+            "attention blocks {blocks}, loops {loops}: flex {best:.1} ms, fused {best_fused:.1} ms"
+        );
     }
     Ok(())
 }

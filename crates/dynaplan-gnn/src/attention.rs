@@ -14,6 +14,9 @@ use burn::tensor::{Device, Tensor};
 
 use crate::mlp::{Mlp, MlpConfig};
 
+/// The ε of both LayerNorms (burn's default, named so that the fused engine uses the same).
+pub const LAYER_NORM_EPSILON: f64 = 1e-5;
+
 /// Configuration of an [`ObstacleAttention`] block.
 #[derive(Config, Debug)]
 pub struct ObstacleAttentionConfig {
@@ -25,12 +28,12 @@ pub struct ObstacleAttentionConfig {
 /// One attention block over the obstacle sequence.
 #[derive(Module, Debug)]
 pub struct ObstacleAttention {
-    query: Linear,
-    key: Linear,
-    value: Linear,
-    norm_attention: LayerNorm,
-    feed_forward: Mlp,
-    norm_output: LayerNorm,
+    pub(crate) query: Linear,
+    pub(crate) key: Linear,
+    pub(crate) value: Linear,
+    pub(crate) norm_attention: LayerNorm,
+    pub(crate) feed_forward: Mlp,
+    pub(crate) norm_output: LayerNorm,
 }
 
 impl ObstacleAttentionConfig {
@@ -41,9 +44,13 @@ impl ObstacleAttentionConfig {
             query: LinearConfig::new(c, c).init(device),
             key: LinearConfig::new(c, c).init(device),
             value: LinearConfig::new(c, c).init(device),
-            norm_attention: LayerNormConfig::new(c).init(device),
+            norm_attention: LayerNormConfig::new(c)
+                .with_epsilon(LAYER_NORM_EPSILON)
+                .init(device),
             feed_forward: MlpConfig::new(vec![c, c, c]).init(device),
-            norm_output: LayerNormConfig::new(c).init(device),
+            norm_output: LayerNormConfig::new(c)
+                .with_epsilon(LAYER_NORM_EPSILON)
+                .init(device),
         }
     }
 }

@@ -10,13 +10,16 @@
 //!   scorer ([`GnnTe::score`]), the ablation switches.
 //! * [`planner`]: [`GnnTePlanner`]: encode once, then greedy stepping on the scores with the
 //!   learned planner's rules, optionally with top-k backtracking.
+//! * [`fused`]: [`FusedGnnTe`], the same network run by hand-fused CPU kernels (inference).
 //! * [`loss`]: the imitation loss on an expert's path.
 //! * [`checkpoint`]: weights (burnpack) with a manifest of configuration and environment.
-//! * [`backend`]: flex (default) or ndarray; burn picks the backend by the device at run time.
+//! * [`backend`]: the fused engine (inference default), or burn's flex or ndarray; burn picks its
+//!   backend by the device at run time.
 
 pub mod attention;
 pub mod backend;
 pub mod checkpoint;
+pub mod fused;
 pub mod input;
 pub mod loss;
 pub mod mlp;
@@ -26,6 +29,7 @@ pub mod temporal;
 
 pub use backend::ComputeBackend;
 pub use checkpoint::{CheckpointError, Manifest, load_checkpoint, save_checkpoint};
+pub use fused::{FusedEncoding, FusedGnnTe};
 pub use input::GraphInput;
 pub use loss::{Decision, decisions, imitation_loss};
 pub use model::{Ablation, Encoding, GnnTe, GnnTeConfig, GraphTensors};

@@ -131,14 +131,14 @@ impl GnnTeConfig {
 /// The GNN-TE network.
 #[derive(Module, Debug)]
 pub struct GnnTe {
-    obstacle_encoder: Mlp,
-    node_encoder: Mlp,
-    edge_encoder: Mlp,
-    vertex_attention: Vec<ObstacleAttention>,
-    edge_attention: Vec<ObstacleAttention>,
-    node_message: Mlp,
-    edge_update: Mlp,
-    scorer: Mlp,
+    pub(crate) obstacle_encoder: Mlp,
+    pub(crate) node_encoder: Mlp,
+    pub(crate) edge_encoder: Mlp,
+    pub(crate) vertex_attention: Vec<ObstacleAttention>,
+    pub(crate) edge_attention: Vec<ObstacleAttention>,
+    pub(crate) node_message: Mlp,
+    pub(crate) edge_update: Mlp,
+    pub(crate) scorer: Mlp,
 }
 
 /// A problem's tensors on a device.

@@ -9,15 +9,28 @@ use dynaplan_core::{
     rollout,
 };
 
+use crate::backend::ComputeBackend;
+use crate::fused::{FusedEncoding, FusedGnnTe};
 use crate::input::GraphInput;
 use crate::model::{Encoding, GnnTe, GnnTeConfig, GraphTensors};
+
+/// What computes the network's two stages.
+#[derive(Debug)]
+enum Engine {
+    /// The burn module on a burn device (one plan at a time: burn modules are not `Sync`).
+    Burn {
+        model: Arc<Mutex<GnnTe>>,
+        device: Device,
+    },
+    /// The fused CPU engine (plans run in parallel).
+    Fused(Arc<FusedGnnTe>),
+}
 
 /// The learned planner.
 #[derive(Debug)]
 pub struct GnnTePlanner {
-    model: Arc<Mutex<GnnTe>>,
+    engine: Engine,
     config: GnnTeConfig,
-    device: Device,
     /// `Some(k)`: backtrack, leaving each vertex along at most `k` edges (paper: 5).
     pub backtrack_top_k: Option<usize>,
     /// Most edge attempts before giving up.
@@ -25,14 +38,34 @@ pub struct GnnTePlanner {
 }
 
 impl GnnTePlanner {
-    /// A planner around a trained model.
+    /// A planner that runs `model` with burn on `device`.
     pub fn new(model: GnnTe, config: GnnTeConfig, device: Device) -> GnnTePlanner {
         GnnTePlanner {
-            model: Arc::new(Mutex::new(model)),
+            engine: Engine::Burn {
+                model: Arc::new(Mutex::new(model)),
+                device,
+            },
             config,
-            device,
             backtrack_top_k: None,
             max_attempts: 10_000,
+        }
+    }
+
+    /// A planner that runs `model`'s weights on the fused CPU engine.
+    pub fn fused(model: &GnnTe, config: GnnTeConfig) -> GnnTePlanner {
+        GnnTePlanner {
+            engine: Engine::Fused(Arc::new(FusedGnnTe::new(model, &config))),
+            config,
+            backtrack_top_k: None,
+            max_attempts: 10_000,
+        }
+    }
+
+    /// A planner on `backend` (`model` lives on `backend.device()`).
+    pub fn on_backend(model: GnnTe, config: GnnTeConfig, backend: ComputeBackend) -> GnnTePlanner {
+        match backend {
+            ComputeBackend::Fused => GnnTePlanner::fused(&model, config),
+            other => GnnTePlanner::new(model, config, other.device()),
         }
     }
 
@@ -48,21 +81,45 @@ impl GnnTePlanner {
     }
 }
 
+/// Stage 2 on one problem's Stage 1 output.
+enum Scores<'a> {
+    Burn {
+        model: &'a GnnTe,
+        config: &'a GnnTeConfig,
+        encoding: Box<Encoding>,
+    },
+    Fused {
+        model: &'a FusedGnnTe,
+        encoding: FusedEncoding,
+    },
+}
+
+impl Scores<'_> {
+    /// The `K` slot scores of vertex `v` at step `t`.
+    fn at(&self, v: usize, t: usize) -> Vec<f32> {
+        match self {
+            Scores::Burn {
+                model,
+                config,
+                encoding,
+            } => model
+                .score(encoding, config, v, t)
+                .into_data()
+                .try_to_vec::<f32>()
+                .unwrap_or_default(),
+            Scores::Fused { model, encoding } => model.score(encoding, v, t),
+        }
+    }
+}
+
 struct ScoreRanker<'a> {
-    model: &'a GnnTe,
-    config: &'a GnnTeConfig,
-    encoding: Encoding,
+    scores: Scores<'a>,
     input: GraphInput,
 }
 
 impl EdgeRanker for ScoreRanker<'_> {
     fn rank(&mut self, _problem: &Problem, at: Waypoint, edges: &[Edge]) -> Vec<usize> {
-        let scores: Vec<f32> = self
-            .model
-            .score(&self.encoding, self.config, at.vertex as usize, at.time)
-            .into_data()
-            .try_to_vec::<f32>()
-            .unwrap_or_default();
+        let scores = self.scores.at(at.vertex as usize, at.time);
         let mut order: Vec<(f32, usize)> = edges
             .iter()
             .enumerate()
@@ -96,28 +153,39 @@ impl Planner for GnnTePlanner {
                 expanded_states: 0,
             };
         }
-        let Ok(model) = self.model.lock() else {
-            return PlannerOutput {
-                result: Err(PlanFailure::Invalid("the model's lock is poisoned".into())),
-                expanded_states: 0,
-            };
+        let config = RolloutConfig {
+            backtrack_top_k: self.backtrack_top_k,
+            max_attempts: self.max_attempts,
         };
-        let tensors =
-            GraphTensors::new(&input, self.config.width, self.config.te_base, &self.device);
-        let encoding = model.encode(&tensors, &self.config, self.config.loops);
-        let mut ranker = ScoreRanker {
-            model: &model,
-            config: &self.config,
-            encoding,
-            input,
-        };
-        rollout(
-            problem,
-            &mut ranker,
-            RolloutConfig {
-                backtrack_top_k: self.backtrack_top_k,
-                max_attempts: self.max_attempts,
-            },
-        )
+        match &self.engine {
+            Engine::Fused(model) => {
+                let encoding = model.encode(&input, self.config.loops);
+                let mut ranker = ScoreRanker {
+                    scores: Scores::Fused { model, encoding },
+                    input,
+                };
+                rollout(problem, &mut ranker, config)
+            }
+            Engine::Burn { model, device } => {
+                let Ok(model) = model.lock() else {
+                    return PlannerOutput {
+                        result: Err(PlanFailure::Invalid("the model's lock is poisoned".into())),
+                        expanded_states: 0,
+                    };
+                };
+                let tensors =
+                    GraphTensors::new(&input, self.config.width, self.config.te_base, device);
+                let encoding = model.encode(&tensors, &self.config, self.config.loops);
+                let mut ranker = ScoreRanker {
+                    scores: Scores::Burn {
+                        model: &model,
+                        config: &self.config,
+                        encoding: Box::new(encoding),
+                    },
+                    input,
+                };
+                rollout(problem, &mut ranker, config)
+            }
+        }
     }
 }

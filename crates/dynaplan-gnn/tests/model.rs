@@ -1,6 +1,8 @@
 //! The network's contracts: shapes, the temporal encoding, permutation invariance, padding,
 //! determinism, learning on one problem, checkpoints, and the planner's plans.
 
+mod common;
+
 use std::sync::Arc;
 
 use burn::module::{Module, ModuleVisitor, Param};
@@ -11,32 +13,9 @@ use dynaplan_gnn::{
     ComputeBackend, GnnTe, GnnTeConfig, GnnTePlanner, GraphInput, GraphTensors, Manifest,
     decisions, imitation_loss, load_checkpoint, save_checkpoint,
 };
-use dynaplan_roadmap::{Connection, GeneratorConfig, ProblemGenerator};
-use dynaplan_robot::{ArmLibrary, Environment};
 use dynaplan_sipp::Sipp;
 
-fn problem(env: &str, samples: usize, k: usize, seed: u64) -> Problem {
-    let lib = Arc::new(ArmLibrary::new());
-    let env = Environment::load(env, &lib).unwrap();
-    let g = ProblemGenerator::new(
-        env,
-        GeneratorConfig {
-            samples,
-            connection: Connection::Knn { k },
-            ..GeneratorConfig::default()
-        },
-        lib,
-    )
-    .unwrap();
-    g.generate_one(seed, &dynaplan_eval::acceptance(false))
-        .unwrap()
-        .1
-        .problem
-}
-
-fn config_for(p: &Problem) -> GnnTeConfig {
-    GnnTeConfig::new(p.roadmap().dof(), p.checker().token_size()).with_horizon(p.horizon())
-}
+use common::{config_for, problem};
 
 fn scores(
     model: &GnnTe,

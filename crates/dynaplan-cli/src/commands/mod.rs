@@ -50,9 +50,10 @@ pub struct ModelArgs {
     /// in fixtures/models/.
     #[arg(long)]
     pub model: Option<std::path::PathBuf>,
-    /// burn backend for learned planners: flex, ndarray, or auto (burn's default device, a GPU
-    /// when one is compiled in; `BURN_DEVICE` picks).
-    #[arg(long, default_value = "flex")]
+    /// What runs learned planners: fused (the fused CPU engine), or a burn backend: flex,
+    /// ndarray, or auto (burn's default device, a GPU when one is compiled in; `BURN_DEVICE`
+    /// picks).
+    #[arg(long, default_value = "fused")]
     pub backend: String,
 }
 
@@ -60,7 +61,7 @@ impl Default for ModelArgs {
     fn default() -> Self {
         ModelArgs {
             model: None,
-            backend: "flex".into(),
+            backend: "fused".into(),
         }
     }
 }
@@ -106,7 +107,7 @@ pub fn planner_named(
         }
     };
     let (model, manifest) = dynaplan_gnn::load_checkpoint(&path, Some(env), &device)?;
-    let planner = dynaplan_gnn::GnnTePlanner::new(model, manifest.config, device);
+    let planner = dynaplan_gnn::GnnTePlanner::on_backend(model, manifest.config, backend);
     Ok(Box::new(if name == "gnn-te-bt" {
         planner.with_backtracking(5)
     } else {

@@ -1,0 +1,33 @@
+//! Problems and configurations shared by the integration tests.
+
+use std::sync::Arc;
+
+use dynaplan_core::Problem;
+use dynaplan_gnn::GnnTeConfig;
+use dynaplan_roadmap::{Connection, GeneratorConfig, ProblemGenerator};
+use dynaplan_robot::{ArmLibrary, Environment};
+
+/// An accepted random problem of `env` with `samples` roadmap samples and `k` neighbours.
+pub fn problem(env: &str, samples: usize, k: usize, seed: u64) -> Problem {
+    let lib = Arc::new(ArmLibrary::new());
+    let env = Environment::load(env, &lib).unwrap();
+    let g = ProblemGenerator::new(
+        env,
+        GeneratorConfig {
+            samples,
+            connection: Connection::Knn { k },
+            ..GeneratorConfig::default()
+        },
+        lib,
+    )
+    .unwrap();
+    g.generate_one(seed, &dynaplan_eval::acceptance(false))
+        .unwrap()
+        .1
+        .problem
+}
+
+/// The default network for `p`'s robot, obstacle tokens and horizon.
+pub fn config_for(p: &Problem) -> GnnTeConfig {
+    GnnTeConfig::new(p.roadmap().dof(), p.checker().token_size()).with_horizon(p.horizon())
+}
