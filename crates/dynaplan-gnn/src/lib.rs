@@ -28,7 +28,9 @@ pub mod planner;
 pub mod temporal;
 
 pub use backend::ComputeBackend;
-pub use checkpoint::{CheckpointError, Manifest, load_checkpoint, save_checkpoint};
+pub use checkpoint::{
+    CHECKPOINT_FORMAT, CheckpointError, Manifest, load_checkpoint, save_checkpoint,
+};
 pub use fused::{FusedEncoding, FusedGnnTe};
 pub use input::GraphInput;
 pub use loss::{Decision, decisions, imitation_loss};

@@ -1,0 +1,29 @@
+//! Expert demonstrations: SIPP's optimal plan of a problem as the learned planner's decisions.
+
+use dynaplan_core::{Problem, run_planner};
+use dynaplan_gnn::{Decision, GraphInput, decisions};
+use dynaplan_sipp::Sipp;
+use rayon::prelude::*;
+
+/// One problem's network input and the expert's decisions on it.
+#[derive(Debug, Clone)]
+pub struct Demonstration {
+    /// The network's view of the problem.
+    pub input: GraphInput,
+    /// The expert's decisions, in path order.
+    pub decisions: Vec<Decision>,
+}
+
+/// Demonstrations of `problems` by SIPP, in order; problems SIPP cannot solve (or whose plan
+/// is a single waypoint) give `None`.
+pub fn demonstrations(problems: &[Problem]) -> Vec<Option<Demonstration>> {
+    problems
+        .par_iter()
+        .map(|p| {
+            let plan = run_planner(&Sipp, p).result.ok()?;
+            let input = GraphInput::from_problem(p);
+            let decisions = decisions(&input, &plan)?;
+            (!decisions.is_empty()).then_some(Demonstration { input, decisions })
+        })
+        .collect()
+}
