@@ -31,6 +31,8 @@ enum Command {
     Plan(commands::plan::PlanArgs),
     /// Run planners over a problem set and report success, path time and checks.
     Eval(commands::eval::EvalArgs),
+    /// Train GNN-TE by imitation of SIPP on a problem set.
+    Train(commands::train::TrainArgs),
     /// Write one problem of a set as plain JSON.
     Export(commands::interop::ExportArgs),
     /// Build a problem set from problem JSON files.
@@ -47,6 +49,7 @@ fn main() {
         Command::Scene(c) => commands::scene::run(c),
         Command::Demo(a) => commands::demo::run(a),
         Command::Generate(a) => commands::generate::run(a),
+        Command::Train(a) => commands::train::run(a),
         Command::Plan(a) => commands::plan::run(a),
         Command::Eval(a) => commands::eval::run(a),
         Command::Export(a) => commands::interop::export(a),

@@ -499,3 +499,70 @@ fn planning_input_errors_are_one_line() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn train_writes_a_checkpoint_resumes_and_plans_with_it() {
+    let dir = scratch("train");
+    let set = dir.join("train.dps");
+    generate_small(&set, &[]);
+    let (s, out) = (set.to_str().unwrap(), dir.join("model"));
+    let o = out.to_str().unwrap();
+    let base = [
+        "train",
+        "--env",
+        "2arms",
+        "--train",
+        s,
+        "--val",
+        s,
+        "--out",
+        o,
+        "--quiet",
+        "--accumulation",
+        "2",
+        "--max-loops",
+        "2",
+        "--lr",
+        "0.003",
+    ];
+    let run = |extra: &[&str]| {
+        let mut args = base.to_vec();
+        args.extend_from_slice(extra);
+        let r = dynaplan(&args);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        String::from_utf8_lossy(&r.stdout).into_owned()
+    };
+    let first = run(&["--epochs", "2"]);
+    assert!(first.contains("epoch 2: loss"), "{first}");
+    assert!(first.contains("validation success"), "{first}");
+    let resumed = run(&["--epochs", "3", "--resume"]);
+    assert!(
+        resumed.contains("epochs 3..=3") && resumed.contains("epoch 3: loss"),
+        "{resumed}"
+    );
+    let csv = std::fs::read_to_string(dir.join("model.log.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "header and three epochs: {csv}");
+    assert!(csv.lines().nth(3).unwrap().starts_with("3,"));
+    // the checkpoint is what --model takes
+    let v = json(&[
+        "plan",
+        "--problems",
+        s,
+        "--index",
+        "0",
+        "--planner",
+        "gnn-te-bt",
+        "--model",
+        o,
+        "--json",
+    ]);
+    assert!(v["success"].is_boolean());
+    // another environment's sets are refused in one line
+    fails_with_one_line(
+        &[
+            "train", "--env", "kuka7", "--train", s, "--epochs", "1", "--out", o,
+        ],
+        "not `kuka7`",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

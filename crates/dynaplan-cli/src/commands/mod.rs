@@ -9,6 +9,7 @@ pub mod plan;
 pub mod progress;
 pub mod robot;
 pub mod scene;
+pub mod train;
 
 /// `println!` that returns the write error instead of panicking (a closed pipe ends the
 /// command quietly; see `main`).
