@@ -780,3 +780,53 @@ fn add_vertex_terms(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use dynaplan_roadmap::{Connection, GeneratorConfig, ProblemGenerator};
+    use dynaplan_robot::{ArmLibrary, Environment};
+
+    use super::*;
+    use crate::backend::ComputeBackend;
+
+    #[test]
+    fn every_instruction_set_path_computes_the_same_network() {
+        let lib = Arc::new(ArmLibrary::new());
+        let env = Environment::load("2arms", &lib).unwrap();
+        let config = GeneratorConfig {
+            samples: 50,
+            connection: Connection::Knn { k: 6 },
+            ..GeneratorConfig::default()
+        };
+        let g = ProblemGenerator::new(env, config, lib).unwrap();
+        let p = g
+            .generate_one(3, &dynaplan_eval::acceptance(false))
+            .unwrap()
+            .1
+            .problem;
+        let input = GraphInput::from_problem(&p);
+        let config =
+            GnnTeConfig::new(p.roadmap().dof(), input.token_size).with_horizon(p.horizon());
+        let model = config.init(&ComputeBackend::Flex.device());
+        let fused = FusedGnnTe::new(&model, &config);
+        let best = fused.encode(&input, 3);
+        let close = |a: &[f32], b: &[f32]| {
+            a.len() == b.len()
+                && a.iter()
+                    .zip(b)
+                    .all(|(x, y)| (x - y).abs() <= 1e-4 * (1.0 + y.abs()))
+        };
+        for plain in [
+            fused.encode_with::<false>(&input, 3),
+            fused.encode_with::<true>(&input, 3),
+        ] {
+            assert!(close(&plain.x, &best.x) && close(&plain.y, &best.y));
+            assert!(close(
+                &fused.score_with::<false>(&plain, 4, 2),
+                &fused.score(&best, 4, 2)
+            ));
+        }
+    }
+}
