@@ -3,7 +3,7 @@
 
 mod common;
 
-use dynaplan_gnn::{Ablation, ComputeBackend, FusedGnnTe, GnnTeConfig, GraphInput, GraphTensors};
+use dynaplan_gnn::{ComputeBackend, FusedGnnTe, GnnTeConfig, GraphInput, GraphTensors};
 
 use common::{config_for, problem};
 
@@ -78,22 +78,8 @@ fn fused_engine_matches_burn_for_every_ablation() {
     let p = problem("2arms", 70, 8, 11);
     let base = config_for(&p);
     let input = GraphInput::from_problem(&p);
-    let variants = [
-        base.clone(),
-        base.clone().with_ablation(Ablation {
-            temporal_encoding: false,
-            ..Ablation::default()
-        }),
-        base.clone().with_ablation(Ablation {
-            global_obstacles: false,
-            ..Ablation::default()
-        }),
-        base.clone().with_ablation(Ablation {
-            local_obstacles: false,
-            ..Ablation::default()
-        }),
-        GnnTeConfig::basic(base.dof, base.token_size),
-    ];
+    let mut variants = vec![base.clone()];
+    variants.extend(common::ablations(&base));
     for config in variants {
         compare(&config, &input, 3);
     }

@@ -264,21 +264,7 @@ fn every_ablation_builds_encodes_and_scores() {
     let device = ComputeBackend::Flex.device();
     let input = GraphInput::from_problem(&p);
     let full = base.init(&device).num_params();
-    let variants = [
-        base.clone().with_ablation(Ablation {
-            temporal_encoding: false,
-            ..Ablation::default()
-        }),
-        base.clone().with_ablation(Ablation {
-            global_obstacles: false,
-            ..Ablation::default()
-        }),
-        base.clone().with_ablation(Ablation {
-            local_obstacles: false,
-            ..Ablation::default()
-        }),
-        GnnTeConfig::basic(base.dof, base.token_size),
-    ];
+    let variants = common::ablations(&base);
     for config in variants {
         let model = config.init(&device);
         if !config.ablation.global_obstacles {

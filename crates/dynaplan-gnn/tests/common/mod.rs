@@ -31,3 +31,25 @@ pub fn problem(env: &str, samples: usize, k: usize, seed: u64) -> Problem {
 pub fn config_for(p: &Problem) -> GnnTeConfig {
     GnnTeConfig::new(p.roadmap().dof(), p.checker().token_size()).with_horizon(p.horizon())
 }
+
+/// The paper's four ablations of `base`: no TE, no global obstacles, no local obstacles,
+/// GNN-basic.
+#[allow(dead_code)] // each test binary uses its own subset of these helpers
+pub fn ablations(base: &GnnTeConfig) -> Vec<GnnTeConfig> {
+    use dynaplan_gnn::Ablation;
+    vec![
+        base.clone().with_ablation(Ablation {
+            temporal_encoding: false,
+            ..Ablation::default()
+        }),
+        base.clone().with_ablation(Ablation {
+            global_obstacles: false,
+            ..Ablation::default()
+        }),
+        base.clone().with_ablation(Ablation {
+            local_obstacles: false,
+            ..Ablation::default()
+        }),
+        GnnTeConfig::basic(base.dof, base.token_size),
+    ]
+}
