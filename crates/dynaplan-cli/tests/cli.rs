@@ -564,5 +564,32 @@ fn train_writes_a_checkpoint_resumes_and_plans_with_it() {
         ],
         "not `kuka7`",
     );
+    // DAgger: cloning, then rounds that relabel and mine, resumable like the epochs
+    let dagger = dir.join("dagger");
+    let d = dagger.to_str().unwrap();
+    let with_out = |extra: &[&str]| {
+        let mut args = base.to_vec();
+        let at = args.iter().position(|a| *a == o).unwrap();
+        args[at] = d;
+        args.extend_from_slice(extra);
+        let r = dynaplan(&args);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        String::from_utf8_lossy(&r.stdout).into_owned()
+    };
+    let schedule = ["--epochs", "1", "--round-epochs", "1", "--mine", s];
+    let one = with_out(&[&schedule[..], &["--dagger-rounds", "1"]].concat());
+    assert!(one.contains("DAgger round 1: the model solved"), "{one}");
+    assert!(one.contains("epoch 2: loss"), "{one}");
+    assert!(
+        dir.join("dagger-bc.json").exists(),
+        "the behaviour-cloning model is kept"
+    );
+    let two = with_out(&[&schedule[..], &["--dagger-rounds", "2", "--resume"]].concat());
+    assert!(
+        two.contains("DAgger round 2:")
+            && two.contains("epoch 3: loss")
+            && !two.contains("round 1:"),
+        "{two}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

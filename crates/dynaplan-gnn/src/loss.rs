@@ -9,7 +9,7 @@ use crate::input::GraphInput;
 use crate::model::{Encoding, GnnTe, GnnTeConfig};
 
 /// One decision of an expert: at `vertex` at step `time` it took slot `slot`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub struct Decision {
     /// Current vertex.
     pub vertex: usize,

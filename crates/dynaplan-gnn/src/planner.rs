@@ -115,10 +115,15 @@ impl Scores<'_> {
 struct ScoreRanker<'a> {
     scores: Scores<'a>,
     input: GraphInput,
+    /// Every state the rollout ranked edges at, in order (when tracing).
+    trace: Option<&'a mut Vec<Waypoint>>,
 }
 
 impl EdgeRanker for ScoreRanker<'_> {
     fn rank(&mut self, _problem: &Problem, at: Waypoint, edges: &[Edge]) -> Vec<usize> {
+        if let Some(trace) = self.trace.as_deref_mut() {
+            trace.push(at);
+        }
         let scores = self.scores.at(at.vertex as usize, at.time);
         let mut order: Vec<(f32, usize)> = edges
             .iter()
@@ -143,6 +148,22 @@ impl Planner for GnnTePlanner {
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
+        self.plan_traced(problem, None)
+    }
+}
+
+impl GnnTePlanner {
+    /// Plans `problem` and returns, besides the outcome, every state `(vertex, step)` the
+    /// planner chose an edge at, in order: without backtracking, the path it walked up to its
+    /// goal or dead end (what DAgger queries the expert at).
+    pub fn trace(&self, problem: &Problem) -> (PlannerOutput, Vec<Waypoint>) {
+        let mut states = Vec::new();
+        let out = self.plan_traced(problem, Some(&mut states));
+        (out, states)
+    }
+
+    /// [`Planner::plan`], recording the ranked states into `trace` when given.
+    fn plan_traced(&self, problem: &Problem, trace: Option<&mut Vec<Waypoint>>) -> PlannerOutput {
         let input = GraphInput::from_problem(problem);
         if input.dof != self.config.dof || input.token_size != self.config.token_size {
             return PlannerOutput {
@@ -163,6 +184,7 @@ impl Planner for GnnTePlanner {
                 let mut ranker = ScoreRanker {
                     scores: Scores::Fused { model, encoding },
                     input,
+                    trace,
                 };
                 rollout(problem, &mut ranker, config)
             }
@@ -183,6 +205,7 @@ impl Planner for GnnTePlanner {
                         encoding: Box::new(encoding),
                     },
                     input,
+                    trace,
                 };
                 rollout(problem, &mut ranker, config)
             }

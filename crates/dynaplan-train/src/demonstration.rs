@@ -17,13 +17,13 @@ pub struct Demonstration {
 /// Demonstrations of `problems` by SIPP, in order; problems SIPP cannot solve (or whose plan
 /// is a single waypoint) give `None`.
 pub fn demonstrations(problems: &[Problem]) -> Vec<Option<Demonstration>> {
-    problems
-        .par_iter()
-        .map(|p| {
-            let plan = run_planner(&Sipp, p).result.ok()?;
-            let input = GraphInput::from_problem(p);
-            let decisions = decisions(&input, &plan)?;
-            (!decisions.is_empty()).then_some(Demonstration { input, decisions })
-        })
-        .collect()
+    problems.par_iter().map(demonstration).collect()
+}
+
+/// SIPP's demonstration of one problem (`None` as in [`demonstrations`]).
+pub fn demonstration(problem: &Problem) -> Option<Demonstration> {
+    let plan = run_planner(&Sipp, problem).result.ok()?;
+    let input = GraphInput::from_problem(problem);
+    let decisions = decisions(&input, &plan)?;
+    (!decisions.is_empty()).then_some(Demonstration { input, decisions })
 }

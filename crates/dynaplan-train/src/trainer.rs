@@ -28,6 +28,7 @@ use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
+use crate::dagger::RoundLog;
 use crate::demonstration::Demonstration;
 
 /// Serialises seeded initialisations (burn's generator is global to the device).
@@ -116,6 +117,8 @@ pub enum TrainError {
 struct TrainState {
     config: TrainConfig,
     log: Vec<EpochLog>,
+    #[serde(default)]
+    rounds: Vec<RoundLog>,
 }
 
 /// A model being trained, with its optimiser and its epoch log.
@@ -125,6 +128,7 @@ pub struct Trainer {
     model_config: GnnTeConfig,
     config: TrainConfig,
     log: Vec<EpochLog>,
+    rounds: Vec<RoundLog>,
     device: Device,
 }
 
@@ -134,6 +138,7 @@ impl std::fmt::Debug for Trainer {
             .field("model_config", &self.model_config)
             .field("config", &self.config)
             .field("epochs", &self.log.len())
+            .field("rounds", &self.rounds.len())
             .finish()
     }
 }
@@ -168,6 +173,7 @@ impl Trainer {
             model_config,
             config,
             log: Vec::new(),
+            rounds: Vec::new(),
             device,
         })
     }
@@ -175,6 +181,16 @@ impl Trainer {
     /// The epochs done so far.
     pub fn log(&self) -> &[EpochLog] {
         &self.log
+    }
+
+    /// The DAgger rounds done so far (what they added to the training data).
+    pub fn rounds(&self) -> &[RoundLog] {
+        &self.rounds
+    }
+
+    /// Records a DAgger round (saved with the next checkpoint).
+    pub fn push_round(&mut self, round: RoundLog) {
+        self.rounds.push(round);
     }
 
     /// The training configuration.
@@ -247,21 +263,27 @@ impl Trainer {
         entry
     }
 
-    /// Writes the checkpoint `path` (`NAME.json`, `NAME.bpk`, `NAME.optim.bpk`,
-    /// `NAME.train.json`) for environment `env`.
-    pub fn save(&self, path: &Path, env: &str) -> Result<(), TrainError> {
-        let (optim, state) = state_paths(path);
+    /// Writes only the model (`NAME.json` + `NAME.bpk`, what the planners load) for `env`.
+    pub fn save_model(&self, path: &Path, env: &str) -> Result<(), TrainError> {
         let manifest = Manifest {
             format: CHECKPOINT_FORMAT,
             env: env.to_string(),
             config: self.model_config.clone(),
             notes: format!(
-                "behaviour cloning of SIPP, {} epochs, seed {}",
+                "imitation of SIPP: {} epochs, {} DAgger rounds, seed {}",
                 self.log.len(),
+                self.rounds.len(),
                 self.config.seed
             ),
         };
-        save_checkpoint(self.model(), &manifest, path)?;
+        Ok(save_checkpoint(self.model(), &manifest, path)?)
+    }
+
+    /// Writes the checkpoint `path` (`NAME.json`, `NAME.bpk`, `NAME.optim.bpk`,
+    /// `NAME.train.json`) for environment `env`.
+    pub fn save(&self, path: &Path, env: &str) -> Result<(), TrainError> {
+        let (optim, state) = state_paths(path);
+        self.save_model(path, env)?;
         self.optimiser
             .to_record()
             .save(&optim)
@@ -272,6 +294,7 @@ impl Trainer {
         let text = serde_json::to_string_pretty(&TrainState {
             config: self.config.clone(),
             log: self.log.clone(),
+            rounds: self.rounds.clone(),
         })
         .map_err(|e| TrainError::State {
             path: state.clone(),
@@ -307,6 +330,7 @@ impl Trainer {
             model_config: manifest.config,
             config: saved.config,
             log: saved.log,
+            rounds: saved.rounds,
             device,
         })
     }

@@ -1,65 +1,10 @@
 //! Training contracts: the loss goes down, runs are deterministic, a resumed run continues
 //! exactly, bad configurations and missing state are typed errors.
 
-use std::sync::Arc;
+mod common;
 
-use dynaplan_core::Problem;
-use dynaplan_gnn::{FusedGnnTe, GnnTeConfig, GraphInput};
-use dynaplan_roadmap::{Connection, GeneratorConfig, ProblemGenerator, problem_seed};
-use dynaplan_robot::{ArmLibrary, Environment};
-use dynaplan_train::{Demonstration, TrainConfig, TrainError, Trainer, demonstrations};
-
-fn problems(n: usize) -> Vec<Problem> {
-    let lib = Arc::new(ArmLibrary::new());
-    let env = Environment::load("2arms", &lib).unwrap();
-    let g = ProblemGenerator::new(
-        env,
-        GeneratorConfig {
-            samples: 40,
-            connection: Connection::Knn { k: 6 },
-            ..GeneratorConfig::default()
-        },
-        lib,
-    )
-    .unwrap();
-    let accept = dynaplan_eval::acceptance(false);
-    (0..n)
-        .map(|i| {
-            g.generate_one(problem_seed(7, i), &accept)
-                .unwrap()
-                .1
-                .problem
-        })
-        .collect()
-}
-
-fn setup() -> (GnnTeConfig, Vec<Demonstration>) {
-    let ps = problems(6);
-    let demos: Vec<Demonstration> = demonstrations(&ps).into_iter().flatten().collect();
-    assert!(demos.len() >= 4, "SIPP solves accepted problems");
-    let p = &ps[0];
-    let config = GnnTeConfig::new(p.roadmap().dof(), p.checker().token_size())
-        .with_horizon(p.horizon())
-        .with_attention_blocks(1);
-    (config, demos)
-}
-
-fn train_config() -> TrainConfig {
-    TrainConfig {
-        learning_rate: 3e-3,
-        accumulation: 2,
-        min_loops: 1,
-        max_loops: 3,
-        seed: 5,
-    }
-}
-
-/// All weights of a trainer's model, through the fused engine's view of one input.
-fn fingerprint(t: &Trainer, input: &GraphInput) -> Vec<f32> {
-    let fused = FusedGnnTe::new(&t.model(), t.model_config());
-    let enc = fused.encode(input, 2);
-    fused.score(&enc, 0, 0)
-}
+use common::{fingerprint, setup, train_config};
+use dynaplan_train::{TrainConfig, TrainError, Trainer};
 
 #[test]
 fn imitation_drives_the_loss_down_and_is_deterministic() {

@@ -1,5 +1,6 @@
-//! `dynaplan train`: behaviour cloning of SIPP on a problem set, with a validation success rate
-//! per epoch, a CSV log, checkpoints and `--resume`.
+//! `dynaplan train`: behaviour cloning of SIPP on a problem set, then DAgger rounds with
+//! hard-problem mining, with a validation success rate per epoch, a CSV log, checkpoints and
+//! `--resume`.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -9,7 +10,7 @@ use dynaplan_core::{Problem, run_planner, validate_plan};
 use dynaplan_gnn::{GnnTeConfig, GnnTePlanner};
 use dynaplan_roadmap::ProblemSet;
 use dynaplan_robot::ArmLibrary;
-use dynaplan_train::{Demonstration, TrainConfig, Trainer, demonstrations};
+use dynaplan_train::{DaggerConfig, Step, TrainConfig, Trainer, TrainingData};
 use rayon::prelude::*;
 
 use super::{CmdResult, outln, progress};
@@ -26,14 +27,30 @@ pub struct TrainArgs {
     /// Validation problem set (success rate of GNN-TE after each epoch).
     #[arg(long)]
     val: Option<PathBuf>,
-    /// Epochs to reach in total (a resumed run continues up to this many).
+    /// Behaviour-cloning epochs before the first DAgger round (a resumed run continues the
+    /// same schedule).
     #[arg(long)]
     epochs: usize,
+    /// DAgger rounds after the behaviour-cloning epochs.
+    #[arg(long, default_value_t = 0)]
+    dagger_rounds: usize,
+    /// Training problems rolled out per DAgger round (0: all).
+    #[arg(long, default_value_t = 0)]
+    dagger_problems: usize,
+    /// Epochs trained after each DAgger round.
+    #[arg(long, default_value_t = 2)]
+    round_epochs: usize,
+    /// Pool of extra problems for hard-problem mining (those the model fails on are added).
+    #[arg(long)]
+    mine: Option<PathBuf>,
+    /// Most pool problems added per DAgger round.
+    #[arg(long, default_value_t = 50)]
+    mine_per_round: usize,
     /// Checkpoint to write (`NAME.json`, `NAME.bpk`, `NAME.optim.bpk`, `NAME.train.json`,
     /// `NAME.log.csv`).
     #[arg(long)]
     out: PathBuf,
-    /// Continue the run saved at `--out`.
+    /// Continue the run saved at `--out` (with the same problem sets and schedule).
     #[arg(long)]
     resume: bool,
     /// Seed of the initial weights, epoch orders and loop counts.
@@ -48,7 +65,7 @@ pub struct TrainArgs {
     /// Most message-passing loops drawn per training problem (fewest: 1).
     #[arg(long, default_value_t = 9)]
     max_loops: usize,
-    /// Write the checkpoint every N epochs (and after the last).
+    /// Write the checkpoint every N epochs (and after the last, and after every round).
     #[arg(long, default_value_t = 1)]
     checkpoint_every: usize,
     /// No progress bar.
@@ -83,6 +100,13 @@ fn success_rate(trainer: &Trainer, problems: &[Problem]) -> f64 {
     solved as f64 / problems.len().max(1) as f64
 }
 
+/// Where the model at the end of behaviour cloning is kept (`OUT-bc`, "GNN-TE w/o DAgger").
+fn behaviour_cloning_path(out: &Path) -> PathBuf {
+    let mut name = out.as_os_str().to_owned();
+    name.push("-bc");
+    PathBuf::from(name)
+}
+
 /// Runs `dynaplan train`.
 pub fn run(a: TrainArgs) -> CmdResult {
     if a.epochs == 0 {
@@ -97,10 +121,20 @@ pub fn run(a: TrainArgs) -> CmdResult {
     let Some(first) = train.first() else {
         return Err(format!("{} holds no problem", a.train.display()).into());
     };
+    let pool = match &a.mine {
+        Some(p) => load(p, &a.env, &library)?,
+        None => Vec::new(),
+    };
+    let dagger = DaggerConfig {
+        rounds: a.dagger_rounds,
+        problems_per_round: a.dagger_problems,
+        epochs_per_round: a.round_epochs,
+        mine_per_round: if pool.is_empty() { 0 } else { a.mine_per_round },
+    };
     let pb = progress::bar(train.len(), "demonstrating (SIPP)", a.quiet);
-    let demos: Vec<Demonstration> = demonstrations(&train).into_iter().flatten().collect();
+    let mut data = TrainingData::new(&train);
     pb.finish_and_clear();
-    if demos.is_empty() {
+    if data.demos().is_empty() {
         return Err("SIPP solved none of the training problems".into());
     }
     let mut trainer = if a.resume {
@@ -119,49 +153,97 @@ pub fn run(a: TrainArgs) -> CmdResult {
             },
         )?
     };
+    for round in trainer.rounds() {
+        data.apply(round, &pool)?;
+    }
     let csv = a.out.with_extension("log.csv");
     if !a.resume {
         std::fs::write(&csv, "epoch,mean_loss,decisions,steps,wall_s,val_success\n")?;
     }
+    let total = dagger.total_epochs(a.epochs);
     outln!(
-        "{} demonstrations of {} problems; epochs {}..={}",
-        demos.len(),
+        "{} demonstrations of {} problems ({} decisions); epochs {}..={total}, DAgger rounds {}..={}",
+        data.demos().len(),
         train.len(),
+        data.decisions(),
         trainer.log().len() + 1,
-        a.epochs
+        trainer.rounds().len() + 1,
+        dagger.rounds
     );
-    while trainer.log().len() < a.epochs {
+    loop {
         let epoch = trainer.log().len() + 1;
-        let pb = progress::bar(demos.len(), &format!("epoch {epoch}/{}", a.epochs), a.quiet);
-        let entry = trainer.epoch(&demos, |done, _, loss| {
-            pb.set_position(done as u64);
-            pb.set_message(format!("epoch {epoch}/{} loss {loss:.3}", a.epochs));
-        });
-        pb.finish_and_clear();
-        let success = (!val.is_empty()).then(|| success_rate(&trainer, &val));
-        let mut log = std::fs::OpenOptions::new().append(true).open(&csv)?;
-        writeln!(
-            log,
-            "{},{},{},{},{:.3},{}",
-            entry.epoch,
-            entry.mean_loss,
-            entry.decisions,
-            entry.steps,
-            entry.wall_s,
-            success.map_or(String::new(), |s| format!("{s:.4}"))
-        )?;
-        if epoch % a.checkpoint_every.max(1) == 0 || epoch == a.epochs {
-            trainer.save(&a.out, &a.env)?;
+        match dagger.next_step(a.epochs, trainer.log().len(), trainer.rounds().len()) {
+            Step::Done => break,
+            Step::Round(round) => {
+                if round == 1 {
+                    let bc = behaviour_cloning_path(&a.out);
+                    trainer.save_model(&bc, &a.env)?;
+                    outln!(
+                        "behaviour-cloning model: {}",
+                        bc.with_extension("json").display()
+                    );
+                }
+                let pb =
+                    progress::spinner(&format!("DAgger round {round}/{}", dagger.rounds), a.quiet);
+                let log = data.round(
+                    &trainer.model(),
+                    trainer.model_config(),
+                    &dagger,
+                    &pool,
+                    round,
+                    a.seed,
+                );
+                pb.finish_and_clear();
+                data.apply(&log, &pool)?;
+                outln!(
+                    "DAgger round {round}: the model solved {}/{} training problems; {} labels on {} problems, {} mined; now {} demonstrations, {} decisions ({:.1} s)",
+                    log.policy_solved,
+                    log.rolled_out,
+                    log.labels_added(),
+                    log.relabels.len(),
+                    log.mined.len(),
+                    data.demos().len(),
+                    data.decisions(),
+                    log.wall_s
+                );
+                trainer.push_round(log);
+                trainer.save(&a.out, &a.env)?;
+            }
+            Step::Epoch => {
+                let demos = data.demos();
+                let pb = progress::bar(demos.len(), &format!("epoch {epoch}/{total}"), a.quiet);
+                let entry = trainer.epoch(demos, |done, _, loss| {
+                    pb.set_position(done as u64);
+                    pb.set_message(format!("epoch {epoch}/{total} loss {loss:.3}"));
+                });
+                pb.finish_and_clear();
+                let success = (!val.is_empty()).then(|| success_rate(&trainer, &val));
+                let mut log = std::fs::OpenOptions::new().append(true).open(&csv)?;
+                writeln!(
+                    log,
+                    "{},{},{},{},{:.3},{}",
+                    entry.epoch,
+                    entry.mean_loss,
+                    entry.decisions,
+                    entry.steps,
+                    entry.wall_s,
+                    success.map_or(String::new(), |s| format!("{s:.4}"))
+                )?;
+                let next = dagger.next_step(a.epochs, epoch, trainer.rounds().len());
+                if epoch % a.checkpoint_every.max(1) == 0 || next != Step::Epoch {
+                    trainer.save(&a.out, &a.env)?;
+                }
+                outln!(
+                    "epoch {epoch}: loss {:.4}{} ({:.1} s)",
+                    entry.mean_loss,
+                    success.map_or(String::new(), |s| format!(
+                        ", validation success {:.1}%",
+                        100.0 * s
+                    )),
+                    entry.wall_s
+                );
+            }
         }
-        outln!(
-            "epoch {epoch}: loss {:.4}{} ({:.1} s)",
-            entry.mean_loss,
-            success.map_or(String::new(), |s| format!(
-                ", validation success {:.1}%",
-                100.0 * s
-            )),
-            entry.wall_s
-        );
     }
     outln!("wrote {}", a.out.with_extension("json").display());
     Ok(())
