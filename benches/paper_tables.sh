@@ -3,27 +3,48 @@
 #
 #   benches/paper_tables.sh [OUT_DIR] [COUNT] [HARD_COUNT]
 #
-# Random sets: COUNT problems per environment (default 100), seed 1, the paper's settings
+# Random sets: COUNT problems per environment (default 200), seed 1, the paper's settings
 # (1000 samples, k = 50, T = 40). Hard sets (Dijkstra-H fails, SIPP solves): HARD_COUNT per
-# environment (default 100), seed 2. A count of 0 skips that half. Evaluation runs on one thread (RAYON_NUM_THREADS=1) so the
-# wall times are single-core; generation uses every core.
+# environment (default 200), seed 2. A count of 0 skips that half. Existing sets are extended,
+# not redrawn. Evaluation runs on one thread (RAYON_NUM_THREADS=1) so the wall times are
+# single-core; generation uses every core.
+#
+# Per set it writes ENV[-hard].json (every planner; the learned ones with the shipped models
+# when fixtures/models/ENV.json exists), ENV[-hard]-pair.json (SIPP and GNN-TE alone, so that
+# their common successes do not depend on Dijkstra-H) and, for 2arms, one
+# 2arms[-hard]-ablation-VARIANT.json per shipped ablation model.
 set -euo pipefail
 out=${1:-target/paper-tables}
-count=${2:-100}
-hard=${3:-100}
+count=${2:-200}
+hard=${3:-200}
 mkdir -p "$out"
 cargo build --release -p dynaplan-cli
 bin=target/release/dynaplan
-planners=sipp,lazy-sipp,dijkstra-h,dijkstra-h-bt
 for env in 2arms 3arms kuka4 kuka5 kuka7 kuka3arms; do
-  if [ "$count" -gt 0 ]; then
-    $bin generate --env "$env" --count "$count" --seed 1 --out "$out/$env.dps" --quiet
-    RAYON_NUM_THREADS=1 $bin eval --problems "$out/$env.dps" --planners "$planners" --quiet --json > "$out/$env.json"
-    RAYON_NUM_THREADS=1 $bin eval --problems "$out/$env.dps" --planners "$planners" --quiet
+  planners=sipp,lazy-sipp,dijkstra-h,dijkstra-h-bt
+  learned=0
+  if [ -f "fixtures/models/$env.json" ] && [ -f "fixtures/models/$env-bc.json" ]; then
+    planners=$planners,gnn-te-bc,gnn-te,gnn-te-bt
+    learned=1
   fi
-  if [ "$hard" -gt 0 ]; then
-    $bin generate --env "$env" --count "$hard" --seed 2 --hard --out "$out/$env-hard.dps" --quiet
-    RAYON_NUM_THREADS=1 $bin eval --problems "$out/$env-hard.dps" --planners "$planners" --quiet --json > "$out/$env-hard.json"
-    RAYON_NUM_THREADS=1 $bin eval --problems "$out/$env-hard.dps" --planners "$planners" --quiet
-  fi
+  for kind in random hard; do
+    if [ "$kind" = random ]; then n=$count; seed=1; flag=(); suffix=""; else n=$hard; seed=2; flag=(--hard); suffix="-hard"; fi
+    [ "$n" -gt 0 ] || continue
+    set_file="$out/$env$suffix.dps"
+    $bin generate --env "$env" --count "$n" --seed $seed "${flag[@]}" --out "$set_file" --quiet
+    eval_set() { RAYON_NUM_THREADS=1 $bin eval --problems "$set_file" --quiet "$@"; }
+    eval_set --planners "$planners" --json > "$out/$env$suffix.json"
+    eval_set --planners "$planners"
+    if [ $learned = 1 ]; then
+      eval_set --planners sipp,gnn-te --json > "$out/$env$suffix-pair.json"
+      if [ "$env" = 2arms ]; then
+        for variant in no-te no-global no-local basic; do
+          model="fixtures/models/2arms-$variant"
+          [ -f "$model.json" ] || continue
+          eval_set --planners sipp,gnn-te --model "$model" --json \
+            > "$out/2arms$suffix-ablation-$variant.json"
+        done
+      fi
+    fi
+  done
 done

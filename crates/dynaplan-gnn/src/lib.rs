@@ -34,5 +34,5 @@ pub use checkpoint::{
 pub use fused::{FusedEncoding, FusedGnnTe};
 pub use input::GraphInput;
 pub use loss::{Decision, decisions, imitation_loss};
-pub use model::{Ablation, Encoding, GnnTe, GnnTeConfig, GraphTensors};
+pub use model::{Ablation, Encoding, GnnTe, GnnTeConfig, GraphTensors, VARIANTS};
 pub use planner::GnnTePlanner;

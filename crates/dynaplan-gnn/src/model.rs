@@ -53,6 +53,9 @@ impl Default for Ablation {
     }
 }
 
+/// Names of the paper's variants of the network ([`GnnTeConfig::variant`]).
+pub const VARIANTS: [&str; 5] = ["full", "no-te", "no-global", "no-local", "basic"];
+
 /// Configuration of [`GnnTe`].
 #[derive(Config, Debug, PartialEq)]
 pub struct GnnTeConfig {
@@ -97,6 +100,33 @@ impl GnnTeConfig {
                 global_obstacles: false,
                 local_obstacles: true,
             })
+    }
+
+    /// This configuration as one of the paper's variants, by name: `full` (unchanged), `no-te`
+    /// (no temporal encoding), `no-global` (no global obstacle encoding), `no-local` (no local
+    /// obstacle encoding) or `basic` (GNN-basic); see [`VARIANTS`].
+    pub fn variant(self, name: &str) -> Result<GnnTeConfig, String> {
+        let off = |f: fn(&mut Ablation)| {
+            let mut a = Ablation::default();
+            f(&mut a);
+            self.clone().with_ablation(a)
+        };
+        Ok(match name {
+            "full" => self,
+            "no-te" => off(|a| a.temporal_encoding = false),
+            "no-global" => off(|a| a.global_obstacles = false),
+            "no-local" => off(|a| a.local_obstacles = false),
+            "basic" => {
+                let basic = GnnTeConfig::basic(self.dof, self.token_size);
+                self.with_window(basic.window).with_ablation(basic.ablation)
+            }
+            other => {
+                return Err(format!(
+                    "unknown GNN-TE variant `{other}` (known: {})",
+                    VARIANTS.join(", ")
+                ));
+            }
+        })
     }
 
     /// Initialises the network.

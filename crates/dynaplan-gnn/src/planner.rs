@@ -35,6 +35,8 @@ pub struct GnnTePlanner {
     pub backtrack_top_k: Option<usize>,
     /// Most edge attempts before giving up.
     pub max_attempts: u64,
+    /// A name for tables instead of `gnn-te` / `gnn-te-bt`.
+    label: Option<String>,
 }
 
 impl GnnTePlanner {
@@ -48,6 +50,7 @@ impl GnnTePlanner {
             config,
             backtrack_top_k: None,
             max_attempts: 10_000,
+            label: None,
         }
     }
 
@@ -58,6 +61,7 @@ impl GnnTePlanner {
             config,
             backtrack_top_k: None,
             max_attempts: 10_000,
+            label: None,
         }
     }
 
@@ -72,6 +76,12 @@ impl GnnTePlanner {
     /// The same model with top-k backtracking (`gnn-te-bt`).
     pub fn with_backtracking(mut self, k: usize) -> GnnTePlanner {
         self.backtrack_top_k = Some(k);
+        self
+    }
+
+    /// The same planner reported as `name` (e.g. `gnn-te-bc` for a model without DAgger).
+    pub fn named(mut self, name: impl Into<String>) -> GnnTePlanner {
+        self.label = Some(name.into());
         self
     }
 
@@ -140,7 +150,9 @@ impl EdgeRanker for ScoreRanker<'_> {
 
 impl Planner for GnnTePlanner {
     fn name(&self) -> &str {
-        if self.backtrack_top_k.is_some() {
+        if let Some(label) = &self.label {
+            label
+        } else if self.backtrack_top_k.is_some() {
             "gnn-te-bt"
         } else {
             "gnn-te"

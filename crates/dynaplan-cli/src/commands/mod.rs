@@ -48,7 +48,7 @@ pub fn parse_frozen(
 #[derive(clap::Args, Debug, Clone)]
 pub struct ModelArgs {
     /// GNN-TE checkpoint (`NAME.json` + `NAME.bpk`); default: the environment's shipped model
-    /// in fixtures/models/.
+    /// in fixtures/models/. `gnn-te-bc` loads `NAME-bc` (the model before DAgger).
     #[arg(long)]
     pub model: Option<std::path::PathBuf>,
     /// What runs learned planners: fused (the fused CPU engine), or a burn backend: flex,
@@ -70,7 +70,7 @@ impl Default for ModelArgs {
 /// Names of every planner the command line knows.
 pub fn planner_names() -> Vec<&'static str> {
     let mut names = dynaplan_sipp::PLANNER_NAMES.to_vec();
-    names.extend(["gnn-te", "gnn-te-bt"]);
+    names.extend(["gnn-te", "gnn-te-bt", "gnn-te-bc"]);
     names
 }
 
@@ -84,7 +84,7 @@ pub fn planner_named(
     if let Some(p) = dynaplan_sipp::planner_by_name(name) {
         return Ok(p);
     }
-    if name != "gnn-te" && name != "gnn-te-bt" {
+    if !["gnn-te", "gnn-te-bt", "gnn-te-bc"].contains(&name) {
         return Err(format!(
             "unknown planner `{name}` (known: {})",
             planner_names().join(", ")
@@ -93,10 +93,16 @@ pub fn planner_named(
     }
     let backend: dynaplan_gnn::ComputeBackend = models.backend.parse()?;
     let device = backend.device();
+    // gnn-te-bc: the same run's model at the end of behaviour cloning (`NAME-bc`)
+    let suffix = if name == "gnn-te-bc" { "-bc" } else { "" };
     let path = match &models.model {
-        Some(p) => p.clone(),
+        Some(p) => {
+            let mut name = p.with_extension("").into_os_string();
+            name.push(suffix);
+            std::path::PathBuf::from(name)
+        }
         None => {
-            let p = dynaplan_robot::fixtures::fixture(&format!("models/{env}.json"));
+            let p = dynaplan_robot::fixtures::fixture(&format!("models/{env}{suffix}.json"));
             if !p.is_file() {
                 return Err(format!(
                     "no trained GNN-TE model is shipped for `{env}` (looked for {}); pass --model CHECKPOINT",
@@ -109,9 +115,9 @@ pub fn planner_named(
     };
     let (model, manifest) = dynaplan_gnn::load_checkpoint(&path, Some(env), &device)?;
     let planner = dynaplan_gnn::GnnTePlanner::on_backend(model, manifest.config, backend);
-    Ok(Box::new(if name == "gnn-te-bt" {
-        planner.with_backtracking(5)
-    } else {
-        planner
+    Ok(Box::new(match name {
+        "gnn-te-bt" => planner.with_backtracking(5),
+        "gnn-te-bc" => planner.named("gnn-te-bc"),
+        _ => planner,
     }))
 }

@@ -53,6 +53,10 @@ pub struct TrainArgs {
     /// Continue the run saved at `--out` (with the same problem sets and schedule).
     #[arg(long)]
     resume: bool,
+    /// Network variant: full, or one of the paper's ablations (no-te, no-global, no-local,
+    /// basic).
+    #[arg(long, default_value = "full")]
+    variant: String,
     /// Seed of the initial weights, epoch orders and loop counts.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -141,7 +145,8 @@ pub fn run(a: TrainArgs) -> CmdResult {
         Trainer::resume(&a.out, &a.env)?
     } else {
         let config = GnnTeConfig::new(first.roadmap().dof(), first.checker().token_size())
-            .with_horizon(first.horizon());
+            .with_horizon(first.horizon())
+            .variant(&a.variant)?;
         Trainer::new(
             config,
             TrainConfig {

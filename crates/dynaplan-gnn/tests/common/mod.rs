@@ -36,20 +36,8 @@ pub fn config_for(p: &Problem) -> GnnTeConfig {
 /// GNN-basic.
 #[allow(dead_code)] // each test binary uses its own subset of these helpers
 pub fn ablations(base: &GnnTeConfig) -> Vec<GnnTeConfig> {
-    use dynaplan_gnn::Ablation;
-    vec![
-        base.clone().with_ablation(Ablation {
-            temporal_encoding: false,
-            ..Ablation::default()
-        }),
-        base.clone().with_ablation(Ablation {
-            global_obstacles: false,
-            ..Ablation::default()
-        }),
-        base.clone().with_ablation(Ablation {
-            local_obstacles: false,
-            ..Ablation::default()
-        }),
-        GnnTeConfig::basic(base.dof, base.token_size),
-    ]
+    dynaplan_gnn::VARIANTS[1..]
+        .iter()
+        .map(|v| base.clone().variant(v).unwrap())
+        .collect()
 }

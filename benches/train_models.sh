@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Trains the shipped GNN-TE models (fixtures/models/ENV.{json,bpk} and ENV-bc.{json,bpk}).
+#
+#   benches/train_models.sh [ENV ...]        # default: all six environments
+#
+# The recipe (docs/training.md): small training graphs (200 samples, k = 20; the network does
+# not depend on the graph's size), 800 training problems (seed 100), 50 validation problems
+# (seed 200), a pool of 100 hard problems for mining (seed 300); 6 epochs of behaviour cloning,
+# then 4 DAgger rounds, each followed by 2 epochs, mining up to 25 pool problems per round.
+# Everything is seeded and resumable: run the same command again after an interruption and it
+# continues where it stopped (problem sets resume, training resumes from its checkpoint).
+# Work files go to target/models/ (override with MODELS_WORK=DIR).
+set -euo pipefail
+work=${MODELS_WORK:-target/models}
+envs=("$@")
+[ ${#envs[@]} -gt 0 ] || envs=(2arms 3arms kuka4 kuka5 kuka7 kuka3arms)
+mkdir -p "$work" fixtures/models
+cargo build --release -p dynaplan-cli
+# a private copy, so that rebuilding the workspace meanwhile does not touch the running binary
+bin="$work/dynaplan.$$"
+cp target/release/dynaplan "$bin"
+trap 'rm -f "$bin"' EXIT
+small=(--vertices 200 --k 20 --quiet)
+for env in "${envs[@]}"; do
+  $bin generate --env "$env" --count 800 --seed 100 "${small[@]}" --out "$work/$env-train.dps"
+  $bin generate --env "$env" --count 50 --seed 200 "${small[@]}" --out "$work/$env-val.dps"
+  $bin generate --env "$env" --count 100 --seed 300 --hard "${small[@]}" --out "$work/$env-pool.dps"
+  resume=()
+  [ -f "$work/$env.train.json" ] && resume=(--resume)
+  $bin train --env "$env" --train "$work/$env-train.dps" --val "$work/$env-val.dps" \
+    --mine "$work/$env-pool.dps" --mine-per-round 25 \
+    --epochs 6 --dagger-rounds 4 --round-epochs 2 --seed 0 \
+    --out "$work/$env" "${resume[@]}"
+  for name in "$env" "$env-bc"; do
+    cp "$work/$name.json" "$work/$name.bpk" fixtures/models/
+  done
+  echo "shipped fixtures/models/$env.{json,bpk} and $env-bc.{json,bpk}"
+done
