@@ -8,7 +8,49 @@ import os
 import sys
 
 ENVS = ["2arms", "3arms", "kuka4", "kuka5", "kuka7", "kuka3arms"]
-PLANNERS = ["sipp", "lazy-sipp", "dijkstra-h", "dijkstra-h-bt"]
+PLANNERS = ["sipp", "lazy-sipp", "dijkstra-h", "dijkstra-h-bt", "gnn-te-bc", "gnn-te", "gnn-te-bt"]
+NAMES = {"sipp": "SIPP", "lazy-sipp": "lazy SIPP", "dijkstra-h": "Dijkstra-H",
+         "dijkstra-h-bt": "Dijkstra-H w. BT", "gnn-te-bc": "GNN-TE w/o DAgger",
+         "gnn-te": "GNN-TE", "gnn-te-bt": "GNN-TE w. BT"}
+VARIANTS = ["full", "no-te", "no-global", "no-local", "basic"]
+
+
+def paper(a2, k4, k5, k7, a3, k3):
+    """The paper's columns (2Arms, Kuka-4DoF, Kuka-5DoF, Kuka-7DoF, 3Arms, Kuka3Arms)."""
+    return {"2arms": a2, "kuka4": k4, "kuka5": k5, "kuka7": k7, "3arms": a3, "kuka3arms": k3}
+
+
+# The paper's appendix tables 4-6 and its backtracking table (percent, percent, counts).
+PAPER_SUCCESS = {
+    ("sipp", ""): paper(100, 100, 100, 100, 100, 100),
+    ("sipp", "-hard"): paper(100, 100, 100, 100, 100, 100),
+    ("gnn-te", ""): paper(94.1, 97.8, 97.6, 98.8, 92.1, 97.4),
+    ("gnn-te", "-hard"): paper(62.5, 34.9, 37.9, 38.1, 52.5, 42.1),
+    ("gnn-te-bc", ""): paper(94.1, 97.5, 97.7, 98.8, 91.5, 97.3),
+    ("gnn-te-bc", "-hard"): paper(58.1, 33.3, 36.8, 36.5, 51.6, 42.6),
+    ("gnn-te-bt", ""): paper(98.0, 97.8, 97.7, 98.9, 97.1, 97.4),
+    ("gnn-te-bt", "-hard"): paper(89.3, 36.4, 40.8, 39.4, 82.6, 44.3),
+    ("dijkstra-h", ""): paper(89.7, 96.3, 96.2, 97.7, 85.9, 93.9),
+    ("dijkstra-h", "-hard"): paper(0, 0, 0, 0, 0, 0),
+    ("dijkstra-h-bt", ""): paper(94.1, 96.7, 96.2, 97.8, 92.4, 94.2),
+    ("dijkstra-h-bt", "-hard"): paper(50.7, 10.1, 5.8, 2.8, 45.8, 2.7),
+}
+PAPER_RATIO = {
+    ("gnn-te", ""): paper(107.55, 132.71, 171.39, 172.83, 120.76, 186.18),
+    ("gnn-te", "-hard"): paper(123.31, 189.54, 183.33, 167.65, 134.54, 152.52),
+    ("gnn-te-bc", ""): paper(109.67, 148.1, 161.40, 170.05, 130.48, 181.74),
+    ("gnn-te-bc", "-hard"): paper(121.41, 250.26, 232.67, 193.12, 154.85, 164.67),
+    ("dijkstra-h", ""): paper(123.73, 212.09, 198.72, 199.22, 177.88, 189.23),
+}
+PAPER_CHECKS = {
+    ("sipp", ""): paper(60440, 171337, 196568, 268603, 96714, 269034),
+    ("sipp", "-hard"): paper(1080768, 145280, 182697, 257783, 114337, 255174),
+    ("gnn-te", ""): paper(17.24, 37.36, 56.89, 61.99, 33.08, 72.63),
+    ("gnn-te", "-hard"): paper(47.31, 155.7, 108.25, 110.65, 65.93, 90.42),
+    ("gnn-te-bc", ""): paper(21.13, 42.00, 61.79, 69.39, 47.48, 73.33),
+    ("gnn-te-bc", "-hard"): paper(47.91, 160.43, 166.61, 164.41, 98.67, 98.41),
+    ("dijkstra-h", ""): paper(56.21, 236.50, 229.35, 236.95, 103.74, 237.93),
+}
 
 
 def pct(x):
@@ -19,13 +61,16 @@ def num(x, d=1):
     return "–" if x is None else f"{x:,.{d}f}"
 
 
+def load(d, name):
+    path = os.path.join(d, f"{name}.json")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
 def table(d, suffix, title):
-    reports = {}
-    for env in ENVS:
-        path = os.path.join(d, f"{env}{suffix}.json")
-        if os.path.exists(path):
-            with open(path) as f:
-                reports[env] = json.load(f)
+    reports = {e: r for e in ENVS if (r := load(d, f"{e}{suffix}")) is not None}
     if not reports:
         return
     envs = [e for e in ENVS if e in reports]
@@ -53,12 +98,141 @@ def table(d, suffix, title):
         print("| planner | " + " | ".join(envs) + " |")
         print("|---|" + "---|" * len(envs))
         for p in PLANNERS:
-            print(f"| {p} | " + " | ".join(cells[(p, e)] for e in envs) + " |")
+            if any(p in reports[e]["planners"] for e in envs):
+                print(f"| {p} | " + " | ".join(cells[(p, e)] for e in envs) + " |")
         print()
+
+
+def side_by_side(d):
+    """Ours next to the paper's: success on both sets; on random sets also the path time ratio
+    and the checks over the common successes (edge checks, the paper's unit for the learned
+    planner and Dijkstra-H; all collision checks for SIPP)."""
+    print("### Next to the paper (ours / paper)\n")
+    metrics = [
+        ("", "random: success rate (%)", PAPER_SUCCESS, lambda p, s: 100 * s["success_rate"]),
+        ("-hard", "hard: success rate (%)", PAPER_SUCCESS, lambda p, s: 100 * s["success_rate"]),
+        ("", "random: path time ratio (%, common successes)", PAPER_RATIO,
+         lambda p, s: None if s["path_time_ratio"] is None else 100 * s["path_time_ratio"]),
+        ("", "random: checks (mean, common successes; SIPP: collision checks, others: edge checks)",
+         PAPER_CHECKS, lambda p, s: s["collision_checks"] if p == "sipp" else s["edge_checks"]),
+    ]
+    for suffix, label, ref, f in metrics:
+        reports = {e: r for e in ENVS if (r := load(d, f"{e}{suffix}")) is not None}
+        envs = [e for e in ENVS if e in reports]
+        if not envs:
+            continue
+        print(f"**{label}**\n")
+        print("| planner | " + " | ".join(envs) + " |")
+        print("|---|" + "---|" * len(envs))
+        for p in PLANNERS:
+            if not any(p in reports[e]["planners"] for e in envs):
+                continue
+            cells = []
+            for e in envs:
+                s = reports[e]["planners"].get(p)
+                ours = None if s is None else f(p, s)
+                cells.append(f"{num(ours)} / {num(ref.get((p, suffix), {}).get(e))}")
+            print(f"| {NAMES[p]} | " + " | ".join(cells) + " |")
+        print()
+
+
+def pairs(d):
+    """GNN-TE against SIPP on their common successes (files ENV[-hard]-pair.json)."""
+    rows = []
+    for suffix, kind in [("", "random"), ("-hard", "hard")]:
+        for e in ENVS:
+            r = load(d, f"{e}{suffix}-pair")
+            if r is None:
+                continue
+            s, g = r["planners"]["sipp"], r["planners"]["gnn-te"]
+            ratio = None if not g["collision_checks"] else s["collision_checks"] / g["collision_checks"]
+            rows.append((e, kind, r["problems"], r["common_successes"], g, s, ratio))
+    if not rows:
+        return
+    print("### GNN-TE against SIPP on their common successes\n")
+    print("| env | set | problems | both solved | GNN-TE success (paper) | path time ratio (paper) | "
+          "edge checks (paper's checks) | collision checks GNN-TE | collision checks SIPP | SIPP / GNN-TE | "
+          "wall ms GNN-TE | wall ms SIPP |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for e, kind, n, common, g, s, ratio in rows:
+        suffix = "" if kind == "random" else "-hard"
+        ps = PAPER_SUCCESS[("gnn-te", suffix)][e]
+        pr = PAPER_RATIO[("gnn-te", suffix)][e]
+        pc = PAPER_CHECKS[("gnn-te", suffix)][e]
+        print(f"| {e} | {kind} | {n} | {common} | {pct(g['success_rate'])} ({ps}%) | "
+              f"{pct(g['path_time_ratio'])} ({pr}%) | {num(g['edge_checks'])} ({pc}) | "
+              f"{num(g['collision_checks'])} | {num(s['collision_checks'])} | "
+              f"{num(ratio, 0)}× | {num(g['wall_ms'], 2)} | {num(s['wall_ms'], 2)} |")
+    print()
+
+
+def targets(d):
+    """The issue's targets, each marked met or not from the files above."""
+    rand, hard = load(d, "2arms-pair"), load(d, "2arms-hard-pair")
+    if rand is None or hard is None:
+        return
+    g, s = rand["planners"]["gnn-te"], rand["planners"]["sipp"]
+    gh = hard["planners"]["gnn-te"]
+    checks = [
+        ("GNN-TE success on random 2arms ≥ 94%", pct(g["success_rate"]), g["success_rate"] >= 0.94),
+        ("GNN-TE success on hard 2arms ≥ 62%", pct(gh["success_rate"]), gh["success_rate"] >= 0.62),
+        ("path time ratio ≤ 1.08 (random, common successes)", pct(g["path_time_ratio"]),
+         g["path_time_ratio"] is not None and g["path_time_ratio"] <= 1.08),
+        ("edge attempts ≤ 20 (random, common successes)", num(g["edge_checks"]), g["edge_checks"] <= 20),
+        ("collision checks ≤ 1/300 of SIPP's (random, common successes)",
+         f"1/{s['collision_checks'] / max(g['collision_checks'], 1e-9):,.0f}",
+         g["collision_checks"] * 300 <= s["collision_checks"]),
+    ]
+    for suffix, kind in [("", "random"), ("-hard", "hard")]:
+        for e in ENVS:
+            if e == "2arms":
+                continue
+            r = load(d, f"{e}{suffix}")
+            if r is None or "gnn-te" not in r["planners"]:
+                continue
+            ours = 100 * r["planners"]["gnn-te"]["success_rate"]
+            theirs = PAPER_SUCCESS[("gnn-te", suffix)][e]
+            checks.append((f"{e} {kind}: GNN-TE success within 3 points of the paper's {theirs}%",
+                           f"{ours:.1f}%", ours >= theirs - 3))
+    print("### The issue's targets\n")
+    print("| target | measured | met |")
+    print("|---|---|---|")
+    for label, value, ok in checks:
+        print(f"| {label} | {value} | {'yes' if ok else '**no**'} |")
+    print()
+
+
+def ablations(d):
+    """The paper's ablations on 2arms (files 2arms[-hard]-ablation-VARIANT.json)."""
+    found = {}
+    for suffix in ["", "-hard"]:
+        for v in VARIANTS:
+            r = load(d, f"2arms{suffix}-ablation-{v}")
+            if r is not None:
+                name = "gnn-te-bc" if v == "full" else "gnn-te"
+                found[(v, suffix)] = (r["planners"][name], r["planners"]["sipp"])
+    if not found:
+        return
+    print("### Ablations on 2arms (behaviour cloning, same data and epochs)\n")
+    print("| variant | success random | success hard | path time ratio random | path time ratio hard | "
+          "edge checks random | collision checks random (SIPP's) |")
+    print("|---|---|---|---|---|---|---|")
+    for v in VARIANTS:
+        r, h = found.get((v, "")), found.get((v, "-hard"))
+        cell = lambda x, f: "–" if x is None else f(x)
+        print(f"| {v} | {cell(r, lambda x: pct(x[0]['success_rate']))} | {cell(h, lambda x: pct(x[0]['success_rate']))} | "
+              f"{cell(r, lambda x: pct(x[0]['path_time_ratio']))} | {cell(h, lambda x: pct(x[0]['path_time_ratio']))} | "
+              f"{cell(r, lambda x: num(x[0]['edge_checks']))} | "
+              f"{cell(r, lambda x: num(x[0]['collision_checks']) + ' (' + num(x[1]['collision_checks'], 0) + ')')} |")
+    print()
 
 
 def main():
     d = sys.argv[1] if len(sys.argv) > 1 else "target/paper-tables"
+    targets(d)
+    side_by_side(d)
+    pairs(d)
+    ablations(d)
     table(d, "", "Random problems")
     table(d, "-hard", "Hard problems (Dijkstra-H fails, SIPP solves)")
 

@@ -12,8 +12,12 @@
 //! * [`mod@rollout`]: greedy stepping with the learned planner's rules and optional top-k
 //!   backtracking, shared by Dijkstra-H and GNN-TE; an [`EdgeRanker`] orders the edges.
 //! * [`validate_plan`]: re-simulates a plan independently of the planner that made it.
+//! * [`CheckCache`]: a checker that remembers (and derives) answers; [`Fallback`]: a fast
+//!   planner first, a complete one after it, sharing one cache.
 
+pub mod cache;
 pub mod checker;
+pub mod fallback;
 pub mod plan;
 pub mod planner;
 pub mod problem;
@@ -21,8 +25,10 @@ pub mod roadmap;
 pub mod rollout;
 pub mod validate;
 
+pub use cache::CheckCache;
 pub use checker::CollisionChecker;
 pub use dynaplan_robot::{CheckCounts, MotionCheck, RobotError};
+pub use fallback::Fallback;
 pub use plan::{Plan, PlanFailure, PlanStats, Waypoint};
 pub use planner::{PlanOutcome, Planner, PlannerOutput, run_planner};
 pub use problem::{Problem, ProblemError};

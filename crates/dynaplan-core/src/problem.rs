@@ -153,7 +153,21 @@ impl Problem {
         }
     }
 
-    /// The same problem from another start vertex and time (such as the middle of a rollout).
+    /// The same problem seen through another checker (a cache in front of this one, say).
+    pub fn with_checker(
+        &self,
+        checker: Arc<dyn CollisionChecker>,
+    ) -> Result<Problem, ProblemError> {
+        Problem::new(
+            self.roadmap.clone(),
+            checker,
+            self.start,
+            self.goal,
+            self.start_time,
+        )
+    }
+
+    /// The same problem from `start` at step `start_time`.
     pub fn with_start(&self, start: u32, start_time: usize) -> Result<Problem, ProblemError> {
         Problem::new(
             self.roadmap.clone(),

@@ -1,5 +1,5 @@
 //! `dynaplan demo`: inspect the shipped robots, check the shipped scenes, and plan one problem
-//! of each of two environments with every planner.
+//! of each of two environments with every planner (GNN-TE with the shipped model).
 
 use std::sync::Arc;
 
@@ -63,11 +63,20 @@ pub fn run(_args: DemoArgs) -> CmdResult {
             ),
             spec.seed
         );
-        for name in dynaplan_sipp::PLANNER_NAMES
+        let names = dynaplan_sipp::PLANNER_NAMES
             .iter()
             .filter(|n| **n != "brute-force")
-        {
-            let planner = super::planner_named(name, env, &super::ModelArgs::default())?;
+            .chain(&["gnn-te", "gnn-te-bt", "hybrid"]);
+        for name in names {
+            let planner = match super::planner_named(name, env, &super::ModelArgs::default()) {
+                Ok(p) => p,
+                // the learned planners need the shipped model; say so and go on
+                Err(e) if name.starts_with("gnn-te") || *name == "hybrid" => {
+                    outln!("  {name:<14} skipped: {e}");
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
             let out = run_planner(planner.as_ref(), &instance.problem);
             let verdict = match &out.result {
                 Ok(plan) => match validate_plan(&instance.problem, plan) {

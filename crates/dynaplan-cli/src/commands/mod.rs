@@ -56,6 +56,9 @@ pub struct ModelArgs {
     /// picks).
     #[arg(long, default_value = "fused")]
     pub backend: String,
+    /// `hybrid`: edge attempts GNN-TE w. BT may make before lazy SIPP takes over.
+    #[arg(long, default_value_t = 200)]
+    pub budget: u64,
 }
 
 impl Default for ModelArgs {
@@ -63,6 +66,7 @@ impl Default for ModelArgs {
         ModelArgs {
             model: None,
             backend: "fused".into(),
+            budget: 200,
         }
     }
 }
@@ -70,7 +74,7 @@ impl Default for ModelArgs {
 /// Names of every planner the command line knows.
 pub fn planner_names() -> Vec<&'static str> {
     let mut names = dynaplan_sipp::PLANNER_NAMES.to_vec();
-    names.extend(["gnn-te", "gnn-te-bt", "gnn-te-bc"]);
+    names.extend(["gnn-te", "gnn-te-bt", "gnn-te-bc", "hybrid"]);
     names
 }
 
@@ -84,6 +88,25 @@ pub fn planner_named(
     if let Some(p) = dynaplan_sipp::planner_by_name(name) {
         return Ok(p);
     }
+    if name == "hybrid" {
+        // GNN-TE w. BT under a budget, then lazy SIPP from the start through the same cache
+        let mut learned = learned_planner("gnn-te-bt", env, models)?;
+        learned.max_attempts = models.budget;
+        return Ok(Box::new(dynaplan_core::Fallback::new(
+            "hybrid",
+            Box::new(learned),
+            Box::new(dynaplan_sipp::LazySipp),
+        )));
+    }
+    Ok(Box::new(learned_planner(name, env, models)?))
+}
+
+/// The learned planner called `name` (`gnn-te`, `gnn-te-bt`, `gnn-te-bc`) for `env`.
+fn learned_planner(
+    name: &str,
+    env: &str,
+    models: &ModelArgs,
+) -> Result<dynaplan_gnn::GnnTePlanner, Box<dyn std::error::Error>> {
     if !["gnn-te", "gnn-te-bt", "gnn-te-bc"].contains(&name) {
         return Err(format!(
             "unknown planner `{name}` (known: {})",
@@ -115,9 +138,9 @@ pub fn planner_named(
     };
     let (model, manifest) = dynaplan_gnn::load_checkpoint(&path, Some(env), &device)?;
     let planner = dynaplan_gnn::GnnTePlanner::on_backend(model, manifest.config, backend);
-    Ok(Box::new(match name {
+    Ok(match name {
         "gnn-te-bt" => planner.with_backtracking(5),
         "gnn-te-bc" => planner.named("gnn-te-bc"),
         _ => planner,
-    }))
+    })
 }

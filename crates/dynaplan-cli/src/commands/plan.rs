@@ -19,7 +19,8 @@ pub struct PlanArgs {
     /// Index of the problem in the set.
     #[arg(long, default_value_t = 0)]
     index: usize,
-    /// Planner: sipp, lazy-sipp, dijkstra-h, dijkstra-h-bt, brute-force, gnn-te, gnn-te-bt.
+    /// Planner: sipp, lazy-sipp, dijkstra-h, dijkstra-h-bt, brute-force, gnn-te, gnn-te-bt,
+    /// gnn-te-bc (the model before DAgger), hybrid (GNN-TE w. BT, then lazy SIPP).
     #[arg(long, default_value = "sipp")]
     planner: String,
     /// Print JSON.

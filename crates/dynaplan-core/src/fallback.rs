@@ -1,0 +1,68 @@
+//! A planner that tries a fast, incomplete planner first and falls back to a complete one,
+//! sharing every collision answer between them.
+
+use std::sync::Arc;
+
+use crate::cache::CheckCache;
+use crate::plan::PlanFailure;
+use crate::planner::{Planner, PlannerOutput};
+use crate::problem::Problem;
+
+/// Runs `first`; if it finds no plan, runs `then` on the same problem. Both see the problem
+/// through one [`CheckCache`], so `then` pays only for the checks `first` did not make. With a
+/// complete `then` the pair is complete. A configuration error of `first`
+/// ([`PlanFailure::Invalid`]) is reported, not hidden by the fallback.
+pub struct Fallback {
+    name: String,
+    first: Box<dyn Planner>,
+    then: Box<dyn Planner>,
+}
+
+impl std::fmt::Debug for Fallback {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Fallback")
+            .field("name", &self.name)
+            .field("first", &self.first.name())
+            .field("then", &self.then.name())
+            .finish()
+    }
+}
+
+impl Fallback {
+    /// `first`, then `then`, reported as `name`.
+    pub fn new(name: impl Into<String>, first: Box<dyn Planner>, then: Box<dyn Planner>) -> Self {
+        Fallback {
+            name: name.into(),
+            first,
+            then,
+        }
+    }
+}
+
+impl Planner for Fallback {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn plan(&self, problem: &Problem) -> PlannerOutput {
+        let cache = Arc::new(CheckCache::new(problem.checker_arc().clone()));
+        let cached = match problem.with_checker(cache) {
+            Ok(p) => p,
+            Err(e) => {
+                return PlannerOutput {
+                    result: Err(PlanFailure::Invalid(e.to_string())),
+                    expanded_states: 0,
+                };
+            }
+        };
+        let first = self.first.plan(&cached);
+        if matches!(first.result, Ok(_) | Err(PlanFailure::Invalid(_))) {
+            return first;
+        }
+        let then = self.then.plan(&cached);
+        PlannerOutput {
+            result: then.result,
+            expanded_states: first.expanded_states + then.expanded_states,
+        }
+    }
+}
