@@ -557,6 +557,25 @@ fn train_writes_a_checkpoint_resumes_and_plans_with_it() {
         "--json",
     ]);
     assert!(v["success"].is_boolean());
+    // hybrid: complete, whatever the (barely trained) model does
+    for index in ["0", "1", "2"] {
+        let v = json(&[
+            "plan",
+            "--problems",
+            s,
+            "--index",
+            index,
+            "--planner",
+            "hybrid",
+            "--budget",
+            "5",
+            "--model",
+            o,
+            "--json",
+        ]);
+        assert_eq!(v["success"], true, "{v}");
+        assert_eq!(v["planner"], "hybrid", "{v}");
+    }
     // another environment's sets are refused in one line
     fails_with_one_line(
         &[
