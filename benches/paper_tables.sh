@@ -12,7 +12,9 @@
 # Per set it writes ENV[-hard].json (every planner; the learned ones with the shipped models
 # when fixtures/models/ENV.json exists), ENV[-hard]-pair.json (SIPP and GNN-TE alone, so that
 # their common successes do not depend on Dijkstra-H) and, for 2arms, one
-# 2arms[-hard]-ablation-VARIANT.json per shipped ablation model.
+# 2arms[-hard]-ablation-VARIANT.json per shipped ablation model (and -ablation-full.json for
+# the behaviour-cloning model they compare with). ENVS="2arms kuka7" limits the environments
+# (two such runs side by side use both cores and keep each evaluation single-threaded).
 set -euo pipefail
 out=${1:-target/paper-tables}
 count=${2:-200}
@@ -20,11 +22,11 @@ hard=${3:-200}
 mkdir -p "$out"
 cargo build --release -p dynaplan-cli
 bin=target/release/dynaplan
-for env in 2arms 3arms kuka4 kuka5 kuka7 kuka3arms; do
+for env in ${ENVS:-2arms 3arms kuka4 kuka5 kuka7 kuka3arms}; do
   planners=sipp,lazy-sipp,dijkstra-h,dijkstra-h-bt
   learned=0
   if [ -f "fixtures/models/$env.json" ] && [ -f "fixtures/models/$env-bc.json" ]; then
-    planners=$planners,gnn-te-bc,gnn-te,gnn-te-bt
+    planners=$planners,gnn-te-bc,gnn-te,gnn-te-bt,hybrid
     learned=1
   fi
   for kind in random hard; do
@@ -34,10 +36,11 @@ for env in 2arms 3arms kuka4 kuka5 kuka7 kuka3arms; do
     $bin generate --env "$env" --count "$n" --seed $seed "${flag[@]}" --out "$set_file" --quiet
     eval_set() { RAYON_NUM_THREADS=1 $bin eval --problems "$set_file" --quiet "$@"; }
     eval_set --planners "$planners" --json > "$out/$env$suffix.json"
-    eval_set --planners "$planners"
+    echo "evaluated $set_file"
     if [ $learned = 1 ]; then
       eval_set --planners sipp,gnn-te --json > "$out/$env$suffix-pair.json"
       if [ "$env" = 2arms ]; then
+        eval_set --planners sipp,gnn-te-bc --json > "$out/2arms$suffix-ablation-full.json"
         for variant in no-te no-global no-local basic; do
           model="fixtures/models/2arms-$variant"
           [ -f "$model.json" ] || continue

@@ -8,10 +8,11 @@ import os
 import sys
 
 ENVS = ["2arms", "3arms", "kuka4", "kuka5", "kuka7", "kuka3arms"]
-PLANNERS = ["sipp", "lazy-sipp", "dijkstra-h", "dijkstra-h-bt", "gnn-te-bc", "gnn-te", "gnn-te-bt"]
+PLANNERS = ["sipp", "lazy-sipp", "dijkstra-h", "dijkstra-h-bt", "gnn-te-bc", "gnn-te", "gnn-te-bt",
+            "hybrid"]
 NAMES = {"sipp": "SIPP", "lazy-sipp": "lazy SIPP", "dijkstra-h": "Dijkstra-H",
          "dijkstra-h-bt": "Dijkstra-H w. BT", "gnn-te-bc": "GNN-TE w/o DAgger",
-         "gnn-te": "GNN-TE", "gnn-te-bt": "GNN-TE w. BT"}
+         "gnn-te": "GNN-TE", "gnn-te-bt": "GNN-TE w. BT", "hybrid": "hybrid (ours)"}
 VARIANTS = ["full", "no-te", "no-global", "no-local", "basic"]
 
 

@@ -156,8 +156,18 @@ impl Trainer {
     /// A fresh model of `model_config` (initialised from `config.seed`) on burn's flex backend
     /// with autodiff.
     pub fn new(model_config: GnnTeConfig, config: TrainConfig) -> Result<Trainer, TrainError> {
+        Trainer::on_backend(model_config, config, ComputeBackend::Flex)
+    }
+
+    /// [`Trainer::new`] on another burn backend (`Auto`: a GPU when burn's `cuda` or `wgpu`
+    /// feature is compiled in). The fused engine runs inference only and is refused.
+    pub fn on_backend(
+        model_config: GnnTeConfig,
+        config: TrainConfig,
+        backend: ComputeBackend,
+    ) -> Result<Trainer, TrainError> {
         check(&config)?;
-        let device = ComputeBackend::Flex.device().autodiff();
+        let device = training_device(backend)?;
         let model = {
             // burn draws initial weights lazily from the device's global generator: seed it
             // and draw every weight now, with no other initialisation in between
@@ -306,8 +316,17 @@ impl Trainer {
         })
     }
 
-    /// Continues the run saved at `path` for environment `env`.
+    /// Continues the run saved at `path` for environment `env` (on burn's flex backend).
     pub fn resume(path: &Path, env: &str) -> Result<Trainer, TrainError> {
+        Trainer::resume_on(path, env, ComputeBackend::Flex)
+    }
+
+    /// [`Trainer::resume`] on another burn backend.
+    pub fn resume_on(
+        path: &Path,
+        env: &str,
+        backend: ComputeBackend,
+    ) -> Result<Trainer, TrainError> {
         let (optim, state) = state_paths(path);
         let text = std::fs::read_to_string(&state).map_err(|e| TrainError::State {
             path: state.clone(),
@@ -318,7 +337,7 @@ impl Trainer {
             message: e.to_string(),
         })?;
         check(&saved.config)?;
-        let device = ComputeBackend::Flex.device().autodiff();
+        let device = training_device(backend)?;
         let (model, manifest) = load_checkpoint(path, Some(env), &device)?;
         let record = OptimizerRecord::load(&optim).map_err(|e| TrainError::Optimiser {
             path: optim.clone(),
@@ -334,6 +353,16 @@ impl Trainer {
             device,
         })
     }
+}
+
+/// The autodiff device of `backend`, which must be one of burn's.
+fn training_device(backend: ComputeBackend) -> Result<Device, TrainError> {
+    if backend == ComputeBackend::Fused {
+        return Err(TrainError::Config(
+            "the fused engine runs inference only; train on flex, ndarray or auto".into(),
+        ));
+    }
+    Ok(backend.device().autodiff())
 }
 
 /// Refuses configurations that cannot train.

@@ -98,4 +98,9 @@ fn configurations_that_cannot_train_are_refused() {
             Err(TrainError::Config(_))
         ));
     }
+    // the fused engine cannot train
+    assert!(matches!(
+        Trainer::on_backend(config, train_config(), dynaplan_gnn::ComputeBackend::Fused),
+        Err(TrainError::Config(_))
+    ));
 }

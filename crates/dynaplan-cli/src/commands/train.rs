@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use dynaplan_core::{Problem, run_planner, validate_plan};
-use dynaplan_gnn::{GnnTeConfig, GnnTePlanner};
+use dynaplan_gnn::{ComputeBackend, GnnTeConfig, GnnTePlanner};
 use dynaplan_roadmap::ProblemSet;
 use dynaplan_robot::ArmLibrary;
 use dynaplan_train::{DaggerConfig, Step, TrainConfig, Trainer, TrainingData};
@@ -72,6 +72,10 @@ pub struct TrainArgs {
     /// Write the checkpoint every N epochs (and after the last, and after every round).
     #[arg(long, default_value_t = 1)]
     checkpoint_every: usize,
+    /// burn backend that trains: flex, ndarray, or auto (a GPU when the binary is built with
+    /// `--features cuda` or `wgpu`; `BURN_DEVICE` picks).
+    #[arg(long, default_value = "flex")]
+    backend: String,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -141,13 +145,14 @@ pub fn run(a: TrainArgs) -> CmdResult {
     if data.demos().is_empty() {
         return Err("SIPP solved none of the training problems".into());
     }
+    let backend: ComputeBackend = a.backend.parse()?;
     let mut trainer = if a.resume {
-        Trainer::resume(&a.out, &a.env)?
+        Trainer::resume_on(&a.out, &a.env, backend)?
     } else {
         let config = GnnTeConfig::new(first.roadmap().dof(), first.checker().token_size())
             .with_horizon(first.horizon())
             .variant(&a.variant)?;
-        Trainer::new(
+        Trainer::on_backend(
             config,
             TrainConfig {
                 learning_rate: a.lr,
@@ -156,6 +161,7 @@ pub fn run(a: TrainArgs) -> CmdResult {
                 max_loops: a.max_loops,
                 seed: a.seed,
             },
+            backend,
         )?
     };
     for round in trainer.rounds() {
