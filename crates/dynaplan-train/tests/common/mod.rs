@@ -10,15 +10,16 @@ use dynaplan_roadmap::{Connection, GeneratorConfig, ProblemGenerator, problem_se
 use dynaplan_robot::{ArmLibrary, Environment};
 use dynaplan_train::{Demonstration, TrainConfig, Trainer, demonstrations};
 
-/// `n` accepted 2arms problems on 40-sample roadmaps, drawn from `seed`.
-pub fn problems(n: usize, seed: u64) -> Vec<Problem> {
+/// `n` accepted 2arms problems on roadmaps of `samples` samples and `k` neighbours, drawn
+/// from `seed`.
+pub fn problems_of_size(n: usize, seed: u64, samples: usize, k: usize) -> Vec<Problem> {
     let lib = Arc::new(ArmLibrary::new());
     let env = Environment::load("2arms", &lib).unwrap();
     let g = ProblemGenerator::new(
         env,
         GeneratorConfig {
-            samples: 40,
-            connection: Connection::Knn { k: 6 },
+            samples,
+            connection: Connection::Knn { k },
             ..GeneratorConfig::default()
         },
         lib,
@@ -33,6 +34,11 @@ pub fn problems(n: usize, seed: u64) -> Vec<Problem> {
                 .problem
         })
         .collect()
+}
+
+/// `n` accepted 2arms problems on 40-sample roadmaps (k = 6), drawn from `seed`.
+pub fn problems(n: usize, seed: u64) -> Vec<Problem> {
+    problems_of_size(n, seed, 40, 6)
 }
 
 /// A one-block network for those problems and SIPP's demonstrations of six of them.
