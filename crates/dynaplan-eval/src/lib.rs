@@ -11,11 +11,13 @@
 
 pub mod accept;
 pub mod metrics;
+pub mod ompl;
 pub mod run;
 pub mod table;
 
 pub use accept::acceptance;
 pub use metrics::{EvalReport, PlannerSummary, summarise};
+pub use ompl::{OmplExperiment, write_ompl_log};
 pub use run::{Run, run_all};
 
 use dynaplan_roadmap::{Instance, ProblemSet};

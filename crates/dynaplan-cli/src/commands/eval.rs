@@ -33,6 +33,10 @@ pub struct EvalArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Also write the runs as an OMPL benchmark log (for `ompl_benchmark_statistics.py` and
+    /// Planner Arena).
+    #[arg(long)]
+    ompl_log: Option<PathBuf>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -58,6 +62,7 @@ pub fn run(a: EvalArgs) -> CmdResult {
     let instances = dynaplan_eval::load_instances(&set, &library)?;
     let problems: Vec<_> = instances.iter().map(|i| i.problem.clone()).collect();
     let pb = progress::bar(problems.len(), "evaluating", a.quiet);
+    let started = std::time::SystemTime::now();
     let runs = dynaplan_eval::run_all(&problems, &planners, &|n| pb.set_position(n as u64));
     pb.finish_and_clear();
     // the optimum: stored with the problem, else SIPP's if it was run
@@ -70,6 +75,38 @@ pub fn run(a: EvalArgs) -> CmdResult {
                 .or_else(|| sipp_index.and_then(|p| runs[p][i].duration))
         })
         .collect();
+    if let Some(path) = &a.ompl_log {
+        let experiment = dynaplan_eval::OmplExperiment {
+            name: a
+                .problems
+                .file_stem()
+                .map_or(set.header.env.clone(), |s| s.to_string_lossy().into_owned()),
+            host: std::env::var("HOSTNAME")
+                .ok()
+                .or_else(|| std::fs::read_to_string("/etc/hostname").ok())
+                .unwrap_or_default()
+                .trim()
+                .to_string(),
+            date: dynaplan_eval::ompl::utc_date(
+                started
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map_or(0, |d| d.as_secs()),
+            ),
+            setup: format!(
+                "dynaplan eval of {}: {} problems of environment {} (hard: {}), planners {}",
+                a.problems.display(),
+                problems.len(),
+                set.header.env,
+                set.header.hard,
+                a.planners.join(", ")
+            ),
+            seed: set.header.set_seed.unwrap_or(0),
+            total_seconds: started.elapsed().map_or(0.0, |d| d.as_secs_f64()),
+        };
+        let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
+        dynaplan_eval::write_ompl_log(&mut file, &experiment, &a.planners, &runs, &optimal)?;
+        std::io::Write::flush(&mut file)?;
+    }
     let report = dynaplan_eval::summarise(
         &set.header.env,
         &a.planners,
