@@ -1,13 +1,17 @@
-//! Build a world by hand: a planar ego arm and an obstacle arm that sweeps through its plane, then
-//! ask when a configuration is free, check a motion, and read the counters.
+//! Build a world by hand: a planar ego arm and an obstacle arm that sweeps through its plane;
+//! ask when a configuration is free, check a motion, read the counters, then plan on a grid
+//! roadmap of your own with SIPP.
 //!
 //! Run: `cargo run --release --example moving_obstacle`
 
 use std::sync::Arc;
 
+use dynaplan::core::{CollisionChecker, Planner, Problem, Roadmap, run_planner, validate_plan};
+use dynaplan::roadmap::{Connection, connect};
 use dynaplan::robot::fixtures::fixture;
 use dynaplan::robot::spec::straight_line;
 use dynaplan::robot::{ObstacleArm, UrdfOptions, WorldBuilder, load_arm};
+use dynaplan::sipp::Sipp;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -57,5 +61,36 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{} collision checks, {} edge checks",
         c.collision_checks, c.edge_checks
     );
+
+    // a roadmap of our own: a 13 × 13 grid over [0, 1.6]², each vertex joined to its 8 nearest
+    let n = 13;
+    let vertices: Vec<f64> = (0..n * n)
+        .flat_map(|i| [(i / n) as f64, (i % n) as f64].map(|x| 1.6 * x / (n - 1) as f64))
+        .collect();
+    let adjacency = connect(2, &vertices, Connection::Knn { k: 8 });
+    let roadmap = Arc::new(Roadmap::new(2, vertices, &adjacency, world.speed())?);
+    // from (0, 0) to (1.6, 1.6), starting at step 0; the problem owns the counted world
+    let goal = (n * n - 1) as u32;
+    let world: Arc<dyn CollisionChecker> = Arc::new(world.fork());
+    let problem = Problem::new(roadmap, world, 0, goal, 0)?;
+    let out = run_planner(&Sipp, &problem);
+    match &out.result {
+        Ok(plan) => {
+            validate_plan(&problem, plan)?;
+            let path: Vec<String> = plan
+                .waypoints
+                .iter()
+                .map(|w| format!("{}@{}", w.vertex, w.time))
+                .collect();
+            println!(
+                "{}: arrives at step {} via {} ({} collision checks)",
+                Sipp.name(),
+                plan.arrival_time().unwrap_or(0),
+                path.join(" → "),
+                out.stats.collision_checks
+            );
+        }
+        Err(failure) => println!("{}: {failure}", Sipp.name()),
+    }
     Ok(())
 }
