@@ -31,8 +31,10 @@ enum Command {
     Plan(commands::plan::PlanArgs),
     /// Run planners over a problem set and report success, path time and checks.
     Eval(commands::eval::EvalArgs),
-    /// Train GNN-TE by imitation of SIPP on a problem set.
+    /// Train GNN-TE by imitation of SIPP on a problem set, then DAgger.
     Train(commands::train::TrainArgs),
+    /// Join shards of a problem set, or run logs of a sharded evaluation.
+    Merge(commands::merge::MergeArgs),
     /// Write one problem of a set as plain JSON.
     Export(commands::interop::ExportArgs),
     /// Build a problem set from problem JSON files.
@@ -50,6 +52,7 @@ fn main() {
         Command::Demo(a) => commands::demo::run(a),
         Command::Generate(a) => commands::generate::run(a),
         Command::Train(a) => commands::train::run(a),
+        Command::Merge(a) => commands::merge::run(a),
         Command::Plan(a) => commands::plan::run(a),
         Command::Eval(a) => commands::eval::run(a),
         Command::Export(a) => commands::interop::export(a),

@@ -612,3 +612,104 @@ fn train_writes_a_checkpoint_resumes_and_plans_with_it() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn shards_merge_into_the_whole_set_and_the_whole_evaluation() {
+    let dir = scratch("shards");
+    let path = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let generate = |out: &str, extra: &[&str]| {
+        let mut args = vec![
+            "generate",
+            "--env",
+            "2arms",
+            "--count",
+            "7",
+            "--seed",
+            "9",
+            "--vertices",
+            "100",
+            "--k",
+            "10",
+            "--quiet",
+            "--out",
+            out,
+        ];
+        args.extend_from_slice(extra);
+        let o = dynaplan(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let full = path("full.dps");
+    generate(&full, &[]);
+    let shards: Vec<String> = (0..3).map(|i| path(&format!("s{i}.dps"))).collect();
+    for (i, s) in shards.iter().enumerate().rev() {
+        generate(s, &["--shard", &format!("{i}/3")]);
+    }
+    let merged = path("merged.dps");
+    let o = dynaplan(&[
+        "merge", &shards[2], &shards[0], &shards[1], "--out", &merged,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read(&full).unwrap(),
+        std::fs::read(&merged).unwrap(),
+        "the merged shards are the set one job makes"
+    );
+    fails_with_one_line(
+        &["merge", &shards[0], &shards[1], "--out", &path("x.dps")],
+        "shard 2/3 is missing",
+    );
+    fails_with_one_line(
+        &[
+            "generate",
+            "--env",
+            "2arms",
+            "--shard",
+            "3/3",
+            "--out",
+            &path("y.dps"),
+        ],
+        "not of the form I/N",
+    );
+    // evaluation: two slices of the whole set merge into the whole evaluation
+    let planners = "sipp,dijkstra-h";
+    let whole = json(&[
+        "eval",
+        "--problems",
+        &full,
+        "--planners",
+        planners,
+        "--json",
+        "--quiet",
+    ]);
+    let logs: Vec<String> = (0..2).map(|i| path(&format!("r{i}.json"))).collect();
+    for (i, log) in logs.iter().enumerate() {
+        json(&[
+            "eval",
+            "--problems",
+            &full,
+            "--planners",
+            planners,
+            "--shard",
+            &format!("{i}/2"),
+            "--runs",
+            log,
+            "--json",
+            "--quiet",
+        ]);
+    }
+    let merged = json(&["merge", &logs[1], &logs[0], "--json"]);
+    assert_eq!(merged["problems"], whole["problems"]);
+    for p in ["sipp", "dijkstra-h"] {
+        for k in [
+            "success_rate",
+            "success_rate_std",
+            "collision_checks",
+            "edge_checks",
+            "path_time_ratio",
+        ] {
+            assert_eq!(merged["planners"][p][k], whole["planners"][p][k], "{p} {k}");
+        }
+    }
+    fails_with_one_line(&["merge", &logs[0]], "problems 3..7 are missing");
+    std::fs::remove_dir_all(&dir).ok();
+}

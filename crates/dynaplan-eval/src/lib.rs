@@ -13,12 +13,14 @@ pub mod accept;
 pub mod metrics;
 pub mod ompl;
 pub mod run;
+pub mod runlog;
 pub mod table;
 
 pub use accept::acceptance;
 pub use metrics::{EvalReport, PlannerSummary, summarise};
 pub use ompl::{OmplExperiment, write_ompl_log};
 pub use run::{Run, run_all};
+pub use runlog::RunLog;
 
 use dynaplan_roadmap::{Instance, ProblemSet};
 use dynaplan_robot::ArmLibrary;

@@ -4,10 +4,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use dynaplan_core::{PlanOutcome, PlanStats, Planner, Problem, run_planner, validate_plan};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One planner on one problem.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Run {
     /// Whether the planner returned a plan that passed the validator.
     pub success: bool,
@@ -16,7 +16,7 @@ pub struct Run {
     /// What planning cost.
     pub stats: PlanStats,
     /// Why there is no plan, or why the plan returned was rejected.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
     /// Whether a plan was returned but failed validation (a planner bug).
     pub invalid_plan: bool,

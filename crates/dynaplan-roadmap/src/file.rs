@@ -50,6 +50,9 @@ pub struct SetHeader {
     pub preset: Option<dynaplan_robot::EnvPreset>,
     /// Program and version that wrote the file.
     pub created_by: String,
+    /// Which slice of a larger set this file holds (`dynaplan generate --shard`), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<crate::shard::Shard>,
 }
 
 /// A problem set read from a file.

@@ -17,6 +17,7 @@ pub mod error;
 pub mod file;
 pub mod generate;
 pub mod sampling;
+pub mod shard;
 pub mod spec;
 
 pub use connect::{Connection, connect};
@@ -24,4 +25,5 @@ pub use error::{Error, Result};
 pub use file::{FORMAT_VERSION, ProblemSet, ProblemSetWriter, SetHeader};
 pub use generate::{GeneratorConfig, ProblemGenerator, TrajectoryShape, Verdict, problem_seed};
 pub use sampling::JointBox;
+pub use shard::{Shard, merge_shards};
 pub use spec::{Instance, ProblemSpec, RoadmapSpec};

@@ -35,6 +35,7 @@ fn header() -> SetHeader {
         generator: Some(small()),
         preset: None,
         created_by: "test".into(),
+        shard: None,
     }
 }
 

@@ -37,6 +37,13 @@ pub struct EvalArgs {
     /// Planner Arena).
     #[arg(long)]
     ompl_log: Option<PathBuf>,
+    /// Evaluate only slice I of N of the set's problems (`I/N`, from 0), for a cluster's job
+    /// array; write `--runs` and join the slices with `dynaplan merge`.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Also write every run (planner × problem) as JSON, for `dynaplan merge`.
+    #[arg(long)]
+    runs: Option<PathBuf>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -54,6 +61,19 @@ pub fn run(a: EvalArgs) -> CmdResult {
         .collect::<Result<Vec<_>, _>>()?;
     if let Some(n) = a.limit {
         set.problems.truncate(n);
+    }
+    // where these problems sit in the whole set (a shard file, or a slice asked for here)
+    let (mut first, mut total) = set
+        .header
+        .shard
+        .map_or((0, set.len()), |s| (s.range().start, s.total));
+    if let Some(spec) = &a.shard {
+        if set.header.shard.is_some() {
+            return Err(format!("{} is a shard already", a.problems.display()).into());
+        }
+        let range = dynaplan_roadmap::Shard::parse(spec, set.len())?.range();
+        (first, total) = (range.start, set.len());
+        set.problems = set.problems[range].to_vec();
     }
     if set.is_empty() {
         return Err(format!("{} holds no problem", a.problems.display()).into());
@@ -107,14 +127,18 @@ pub fn run(a: EvalArgs) -> CmdResult {
         dynaplan_eval::write_ompl_log(&mut file, &experiment, &a.planners, &runs, &optimal)?;
         std::io::Write::flush(&mut file)?;
     }
-    let report = dynaplan_eval::summarise(
-        &set.header.env,
-        &a.planners,
-        &runs,
-        &optimal,
-        a.groups,
-        a.seed,
-    );
+    let log = dynaplan_eval::RunLog {
+        env: set.header.env.clone(),
+        planners: a.planners.clone(),
+        total,
+        first,
+        optimal,
+        runs,
+    };
+    if let Some(path) = &a.runs {
+        std::fs::write(path, serde_json::to_string(&log)?)?;
+    }
+    let report = log.summarise(a.groups, a.seed);
     if a.json {
         return print_json(&report);
     }

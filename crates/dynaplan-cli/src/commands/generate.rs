@@ -48,6 +48,10 @@ pub struct GenerateArgs {
     /// Output problem-set file. An existing set with the same settings is resumed.
     #[arg(long)]
     out: PathBuf,
+    /// Generate only slice I of N of the set (`I/N`, from 0), for a cluster's job array;
+    /// `dynaplan merge` joins the slices into the set one job would have made.
+    #[arg(long)]
+    shard: Option<String>,
     /// Replace an existing file instead of resuming it.
     #[arg(long)]
     force: bool,
@@ -87,7 +91,13 @@ pub fn run(a: GenerateArgs) -> CmdResult {
             p
         }),
         created_by: format!("dynaplan {}", env!("CARGO_PKG_VERSION")),
+        shard: a
+            .shard
+            .as_deref()
+            .map(|s| dynaplan_roadmap::Shard::parse(s, a.count))
+            .transpose()?,
     };
+    let range = header.shard.map_or(0..a.count, |s| s.range());
     let generator = ProblemGenerator::new(env, config, library)?;
     let (mut writer, mut done) = if a.out.exists() && !a.force {
         let (writer, set) = ProblemSetWriter::resume(&a.out)?;
@@ -101,15 +111,16 @@ pub fn run(a: GenerateArgs) -> CmdResult {
             .into());
         }
         let n = set.len();
-        (writer, n)
+        (writer, range.start + n)
     } else {
-        (ProblemSetWriter::create(&a.out, &header)?, 0)
+        (ProblemSetWriter::create(&a.out, &header)?, range.start)
     };
-    if done > a.count {
+    if done > range.end {
         return Err(format!(
-            "{} already holds {done} problems, more than --count {}",
+            "{} already holds {} problems, more than the {} asked for",
             a.out.display(),
-            a.count
+            done - range.start,
+            range.len()
         )
         .into());
     }
@@ -119,13 +130,13 @@ pub fn run(a: GenerateArgs) -> CmdResult {
         header.env,
         if a.hard { " (hard)" } else { "" }
     );
-    let pb = progress::bar(a.count, &label, a.quiet);
-    pb.set_position(done as u64);
+    let pb = progress::bar(range.len(), &label, a.quiet);
+    pb.set_position((done - range.start) as u64);
     // chunks keep the file in index order and lose at most one chunk when interrupted
     let chunk = 4 * rayon::current_num_threads().max(1);
-    while done < a.count {
-        let end = (done + chunk).min(a.count);
-        let base = done;
+    while done < range.end {
+        let end = (done + chunk).min(range.end);
+        let base = done - range.start;
         let specs = generator.generate(a.seed, done..end, &accept, &|n| {
             pb.set_position((base + n) as u64)
         })?;

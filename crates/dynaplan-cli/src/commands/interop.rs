@@ -87,6 +87,7 @@ pub fn import(a: ImportArgs) -> CmdResult {
         generator: None,
         preset: None,
         created_by: format!("dynaplan {} import", env!("CARGO_PKG_VERSION")),
+        shard: None,
     };
     let mut writer = ProblemSetWriter::create(&a.out, &header)?;
     for s in &specs {

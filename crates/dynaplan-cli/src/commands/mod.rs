@@ -5,6 +5,7 @@ pub mod envs;
 pub mod eval;
 pub mod generate;
 pub mod interop;
+pub mod merge;
 pub mod plan;
 pub mod progress;
 pub mod robot;

@@ -1,0 +1,81 @@
+//! Every run of an evaluation, kept so that evaluations of a set's slices (one per cluster job)
+//! merge into the evaluation of the whole set.
+
+use serde::{Deserialize, Serialize};
+
+use crate::metrics::{EvalReport, summarise};
+use crate::run::Run;
+
+/// The runs of some planners on the problems `first..first + optimal.len()` of a set of
+/// `total` problems.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunLog {
+    /// Environment of the set.
+    pub env: String,
+    /// The planners, in order.
+    pub planners: Vec<String>,
+    /// Problems in the whole set.
+    pub total: usize,
+    /// Index of the first problem evaluated here.
+    pub first: usize,
+    /// Optimal arrival of each problem evaluated here, if known.
+    pub optimal: Vec<Option<usize>>,
+    /// `runs[p][i]`: planner `p` on problem `first + i`.
+    pub runs: Vec<Vec<Run>>,
+}
+
+impl RunLog {
+    /// Joins logs of contiguous slices of one set (in any order) into one; refuses logs of
+    /// other sets or planners, gaps and overlaps.
+    pub fn merge(mut parts: Vec<RunLog>) -> Result<RunLog, String> {
+        parts.sort_by_key(|p| p.first);
+        let mut merged = parts.first().cloned().ok_or("no run log to merge")?;
+        if merged.first != 0 {
+            return Err(format!("problems 0..{} are missing", merged.first));
+        }
+        for part in &parts[1..] {
+            if part.env != merged.env
+                || part.planners != merged.planners
+                || part.total != merged.total
+            {
+                return Err(format!(
+                    "the log of problems from {} is of another set or other planners",
+                    part.first
+                ));
+            }
+            let end = merged.first + merged.optimal.len();
+            if part.first != end {
+                return Err(format!(
+                    "problems {end}..{} are {}",
+                    part.first,
+                    if part.first > end {
+                        "missing"
+                    } else {
+                        "given twice"
+                    }
+                ));
+            }
+            merged.optimal.extend_from_slice(&part.optimal);
+            for (into, from) in merged.runs.iter_mut().zip(&part.runs) {
+                into.extend_from_slice(from);
+            }
+        }
+        let end = merged.optimal.len();
+        if end != merged.total {
+            return Err(format!("problems {end}..{} are missing", merged.total));
+        }
+        Ok(merged)
+    }
+
+    /// The paper's metrics over these runs (`groups` random groups from `seed`).
+    pub fn summarise(&self, groups: usize, seed: u64) -> EvalReport {
+        summarise(
+            &self.env,
+            &self.planners,
+            &self.runs,
+            &self.optimal,
+            groups,
+            seed,
+        )
+    }
+}
