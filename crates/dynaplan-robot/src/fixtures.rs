@@ -3,16 +3,27 @@
 use std::path::PathBuf;
 
 /// The fixtures directory: `$DYNAPLAN_FIXTURES` if set, else the workspace's `fixtures/`
-/// (found from this crate's source location), else `./fixtures`.
+/// (found from this crate's source location), else `fixtures/` of the workspace the running
+/// binary was built in (`target/<profile>/..`), else `./fixtures`; always absolute when it
+/// exists, so that paths inside it are stored portably.
 pub fn fixtures_dir() -> PathBuf {
     if let Some(dir) = std::env::var_os("DYNAPLAN_FIXTURES") {
         return PathBuf::from(dir);
     }
     let built = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures"));
-    if built.is_dir() {
-        return built.canonicalize().unwrap_or(built);
-    }
-    PathBuf::from("fixtures")
+    // the source tree can move (or a shared target/ can hold another clone's build): then
+    // look beside the binary and in the working directory
+    let beside_binary = std::env::current_exe()
+        .ok()
+        .and_then(|exe| Some(exe.parent()?.parent()?.parent()?.join("fixtures")));
+    [Some(built), beside_binary, Some(PathBuf::from("fixtures"))]
+        .into_iter()
+        .flatten()
+        .find(|d| d.is_dir())
+        .map_or_else(
+            || PathBuf::from("fixtures"),
+            |d| d.canonicalize().unwrap_or(d),
+        )
 }
 
 /// A path under the fixtures directory.
@@ -40,5 +51,22 @@ pub fn from_portable(path: &std::path::Path) -> PathBuf {
     match path.strip_prefix(FIXTURES_PREFIX) {
         Ok(rel) => fixtures_dir().join(rel),
         Err(_) => path.to_path_buf(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fixtures_dir_is_absolute_so_paths_inside_it_are_stored_portably() {
+        let dir = fixtures_dir();
+        assert!(dir.is_absolute(), "{}", dir.display());
+        assert!(dir.join("envs").is_dir());
+        let urdf = dir.join("envs/../robots/planar_2dof/planar_2dof.urdf");
+        assert_eq!(
+            to_portable(&urdf),
+            PathBuf::from(FIXTURES_PREFIX).join("robots/planar_2dof/planar_2dof.urdf")
+        );
     }
 }
