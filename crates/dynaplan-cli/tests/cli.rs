@@ -713,3 +713,45 @@ fn shards_merge_into_the_whole_set_and_the_whole_evaluation() {
     fails_with_one_line(&["merge", &logs[0]], "problems 3..7 are missing");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn render_draws_a_plan_and_refuses_a_missing_one() {
+    let dir = scratch("render");
+    let set = dir.join("set.dps");
+    generate_small(&set, &[]);
+    let (s, out) = (set.to_str().unwrap(), dir.join("plan.svg"));
+    let o = dynaplan(&[
+        "render",
+        "--problems",
+        s,
+        "--index",
+        "1",
+        "--planner",
+        "lazy-sipp",
+        "--snapshots",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(svg.starts_with("<svg"), "{svg}");
+    assert_eq!(
+        svg.matches(r#"class="snapshot""#).count(),
+        3,
+        "one view: planar arms"
+    );
+    fails_with_one_line(
+        &[
+            "render",
+            "--problems",
+            s,
+            "--index",
+            "9",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "does not exist",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

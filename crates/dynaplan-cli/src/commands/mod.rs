@@ -8,6 +8,7 @@ pub mod interop;
 pub mod merge;
 pub mod plan;
 pub mod progress;
+pub mod render;
 pub mod robot;
 pub mod scene;
 pub mod train;

@@ -1,0 +1,102 @@
+//! Pictures of real plans: the planar arms get one view in their plane, the iiwa two; each
+//! panel shows the ego at its snapshot time, where the timeline puts it exactly on the plan.
+
+use std::sync::Arc;
+
+use dynaplan_core::{Plan, run_planner};
+use dynaplan_roadmap::{Connection, GeneratorConfig, Instance, ProblemGenerator, problem_seed};
+use dynaplan_robot::{ArmLibrary, Environment};
+use dynaplan_sipp::Sipp;
+use dynaplan_viz::{RenderOptions, Timeline, render_svg};
+
+fn solved(env: &str) -> (Instance, Plan) {
+    let lib = Arc::new(ArmLibrary::new());
+    let generator = ProblemGenerator::new(
+        Environment::load(env, &lib).unwrap(),
+        GeneratorConfig {
+            samples: 120,
+            connection: Connection::Knn { k: 12 },
+            ..GeneratorConfig::default()
+        },
+        lib,
+    )
+    .unwrap();
+    let (_, instance) = generator
+        .generate_one(problem_seed(21, 0), &dynaplan_eval::acceptance(false))
+        .unwrap();
+    let plan = run_planner(&Sipp, &instance.problem).result.unwrap();
+    (instance, plan)
+}
+
+#[test]
+fn the_timeline_is_the_plan_at_its_waypoints_and_between_them() {
+    let (instance, plan) = solved("2arms");
+    let roadmap = instance.problem.roadmap();
+    let timeline = Timeline::new(&instance.world, roadmap, &plan);
+    for w in &plan.waypoints {
+        assert_eq!(timeline.ego_configuration(w.time), roadmap.vertex(w.vertex));
+    }
+    let (start, end) = timeline.span();
+    assert_eq!(end, plan.arrival_time().unwrap());
+    // every interpolated pose is one the world calls free: the plan was validated pose by pose
+    for t in start..=end {
+        let q = timeline.ego_configuration(t);
+        assert!(instance.world.is_free(&q, t).unwrap(), "step {t}");
+    }
+}
+
+fn count(svg: &str, needle: &str) -> usize {
+    svg.matches(needle).count()
+}
+
+#[test]
+fn planar_arms_get_one_view_and_the_iiwa_two() {
+    for (env, views) in [("2arms", 1), ("kuka7", 2)] {
+        let (instance, plan) = solved(env);
+        let options = RenderOptions {
+            snapshots: 5,
+            title: format!("{env} <SIPP>"),
+            ..RenderOptions::default()
+        };
+        let svg = render_svg(&instance.world, instance.problem.roadmap(), &plan, &options).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        assert_eq!(count(&svg, r#"class="snapshot""#), 5 * views, "{env}");
+        assert_eq!(count(&svg, r#"class="ego""#), 5 * views, "{env}");
+        let obstacles = instance.world.obstacles().len();
+        assert_eq!(count(&svg, r#"class="obstacle""#), 5 * views * obstacles);
+        assert_eq!(
+            count(&svg, r#"class="cuboid""#),
+            5 * views * 12 * instance.world.cuboids().len()
+        );
+        assert!(svg.contains("&lt;SIPP&gt;"), "the title is escaped");
+        let arrival = plan.arrival_time().unwrap();
+        assert!(svg.contains(&format!(r#"data-time="{arrival}""#)));
+        // every drawn point lies on the page
+        let (w, h) = (5.0 * 220.0, 28.0 + 238.0 * views as f64);
+        for pts in svg.split(r#"points=""#).skip(1) {
+            for xy in pts.split('"').next().unwrap().split_whitespace() {
+                let (x, y) = xy.split_once(',').unwrap();
+                let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+                assert!(
+                    (0.0..=w).contains(&x) && (0.0..=h).contains(&y),
+                    "{env}: {xy}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn an_empty_plan_is_an_error() {
+    let (instance, _) = solved("2arms");
+    let empty = Plan::new(Vec::new());
+    assert!(
+        render_svg(
+            &instance.world,
+            instance.problem.roadmap(),
+            &empty,
+            &RenderOptions::default()
+        )
+        .is_err()
+    );
+}
