@@ -5,41 +5,20 @@
 //!
 //! `cargo bench --bench gnn`
 
-use std::sync::Arc;
-
 use criterion::{Criterion, criterion_group, criterion_main};
 use dynaplan::core::{Planner, Problem, run_planner};
 use dynaplan::gnn::{
     ComputeBackend, FusedGnnTe, GnnTeConfig, GnnTePlanner, GraphInput, GraphTensors,
 };
-use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, ProblemSpec, problem_seed};
-use dynaplan::robot::{ArmLibrary, Environment};
+use dynaplan::roadmap::ProblemSpec;
 use dynaplan::sipp::{LazySipp, Sipp};
 
-/// The same problem with the iiwa's convex-hull mesh model for the ego and the obstacle.
-fn with_hulls(p: &Problem, spec: &ProblemSpec) -> Problem {
-    let mut world = spec.world.clone();
-    world.map_paths(&|p| dynaplan::robot::fixtures::from_portable(p));
-    let mesh = dynaplan::robot::fixtures::fixture("robots/iiwa_description/urdf/iiwa7_mesh.urdf");
-    world.ego.urdf = mesh.clone();
-    for o in &mut world.obstacles {
-        o.arm.urdf = mesh.clone();
-    }
-    let world: Arc<dyn dynaplan::core::CollisionChecker> =
-        Arc::new(world.build(&ArmLibrary::new()).expect("mesh world"));
-    Problem::new(p.roadmap_arc().clone(), world, p.start(), p.goal(), 0).expect("same roadmap")
-}
+mod common;
+
+use common::with_hulls;
 
 fn problem(env: &str) -> (ProblemSpec, Problem) {
-    let library = Arc::new(ArmLibrary::new());
-    let env = Environment::load(env, &library).expect("shipped preset");
-    let generator =
-        ProblemGenerator::new(env, GeneratorConfig::default(), library).expect("generator");
-    let accept = dynaplan::eval::acceptance(false);
-    let (spec, instance) = generator
-        .generate_one(problem_seed(2026, 0), &accept)
-        .expect("problem");
-    (spec, instance.problem)
+    common::problems(env, 1).remove(0)
 }
 
 fn bench(c: &mut Criterion) {

@@ -1,0 +1,40 @@
+//! Problems shared by the benchmarks.
+
+#![allow(dead_code)]
+
+use std::sync::Arc;
+
+use dynaplan::core::Problem;
+use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, ProblemSpec, problem_seed};
+use dynaplan::robot::{ArmLibrary, Environment};
+
+/// The same problem with the iiwa's convex-hull mesh model for the ego and the obstacle.
+pub fn with_hulls(p: &Problem, spec: &ProblemSpec) -> Problem {
+    let mut world = spec.world.clone();
+    world.map_paths(&|p| dynaplan::robot::fixtures::from_portable(p));
+    let mesh = dynaplan::robot::fixtures::fixture("robots/iiwa_description/urdf/iiwa7_mesh.urdf");
+    world.ego.urdf = mesh.clone();
+    for o in &mut world.obstacles {
+        o.arm.urdf = mesh.clone();
+    }
+    let world: Arc<dyn dynaplan::core::CollisionChecker> =
+        Arc::new(world.build(&ArmLibrary::new()).expect("mesh world"));
+    Problem::new(p.roadmap_arc().clone(), world, p.start(), p.goal(), 0).expect("same roadmap")
+}
+
+/// `n` accepted full-size problems of `env` (1000 samples, k = 50), seed 2026.
+pub fn problems(env: &str, n: usize) -> Vec<(ProblemSpec, Problem)> {
+    let library = Arc::new(ArmLibrary::new());
+    let env = Environment::load(env, &library).expect("shipped preset");
+    let generator =
+        ProblemGenerator::new(env, GeneratorConfig::default(), library).expect("generator");
+    let accept = dynaplan::eval::acceptance(false);
+    (0..n)
+        .map(|i| {
+            let (spec, instance) = generator
+                .generate_one(problem_seed(2026, i), &accept)
+                .expect("problem");
+            (spec, instance.problem)
+        })
+        .collect()
+}
