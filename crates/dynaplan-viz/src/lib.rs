@@ -8,12 +8,14 @@
 //!   motions exactly as the world checks them, the obstacles on their trajectories.
 //! * [`projection`]: how 3-D points become 2-D views — planar arms in their own plane, other
 //!   scenes from the front and from above.
-//! * [`svg`]: the drawing.
+//! * [`svg`]: the drawing; [`html`]: the same scene as a self-contained animated page.
 
+pub mod html;
 pub mod projection;
 pub mod svg;
 pub mod timeline;
 
+pub use html::render_html;
 pub use projection::View;
 pub use svg::{RenderError, RenderOptions, render_svg};
 pub use timeline::{Snapshot, Timeline};

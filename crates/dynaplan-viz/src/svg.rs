@@ -59,7 +59,7 @@ fn cuboid_corners(world: &World) -> Vec<[Point3<f64>; 8]> {
 }
 
 /// Page coordinates of a view: world → pixels inside a panel at `(ox, oy)`.
-struct Frame {
+pub(crate) struct Frame {
     min: [f64; 2],
     scale: f64,
     margin: f64,
@@ -67,7 +67,7 @@ struct Frame {
 }
 
 impl Frame {
-    fn px(&self, view: &View, p: &Point3<f64>, ox: f64, oy: f64) -> (f64, f64) {
+    pub(crate) fn px(&self, view: &View, p: &Point3<f64>, ox: f64, oy: f64) -> (f64, f64) {
         let [x, y] = view.project(p);
         (
             ox + self.margin + (x - self.min[0]) * self.scale,
@@ -88,6 +88,68 @@ fn polyline(out: &mut String, points: &[(f64, f64)], class: &str) {
     );
 }
 
+/// Everything a picture needs: every step of the plan, the views and the cuboids.
+pub(crate) struct Scene {
+    /// The plan's first step.
+    pub start: usize,
+    /// Each step from the start to the arrival.
+    pub steps: Vec<Snapshot>,
+    /// The views to draw.
+    pub views: Vec<View>,
+    /// Corners of each cuboid.
+    pub cuboids: Vec<[Point3<f64>; 8]>,
+}
+
+impl Scene {
+    pub(crate) fn new(world: &World, roadmap: &Roadmap, plan: &Plan) -> Result<Scene, RenderError> {
+        if plan.waypoints.is_empty() {
+            return Err(RenderError::EmptyPlan);
+        }
+        let timeline = Timeline::new(world, roadmap, plan);
+        let (start, end) = timeline.span();
+        let steps: Vec<Snapshot> = (start..=end)
+            .map(|t| timeline.at(t))
+            .collect::<Result<_, _>>()?;
+        let mut groups = vec![steps.iter().flat_map(|s| s.ego.iter().copied()).collect()];
+        for i in 0..world.obstacles().len() {
+            groups.push(
+                steps
+                    .iter()
+                    .flat_map(|s| s.obstacles[i].iter().copied())
+                    .collect(),
+            );
+        }
+        Ok(Scene {
+            start,
+            views: views_for(&groups),
+            cuboids: cuboid_corners(world),
+            steps,
+        })
+    }
+
+    /// The pixel frame of `view` for panels of `size` pixels: every arm point over the plan
+    /// and every cuboid corner fits.
+    pub(crate) fn frame(&self, view: &View, size: f64) -> Frame {
+        let all: Vec<[f64; 2]> = self
+            .steps
+            .iter()
+            .flat_map(|s| s.ego.iter().chain(s.obstacles.iter().flatten()))
+            .chain(self.cuboids.iter().flatten())
+            .map(|p| view.project(p))
+            .collect();
+        let lo = |k: usize| all.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
+        let hi = |k: usize| all.iter().map(|p| p[k]).fold(f64::NEG_INFINITY, f64::max);
+        let span = (hi(0) - lo(0)).max(hi(1) - lo(1)).max(1e-9);
+        let margin = 10.0;
+        Frame {
+            min: [lo(0), lo(1)],
+            scale: (size - 2.0 * margin) / span,
+            margin,
+            height: size,
+        }
+    }
+}
+
 /// An SVG picture of `plan` on `roadmap` in `world`: a row of snapshots per view.
 pub fn render_svg(
     world: &World,
@@ -95,34 +157,13 @@ pub fn render_svg(
     plan: &Plan,
     options: &RenderOptions,
 ) -> Result<String, RenderError> {
-    if plan.waypoints.is_empty() {
-        return Err(RenderError::EmptyPlan);
-    }
-    let timeline = Timeline::new(world, roadmap, plan);
-    let (start, end) = timeline.span();
+    let scene = Scene::new(world, roadmap, plan)?;
+    let (start, steps, views, cuboids) = (scene.start, &scene.steps, &scene.views, &scene.cuboids);
+    let end = start + steps.len() - 1;
     let n = options.snapshots.max(2);
     let times: Vec<usize> = (0..n)
         .map(|i| start + (end - start) * i / (n - 1))
         .collect();
-    // every step, for the end effector's trace and the scale
-    let steps: Vec<Snapshot> = (start..=end)
-        .map(|t| timeline.at(t))
-        .collect::<Result<_, _>>()?;
-    let arm_points: Vec<Point3<f64>> = steps
-        .iter()
-        .flat_map(|s| s.ego.iter().chain(s.obstacles.iter().flatten()).copied())
-        .collect();
-    let mut groups = vec![steps.iter().flat_map(|s| s.ego.iter().copied()).collect()];
-    for i in 0..world.obstacles().len() {
-        groups.push(
-            steps
-                .iter()
-                .flat_map(|s| s.obstacles[i].iter().copied())
-                .collect(),
-        );
-    }
-    let views = views_for(&groups);
-    let cuboids = cuboid_corners(world);
     let size = options.panel_px;
     let title_h = 28.0;
     let label_h = 18.0;
@@ -146,21 +187,7 @@ pub fn render_svg(
         escape(&options.title)
     );
     for (row, view) in views.iter().enumerate() {
-        let all: Vec<[f64; 2]> = arm_points
-            .iter()
-            .chain(cuboids.iter().flatten())
-            .map(|p| view.project(p))
-            .collect();
-        let lo = |k: usize| all.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
-        let hi = |k: usize| all.iter().map(|p| p[k]).fold(f64::NEG_INFINITY, f64::max);
-        let span = (hi(0) - lo(0)).max(hi(1) - lo(1)).max(1e-9);
-        let margin = 10.0;
-        let frame = Frame {
-            min: [lo(0), lo(1)],
-            scale: (size - 2.0 * margin) / span,
-            margin,
-            height: size,
-        };
+        let frame = scene.frame(view, size);
         let oy = title_h + row as f64 * (size + label_h);
         for (col, &t) in times.iter().enumerate() {
             let ox = col as f64 * size;
@@ -174,7 +201,7 @@ pub fn render_svg(
                 out,
                 r##"<rect x="{ox:.1}" y="{oy:.1}" width="{size:.1}" height="{size:.1}" fill="none" stroke="#ccc"/>"##
             );
-            for corners in &cuboids {
+            for corners in cuboids {
                 for (a, b) in CUBE_EDGES {
                     let p = [
                         frame.px(view, &corners[a], ox, oy),
@@ -220,7 +247,7 @@ pub fn render_svg(
 }
 
 /// Corner pairs of a cube's twelve edges (corner `i` has bit k set for +half-extent on axis k).
-const CUBE_EDGES: [(usize, usize); 12] = [
+pub(crate) const CUBE_EDGES: [(usize, usize); 12] = [
     (0, 1),
     (2, 3),
     (4, 5),
@@ -236,7 +263,7 @@ const CUBE_EDGES: [(usize, usize); 12] = [
 ];
 
 /// `text` safe inside an SVG text element.
-fn escape(text: &str) -> String {
+pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

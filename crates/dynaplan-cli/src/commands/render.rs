@@ -1,4 +1,5 @@
-//! `dynaplan render`: a picture of one planner's plan of one problem, as SVG snapshots.
+//! `dynaplan render`: a picture of one planner's plan of one problem, as SVG snapshots and as
+//! an animated page.
 
 use std::path::PathBuf;
 
@@ -6,7 +7,7 @@ use clap::Args;
 use dynaplan_core::run_planner;
 use dynaplan_roadmap::ProblemSet;
 use dynaplan_robot::ArmLibrary;
-use dynaplan_viz::{RenderOptions, render_svg};
+use dynaplan_viz::{RenderOptions, render_html, render_svg};
 
 use super::{CmdResult, outln, planner_named};
 
@@ -25,15 +26,21 @@ pub struct RenderArgs {
     /// Snapshots at evenly spaced steps from the start to the arrival.
     #[arg(long, default_value_t = 6)]
     snapshots: usize,
-    /// Where the SVG goes.
+    /// Where the SVG snapshots go.
     #[arg(long)]
-    out: PathBuf,
+    out: Option<PathBuf>,
+    /// Where a self-contained page that animates the plan goes (play, pause, time slider).
+    #[arg(long)]
+    html: Option<PathBuf>,
     #[command(flatten)]
     models: super::ModelArgs,
 }
 
 /// Runs `dynaplan render`.
 pub fn run(a: RenderArgs) -> CmdResult {
+    if a.out.is_none() && a.html.is_none() {
+        return Err("nothing to write: give --out plan.svg and/or --html plan.html".into());
+    }
     let set = ProblemSet::read(&a.problems)?;
     let spec = set.get(a.index)?;
     let planner = planner_named(&a.planner, &set.header.env, &a.models)?;
@@ -58,8 +65,15 @@ pub fn run(a: RenderArgs) -> CmdResult {
         ),
         ..RenderOptions::default()
     };
-    let svg = render_svg(&instance.world, instance.problem.roadmap(), &plan, &options)?;
-    std::fs::write(&a.out, svg)?;
-    outln!("wrote {}", a.out.display());
+    let roadmap = instance.problem.roadmap();
+    if let Some(out) = &a.out {
+        std::fs::write(out, render_svg(&instance.world, roadmap, &plan, &options)?)?;
+        outln!("wrote {}", out.display());
+    }
+    if let Some(html) = &a.html {
+        let page = render_html(&instance.world, roadmap, &plan, &options.title, 360.0)?;
+        std::fs::write(html, page)?;
+        outln!("wrote {}", html.display());
+    }
     Ok(())
 }
