@@ -21,7 +21,7 @@ count=${2:-200}
 hard=${3:-200}
 mkdir -p "$out"
 cargo build --release -p dynaplan-cli
-bin=target/release/dynaplan
+bin=${DYNAPLAN_BIN:-target/release/dynaplan}
 for env in ${ENVS:-2arms 3arms kuka4 kuka5 kuka7 kuka3arms}; do
   planners=sipp,lazy-sipp,dijkstra-h,dijkstra-h-bt
   learned=0
