@@ -160,7 +160,8 @@ fn scene_check_json() {
 
 #[test]
 fn demo_runs() {
-    let out = dynaplan(&["demo"]);
+    let dir = scratch("demo");
+    let out = dynaplan(&["demo", "--out-dir", dir.to_str().unwrap()]);
     assert!(
         out.status.success(),
         "{}",
@@ -171,6 +172,24 @@ fn demo_runs() {
         text.contains("planar_2dof") && text.contains("collision checks"),
         "{text}"
     );
+    // the learned planners run with the shipped models
+    for name in ["gnn-te ", "gnn-te-bt ", "hybrid "] {
+        assert!(text.contains(&format!("  {name}")), "{name}: {text}");
+    }
+    assert!(!text.contains("skipped"), "{text}");
+    // hybrid is complete: it solves both demo problems
+    let hybrid: Vec<&str> = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with("hybrid"))
+        .collect();
+    assert_eq!(hybrid.len(), 2, "{text}");
+    assert!(hybrid.iter().all(|l| l.contains("(valid)")), "{text}");
+    // and it draws the 2arms plan
+    let svg = std::fs::read_to_string(dir.join("demo.svg")).unwrap();
+    let html = std::fs::read_to_string(dir.join("demo.html")).unwrap();
+    assert!(svg.starts_with("<svg") && html.starts_with("<!DOCTYPE html>"));
+    assert!(text.contains("demo.html"), "{text}");
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

@@ -16,10 +16,14 @@ use super::{CmdResult, outln};
 
 /// Arguments of `dynaplan demo`.
 #[derive(Args)]
-pub struct DemoArgs {}
+pub struct DemoArgs {
+    /// Where `demo.svg` and `demo.html` (pictures of the 2arms plan) go.
+    #[arg(long, default_value = ".")]
+    out_dir: std::path::PathBuf,
+}
 
 /// Runs the demo.
-pub fn run(_args: DemoArgs) -> CmdResult {
+pub fn run(args: DemoArgs) -> CmdResult {
     for urdf in [
         "robots/planar_2dof/planar_2dof.urdf",
         "robots/iiwa_description/urdf/iiwa7.urdf",
@@ -67,6 +71,8 @@ pub fn run(_args: DemoArgs) -> CmdResult {
             .iter()
             .filter(|n| **n != "brute-force")
             .chain(&["gnn-te", "gnn-te-bt", "hybrid"]);
+        // the plan drawn: the learned planner's when it has one, else SIPP's
+        let mut drawn: Option<(String, dynaplan_core::Plan, u64)> = None;
         for name in names {
             let planner = match super::planner_named(name, env, &super::ModelArgs::default()) {
                 Ok(p) => p,
@@ -78,6 +84,12 @@ pub fn run(_args: DemoArgs) -> CmdResult {
                 Err(e) => return Err(e),
             };
             let out = run_planner(planner.as_ref(), &instance.problem);
+            if let Ok(plan) = &out.result {
+                let better = drawn.as_ref().is_none_or(|(n, _, _)| n == "sipp");
+                if (*name == "sipp" || *name == "gnn-te") && better {
+                    drawn = Some((name.to_string(), plan.clone(), out.stats.collision_checks));
+                }
+            }
             let verdict = match &out.result {
                 Ok(plan) => match validate_plan(&instance.problem, plan) {
                     Ok(()) => format!(
@@ -93,6 +105,35 @@ pub fn run(_args: DemoArgs) -> CmdResult {
                 out.stats.collision_checks,
                 out.stats.edge_checks,
                 out.stats.wall_ms
+            );
+        }
+        if let (Some((name, plan, checks)), "2arms") = (drawn, env) {
+            let title = format!(
+                "{env} demo problem — {name}: arrival at step {}, {checks} collision checks",
+                plan.arrival_time().unwrap_or(0)
+            );
+            let options = dynaplan_viz::RenderOptions {
+                title: title.clone(),
+                ..dynaplan_viz::RenderOptions::default()
+            };
+            let roadmap = instance.problem.roadmap();
+            std::fs::create_dir_all(&args.out_dir)?;
+            let (svg, html) = (
+                args.out_dir.join("demo.svg"),
+                args.out_dir.join("demo.html"),
+            );
+            std::fs::write(
+                &svg,
+                dynaplan_viz::render_svg(&instance.world, roadmap, &plan, &options)?,
+            )?;
+            std::fs::write(
+                &html,
+                dynaplan_viz::render_html(&instance.world, roadmap, &plan, &title, 360.0)?,
+            )?;
+            outln!(
+                "  pictures of the {name} plan: {} (snapshots), {} (animation; open in a browser)",
+                svg.display(),
+                html.display()
             );
         }
     }
