@@ -33,6 +33,8 @@ enum Command {
     Eval(commands::eval::EvalArgs),
     /// Train GNN-TE by imitation of SIPP on a problem set, then DAgger.
     Train(commands::train::TrainArgs),
+    /// Draw the paper's overall-performance figure from evaluation reports.
+    Plot(commands::plot::PlotArgs),
     /// Draw one planner's plan of one problem as SVG snapshots.
     Render(commands::render::RenderArgs),
     /// Join shards of a problem set, or run logs of a sharded evaluation.
@@ -56,6 +58,7 @@ fn main() {
         Command::Train(a) => commands::train::run(a),
         Command::Merge(a) => commands::merge::run(a),
         Command::Render(a) => commands::render::run(a),
+        Command::Plot(a) => commands::plot::run(a),
         Command::Plan(a) => commands::plan::run(a),
         Command::Eval(a) => commands::eval::run(a),
         Command::Export(a) => commands::interop::export(a),

@@ -19,7 +19,7 @@ use serde::Serialize;
 use crate::run::Run;
 
 /// One planner's figures.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct PlannerSummary {
     /// Fraction of problems solved with a valid plan.
     pub success_rate: f64,
@@ -50,7 +50,7 @@ pub struct PlannerSummary {
 }
 
 /// The evaluation of planners on a problem set.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct EvalReport {
     /// Environment of the set.
     pub env: String,

@@ -9,13 +9,16 @@
 //! * [`projection`]: how 3-D points become 2-D views — planar arms in their own plane, other
 //!   scenes from the front and from above.
 //! * [`svg`]: the drawing; [`html`]: the same scene as a self-contained animated page.
+//! * [`plot`]: the paper's overall-performance figure from evaluation reports.
 
 pub mod html;
+pub mod plot;
 pub mod projection;
 pub mod svg;
 pub mod timeline;
 
 pub use html::render_html;
+pub use plot::{PlotError, plot_reports};
 pub use projection::View;
 pub use svg::{RenderError, RenderOptions, render_svg};
 pub use timeline::{Snapshot, Timeline};

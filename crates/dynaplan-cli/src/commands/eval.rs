@@ -37,6 +37,9 @@ pub struct EvalArgs {
     /// Planner Arena).
     #[arg(long)]
     ompl_log: Option<PathBuf>,
+    /// Also draw the paper's overall-performance figure of this evaluation (SVG).
+    #[arg(long)]
+    plot: Option<PathBuf>,
     /// Evaluate only slice I of N of the set's problems (`I/N`, from 0), for a cluster's job
     /// array; write `--runs` and join the slices with `dynaplan merge`.
     #[arg(long)]
@@ -139,6 +142,13 @@ pub fn run(a: EvalArgs) -> CmdResult {
         std::fs::write(path, serde_json::to_string(&log)?)?;
     }
     let report = log.summarise(a.groups, a.seed);
+    if let Some(path) = &a.plot {
+        let title = format!("{} ({} problems)", report.env, report.problems);
+        std::fs::write(
+            path,
+            dynaplan_viz::plot_reports(std::slice::from_ref(&report), &title)?,
+        )?;
+    }
     if a.json {
         return print_json(&report);
     }

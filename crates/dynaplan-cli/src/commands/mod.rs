@@ -7,6 +7,7 @@ pub mod generate;
 pub mod interop;
 pub mod merge;
 pub mod plan;
+pub mod plot;
 pub mod progress;
 pub mod render;
 pub mod robot;

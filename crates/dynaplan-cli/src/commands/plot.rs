@@ -1,0 +1,39 @@
+//! `dynaplan plot`: the paper's overall-performance figure from evaluation reports
+//! (`dynaplan eval --json`), one group of bars per report (environment).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use dynaplan_eval::EvalReport;
+
+use super::{CmdResult, outln};
+
+/// Arguments of `dynaplan plot`.
+#[derive(Args)]
+pub struct PlotArgs {
+    /// Evaluation reports (`dynaplan eval --json` output), one per environment, in order.
+    #[arg(required = true)]
+    reports: Vec<PathBuf>,
+    /// Title of the figure.
+    #[arg(long, default_value = "")]
+    title: String,
+    /// Where the SVG goes.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// Runs `dynaplan plot`.
+pub fn run(a: PlotArgs) -> CmdResult {
+    let reports = a
+        .reports
+        .iter()
+        .map(|p| {
+            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            serde_json::from_str::<EvalReport>(&text)
+                .map_err(|e| format!("{} is not an evaluation report: {e}", p.display()))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    std::fs::write(&a.out, dynaplan_viz::plot_reports(&reports, &a.title)?)?;
+    outln!("wrote {}", a.out.display());
+    Ok(())
+}
