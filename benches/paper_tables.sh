@@ -15,6 +15,7 @@
 # 2arms[-hard]-ablation-VARIANT.json per shipped ablation model (and -ablation-full.json for
 # the behaviour-cloning model they compare with). ENVS="2arms kuka7" limits the environments
 # (two such runs side by side use both cores and keep each evaluation single-threaded).
+# Finally it draws the overall-performance figures random.svg and hard.svg from the reports.
 set -euo pipefail
 out=${1:-target/paper-tables}
 count=${2:-200}
@@ -50,4 +51,15 @@ for env in ${ENVS:-2arms 3arms kuka4 kuka5 kuka7 kuka3arms}; do
       fi
     fi
   done
+done
+# the overall-performance figures over every environment evaluated so far
+for kind in random hard; do
+  suffix=""; [ "$kind" = hard ] && suffix="-hard"
+  reports=()
+  for env in 2arms 3arms kuka4 kuka5 kuka7 kuka3arms; do
+    [ -s "$out/$env$suffix.json" ] && reports+=("$out/$env$suffix.json")
+  done
+  if [ ${#reports[@]} -gt 0 ]; then
+    $bin plot "${reports[@]}" --title "$kind problems" --out "$out/$kind.svg"
+  fi
 done
