@@ -1,0 +1,58 @@
+//! The shipped models: one per environment (and its behaviour-cloning model), each loads for
+//! its environment only, fits the environment's robot and obstacles, and plans better than an
+//! untrained network of the same shape.
+
+mod common;
+
+use dynaplan_core::{Planner, run_planner, validate_plan};
+use dynaplan_gnn::{ComputeBackend, GnnTePlanner, load_checkpoint};
+use dynaplan_robot::env::known_environments;
+use dynaplan_robot::fixtures::fixture;
+use dynaplan_robot::{ArmLibrary, Environment};
+use dynaplan_train::{TrainConfig, Trainer};
+
+#[test]
+fn every_environment_ships_a_model_that_fits_it() {
+    let device = ComputeBackend::Flex.device();
+    let library = ArmLibrary::new();
+    let envs = known_environments();
+    assert_eq!(envs.len(), 6);
+    for env in &envs {
+        let e = Environment::load(env, &library).unwrap();
+        for name in [env.clone(), format!("{env}-bc")] {
+            let path = fixture(&format!("models/{name}.json"));
+            let (_, manifest) = load_checkpoint(&path, Some(env), &device)
+                .unwrap_or_else(|err| panic!("{name}: {err}"));
+            assert_eq!(manifest.env, *env);
+            assert_eq!(manifest.config.dof, e.dof(), "{name}");
+            assert_eq!(manifest.config.token_size, e.token_size(), "{name}");
+            let other = envs.iter().find(|o| *o != env).unwrap();
+            assert!(load_checkpoint(&path, Some(other), &device).is_err());
+        }
+    }
+}
+
+#[test]
+fn the_shipped_2arms_model_beats_an_untrained_one() {
+    let problems = common::problems_of_size(30, 4242, 200, 20);
+    let device = ComputeBackend::Flex.device();
+    let (model, manifest) =
+        load_checkpoint(&fixture("models/2arms.json"), Some("2arms"), &device).unwrap();
+    let trained = GnnTePlanner::fused(&model, manifest.config.clone());
+    // the same shape, seeded initial weights
+    let fresh = Trainer::new(manifest.config.clone(), TrainConfig::default()).unwrap();
+    let untrained = GnnTePlanner::fused(&fresh.model(), manifest.config);
+    let solved = |planner: &dyn Planner| {
+        problems
+            .iter()
+            .filter(|p| {
+                let out = run_planner(planner, p);
+                out.result.is_ok_and(|plan| validate_plan(p, &plan).is_ok())
+            })
+            .count()
+    };
+    let (t, u) = (solved(&trained), solved(&untrained));
+    eprintln!("shipped 2arms model: {t}/30 solved, untrained: {u}/30");
+    assert!(t >= 24, "the shipped model solves {t}/30");
+    assert!(t > u, "trained {t} vs untrained {u}");
+}
