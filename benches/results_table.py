@@ -112,7 +112,7 @@ def side_by_side(d):
     metrics = [
         ("", "random: success rate (%)", PAPER_SUCCESS, lambda p, s: 100 * s["success_rate"]),
         ("-hard", "hard: success rate (%)", PAPER_SUCCESS, lambda p, s: 100 * s["success_rate"]),
-        ("", "random: path time ratio (%, common successes)", PAPER_RATIO,
+        ("", "random: path time ratio (%, each planner's own successes, as the paper)", PAPER_RATIO,
          lambda p, s: None if s["path_time_ratio"] is None else 100 * s["path_time_ratio"]),
         ("", "random: checks (mean, common successes; SIPP: collision checks, others: edge checks)",
          PAPER_CHECKS, lambda p, s: s["collision_checks"] if p == "sipp" else s["edge_checks"]),
@@ -177,7 +177,7 @@ def targets(d):
     checks = [
         ("GNN-TE success on random 2arms ≥ 94%", pct(g["success_rate"]), g["success_rate"] >= 0.94),
         ("GNN-TE success on hard 2arms ≥ 62%", pct(gh["success_rate"]), gh["success_rate"] >= 0.62),
-        ("path time ratio ≤ 1.08 (random, common successes)", pct(g["path_time_ratio"]),
+        ("path time ratio ≤ 1.08 (random, GNN-TE's successes)", pct(g["path_time_ratio"]),
          g["path_time_ratio"] is not None and g["path_time_ratio"] <= 1.08),
         ("edge attempts ≤ 20 (random, common successes)", num(g["edge_checks"]), g["edge_checks"] <= 20),
         ("collision checks ≤ 1/300 of SIPP's (random, common successes)",

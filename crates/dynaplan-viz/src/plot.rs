@@ -56,14 +56,14 @@ pub fn plot_reports(reports: &[EvalReport], title: &str) -> Result<String, PlotE
             value: |s| Some(100.0 * s.success_rate),
         },
         Metric {
-            title: "path time ratio (%, common successes)",
+            title: "path time ratio (%)",
             log: false,
             value: |s| s.path_time_ratio.map(|r| 100.0 * r),
         },
         Metric {
-            title: "collision checks (mean, common successes; log)",
+            title: "collision checks (mean; common successes, else own; log)",
             log: true,
-            value: |s| s.collision_checks,
+            value: |s| s.collision_checks.or(s.collision_checks_own),
         },
     ];
     let mut svg = String::new();
