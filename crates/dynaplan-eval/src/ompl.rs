@@ -5,7 +5,8 @@
 //! runs are the problems, in order, with the properties `time REAL` (seconds), `solved
 //! BOOLEAN`, `valid BOOLEAN`, `collision checks INTEGER`, `edge checks INTEGER`, `expanded
 //! states INTEGER`, `arrival time REAL` (steps from the start; `nan` without a plan),
-//! `path time ratio REAL` (against the optimum, `nan` where unknown) and `problem INTEGER`.
+//! `path time ratio REAL` (against the optimum, `nan` where unknown) and `problem INTEGER` (the
+//! problem's index in its set).
 
 use std::io::{self, Write};
 
@@ -26,6 +27,8 @@ pub struct OmplExperiment {
     pub seed: u64,
     /// Wall time of the whole evaluation in seconds.
     pub total_seconds: f64,
+    /// Index in its set of the first problem evaluated (non-zero for a shard).
+    pub first_problem: usize,
 }
 
 /// One word for the format: whitespace becomes `_`, an empty word `unknown`.
@@ -110,7 +113,7 @@ pub fn write_ompl_log(
                 r.stats.expanded_states,
                 real(r.duration.map(|d| d as f64)),
                 real(ratio),
-                i
+                experiment.first_problem + i
             )?;
         }
         writeln!(out, ".")?;
@@ -178,6 +181,7 @@ mod tests {
             setup: "set.dps\n|>>> not an end".into(),
             seed: 1,
             total_seconds: 0.25,
+            first_problem: 0,
         };
         write_ompl_log(
             &mut out,

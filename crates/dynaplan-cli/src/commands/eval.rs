@@ -125,6 +125,7 @@ pub fn run(a: EvalArgs) -> CmdResult {
             ),
             seed: set.header.set_seed.unwrap_or(0),
             total_seconds: started.elapsed().map_or(0.0, |d| d.as_secs_f64()),
+            first_problem: first,
         };
         let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
         dynaplan_eval::write_ompl_log(&mut file, &experiment, &a.planners, &runs, &optimal)?;
