@@ -8,31 +8,20 @@
 mod check_count;
 
 use std::cell::Cell;
-use std::sync::Arc;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dynaplan::core::{Planner, Problem, run_planner};
-use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, problem_seed};
-use dynaplan::robot::{ArmLibrary, Environment};
 use dynaplan::sipp::{DijkstraH, LazySipp, Sipp};
 
 const PROBLEMS: usize = 16;
 const ENVS: &[&str] = &["2arms", "kuka7"];
 
+mod common;
+
 fn problems(env: &str) -> Vec<Problem> {
-    let library = Arc::new(ArmLibrary::new());
-    let env = Environment::load(env, &library).expect("shipped preset");
-    let generator =
-        ProblemGenerator::new(env, GeneratorConfig::default(), library).expect("generator");
-    let accept = dynaplan::eval::acceptance(false);
-    (0..PROBLEMS)
-        .map(|i| {
-            generator
-                .generate_one(problem_seed(2026, i), &accept)
-                .expect("problem")
-                .1
-                .problem
-        })
+    common::problems(env, PROBLEMS)
+        .into_iter()
+        .map(|(_, p)| p)
         .collect()
 }
 

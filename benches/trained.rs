@@ -7,7 +7,7 @@
 //! `cargo bench --bench trained`
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dynaplan::core::{Fallback, Planner, Problem, run_planner, validate_plan};
+use dynaplan::core::{Planner, Problem, run_planner, validate_plan};
 use dynaplan::gnn::{ComputeBackend, GnnTePlanner, load_checkpoint};
 use dynaplan::sipp::{LazySipp, Sipp};
 use std::cell::Cell;
@@ -20,17 +20,12 @@ fn planners(env: &str) -> Vec<Box<dyn Planner>> {
     let path = dynaplan::robot::fixtures::fixture(&format!("models/{env}.json"));
     let (model, manifest) = load_checkpoint(&path, Some(env), &ComputeBackend::Flex.device())
         .expect("the shipped model loads");
-    let mut learned = GnnTePlanner::fused(&model, manifest.config.clone()).with_backtracking(5);
-    learned.max_attempts = 200;
+    let learned = GnnTePlanner::fused(&model, manifest.config.clone()).with_backtracking(5);
     vec![
         Box::new(Sipp),
         Box::new(LazySipp),
         Box::new(GnnTePlanner::fused(&model, manifest.config)),
-        Box::new(Fallback::new(
-            "hybrid",
-            Box::new(learned),
-            Box::new(LazySipp),
-        )),
+        Box::new(learned.hybrid(200, Box::new(LazySipp))),
     ]
 }
 

@@ -6,7 +6,7 @@
 
 use std::sync::Arc;
 
-use dynaplan::core::{Fallback, Planner, run_planner, validate_plan};
+use dynaplan::core::{Planner, run_planner, validate_plan};
 use dynaplan::gnn::{ComputeBackend, GnnTePlanner, load_checkpoint};
 use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator};
 use dynaplan::robot::fixtures::fixture;
@@ -36,9 +36,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("model: {}", manifest.notes);
     // the fused CPU engine runs the same network as burn, several times faster
     let gnn = GnnTePlanner::fused(&model, manifest.config.clone());
-    let mut budgeted = GnnTePlanner::fused(&model, manifest.config).with_backtracking(5);
-    budgeted.max_attempts = 200;
-    let hybrid = Fallback::new("hybrid", Box::new(budgeted), Box::new(LazySipp));
+    // hybrid: GNN-TE w. BT under 200 edge attempts, then lazy SIPP through a shared cache
+    let hybrid = GnnTePlanner::fused(&model, manifest.config)
+        .with_backtracking(5)
+        .hybrid(200, Box::new(LazySipp));
 
     let planners: [&dyn Planner; 4] = [&Sipp, &LazySipp, &gnn, &hybrid];
     for planner in planners {

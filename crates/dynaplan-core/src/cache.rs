@@ -87,8 +87,11 @@ impl Memory {
     /// The wait `from_t..=to_t` at `q`, if every pose up to its first collision is known.
     fn wait(&self, q: &Bits, from_t: usize, to_t: usize) -> Option<MotionCheck> {
         let steps = to_t.saturating_sub(from_t);
+        // one key, its time moved along the wait (no copy of the configuration per step)
+        let mut key = (q.clone(), from_t);
         for k in 0..=steps {
-            match self.poses.get(&(q.clone(), from_t + k))? {
+            key.1 = from_t + k;
+            match self.poses.get(&key)? {
                 true => {}
                 false => {
                     return Some(MotionCheck {

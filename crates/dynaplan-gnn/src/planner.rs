@@ -5,8 +5,8 @@ use std::sync::{Arc, Mutex};
 
 use burn::tensor::Device;
 use dynaplan_core::{
-    Edge, EdgeRanker, PlanFailure, Planner, PlannerOutput, Problem, RolloutConfig, Waypoint,
-    rollout,
+    Edge, EdgeRanker, Fallback, PlanFailure, Planner, PlannerOutput, Problem, RolloutConfig,
+    Waypoint, rollout,
 };
 
 use crate::backend::ComputeBackend;
@@ -77,6 +77,13 @@ impl GnnTePlanner {
     pub fn with_backtracking(mut self, k: usize) -> GnnTePlanner {
         self.backtrack_top_k = Some(k);
         self
+    }
+
+    /// The hybrid planner: this one under a budget of `budget` edge attempts, then `complete`
+    /// from the start through the same check cache (complete when `complete` is).
+    pub fn hybrid(mut self, budget: u64, complete: Box<dyn Planner>) -> Fallback {
+        self.max_attempts = budget;
+        Fallback::new("hybrid", Box::new(self), complete)
     }
 
     /// The same planner reported as `name` (e.g. `gnn-te-bc` for a model without DAgger).

@@ -2,35 +2,14 @@
 //! (headless Chromium, when installed) the ego arm is drawn in different places at the start
 //! and at the arrival.
 
+mod common;
+
+use common::solved;
 use std::path::Path;
 use std::process::Command;
-use std::sync::Arc;
 
-use dynaplan_core::{Plan, run_planner};
-use dynaplan_roadmap::{Connection, GeneratorConfig, Instance, ProblemGenerator, problem_seed};
-use dynaplan_robot::{ArmLibrary, Environment};
-use dynaplan_sipp::Sipp;
 use dynaplan_viz::render_html;
 use serde_json::Value;
-
-fn solved() -> (Instance, Plan) {
-    let lib = Arc::new(ArmLibrary::new());
-    let generator = ProblemGenerator::new(
-        Environment::load("2arms", &lib).unwrap(),
-        GeneratorConfig {
-            samples: 120,
-            connection: Connection::Knn { k: 12 },
-            ..GeneratorConfig::default()
-        },
-        lib,
-    )
-    .unwrap();
-    let (_, instance) = generator
-        .generate_one(problem_seed(21, 0), &dynaplan_eval::acceptance(false))
-        .unwrap();
-    let plan = run_planner(&Sipp, &instance.problem).result.unwrap();
-    (instance, plan)
-}
 
 fn embedded(page: &str) -> Value {
     let open = r#"<script id="plan-data" type="application/json">"#;
@@ -41,7 +20,7 @@ fn embedded(page: &str) -> Value {
 
 #[test]
 fn the_page_embeds_every_step_of_the_plan() {
-    let (instance, plan) = solved();
+    let (instance, plan) = solved("2arms");
     let page = render_html(
         &instance.world,
         instance.problem.roadmap(),
@@ -104,7 +83,7 @@ fn in_a_browser_the_arm_is_elsewhere_at_the_arrival() {
         eprintln!("skipped: no headless Chromium on this machine");
         return;
     };
-    let (instance, plan) = solved();
+    let (instance, plan) = solved("2arms");
     let page = render_html(
         &instance.world,
         instance.problem.roadmap(),

@@ -1,32 +1,12 @@
 //! Pictures of real plans: the planar arms get one view in their plane, the iiwa two; each
 //! panel shows the ego at its snapshot time, where the timeline puts it exactly on the plan.
 
-use std::sync::Arc;
+mod common;
 
-use dynaplan_core::{Plan, run_planner};
-use dynaplan_roadmap::{Connection, GeneratorConfig, Instance, ProblemGenerator, problem_seed};
-use dynaplan_robot::{ArmLibrary, Environment};
-use dynaplan_sipp::Sipp;
+use common::solved;
+
+use dynaplan_core::Plan;
 use dynaplan_viz::{RenderOptions, Timeline, render_svg};
-
-fn solved(env: &str) -> (Instance, Plan) {
-    let lib = Arc::new(ArmLibrary::new());
-    let generator = ProblemGenerator::new(
-        Environment::load(env, &lib).unwrap(),
-        GeneratorConfig {
-            samples: 120,
-            connection: Connection::Knn { k: 12 },
-            ..GeneratorConfig::default()
-        },
-        lib,
-    )
-    .unwrap();
-    let (_, instance) = generator
-        .generate_one(problem_seed(21, 0), &dynaplan_eval::acceptance(false))
-        .unwrap();
-    let plan = run_planner(&Sipp, &instance.problem).result.unwrap();
-    (instance, plan)
-}
 
 #[test]
 fn the_timeline_is_the_plan_at_its_waypoints_and_between_them() {

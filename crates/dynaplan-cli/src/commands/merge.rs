@@ -8,7 +8,7 @@ use clap::Args;
 use dynaplan_eval::RunLog;
 use dynaplan_roadmap::{ProblemSet, ProblemSetWriter, merge_shards};
 
-use super::{CmdResult, outln, print_json};
+use super::{CmdResult, outln, print_json, read_json};
 
 /// Arguments of `dynaplan merge`.
 #[derive(Args)]
@@ -75,11 +75,7 @@ pub fn run(a: MergeArgs) -> CmdResult {
     let logs = a
         .inputs
         .iter()
-        .map(|p| {
-            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-            serde_json::from_str::<RunLog>(&text)
-                .map_err(|e| format!("{} is not a run log: {e}", p.display()))
-        })
+        .map(|p| read_json::<RunLog>(p, "a run log"))
         .collect::<Result<Vec<_>, String>>()?;
     let merged = RunLog::merge(logs)?;
     if let Some(out) = &a.out {

@@ -27,6 +27,15 @@ pub(crate) use outln;
 /// Any error a command reports: printed as one line.
 pub type CmdResult = Result<(), Box<dyn std::error::Error>>;
 
+/// Reads the JSON file `path` as a `what` (e.g. "run log"), or one readable error line.
+pub fn read_json<T: serde::de::DeserializeOwned>(
+    path: &std::path::Path,
+    what: &str,
+) -> Result<T, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    serde_json::from_str(&text).map_err(|e| format!("{} is not {what}: {e}", path.display()))
+}
+
 /// Prints a value as pretty JSON on stdout.
 pub fn print_json(value: &impl serde::Serialize) -> CmdResult {
     outln!("{}", serde_json::to_string_pretty(value)?);
@@ -93,13 +102,10 @@ pub fn planner_named(
     }
     if name == "hybrid" {
         // GNN-TE w. BT under a budget, then lazy SIPP from the start through the same cache
-        let mut learned = learned_planner("gnn-te-bt", env, models)?;
-        learned.max_attempts = models.budget;
-        return Ok(Box::new(dynaplan_core::Fallback::new(
-            "hybrid",
-            Box::new(learned),
-            Box::new(dynaplan_sipp::LazySipp),
-        )));
+        let learned = learned_planner("gnn-te-bt", env, models)?;
+        return Ok(Box::new(
+            learned.hybrid(models.budget, Box::new(dynaplan_sipp::LazySipp)),
+        ));
     }
     Ok(Box::new(learned_planner(name, env, models)?))
 }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 use dynaplan_eval::EvalReport;
 
-use super::{CmdResult, outln};
+use super::{CmdResult, outln, read_json};
 
 /// Arguments of `dynaplan plot`.
 #[derive(Args)]
@@ -27,11 +27,7 @@ pub fn run(a: PlotArgs) -> CmdResult {
     let reports = a
         .reports
         .iter()
-        .map(|p| {
-            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-            serde_json::from_str::<EvalReport>(&text)
-                .map_err(|e| format!("{} is not an evaluation report: {e}", p.display()))
-        })
+        .map(|p| read_json::<EvalReport>(p, "an evaluation report"))
         .collect::<Result<Vec<_>, String>>()?;
     std::fs::write(&a.out, dynaplan_viz::plot_reports(&reports, &a.title)?)?;
     outln!("wrote {}", a.out.display());
