@@ -16,6 +16,86 @@ pub(crate) const TILE: usize = 16;
 /// Rows of one accumulator tile: 8 rows × 16 columns keep 8 independent FMA chains in flight.
 const ROWS: usize = 8;
 
+/// The dense-layer kernels of one instruction set: the engine is generic over them, so that each
+/// of its entry points runs the best kernels its CPU features allow.
+pub(crate) trait Kernels {
+    /// Row-major dense layer (as [`dense`]).
+    fn dense(x: &[f32], ldx: usize, rows: usize, d: &Dense, out: &mut [f32]);
+    /// Feature-major dense layer (as [`dense_fm`]).
+    fn dense_fm(
+        wt: &[f32],
+        bias: Option<&[f32]>,
+        outs: usize,
+        inp: usize,
+        xt: &[f32],
+        out: &mut [f32],
+    );
+    /// `target = max(target, from)` elementwise (message aggregation).
+    fn max_merge(target: &mut [f32], from: &[f32]);
+}
+
+/// The auto-vectorised kernels of this file, with fused multiply-adds when `FMA`.
+pub(crate) struct Portable<const FMA: bool>;
+
+impl<const FMA: bool> Kernels for Portable<FMA> {
+    #[inline(always)]
+    fn dense(x: &[f32], ldx: usize, rows: usize, d: &Dense, out: &mut [f32]) {
+        dense::<FMA>(x, ldx, rows, d, out);
+    }
+
+    #[inline(always)]
+    fn dense_fm(
+        wt: &[f32],
+        bias: Option<&[f32]>,
+        outs: usize,
+        inp: usize,
+        xt: &[f32],
+        out: &mut [f32],
+    ) {
+        dense_fm::<FMA>(wt, bias, outs, inp, xt, out);
+    }
+
+    #[inline(always)]
+    fn max_merge(target: &mut [f32], from: &[f32]) {
+        for (a, &b) in target.iter_mut().zip(from) {
+            *a = a.max(b);
+        }
+    }
+}
+
+/// The AVX-512 intrinsic kernels ([`super::avx512`]). Only code that has checked that the CPU
+/// has AVX-512F may name this type.
+#[cfg(target_arch = "x86_64")]
+pub(crate) struct Avx512Kernels;
+
+#[cfg(target_arch = "x86_64")]
+impl Kernels for Avx512Kernels {
+    #[inline(always)]
+    fn dense(x: &[f32], ldx: usize, rows: usize, d: &Dense, out: &mut [f32]) {
+        // SAFETY: this type is only named after `isa()` found AVX-512F.
+        unsafe { super::avx512::dense(x, ldx, rows, d, out) }
+    }
+
+    #[inline(always)]
+    fn dense_fm(
+        wt: &[f32],
+        bias: Option<&[f32]>,
+        outs: usize,
+        inp: usize,
+        xt: &[f32],
+        out: &mut [f32],
+    ) {
+        // SAFETY: this type is only named after `isa()` found AVX-512F.
+        unsafe { super::avx512::dense_fm(wt, bias, outs, inp, xt, out) }
+    }
+
+    #[inline(always)]
+    fn max_merge(target: &mut [f32], from: &[f32]) {
+        // SAFETY: this type is only named after `isa()` found AVX-512F.
+        unsafe { super::avx512::max_merge(target, from) }
+    }
+}
+
 /// `acc + a·w`, fused where the CPU has FMA.
 #[inline(always)]
 fn madd<const FMA: bool>(a: f32, w: f32, acc: f32) -> f32 {
@@ -194,8 +274,15 @@ pub(crate) fn layer_norm_fm(xt: &mut [f32], c: usize, n: &Norm) {
 #[inline(always)]
 pub(crate) fn relu(x: &mut [f32]) {
     for v in x {
-        *v = v.max(0.0);
+        *v = larger(*v, 0.0);
     }
+}
+
+/// The larger of `a` and `b`, one `maxps` (`f32::max` also orders NaNs, which costs a compare
+/// and a blend per vector; the network never produces NaN from finite weights and inputs).
+#[inline(always)]
+pub(crate) fn larger(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
 }
 
 /// `e^x` for `x ≤ 0` (softmax inputs after subtracting the maximum), relative error below

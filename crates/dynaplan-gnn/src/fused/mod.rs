@@ -17,11 +17,14 @@
 //! and picks the best the CPU has at run time. Its outputs match [`GnnTe::encode`] and
 //! [`GnnTe::score`] up to float rounding (tests compare them); training stays on burn.
 
+mod avx512;
 mod kernels;
 mod weights;
 
+#[cfg(target_arch = "x86_64")]
+use kernels::Avx512Kernels;
 use kernels::{
-    LANES, dense, dense_fm, exp_nonpositive, lane_row, lane_row_mut, layer_norm_fm, relu,
+    Kernels, LANES, Portable, exp_nonpositive, lane_row, lane_row_mut, larger, layer_norm_fm, relu,
 };
 use weights::{Dense, Norm, dense_layers, matmul, transpose, values};
 
@@ -96,12 +99,12 @@ struct FoldedAttention<'a> {
 impl AttentionWeights {
     /// Folds the block with the encoded obstacle tokens `obstacles: [T, C]`.
     #[inline(always)]
-    fn fold<const FMA: bool>(&self, obstacles: &[f32], t: usize, c: usize) -> FoldedAttention<'_> {
+    fn fold<K: Kernels>(&self, obstacles: &[f32], t: usize, c: usize) -> FoldedAttention<'_> {
         let scale = 1.0 / (c as f32).sqrt();
         let mut keys = vec![0.0; t * self.key.stride];
-        dense::<FMA>(obstacles, c, t, &self.key, &mut keys);
+        K::dense(obstacles, c, t, &self.key, &mut keys);
         let mut vals = vec![0.0; t * self.value.stride];
-        dense::<FMA>(obstacles, c, t, &self.value, &mut vals);
+        K::dense(obstacles, c, t, &self.value, &mut vals);
         let compact = |m: &[f32], stride: usize| -> Vec<f32> {
             (0..t)
                 .flat_map(|i| m[i * stride..i * stride + c].to_vec())
@@ -175,10 +178,10 @@ impl Scratch {
 impl FoldedAttention<'_> {
     /// Applies the block in place to a feature-major block `xt: [C, LANES]`.
     #[inline(always)]
-    fn apply<const FMA: bool>(&self, xt: &mut [f32], c: usize, s: &mut Scratch) {
+    fn apply<K: Kernels>(&self, xt: &mut [f32], c: usize, s: &mut Scratch) {
         let t = self.values_t.len() / c;
         let width = 2 * c + t;
-        dense_fm::<FMA>(
+        K::dense_fm(
             &self.combined_t,
             Some(&self.combined_bias),
             width,
@@ -200,7 +203,7 @@ impl FoldedAttention<'_> {
         for k in 0..t {
             let row = lane_row(scores, k);
             for l in 0..LANES {
-                top[l] = top[l].max(row[l]);
+                top[l] = larger(top[l], row[l]);
             }
         }
         let mut total = [0.0f32; LANES];
@@ -225,7 +228,7 @@ impl FoldedAttention<'_> {
             }
         }
         // h = LN(x + a_self·v_self + a_obs·V_𝒪)
-        dense_fm::<FMA>(&self.values_t, None, c, t, &s.a[2 * c * LANES..], &mut s.b);
+        K::dense_fm(&self.values_t, None, c, t, &s.a[2 * c * LANES..], &mut s.b);
         for k in 0..c {
             let (v, att) = (lane_row(&s.a, c + k), lane_row(&s.b, k));
             let x = lane_row_mut(xt, k);
@@ -234,23 +237,34 @@ impl FoldedAttention<'_> {
             }
         }
         layer_norm_fm(xt, c, &self.weights.norm_attention);
-        // out = LN(h + FF(h))
-        let (mut cur, mut other) = (&mut s.b, &mut s.c);
-        let mut input: &[f32] = xt;
+        // out = LN(h + FF(h)); `in_c` says which scratch buffer holds the current layer's input
+        let mut in_c: Option<bool> = None;
         let mut inp = c;
         for (i, (w, b)) in self.feed_forward_t.iter().enumerate() {
             let outs = b.len();
-            dense_fm::<FMA>(w, Some(b), outs, inp, input, cur);
+            let (input, output): (&[f32], &mut Vec<f32>) = match in_c {
+                None => (xt, &mut s.b),
+                Some(false) => (&s.b, &mut s.c),
+                Some(true) => (&s.c, &mut s.b),
+            };
+            K::dense_fm(w, Some(b), outs, inp, input, output);
             if i + 1 < self.feed_forward_t.len() {
-                relu(&mut cur[..outs * LANES]);
+                relu(&mut output[..outs * LANES]);
             }
-            std::mem::swap(&mut cur, &mut other);
-            input = other;
+            in_c = Some(!in_c.unwrap_or(true));
             inp = outs;
         }
-        let ff = input.to_vec();
+        let ff: &[f32] = match in_c {
+            Some(false) => &s.b,
+            Some(true) => &s.c,
+            // no feed-forward layers: FF is the identity
+            None => {
+                s.b[..c * LANES].copy_from_slice(&xt[..c * LANES]);
+                &s.b
+            }
+        };
         for k in 0..c {
-            let f = lane_row(&ff, k);
+            let f = lane_row(ff, k);
             let x = lane_row_mut(xt, k);
             for l in 0..LANES {
                 x[l] += f[l];
@@ -263,7 +277,7 @@ impl FoldedAttention<'_> {
 /// An MLP (ReLU between layers) on `rows` rows of `x` (row stride `ldx`); the result lies in one
 /// of the scratch buffers with the last layer's stride.
 #[inline(always)]
-fn mlp_rows<'s, const FMA: bool>(
+fn mlp_rows<'s, K: Kernels>(
     layers: &[Dense],
     x: &[f32],
     ldx: usize,
@@ -271,23 +285,40 @@ fn mlp_rows<'s, const FMA: bool>(
     s: &'s mut Scratch,
 ) -> &'s [f32] {
     let (first, rest) = layers.split_first().expect("an MLP has a layer");
-    dense::<FMA>(x, ldx, rows, first, &mut s.b);
-    after_first::<FMA>(rest, first.stride, rows, &mut s.b, &mut s.c)
+    K::dense(x, ldx, rows, first, &mut s.b);
+    after_first::<K>(rest, first.stride, rows, &mut s.b, &mut s.c)
 }
 
 /// The layers after the first of an MLP, on the first layer's output in `cur` (row stride
 /// `stride`): ReLU, layer, ReLU, layer, … Returns the buffer holding the result.
 #[inline(always)]
-fn after_first<'s, const FMA: bool>(
+fn after_first<'s, K: Kernels>(
+    rest: &[Dense],
+    stride: usize,
+    rows: usize,
+    cur: &'s mut Vec<f32>,
+    other: &'s mut Vec<f32>,
+) -> &'s [f32] {
+    if !rest.is_empty() {
+        relu(&mut cur[..rows * stride]);
+    }
+    after_relu::<K>(rest, stride, rows, cur, other)
+}
+
+/// [`after_first`] on an output that is already through its ReLU: layer, ReLU, layer, …
+#[inline(always)]
+fn after_relu<'s, K: Kernels>(
     rest: &[Dense],
     mut stride: usize,
     rows: usize,
     mut cur: &'s mut Vec<f32>,
     mut other: &'s mut Vec<f32>,
 ) -> &'s [f32] {
-    for d in rest {
-        relu(&mut cur[..rows * stride]);
-        dense::<FMA>(cur, stride, rows, d, other);
+    for (i, d) in rest.iter().enumerate() {
+        if i > 0 {
+            relu(&mut cur[..rows * stride]);
+        }
+        K::dense(cur, stride, rows, d, other);
         std::mem::swap(&mut cur, &mut other);
         stride = d.stride;
     }
@@ -296,7 +327,7 @@ fn after_first<'s, const FMA: bool>(
 
 /// An MLP applied to every row of `[rows, inp]` → `[rows, C]` (compact, stride = out).
 #[inline(always)]
-fn mlp_all<const FMA: bool>(
+fn mlp_all<K: Kernels>(
     layers: &[Dense],
     x: &[f32],
     inp: usize,
@@ -308,7 +339,7 @@ fn mlp_all<const FMA: bool>(
     for r0 in (0..rows).step_by(CHUNK) {
         let n = CHUNK.min(rows - r0);
         let stride = layers.last().map_or(inp, |d| d.stride);
-        let y = mlp_rows::<FMA>(layers, &x[r0 * inp..], inp, n, s);
+        let y = mlp_rows::<K>(layers, &x[r0 * inp..], inp, n, s);
         for r in 0..n {
             result[(r0 + r) * out..(r0 + r + 1) * out]
                 .copy_from_slice(&y[r * stride..r * stride + out]);
@@ -470,30 +501,30 @@ impl FusedGnnTe {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `isa()` checked that the CPU has AVX2 and FMA.
             Isa::Avx2 => unsafe { self.encode_avx2(input, loops) },
-            _ => self.encode_with::<false>(input, loops),
+            _ => self.encode_with::<Portable<false>>(input, loops),
         }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx2,fma")]
     fn encode_avx512(&self, input: &GraphInput, loops: usize) -> FusedEncoding {
-        self.encode_with::<true>(input, loops)
+        self.encode_with::<Avx512Kernels>(input, loops)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn encode_avx2(&self, input: &GraphInput, loops: usize) -> FusedEncoding {
-        self.encode_with::<true>(input, loops)
+        self.encode_with::<Portable<true>>(input, loops)
     }
 
     #[inline(always)]
-    fn encode_with<const FMA: bool>(&self, input: &GraphInput, loops: usize) -> FusedEncoding {
+    fn encode_with<K: Kernels>(&self, input: &GraphInput, loops: usize) -> FusedEncoding {
         let cfg = &self.config;
         let (c, n, t, k) = (cfg.width, input.vertices, input.horizon, input.slots);
         let widest = self.widest(t);
         let mut s = Scratch::new(widest);
         let te = temporal_encoding(t, c, cfg.te_base);
-        let mut obstacles = mlp_all::<FMA>(
+        let mut obstacles = mlp_all::<K>(
             &self.obstacle_encoder,
             &input.tokens,
             input.token_size,
@@ -505,14 +536,14 @@ impl FusedGnnTe {
                 *o += e;
             }
         }
-        let mut x = mlp_all::<FMA>(
+        let mut x = mlp_all::<K>(
             &self.node_encoder,
             &input.node_features,
             4 * input.dof,
             n,
             &mut s,
         );
-        let mut y = mlp_all::<FMA>(
+        let mut y = mlp_all::<K>(
             &self.edge_encoder,
             &input.edge_features,
             3 * input.dof,
@@ -525,23 +556,28 @@ impl FusedGnnTe {
         ] {
             let folded: Vec<FoldedAttention> = blocks
                 .iter()
-                .map(|b| b.fold::<FMA>(&obstacles, t, c))
+                .map(|b| b.fold::<K>(&obstacles, t, c))
                 .collect();
+            if folded.is_empty() {
+                continue;
+            }
             let mut xt = vec![0.0f32; c * LANES];
             for chunk in rows.chunks_mut(LANES * c) {
-                let m = chunk.len() / c;
-                xt.fill(0.0);
-                for r in 0..m {
-                    for k in 0..c {
-                        xt[k * LANES + r] = chunk[r * c + k];
+                if chunk.len() < LANES * c {
+                    // the last, partial block: its unused lanes start as zeros
+                    xt.fill(0.0);
+                }
+                for (r, row) in chunk.chunks_exact(c).enumerate() {
+                    for (v, &x) in xt[r..].iter_mut().step_by(LANES).zip(row) {
+                        *v = x;
                     }
                 }
                 for f in &folded {
-                    f.apply::<FMA>(&mut xt, c, &mut s);
+                    f.apply::<K>(&mut xt, c, &mut s);
                 }
-                for r in 0..m {
-                    for k in 0..c {
-                        chunk[r * c + k] = xt[k * LANES + r];
+                for (r, row) in chunk.chunks_exact_mut(c).enumerate() {
+                    for (x, &v) in row.iter_mut().zip(xt[r..].iter().step_by(LANES)) {
+                        *x = v;
                     }
                 }
             }
@@ -557,60 +593,35 @@ impl FusedGnnTe {
             slot_edges[slot] = Some(e);
         }
         let mut pq = vec![0.0; n * 2 * c];
+        let edges = Endpoints {
+            src: &src,
+            dst: &dst,
+        };
         for _ in 0..loops {
-            self.vertex_terms::<FMA>(&self.node_first, &x, n, &mut pq, &mut s);
-            let width = self.node_first.from_vertices.out / 2;
-            for e0 in (0..input.edges).step_by(CHUNK) {
-                let m = CHUNK.min(input.edges - e0);
-                let stride = self
-                    .node_first
-                    .from_edge
-                    .as_ref()
-                    .map_or(width, |d| d.stride);
-                match &self.node_first.from_edge {
-                    Some(d) => dense::<FMA>(&y[e0 * c..], c, m, d, &mut s.b),
-                    None => s.b[..m * stride].fill(0.0),
-                }
-                add_vertex_terms(
-                    &mut s.b,
-                    stride,
-                    &pq,
-                    width,
-                    &src[e0..e0 + m],
-                    &dst[e0..e0 + m],
-                );
-                let msg = after_first::<FMA>(&self.node_rest, stride, m, &mut s.b, &mut s.c);
-                let ms = self.node_rest.last().map_or(stride, |d| d.stride);
-                for r in 0..m {
-                    let xi = &mut x[src[e0 + r] * c..(src[e0 + r] + 1) * c];
-                    for (a, &b) in xi.iter_mut().zip(&msg[r * ms..r * ms + c]) {
-                        *a = a.max(b);
-                    }
-                }
-            }
-            self.vertex_terms::<FMA>(&self.edge_first, &x, n, &mut pq, &mut s);
-            let width = self.edge_first.from_vertices.out / 2;
-            for e0 in (0..input.edges).step_by(CHUNK) {
-                let m = CHUNK.min(input.edges - e0);
-                let stride = width.div_ceil(TILE_MIN) * TILE_MIN;
-                s.b[..m * stride].fill(0.0);
-                add_vertex_terms(
-                    &mut s.b,
-                    stride,
-                    &pq,
-                    width,
-                    &src[e0..e0 + m],
-                    &dst[e0..e0 + m],
-                );
-                let upd = after_first::<FMA>(&self.edge_rest, stride, m, &mut s.b, &mut s.c);
-                let us = self.edge_rest.last().map_or(stride, |d| d.stride);
-                for r in 0..m {
-                    let ye = &mut y[(e0 + r) * c..(e0 + r + 1) * c];
-                    for (a, &b) in ye.iter_mut().zip(&upd[r * us..r * us + c]) {
-                        *a = a.max(b);
-                    }
-                }
-            }
+            // x_i = max(x_i, max_j f_x(x_j − x_i, x_j, x_i, y_ij))
+            self.vertex_terms::<K>(&self.node_first, &x, n, &mut pq, &mut s);
+            merge_edge_mlp::<K>(
+                &self.node_first,
+                &self.node_rest,
+                Some(&y),
+                &pq,
+                edges,
+                MergeInto::Source(&mut x),
+                c,
+                &mut s,
+            );
+            // y_ij = max(y_ij, f_y(x_j − x_i, x_j, x_i))
+            self.vertex_terms::<K>(&self.edge_first, &x, n, &mut pq, &mut s);
+            merge_edge_mlp::<K>(
+                &self.edge_first,
+                &self.edge_rest,
+                None,
+                &pq,
+                edges,
+                MergeInto::Edge(&mut y),
+                c,
+                &mut s,
+            );
         }
         FusedEncoding {
             x,
@@ -624,7 +635,7 @@ impl FusedGnnTe {
 
     /// `[N, 2·out]`: each vertex's `[x·(W_a + W_b) | x·(W_c − W_a) + b]`, compact.
     #[inline(always)]
-    fn vertex_terms<const FMA: bool>(
+    fn vertex_terms<K: Kernels>(
         &self,
         split: &SplitFirst,
         x: &[f32],
@@ -637,7 +648,7 @@ impl FusedGnnTe {
         pq.resize(n * d.out, 0.0);
         for r0 in (0..n).step_by(CHUNK) {
             let m = CHUNK.min(n - r0);
-            dense::<FMA>(&x[r0 * c..], c, m, d, &mut s.a);
+            K::dense(&x[r0 * c..], c, m, d, &mut s.a);
             for r in 0..m {
                 pq[(r0 + r) * d.out..(r0 + r + 1) * d.out]
                     .copy_from_slice(&s.a[r * d.stride..r * d.stride + d.out]);
@@ -683,24 +694,24 @@ impl FusedGnnTe {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `isa()` checked that the CPU has AVX2 and FMA.
             Isa::Avx2 => unsafe { self.score_avx2(enc, v, t) },
-            _ => self.score_with::<false>(enc, v, t),
+            _ => self.score_with::<Portable<false>>(enc, v, t),
         }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx2,fma")]
     fn score_avx512(&self, enc: &FusedEncoding, v: usize, t: usize) -> Vec<f32> {
-        self.score_with::<true>(enc, v, t)
+        self.score_with::<Avx512Kernels>(enc, v, t)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn score_avx2(&self, enc: &FusedEncoding, v: usize, t: usize) -> Vec<f32> {
-        self.score_with::<true>(enc, v, t)
+        self.score_with::<Portable<true>>(enc, v, t)
     }
 
     #[inline(always)]
-    fn score_with<const FMA: bool>(&self, enc: &FusedEncoding, v: usize, t: usize) -> Vec<f32> {
+    fn score_with<K: Kernels>(&self, enc: &FusedEncoding, v: usize, t: usize) -> Vec<f32> {
         let c = self.config.width;
         let k = enc.slots;
         let horizon = enc.obstacles.len() / c;
@@ -717,7 +728,7 @@ impl FusedGnnTe {
             })
             .collect();
         let mut from_window = vec![0.0; self.scorer_window.stride];
-        dense::<FMA>(
+        K::dense(
             &window,
             window.len(),
             1,
@@ -739,7 +750,7 @@ impl FusedGnnTe {
         for (i0, chunk) in real.chunks(CHUNK).enumerate() {
             let m = chunk.len();
             let stride = self.scorer_edge.stride;
-            dense::<FMA>(&rows[i0 * CHUNK * c..], c, m, &self.scorer_edge, &mut s.b);
+            K::dense(&rows[i0 * CHUNK * c..], c, m, &self.scorer_edge, &mut s.b);
             for r in 0..m {
                 for (a, b) in s.b[r * stride..(r + 1) * stride]
                     .iter_mut()
@@ -748,7 +759,7 @@ impl FusedGnnTe {
                     *a += b;
                 }
             }
-            let sc = after_first::<FMA>(&self.scorer_rest, stride, m, &mut s.b, &mut s.c);
+            let sc = after_first::<K>(&self.scorer_rest, stride, m, &mut s.b, &mut s.c);
             let ss = self.scorer_rest.last().map_or(stride, |d| d.stride);
             for (r, &(slot, _)) in chunk.iter().enumerate() {
                 out[slot] = sc[r * ss];
@@ -761,9 +772,71 @@ impl FusedGnnTe {
 /// Smallest scratch width.
 const TILE_MIN: usize = kernels::TILE;
 
-/// Adds `P[dst] + Q[src]` (from the `[N, 2·width]` table) to each row of `buf`.
+/// The two endpoints of every real edge, in edge order.
+#[derive(Clone, Copy)]
+struct Endpoints<'a> {
+    /// Source vertex i of edge (i → j).
+    src: &'a [usize],
+    /// Target vertex j of edge (i → j).
+    dst: &'a [usize],
+}
+
+/// Where [`merge_edge_mlp`] max-merges each edge's output row.
+enum MergeInto<'a> {
+    /// Into the edge's source vertex: `[N, C]` vertex embeddings.
+    Source(&'a mut [f32]),
+    /// Into the edge itself: `[E, C]` edge embeddings.
+    Edge(&'a mut [f32]),
+}
+
+/// Half a message-passing loop: for every real edge (i → j), the message MLP on
+/// `ReLU(y_ij·W_d + P[j] + Q[i])` (the split first layer: `pq` holds `[P | Q]` per vertex,
+/// `edge_input` the edge embeddings when the first layer reads them), max-merged into `into`.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn add_vertex_terms(
+fn merge_edge_mlp<K: Kernels>(
+    first: &SplitFirst,
+    rest: &[Dense],
+    edge_input: Option<&[f32]>,
+    pq: &[f32],
+    edges: Endpoints<'_>,
+    mut into: MergeInto<'_>,
+    c: usize,
+    s: &mut Scratch,
+) {
+    let width = first.from_vertices.out / 2;
+    let count = edges.src.len();
+    for e0 in (0..count).step_by(CHUNK) {
+        let m = CHUNK.min(count - e0);
+        let (src, dst) = (&edges.src[e0..e0 + m], &edges.dst[e0..e0 + m]);
+        let stride = match (&first.from_edge, edge_input) {
+            (Some(d), Some(y)) => {
+                K::dense(&y[e0 * c..], c, m, d, &mut s.b);
+                add_vertex_terms_relu::<true>(&mut s.b, d.stride, pq, width, src, dst);
+                d.stride
+            }
+            _ => {
+                let stride = width.div_ceil(TILE_MIN) * TILE_MIN;
+                add_vertex_terms_relu::<false>(&mut s.b, stride, pq, width, src, dst);
+                stride
+            }
+        };
+        let out = after_relu::<K>(rest, stride, m, &mut s.b, &mut s.c);
+        let os = rest.last().map_or(stride, |d| d.stride);
+        for r in 0..m {
+            let target = match &mut into {
+                MergeInto::Source(x) => &mut x[src[r] * c..][..c],
+                MergeInto::Edge(y) => &mut y[(e0 + r) * c..][..c],
+            };
+            K::max_merge(target, &out[r * os..][..c]);
+        }
+    }
+}
+
+/// Each row of `buf` becomes `ReLU(row + P[dst] + Q[src])` (`ADD`) or `ReLU(P[dst] + Q[src])`
+/// (from the `[N, 2·width]` table); columns past `width` up to `stride` become 0.
+#[inline(always)]
+fn add_vertex_terms_relu<const ADD: bool>(
     buf: &mut [f32],
     stride: usize,
     pq: &[f32],
@@ -772,11 +845,15 @@ fn add_vertex_terms(
     dst: &[usize],
 ) {
     for (r, (&i, &j)) in src.iter().zip(dst).enumerate() {
-        let row = &mut buf[r * stride..r * stride + width];
-        let p = &pq[j * 2 * width..j * 2 * width + width];
-        let q = &pq[i * 2 * width + width..(i + 1) * 2 * width];
+        let row = &mut buf[r * stride..][..stride];
+        let p = &pq[j * 2 * width..][..width];
+        let q = &pq[i * 2 * width + width..][..width];
         for ((a, &p), &q) in row.iter_mut().zip(p).zip(q) {
-            *a += p + q;
+            let base = if ADD { *a } else { 0.0 };
+            *a = larger(base + p + q, 0.0);
+        }
+        if !ADD {
+            row[width..].fill(0.0);
         }
     }
 }
@@ -819,12 +896,12 @@ mod tests {
                     .all(|(x, y)| (x - y).abs() <= 1e-4 * (1.0 + y.abs()))
         };
         for plain in [
-            fused.encode_with::<false>(&input, 3),
-            fused.encode_with::<true>(&input, 3),
+            fused.encode_with::<Portable<false>>(&input, 3),
+            fused.encode_with::<Portable<true>>(&input, 3),
         ] {
             assert!(close(&plain.x, &best.x) && close(&plain.y, &best.y));
             assert!(close(
-                &fused.score_with::<false>(&plain, 4, 2),
+                &fused.score_with::<Portable<false>>(&plain, 4, 2),
                 &fused.score(&best, 4, 2)
             ));
         }
