@@ -1,7 +1,8 @@
 //! Where GNN-TE's Stage 1 spends its time on a `2arms` problem (1000 samples, k = 50): the
 //! encode with and without the attention blocks and the message-passing loops (untrained
 //! weights; speed does not depend on them). Best of three runs, burn's flex backend and the fused
-//! CPU engine.
+//! CPU engine. Then the encode's arithmetic floor: its multiply-adds after the engine's folding,
+//! as 16-lane FMA instructions, against the FMA rate this core sustains (measured here).
 //!
 //! `cargo run --release --example gnn_encode_breakdown [ENV]`
 
@@ -55,5 +56,66 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "attention blocks {blocks}, loops {loops}: flex {best:.1} ms, fused {best_fused:.1} ms"
         );
     }
+    let config = GnnTeConfig::new(dof, token);
+    let fmas = encode_fmas(
+        input.vertices,
+        problem.roadmap().edge_count(),
+        input.horizon,
+        config.width,
+        5,
+    ) / 16.0;
+    match fma_rate() {
+        Some(rate) => println!(
+            "floor (3 blocks, 5 loops): {:.0} M 16-lane FMAs; this core sustains {:.2} G/s \
+             (16 independent chains): {:.1} ms",
+            fmas / 1e6,
+            rate / 1e9,
+            fmas / rate * 1e3
+        ),
+        None => println!("floor: {:.0} M 16-lane FMAs (no AVX-512 here)", fmas / 1e6),
+    }
     Ok(())
+}
+
+/// Multiply-adds of the fused Stage 1 with 3 + 3 attention blocks (the obstacle encoder and the
+/// node and edge encoders left out: they are ≈ 10 % of the time): per row and block the folded
+/// `[C, 2C + T]` layer, the `[T, C]` value product and the two feed-forward layers; per edge and
+/// loop three `C × C` layers; per vertex and loop the two split first layers (`C × 2C` each).
+fn encode_fmas(vertices: usize, edges: usize, t: usize, c: usize, loops: usize) -> f64 {
+    let block = c * (2 * c + t) + t * c + 2 * c * c;
+    let rows = (vertices + edges) * 3 * block;
+    let message = loops * (edges * 3 * c * c + vertices * 2 * (c * 2 * c));
+    (rows + message) as f64
+}
+
+/// 16-lane FMA instructions per second on this core (16 independent dependency chains, so that
+/// latency does not limit them), or `None` without AVX-512F.
+fn fma_rate() -> Option<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        let n = 20_000_000;
+        let start = Instant::now();
+        // SAFETY: checked above that the CPU has AVX-512F.
+        let sink = unsafe { fma_chains(n) };
+        let secs = start.elapsed().as_secs_f64();
+        std::hint::black_box(sink);
+        return Some((n * 16) as f64 / secs);
+    }
+    None
+}
+
+/// `n` rounds of 16 independent 16-lane FMAs.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn fma_chains(n: usize) -> f32 {
+    use std::arch::x86_64::{_mm512_fmadd_ps, _mm512_reduce_add_ps, _mm512_set1_ps};
+    let mut acc = [_mm512_set1_ps(1.0); 16];
+    let m = _mm512_set1_ps(std::hint::black_box(0.999_999));
+    let b = _mm512_set1_ps(std::hint::black_box(1.0e-6));
+    for _ in 0..std::hint::black_box(n) {
+        for a in &mut acc {
+            *a = _mm512_fmadd_ps(*a, m, b);
+        }
+    }
+    acc.iter().map(|&a| _mm512_reduce_add_ps(a)).sum()
 }
