@@ -10,8 +10,9 @@
 # single-core; generation uses every core.
 #
 # Per set it writes ENV[-hard].json (every planner; the learned ones with the shipped models
-# when fixtures/models/ENV.json exists), ENV[-hard]-pair.json (SIPP and GNN-TE alone, so that
-# their common successes do not depend on Dijkstra-H) and, for 2arms, one
+# when fixtures/models/ENV.json exists) with its runs in ENV[-hard].runs.json,
+# ENV[-hard]-pair.json (SIPP and GNN-TE alone, from those runs, so that their common successes
+# do not depend on Dijkstra-H) and, for 2arms, one
 # 2arms[-hard]-ablation-VARIANT.json per shipped ablation model (and -ablation-full.json for
 # the behaviour-cloning model they compare with). ENVS="2arms kuka7" limits the environments
 # (two such runs side by side use both cores and keep each evaluation single-threaded).
@@ -36,10 +37,11 @@ for env in ${ENVS:-2arms 3arms kuka4 kuka5 kuka7 kuka3arms}; do
     set_file="$out/$env$suffix.dps"
     $bin generate --env "$env" --count "$n" --seed $seed "${flag[@]}" --out "$set_file" --quiet
     eval_set() { RAYON_NUM_THREADS=1 $bin eval --problems "$set_file" --quiet "$@"; }
-    eval_set --planners "$planners" --json > "$out/$env$suffix.json"
+    eval_set --planners "$planners" --runs "$out/$env$suffix.runs.json" --json > "$out/$env$suffix.json"
     echo "evaluated $set_file"
     if [ $learned = 1 ]; then
-      eval_set --planners sipp,gnn-te --json > "$out/$env$suffix-pair.json"
+      # SIPP and GNN-TE alone: the same runs, their common successes among themselves
+      $bin merge "$out/$env$suffix.runs.json" --planners sipp,gnn-te --json > "$out/$env$suffix-pair.json"
       if [ "$env" = 2arms ]; then
         eval_set --planners sipp,gnn-te-bc --json > "$out/2arms$suffix-ablation-full.json"
         for variant in no-te no-global no-local basic; do

@@ -730,6 +730,40 @@ fn shards_merge_into_the_whole_set_and_the_whole_evaluation() {
         }
     }
     fails_with_one_line(&["merge", &logs[0]], "problems 3..7 are missing");
+    // one planner of the merged log reports as an evaluation of that planner alone
+    let alone = json(&[
+        "eval",
+        "--problems",
+        &full,
+        "--planners",
+        "dijkstra-h",
+        "--json",
+        "--quiet",
+    ]);
+    let selected = json(&[
+        "merge",
+        &logs[0],
+        &logs[1],
+        "--planners",
+        "dijkstra-h",
+        "--json",
+    ]);
+    assert_eq!(selected["order"], alone["order"]);
+    assert_ne!(
+        selected["planners"]["dijkstra-h"]["collision_checks"],
+        whole["planners"]["sipp"]["collision_checks"],
+        "the selected runs are Dijkstra-H's, not SIPP's"
+    );
+    for k in ["success_rate", "collision_checks", "path_time_ratio"] {
+        assert_eq!(
+            selected["planners"]["dijkstra-h"][k], alone["planners"]["dijkstra-h"][k],
+            "{k}"
+        );
+    }
+    fails_with_one_line(
+        &["merge", &logs[0], &logs[1], "--planners", "gnn-te"],
+        "the run log has no planner `gnn-te`",
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -67,6 +67,31 @@ impl RunLog {
         Ok(merged)
     }
 
+    /// The runs of `planners` alone, in that order (their common successes then count only
+    /// these planners, as an evaluation of them alone would); refuses a planner the log lacks.
+    pub fn select(&self, planners: &[String]) -> Result<RunLog, String> {
+        let runs = planners
+            .iter()
+            .map(|name| {
+                self.planners
+                    .iter()
+                    .position(|p| p == name)
+                    .map(|i| self.runs[i].clone())
+                    .ok_or_else(|| {
+                        format!(
+                            "the run log has no planner `{name}` (it has {})",
+                            self.planners.join(", ")
+                        )
+                    })
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        Ok(RunLog {
+            planners: planners.to_vec(),
+            runs,
+            ..self.clone()
+        })
+    }
+
     /// The paper's metrics over these runs (`groups` random groups from `seed`).
     pub fn summarise(&self, groups: usize, seed: u64) -> EvalReport {
         summarise(

@@ -3,6 +3,7 @@
 //! plotters' SVG backend.
 
 use dynaplan_eval::EvalReport;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
 /// Why a figure cannot be drawn.
@@ -117,38 +118,17 @@ pub fn plot_reports(reports: &[EvalReport], title: &str) -> Result<String, PlotE
                         if let Some(v) = v {
                             let x0 = e as f64 + 0.1 + p as f64 * width;
                             let style = COLOURS[p % COLOURS.len()].filled();
-                            out.push((p, Rectangle::new([(x0, bottom), (x0 + width, *v)], style)));
+                            out.push(Rectangle::new([(x0, bottom), (x0 + width, *v)], style));
                         }
                     }
                 }
                 out
             };
             if metric.log {
-                let mut c = chart
-                    .build_cartesian_2d(0.0..n_env as f64, (1.0..top * 2.0).log_scale())
-                    .map_err(|e| err(&e))?;
-                c.configure_mesh()
-                    .disable_x_mesh()
-                    .x_labels(2 * n_env + 1)
-                    .x_label_formatter(&env_label)
-                    .draw()
-                    .map_err(|e| err(&e))?;
-                for (_, bar) in bars(1.0) {
-                    c.draw_series(std::iter::once(bar)).map_err(|e| err(&e))?;
-                }
+                let y = (1.0..top * 2.0).log_scale();
+                draw_bars(&mut chart, y, n_env, &env_label, bars(1.0))?;
             } else {
-                let mut c = chart
-                    .build_cartesian_2d(0.0..n_env as f64, 0.0..top * 1.08)
-                    .map_err(|e| err(&e))?;
-                c.configure_mesh()
-                    .disable_x_mesh()
-                    .x_labels(2 * n_env + 1)
-                    .x_label_formatter(&env_label)
-                    .draw()
-                    .map_err(|e| err(&e))?;
-                for (_, bar) in bars(0.0) {
-                    c.draw_series(std::iter::once(bar)).map_err(|e| err(&e))?;
-                }
+                draw_bars(&mut chart, 0.0..top * 1.08, n_env, &env_label, bars(0.0))?;
             }
         }
         // the legend: one swatch per planner along the bottom
@@ -165,4 +145,32 @@ pub fn plot_reports(reports: &[EvalReport], title: &str) -> Result<String, PlotE
         root.present().map_err(|e| err(&e))?;
     }
     Ok(svg)
+}
+
+/// One panel: environments along x (labelled at their group's middle), `y` the value axis
+/// (linear or log), and the bars.
+fn draw_bars<DB, Y>(
+    chart: &mut ChartBuilder<'_, '_, DB>,
+    y: Y,
+    n_env: usize,
+    env_label: &dyn Fn(&f64) -> String,
+    bars: Vec<Rectangle<(f64, f64)>>,
+) -> Result<(), PlotError>
+where
+    DB: DrawingBackend,
+    Y: AsRangedCoord<Value = f64>,
+    Y::CoordDescType: ValueFormatter<f64>,
+{
+    let err = |e: &dyn std::fmt::Display| PlotError::Drawing(e.to_string());
+    let mut c = chart
+        .build_cartesian_2d(0.0..n_env as f64, y)
+        .map_err(|e| err(&e))?;
+    c.configure_mesh()
+        .disable_x_mesh()
+        .x_labels(2 * n_env + 1)
+        .x_label_formatter(env_label)
+        .draw()
+        .map_err(|e| err(&e))?;
+    c.draw_series(bars).map_err(|e| err(&e))?;
+    Ok(())
 }

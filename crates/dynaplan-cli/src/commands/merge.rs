@@ -1,6 +1,6 @@
 //! `dynaplan merge`: join the slices of a sharded job array — problem-set shards
 //! (`generate --shard`) into the whole set, or run logs (`eval --shard --runs`) into the whole
-//! evaluation.
+//! evaluation (or the evaluation of some of its planners).
 
 use std::path::PathBuf;
 
@@ -28,6 +28,10 @@ pub struct MergeArgs {
     /// Print the merged evaluation as JSON instead of a table (run logs).
     #[arg(long)]
     json: bool,
+    /// Report only these comma-separated planners of the run logs, their common successes
+    /// among themselves (as an evaluation of them alone would report).
+    #[arg(long, value_delimiter = ',')]
+    planners: Option<Vec<String>>,
 }
 
 /// Whether `path` starts like a problem-set file.
@@ -77,7 +81,10 @@ pub fn run(a: MergeArgs) -> CmdResult {
         .iter()
         .map(|p| read_json::<RunLog>(p, "a run log"))
         .collect::<Result<Vec<_>, String>>()?;
-    let merged = RunLog::merge(logs)?;
+    let mut merged = RunLog::merge(logs)?;
+    if let Some(planners) = &a.planners {
+        merged = merged.select(planners)?;
+    }
     if let Some(out) = &a.out {
         std::fs::write(out, serde_json::to_string(&merged)?)?;
     }
