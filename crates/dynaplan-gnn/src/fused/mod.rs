@@ -14,7 +14,8 @@
 //!   input block as in [`GnnTe::encode`].
 //!
 //! The engine is compiled three times, for AVX-512, AVX2 + FMA and the baseline instruction set,
-//! and picks the best the CPU has at run time. Its outputs match [`GnnTe::encode`] and
+//! and picks the best the CPU has at run time; on AVX-512 its dense layers run the intrinsic
+//! kernels of `avx512.rs`, elsewhere the portable auto-vectorised ones of `kernels.rs`. Its outputs match [`GnnTe::encode`] and
 //! [`GnnTe::score`] up to float rounding (tests compare them); training stays on burn.
 
 mod avx512;
@@ -790,7 +791,7 @@ enum MergeInto<'a> {
 }
 
 /// Half a message-passing loop: for every real edge (i → j), the message MLP on
-/// `ReLU(y_ij·W_d + P[j] + Q[i])` (the split first layer: `pq` holds `[P | Q]` per vertex,
+/// `y_ij·W_d + P[j] + Q[i]` (the split first layer: `pq` holds `[P | Q]` per vertex,
 /// `edge_input` the edge embeddings when the first layer reads them), max-merged into `into`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
@@ -806,18 +807,20 @@ fn merge_edge_mlp<K: Kernels>(
 ) {
     let width = first.from_vertices.out / 2;
     let count = edges.src.len();
+    // the ReLU between the first layer and the next (none when the MLP has one layer)
+    let relu_first = !rest.is_empty();
     for e0 in (0..count).step_by(CHUNK) {
         let m = CHUNK.min(count - e0);
         let (src, dst) = (&edges.src[e0..e0 + m], &edges.dst[e0..e0 + m]);
         let stride = match (&first.from_edge, edge_input) {
             (Some(d), Some(y)) => {
                 K::dense(&y[e0 * c..], c, m, d, &mut s.b);
-                add_vertex_terms_relu::<true>(&mut s.b, d.stride, pq, width, src, dst);
+                add_vertex_terms::<true>(&mut s.b, d.stride, pq, width, src, dst, relu_first);
                 d.stride
             }
             _ => {
                 let stride = width.div_ceil(TILE_MIN) * TILE_MIN;
-                add_vertex_terms_relu::<false>(&mut s.b, stride, pq, width, src, dst);
+                add_vertex_terms::<false>(&mut s.b, stride, pq, width, src, dst, relu_first);
                 stride
             }
         };
@@ -833,24 +836,27 @@ fn merge_edge_mlp<K: Kernels>(
     }
 }
 
-/// Each row of `buf` becomes `ReLU(row + P[dst] + Q[src])` (`ADD`) or `ReLU(P[dst] + Q[src])`
-/// (from the `[N, 2·width]` table); columns past `width` up to `stride` become 0.
+/// Each row of `buf` becomes `row + P[dst] + Q[src]` (`ADD`) or `P[dst] + Q[src]` (from the
+/// `[N, 2·width]` table), through a ReLU when `relu`; columns past `width` up to `stride`
+/// become 0.
 #[inline(always)]
-fn add_vertex_terms_relu<const ADD: bool>(
+fn add_vertex_terms<const ADD: bool>(
     buf: &mut [f32],
     stride: usize,
     pq: &[f32],
     width: usize,
     src: &[usize],
     dst: &[usize],
+    relu: bool,
 ) {
+    let floor = if relu { 0.0 } else { f32::NEG_INFINITY };
     for (r, (&i, &j)) in src.iter().zip(dst).enumerate() {
         let row = &mut buf[r * stride..][..stride];
         let p = &pq[j * 2 * width..][..width];
         let q = &pq[i * 2 * width + width..][..width];
         for ((a, &p), &q) in row.iter_mut().zip(p).zip(q) {
             let base = if ADD { *a } else { 0.0 };
-            *a = larger(base + p + q, 0.0);
+            *a = larger(base + p + q, floor);
         }
         if !ADD {
             row[width..].fill(0.0);
