@@ -12,9 +12,9 @@
 # Per set it writes ENV[-hard].json (every planner; the learned ones with the shipped models
 # when fixtures/models/ENV.json exists) with its runs in ENV[-hard].runs.json,
 # ENV[-hard]-pair.json (SIPP and GNN-TE alone, from those runs, so that their common successes
-# do not depend on Dijkstra-H) and, for 2arms, one
-# 2arms[-hard]-ablation-VARIANT.json per shipped ablation model (and -ablation-full.json for
-# the behaviour-cloning model they compare with). ENVS="2arms kuka7" limits the environments
+# do not depend on Dijkstra-H) and, for 2arms, one 2arms[-hard]-ablation-VARIANT.json per
+# shipped ablation model (fixtures/models/2arms-VARIANT; `full` is the full network trained
+# like the ablations, which they compare with). ENVS="2arms kuka7" limits the environments
 # (two such runs side by side use both cores and keep each evaluation single-threaded).
 # Finally it draws the overall-performance figures random.svg and hard.svg from the reports.
 set -euo pipefail
@@ -43,8 +43,7 @@ for env in ${ENVS:-2arms 3arms kuka4 kuka5 kuka7 kuka3arms}; do
       # SIPP and GNN-TE alone: the same runs, their common successes among themselves
       $bin merge "$out/$env$suffix.runs.json" --planners sipp,gnn-te --json > "$out/$env$suffix-pair.json"
       if [ "$env" = 2arms ]; then
-        eval_set --planners sipp,gnn-te-bc --json > "$out/2arms$suffix-ablation-full.json"
-        for variant in no-te no-global no-local basic; do
+        for variant in full no-te no-global no-local basic; do
           model="fixtures/models/2arms-$variant"
           [ -f "$model.json" ] || continue
           eval_set --planners sipp,gnn-te --model "$model" --json \

@@ -210,7 +210,8 @@ def ablations(d):
         for v in VARIANTS:
             r = load(d, f"2arms{suffix}-ablation-{v}")
             if r is not None:
-                name = "gnn-te-bc" if v == "full" else "gnn-te"
+                # older reports evaluated the full network as gnn-te-bc
+                name = "gnn-te-bc" if "gnn-te-bc" in r["planners"] else "gnn-te"
                 found[(v, suffix)] = (r["planners"][name], r["planners"]["sipp"])
     if not found:
         return

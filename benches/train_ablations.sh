@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # Trains the paper's ablations of GNN-TE on 2arms (fixtures/models/2arms-VARIANT.{json,bpk}).
 #
-#   benches/train_ablations.sh [VARIANT ...]   # default: no-te no-global no-local basic
+#   benches/train_ablations.sh [VARIANT ...]   # default: full no-te no-global no-local basic
 #
-# Same data and seed as benches/train_models.sh, behaviour cloning only (its 6 epochs, no
-# DAgger), so each ablation compares with the full network's behaviour-cloning model
-# fixtures/models/2arms-bc (`--planners gnn-te-bc`). Resumable like train_models.sh.
+# One recipe for all five: 800 training problems (seed 100, 200 samples, k = 20), 50
+# validation problems (seed 200), 6 epochs of behaviour cloning, no DAgger, seed 0. `full` is
+# the full network trained the same way (fixtures/models/2arms-full), which every ablation
+# compares with (`--planners gnn-te --model fixtures/models/2arms-full`). Resumable like
+# train_models.sh; work files go to target/models/ablations/ (override with MODELS_WORK=DIR).
 set -euo pipefail
-work=${MODELS_WORK:-target/models}
+work=${MODELS_WORK:-target/models/ablations}
 variants=("$@")
-[ ${#variants[@]} -gt 0 ] || variants=(no-te no-global no-local basic)
+[ ${#variants[@]} -gt 0 ] || variants=(full no-te no-global no-local basic)
 mkdir -p "$work" fixtures/models
 cargo build --release -p dynaplan-cli
 bin="$work/dynaplan.$$"

@@ -5,10 +5,12 @@
 #
 # The recipe (docs/training.md): small training graphs (200 samples, k = 20; the network does
 # not depend on the graph's size), 800 training problems (seed 100), 50 validation problems
-# (seed 200), a pool of 100 hard problems for mining (seed 300). Planar arms (2arms, 3arms): 6
-# epochs of behaviour cloning, then 4 DAgger rounds, each followed by 2 epochs; the iiwa
-# environments (short demonstrations, ~2 decisions per training problem): 3 epochs, then 3
-# rounds of 1 epoch. Each round mines up to 25 pool problems the model fails on.
+# (seed 200), a pool of 100 hard problems for mining (seed 300), up to 25 of which each DAgger
+# round mines (the pool problems the model fails on). 3arms: 6 epochs of behaviour cloning,
+# then 4 DAgger rounds, each followed by 2 epochs; the iiwa environments (short demonstrations,
+# ~2 decisions per training problem): 3 epochs, then 3 rounds of 1 epoch. 2arms has the longer
+# recipe: 1200 training problems, a pool of 250, 40 mined per round, 10 epochs, then 5 rounds
+# of 3 epochs.
 # Everything is seeded and resumable: run the same command again after an interruption and it
 # continues where it stopped (problem sets resume, training resumes from its checkpoint).
 # Work files go to target/models/ (override with MODELS_WORK=DIR).
@@ -24,17 +26,19 @@ cp target/release/dynaplan "$bin"
 trap 'rm -f "$bin"' EXIT
 small=(--vertices 200 --k 20 --quiet)
 for env in "${envs[@]}"; do
-  $bin generate --env "$env" --count 800 --seed 100 "${small[@]}" --out "$work/$env-train.dps"
-  $bin generate --env "$env" --count 50 --seed 200 "${small[@]}" --out "$work/$env-val.dps"
-  $bin generate --env "$env" --count 100 --seed 300 --hard "${small[@]}" --out "$work/$env-pool.dps"
-  resume=()
-  [ -f "$work/$env.train.json" ] && resume=(--resume)
+  train=800 pool=100 mine=25
   case $env in
-    2arms|3arms) schedule=(--epochs 6 --dagger-rounds 4 --round-epochs 2) ;;
+    2arms) train=1200 pool=250 mine=40 schedule=(--epochs 10 --dagger-rounds 5 --round-epochs 3) ;;
+    3arms) schedule=(--epochs 6 --dagger-rounds 4 --round-epochs 2) ;;
     *) schedule=(--epochs 3 --dagger-rounds 3 --round-epochs 1) ;;
   esac
+  $bin generate --env "$env" --count $train --seed 100 "${small[@]}" --out "$work/$env-train.dps"
+  $bin generate --env "$env" --count 50 --seed 200 "${small[@]}" --out "$work/$env-val.dps"
+  $bin generate --env "$env" --count $pool --seed 300 --hard "${small[@]}" --out "$work/$env-pool.dps"
+  resume=()
+  [ -f "$work/$env.train.json" ] && resume=(--resume)
   $bin train --env "$env" --train "$work/$env-train.dps" --val "$work/$env-val.dps" \
-    --mine "$work/$env-pool.dps" --mine-per-round 25 "${schedule[@]}" --seed 0 \
+    --mine "$work/$env-pool.dps" --mine-per-round $mine "${schedule[@]}" --seed 0 \
     --out "$work/$env" "${resume[@]}"
   for name in "$env" "$env-bc"; do
     cp "$work/$name.json" "$work/$name.bpk" fixtures/models/

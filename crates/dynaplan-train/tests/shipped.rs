@@ -12,6 +12,26 @@ use dynaplan_robot::{ArmLibrary, Environment};
 use dynaplan_train::{TrainConfig, Trainer};
 
 #[test]
+fn every_2arms_variant_ships_with_its_own_network_switches() {
+    let device = ComputeBackend::Flex.device();
+    for variant in dynaplan_gnn::VARIANTS {
+        let name = format!("2arms-{variant}");
+        let (_, manifest) = load_checkpoint(
+            &fixture(&format!("models/{name}.json")),
+            Some("2arms"),
+            &device,
+        )
+        .unwrap_or_else(|err| panic!("{name}: {err}"));
+        let c = &manifest.config;
+        let want = dynaplan_gnn::GnnTeConfig::new(c.dof, c.token_size)
+            .variant(variant)
+            .unwrap();
+        assert_eq!(c.ablation, want.ablation, "{name}");
+        assert_eq!(c.window, want.window, "{name}");
+    }
+}
+
+#[test]
 fn every_environment_ships_a_model_that_fits_it() {
     let device = ComputeBackend::Flex.device();
     let library = ArmLibrary::new();
