@@ -6,9 +6,9 @@
 # The recipe (docs/training.md): small training graphs (200 samples, k = 20; the network does
 # not depend on the graph's size), 800 training problems (seed 100), 50 validation problems
 # (seed 200), a pool of 100 hard problems for mining (seed 300), up to 25 of which each DAgger
-# round mines (the pool problems the model fails on). 3arms: 6 epochs of behaviour cloning,
-# then 4 DAgger rounds, each followed by 2 epochs; the iiwa environments (short demonstrations,
-# ~2 decisions per training problem): 3 epochs, then 3 rounds of 1 epoch. 2arms has the longer
+# round mines (the pool problems the model fails on). The iiwa environments (short
+# demonstrations, ~2 decisions per training problem): 3 epochs of behaviour cloning, then 3
+# DAgger rounds, each followed by 1 epoch. The planar arms (2arms, 3arms) have the longer
 # recipe: 1200 training problems, a pool of 250, 40 mined per round, 10 epochs, then 5 rounds
 # of 3 epochs.
 # Everything is seeded and resumable: run the same command again after an interruption and it
@@ -28,8 +28,7 @@ small=(--vertices 200 --k 20 --quiet)
 for env in "${envs[@]}"; do
   train=800 pool=100 mine=25
   case $env in
-    2arms) train=1200 pool=250 mine=40 schedule=(--epochs 10 --dagger-rounds 5 --round-epochs 3) ;;
-    3arms) schedule=(--epochs 6 --dagger-rounds 4 --round-epochs 2) ;;
+    2arms|3arms) train=1200 pool=250 mine=40 schedule=(--epochs 10 --dagger-rounds 5 --round-epochs 3) ;;
     *) schedule=(--epochs 3 --dagger-rounds 3 --round-epochs 1) ;;
   esac
   $bin generate --env "$env" --count $train --seed 100 "${small[@]}" --out "$work/$env-train.dps"
