@@ -17,7 +17,7 @@ use std::arch::x86_64::{
 };
 
 use super::kernels::{LANES, TILE};
-use super::weights::Dense;
+use super::weights::{Dense, DenseFm};
 
 /// Rows of a row-major tile.
 const ROWS: usize = 8;
@@ -110,20 +110,14 @@ unsafe fn dense_rows<const R: usize>(x: *const f32, ldx: usize, d: &Dense, out: 
     }
 }
 
-/// Feature-major dense layer `out[o, ..] = Σ_k wt[o, k] · xt[k, ..] + b[o]` on `[inp, LANES]`
-/// → `[outs, LANES]` (as the portable kernel).
+/// The feature-major layer `l` on `xt: [inp, LANES]` → `out: [outs, LANES]` (as the portable
+/// kernel).
 ///
 /// # Safety
 /// The CPU must have AVX-512F.
 #[target_feature(enable = "avx512f")]
-pub(crate) unsafe fn dense_fm(
-    wt: &[f32],
-    bias: Option<&[f32]>,
-    outs: usize,
-    inp: usize,
-    xt: &[f32],
-    out: &mut [f32],
-) {
+pub(crate) unsafe fn dense_fm(l: &DenseFm, xt: &[f32], out: &mut [f32]) {
+    let (wt, bias, outs, inp) = (&l.wt[..], l.bias.as_deref(), l.outs, l.inp);
     assert!(wt.len() >= outs * inp && xt.len() >= inp * LANES && out.len() >= outs * LANES);
     assert!(bias.is_none_or(|b| b.len() >= outs));
     let mut o = 0;
@@ -235,15 +229,19 @@ mod tests {
         }
         // 7 outputs: one 4-output tile and 3 single outputs
         let (outs, inp) = (7, 5);
-        let wt = values(outs * inp, 4);
-        let b = values(outs, 5);
         let xt = values(inp * LANES, 6);
-        for bias in [None, Some(&b[..])] {
+        for bias in [None, Some(values(outs, 5))] {
+            let l = DenseFm {
+                outs,
+                inp,
+                wt: values(outs * inp, 4),
+                bias,
+            };
             let mut want = vec![f32::NAN; outs * LANES];
             let mut got = vec![f32::NAN; outs * LANES];
-            kernels::dense_fm::<true>(&wt, bias, outs, inp, &xt, &mut want);
+            kernels::dense_fm::<true>(&l, &xt, &mut want);
             // SAFETY: checked above that the CPU has AVX-512F.
-            unsafe { dense_fm(&wt, bias, outs, inp, &xt, &mut got) };
+            unsafe { dense_fm(&l, &xt, &mut got) };
             assert!(got.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-5));
         }
     }

@@ -9,7 +9,7 @@
 // Index loops over fixed-size tiles are what the vectoriser turns into register code.
 #![allow(clippy::needless_range_loop)]
 
-use super::weights::{Dense, Norm};
+use super::weights::{Dense, DenseFm, Norm};
 
 /// Columns of one accumulator tile (one AVX-512 register of f32).
 pub(crate) const TILE: usize = 16;
@@ -22,14 +22,7 @@ pub(crate) trait Kernels {
     /// Row-major dense layer (as [`dense`]).
     fn dense(x: &[f32], ldx: usize, rows: usize, d: &Dense, out: &mut [f32]);
     /// Feature-major dense layer (as [`dense_fm`]).
-    fn dense_fm(
-        wt: &[f32],
-        bias: Option<&[f32]>,
-        outs: usize,
-        inp: usize,
-        xt: &[f32],
-        out: &mut [f32],
-    );
+    fn dense_fm(l: &DenseFm, xt: &[f32], out: &mut [f32]);
     /// `target = max(target, from)` elementwise (message aggregation).
     fn max_merge(target: &mut [f32], from: &[f32]);
 }
@@ -44,15 +37,8 @@ impl<const FMA: bool> Kernels for Portable<FMA> {
     }
 
     #[inline(always)]
-    fn dense_fm(
-        wt: &[f32],
-        bias: Option<&[f32]>,
-        outs: usize,
-        inp: usize,
-        xt: &[f32],
-        out: &mut [f32],
-    ) {
-        dense_fm::<FMA>(wt, bias, outs, inp, xt, out);
+    fn dense_fm(l: &DenseFm, xt: &[f32], out: &mut [f32]) {
+        dense_fm::<FMA>(l, xt, out);
     }
 
     #[inline(always)]
@@ -77,16 +63,9 @@ impl Kernels for Avx512Kernels {
     }
 
     #[inline(always)]
-    fn dense_fm(
-        wt: &[f32],
-        bias: Option<&[f32]>,
-        outs: usize,
-        inp: usize,
-        xt: &[f32],
-        out: &mut [f32],
-    ) {
+    fn dense_fm(l: &DenseFm, xt: &[f32], out: &mut [f32]) {
         // SAFETY: this type is only named after `isa()` found AVX-512F.
-        unsafe { super::avx512::dense_fm(wt, bias, outs, inp, xt, out) }
+        unsafe { super::avx512::dense_fm(l, xt, out) }
     }
 
     #[inline(always)]
@@ -171,14 +150,8 @@ pub(crate) const LANES: usize = 64;
 /// → `[outs, LANES]` (`wt: [outs, inp]` is the transposed weight). Every operation is across
 /// lanes, so nothing is reduced within a vector.
 #[inline(always)]
-pub(crate) fn dense_fm<const FMA: bool>(
-    wt: &[f32],
-    bias: Option<&[f32]>,
-    outs: usize,
-    inp: usize,
-    xt: &[f32],
-    out: &mut [f32],
-) {
+pub(crate) fn dense_fm<const FMA: bool>(l: &DenseFm, xt: &[f32], out: &mut [f32]) {
+    let (wt, bias, outs, inp) = (&l.wt[..], l.bias.as_deref(), l.outs, l.inp);
     let mut o = 0;
     while o + ROWS <= outs {
         dense_fm_tile::<ROWS, FMA>(wt, bias, o, inp, xt, out);

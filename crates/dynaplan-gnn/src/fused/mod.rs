@@ -27,7 +27,7 @@ use kernels::Avx512Kernels;
 use kernels::{
     Kernels, LANES, Portable, exp_nonpositive, lane_row, lane_row_mut, larger, layer_norm_fm, relu,
 };
-use weights::{Dense, Norm, dense_layers, matmul, transpose, values};
+use weights::{Dense, DenseFm, Norm, dense_layers, matmul, transpose, values};
 
 use crate::attention::ObstacleAttention;
 use crate::input::GraphInput;
@@ -52,6 +52,8 @@ struct AttentionWeights {
     value: Dense,
     norm_attention: Norm,
     feed_forward: Vec<Dense>,
+    /// The same feed-forward layers, transposed for feature-major blocks.
+    feed_forward_fm: Vec<DenseFm>,
     norm_output: Norm,
 }
 
@@ -64,6 +66,21 @@ impl AttentionWeights {
                 .unwrap_or_else(|| vec![0.0; n])
         };
         let c = a.query.weight.val().dims()[0];
+        let feed_forward = dense_layers(&a.feed_forward);
+        let feed_forward_fm = feed_forward
+            .iter()
+            .map(|d| {
+                let w: Vec<f32> = (0..d.inp)
+                    .flat_map(|k| d.w[k * d.stride..k * d.stride + d.out].to_vec())
+                    .collect();
+                DenseFm {
+                    outs: d.out,
+                    inp: d.inp,
+                    wt: transpose(&w, d.inp, d.out),
+                    bias: Some(d.b[..d.out].to_vec()),
+                }
+            })
+            .collect();
         AttentionWeights {
             wq: values(a.query.weight.val()),
             bq: bias(&a.query, c),
@@ -74,7 +91,8 @@ impl AttentionWeights {
             key: Dense::from_linear(&a.key),
             value: Dense::from_linear(&a.value),
             norm_attention: Norm::from_layer_norm(&a.norm_attention),
-            feed_forward: dense_layers(&a.feed_forward),
+            feed_forward,
+            feed_forward_fm,
             norm_output: Norm::from_layer_norm(&a.norm_output),
         }
     }
@@ -84,16 +102,12 @@ impl AttentionWeights {
 /// for feature-major blocks.
 #[derive(Debug)]
 struct FoldedAttention<'a> {
-    /// `[2C + T, C]`: `x → [x·W_q W_kᵀ + r | x·W_v + b_v | scores over 𝒪]`, transposed.
-    combined_t: Vec<f32>,
-    /// `[2C + T]` bias of `combined_t`.
-    combined_bias: Vec<f32>,
+    /// `x → [x·W_q W_kᵀ + r | x·W_v + b_v | scores over 𝒪]`: `C` inputs, `2C + T` outputs.
+    combined: DenseFm,
     /// Constant part of the self score.
     self_constant: f32,
-    /// `[C, T]`: the obstacle values, transposed.
-    values_t: Vec<f32>,
-    /// The feed-forward layers, transposed: `([out, inp], bias)`.
-    feed_forward_t: Vec<(Vec<f32>, Vec<f32>)>,
+    /// The obstacle values: `T` attention weights in, `C` out.
+    values: DenseFm,
     weights: &'a AttentionWeights,
 }
 
@@ -140,20 +154,19 @@ impl AttentionWeights {
             b[2 * c + j] = (0..c).map(|k| self.bq[k] * keys[j * c + k]).sum::<f32>() * scale;
         }
         FoldedAttention {
-            combined_t: transpose(&w, c, width),
-            combined_bias: b,
+            combined: DenseFm {
+                outs: width,
+                inp: c,
+                wt: transpose(&w, c, width),
+                bias: Some(b),
+            },
             self_constant: (0..c).map(|k| self.bq[k] * self.bk[k]).sum::<f32>() * scale,
-            values_t: transpose(&vals, t, c),
-            feed_forward_t: self
-                .feed_forward
-                .iter()
-                .map(|d| {
-                    let w: Vec<f32> = (0..d.inp)
-                        .flat_map(|k| d.w[k * d.stride..k * d.stride + d.out].to_vec())
-                        .collect();
-                    (transpose(&w, d.inp, d.out), d.b[..d.out].to_vec())
-                })
-                .collect(),
+            values: DenseFm {
+                outs: c,
+                inp: t,
+                wt: transpose(&vals, t, c),
+                bias: None,
+            },
             weights: self,
         }
     }
@@ -180,16 +193,9 @@ impl FoldedAttention<'_> {
     /// Applies the block in place to a feature-major block `xt: [C, LANES]`.
     #[inline(always)]
     fn apply<K: Kernels>(&self, xt: &mut [f32], c: usize, s: &mut Scratch) {
-        let t = self.values_t.len() / c;
-        let width = 2 * c + t;
-        K::dense_fm(
-            &self.combined_t,
-            Some(&self.combined_bias),
-            width,
-            c,
-            xt,
-            &mut s.a,
-        );
+        let t = self.values.inp;
+        let width = self.combined.outs;
+        K::dense_fm(&self.combined, xt, &mut s.a);
         // self score of each lane
         let mut self_score = [self.self_constant; LANES];
         for k in 0..c {
@@ -229,7 +235,7 @@ impl FoldedAttention<'_> {
             }
         }
         // h = LN(x + a_self·v_self + a_obs·V_𝒪)
-        K::dense_fm(&self.values_t, None, c, t, &s.a[2 * c * LANES..], &mut s.b);
+        K::dense_fm(&self.values, &s.a[2 * c * LANES..], &mut s.b);
         for k in 0..c {
             let (v, att) = (lane_row(&s.a, c + k), lane_row(&s.b, k));
             let x = lane_row_mut(xt, k);
@@ -240,20 +246,18 @@ impl FoldedAttention<'_> {
         layer_norm_fm(xt, c, &self.weights.norm_attention);
         // out = LN(h + FF(h)); `in_c` says which scratch buffer holds the current layer's input
         let mut in_c: Option<bool> = None;
-        let mut inp = c;
-        for (i, (w, b)) in self.feed_forward_t.iter().enumerate() {
-            let outs = b.len();
+        let layers = &self.weights.feed_forward_fm;
+        for (i, layer) in layers.iter().enumerate() {
             let (input, output): (&[f32], &mut Vec<f32>) = match in_c {
                 None => (xt, &mut s.b),
                 Some(false) => (&s.b, &mut s.c),
                 Some(true) => (&s.c, &mut s.b),
             };
-            K::dense_fm(w, Some(b), outs, inp, input, output);
-            if i + 1 < self.feed_forward_t.len() {
-                relu(&mut output[..outs * LANES]);
+            K::dense_fm(layer, input, output);
+            if i + 1 < layers.len() {
+                relu(&mut output[..layer.outs * LANES]);
             }
             in_c = Some(!in_c.unwrap_or(true));
-            inp = outs;
         }
         let ff: &[f32] = match in_c {
             Some(false) => &s.b,

@@ -53,6 +53,20 @@ impl Dense {
     }
 }
 
+/// A feature-major dense layer `out[o, ..] = Σ_k wt[o, k] · xt[k, ..] + b[o]` on blocks
+/// `[inp, LANES]` → `[outs, LANES]`: the weight is stored transposed, `[outs, inp]`.
+#[derive(Debug, Clone)]
+pub(crate) struct DenseFm {
+    /// Outputs.
+    pub outs: usize,
+    /// Inputs.
+    pub inp: usize,
+    /// `[outs, inp]` row-major.
+    pub wt: Vec<f32>,
+    /// `[outs]`, if the layer has a bias.
+    pub bias: Option<Vec<f32>>,
+}
+
 /// A LayerNorm's scale, shift and ε.
 #[derive(Debug, Clone)]
 pub(crate) struct Norm {
