@@ -320,6 +320,27 @@ impl Arm {
         Ok(best as f64)
     }
 
+    /// Whether any shape of this arm at (`base`, `q`) touches any shape of `other` at
+    /// (`other_base`, `other_q`), by the narrow phase the world's collision checks use.
+    pub fn intersects_arm(
+        &self,
+        base: &Isometry3<f64>,
+        q: &[f64],
+        other: &Arm,
+        other_base: &Isometry3<f64>,
+        other_q: &[f64],
+    ) -> Result<bool> {
+        self.chain.validate(q)?;
+        other.chain.validate(other_q)?;
+        let mine = self.placed_shapes(q, &Frame::from_isometry(base));
+        let theirs = other.placed_shapes(other_q, &Frame::from_isometry(other_base));
+        Ok(mine.iter().any(|(_, a)| {
+            theirs
+                .iter()
+                .any(|(_, b)| a.aabb.overlaps(&b.aabb) && narrow::intersects(a, b))
+        }))
+    }
+
     /// Pairs of links whose collisions are ignored in self-collision checks: adjacent links and
     /// links that already touch at the all-zero (or mid-limit) configuration, as MoveIt's setup
     /// assistant disables "adjacent" and "default" collisions.

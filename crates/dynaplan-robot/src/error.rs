@@ -125,6 +125,19 @@ pub enum RobotError {
         /// What is wrong with it.
         reason: String,
     },
+    /// Inverse kinematics ended away from its target.
+    #[error(
+        "inverse kinematics: link `{link}` cannot reach ({}, {}, {}) within the joint limits from this seed (closest {error:.4} m away)",
+        .target[0], .target[1], .target[2]
+    )]
+    Unreachable {
+        /// The link whose origin was to reach the target.
+        link: String,
+        /// The target position (world frame).
+        target: [f64; 3],
+        /// How far the best configuration found leaves the link from it (metres).
+        error: f64,
+    },
     /// An environment preset name that matches no shipped or given preset.
     #[error("unknown environment `{name}` (known: {known})")]
     UnknownEnvironment {

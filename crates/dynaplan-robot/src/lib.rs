@@ -33,12 +33,14 @@
 //! `kuka7`, `kuka3arms`) as TOML data under `fixtures/envs/`, and [`WorldSpec`] is the plain-data
 //! description of one concrete world (scene files, problem exports).
 
+pub mod agreement;
 pub mod arm;
 pub mod chain;
 pub mod env;
 pub mod error;
 pub mod fixtures;
 pub mod geometry;
+pub mod ik;
 pub mod pose;
 pub mod spec;
 pub mod urdf;
@@ -49,6 +51,7 @@ pub use chain::{Dof, JointType, KinematicChain};
 pub use env::{EnvPreset, Environment};
 pub use error::{Result, RobotError};
 pub use geometry::{LinkShape, MeshMode, ShapeGeometry};
+pub use ik::{IkConfig, IkSolution, inverse_kinematics, solve_position};
 pub use spec::{ArmLibrary, ArmSpec, WorldSpec};
 pub use urdf::{PackageMap, UrdfOptions, load_arm, load_arm_from_str};
 pub use world::{

@@ -59,10 +59,12 @@ fn bases_follow_the_reference_laws_and_the_seed() {
         let r = b.translation.vector.xy().norm();
         assert!((0.5..0.55).contains(&r), "{r}");
         assert!(b.translation.x >= -1e-12, "angle in [-pi/2, pi/2)");
-        // facing the ego: the base's x axis points at the origin
+        assert!(b.translation.y > 0.01, "redrawn until y > 0.01");
+        // yaw = angle + pi/2: the base's x axis is the radial direction turned by +90 degrees
         let x_axis = b.rotation * nalgebra::Vector3::x();
-        let to_origin = -b.translation.vector.normalize();
-        assert!((x_axis - to_origin).norm() < 1e-9);
+        let radial = b.translation.vector.normalize();
+        let turned = nalgebra::Vector3::new(-radial.y, radial.x, 0.0);
+        assert!((x_axis - turned).norm() < 1e-9);
     }
     let draw = |seed| {
         let mut rng = StdRng::seed_from_u64(seed);

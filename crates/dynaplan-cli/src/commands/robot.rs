@@ -179,17 +179,21 @@ pub struct DistanceArgs {
     #[command(flatten)]
     load: LoadArgs,
     /// Base pose of copy A: "x y z qx qy qz qw".
-    #[arg(long, allow_hyphen_values = true)]
-    base_a: String,
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "pairs")]
+    base_a: Option<String>,
     /// Configuration of copy A (comma-separated).
-    #[arg(long, allow_hyphen_values = true)]
-    q_a: String,
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "pairs")]
+    q_a: Option<String>,
     /// Base pose of copy B: "x y z qx qy qz qw".
-    #[arg(long, allow_hyphen_values = true)]
-    base_b: String,
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "pairs")]
+    base_b: Option<String>,
     /// Configuration of copy B (comma-separated).
-    #[arg(long, allow_hyphen_values = true)]
-    q_b: String,
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "pairs")]
+    q_b: Option<String>,
+    /// Many placements at once: a JSON array of `{"base_a": [x, y, z, qx, qy, qz, qw], "q_a":
+    /// [...], "base_b": [...], "q_b": [...]}`; prints one report per entry.
+    #[arg(long, conflicts_with_all = ["base_a", "q_a", "base_b", "q_b"])]
+    pairs: Option<PathBuf>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -201,17 +205,67 @@ struct DistanceReport {
     in_collision: bool,
 }
 
+/// One entry of a `--pairs` file.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlacedPair {
+    base_a: [f64; 7],
+    q_a: Vec<f64>,
+    base_b: [f64; 7],
+    q_b: Vec<f64>,
+}
+
+fn pose7(p: &[f64; 7]) -> Result<Isometry3<f64>, Box<dyn std::error::Error>> {
+    let [x, y, z, qx, qy, qz, qw] = *p;
+    Ok(dynaplan_robot::pose::PoseSpec {
+        xyz: [x, y, z],
+        rpy: [0.0; 3],
+        quat_xyzw: Some([qx, qy, qz, qw]),
+    }
+    .to_isometry()?)
+}
+
+fn pair_report(
+    arm: &dynaplan_robot::Arm,
+    base_a: &Isometry3<f64>,
+    q_a: &[f64],
+    base_b: &Isometry3<f64>,
+    q_b: &[f64],
+) -> Result<DistanceReport, Box<dyn std::error::Error>> {
+    Ok(DistanceReport {
+        distance: arm.distance_to_arm(base_a, q_a, arm, base_b, q_b)?,
+        in_collision: arm.intersects_arm(base_a, q_a, arm, base_b, q_b)?,
+    })
+}
+
 fn distance(args: DistanceArgs) -> CmdResult {
     let arm = args.load.load()?;
-    let base_a = parse_pose_xyz_quat(&args.base_a)?;
-    let base_b = parse_pose_xyz_quat(&args.base_b)?;
-    let q_a = parse_list(&args.q_a)?;
-    let q_b = parse_list(&args.q_b)?;
-    let d = arm.distance_to_arm(&base_a, &q_a, &arm, &base_b, &q_b)?;
-    let report = DistanceReport {
-        distance: d,
-        in_collision: d <= 0.0,
-    };
+    if let Some(path) = &args.pairs {
+        let pairs: Vec<PlacedPair> = super::read_json(path, "a JSON array of placed pairs")?;
+        let mut reports = Vec::with_capacity(pairs.len());
+        for (i, p) in pairs.iter().enumerate() {
+            let r = pair_report(&arm, &pose7(&p.base_a)?, &p.q_a, &pose7(&p.base_b)?, &p.q_b)
+                .map_err(|e| format!("{} entry {i}: {e}", path.display()))?;
+            reports.push(r);
+        }
+        if args.json {
+            return print_json(&reports);
+        }
+        for (i, r) in reports.iter().enumerate() {
+            outln!(
+                "{i}: distance {:.6} m, in collision: {}",
+                r.distance,
+                r.in_collision
+            );
+        }
+        return Ok(());
+    }
+    let text = |v: &Option<String>| v.clone().unwrap_or_default();
+    let base_a = parse_pose_xyz_quat(&text(&args.base_a))?;
+    let base_b = parse_pose_xyz_quat(&text(&args.base_b))?;
+    let q_a = parse_list(&text(&args.q_a))?;
+    let q_b = parse_list(&text(&args.q_b))?;
+    let report = pair_report(&arm, &base_a, &q_a, &base_b, &q_b)?;
     if args.json {
         return print_json(&report);
     }

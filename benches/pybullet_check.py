@@ -1,0 +1,140 @@
+#!/usr/bin/env python3
+"""dynaplan's iiwa against pybullet, the simulator the GNN-TE authors' code collides with.
+
+    python3 benches/pybullet_check.py [--pairs 2000] [--seed 1] [--bin target/release/dynaplan]
+
+Needs pybullet and numpy (`pip install pybullet numpy`); nothing of dynaplan's build or tests
+depends on it. Two checks:
+
+1. Forward kinematics: the world position of every link frame of pybullet_data's
+   kuka_iiwa/model.urdf at random configurations, from pybullet and from `dynaplan robot
+   inspect` on dynaplan's models (fixtures/robots/kuka_iiwa/model.urdf, pybullet's own file,
+   and fixtures/robots/iiwa_description/urdf/iiwa7.urdf, dynaplan's earlier capsule model).
+2. Collision: arm–arm placements drawn as the kuka7 preset draws them (the ego at the origin,
+   the obstacle base at radius U[0.5, 0.55), angle U[-pi/2, pi/2) redrawn until y > 0.01, yaw
+   angle + pi/2; both configurations uniform in [0, pi] within the joint limits). pybullet
+   answers with getClosestPoints at distance 0 between the two arms (convex hulls of the STL
+   meshes, as its URDF importer makes them); dynaplan with `dynaplan robot distance --pairs`
+   for each collision model. Prints the agreement of every model with pybullet.
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import pybullet as p
+import pybullet_data
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MODELS = {
+    "pybullet meshes (fixtures/robots/kuka_iiwa/model.urdf)": "fixtures/robots/kuka_iiwa/model.urdf",
+    "capsules (fixtures/robots/kuka_iiwa/model_capsules.urdf)": "fixtures/robots/kuka_iiwa/model_capsules.urdf",
+    "old capsules (fixtures/robots/iiwa_description/urdf/iiwa7.urdf)": "fixtures/robots/iiwa_description/urdf/iiwa7.urdf",
+}
+
+
+def quat_z(yaw):
+    return [0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]
+
+
+def sample_base(rng):
+    while True:
+        r = rng.uniform(0.5, 0.55)
+        a = rng.uniform(-math.pi / 2, math.pi / 2)
+        x, y = r * math.cos(a), r * math.sin(a)
+        if y > 0.01:
+            return [x, y, 0.0] + quat_z(a + math.pi / 2)
+
+
+def place_base(body, pose):
+    """Puts the URDF root link frame of `body` at `pose` (x y z qx qy qz qw).
+
+    resetBasePositionAndOrientation places the base's centre of mass, not its link frame
+    (loadURDF's basePosition is the link frame), so the inertial offset is composed in.
+    """
+    info = p.getDynamicsInfo(body, -1)
+    pos, orn = p.multiplyTransforms(pose[:3], pose[3:], info[3], info[4])
+    p.resetBasePositionAndOrientation(body, pos, orn)
+
+
+def set_q(body, q):
+    for j, v in enumerate(q):
+        p.resetJointState(body, j, float(v))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--pairs", type=int, default=2000)
+    ap.add_argument("--fk", type=int, default=50, help="configurations for the FK check")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--bin", default=os.path.join(ROOT, "target/release/dynaplan"))
+    args = ap.parse_args()
+    rng = np.random.default_rng(args.seed)
+
+    p.connect(p.DIRECT)
+    urdf = os.path.join(pybullet_data.getDataPath(), "kuka_iiwa/model.urdf")
+    ego = p.loadURDF(urdf, [0, 0, 0], useFixedBase=True)
+    obs = p.loadURDF(urdf, [2, 2, 0], useFixedBase=True)
+    n = p.getNumJoints(ego)
+    lower = np.array([p.getJointInfo(ego, j)[8] for j in range(n)])
+    upper = np.array([p.getJointInfo(ego, j)[9] for j in range(n)])
+    lo, hi = np.maximum(lower, 0.0), np.minimum(upper, math.pi)
+
+    # 1. forward kinematics
+    print(f"forward kinematics, {args.fk} random configurations (largest link-frame gap):")
+    worst = {m: 0.0 for m in MODELS.values()}
+    for _ in range(args.fk):
+        q = rng.uniform(lower, upper)
+        set_q(ego, q)
+        ref = [p.getLinkState(ego, j, computeForwardKinematics=True)[4] for j in range(n)]
+        for path in MODELS.values():
+            out = subprocess.run(
+                [args.bin, "robot", "inspect", os.path.join(ROOT, path), "--json",
+                 "--q", ",".join(repr(float(v)) for v in q)],
+                check=True, capture_output=True, text=True).stdout
+            links = json.loads(out)["links"]
+            for j in range(n):
+                gap = float(np.linalg.norm(np.array(links[j + 1]["position"]) - np.array(ref[j])))
+                worst[path] = max(worst[path], gap)
+    for name, path in MODELS.items():
+        print(f"  {name}: {worst[path] * 1000:.4f} mm")
+
+    # 2. collision answers
+    pairs, answers = [], []
+    for _ in range(args.pairs):
+        base = sample_base(rng)
+        qa, qb = rng.uniform(lo, hi), rng.uniform(lo, hi)
+        place_base(obs, base)
+        set_q(ego, qa)
+        set_q(obs, qb)
+        pts = p.getClosestPoints(ego, obs, 0.0)
+        answers.append(any(pt[8] <= 0.0 for pt in pts))
+        pairs.append({"base_a": [0, 0, 0, 0, 0, 0, 1], "q_a": qa.tolist(),
+                      "base_b": base, "q_b": qb.tolist()})
+    colliding = sum(answers)
+    print(f"collision, {args.pairs} placements ({colliding} colliding in pybullet):")
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+        json.dump(pairs, f)
+        pairs_file = f.name
+    try:
+        for name, path in MODELS.items():
+            out = subprocess.run(
+                [args.bin, "robot", "distance", os.path.join(ROOT, path), "--pairs", pairs_file,
+                 "--json"], check=True, capture_output=True, text=True).stdout
+            ours = [r["in_collision"] for r in json.loads(out)]
+            agree = sum(a == b for a, b in zip(ours, answers))
+            false_pos = sum(a and not b for a, b in zip(ours, answers))
+            false_neg = sum(b and not a for a, b in zip(ours, answers))
+            print(f"  {name}: agreement {100.0 * agree / len(answers):.2f}% "
+                  f"(collides only here: {false_pos}, only in pybullet: {false_neg})")
+    finally:
+        os.unlink(pairs_file)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,53 @@
+//! The iiwa presets' fitted capsules against the convex hulls of pybullet's kuka_iiwa meshes
+//! (the authors' collision model): the bar is 97% agreement on arm–arm placements.
+
+use dynaplan_robot::agreement::model_agreement;
+use dynaplan_robot::fixtures::fixture;
+use dynaplan_robot::{ArmLibrary, Environment, UrdfOptions, load_arm};
+
+#[test]
+fn fitted_capsules_agree_with_pybullet_hulls() {
+    let env = Environment::load("kuka7", &ArmLibrary::new()).unwrap();
+    let hulls = load_arm(
+        fixture("robots/kuka_iiwa/model.urdf"),
+        &UrdfOptions::default(),
+    )
+    .unwrap();
+    // the presets' arm is the fitted-capsule model
+    assert!(env.ego().source().unwrap().ends_with("model_capsules.urdf"));
+    let a = model_agreement(&env, env.ego(), &hulls, 3000, 11).unwrap();
+    assert_eq!(a.placements, 3000);
+    // both kinds of answer occur, so the rate means something
+    assert!(a.both_collide > 300 && a.both_free > 300, "{a:?}");
+    assert!(a.rate() >= 0.97, "{a:?}");
+}
+
+#[test]
+fn the_earlier_capsules_fall_short() {
+    // the capsules of iiwa_description are thinner than the real links: the reason the presets
+    // moved to fitted ones
+    let env = Environment::load("kuka7", &ArmLibrary::new()).unwrap();
+    let hulls = load_arm(
+        fixture("robots/kuka_iiwa/model.urdf"),
+        &UrdfOptions::default(),
+    )
+    .unwrap();
+    let old = load_arm(
+        fixture("robots/iiwa_description/urdf/iiwa7.urdf"),
+        &UrdfOptions::default(),
+    )
+    .unwrap();
+    let a = model_agreement(&env, &old, &hulls, 3000, 11).unwrap();
+    assert!(a.rate() < 0.97 && a.only_b > a.only_a, "{a:?}");
+}
+
+#[test]
+fn models_of_other_arms_are_rejected() {
+    let env = Environment::load("kuka7", &ArmLibrary::new()).unwrap();
+    let planar = load_arm(
+        fixture("robots/planar_2dof/planar_2dof.urdf"),
+        &UrdfOptions::default(),
+    )
+    .unwrap();
+    assert!(model_agreement(&env, &planar, &planar, 10, 1).is_err());
+}
