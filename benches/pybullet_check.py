@@ -4,13 +4,15 @@
     python3 benches/pybullet_check.py [--pairs 2000] [--seed 1] [--bin target/release/dynaplan]
 
 Needs pybullet and numpy (`pip install pybullet numpy`); nothing of dynaplan's build or tests
-depends on it. Two checks:
+depends on it. Three checks:
 
 1. Forward kinematics: the world position of every link frame of pybullet_data's
    kuka_iiwa/model.urdf at random configurations, from pybullet and from `dynaplan robot
    inspect` on dynaplan's models (fixtures/robots/kuka_iiwa/model.urdf, pybullet's own file,
    and fixtures/robots/iiwa_description/urdf/iiwa7.urdf, dynaplan's earlier capsule model).
-2. Collision: arm–arm placements drawn as the kuka7 preset draws them (the ego at the origin,
+2. Inverse kinematics: `dynaplan robot ik --pybullet` against pybullet's
+   calculateInverseKinematics (default arguments) for random targets and seeds.
+3. Collision: arm–arm placements drawn as the kuka7 preset draws them (the ego at the origin,
    the obstacle base at radius U[0.5, 0.55), angle U[-pi/2, pi/2) redrawn until y > 0.01, yaw
    angle + pi/2; both configurations uniform in [0, pi] within the joint limits). pybullet
    answers with getClosestPoints at distance 0 between the two arms (convex hulls of the STL
@@ -103,7 +105,25 @@ def main():
     for name, path in MODELS.items():
         print(f"  {name}: {worst[path] * 1000:.4f} mm")
 
-    # 2. collision answers
+    # 2. inverse kinematics: pybullet's calculateInverseKinematics against `dynaplan robot ik
+    # --pybullet` from random seeds towards random targets
+    worst_ik = 0.0
+    for _ in range(args.fk):
+        seed = rng.uniform(lower, upper)
+        target = [rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(-1.0, 1.2)]
+        set_q(ego, seed)
+        ref = np.array(p.calculateInverseKinematics(ego, 6, target))
+        out = subprocess.run(
+            [args.bin, "robot", "ik", os.path.join(ROOT, "fixtures/robots/kuka_iiwa/model.urdf"),
+             "--link", "lbr_iiwa_link_7", "--pybullet", "--json",
+             "--target", ",".join(repr(v) for v in target),
+             "--seed", ",".join(repr(float(v)) for v in seed)],
+            check=True, capture_output=True, text=True).stdout
+        worst_ik = max(worst_ik, float(np.abs(np.array(json.loads(out)["q"]) - ref).max()))
+    print(f"inverse kinematics, {args.fk} random targets and seeds: largest joint gap "
+          f"{worst_ik:.2e} rad (dynaplan robot ik --pybullet against calculateInverseKinematics)")
+
+    # 3. collision answers
     pairs, answers = [], []
     for _ in range(args.pairs):
         base = sample_base(rng)

@@ -88,10 +88,12 @@ pub fn rollout(
             .iter()
             .copied()
             .filter(|e| {
+                let unlimited = std::env::var("EXP_WAIT").is_ok();
+                let revisit = std::env::var("EXP_REVISIT").is_ok();
                 if e.to == at.vertex {
-                    !waited
+                    !waited || unlimited
                 } else {
-                    Some(e.to) != prev && !visited[e.to as usize]
+                    revisit || (Some(e.to) != prev && !visited[e.to as usize])
                 }
             })
             .collect();

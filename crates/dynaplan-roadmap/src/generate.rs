@@ -1,19 +1,29 @@
 //! Drawing planning problems for an environment preset, as the paper's reference does.
 //!
-//! Configurations are drawn inside the joint limits, narrowed to the preset's `sample_range`
-//! when it has one. One problem from one seed: obstacle bases; obstacle trajectories (straight joint-space lines
-//! of the preset's length sampled into `T` poses, or a polyline through random waypoints);
-//! a start free at `t = 0` and a goal the preset's distance away, free at `t = T − 1`; cuboids
-//! redrawn while they touch the start, the goal or an obstacle arm anywhere on its trajectory
-//! (a cuboid that finds no place is left out); then the roadmap. A draw that fails, or that the
-//! caller's acceptance test rejects (the CLI keeps only problems SIPP solves), is redrawn from
-//! the next attempt of the same seed.
+//! One problem from one seed. First the obstacle bases, the obstacle trajectories, the start
+//! and the goal, in one of two ways (the preset's [`ProblemDistribution`], or the config's
+//! override):
+//!
+//! * **uniform** (the reference's planar generator): obstacle trajectories are straight
+//!   joint-space lines of the preset's length (or polylines through random waypoints) sampled
+//!   into `T` poses, a start free at `t = 0` and a goal the preset's distance away, free at
+//!   `t = T − 1`, all drawn inside the joint limits narrowed to the preset's `sample_range`;
+//! * **workspace-ik** (the reference's iiwa generator, [`crate::workspace_ik`]): the arms are
+//!   coupled in the workspace by inverse kinematics so that they meet.
+//!
+//! Then cuboids, redrawn while they touch the start, the goal or an obstacle arm anywhere on its
+//! trajectory (a cuboid that finds no place is left out); then the roadmap, whose samples are
+//! rejected against the cuboids and the obstacles' last poses when the preset (or the config)
+//! asks. A draw that fails, or that the caller's acceptance test rejects (the CLI keeps only
+//! problems SIPP solves), is redrawn from the next attempt of the same seed.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use dynaplan_robot::spec::straight_line;
-use dynaplan_robot::{ArmLibrary, Cuboid, Environment, World, WorldBuilder};
+use dynaplan_robot::{
+    ArmLibrary, Cuboid, Environment, ObstacleArm, ProblemDistribution, World, WorldBuilder,
+};
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 use rayon::prelude::*;
@@ -23,6 +33,7 @@ use crate::connect::{Connection, connect};
 use crate::error::{Error, Result};
 use crate::sampling::JointBox;
 use crate::spec::{Instance, ProblemSpec, RoadmapSpec};
+use crate::workspace_ik;
 
 /// The shape of obstacle trajectories.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -47,9 +58,14 @@ pub struct GeneratorConfig {
     pub samples: usize,
     /// How roadmap vertices are connected (paper: 50 nearest neighbours).
     pub connection: Connection,
-    /// Reject roadmap samples that touch a static cuboid.
+    /// Reject roadmap samples that touch a static cuboid (also when the preset asks).
     pub reject_static: bool,
-    /// Obstacle trajectory shape.
+    /// Reject roadmap samples that touch an obstacle arm at its last pose (also when the preset
+    /// asks).
+    pub reject_final_obstacles: bool,
+    /// Draw starts, goals and trajectories this way instead of the preset's way.
+    pub distribution: Option<ProblemDistribution>,
+    /// Obstacle trajectory shape (uniform distribution only).
     pub trajectory: TrajectoryShape,
     /// Draws per problem before generation gives up.
     pub max_attempts: u32,
@@ -63,6 +79,8 @@ impl Default for GeneratorConfig {
             samples: 1000,
             connection: Connection::default(),
             reject_static: false,
+            reject_final_obstacles: false,
+            distribution: None,
             trajectory: TrajectoryShape::Straight,
             max_attempts: 1000,
             placement_tries: 1000,
@@ -102,6 +120,9 @@ pub struct ProblemGenerator {
     library: Arc<ArmLibrary>,
     ego_box: JointBox,
     obstacle_boxes: Vec<JointBox>,
+    distribution: ProblemDistribution,
+    /// The IK link of every arm, ego first (workspace-ik only).
+    ik_links: Vec<usize>,
 }
 
 impl ProblemGenerator {
@@ -119,6 +140,21 @@ impl ProblemGenerator {
         if let Connection::Knn { k: 0 } = config.connection {
             return Err(Error::Generation("k must be at least 1".into()));
         }
+        let distribution = config
+            .distribution
+            .clone()
+            .unwrap_or_else(|| env.preset().problems.clone());
+        let ik_links = match &distribution {
+            ProblemDistribution::Uniform => Vec::new(),
+            ProblemDistribution::WorkspaceIk(params) => {
+                if config.trajectory != TrajectoryShape::Straight {
+                    return Err(Error::Generation(
+                        "waypoint trajectories need the uniform generator (the workspace-ik one draws straight sweeps)".into(),
+                    ));
+                }
+                workspace_ik::ik_links(&env, params)?
+            }
+        };
         let range = env.preset().sample_range;
         let ego_box = JointBox::of_chain(env.ego().chain()).intersect(range);
         let obstacle_boxes = env
@@ -132,7 +168,14 @@ impl ProblemGenerator {
             library,
             ego_box,
             obstacle_boxes,
+            distribution,
+            ik_links,
         })
+    }
+
+    /// How starts, goals and obstacle trajectories are drawn.
+    pub fn distribution(&self) -> &ProblemDistribution {
+        &self.distribution
     }
 
     /// The environment.
@@ -159,23 +202,33 @@ impl ProblemGenerator {
         let horizon = preset.horizon;
         let tries = self.config.placement_tries;
 
-        // obstacle arms
-        let mut bases = Vec::new();
-        let mut trajectories = Vec::new();
-        for (i, b) in self.obstacle_boxes.iter().enumerate() {
-            bases.push(self.env.sample_obstacle_base(i, &mut rng)?);
-            match self.trajectory(b, preset.trajectory_length, horizon, tries, &mut rng) {
-                Some(t) => trajectories.push(t),
-                None => return Ok(None),
+        // obstacle arms, start and goal
+        let (bases, trajectories, start, goal) = match &self.distribution {
+            ProblemDistribution::Uniform => {
+                let mut bases = Vec::new();
+                let mut trajectories = Vec::new();
+                for (i, b) in self.obstacle_boxes.iter().enumerate() {
+                    bases.push(self.env.sample_obstacle_base(i, &mut rng)?);
+                    match self.trajectory(b, preset.trajectory_length, horizon, tries, &mut rng) {
+                        Some(t) => trajectories.push(t),
+                        None => return Ok(None),
+                    }
+                }
+                let dynamic = self.env.world(&bases, &trajectories, &[])?;
+                let Some((start, goal)) =
+                    self.start_goal(&dynamic, preset.start_goal_distance, tries, &mut rng)?
+                else {
+                    return Ok(None);
+                };
+                (bases, trajectories, start, goal)
             }
-        }
-        let dynamic = self.env.world(&bases, &trajectories, &[])?;
-
-        // start and goal
-        let Some((start, goal)) =
-            self.start_goal(&dynamic, preset.start_goal_distance, tries, &mut rng)?
-        else {
-            return Ok(None);
+            ProblemDistribution::WorkspaceIk(params) => {
+                let Some(d) = workspace_ik::draw(&self.env, params, &self.ik_links, &mut rng)?
+                else {
+                    return Ok(None);
+                };
+                (d.bases, d.trajectories, d.start, d.goal)
+            }
         };
 
         // cuboids
@@ -192,17 +245,7 @@ impl ProblemGenerator {
         }
 
         // roadmap
-        let static_world = if self.config.reject_static && !cuboids.is_empty() {
-            let mut b = WorldBuilder::new(self.env.ego().clone())
-                .ego_base(*self.env.ego_base())
-                .horizon(1);
-            for c in &cuboids {
-                b = b.cuboid(c.clone());
-            }
-            Some(b.build()?)
-        } else {
-            None
-        };
+        let reject = self.sample_filter(&bases, &trajectories, &cuboids)?;
         let dof = self.env.dof();
         let mut flat = Vec::with_capacity((self.config.samples + 2) * dof);
         flat.extend_from_slice(&start);
@@ -211,7 +254,7 @@ impl ProblemGenerator {
         let mut rejected = 0usize;
         while drawn < self.config.samples {
             let q = self.ego_box.sample(&mut rng);
-            if let Some(w) = &static_world
+            if let Some(w) = &reject
                 && !w.is_free(&q, 0)?
             {
                 rejected += 1;
@@ -291,6 +334,44 @@ impl ProblemGenerator {
                 r
             })
             .collect()
+    }
+
+    /// The world roadmap samples must be free in (at step 0): the ego among the cuboids and the
+    /// obstacles held at their last poses, as far as the preset and the config ask; `None` when
+    /// nothing is rejected.
+    fn sample_filter(
+        &self,
+        bases: &[nalgebra::Isometry3<f64>],
+        trajectories: &[Vec<Vec<f64>>],
+        cuboids: &[Cuboid],
+    ) -> Result<Option<World>> {
+        let asked = self.env.preset().roadmap;
+        let with_cuboids = (asked.cuboids || self.config.reject_static) && !cuboids.is_empty();
+        let with_obstacles = asked.final_obstacles || self.config.reject_final_obstacles;
+        if !with_cuboids && !with_obstacles {
+            return Ok(None);
+        }
+        let mut b = WorldBuilder::new(self.env.ego().clone())
+            .ego_base(*self.env.ego_base())
+            .horizon(1);
+        if with_cuboids {
+            for c in cuboids {
+                b = b.cuboid(c.clone());
+            }
+        }
+        if with_obstacles {
+            for ((arm, base), traj) in self.env.obstacle_arms().iter().zip(bases).zip(trajectories)
+            {
+                if let Some(last) = traj.last() {
+                    b = b.obstacle(ObstacleArm {
+                        arm: arm.clone(),
+                        base: *base,
+                        trajectory: vec![last.clone()],
+                    });
+                }
+            }
+        }
+        Ok(Some(b.build()?))
     }
 
     fn trajectory(

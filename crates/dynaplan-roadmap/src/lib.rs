@@ -6,6 +6,8 @@
 //! * [`mod@connect`]: k-nearest-neighbour (k-d tree) or r-disc edges, symmetric, with self-loops.
 //! * [`generate`]: problems for an environment preset drawn from one seed each, as the paper's
 //!   reference draws them, in parallel.
+//! * [`workspace_ik`]: the reference's iiwa problems, coupled in the workspace by inverse
+//!   kinematics.
 //! * [`spec`]: a problem as plain data ([`ProblemSpec`]) and its concrete [`Instance`].
 //! * [`mod@file`]: versioned, checksummed, appendable problem-set files.
 //!
@@ -19,6 +21,7 @@ pub mod generate;
 pub mod sampling;
 pub mod shard;
 pub mod spec;
+pub mod workspace_ik;
 
 pub use connect::{Connection, connect};
 pub use error::{Error, Result};

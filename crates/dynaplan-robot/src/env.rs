@@ -86,6 +86,115 @@ impl Default for CuboidDistribution {
     }
 }
 
+/// How a preset's start, goal and obstacle trajectories are drawn (the roadmap crate's
+/// generator reads this).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ProblemDistribution {
+    /// Uniform in joint space: obstacle trajectories between random configurations, a start free
+    /// at `t = 0`, a goal the preset's distance away free at `t = T − 1` (the reference's planar
+    /// generator).
+    #[default]
+    Uniform,
+    /// The reference's iiwa generator: the arms are coupled in the workspace by inverse
+    /// kinematics so that they meet (see [`WorkspaceIk`]).
+    WorkspaceIk(WorkspaceIk),
+}
+
+impl ProblemDistribution {
+    /// The name used on the command line (`uniform`, `workspace-ik`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            ProblemDistribution::Uniform => "uniform",
+            ProblemDistribution::WorkspaceIk(_) => "workspace-ik",
+        }
+    }
+}
+
+/// Parameters of the reference's iiwa generator (`generate_testcase_kuka.py`); every default is
+/// the reference's.
+///
+/// With `(bx, by)` obstacle arm 0's base position: the obstacle's *source* target is
+/// `x = U[0,1)·bx/4 + bx/2`, `y = (bx/by)(x − bx/2) + by/2`, `z` one of `source_z`; every obstacle
+/// arm's source configuration puts `link` there by inverse kinematics. The ego starts by IK at
+/// that point plus `U(−start_offset, start_offset)³`, free of the obstacles at their sources.
+/// Obstacle `i` sweeps vertically: from its link's position `e` at the source towards
+/// `(e_x, e_y, ±sweep_z)` (up when `e_z < obstacle_switch_z`; the second and later obstacles
+/// the other way), the IK solution plus per-joint noise gives the direction, and the trajectory
+/// is the preset's `trajectory_length` along it. The ego's goal likewise: towards
+/// `(e_x, e_y, ±sweep_z)` (up when `e_z < ego_switch_z`) plus an offset of
+/// `U(−goal_offset, goal_offset)³` added at every try, `start_goal_distance` along the
+/// direction to the IK solution, free of the obstacles' last poses.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WorkspaceIk {
+    /// The link whose origin inverse kinematics places (the reference: the iiwa's last link).
+    pub link: String,
+    /// Heights the obstacle's source target is drawn from (uniformly).
+    pub source_z: Vec<f64>,
+    /// Half-width of the cube around the source the ego's start target is drawn in.
+    pub start_offset: f64,
+    /// Tries for the ego's start.
+    pub start_tries: usize,
+    /// An obstacle sweeps up when its link starts below this height, else down.
+    pub obstacle_switch_z: f64,
+    /// The ego's goal lies up when its link starts below this height, else down.
+    pub ego_switch_z: f64,
+    /// Height of the vertical sweep targets (`±sweep_z`).
+    pub sweep_z: f64,
+    /// Half-width of the offset added to the ego's goal target at every try.
+    pub goal_offset: f64,
+    /// Tries for the ego's goal.
+    pub goal_tries: usize,
+    /// Per-joint noise `U(−n, n)` on the first obstacle's IK direction (later ones: `U(0, n)`).
+    pub direction_noise: f64,
+    /// The inverse kinematics it runs.
+    pub ik: GeneratorIk,
+}
+
+/// The inverse kinematics of the workspace-ik generator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum GeneratorIk {
+    /// pybullet's `calculateInverseKinematics` as the reference calls it
+    /// ([`crate::IkMethod::pybullet`]): 20 fixed-damping steps, no joint limits, not always
+    /// converged; trajectories and goals may leave the limits.
+    #[default]
+    Pybullet,
+    /// Converged solutions inside the joint limits ([`crate::IkMethod::LevenbergMarquardt`]);
+    /// a trajectory or goal that would leave the limits fails the draw.
+    WithinLimits,
+}
+
+impl Default for WorkspaceIk {
+    fn default() -> Self {
+        WorkspaceIk {
+            link: "lbr_iiwa_link_7".into(),
+            source_z: vec![1.0, -1.0, 0.5, -0.5],
+            start_offset: 0.1,
+            start_tries: 100,
+            obstacle_switch_z: 0.3,
+            ego_switch_z: 0.4,
+            sweep_z: 1.0,
+            goal_offset: 0.2,
+            goal_tries: 100,
+            direction_noise: 0.01,
+            ik: GeneratorIk::Pybullet,
+        }
+    }
+}
+
+/// Which roadmap samples a preset rejects (the reference rejects them on every environment but
+/// 2Arms).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct RoadmapRejection {
+    /// Reject samples where the ego touches a static cuboid.
+    pub cuboids: bool,
+    /// Reject samples where the ego touches an obstacle arm at its last pose.
+    pub final_obstacles: bool,
+}
+
 /// The ego arm of a preset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -144,6 +253,12 @@ pub struct EnvPreset {
         skip_serializing_if = "Option::is_none"
     )]
     pub sample_range: Option<[f64; 2]>,
+    /// How starts, goals and obstacle trajectories are drawn (default: uniform in joint space).
+    #[serde(default)]
+    pub problems: ProblemDistribution,
+    /// Which roadmap samples are rejected (default: none).
+    #[serde(default)]
+    pub roadmap: RoadmapRejection,
 }
 
 #[derive(Deserialize)]
@@ -196,6 +311,32 @@ impl EnvPreset {
             return err(format!(
                 "sample_range [{lo}, {hi}] must be finite and written [low, high]"
             ));
+        }
+        if let ProblemDistribution::WorkspaceIk(w) = &self.problems {
+            if w.source_z.is_empty() {
+                return err("problems.source_z needs at least one height".into());
+            }
+            let values = [
+                w.start_offset,
+                w.obstacle_switch_z,
+                w.ego_switch_z,
+                w.sweep_z,
+                w.goal_offset,
+                w.direction_noise,
+            ];
+            if w.source_z.iter().chain(&values).any(|v| !v.is_finite())
+                || w.start_offset < 0.0
+                || w.goal_offset < 0.0
+                || w.direction_noise < 0.0
+            {
+                return err("problems: heights must be finite and offsets non-negative".into());
+            }
+            if w.start_tries == 0 || w.goal_tries == 0 {
+                return err("problems: start_tries and goal_tries must be at least 1".into());
+            }
+            if self.obstacles.is_empty() {
+                return err("the workspace-ik generator needs an obstacle arm".into());
+            }
         }
         let c = &self.cuboids;
         if c.count[0] > c.count[1]

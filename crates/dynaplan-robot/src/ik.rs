@@ -8,6 +8,14 @@
 //! by a step that pushes it outwards is dropped from the next solve. Mimic joints move with their
 //! leader; frozen joints do not move.
 //!
+//! [`IkMethod::FixedDamping`] is the other solver: plain damped least squares with a fixed
+//! joint-space damping and a fixed number of iterations, no limits and no step rejection —
+//! exactly what pybullet's `calculateInverseKinematics` computes for a position target with its
+//! defaults (`Δq = (JᵀJ + 0.5 I)⁻¹ Jᵀ e`, at most 45° per joint and step, 20 iterations, stop
+//! below 1e-4 m; checked against pybullet to machine precision by
+//! `benches/pybullet_check.py`). It does not converge on purpose: the GNN-TE authors' problems
+//! are drawn with it, and where it stops is part of their distribution.
+//!
 //! [`solve_position`] always returns the best configuration it found (what a generator that
 //! accepts a best effort wants, as pybullet's `calculateInverseKinematics` does);
 //! [`inverse_kinematics`] returns a configuration only when it reaches the target within the
@@ -18,14 +26,46 @@ use nalgebra::{Isometry3, Matrix3, Matrix3xX, Point3, Vector3};
 use crate::chain::{JointMotion, JointValue, KinematicChain};
 use crate::error::{Result, RobotError};
 
+/// Which solver [`solve_position`] runs.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum IkMethod {
+    /// Levenberg–Marquardt style damped least squares: adaptive damping, steps kept only when
+    /// they lower the error, limits respected as [`IkConfig::respect_limits`] says. Converges.
+    #[default]
+    LevenbergMarquardt,
+    /// Damped least squares with a fixed joint-space damping `d` ([`IkConfig::damping`]): every
+    /// iteration takes `Δq = (JᵀJ + d I)⁻¹ Jᵀ e`, scaled down to at most
+    /// [`IkConfig::max_step`] per joint (pybullet's `calculateInverseKinematics`: `d = 0.5`,
+    /// 45°, 20 iterations, 1e-4 m).
+    FixedDamping,
+}
+
+impl IkMethod {
+    /// The settings of pybullet's `calculateInverseKinematics` for a position target with its
+    /// default arguments (no joint limits, 20 iterations, threshold 1e-4 m).
+    pub fn pybullet() -> IkConfig {
+        IkConfig {
+            method: IkMethod::FixedDamping,
+            max_iterations: 20,
+            tolerance: 1e-4,
+            damping: 0.5,
+            max_step: std::f64::consts::FRAC_PI_4,
+            respect_limits: false,
+        }
+    }
+}
+
 /// Settings of the inverse-kinematics solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IkConfig {
+    /// The solver.
+    pub method: IkMethod,
     /// Most iterations (accepted or rejected steps).
     pub max_iterations: usize,
     /// Position error (metres) at which the target counts as reached.
     pub tolerance: f64,
-    /// Initial damping `λ` (metres).
+    /// Levenberg–Marquardt: the initial damping `λ` (metres, squared onto `J Jᵀ`); fixed
+    /// damping: the `d` added to the diagonal of `JᵀJ`.
     pub damping: f64,
     /// Largest change of any joint in one step (radians or metres).
     pub max_step: f64,
@@ -36,6 +76,7 @@ pub struct IkConfig {
 impl Default for IkConfig {
     fn default() -> Self {
         IkConfig {
+            method: IkMethod::LevenbergMarquardt,
             max_iterations: 200,
             tolerance: 1e-4,
             damping: 0.05,
@@ -157,6 +198,9 @@ pub fn solve_position(
             "the chain has no degrees of freedom",
         ));
     }
+    if config.method == IkMethod::FixedDamping {
+        return fixed_damping(chain, base, link, target, seed, config);
+    }
     let n = chain.dof();
     let (lower, upper) = (chain.lower_limits(), chain.upper_limits());
     let clamp = |q: &mut [f64]| {
@@ -239,6 +283,60 @@ pub fn solve_position(
         iterations,
         converged: error <= config.tolerance,
     })
+}
+
+/// [`IkMethod::FixedDamping`]: plain DLS steps from `seed`, every one taken.
+fn fixed_damping(
+    chain: &KinematicChain,
+    base: &Isometry3<f64>,
+    link: usize,
+    target: &Point3<f64>,
+    seed: &[f64],
+    config: &IkConfig,
+) -> Result<IkSolution> {
+    let damping = config.damping;
+    let n = chain.dof();
+    let (lower, upper) = (chain.lower_limits(), chain.upper_limits());
+    let mut q = seed.to_vec();
+    let mut iterations = 0;
+    loop {
+        let poses = chain.forward_kinematics(&q, base)?;
+        let (p, jac) = chain.jacobian_from_poses(&poses, link)?;
+        let e = target - p;
+        let error = e.norm();
+        if error <= config.tolerance || iterations >= config.max_iterations {
+            return Ok(IkSolution {
+                q,
+                error,
+                iterations,
+                converged: error <= config.tolerance,
+            });
+        }
+        iterations += 1;
+        // Jᵀ (J Jᵀ + d I)⁻¹ e = (JᵀJ + d I)⁻¹ Jᵀ e
+        let jjt: Matrix3<f64> = &jac * jac.transpose() + Matrix3::identity() * damping;
+        let Some(inv) = jjt.try_inverse() else {
+            return Ok(IkSolution {
+                q,
+                error,
+                iterations,
+                converged: false,
+            });
+        };
+        let dq = jac.transpose() * (inv * e);
+        let largest = dq.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let scale = if largest > config.max_step {
+            config.max_step / largest
+        } else {
+            1.0
+        };
+        for i in 0..n {
+            q[i] += dq[i] * scale;
+            if config.respect_limits {
+                q[i] = q[i].clamp(lower[i], upper[i]);
+            }
+        }
+    }
 }
 
 /// A configuration that puts the origin of link `link` at `target` (within

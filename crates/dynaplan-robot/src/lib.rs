@@ -48,10 +48,12 @@ pub mod world;
 
 pub use arm::Arm;
 pub use chain::{Dof, JointType, KinematicChain};
-pub use env::{EnvPreset, Environment};
+pub use env::{
+    EnvPreset, Environment, GeneratorIk, ProblemDistribution, RoadmapRejection, WorkspaceIk,
+};
 pub use error::{Result, RobotError};
 pub use geometry::{LinkShape, MeshMode, ShapeGeometry};
-pub use ik::{IkConfig, IkSolution, inverse_kinematics, solve_position};
+pub use ik::{IkConfig, IkMethod, IkSolution, inverse_kinematics, solve_position};
 pub use spec::{ArmLibrary, ArmSpec, WorldSpec};
 pub use urdf::{PackageMap, UrdfOptions, load_arm, load_arm_from_str};
 pub use world::{

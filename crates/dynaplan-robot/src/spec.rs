@@ -39,6 +39,10 @@ pub struct ArmSpec {
     /// How meshes become collision shapes.
     #[serde(default, skip_serializing_if = "is_default_mesh_mode")]
     pub mesh_mode: MeshMode,
+    /// Revolute joints range over `[−2π, 2π]` instead of the URDF's limits (see
+    /// [`UrdfOptions::ignore_limits`]).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub ignore_limits: bool,
 }
 
 fn is_default_mesh_mode(m: &MeshMode) -> bool {
@@ -55,6 +59,7 @@ impl ArmSpec {
             root_link: None,
             tip_link: None,
             mesh_mode: MeshMode::default(),
+            ignore_limits: false,
         }
     }
 
@@ -70,6 +75,7 @@ impl ArmSpec {
             root_link: self.root_link.clone(),
             tip_link: self.tip_link.clone(),
             frozen: self.frozen.clone(),
+            ignore_limits: self.ignore_limits,
         }
     }
 

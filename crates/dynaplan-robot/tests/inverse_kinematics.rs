@@ -170,3 +170,55 @@ fn limits_can_be_ignored() {
     .unwrap();
     assert!(free.converged, "{free:?}");
 }
+
+#[test]
+fn pybullet_method_reproduces_pybullet() {
+    // pybullet 3.2.7's calculateInverseKinematics(kuka_iiwa/model.urdf, 6, target) with its
+    // defaults, from the joint states given (measured; benches/pybullet_check.py re-measures)
+    let a = arm("robots/kuka_iiwa/model.urdf", &[]);
+    let cases: [([f64; 3], [f64; 7], [f64; 7]); 2] = [
+        (
+            [0.3, 0.2, 0.5],
+            [0.0; 7],
+            [
+                0.438587695,
+                0.111947539,
+                0.15976157,
+                -2.039706729,
+                0.004913208,
+                0.455021829,
+                0.0,
+            ],
+        ),
+        (
+            [0.4, -0.3, -1.0],
+            [0.2, 0.5, -0.3, 1.0, 0.1, -0.2, 0.3],
+            [
+                -0.50412865,
+                2.730415425,
+                -0.399279236,
+                6.09744219,
+                0.14541403,
+                -0.370759505,
+                0.3,
+            ],
+        ),
+    ];
+    for (target, seed, expected) in cases {
+        let s = solve_position(
+            a.chain(),
+            &Isometry3::identity(),
+            7,
+            &Point3::from(target),
+            &seed,
+            &dynaplan_robot::IkMethod::pybullet(),
+        )
+        .unwrap();
+        for (got, want) in s.q.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-6, "{:?} != {expected:?}", s.q);
+        }
+        // 20 steps stop short of the first target (6.3 cm away), as pybullet's do
+        assert_eq!(s.iterations, 20);
+        assert!(!s.converged);
+    }
+}

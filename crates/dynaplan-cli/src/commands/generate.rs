@@ -7,7 +7,7 @@ use clap::Args;
 use dynaplan_roadmap::{
     Connection, GeneratorConfig, ProblemGenerator, ProblemSetWriter, SetHeader, TrajectoryShape,
 };
-use dynaplan_robot::{ArmLibrary, Environment};
+use dynaplan_robot::{ArmLibrary, Environment, ProblemDistribution, WorkspaceIk};
 
 use super::{CmdResult, outln, progress};
 
@@ -35,9 +35,18 @@ pub struct GenerateArgs {
     /// Connect all pairs within this radius instead of k nearest neighbours.
     #[arg(long)]
     radius: Option<f64>,
-    /// Reject roadmap samples that touch a static cuboid.
+    /// Reject roadmap samples that touch a static cuboid (the iiwa presets and 3arms do).
     #[arg(long)]
     reject_static: bool,
+    /// Reject roadmap samples that touch an obstacle arm at its last pose (the iiwa presets and
+    /// 3arms do).
+    #[arg(long)]
+    reject_final_obstacles: bool,
+    /// How starts, goals and obstacle trajectories are drawn: `uniform` (uniform in joint space,
+    /// the planar presets' way) or `workspace-ik` (the reference's iiwa generator, the iiwa
+    /// presets' way); default: the preset's.
+    #[arg(long, value_name = "NAME")]
+    generator: Option<String>,
     /// Obstacle trajectories through this many random waypoints instead of straight lines.
     #[arg(long)]
     waypoints: Option<usize>,
@@ -64,6 +73,21 @@ pub struct GenerateArgs {
 pub fn run(a: GenerateArgs) -> CmdResult {
     let library = Arc::new(ArmLibrary::new());
     let env = Environment::load(&a.env, &library)?;
+    let distribution = match a.generator.as_deref() {
+        None => None,
+        Some("uniform") => Some(ProblemDistribution::Uniform),
+        Some("workspace-ik") => Some(ProblemDistribution::WorkspaceIk(
+            match &env.preset().problems {
+                ProblemDistribution::WorkspaceIk(p) => p.clone(),
+                ProblemDistribution::Uniform => WorkspaceIk::default(),
+            },
+        )),
+        Some(other) => {
+            return Err(
+                format!("unknown generator `{other}` (known: uniform, workspace-ik)").into(),
+            );
+        }
+    };
     let config = GeneratorConfig {
         samples: a.vertices,
         connection: match a.radius {
@@ -71,6 +95,8 @@ pub fn run(a: GenerateArgs) -> CmdResult {
             None => Connection::Knn { k: a.k },
         },
         reject_static: a.reject_static,
+        reject_final_obstacles: a.reject_final_obstacles,
+        distribution,
         trajectory: match a.waypoints {
             Some(segments) => TrajectoryShape::Waypoints { segments },
             None => TrajectoryShape::Straight,

@@ -1,4 +1,4 @@
-//! `dynaplan robot inspect` and `dynaplan robot distance`.
+//! `dynaplan robot inspect`, `dynaplan robot distance` and `dynaplan robot ik`.
 
 use std::path::PathBuf;
 
@@ -17,6 +17,8 @@ pub enum RobotCommand {
     Inspect(InspectArgs),
     /// Minimum distance between two placed copies of an arm.
     Distance(DistanceArgs),
+    /// Inverse kinematics: a configuration that puts a link's origin at a position.
+    Ik(IkArgs),
 }
 
 /// How to load the URDF (shared by the robot subcommands).
@@ -39,6 +41,9 @@ pub struct LoadArgs {
     /// Use exact triangle meshes instead of convex hulls.
     #[arg(long)]
     trimesh: bool,
+    /// Revolute joints range over [-2pi, 2pi] whatever the URDF's limits say (as pybullet).
+    #[arg(long)]
+    ignore_limits: bool,
 }
 
 impl LoadArgs {
@@ -57,6 +62,7 @@ impl LoadArgs {
             root_link: self.root.clone(),
             tip_link: self.tip.clone(),
             frozen: parse_frozen(&self.frozen)?,
+            ignore_limits: self.ignore_limits,
         };
         Ok(load_arm(&self.urdf, &options)?)
     }
@@ -281,10 +287,104 @@ fn distance(args: DistanceArgs) -> CmdResult {
     Ok(())
 }
 
+/// Arguments of `dynaplan robot ik`.
+#[derive(Args)]
+pub struct IkArgs {
+    #[command(flatten)]
+    load: LoadArgs,
+    /// The link whose origin is placed (default: the chain's last link).
+    #[arg(long)]
+    link: Option<String>,
+    /// Target position in the world frame: "x,y,z".
+    #[arg(long, allow_hyphen_values = true)]
+    target: String,
+    /// Base pose of the arm: "x y z qx qy qz qw" (default: identity).
+    #[arg(long, allow_hyphen_values = true)]
+    base: Option<String>,
+    /// Seed configuration (comma-separated; default: zeros).
+    #[arg(long, allow_hyphen_values = true)]
+    seed: Option<String>,
+    /// Run pybullet's calculateInverseKinematics (20 fixed-damping steps, no limits) instead of
+    /// the converging solver within the limits.
+    #[arg(long)]
+    pybullet: bool,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct IkReport {
+    q: Vec<f64>,
+    error: f64,
+    iterations: usize,
+    converged: bool,
+}
+
+fn ik(args: IkArgs) -> CmdResult {
+    let arm = args.load.load()?;
+    let link = match &args.link {
+        Some(name) => arm.chain().link_index(name).ok_or_else(|| {
+            format!(
+                "link `{name}` is not in the chain (links: {})",
+                arm.chain().link_names().join(", ")
+            )
+        })?,
+        None => arm.chain().link_count() - 1,
+    };
+    let t = parse_list(&args.target)?;
+    let [x, y, z] = t[..] else {
+        return Err(format!("--target `{}` needs 3 numbers: x,y,z", args.target).into());
+    };
+    let base = match &args.base {
+        Some(b) => parse_pose_xyz_quat(b)?,
+        None => Isometry3::identity(),
+    };
+    let seed = match &args.seed {
+        Some(text) => parse_list(text)?,
+        None => vec![0.0; arm.dof()],
+    };
+    let config = if args.pybullet {
+        dynaplan_robot::IkMethod::pybullet()
+    } else {
+        dynaplan_robot::IkConfig::default()
+    };
+    let s = dynaplan_robot::solve_position(
+        arm.chain(),
+        &base,
+        link,
+        &nalgebra::Point3::new(x, y, z),
+        &seed,
+        &config,
+    )?;
+    let report = IkReport {
+        q: s.q,
+        error: s.error,
+        iterations: s.iterations,
+        converged: s.converged,
+    };
+    if args.json {
+        return print_json(&report);
+    }
+    outln!(
+        "q = {:?}\n{} m from the target after {} iterations ({})",
+        report.q,
+        report.error,
+        report.iterations,
+        if report.converged {
+            "reached"
+        } else {
+            "not reached"
+        }
+    );
+    Ok(())
+}
+
 /// Runs a robot subcommand.
 pub fn run(cmd: RobotCommand) -> CmdResult {
     match cmd {
         RobotCommand::Inspect(a) => inspect(a),
         RobotCommand::Distance(a) => distance(a),
+        RobotCommand::Ik(a) => ik(a),
     }
 }

@@ -32,6 +32,10 @@ pub struct UrdfOptions {
     pub tip_link: Option<String>,
     /// Movable joints to hold at a constant value (they stop being degrees of freedom).
     pub frozen: BTreeMap<String, f64>,
+    /// Let every revolute joint range over `[−2π, 2π]` whatever the URDF's limits say, as
+    /// pybullet does (it does not enforce URDF limits, and the GNN-TE authors' iiwa problems
+    /// leave them). Prismatic joints keep their limits.
+    pub ignore_limits: bool,
 }
 
 /// Loads an arm from a URDF file. Relative mesh paths are resolved against the file's directory.
@@ -314,7 +318,10 @@ fn resolve_joints(
                         format!("lower limit {lo} is above upper limit {hi}"),
                     ));
                 }
-                if joint_type == JointType::Revolute {
+                if joint_type == JointType::Revolute && options.ignore_limits {
+                    let turn = 2.0 * std::f64::consts::PI;
+                    (-turn, turn)
+                } else if joint_type == JointType::Revolute {
                     // URDF 1.2: an omitted limit is infinite; sample a full turn then
                     (lo.max(-std::f64::consts::PI), hi.min(std::f64::consts::PI))
                 } else if !lo.is_finite() || !hi.is_finite() {

@@ -1,0 +1,186 @@
+#!/usr/bin/env python3
+"""Draws kuka7 problems the way the GNN-TE authors' generator does, in pybullet, as a dynaplan
+problem set: the calibration our own workspace-ik generator is compared with.
+
+    python3 benches/reference_problems.py --count 100 --seed 1 --out ref-kuka7.dps
+    target/release/dynaplan eval --problems ref-kuka7.dps --planners sipp,dijkstra-h
+
+Needs pybullet and numpy (`pip install pybullet numpy`). Written from the recipe in
+shared/reference/reference-facts.md ("iiwa problem generation"): pybullet's
+calculateInverseKinematics for lbr_iiwa_link_7 without joint limits, seeded with the arm's
+current joint state; collision is pybullet contact between the convex hulls of pybullet's
+kuka_iiwa meshes; the roadmap is 1000 samples uniform in [0, pi]^7 rejected against the cuboids
+and the obstacle's last pose, k = 50. The configurations it draws may leave the iiwa's joint
+limits, as the reference's do. Problems are written as JSON (`dynaplan export`'s format) and
+joined with `dynaplan import`; problems SIPP cannot solve stay in the set (the evaluation
+reports them; the reference drops them).
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import pybullet as p
+import pybullet_data
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+L = 39 / 19
+URDF_FIXTURE = "@fixtures/robots/kuka_iiwa/model_capsules.urdf"
+
+
+def set_q(body, q):
+    for j, v in enumerate(q):
+        p.resetJointState(body, j, float(v))
+
+
+def link7(body):
+    return np.array(p.getLinkState(body, 6, computeForwardKinematics=True)[4])
+
+
+def ik(body, target):
+    return np.array(p.calculateInverseKinematics(body, 6, [float(v) for v in target]))
+
+
+def touching(a, b):
+    p.performCollisionDetection()
+    return len(p.getContactPoints(a, b)) > 0
+
+
+def draw(rng, urdf, ego):
+    """One draw: (obstacle base, trajectory, start, goal, cuboids, samples) or None."""
+    while True:
+        r = rng.uniform(0.5, 0.55)
+        a = rng.uniform(-math.pi / 2, math.pi / 2)
+        bx, by = r * math.cos(a), r * math.sin(a)
+        if by > 0.01:
+            break
+    yaw = a - 3 * math.pi / 2
+    quat = p.getQuaternionFromEuler([0, 0, yaw])
+    obs = p.loadURDF(urdf, [bx, by, 0], quat, useFixedBase=True)
+    bodies = [obs]
+    try:
+        set_q(ego, np.zeros(7))
+        xo = rng.uniform() * bx / 4 + bx / 2
+        yo = (bx / by) * (xo - bx / 2) + by / 2
+        zo = rng.choice([1.0, -1.0, 0.5, -0.5])
+        source = ik(obs, [xo, yo, zo])
+        set_q(obs, source)
+        start = None
+        for _ in range(100):
+            q = ik(ego, np.array([xo, yo, zo]) + rng.uniform(-0.1, 0.1, 3))
+            set_q(ego, q)
+            if not touching(ego, obs):
+                start = q
+                break
+        if start is None:
+            return None
+        e = link7(obs)
+        qs = ik(obs, [e[0], e[1], 1.0 if e[2] < 0.3 else -1.0]) + rng.uniform(-0.01, 0.01, 7)
+        end = source + L * (qs - source) / np.linalg.norm(qs - source)
+        trajectory = np.linspace(source, end, 40)
+        set_q(obs, end)
+        e = link7(ego)
+        dest = np.array([e[0], e[1], 1.0 if e[2] < 0.4 else -1.0])
+        goal = None
+        for _ in range(100):
+            dest = dest + rng.uniform(-0.2, 0.2, 3)
+            set_q(ego, start)
+            qs = ik(ego, dest)
+            g = start + L * (qs - start) / np.linalg.norm(qs - start)
+            set_q(ego, g)
+            if not touching(ego, obs):
+                goal = g
+                break
+        if goal is None:
+            return None
+        cuboids = []
+        for _ in range(rng.integers(2, 5)):
+            for _ in range(100):
+                half = rng.uniform(0.1, 0.2, 3)
+                centre = rng.uniform(-0.5, 0.6, 3)
+                shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half.tolist())
+                box = p.createMultiBody(0, shape, basePosition=centre.tolist())
+                clear = True
+                set_q(ego, start)
+                set_q(obs, source)
+                clear &= not touching(ego, box) and not touching(obs, box)
+                set_q(ego, goal)
+                clear &= not touching(ego, box)
+                for q in trajectory:
+                    if not clear:
+                        break
+                    set_q(obs, q)
+                    clear &= not touching(obs, box)
+                if clear:
+                    bodies.append(box)
+                    cuboids.append((centre, half))
+                    break
+                p.removeBody(box)
+        set_q(obs, trajectory[-1])
+        samples = []
+        while len(samples) < 1000:
+            q = rng.uniform(0, math.pi, 7)
+            set_q(ego, q)
+            if not any(touching(ego, b) for b in bodies):
+                samples.append(q)
+        return (bx, by, yaw), trajectory, start, goal, cuboids, samples
+    finally:
+        for b in bodies:
+            p.removeBody(b)
+
+
+def problem_json(index, seed, drawn):
+    (bx, by, yaw), trajectory, start, goal, cuboids, samples = drawn
+    return {
+        "env": "kuka7", "seed": seed, "attempt": index,
+        "world": {
+            "ego": {"urdf": URDF_FIXTURE},
+            "ego_base": {"xyz": [0, 0, 0], "rpy": [0, 0, 0]},
+            "obstacles": [{
+                "arm": {"urdf": URDF_FIXTURE},
+                "base": {"xyz": [bx, by, 0.0], "rpy": [0, 0, yaw]},
+                "trajectory": trajectory.tolist(),
+            }],
+            "cuboids": [{"center": c.tolist(), "half_extents": h.tolist(), "rpy": [0, 0, 0]}
+                        for c, h in cuboids],
+            "horizon": 40, "speed": 1 / 19, "self_collision": False,
+        },
+        "roadmap": {"vertices": [start.tolist(), goal.tolist()] + [s.tolist() for s in samples],
+                    "connection": {"kind": "knn", "k": 50}},
+        "start": 0, "goal": 1, "start_time": 0,
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--count", type=int, default=100)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--bin", default=os.path.join(ROOT, "target/release/dynaplan"))
+    args = ap.parse_args()
+    rng = np.random.default_rng(args.seed)
+    p.connect(p.DIRECT)
+    urdf = os.path.join(pybullet_data.getDataPath(), "kuka_iiwa/model.urdf")
+    ego = p.loadURDF(urdf, [0, 0, 0], useFixedBase=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        files = []
+        while len(files) < args.count:
+            drawn = draw(rng, urdf, ego)
+            if drawn is None:
+                continue
+            path = os.path.join(tmp, f"{len(files):05}.json")
+            with open(path, "w") as f:
+                json.dump(problem_json(len(files), args.seed, drawn), f)
+            files.append(path)
+            print(f"\r{len(files)}/{args.count}", end="", file=sys.stderr)
+        print(file=sys.stderr)
+        subprocess.run([args.bin, "import", *files, "--out", args.out], check=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
