@@ -88,12 +88,10 @@ pub fn rollout(
             .iter()
             .copied()
             .filter(|e| {
-                let unlimited = std::env::var("EXP_WAIT").is_ok();
-                let revisit = std::env::var("EXP_REVISIT").is_ok();
                 if e.to == at.vertex {
-                    !waited || unlimited
+                    !waited
                 } else {
-                    revisit || (Some(e.to) != prev && !visited[e.to as usize])
+                    Some(e.to) != prev && !visited[e.to as usize]
                 }
             })
             .collect();
