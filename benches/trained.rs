@@ -20,7 +20,7 @@ fn planners(env: &str) -> Vec<Box<dyn Planner>> {
     let path = dynaplan::robot::fixtures::fixture(&format!("models/{env}.json"));
     let (model, manifest) = load_checkpoint(&path, Some(env), &ComputeBackend::Flex.device())
         .expect("the shipped model loads");
-    let learned = GnnTePlanner::fused(&model, manifest.config.clone()).with_backtracking(5);
+    let learned = GnnTePlanner::fused(&model, manifest.config.clone()).with_depth_first(5);
     vec![
         Box::new(Sipp),
         Box::new(LazySipp),

@@ -8,7 +8,8 @@
 use std::sync::Arc;
 
 use dynaplan::core::{
-    Edge, EdgeRanker, Planner, PlannerOutput, Problem, RolloutConfig, Waypoint, rollout,
+    Backtracking, Edge, EdgeRanker, Planner, PlannerOutput, Problem, RolloutConfig, Waypoint,
+    rollout,
 };
 use dynaplan::roadmap::{Connection, GeneratorConfig, ProblemGenerator, problem_seed};
 use dynaplan::robot::world::distance;
@@ -42,7 +43,7 @@ impl Planner for Greedy {
     }
     fn plan(&self, problem: &Problem) -> PlannerOutput {
         let config = RolloutConfig {
-            backtrack_top_k: Some(5),
+            backtracking: Backtracking::DepthFirst { top_k: 5 },
             ..RolloutConfig::default()
         };
         rollout(problem, &mut StraightLineToGoal, config)

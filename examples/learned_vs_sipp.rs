@@ -36,9 +36,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("model: {}", manifest.notes);
     // the fused CPU engine runs the same network as burn, several times faster
     let gnn = GnnTePlanner::fused(&model, manifest.config.clone());
-    // hybrid: GNN-TE w. BT under 200 edge attempts, then lazy SIPP through a shared cache
+    // hybrid: GNN-TE with depth-first backtracking under 200 edge attempts, then lazy SIPP through a shared cache
     let hybrid = GnnTePlanner::fused(&model, manifest.config)
-        .with_backtracking(5)
+        .with_depth_first(5)
         .hybrid(200, Box::new(LazySipp));
 
     let planners: [&dyn Planner; 4] = [&Sipp, &LazySipp, &gnn, &hybrid];

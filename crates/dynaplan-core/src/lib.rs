@@ -10,14 +10,18 @@
 //! * [`Planner`]: plans a problem, or fails with a typed [`PlanFailure`]; [`run_planner`] runs
 //!   one with fresh counters and a clock.
 //! * [`mod@rollout`]: greedy stepping with the learned planner's rules and optional top-k
-//!   backtracking, shared by Dijkstra-H and GNN-TE; an [`EdgeRanker`] orders the edges.
+//!   backtracking (the reference's stack or our depth-first search), shared by Dijkstra-H and
+//!   GNN-TE; an [`EdgeRanker`] orders the edges.
 //! * [`validate_plan`]: re-simulates a plan independently of the planner that made it.
+//! * [`RoadmapGrowth`]: how a problem's roadmap grows (more samples, edges rebuilt), for the
+//!   learned planner's dead-end retry.
 //! * [`CheckCache`]: a checker that remembers (and derives) answers; [`Fallback`]: a fast
 //!   planner first, a complete one after it, sharing one cache.
 
 pub mod cache;
 pub mod checker;
 pub mod fallback;
+pub mod growth;
 pub mod plan;
 pub mod planner;
 pub mod problem;
@@ -29,9 +33,10 @@ pub use cache::CheckCache;
 pub use checker::CollisionChecker;
 pub use dynaplan_robot::{CheckCounts, MotionCheck, RobotError};
 pub use fallback::Fallback;
+pub use growth::RoadmapGrowth;
 pub use plan::{Plan, PlanFailure, PlanStats, Waypoint};
 pub use planner::{PlanOutcome, Planner, PlannerOutput, run_planner};
 pub use problem::{Problem, ProblemError};
 pub use roadmap::{Edge, EdgeMetric, Roadmap, RoadmapError};
-pub use rollout::{EdgeRanker, RolloutConfig, rollout};
+pub use rollout::{Backtracking, EdgeRanker, RolloutConfig, rollout};
 pub use validate::{PlanViolation, validate_plan};

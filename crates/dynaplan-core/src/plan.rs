@@ -1,6 +1,10 @@
 //! Plans, their statistics, and the ways planning fails.
 
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
+
+use crate::roadmap::Roadmap;
 
 /// The ego at a roadmap vertex at a time step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -15,16 +19,51 @@ pub struct Waypoint {
 ///
 /// Consecutive waypoints either share a vertex (the ego waits there from the first time to the
 /// second) or are joined by a roadmap edge whose duration is the difference of their times.
-#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+/// The vertices are the problem's roadmap's, or those of [`Plan::roadmap`] when the planner
+/// grew the roadmap (the learned planner's dead-end retry); a grown roadmap keeps the
+/// problem's vertices at their indices.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Plan {
     /// The waypoints, the first at the start vertex and start time, the last at the goal.
     pub waypoints: Vec<Waypoint>,
+    /// The roadmap the waypoints refer to when it is not the problem's.
+    #[serde(skip)]
+    pub roadmap: Option<Arc<Roadmap>>,
 }
 
+impl PartialEq for Plan {
+    fn eq(&self, other: &Plan) -> bool {
+        self.waypoints == other.waypoints
+            && match (&self.roadmap, &other.roadmap) {
+                (None, None) => true,
+                (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+                _ => false,
+            }
+    }
+}
+
+impl Eq for Plan {}
+
 impl Plan {
-    /// A plan from its waypoints.
+    /// A plan from its waypoints, on the problem's roadmap.
     pub fn new(waypoints: Vec<Waypoint>) -> Plan {
-        Plan { waypoints }
+        Plan {
+            waypoints,
+            roadmap: None,
+        }
+    }
+
+    /// A plan on `roadmap`, a grown copy of the problem's.
+    pub fn on_roadmap(waypoints: Vec<Waypoint>, roadmap: Arc<Roadmap>) -> Plan {
+        Plan {
+            waypoints,
+            roadmap: Some(roadmap),
+        }
+    }
+
+    /// The roadmap the waypoints refer to: [`Plan::roadmap`], else `problem`'s.
+    pub fn roadmap_in<'a>(&'a self, problem: &'a crate::Problem) -> &'a Roadmap {
+        self.roadmap.as_deref().unwrap_or(problem.roadmap())
     }
 
     /// The step at which the plan reaches its last waypoint (`None` for an empty plan).
@@ -51,6 +90,21 @@ impl Plan {
         out
     }
 
+    /// The learned planner's decisions along the plan: one per move, one per step waited (the
+    /// unit of the imitation labels, `dynaplan_gnn::decisions`).
+    pub fn decisions(&self) -> usize {
+        self.waypoints
+            .windows(2)
+            .map(|w| {
+                if w[0].vertex == w[1].vertex {
+                    w[1].time.saturating_sub(w[0].time)
+                } else {
+                    1
+                }
+            })
+            .sum()
+    }
+
     /// Merges consecutive waits at one vertex into one, keeping every move.
     pub fn compact(mut self) -> Plan {
         let mut out: Vec<Waypoint> = Vec::with_capacity(self.waypoints.len());
@@ -62,7 +116,10 @@ impl Plan {
                 out.push(w);
             }
         }
-        Plan { waypoints: out }
+        Plan {
+            waypoints: out,
+            roadmap: self.roadmap,
+        }
     }
 }
 
@@ -73,6 +130,9 @@ pub struct PlanStats {
     pub collision_checks: u64,
     /// Motion validations (edges and waits tried).
     pub edge_checks: u64,
+    /// The paper's unit: `1 + ⌊d / 0.5⌋` per motion validation (`d` its joint-space length).
+    #[serde(default)]
+    pub paper_checks: u64,
     /// Search states expanded (popped and expanded, or steps taken by a greedy planner).
     pub expanded_states: u64,
     /// Wall-clock time in milliseconds.

@@ -53,6 +53,7 @@ pub fn run_planner(planner: &dyn Planner, problem: &Problem) -> PlanOutcome {
         stats: PlanStats {
             collision_checks: counts.collision_checks,
             edge_checks: counts.edge_checks,
+            paper_checks: counts.paper_checks,
             expanded_states: out.expanded_states,
             wall_ms,
         },

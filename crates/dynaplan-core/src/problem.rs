@@ -3,7 +3,8 @@
 use std::sync::Arc;
 
 use crate::checker::CollisionChecker;
-use crate::roadmap::Roadmap;
+use crate::growth::RoadmapGrowth;
+use crate::roadmap::{Roadmap, RoadmapError};
 
 /// Why a problem cannot be formed.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -45,6 +46,7 @@ pub struct Problem {
     start: u32,
     goal: u32,
     start_time: usize,
+    growth: Option<Arc<dyn RoadmapGrowth>>,
 }
 
 impl std::fmt::Debug for Problem {
@@ -88,7 +90,33 @@ impl Problem {
             start,
             goal,
             start_time,
+            growth: None,
         })
+    }
+
+    /// The same problem, with a way to grow its roadmap ([`Problem::grown`]).
+    pub fn with_growth(mut self, growth: Arc<dyn RoadmapGrowth>) -> Problem {
+        self.growth = Some(growth);
+        self
+    }
+
+    /// How this problem's roadmap can be grown, if its maker said.
+    pub fn growth(&self) -> Option<&Arc<dyn RoadmapGrowth>> {
+        self.growth.as_ref()
+    }
+
+    /// The same problem (same checker and counters, start, goal and start time) on a roadmap
+    /// with `extra` more samples drawn from `seed`; `None` when no growth is attached.
+    pub fn grown(&self, extra: usize, seed: u64) -> Option<Result<Problem, RoadmapError>> {
+        let growth = self.growth.as_ref()?;
+        Some(
+            growth
+                .grow(&self.roadmap, extra, seed, self.checker.speed())
+                .map(|roadmap| Problem {
+                    roadmap: Arc::new(roadmap),
+                    ..self.clone()
+                }),
+        )
     }
 
     /// Checks every roadmap vertex against the world's limits (one validation each, no
@@ -158,23 +186,27 @@ impl Problem {
         &self,
         checker: Arc<dyn CollisionChecker>,
     ) -> Result<Problem, ProblemError> {
-        Problem::new(
+        let mut p = Problem::new(
             self.roadmap.clone(),
             checker,
             self.start,
             self.goal,
             self.start_time,
-        )
+        )?;
+        p.growth.clone_from(&self.growth);
+        Ok(p)
     }
 
     /// The same problem from `start` at step `start_time`.
     pub fn with_start(&self, start: u32, start_time: usize) -> Result<Problem, ProblemError> {
-        Problem::new(
+        let mut p = Problem::new(
             self.roadmap.clone(),
             self.checker.clone(),
             start,
             self.goal,
             start_time,
-        )
+        )?;
+        p.growth.clone_from(&self.growth);
+        Ok(p)
     }
 }

@@ -1,15 +1,25 @@
 //! Greedy rollouts on a roadmap with the learned planner's stepping rules, optionally with
-//! top-k backtracking. Dijkstra-H and GNN-TE differ only in how they rank the edges.
+//! backtracking. Dijkstra-H and GNN-TE differ only in how they rank the edges.
 //!
 //! Rules (paper, §4 and Algorithm 3): from the current vertex at step `t` the candidates are its
 //! edges, self-loop included; a self-loop (waiting one step) is allowed at most once in a row;
 //! no step goes straight back to the previous vertex; no vertex is visited twice. Candidates are
 //! tried best first, each checked as a motion starting at `t`; the first free one is taken.
-//! Without backtracking, a vertex with no free candidate is a dead end. With backtracking
-//! (top-k), a rollout that gets stuck returns to the previous vertex and continues with its next
-//! free candidate; each vertex is left along at most `k` of its candidates (collisions do not
-//! count), so the first descent is exactly the rollout without backtracking and backtracking
-//! only adds successes.
+//! Without backtracking, a vertex with no free candidate is a dead end. Two ways to backtrack
+//! ([`Backtracking`]), both of which begin with exactly the rollout without backtracking, so
+//! backtracking only adds successes:
+//!
+//! * **the reference's** ([`Backtracking::Stack`], the paper's "w. BT"): at every vertex, when
+//!   the first free candidate is taken, the next `push` candidates are pushed onto one global
+//!   stack, unchecked. At a dead end one entry is popped and the rollout resumes from that
+//!   entry's vertex and step, ranking its candidates afresh (so the popped candidate itself is
+//!   not tried first); the path is cut back to that vertex, but the visited vertices, the
+//!   previous vertex and the wait flag stay as they were at the dead end, as in the authors'
+//!   `eval.py`. An empty stack at a dead end is a failure.
+//! * **depth-first** ([`Backtracking::DepthFirst`], ours): a rollout that gets stuck returns to
+//!   the previous vertex, with the state it had there, and continues with its next free
+//!   candidate; each vertex is left along at most `k` of its candidates (collisions do not
+//!   count). It searches every candidate it keeps, so it solves more than the reference's.
 
 use crate::plan::{Plan, PlanFailure, Waypoint};
 use crate::planner::PlannerOutput;
@@ -23,11 +33,30 @@ pub trait EdgeRanker {
     fn rank(&mut self, problem: &Problem, at: Waypoint, edges: &[Edge]) -> Vec<usize>;
 }
 
+/// How a rollout recovers from a dead end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Backtracking {
+    /// It does not: a dead end is a failure.
+    #[default]
+    None,
+    /// The reference's global stack: `push` unchecked candidates after each one taken (the
+    /// paper's top-5 is `push = 4`).
+    Stack {
+        /// Candidates pushed after the one taken.
+        push: usize,
+    },
+    /// Depth-first search, each vertex left along at most `top_k` free candidates.
+    DepthFirst {
+        /// Most candidates a vertex is left along.
+        top_k: usize,
+    },
+}
+
 /// How a rollout searches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RolloutConfig {
-    /// `Some(k)`: backtrack when stuck, leaving each vertex along at most `k` free candidates.
-    pub backtrack_top_k: Option<usize>,
+    /// How a dead end is recovered from.
+    pub backtracking: Backtracking,
     /// Most motion checks (candidate attempts) before giving up.
     pub max_attempts: u64,
 }
@@ -35,7 +64,7 @@ pub struct RolloutConfig {
 impl Default for RolloutConfig {
     fn default() -> Self {
         RolloutConfig {
-            backtrack_top_k: None,
+            backtracking: Backtracking::None,
             max_attempts: 100_000,
         }
     }
@@ -57,74 +86,217 @@ pub fn rollout(
     ranker: &mut dyn EdgeRanker,
     config: RolloutConfig,
 ) -> PlannerOutput {
+    match config.backtracking {
+        Backtracking::Stack { push } => stack_rollout(problem, ranker, push, config.max_attempts),
+        Backtracking::None => depth_first(problem, ranker, None, config.max_attempts),
+        Backtracking::DepthFirst { top_k } => {
+            depth_first(problem, ranker, Some(top_k), config.max_attempts)
+        }
+    }
+}
+
+/// The candidates out of `at` allowed by the stepping rules.
+fn allowed_edges(
+    problem: &Problem,
+    at: Waypoint,
+    prev: Option<u32>,
+    waited: bool,
+    visited: &[bool],
+) -> Vec<Edge> {
+    problem
+        .roadmap()
+        .neighbors(at.vertex)
+        .iter()
+        .copied()
+        .filter(|e| {
+            if e.to == at.vertex {
+                !waited
+            } else {
+                Some(e.to) != prev && !visited[e.to as usize]
+            }
+        })
+        .collect()
+}
+
+/// `allowed` in the ranker's order (indices it leaves out are dropped).
+fn ranked(
+    problem: &Problem,
+    ranker: &mut dyn EdgeRanker,
+    at: Waypoint,
+    allowed: Vec<Edge>,
+) -> Vec<Edge> {
+    ranker
+        .rank(problem, at, &allowed)
+        .into_iter()
+        .filter_map(|i| allowed.get(i).copied())
+        .collect()
+}
+
+/// Checks moving along `edge` from `at` (a wait for a self-loop).
+fn try_edge(
+    problem: &Problem,
+    at: Waypoint,
+    edge: Edge,
+) -> Result<bool, dynaplan_robot::RobotError> {
     let roadmap = problem.roadmap();
     let checker = problem.checker();
+    let q = roadmap.vertex(at.vertex);
+    let check = if edge.to == at.vertex {
+        checker.check_wait(q, at.time + 1, at.time + 1)
+    } else {
+        checker.check_motion(q, roadmap.vertex(edge.to), at.time)
+    };
+    check.map(|c| c.is_free())
+}
+
+fn fail(result: PlanFailure, expanded: u64) -> PlannerOutput {
+    PlannerOutput {
+        result: Err(result),
+        expanded_states: expanded,
+    }
+}
+
+/// Checks the start pose; `Some(output)` when the rollout ends there.
+fn start_check(problem: &Problem, start: Waypoint) -> Option<PlannerOutput> {
+    match problem
+        .checker()
+        .is_free(problem.roadmap().vertex(start.vertex), start.time)
+    {
+        Ok(true) => None,
+        Ok(false) => Some(fail(PlanFailure::StartInCollision, 0)),
+        Err(e) => Some(fail(PlanFailure::Invalid(e.to_string()), 0)),
+    }
+}
+
+/// The reference's backtracking: one global stack of unchecked candidates.
+fn stack_rollout(
+    problem: &Problem,
+    ranker: &mut dyn EdgeRanker,
+    push: usize,
+    max_attempts: u64,
+) -> PlannerOutput {
     let start = Waypoint {
         vertex: problem.start(),
         time: problem.start_time(),
     };
-    let fail = |result: PlanFailure, expanded: u64| PlannerOutput {
-        result: Err(result),
-        expanded_states: expanded,
-    };
-    match checker.is_free(roadmap.vertex(start.vertex), start.time) {
-        Ok(true) => {}
-        Ok(false) => return fail(PlanFailure::StartInCollision, 0),
-        Err(e) => return fail(PlanFailure::Invalid(e.to_string()), 0),
+    if let Some(out) = start_check(problem, start) {
+        return out;
     }
-    let mut visited = vec![false; roadmap.len()];
+    let mut visited = vec![false; problem.roadmap().len()];
     visited[start.vertex as usize] = true;
-    let mut stack: Vec<Frame> = Vec::new();
+    // the path, and the stack of (path length at the entry's vertex, that vertex and step)
+    let mut path = vec![start];
+    let mut stack: Vec<(usize, Waypoint)> = Vec::new();
+    let (mut prev, mut waited) = (None, false);
     let mut expanded = 0u64;
     let mut attempts = 0u64;
-    let push = |stack: &mut Vec<Frame>,
-                at: Waypoint,
-                prev: Option<u32>,
-                waited: bool,
-                visited: &[bool],
-                ranker: &mut dyn EdgeRanker| {
-        let allowed: Vec<Edge> = roadmap
-            .neighbors(at.vertex)
-            .iter()
-            .copied()
-            .filter(|e| {
-                if e.to == at.vertex {
-                    !waited
-                } else {
-                    Some(e.to) != prev && !visited[e.to as usize]
-                }
-            })
-            .collect();
-        let order = ranker.rank(problem, at, &allowed);
-        let candidates = order
-            .into_iter()
-            .filter_map(|i| allowed.get(i).copied())
-            .collect();
-        stack.push(Frame {
-            at,
-            prev,
-            candidates,
-            next: 0,
-            taken: 0,
-        });
-    };
-    push(&mut stack, start, None, false, &visited, ranker);
-    expanded += 1;
     loop {
-        let Some(frame) = stack.last_mut() else {
+        let at = *path.last().expect("the path holds the start");
+        if at.vertex == problem.goal() {
+            return PlannerOutput {
+                result: Ok(Plan::new(path)),
+                expanded_states: expanded,
+            };
+        }
+        let candidates = ranked(
+            problem,
+            ranker,
+            at,
+            allowed_edges(problem, at, prev, waited, &visited),
+        );
+        expanded += 1;
+        let mut taken = None;
+        for (i, &edge) in candidates.iter().enumerate() {
+            if attempts >= max_attempts {
+                return fail(PlanFailure::Budget(attempts), expanded);
+            }
+            attempts += 1;
+            match try_edge(problem, at, edge) {
+                Ok(true) => {
+                    taken = Some((i, edge));
+                    break;
+                }
+                Ok(false) => {}
+                Err(e) => return fail(PlanFailure::Invalid(e.to_string()), expanded),
+            }
+        }
+        match taken {
+            Some((i, edge)) => {
+                let more = candidates.len().saturating_sub(i + 1).min(push);
+                stack.extend(std::iter::repeat_n((path.len(), at), more));
+                waited = edge.to == at.vertex;
+                if !waited {
+                    prev = Some(at.vertex);
+                }
+                visited[edge.to as usize] = true;
+                path.push(Waypoint {
+                    vertex: edge.to,
+                    time: at.time + edge.steps as usize,
+                });
+            }
+            None => match stack.pop() {
+                // the wait flag and the previous vertex are not restored
+                Some((len, _)) => path.truncate(len),
+                None => {
+                    return fail(
+                        PlanFailure::DeadEnd {
+                            vertex: at.vertex,
+                            time: at.time,
+                        },
+                        expanded,
+                    );
+                }
+            },
+        }
+    }
+}
+
+/// No backtracking (`top_k = None`), or depth-first backtracking.
+fn depth_first(
+    problem: &Problem,
+    ranker: &mut dyn EdgeRanker,
+    top_k: Option<usize>,
+    max_attempts: u64,
+) -> PlannerOutput {
+    let start = Waypoint {
+        vertex: problem.start(),
+        time: problem.start_time(),
+    };
+    if let Some(out) = start_check(problem, start) {
+        return out;
+    }
+    let mut visited = vec![false; problem.roadmap().len()];
+    visited[start.vertex as usize] = true;
+    let frame = |at: Waypoint, prev, waited, visited: &[bool], ranker: &mut dyn EdgeRanker| Frame {
+        at,
+        prev,
+        candidates: ranked(
+            problem,
+            ranker,
+            at,
+            allowed_edges(problem, at, prev, waited, visited),
+        ),
+        next: 0,
+        taken: 0,
+    };
+    let mut stack: Vec<Frame> = vec![frame(start, None, false, &visited, ranker)];
+    let mut expanded = 1u64;
+    let mut attempts = 0u64;
+    loop {
+        let Some(top) = stack.last_mut() else {
             return fail(PlanFailure::NoPath, expanded);
         };
-        if frame.at.vertex == problem.goal() {
+        if top.at.vertex == problem.goal() {
             let waypoints = stack.iter().map(|f| f.at).collect();
             return PlannerOutput {
                 result: Ok(Plan::new(waypoints)),
                 expanded_states: expanded,
             };
         }
-        let spent = config.backtrack_top_k.is_some_and(|k| frame.taken >= k);
-        if frame.next >= frame.candidates.len() || spent {
-            if config.backtrack_top_k.is_none() {
-                let at = frame.at;
+        let spent = top_k.is_some_and(|k| top.taken >= k);
+        if top.next >= top.candidates.len() || spent {
+            if top_k.is_none() {
+                let at = top.at;
                 return fail(
                     PlanFailure::DeadEnd {
                         vertex: at.vertex,
@@ -136,33 +308,28 @@ pub fn rollout(
             stack.pop();
             continue;
         }
-        if attempts >= config.max_attempts {
+        if attempts >= max_attempts {
             return fail(PlanFailure::Budget(attempts), expanded);
         }
-        let edge = frame.candidates[frame.next];
-        frame.next += 1;
+        let edge = top.candidates[top.next];
+        top.next += 1;
         attempts += 1;
-        let at = frame.at;
-        let q = roadmap.vertex(at.vertex);
-        let check = if edge.to == at.vertex {
-            checker.check_wait(q, at.time + 1, at.time + 1)
-        } else {
-            checker.check_motion(q, roadmap.vertex(edge.to), at.time)
-        };
-        match check {
-            Ok(c) if c.is_free() => {
+        let at = top.at;
+        match try_edge(problem, at, edge) {
+            Ok(true) => {
                 let waited = edge.to == at.vertex;
-                let prev = if waited { frame.prev } else { Some(at.vertex) };
-                frame.taken += 1;
+                let prev = if waited { top.prev } else { Some(at.vertex) };
+                top.taken += 1;
                 let next = Waypoint {
                     vertex: edge.to,
                     time: at.time + edge.steps as usize,
                 };
                 visited[edge.to as usize] = true;
-                push(&mut stack, next, prev, waited, &visited, ranker);
+                let f = frame(next, prev, waited, &visited, ranker);
+                stack.push(f);
                 expanded += 1;
             }
-            Ok(_) => {}
+            Ok(false) => {}
             Err(e) => return fail(PlanFailure::Invalid(e.to_string()), expanded),
         }
     }

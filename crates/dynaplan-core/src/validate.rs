@@ -1,4 +1,5 @@
-//! The plan validator: re-simulates a plan pose by pose, independently of the planner.
+//! The plan validator: re-simulates a plan pose by pose, independently of the planner, on the
+//! problem's roadmap or on the grown copy the plan carries.
 
 use dynaplan_robot::world::interpolate_into;
 
@@ -60,13 +61,25 @@ pub enum PlanViolation {
     /// The world rejected a configuration.
     #[error("the world rejected a configuration: {0}")]
     Checker(String),
+    /// The plan's own roadmap does not start with the problem's vertices.
+    #[error("the plan's roadmap does not extend the problem's (vertex {0} differs)")]
+    ForeignRoadmap(u32),
 }
 
 /// Re-simulates `plan` on `problem`: every edge exists with the stated duration, waits go
 /// forward in time, and every interpolated pose is free at its time. The checks are made on a
 /// fork of the problem's checker, so they are not added to any planner's counts.
 pub fn validate_plan(problem: &Problem, plan: &Plan) -> Result<(), PlanViolation> {
-    let roadmap = problem.roadmap();
+    let roadmap = plan.roadmap_in(problem);
+    if let Some(grown) = &plan.roadmap {
+        let own = problem.roadmap();
+        if grown.len() < own.len() || grown.dof() != own.dof() {
+            return Err(PlanViolation::ForeignRoadmap(0));
+        }
+        if let Some(v) = (0..own.len() as u32).find(|&v| grown.vertex(v) != own.vertex(v)) {
+            return Err(PlanViolation::ForeignRoadmap(v));
+        }
+    }
     let checker = problem.checker().fork();
     let ws = &plan.waypoints;
     let first = *ws.first().ok_or(PlanViolation::Empty)?;

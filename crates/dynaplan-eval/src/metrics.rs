@@ -31,6 +31,13 @@ pub struct PlannerSummary {
     pub collision_checks: Option<f64>,
     /// Mean edge checks (motion validations) on the common successes.
     pub edge_checks: Option<f64>,
+    /// Mean collision checks in the paper's unit for the learned planner and Dijkstra-H
+    /// (`1 + ⌊d / 0.5⌋` per edge attempt) on the common successes.
+    #[serde(default)]
+    pub paper_checks: Option<f64>,
+    /// Mean decisions (moves plus waited steps) of the planner's own successful plans.
+    #[serde(default)]
+    pub decisions: Option<f64>,
     /// Mean expanded states on the common successes.
     pub expanded_states: Option<f64>,
     /// Mean wall time in milliseconds on the common successes.
@@ -142,6 +149,8 @@ pub fn summarise(
                 })),
                 collision_checks: on_common(&|x| x.stats.collision_checks as f64),
                 edge_checks: on_common(&|x| x.stats.edge_checks as f64),
+                paper_checks: on_common(&|x| x.stats.paper_checks as f64),
+                decisions: mean(r.iter().filter_map(|x| x.decisions.map(|d| d as f64))),
                 expanded_states: on_common(&|x| x.stats.expanded_states as f64),
                 wall_ms: on_common(&|x| x.stats.wall_ms),
                 wall_ms_median: median(r.iter().map(|x| x.stats.wall_ms).collect()),
@@ -178,6 +187,7 @@ mod tests {
         Run {
             success,
             duration: success.then_some(duration),
+            decisions: success.then_some(duration / 10),
             stats: PlanStats {
                 collision_checks: checks,
                 ..PlanStats::default()
@@ -207,6 +217,8 @@ mod tests {
         assert_eq!(b.success_rate_std, None); // one group
         assert_eq!(b.collision_checks_own, Some(20.0)); // problems 0 and 2, b's own
         assert_eq!(b.collision_checks_all, Some(15.0));
+        assert_eq!(b.decisions, Some(2.0)); // b's own successes: 12 / 10 and 30 / 10 steps
+        assert_eq!(a.decisions, Some(2.0));
     }
 
     #[test]

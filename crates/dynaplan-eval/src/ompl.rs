@@ -160,9 +160,11 @@ mod tests {
         let run = |success: bool, duration| Run {
             success,
             duration,
+            decisions: duration.map(|d| d / 4),
             stats: PlanStats {
                 collision_checks: 7,
                 edge_checks: 2,
+                paper_checks: 2,
                 expanded_states: 3,
                 wall_ms: 1.5,
             },

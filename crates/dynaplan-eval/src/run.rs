@@ -13,6 +13,9 @@ pub struct Run {
     pub success: bool,
     /// Steps from the start time to the arrival at the goal (for a success).
     pub duration: Option<usize>,
+    /// The plan's decisions: moves plus waited steps (for a success; SIPP's are the expert's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub decisions: Option<usize>,
     /// What planning cost.
     pub stats: PlanStats,
     /// Why there is no plan, or why the plan returned was rejected.
@@ -30,6 +33,7 @@ impl Run {
                 Ok(()) => Run {
                     success: true,
                     duration: Some(plan.duration()),
+                    decisions: Some(plan.decisions()),
                     stats: outcome.stats,
                     failure: None,
                     invalid_plan: false,
@@ -37,6 +41,7 @@ impl Run {
                 Err(v) => Run {
                     success: false,
                     duration: None,
+                    decisions: None,
                     stats: outcome.stats,
                     failure: Some(format!("invalid plan: {v}")),
                     invalid_plan: true,
@@ -45,6 +50,7 @@ impl Run {
             Err(f) => Run {
                 success: false,
                 duration: None,
+                decisions: None,
                 stats: outcome.stats,
                 failure: Some(f.to_string()),
                 invalid_plan: false,

@@ -9,7 +9,8 @@
 //! * [`model`]: the network — Stage 1 global encoder ([`GnnTe::encode`]), Stage 2 local edge
 //!   scorer ([`GnnTe::score`]), the ablation switches.
 //! * [`planner`]: [`GnnTePlanner`]: encode once, then greedy stepping on the scores with the
-//!   learned planner's rules, optionally with top-k backtracking.
+//!   learned planner's rules, optionally with backtracking (the reference's or ours) and the
+//!   reference's dead-end retry ([`Resample`]).
 //! * [`fused`]: [`FusedGnnTe`], the same network run by hand-fused CPU kernels (inference).
 //! * [`loss`]: the imitation loss on an expert's path.
 //! * [`checkpoint`]: weights (burnpack) with a manifest of configuration and environment.
@@ -35,4 +36,4 @@ pub use fused::{FusedEncoding, FusedGnnTe};
 pub use input::GraphInput;
 pub use loss::{Decision, decisions, imitation_loss};
 pub use model::{Ablation, Encoding, GnnTe, GnnTeConfig, GraphTensors, VARIANTS};
-pub use planner::GnnTePlanner;
+pub use planner::{GnnTePlanner, Resample};

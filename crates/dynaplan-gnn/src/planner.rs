@@ -1,12 +1,14 @@
 //! GNN-TE as a planner: encode once, then step greedily on the Stage 2 scores with the learned
-//! planner's rules (`dynaplan_core::rollout`), optionally with top-k backtracking.
+//! planner's rules (`dynaplan_core::rollout`), optionally with backtracking (the reference's
+//! stack, `gnn-te-bt`, or our depth-first search, `gnn-te-dfs`) and with the reference's
+//! dead-end retry ([`Resample`]: more samples, a new graph, a new encoding, a fresh start).
 
 use std::sync::{Arc, Mutex};
 
 use burn::tensor::Device;
 use dynaplan_core::{
-    Edge, EdgeRanker, Fallback, PlanFailure, Planner, PlannerOutput, Problem, RolloutConfig,
-    Waypoint, rollout,
+    Backtracking, Edge, EdgeRanker, Fallback, Plan, PlanFailure, Planner, PlannerOutput, Problem,
+    RolloutConfig, Waypoint, rollout,
 };
 
 use crate::backend::ComputeBackend;
@@ -26,15 +28,40 @@ enum Engine {
     Fused(Arc<FusedGnnTe>),
 }
 
+/// The reference's dead-end retry: when a plan ends at a dead end, grow the roadmap by
+/// `samples` uniform samples (through the problem's [`dynaplan_core::RoadmapGrowth`]), encode
+/// again and plan from the start, up to `attempts` plans in all.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Resample {
+    /// Samples added per retry (the reference: 200).
+    pub samples: usize,
+    /// Plans in all, the first included (the reference: 2).
+    pub attempts: usize,
+    /// Seed of the added samples (mixed with the problem's start and goal).
+    pub seed: u64,
+}
+
+impl Default for Resample {
+    fn default() -> Self {
+        Resample {
+            samples: 200,
+            attempts: 2,
+            seed: 0,
+        }
+    }
+}
+
 /// The learned planner.
 #[derive(Debug)]
 pub struct GnnTePlanner {
     engine: Engine,
     config: GnnTeConfig,
-    /// `Some(k)`: backtrack, leaving each vertex along at most `k` edges (paper: 5).
-    pub backtrack_top_k: Option<usize>,
-    /// Most edge attempts before giving up.
+    /// How a dead end is recovered from.
+    pub backtracking: Backtracking,
+    /// Most edge attempts per plan before giving up.
     pub max_attempts: u64,
+    /// The dead-end retry (off unless set).
+    pub resample: Option<Resample>,
     /// A name for tables instead of `gnn-te` / `gnn-te-bt`.
     label: Option<String>,
 }
@@ -48,8 +75,9 @@ impl GnnTePlanner {
                 device,
             },
             config,
-            backtrack_top_k: None,
+            backtracking: Backtracking::None,
             max_attempts: 10_000,
+            resample: None,
             label: None,
         }
     }
@@ -59,8 +87,9 @@ impl GnnTePlanner {
         GnnTePlanner {
             engine: Engine::Fused(Arc::new(FusedGnnTe::new(model, &config))),
             config,
-            backtrack_top_k: None,
+            backtracking: Backtracking::None,
             max_attempts: 10_000,
+            resample: None,
             label: None,
         }
     }
@@ -73,9 +102,22 @@ impl GnnTePlanner {
         }
     }
 
-    /// The same model with top-k backtracking (`gnn-te-bt`).
-    pub fn with_backtracking(mut self, k: usize) -> GnnTePlanner {
-        self.backtrack_top_k = Some(k);
+    /// The same model with the reference's backtracking, a global stack, top-5 (`gnn-te-bt`).
+    pub fn with_backtracking(mut self) -> GnnTePlanner {
+        self.backtracking = Backtracking::Stack { push: 4 };
+        self
+    }
+
+    /// The same model with our depth-first backtracking over the `k` best free edges of each
+    /// vertex (`gnn-te-dfs`).
+    pub fn with_depth_first(mut self, k: usize) -> GnnTePlanner {
+        self.backtracking = Backtracking::DepthFirst { top_k: k };
+        self
+    }
+
+    /// The same model with the reference's dead-end retry.
+    pub fn with_resampling(mut self, resample: Resample) -> GnnTePlanner {
+        self.resample = Some(resample);
         self
     }
 
@@ -158,17 +200,63 @@ impl EdgeRanker for ScoreRanker<'_> {
 impl Planner for GnnTePlanner {
     fn name(&self) -> &str {
         if let Some(label) = &self.label {
-            label
-        } else if self.backtrack_top_k.is_some() {
-            "gnn-te-bt"
-        } else {
-            "gnn-te"
+            return label;
+        }
+        match self.backtracking {
+            Backtracking::None => "gnn-te",
+            Backtracking::Stack { .. } => "gnn-te-bt",
+            Backtracking::DepthFirst { .. } => "gnn-te-dfs",
         }
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
-        self.plan_traced(problem, None)
+        let Some(resample) = self.resample else {
+            return self.plan_traced(problem, None);
+        };
+        let mut current = problem.clone();
+        let mut expanded = 0;
+        let mut attempt = 1;
+        loop {
+            let mut out = self.plan_traced(&current, None);
+            expanded += out.expanded_states;
+            out.expanded_states = expanded;
+            let dead_end = matches!(
+                out.result,
+                Err(PlanFailure::DeadEnd { .. } | PlanFailure::NoPath)
+            );
+            if attempt > 1
+                && let Ok(plan) = &out.result
+            {
+                out.result = Ok(Plan::on_roadmap(
+                    plan.waypoints.clone(),
+                    current.roadmap_arc().clone(),
+                ));
+            }
+            if !dead_end || attempt >= resample.attempts {
+                return out;
+            }
+            let seed = resample.seed ^ problem_hash(problem) ^ attempt as u64;
+            match current.grown(resample.samples, seed) {
+                Some(Ok(grown)) => current = grown,
+                // no way to grow the roadmap (or it failed): the dead end stands
+                _ => return out,
+            }
+            attempt += 1;
+        }
     }
+}
+
+/// A hash of the problem's start and goal configurations and size, to vary the retry's samples
+/// from problem to problem.
+fn problem_hash(problem: &Problem) -> u64 {
+    let roadmap = problem.roadmap();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325 ^ roadmap.len() as u64;
+    for v in [problem.start(), problem.goal()] {
+        for x in roadmap.vertex(v) {
+            h = (h ^ x.to_bits()).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    h
 }
 
 impl GnnTePlanner {
@@ -194,7 +282,7 @@ impl GnnTePlanner {
             };
         }
         let config = RolloutConfig {
-            backtrack_top_k: self.backtrack_top_k,
+            backtracking: self.backtracking,
             max_attempts: self.max_attempts,
         };
         match &self.engine {

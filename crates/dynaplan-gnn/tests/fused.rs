@@ -108,8 +108,8 @@ fn fused_and_burn_planners_make_the_same_plans() {
         let config = config_for(&p);
         let device = ComputeBackend::Flex.device();
         let model = config.init(&device);
-        let fused = GnnTePlanner::fused(&model, config.clone()).with_backtracking(5);
-        let burn = GnnTePlanner::new(model, config, device).with_backtracking(5);
+        let fused = GnnTePlanner::fused(&model, config.clone()).with_depth_first(5);
+        let burn = GnnTePlanner::new(model, config, device).with_depth_first(5);
         let (a, b) = (run_planner(&fused, &p), run_planner(&burn, &p));
         assert_eq!(a.result.is_ok(), b.result.is_ok(), "seed {seed}");
         assert_eq!(

@@ -245,7 +245,7 @@ fn an_untrained_planner_returns_valid_plans_or_a_failure() {
         let config = config_for(&p);
         let planner = GnnTePlanner::new(config.init(&device), config.clone(), device.clone());
         let bt =
-            GnnTePlanner::new(config.init(&device), config, device.clone()).with_backtracking(5);
+            GnnTePlanner::new(config.init(&device), config, device.clone()).with_depth_first(5);
         for pl in [&planner as &dyn Planner, &bt] {
             let out = run_planner(pl, &p);
             if let Ok(plan) = &out.result {

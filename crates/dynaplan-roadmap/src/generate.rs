@@ -278,6 +278,14 @@ impl ProblemGenerator {
                 vertices: flat.chunks_exact(dof).map(<[f64]>::to_vec).collect(),
                 connection: Some(self.config.connection),
                 edges: Some(edges),
+                sample_box: Some(
+                    self.ego_box
+                        .lower
+                        .iter()
+                        .zip(&self.ego_box.upper)
+                        .map(|(lo, hi)| [*lo, *hi])
+                        .collect(),
+                ),
             },
             start: 0,
             goal: 1,

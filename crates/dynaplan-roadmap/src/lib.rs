@@ -8,6 +8,8 @@
 //!   reference draws them, in parallel.
 //! * [`workspace_ik`]: the reference's iiwa problems, coupled in the workspace by inverse
 //!   kinematics.
+//! * [`growth`]: more uniform samples and new edges for a problem's roadmap (the learned
+//!   planner's dead-end retry).
 //! * [`spec`]: a problem as plain data ([`ProblemSpec`]) and its concrete [`Instance`].
 //! * [`mod@file`]: versioned, checksummed, appendable problem-set files.
 //!
@@ -18,6 +20,7 @@ pub mod connect;
 pub mod error;
 pub mod file;
 pub mod generate;
+pub mod growth;
 pub mod sampling;
 pub mod shard;
 pub mod spec;
@@ -27,6 +30,7 @@ pub use connect::{Connection, connect};
 pub use error::{Error, Result};
 pub use file::{FORMAT_VERSION, ProblemSet, ProblemSetWriter, SetHeader};
 pub use generate::{GeneratorConfig, ProblemGenerator, TrajectoryShape, Verdict, problem_seed};
+pub use growth::UniformGrowth;
 pub use sampling::JointBox;
 pub use shard::{Shard, merge_shards};
 pub use spec::{Instance, ProblemSpec, RoadmapSpec};

@@ -10,6 +10,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::connect::{Connection, connect};
 use crate::error::{Error, Result};
+use crate::growth::UniformGrowth;
+use crate::sampling::JointBox;
 
 /// A roadmap as plain data: vertices, and either explicit edges or the rule that rebuilds them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -23,6 +25,10 @@ pub struct RoadmapSpec {
     /// Adjacency lists: `edges[i]` are the targets of vertex `i` (self-loop included).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub edges: Option<Vec<Vec<u32>>>,
+    /// The box the samples were drawn in (per joint `[lower, upper]`), where a grown roadmap
+    /// draws more (default: the ego's joint limits).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_box: Option<Vec<[f64; 2]>>,
 }
 
 impl RoadmapSpec {
@@ -71,7 +77,31 @@ impl RoadmapSpec {
                 .collect(),
             connection,
             edges: Some(roadmap.adjacency()),
+            sample_box: None,
         }
+    }
+
+    /// The box new samples are drawn in: [`RoadmapSpec::sample_box`], else `limits`.
+    pub fn growth_box(&self, limits: JointBox) -> Result<JointBox> {
+        let Some(b) = &self.sample_box else {
+            return Ok(limits);
+        };
+        if b.len() != limits.dof()
+            || b.iter()
+                .any(|[lo, hi]| !(lo.is_finite() && hi.is_finite() && lo <= hi))
+        {
+            return Err(Error::Format {
+                path: "roadmap".into(),
+                message: format!(
+                    "sample_box needs {} finite [lower, upper] pairs",
+                    limits.dof()
+                ),
+            });
+        }
+        Ok(JointBox::new(
+            b.iter().map(|r| r[0]).collect(),
+            b.iter().map(|r| r[1]).collect(),
+        ))
     }
 }
 
@@ -130,8 +160,15 @@ impl ProblemSpec {
         spec.map_paths(&|p| from_portable(p));
         let world = Arc::new(spec.build(library)?);
         let roadmap = Arc::new(self.roadmap.build(world.dof(), world.speed())?);
+        let growth = UniformGrowth {
+            samples: self
+                .roadmap
+                .growth_box(JointBox::of_chain(world.ego().chain()))?,
+            connection: self.roadmap.connection.unwrap_or_default(),
+        };
         let checker: Arc<dyn CollisionChecker> = world.clone();
-        let problem = Problem::new(roadmap, checker, self.start, self.goal, self.start_time)?;
+        let problem = Problem::new(roadmap, checker, self.start, self.goal, self.start_time)?
+            .with_growth(Arc::new(growth));
         problem.validate_vertices()?;
         Ok(Instance { world, problem })
     }

@@ -93,7 +93,7 @@ fn reach(
 fn along(from: &[f64], towards: &[f64], length: f64, limits: &JointBox) -> Option<Vec<f64>> {
     let d: Vec<f64> = towards.iter().zip(from).map(|(a, b)| a - b).collect();
     let norm = d.iter().map(|v| v * v).sum::<f64>().sqrt();
-    if !(norm > 1e-9) {
+    if norm.is_nan() || norm <= 1e-9 {
         return None;
     }
     let end: Vec<f64> = from

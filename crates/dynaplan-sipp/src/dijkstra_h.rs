@@ -2,18 +2,22 @@
 //! each edge checked at the current time, the next best tried on a collision.
 //!
 //! It steps with the learned planner's rules (see [`mod@dynaplan_core::rollout`]), so it terminates:
-//! at most one wait in a row, no step straight back, no revisits. **Dijkstra-H w. BT** tries the
-//! five best edges of each vertex and backtracks when they all fail.
+//! at most one wait in a row, no step straight back, no revisits. **Dijkstra-H w. BT**
+//! (`dijkstra-h-bt`) backtracks as the reference does: the four candidates after each one taken
+//! go onto one global stack, and a dead end resumes from the last of them (the paper's "top-5").
+//! `dijkstra-h-dfs` is our depth-first backtracking over the five best free edges of each
+//! vertex, which solves more.
 
 use dynaplan_core::{
-    Edge, EdgeMetric, EdgeRanker, Planner, PlannerOutput, Problem, RolloutConfig, Waypoint, rollout,
+    Backtracking, Edge, EdgeMetric, EdgeRanker, Planner, PlannerOutput, Problem, RolloutConfig,
+    Waypoint, rollout,
 };
 
-/// Dijkstra-H, optionally with top-k backtracking.
+/// Dijkstra-H, optionally with backtracking.
 #[derive(Debug, Clone, Copy)]
 pub struct DijkstraH {
-    /// `Some(k)`: backtrack when stuck, leaving each vertex along at most `k` edges (paper: 5).
-    pub backtrack_top_k: Option<usize>,
+    /// How a dead end is recovered from.
+    pub backtracking: Backtracking,
     /// Most edge attempts before giving up.
     pub max_attempts: u64,
 }
@@ -22,15 +26,23 @@ impl DijkstraH {
     /// Dijkstra-H without backtracking.
     pub fn new() -> DijkstraH {
         DijkstraH {
-            backtrack_top_k: None,
+            backtracking: Backtracking::None,
             max_attempts: 100_000,
         }
     }
 
-    /// Dijkstra-H w. BT, top-5 as in the paper.
+    /// Dijkstra-H w. BT as the paper's reference backtracks (a global stack, top-5).
     pub fn with_backtracking() -> DijkstraH {
         DijkstraH {
-            backtrack_top_k: Some(5),
+            backtracking: Backtracking::Stack { push: 4 },
+            ..DijkstraH::new()
+        }
+    }
+
+    /// Dijkstra-H with our depth-first backtracking over the five best free edges of a vertex.
+    pub fn depth_first() -> DijkstraH {
+        DijkstraH {
+            backtracking: Backtracking::DepthFirst { top_k: 5 },
             ..DijkstraH::new()
         }
     }
@@ -78,10 +90,10 @@ impl EdgeRanker for StaticDistanceRanker {
 
 impl Planner for DijkstraH {
     fn name(&self) -> &str {
-        if self.backtrack_top_k.is_some() {
-            "dijkstra-h-bt"
-        } else {
-            "dijkstra-h"
+        match self.backtracking {
+            Backtracking::None => "dijkstra-h",
+            Backtracking::Stack { .. } => "dijkstra-h-bt",
+            Backtracking::DepthFirst { .. } => "dijkstra-h-dfs",
         }
     }
 
@@ -91,7 +103,7 @@ impl Planner for DijkstraH {
             problem,
             &mut ranker,
             RolloutConfig {
-                backtrack_top_k: self.backtrack_top_k,
+                backtracking: self.backtracking,
                 max_attempts: self.max_attempts,
             },
         )

@@ -6,7 +6,7 @@
 //! * [`safe_intervals`]: the collision-free runs of steps of every vertex.
 //! * [`Sipp`]: Safe Interval Path Planning, optimal and complete on the roadmap.
 //! * [`LazySipp`]: the same optimum with checks deferred until a state is popped.
-//! * [`DijkstraH`]: the paper's greedy baseline, with optional top-k backtracking.
+//! * [`DijkstraH`]: the paper's greedy baseline, with the reference's backtracking or ours.
 //! * [`BruteForce`]: exhaustive time-expanded search, the reference in tests.
 //! * [`planner_by_name`]: the planners above by their command-line names.
 
@@ -31,6 +31,7 @@ pub const PLANNER_NAMES: &[&str] = &[
     "lazy-sipp",
     "dijkstra-h",
     "dijkstra-h-bt",
+    "dijkstra-h-dfs",
     "brute-force",
 ];
 
@@ -41,6 +42,7 @@ pub fn planner_by_name(name: &str) -> Option<Box<dyn Planner>> {
         "lazy-sipp" => Box::new(LazySipp),
         "dijkstra-h" => Box::new(DijkstraH::new()),
         "dijkstra-h-bt" => Box::new(DijkstraH::with_backtracking()),
+        "dijkstra-h-dfs" => Box::new(DijkstraH::depth_first()),
         "brute-force" => Box::new(BruteForce),
         _ => return None,
     })

@@ -9,9 +9,11 @@ fn run(success: bool, duration: Option<usize>, checks: u64) -> Run {
     Run {
         success,
         duration,
+        decisions: duration,
         stats: PlanStats {
             collision_checks: checks,
             edge_checks: 1,
+            paper_checks: 1,
             expanded_states: 1,
             wall_ms: 1.0,
         },

@@ -68,9 +68,14 @@ pub struct ModelArgs {
     /// picks).
     #[arg(long, default_value = "fused")]
     pub backend: String,
-    /// `hybrid`: edge attempts GNN-TE w. BT may make before lazy SIPP takes over.
+    /// `hybrid`: edge attempts GNN-TE (depth-first backtracking) may make before lazy SIPP
+    /// takes over.
     #[arg(long, default_value_t = 200)]
     pub budget: u64,
+    /// Turn off the reference's dead-end retry of `gnn-te`, `gnn-te-bt`, `gnn-te-dfs` and
+    /// `gnn-te-bc` (200 more samples, a new graph, a new encoding, one more try).
+    #[arg(long)]
+    pub no_resample: bool,
 }
 
 impl Default for ModelArgs {
@@ -79,6 +84,7 @@ impl Default for ModelArgs {
             model: None,
             backend: "fused".into(),
             budget: 200,
+            no_resample: false,
         }
     }
 }
@@ -86,7 +92,7 @@ impl Default for ModelArgs {
 /// Names of every planner the command line knows.
 pub fn planner_names() -> Vec<&'static str> {
     let mut names = dynaplan_sipp::PLANNER_NAMES.to_vec();
-    names.extend(["gnn-te", "gnn-te-bt", "gnn-te-bc", "hybrid"]);
+    names.extend(["gnn-te", "gnn-te-bt", "gnn-te-dfs", "gnn-te-bc", "hybrid"]);
     names
 }
 
@@ -101,8 +107,10 @@ pub fn planner_named(
         return Ok(p);
     }
     if name == "hybrid" {
-        // GNN-TE w. BT under a budget, then lazy SIPP from the start through the same cache
-        let learned = learned_planner("gnn-te-bt", env, models)?;
+        // GNN-TE with depth-first backtracking under a budget, then lazy SIPP from the start
+        // through the same cache
+        let mut learned = learned_planner("gnn-te-dfs", env, models)?;
+        learned.resample = None;
         return Ok(Box::new(
             learned.hybrid(models.budget, Box::new(dynaplan_sipp::LazySipp)),
         ));
@@ -110,13 +118,14 @@ pub fn planner_named(
     Ok(Box::new(learned_planner(name, env, models)?))
 }
 
-/// The learned planner called `name` (`gnn-te`, `gnn-te-bt`, `gnn-te-bc`) for `env`.
+/// The learned planner called `name` (`gnn-te`, `gnn-te-bt`, `gnn-te-dfs`, `gnn-te-bc`) for
+/// `env`, with the reference's dead-end retry unless `--no-resample`.
 fn learned_planner(
     name: &str,
     env: &str,
     models: &ModelArgs,
 ) -> Result<dynaplan_gnn::GnnTePlanner, Box<dyn std::error::Error>> {
-    if !["gnn-te", "gnn-te-bt", "gnn-te-bc"].contains(&name) {
+    if !["gnn-te", "gnn-te-bt", "gnn-te-dfs", "gnn-te-bc"].contains(&name) {
         return Err(format!(
             "unknown planner `{name}` (known: {})",
             planner_names().join(", ")
@@ -146,9 +155,13 @@ fn learned_planner(
         }
     };
     let (model, manifest) = dynaplan_gnn::load_checkpoint(&path, Some(env), &device)?;
-    let planner = dynaplan_gnn::GnnTePlanner::on_backend(model, manifest.config, backend);
+    let mut planner = dynaplan_gnn::GnnTePlanner::on_backend(model, manifest.config, backend);
+    if !models.no_resample {
+        planner = planner.with_resampling(dynaplan_gnn::Resample::default());
+    }
     Ok(match name {
-        "gnn-te-bt" => planner.with_backtracking(5),
+        "gnn-te-bt" => planner.with_backtracking(),
+        "gnn-te-dfs" => planner.with_depth_first(5),
         "gnn-te-bc" => planner.named("gnn-te-bc"),
         _ => planner,
     })

@@ -1,4 +1,5 @@
-//! Counters of collision checks and edge checks: cheap, resettable, exact under concurrent use.
+//! Counters of collision checks, edge checks and the paper's unit: cheap, resettable, exact
+//! under concurrent use.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -9,6 +10,16 @@ pub struct CheckCounts {
     pub collision_checks: u64,
     /// Motion validations (an edge or a wait), each of which also counts its poses.
     pub edge_checks: u64,
+    /// The paper's unit for the learned planner and Dijkstra-H: `1 + ⌊d / 0.5⌋` per motion
+    /// validation, `d` the motion's joint-space length (a wait: 1).
+    #[serde(default)]
+    pub paper_checks: u64,
+}
+
+/// The paper's collision-check count of one motion of joint-space length `distance`:
+/// `1 + ⌊distance / 0.5⌋` (the reference's count per edge attempt).
+pub fn paper_check_units(distance: f64) -> u64 {
+    1 + (distance / 0.5).floor().max(0.0) as u64
 }
 
 impl CheckCounts {
@@ -19,6 +30,7 @@ impl CheckCounts {
                 .collision_checks
                 .saturating_sub(earlier.collision_checks),
             edge_checks: self.edge_checks.saturating_sub(earlier.edge_checks),
+            paper_checks: self.paper_checks.saturating_sub(earlier.paper_checks),
         }
     }
 }
@@ -29,6 +41,7 @@ impl std::ops::Add for CheckCounts {
         CheckCounts {
             collision_checks: self.collision_checks + rhs.collision_checks,
             edge_checks: self.edge_checks + rhs.edge_checks,
+            paper_checks: self.paper_checks + rhs.paper_checks,
         }
     }
 }
@@ -39,6 +52,7 @@ impl std::ops::Add for CheckCounts {
 pub struct CheckCounters {
     collision_checks: AtomicU64,
     edge_checks: AtomicU64,
+    paper_checks: AtomicU64,
 }
 
 impl CheckCounters {
@@ -53,10 +67,12 @@ impl CheckCounters {
         self.collision_checks.fetch_add(n, Ordering::Relaxed);
     }
 
-    /// Adds one edge check.
+    /// Adds one edge check of a motion `distance` long in joint space (a wait: 0).
     #[inline]
-    pub fn add_edge_check(&self) {
+    pub fn add_edge_check(&self, distance: f64) {
         self.edge_checks.fetch_add(1, Ordering::Relaxed);
+        self.paper_checks
+            .fetch_add(paper_check_units(distance), Ordering::Relaxed);
     }
 
     /// The current counts.
@@ -64,14 +80,16 @@ impl CheckCounters {
         CheckCounts {
             collision_checks: self.collision_checks.load(Ordering::Relaxed),
             edge_checks: self.edge_checks.load(Ordering::Relaxed),
+            paper_checks: self.paper_checks.load(Ordering::Relaxed),
         }
     }
 
-    /// Sets both counters back to zero and returns what they held.
+    /// Sets the counters back to zero and returns what they held.
     pub fn reset(&self) -> CheckCounts {
         CheckCounts {
             collision_checks: self.collision_checks.swap(0, Ordering::Relaxed),
             edge_checks: self.edge_checks.swap(0, Ordering::Relaxed),
+            paper_checks: self.paper_checks.swap(0, Ordering::Relaxed),
         }
     }
 }

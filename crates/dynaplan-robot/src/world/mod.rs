@@ -15,7 +15,7 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
-pub use counters::{CheckCounters, CheckCounts};
+pub use counters::{CheckCounters, CheckCounts, paper_check_units};
 pub use motion::{MotionCheck, distance, interpolate_into, steps_for_distance};
 
 use crate::arm::Arm;

@@ -70,7 +70,7 @@ impl World {
         steps: usize,
         poses: std::ops::RangeInclusive<usize>,
     ) -> MotionCheck {
-        self.counters().add_edge_check();
+        self.counters().add_edge_check(distance(from, to));
         let n = self.dof();
         let mut stack = [0.0f64; STACK_DOF];
         let mut heap = Vec::new();
@@ -97,7 +97,7 @@ impl World {
     /// Checks the ego waiting at `q` from step `from_t` to step `to_t` (both included).
     pub fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck> {
         self.validate(q)?;
-        self.counters().add_edge_check();
+        self.counters().add_edge_check(0.0);
         let steps = to_t.saturating_sub(from_t);
         let mut checked = 0u64;
         let mut collision = None;
