@@ -148,6 +148,123 @@ fn robot_distance_json() {
 }
 
 #[test]
+fn robot_distance_of_many_pairs() {
+    let dir = scratch("pairs");
+    let pairs = dir.join("pairs.json");
+    let q = [0.0; 7];
+    let body = serde_json::json!([
+        {"base_a": [0, 0, 0, 0, 0, 0, 1], "q_a": q, "base_b": [1, 0, 0, 0, 0, 0, 1], "q_b": q},
+        {"base_a": [0, 0, 0, 0, 0, 0, 1], "q_a": q, "base_b": [0.1, 0, 0, 0, 0, 0, 1], "q_b": q},
+    ]);
+    std::fs::write(&pairs, body.to_string()).unwrap();
+    let urdf = fixtures().join("robots/kuka_iiwa/model.urdf");
+    let u = urdf.to_str().unwrap();
+    let v = json(&[
+        "robot",
+        "distance",
+        u,
+        "--pairs",
+        pairs.to_str().unwrap(),
+        "--json",
+    ]);
+    let r = v.as_array().unwrap();
+    assert_eq!(r.len(), 2);
+    assert_eq!(
+        (r[0]["in_collision"].clone(), r[1]["in_collision"].clone()),
+        (false.into(), true.into())
+    );
+    // a wrong entry names itself
+    std::fs::write(&pairs, r#"[{"base_a": [0, 0, 0, 0, 0, 0, 1], "q_a": [0], "base_b": [1, 0, 0, 0, 0, 0, 1], "q_b": [0]}]"#).unwrap();
+    fails_with_one_line(
+        &["robot", "distance", u, "--pairs", pairs.to_str().unwrap()],
+        "entry 0",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn robot_ik_reaches_a_point_and_says_when_it_cannot() {
+    let urdf = fixtures().join("robots/kuka_iiwa/model.urdf");
+    let u = urdf.to_str().unwrap();
+    let v = json(&["robot", "ik", u, "--target", "0.3,0.2,0.5", "--json"]);
+    assert_eq!(v["converged"], true);
+    assert!(v["error"].as_f64().unwrap() <= 1e-4);
+    // the reference's pybullet solver stops after 20 steps, short of the target
+    let p = json(&[
+        "robot",
+        "ik",
+        u,
+        "--target",
+        "0.3,0.2,0.5",
+        "--pybullet",
+        "--json",
+    ]);
+    assert_eq!(p["iterations"], 20);
+    assert_eq!(p["converged"], false);
+    let far = json(&["robot", "ik", u, "--target", "0,0,3", "--json"]);
+    assert_eq!(far["converged"], false);
+    fails_with_one_line(&["robot", "ik", u, "--target", "1,2"], "3 numbers");
+    fails_with_one_line(
+        &["robot", "ik", u, "--target", "1,2,3", "--link", "nowhere"],
+        "nowhere",
+    );
+}
+
+#[test]
+fn generate_picks_the_generator() {
+    let dir = scratch("generators");
+    let mut sets = Vec::new();
+    for generator in ["workspace-ik", "uniform"] {
+        let set = dir.join(format!("{generator}.dps"));
+        let o = dynaplan(&[
+            "generate",
+            "--env",
+            "kuka7",
+            "--count",
+            "2",
+            "--seed",
+            "3",
+            "--vertices",
+            "60",
+            "--k",
+            "8",
+            "--quiet",
+            "--generator",
+            generator,
+            "--out",
+            set.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let p = json(&[
+            "export",
+            "--problems",
+            set.to_str().unwrap(),
+            "--index",
+            "0",
+            "--json",
+        ]);
+        sets.push(p["roadmap"]["vertices"][0].clone());
+    }
+    // the two generators draw different starts from the same seed
+    assert_ne!(sets[0], sets[1]);
+    fails_with_one_line(
+        &[
+            "generate",
+            "--env",
+            "kuka7",
+            "--count",
+            "1",
+            "--generator",
+            "magic",
+            "--out",
+            dir.join("x.dps").to_str().unwrap(),
+        ],
+        "unknown generator",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn scene_check_json() {
     let scene = fixtures().join("scenes/2arms_crossing.toml");
     let v = json(&["scene", "check", scene.to_str().unwrap(), "--json"]);
@@ -328,10 +445,14 @@ fn generate_plan_eval_export_import() {
         "success_rate_std",
         "collision_checks",
         "edge_checks",
+        "paper_checks",
+        "decisions",
         "wall_ms",
     ] {
         assert!(sipp.get(key).is_some(), "{key}");
     }
+    // the paper's unit counts at least one per edge attempt
+    assert!(dh["paper_checks"].as_f64().unwrap() >= dh["edge_checks"].as_f64().unwrap());
     // the same set evaluates to the same counts
     let again = json(&eval_args);
     for p in ["sipp", "lazy-sipp", "dijkstra-h"] {

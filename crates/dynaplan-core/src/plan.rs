@@ -36,13 +36,11 @@ impl PartialEq for Plan {
         self.waypoints == other.waypoints
             && match (&self.roadmap, &other.roadmap) {
                 (None, None) => true,
-                (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+                (Some(a), Some(b)) => Arc::ptr_eq(a, b) || a == b,
                 _ => false,
             }
     }
 }
-
-impl Eq for Plan {}
 
 impl Plan {
     /// A plan from its waypoints, on the problem's roadmap.

@@ -292,3 +292,47 @@ fn every_ablation_builds_encodes_and_scores() {
         scores(&model, &config, &input, &device, 1, 30)
     );
 }
+
+#[test]
+fn the_dead_end_retry_grows_the_roadmap_and_plans_again() {
+    use dynaplan_core::PlanFailure;
+    use dynaplan_gnn::{Resample, load_checkpoint};
+    // the shipped 2arms model on sparse roadmaps, where it meets dead ends
+    let (model, manifest) = load_checkpoint(
+        &dynaplan_robot::fixtures::fixture("models/2arms.json"),
+        Some("2arms"),
+        &ComputeBackend::Flex.device(),
+    )
+    .unwrap();
+    let plain = GnnTePlanner::fused(&model, manifest.config.clone());
+    let retry = GnnTePlanner::fused(&model, manifest.config.clone()).with_resampling(Resample {
+        samples: 200,
+        attempts: 2,
+        seed: 3,
+    });
+    let (mut dead_ends, mut rescued) = (0, 0);
+    for seed in 0..16 {
+        let p = common::hard_problem("2arms", 60, 8, 40 + seed);
+        let first = run_planner(&plain, &p);
+        let second = run_planner(&retry, &p);
+        // the same seed, the same outcome
+        assert_eq!(run_planner(&retry, &p).result, second.result);
+        match &first.result {
+            Err(PlanFailure::DeadEnd { .. }) => {
+                dead_ends += 1;
+                // a second plan on a grown roadmap: more work than the first alone
+                assert!(second.stats.edge_checks > first.stats.edge_checks);
+                assert!(second.stats.expanded_states > first.stats.expanded_states);
+                if let Ok(plan) = &second.result {
+                    let grown = plan.roadmap.as_ref().expect("planned on the grown roadmap");
+                    assert_eq!(grown.len(), p.roadmap().len() + 200);
+                    assert_eq!(validate_plan(&p, plan), Ok(()));
+                    rescued += 1;
+                }
+            }
+            // without a dead end the retry changes nothing
+            other => assert_eq!(&second.result, other),
+        }
+    }
+    assert!(rescued > 0, "none of {dead_ends} dead ends was rescued");
+}

@@ -354,3 +354,23 @@ fn random_queries_cover_both_outcomes() {
         assert!((8..392).contains(&colliding), "{colliding} of 400 collide");
     }
 }
+
+#[test]
+fn the_papers_unit_counts_one_plus_half_radians_per_motion() {
+    use dynaplan_robot::world::paper_check_units;
+    assert_eq!(paper_check_units(0.0), 1);
+    assert_eq!(paper_check_units(0.49), 1);
+    assert_eq!(paper_check_units(0.5), 2);
+    assert_eq!(paper_check_units(39.0 / 19.0), 5); // 2.05 rad
+    let w = kuka_world(IIWA);
+    let before = w.counts();
+    let (a, b) = ([0.0; 7], [0.6, 0.6, 0.0, 0.6, 0.0, 0.0, 0.0]); // 1.04 rad: 3 units
+    w.check_motion(&a, &b, 0).unwrap();
+    w.check_motion_interior(&a, &b, 3).unwrap();
+    w.check_wait(&a, 2, 6).unwrap(); // a wait: 1 unit
+    let c = w.counts().since(&before);
+    assert_eq!((c.edge_checks, c.paper_checks), (3, 3 + 3 + 1));
+    // rejected input counts nothing
+    assert!(w.check_motion(&a, &[0.0; 3], 0).is_err());
+    assert_eq!(w.counts().since(&before).paper_checks, 7);
+}

@@ -9,6 +9,16 @@ use dynaplan_robot::{ArmLibrary, Environment};
 
 /// An accepted random problem of `env` with `samples` roadmap samples and `k` neighbours.
 pub fn problem(env: &str, samples: usize, k: usize, seed: u64) -> Problem {
+    drawn(env, samples, k, seed, false)
+}
+
+/// An accepted hard problem (Dijkstra-H fails, SIPP solves) of `env`.
+#[allow(dead_code)] // each test binary uses its own subset of these helpers
+pub fn hard_problem(env: &str, samples: usize, k: usize, seed: u64) -> Problem {
+    drawn(env, samples, k, seed, true)
+}
+
+fn drawn(env: &str, samples: usize, k: usize, seed: u64, hard: bool) -> Problem {
     let lib = Arc::new(ArmLibrary::new());
     let env = Environment::load(env, &lib).unwrap();
     let g = ProblemGenerator::new(
@@ -21,7 +31,7 @@ pub fn problem(env: &str, samples: usize, k: usize, seed: u64) -> Problem {
         lib,
     )
     .unwrap();
-    g.generate_one(seed, &dynaplan_eval::acceptance(false))
+    g.generate_one(seed, &dynaplan_eval::acceptance(hard))
         .unwrap()
         .1
         .problem
