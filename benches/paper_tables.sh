@@ -4,7 +4,9 @@
 #   benches/paper_tables.sh [OUT_DIR] [COUNT] [HARD_COUNT]
 #
 # Random sets: COUNT problems per environment (default 200), seed 1, the paper's settings
-# (1000 samples, k = 50, T = 40). Hard sets (Dijkstra-H fails, SIPP solves): HARD_COUNT per
+# (1000 samples, k = 50, T = 40, each preset's generator: workspace-ik for the iiwa presets).
+# The learned planners run with the reference's dead-end retry (the CLI's default); "-bt" is the
+# reference's backtracking, "-dfs" ours. Hard sets (Dijkstra-H fails, SIPP solves): HARD_COUNT per
 # environment (default 200), seed 2. A count of 0 skips that half. Existing sets are extended,
 # not redrawn. Evaluation runs on one thread (RAYON_NUM_THREADS=1) so the wall times are
 # single-core; generation uses every core.
@@ -25,10 +27,10 @@ mkdir -p "$out"
 cargo build --release -p dynaplan-cli
 bin=${DYNAPLAN_BIN:-target/release/dynaplan}
 for env in ${ENVS:-2arms 3arms kuka4 kuka5 kuka7 kuka3arms}; do
-  planners=sipp,lazy-sipp,dijkstra-h,dijkstra-h-bt
+  planners=sipp,lazy-sipp,dijkstra-h,dijkstra-h-bt,dijkstra-h-dfs
   learned=0
   if [ -f "fixtures/models/$env.json" ] && [ -f "fixtures/models/$env-bc.json" ]; then
-    planners=$planners,gnn-te-bc,gnn-te,gnn-te-bt,hybrid
+    planners=$planners,gnn-te-bc,gnn-te,gnn-te-bt,gnn-te-dfs,hybrid
     learned=1
   fi
   for kind in random hard; do

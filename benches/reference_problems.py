@@ -12,8 +12,8 @@ current joint state; collision is pybullet contact between the convex hulls of p
 kuka_iiwa meshes; the roadmap is 1000 samples uniform in [0, pi]^7 rejected against the cuboids
 and the obstacle's last pose, k = 50. The configurations it draws may leave the iiwa's joint
 limits, as the reference's do. Problems are written as JSON (`dynaplan export`'s format) and
-joined with `dynaplan import`; problems SIPP cannot solve stay in the set (the evaluation
-reports them; the reference drops them).
+joined with `dynaplan import`; problems SIPP cannot solve are dropped (`dynaplan eval --planners
+sipp` decides), as the reference drops them, and drawing goes on until COUNT remain.
 """
 import argparse
 import json
@@ -167,18 +167,32 @@ def main():
     urdf = os.path.join(pybullet_data.getDataPath(), "kuka_iiwa/model.urdf")
     ego = p.loadURDF(urdf, [0, 0, 0], useFixedBase=True)
     with tempfile.TemporaryDirectory() as tmp:
-        files = []
-        while len(files) < args.count:
-            drawn = draw(rng, urdf, ego)
-            if drawn is None:
-                continue
-            path = os.path.join(tmp, f"{len(files):05}.json")
-            with open(path, "w") as f:
-                json.dump(problem_json(len(files), args.seed, drawn), f)
-            files.append(path)
-            print(f"\r{len(files)}/{args.count}", end="", file=sys.stderr)
+        kept, drawn = [], 0
+        while len(kept) < args.count:
+            batch = []
+            while len(batch) < 2 * (args.count - len(kept)):
+                problem = draw(rng, urdf, ego)
+                if problem is None:
+                    continue
+                path = os.path.join(tmp, f"{drawn:05}.json")
+                with open(path, "w") as f:
+                    json.dump(problem_json(drawn, args.seed, problem), f)
+                batch.append(path)
+                drawn += 1
+            # keep what SIPP solves
+            batch_set = os.path.join(tmp, "batch.dps")
+            runs = os.path.join(tmp, "runs.json")
+            subprocess.run([args.bin, "import", *batch, "--out", batch_set], check=True,
+                           capture_output=True)
+            subprocess.run([args.bin, "eval", "--problems", batch_set, "--planners", "sipp",
+                            "--quiet", "--runs", runs], check=True, capture_output=True)
+            with open(runs) as f:
+                solved = [r["success"] for r in json.load(f)["runs"][0]]
+            kept += [path for path, ok in zip(batch, solved) if ok]
+            print(f"\r{min(len(kept), args.count)}/{args.count} SIPP-solvable of {drawn} drawn",
+                  end="", file=sys.stderr)
         print(file=sys.stderr)
-        subprocess.run([args.bin, "import", *files, "--out", args.out], check=True)
+        subprocess.run([args.bin, "import", *kept[:args.count], "--out", args.out], check=True)
     return 0
 
 

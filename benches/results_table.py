@@ -8,11 +8,12 @@ import os
 import sys
 
 ENVS = ["2arms", "3arms", "kuka4", "kuka5", "kuka7", "kuka3arms"]
-PLANNERS = ["sipp", "lazy-sipp", "dijkstra-h", "dijkstra-h-bt", "gnn-te-bc", "gnn-te", "gnn-te-bt",
-            "hybrid"]
+PLANNERS = ["sipp", "lazy-sipp", "dijkstra-h", "dijkstra-h-bt", "dijkstra-h-dfs", "gnn-te-bc",
+            "gnn-te", "gnn-te-bt", "gnn-te-dfs", "hybrid"]
 NAMES = {"sipp": "SIPP", "lazy-sipp": "lazy SIPP", "dijkstra-h": "Dijkstra-H",
-         "dijkstra-h-bt": "Dijkstra-H w. BT", "gnn-te-bc": "GNN-TE w/o DAgger",
-         "gnn-te": "GNN-TE", "gnn-te-bt": "GNN-TE w. BT", "hybrid": "hybrid (ours)"}
+         "dijkstra-h-bt": "Dijkstra-H w. BT", "dijkstra-h-dfs": "Dijkstra-H w. DFS (ours)",
+         "gnn-te-bc": "GNN-TE w/o DAgger", "gnn-te": "GNN-TE", "gnn-te-bt": "GNN-TE w. BT",
+         "gnn-te-dfs": "GNN-TE w. DFS (ours)", "hybrid": "hybrid (ours)"}
 VARIANTS = ["full", "no-te", "no-global", "no-local", "basic"]
 
 
@@ -84,6 +85,10 @@ def table(d, suffix, title):
         ("path time ratio", lambda s: pct(s["path_time_ratio"])),
         ("collision checks (mean, common successes)", lambda s: num(s["collision_checks"])),
         ("edge checks (mean, common successes)", lambda s: num(s["edge_checks"])),
+        ("collision checks in the paper's unit (Σ 1 + ⌊d/0.5⌋ per edge attempt; mean, common successes)",
+         lambda s: num(s.get("paper_checks"))),
+        ("decisions per plan (moves + waited steps; mean, the planner's own successes)",
+         lambda s: num(s.get("decisions"))),
         ("collision checks (mean, the planner's own successes)", lambda s: num(s["collision_checks_own"])),
         ("collision checks (median, all problems)", lambda s: num(s["collision_checks_median"], 0)),
         ("wall ms (mean, common successes)", lambda s: num(s["wall_ms"], 2)),
@@ -114,8 +119,9 @@ def side_by_side(d):
         ("-hard", "hard: success rate (%)", PAPER_SUCCESS, lambda p, s: 100 * s["success_rate"]),
         ("", "random: path time ratio (%, each planner's own successes, as the paper)", PAPER_RATIO,
          lambda p, s: None if s["path_time_ratio"] is None else 100 * s["path_time_ratio"]),
-        ("", "random: checks (mean, common successes; SIPP: collision checks, others: edge checks)",
-         PAPER_CHECKS, lambda p, s: s["collision_checks"] if p == "sipp" else s["edge_checks"]),
+        ("", "random: collision checks (mean, common successes; SIPP: configuration-time checks, "
+             "the others in the paper's unit, Σ 1 + ⌊d/0.5⌋ per edge attempt)",
+         PAPER_CHECKS, lambda p, s: s["collision_checks"] if p == "sipp" else s.get("paper_checks")),
     ]
     for suffix, label, ref, f in metrics:
         reports = {e: r for e in ENVS if (r := load(d, f"{e}{suffix}")) is not None}
@@ -152,54 +158,60 @@ def pairs(d):
         return
     print("### GNN-TE against SIPP on their common successes\n")
     print("| env | set | problems | both solved | GNN-TE success (paper) | path time ratio (paper) | "
-          "edge checks (paper's checks) | collision checks GNN-TE | collision checks SIPP | SIPP / GNN-TE | "
+          "paper's unit (paper) | edge checks | collision checks GNN-TE | collision checks SIPP | SIPP / GNN-TE | "
           "wall ms GNN-TE | wall ms SIPP |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for e, kind, n, common, g, s, ratio in rows:
         suffix = "" if kind == "random" else "-hard"
         ps = PAPER_SUCCESS[("gnn-te", suffix)][e]
         pr = PAPER_RATIO[("gnn-te", suffix)][e]
         pc = PAPER_CHECKS[("gnn-te", suffix)][e]
         print(f"| {e} | {kind} | {n} | {common} | {pct(g['success_rate'])} ({ps}%) | "
-              f"{pct(g['path_time_ratio'])} ({pr}%) | {num(g['edge_checks'])} ({pc}) | "
+              f"{pct(g['path_time_ratio'])} ({pr}%) | {num(g.get('paper_checks'))} ({pc}) | "
+              f"{num(g['edge_checks'])} | "
               f"{num(g['collision_checks'])} | {num(s['collision_checks'])} | "
               f"{num(ratio, 0)}× | {num(g['wall_ms'], 2)} | {num(s['wall_ms'], 2)} |")
     print()
 
 
 def targets(d):
-    """The issue's targets, each marked met or not from the files above."""
-    rand, hard = load(d, "2arms-pair"), load(d, "2arms-hard-pair")
+    """The issue's targets (the paper's problems, faithfully), each marked met or not."""
+    rand, hard = load(d, "kuka7"), load(d, "kuka7-hard")
     if rand is None or hard is None:
         return
-    g, s = rand["planners"]["gnn-te"], rand["planners"]["sipp"]
-    gh = hard["planners"]["gnn-te"]
+    dh = rand["planners"]["dijkstra-h"]
+    bt = hard["planners"]["dijkstra-h-bt"]
+    sipp = rand["planners"]["sipp"]
     checks = [
-        ("GNN-TE success on random 2arms ≥ 94%", pct(g["success_rate"]), g["success_rate"] >= 0.94),
-        ("GNN-TE success on hard 2arms ≥ 62%", pct(gh["success_rate"]), gh["success_rate"] >= 0.62),
-        ("path time ratio ≤ 1.08 (random, GNN-TE's successes)", pct(g["path_time_ratio"]),
-         g["path_time_ratio"] is not None and g["path_time_ratio"] <= 1.08),
-        ("edge attempts ≤ 20 (random, common successes)", num(g["edge_checks"]), g["edge_checks"] <= 20),
-        ("collision checks ≤ 1/300 of SIPP's (random, common successes)",
-         f"1/{s['collision_checks'] / max(g['collision_checks'], 1e-9):,.0f}",
-         g["collision_checks"] * 300 <= s["collision_checks"]),
+        ("kuka7 random: Dijkstra-H success within 5 points of the paper's 97.7%",
+         pct(dh["success_rate"]), abs(100 * dh["success_rate"] - 97.7) <= 5),
+        ("kuka7 random: Dijkstra-H path time ratio within 30 points of the paper's 199.2%",
+         pct(dh["path_time_ratio"]),
+         dh["path_time_ratio"] is not None and abs(100 * dh["path_time_ratio"] - 199.22) <= 30),
+        ("kuka7 hard: the paper's Dijkstra-H w. BT solves ≤ 15%", pct(bt["success_rate"]),
+         bt["success_rate"] <= 0.15),
+        ("kuka7 random: mean expert (SIPP) decisions per problem ≥ 5", num(sipp.get("decisions")),
+         (sipp.get("decisions") or 0) >= 5),
     ]
-    for suffix, kind in [("", "random"), ("-hard", "hard")]:
-        for e in ENVS:
-            if e == "2arms":
-                continue
-            r = load(d, f"{e}{suffix}")
-            if r is None or "gnn-te" not in r["planners"]:
-                continue
-            ours = 100 * r["planners"]["gnn-te"]["success_rate"]
-            theirs = PAPER_SUCCESS[("gnn-te", suffix)][e]
-            checks.append((f"{e} {kind}: GNN-TE success within 3 points of the paper's {theirs}%",
-                           f"{ours:.1f}%", ours >= theirs - 3))
     print("### The issue's targets\n")
     print("| target | measured | met |")
     print("|---|---|---|")
     for label, value, ok in checks:
         print(f"| {label} | {value} | {'yes' if ok else '**no**'} |")
+    print()
+    print("The same figures for every iiwa environment (ours / paper):\n")
+    print("| env | Dijkstra-H success, random | Dijkstra-H path time ratio, random | "
+          "Dijkstra-H w. BT success, hard | SIPP decisions per problem, random / hard |")
+    print("|---|---|---|---|---|")
+    for e in ["kuka4", "kuka5", "kuka7", "kuka3arms"]:
+        r, h = load(d, e), load(d, f"{e}-hard")
+        if r is None or h is None:
+            continue
+        a, b = r["planners"]["dijkstra-h"], h["planners"]["dijkstra-h-bt"]
+        print(f"| {e} | {pct(a['success_rate'])} / {PAPER_SUCCESS[('dijkstra-h', '')][e]}% | "
+              f"{pct(a['path_time_ratio'])} / {PAPER_RATIO[('dijkstra-h', '')][e]}% | "
+              f"{pct(b['success_rate'])} / {PAPER_SUCCESS[('dijkstra-h-bt', '-hard')][e]}% | "
+              f"{num(r['planners']['sipp'].get('decisions'))} / {num(h['planners']['sipp'].get('decisions'))} |")
     print()
 
 

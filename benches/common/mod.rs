@@ -8,11 +8,12 @@ use dynaplan::core::Problem;
 use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, ProblemSpec, problem_seed};
 use dynaplan::robot::{ArmLibrary, Environment};
 
-/// The same problem with the iiwa's convex-hull mesh model for the ego and the obstacle.
+/// The same problem with the convex hulls of pybullet's iiwa meshes (the authors' collision
+/// model) for the ego and the obstacle instead of the fitted capsules.
 pub fn with_hulls(p: &Problem, spec: &ProblemSpec) -> Problem {
     let mut world = spec.world.clone();
     world.map_paths(&|p| dynaplan::robot::fixtures::from_portable(p));
-    let mesh = dynaplan::robot::fixtures::fixture("robots/iiwa_description/urdf/iiwa7_mesh.urdf");
+    let mesh = dynaplan::robot::fixtures::fixture("robots/kuka_iiwa/model.urdf");
     world.ego.urdf = mesh.clone();
     for o in &mut world.obstacles {
         o.arm.urdf = mesh.clone();

@@ -156,16 +156,24 @@ fn fail(result: PlanFailure, expanded: u64) -> PlannerOutput {
     }
 }
 
-/// Checks the start pose; `Some(output)` when the rollout ends there.
-fn start_check(problem: &Problem, start: Waypoint) -> Option<PlannerOutput> {
+/// The start state and the visited set holding it, after checking the start pose (`Err`: the
+/// rollout ends there).
+fn begin(problem: &Problem) -> Result<(Waypoint, Vec<bool>), PlannerOutput> {
+    let start = Waypoint {
+        vertex: problem.start(),
+        time: problem.start_time(),
+    };
     match problem
         .checker()
         .is_free(problem.roadmap().vertex(start.vertex), start.time)
     {
-        Ok(true) => None,
-        Ok(false) => Some(fail(PlanFailure::StartInCollision, 0)),
-        Err(e) => Some(fail(PlanFailure::Invalid(e.to_string()), 0)),
+        Ok(true) => {}
+        Ok(false) => return Err(fail(PlanFailure::StartInCollision, 0)),
+        Err(e) => return Err(fail(PlanFailure::Invalid(e.to_string()), 0)),
     }
+    let mut visited = vec![false; problem.roadmap().len()];
+    visited[start.vertex as usize] = true;
+    Ok((start, visited))
 }
 
 /// The reference's backtracking: one global stack of unchecked candidates.
@@ -175,15 +183,10 @@ fn stack_rollout(
     push: usize,
     max_attempts: u64,
 ) -> PlannerOutput {
-    let start = Waypoint {
-        vertex: problem.start(),
-        time: problem.start_time(),
+    let (start, mut visited) = match begin(problem) {
+        Ok(s) => s,
+        Err(out) => return out,
     };
-    if let Some(out) = start_check(problem, start) {
-        return out;
-    }
-    let mut visited = vec![false; problem.roadmap().len()];
-    visited[start.vertex as usize] = true;
     // the path, and the stack of (path length at the entry's vertex, that vertex and step)
     let mut path = vec![start];
     let mut stack: Vec<(usize, Waypoint)> = Vec::new();
@@ -258,15 +261,10 @@ fn depth_first(
     top_k: Option<usize>,
     max_attempts: u64,
 ) -> PlannerOutput {
-    let start = Waypoint {
-        vertex: problem.start(),
-        time: problem.start_time(),
+    let (start, mut visited) = match begin(problem) {
+        Ok(s) => s,
+        Err(out) => return out,
     };
-    if let Some(out) = start_check(problem, start) {
-        return out;
-    }
-    let mut visited = vec![false; problem.roadmap().len()];
-    visited[start.vertex as usize] = true;
     let frame = |at: Waypoint, prev, waited, visited: &[bool], ranker: &mut dyn EdgeRanker| Frame {
         at,
         prev,

@@ -307,10 +307,7 @@ impl Arm {
         other_base: &Isometry3<f64>,
         other_q: &[f64],
     ) -> Result<f64> {
-        self.chain.validate(q)?;
-        other.chain.validate(other_q)?;
-        let mine = self.placed_shapes(q, &Frame::from_isometry(base));
-        let theirs = other.placed_shapes(other_q, &Frame::from_isometry(other_base));
+        let (mine, theirs) = self.placed_with(base, q, other, other_base, other_q)?;
         let mut best = f32::INFINITY;
         for (_, a) in &mine {
             for (_, b) in &theirs {
@@ -330,15 +327,33 @@ impl Arm {
         other_base: &Isometry3<f64>,
         other_q: &[f64],
     ) -> Result<bool> {
-        self.chain.validate(q)?;
-        other.chain.validate(other_q)?;
-        let mine = self.placed_shapes(q, &Frame::from_isometry(base));
-        let theirs = other.placed_shapes(other_q, &Frame::from_isometry(other_base));
+        let (mine, theirs) = self.placed_with(base, q, other, other_base, other_q)?;
         Ok(mine.iter().any(|(_, a)| {
             theirs
                 .iter()
                 .any(|(_, b)| a.aabb.overlaps(&b.aabb) && narrow::intersects(a, b))
         }))
+    }
+
+    /// This arm's shapes and `other`'s, each placed at its base and (validated) configuration.
+    #[allow(clippy::type_complexity)]
+    fn placed_with<'a>(
+        &'a self,
+        base: &Isometry3<f64>,
+        q: &[f64],
+        other: &'a Arm,
+        other_base: &Isometry3<f64>,
+        other_q: &[f64],
+    ) -> Result<(
+        Vec<(usize, PlacedShape<&'a ExactShape>)>,
+        Vec<(usize, PlacedShape<&'a ExactShape>)>,
+    )> {
+        self.chain.validate(q)?;
+        other.chain.validate(other_q)?;
+        Ok((
+            self.placed_shapes(q, &Frame::from_isometry(base)),
+            other.placed_shapes(other_q, &Frame::from_isometry(other_base)),
+        ))
     }
 
     /// Pairs of links whose collisions are ignored in self-collision checks: adjacent links and

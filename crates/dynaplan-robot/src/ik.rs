@@ -16,6 +16,11 @@
 //! `benches/pybullet_check.py`). It does not converge on purpose: the GNN-TE authors' problems
 //! are drawn with it, and where it stops is part of their distribution.
 //!
+//! Why not a crate: `k` (openrr's kinematics) has a Jacobian IK solver, but on its own chain type
+//! with its own URDF loader, so our frozen and mimic joints and `ignore_limits` would have to be
+//! mirrored into it, and it cannot reproduce pybullet's solver, which the reference's problems
+//! need; both solvers here are a few dozen lines on the chain every planner already uses.
+//!
 //! [`solve_position`] always returns the best configuration it found (what a generator that
 //! accepts a best effort wants, as pybullet's `calculateInverseKinematics` does);
 //! [`inverse_kinematics`] returns a configuration only when it reaches the target within the
@@ -401,26 +406,12 @@ mod tests {
         let arm = load_arm_from_str(TWO_LINK, std::path::Path::new("."), &UrdfOptions::default())
             .unwrap();
         let target = Point3::new(3.0, 0.0, 0.0);
-        let err = inverse_kinematics(
-            arm.chain(),
-            &Isometry3::identity(),
-            2,
-            &target,
-            &[0.3, 0.3],
-            &IkConfig::default(),
-        )
-        .unwrap_err();
+        let base = Isometry3::identity();
+        let (seed, config) = ([0.3, 0.3], IkConfig::default());
+        let err = inverse_kinematics(arm.chain(), &base, 2, &target, &seed, &config).unwrap_err();
         assert!(matches!(err, RobotError::Unreachable { .. }), "{err}");
         // the best effort points at the target: 2 m away at best (the link is 1 m long)
-        let best = solve_position(
-            arm.chain(),
-            &Isometry3::identity(),
-            2,
-            &target,
-            &[0.3, 0.3],
-            &IkConfig::default(),
-        )
-        .unwrap();
+        let best = solve_position(arm.chain(), &base, 2, &target, &seed, &config).unwrap();
         assert!((best.error - 2.0).abs() < 1e-3, "{}", best.error);
     }
 

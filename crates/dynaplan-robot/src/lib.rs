@@ -10,6 +10,10 @@
 //!   and Kuka-5DoF are made from the 7-DoF iiwa) and mimic joints follow their leader. Each link
 //!   carries the [`LinkShape`]s of its `<collision>` elements: spheres, capsules, cylinders,
 //!   boxes and meshes (convex hulls by default, as pybullet does, or exact triangle meshes).
+//! * [`ik`] solves inverse kinematics for the position of any link of a chain: a converging
+//!   damped least-squares solver inside the joint limits ([`inverse_kinematics`] reports an
+//!   unreachable target as [`RobotError::Unreachable`]) and pybullet's own fixed-damping solver,
+//!   reproduced exactly, with which the GNN-TE authors drew their iiwa problems.
 //! * A [`World`] places the ego arm at a base pose among obstacle arms that follow joint
 //!   trajectories over integer time steps (holding their last pose after the end) and static
 //!   [`Cuboid`]s. Obstacle shapes are placed once per time step when the world is built.
