@@ -2,7 +2,7 @@
 """Draws kuka7 problems the way the GNN-TE authors' generator does, in pybullet, as a dynaplan
 problem set: the calibration our own workspace-ik generator is compared with.
 
-    python3 benches/reference_problems.py --count 100 --seed 1 --out ref-kuka7.dps
+    python3 benches/reference_problems.py --count 100 --seed 1 --out ref-kuka7.dps [--hard]
     target/release/dynaplan eval --problems ref-kuka7.dps --planners sipp,dijkstra-h
 
 Needs pybullet and numpy (`pip install pybullet numpy`). Written from the recipe in
@@ -13,7 +13,8 @@ kuka_iiwa meshes; the roadmap is 1000 samples uniform in [0, pi]^7 rejected agai
 and the obstacle's last pose, k = 50. The configurations it draws may leave the iiwa's joint
 limits, as the reference's do. Problems are written as JSON (`dynaplan export`'s format) and
 joined with `dynaplan import`; problems SIPP cannot solve are dropped (`dynaplan eval --planners
-sipp` decides), as the reference drops them, and drawing goes on until COUNT remain.
+sipp` decides), as the reference drops them, and drawing goes on until COUNT remain. With
+`--hard` only problems Dijkstra-H fails are kept too (the paper's hard sets).
 """
 import argparse
 import json
@@ -160,6 +161,7 @@ def main():
     ap.add_argument("--count", type=int, default=100)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--hard", action="store_true", help="keep only problems Dijkstra-H fails")
     ap.add_argument("--bin", default=os.path.join(ROOT, "target/release/dynaplan"))
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
@@ -170,7 +172,8 @@ def main():
         kept, drawn = [], 0
         while len(kept) < args.count:
             batch = []
-            while len(batch) < 2 * (args.count - len(kept)):
+            # the reference keeps about two draws in three (and one in thirty for hard sets)
+            while len(batch) < (30 if args.hard else 2) * (args.count - len(kept)):
                 problem = draw(rng, urdf, ego)
                 if problem is None:
                     continue
@@ -184,12 +187,16 @@ def main():
             runs = os.path.join(tmp, "runs.json")
             subprocess.run([args.bin, "import", *batch, "--out", batch_set], check=True,
                            capture_output=True)
-            subprocess.run([args.bin, "eval", "--problems", batch_set, "--planners", "sipp",
+            planners = "sipp,dijkstra-h" if args.hard else "sipp"
+            subprocess.run([args.bin, "eval", "--problems", batch_set, "--planners", planners,
                             "--quiet", "--runs", runs], check=True, capture_output=True)
             with open(runs) as f:
-                solved = [r["success"] for r in json.load(f)["runs"][0]]
+                outcome = json.load(f)["runs"]
+            solved = [r["success"] for r in outcome[0]]
+            if args.hard:
+                solved = [s and not d["success"] for s, d in zip(solved, outcome[1])]
             kept += [path for path, ok in zip(batch, solved) if ok]
-            print(f"\r{min(len(kept), args.count)}/{args.count} SIPP-solvable of {drawn} drawn",
+            print(f"\r{min(len(kept), args.count)}/{args.count} kept of {drawn} drawn",
                   end="", file=sys.stderr)
         print(file=sys.stderr)
         subprocess.run([args.bin, "import", *kept[:args.count], "--out", args.out], check=True)

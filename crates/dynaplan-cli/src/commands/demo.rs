@@ -26,7 +26,7 @@ pub struct DemoArgs {
 pub fn run(args: DemoArgs) -> CmdResult {
     for urdf in [
         "robots/planar_2dof/planar_2dof.urdf",
-        "robots/iiwa_description/urdf/iiwa7.urdf",
+        "robots/kuka_iiwa/model_capsules.urdf",
     ] {
         let path = fixture(urdf);
         let arm = load_arm(&path, &UrdfOptions::default())?;
@@ -70,7 +70,7 @@ pub fn run(args: DemoArgs) -> CmdResult {
         let names = dynaplan_sipp::PLANNER_NAMES
             .iter()
             .filter(|n| **n != "brute-force")
-            .chain(&["gnn-te", "gnn-te-bt", "hybrid"]);
+            .chain(&["gnn-te", "gnn-te-bt", "gnn-te-dfs", "hybrid"]);
         // the plan drawn: the learned planner's when it has one, else SIPP's
         let mut drawn: Option<(String, dynaplan_core::Plan, u64)> = None;
         for name in names {
