@@ -38,15 +38,14 @@ impl World {
 
     /// `Δ` for a motion from `from` to `to` (both validated).
     pub fn motion_steps(&self, from: &[f64], to: &[f64]) -> Result<usize> {
-        self.validate(from)?;
-        self.validate(to)?;
-        Ok(self.steps_for_distance(distance(from, to)))
+        Ok(self.steps_for_distance(self.motion_length(from, to)?))
     }
 
     /// Checks the ego moving from `from` to `to` starting at step `t0`: every pose `0..=Δ`.
     pub fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck> {
-        let steps = self.motion_steps(from, to)?;
-        Ok(self.check_poses(from, to, t0, steps, 0..=steps))
+        let length = self.motion_length(from, to)?;
+        let steps = self.steps_for_distance(length);
+        Ok(self.check_poses(from, to, t0, (length, steps), 0..=steps))
     }
 
     /// Checks only the interior poses `1..Δ` of the motion from `from` to `to` starting at
@@ -58,8 +57,16 @@ impl World {
         to: &[f64],
         t0: usize,
     ) -> Result<MotionCheck> {
-        let steps = self.motion_steps(from, to)?;
-        Ok(self.check_poses(from, to, t0, steps, 1..=steps.saturating_sub(1)))
+        let length = self.motion_length(from, to)?;
+        let steps = self.steps_for_distance(length);
+        Ok(self.check_poses(from, to, t0, (length, steps), 1..=steps.saturating_sub(1)))
+    }
+
+    /// The joint-space length of a motion from `from` to `to` (both validated).
+    fn motion_length(&self, from: &[f64], to: &[f64]) -> Result<f64> {
+        self.validate(from)?;
+        self.validate(to)?;
+        Ok(distance(from, to))
     }
 
     fn check_poses(
@@ -67,10 +74,10 @@ impl World {
         from: &[f64],
         to: &[f64],
         t0: usize,
-        steps: usize,
+        (length, steps): (f64, usize),
         poses: std::ops::RangeInclusive<usize>,
     ) -> MotionCheck {
-        self.counters().add_edge_check(distance(from, to));
+        self.counters().add_edge_check(length);
         let n = self.dof();
         let mut stack = [0.0f64; STACK_DOF];
         let mut heap = Vec::new();
