@@ -15,7 +15,7 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use crate::checker::CollisionChecker;
-use dynaplan_robot::{CheckCounts, MotionCheck, RobotError};
+use dynaplan_robot::{CheckCounts, MotionCheck, RobotError, TimeModel};
 
 /// A configuration's bit pattern, the cache key of a pose.
 type Bits = Box<[u64]>;
@@ -33,27 +33,27 @@ struct Memory {
     motions: HashMap<(Bits, Bits, usize), MotionCheck>,
     /// Motion `(from, to, t₀)` → the check of its interior poses.
     interiors: HashMap<(Bits, Bits, usize), MotionCheck>,
+    /// Step interval `(from, to, t)` → free between the steps (continuous-time model).
+    intervals: HashMap<(Bits, Bits, usize), bool>,
 }
 
 impl Memory {
     /// Records a motion check's result and the poses it implies.
     fn learn_motion(&mut self, from: &Bits, to: &Bits, t0: usize, m: MotionCheck) {
         self.motions.insert((from.clone(), to.clone(), t0), m);
+        // the interior is poses 1..steps (and, in the continuous model, every interval): a
+        // collision at the last pose itself leaves it free
         let interior = match m.collision {
             None => Some(MotionCheck {
-                steps: m.steps,
                 collision: None,
+                ..m
             }),
-            // the interior is 1..steps: a collision at the last pose leaves it free
-            Some(k) if k == m.steps && k > 0 => Some(MotionCheck {
-                steps: m.steps,
+            Some(k) if k == m.steps && k > 0 && !m.in_interval => Some(MotionCheck {
                 collision: None,
+                ..m
             }),
             Some(0) => None,
-            Some(k) => Some(MotionCheck {
-                steps: m.steps,
-                collision: Some(k),
-            }),
+            Some(_) => Some(m),
         };
         if let Some(i) = interior {
             self.interiors.insert((from.clone(), to.clone(), t0), i);
@@ -64,7 +64,7 @@ impl Memory {
             }
             Some(k) => {
                 self.poses.insert((from.clone(), t0), true);
-                if k == m.steps {
+                if k == m.steps && !m.in_interval {
                     self.poses.insert((to.clone(), t0 + k), false);
                 }
             }
@@ -75,21 +75,42 @@ impl Memory {
         }
     }
 
-    /// Records a wait check's result (poses `from_t..` up to the first collision).
+    /// Records a wait check's result (poses `from_t..` up to the first collision, and the
+    /// intervals between them).
     fn learn_wait(&mut self, q: &Bits, from_t: usize, m: MotionCheck) {
         let last = m.collision.unwrap_or(m.steps);
         for k in 0..=last {
+            if k > 0 {
+                let free = !(m.in_interval && Some(k) == m.collision);
+                self.intervals
+                    .insert((q.clone(), q.clone(), from_t + k - 1), free);
+                if !free {
+                    break;
+                }
+            }
             let free = Some(k) != m.collision;
             self.poses.insert((q.clone(), from_t + k), free);
         }
     }
 
-    /// The wait `from_t..=to_t` at `q`, if every pose up to its first collision is known.
-    fn wait(&self, q: &Bits, from_t: usize, to_t: usize) -> Option<MotionCheck> {
+    /// The wait `from_t..=to_t` at `q`, if every pose (and, with `continuous`, every interval)
+    /// up to its first collision is known.
+    fn wait(&self, q: &Bits, from_t: usize, to_t: usize, continuous: bool) -> Option<MotionCheck> {
         let steps = to_t.saturating_sub(from_t);
         // one key, its time moved along the wait (no copy of the configuration per step)
         let mut key = (q.clone(), from_t);
+        let mut between = (q.clone(), q.clone(), from_t);
         for k in 0..=steps {
+            if continuous && k > 0 {
+                between.2 = from_t + k - 1;
+                if !*self.intervals.get(&between)? {
+                    return Some(MotionCheck {
+                        steps,
+                        collision: Some(k),
+                        in_interval: true,
+                    });
+                }
+            }
             key.1 = from_t + k;
             match self.poses.get(&key)? {
                 true => {}
@@ -97,6 +118,7 @@ impl Memory {
                     return Some(MotionCheck {
                         steps,
                         collision: Some(k),
+                        in_interval: false,
                     });
                 }
             }
@@ -104,6 +126,7 @@ impl Memory {
         Some(MotionCheck {
             steps,
             collision: None,
+            in_interval: false,
         })
     }
 }
@@ -189,12 +212,25 @@ impl CollisionChecker for CheckCache {
     }
     fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck, RobotError> {
         let key = bits(q);
-        if let Some(m) = self.memory().wait(&key, from_t, to_t) {
+        let continuous = self.inner.time_model() == TimeModel::Continuous;
+        if let Some(m) = self.memory().wait(&key, from_t, to_t, continuous) {
             return Ok(m);
         }
         let m = self.inner.check_wait(q, from_t, to_t)?;
         self.memory().learn_wait(&key, from_t, m);
         Ok(m)
+    }
+    fn is_free_between(&self, from: &[f64], to: &[f64], t: usize) -> Result<bool, RobotError> {
+        let key = (bits(from), bits(to), t);
+        if let Some(&free) = self.memory().intervals.get(&key) {
+            return Ok(free);
+        }
+        let free = self.inner.is_free_between(from, to, t)?;
+        self.memory().intervals.insert(key, free);
+        Ok(free)
+    }
+    fn time_model(&self) -> TimeModel {
+        self.inner.time_model()
     }
     fn counts(&self) -> CheckCounts {
         self.inner.counts()

@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use dynaplan_robot::{CheckCounts, MotionCheck, RobotError, World};
+use dynaplan_robot::{CheckCounts, MotionCheck, RobotError, TimeModel, World};
 
 /// State validity and motion validation over discrete time, counted.
 ///
@@ -33,6 +33,13 @@ pub trait CollisionChecker: Send + Sync {
     ) -> Result<MotionCheck, RobotError>;
     /// Checks waiting at `q` from `from_t` to `to_t` (both included).
     fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck, RobotError>;
+    /// Is the ego free strictly between steps `t` and `t + 1` while moving in a straight line
+    /// from `from` to `to` (equal for a wait)? The end poses are the caller's to check. Always
+    /// true, and uncounted, in the discrete time model; one interval check in the continuous
+    /// one.
+    fn is_free_between(&self, from: &[f64], to: &[f64], t: usize) -> Result<bool, RobotError>;
+    /// How the checker treats the time between steps.
+    fn time_model(&self) -> TimeModel;
     /// Checks counted so far.
     fn counts(&self) -> CheckCounts;
     /// The same checker with fresh counters.
@@ -72,6 +79,12 @@ impl CollisionChecker for World {
     }
     fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck, RobotError> {
         World::check_wait(self, q, from_t, to_t)
+    }
+    fn is_free_between(&self, from: &[f64], to: &[f64], t: usize) -> Result<bool, RobotError> {
+        World::is_free_between(self, from, to, t)
+    }
+    fn time_model(&self) -> TimeModel {
+        World::time_model(self)
     }
     fn counts(&self) -> CheckCounts {
         World::counts(self)

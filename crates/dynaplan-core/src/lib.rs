@@ -31,7 +31,7 @@ pub mod validate;
 
 pub use cache::CheckCache;
 pub use checker::CollisionChecker;
-pub use dynaplan_robot::{CheckCounts, MotionCheck, RobotError};
+pub use dynaplan_robot::{CheckCounts, MotionCheck, RobotError, TimeModel};
 pub use fallback::Fallback;
 pub use growth::RoadmapGrowth;
 pub use plan::{Plan, PlanFailure, PlanStats, Waypoint};

@@ -142,7 +142,9 @@ fn try_edge(
     let checker = problem.checker();
     let q = roadmap.vertex(at.vertex);
     let check = if edge.to == at.vertex {
-        checker.check_wait(q, at.time + 1, at.time + 1)
+        // the wait's one new pose, and (continuous model) the time between
+        let m = checker.check_wait(q, at.time + 1, at.time + 1)?;
+        return Ok(m.is_free() && checker.is_free_between(q, q, at.time)?);
     } else {
         checker.check_motion(q, roadmap.vertex(edge.to), at.time)
     };

@@ -58,6 +58,14 @@ pub enum PlanViolation {
         /// The step at which the ego collides.
         time: usize,
     },
+    /// The plan is not certified free between two steps (continuous-time model).
+    #[error("collision between steps {time} and {} on the way to waypoint {index}", .time + 1)]
+    CollisionBetween {
+        /// Index of the waypoint being approached.
+        index: usize,
+        /// The step the interval starts at.
+        time: usize,
+    },
     /// The world rejected a configuration.
     #[error("the world rejected a configuration: {0}")]
     Checker(String),
@@ -67,7 +75,8 @@ pub enum PlanViolation {
 }
 
 /// Re-simulates `plan` on `problem`: every edge exists with the stated duration, waits go
-/// forward in time, and every interpolated pose is free at its time. The checks are made on a
+/// forward in time, and every interpolated pose is free at its time (and, in the continuous
+/// time model, the ego is certified free between consecutive steps). The checks are made on a
 /// fork of the problem's checker, so they are not added to any planner's counts.
 pub fn validate_plan(problem: &Problem, plan: &Plan) -> Result<(), PlanViolation> {
     let roadmap = plan.roadmap_in(problem);
@@ -105,8 +114,18 @@ pub fn validate_plan(problem: &Problem, plan: &Plan) -> Result<(), PlanViolation
             Err(e) => Err(PlanViolation::Checker(e.to_string())),
         }
     };
+    // between two steps (continuous-time model; always free in the discrete one)
+    let between =
+        |qa: &[f64], qb: &[f64], time: usize, index: usize| -> Result<(), PlanViolation> {
+            match checker.is_free_between(qa, qb, time) {
+                Ok(true) => Ok(()),
+                Ok(false) => Err(PlanViolation::CollisionBetween { index, time }),
+                Err(e) => Err(PlanViolation::Checker(e.to_string())),
+            }
+        };
     free(roadmap.vertex(first.vertex), first.time, 0)?;
     let mut q = vec![0.0; roadmap.dof()];
+    let mut prev = vec![0.0; roadmap.dof()];
     for index in 1..ws.len() {
         let (a, b) = (ws[index - 1], ws[index]);
         let given = b.time as i64 - a.time as i64;
@@ -120,8 +139,10 @@ pub fn validate_plan(problem: &Problem, plan: &Plan) -> Result<(), PlanViolation
                     given,
                 });
             }
+            let qa = roadmap.vertex(a.vertex);
             for t in a.time + 1..=b.time {
-                free(roadmap.vertex(a.vertex), t, index)?;
+                between(qa, qa, t - 1, index)?;
+                free(qa, t, index)?;
             }
             continue;
         }
@@ -143,9 +164,12 @@ pub fn validate_plan(problem: &Problem, plan: &Plan) -> Result<(), PlanViolation
             });
         }
         let (qa, qb) = (roadmap.vertex(a.vertex), roadmap.vertex(b.vertex));
+        prev.copy_from_slice(qa);
         for k in 1..=steps {
             interpolate_into(qa, qb, k, steps, &mut q);
+            between(&prev, &q, a.time + k - 1, index)?;
             free(&q, a.time + k, index)?;
+            prev.copy_from_slice(&q);
         }
     }
     Ok(())

@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex};
 
 use dynaplan_core::{
     Backtracking, CheckCounts, CollisionChecker, Edge, EdgeRanker, MotionCheck, PlanFailure,
-    Problem, Roadmap, RobotError, RolloutConfig, Waypoint, rollout,
+    Problem, Roadmap, RobotError, RolloutConfig, TimeModel, Waypoint, rollout,
 };
 
 /// Vertex `i` sits at configuration `[i]`; a motion `a → b` starting at `t` collides when
@@ -49,6 +49,7 @@ impl CollisionChecker for Scripted {
         Ok(MotionCheck {
             steps: 1,
             collision: collides.then_some(1),
+            in_interval: false,
         })
     }
     fn check_motion_interior(
@@ -65,7 +66,14 @@ impl CollisionChecker for Scripted {
         Ok(MotionCheck {
             steps: to_t - from_t,
             collision: collides.then_some(0),
+            in_interval: false,
         })
+    }
+    fn is_free_between(&self, _: &[f64], _: &[f64], _: usize) -> Result<bool, RobotError> {
+        Ok(true)
+    }
+    fn time_model(&self) -> TimeModel {
+        TimeModel::Discrete
     }
     fn counts(&self) -> CheckCounts {
         CheckCounts::default()

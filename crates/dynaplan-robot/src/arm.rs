@@ -13,6 +13,7 @@ use crate::geometry::LinkShape;
 use crate::geometry::narrow;
 use crate::geometry::placed::{ExactShape, Frame, LocalShape, PlacedShape};
 use crate::geometry::primitives::{M3, V3};
+use crate::motion_bound::MotionBounds;
 
 /// How a compiled joint moves its child.
 #[derive(Clone, Copy)]
@@ -82,6 +83,7 @@ pub struct Arm {
     local: Vec<LocalShape>,
     /// For link `i`, its compiled shapes are `local[shape_start[i]..shape_start[i + 1]]`.
     shape_start: Vec<usize>,
+    bounds: MotionBounds,
 }
 
 impl std::fmt::Debug for Arm {
@@ -146,6 +148,7 @@ impl Arm {
             local.extend(shapes.iter().map(LocalShape::compile));
             shape_start.push(local.len());
         }
+        let bounds = MotionBounds::new(&chain, &link_shapes);
         Arm {
             name,
             chain,
@@ -154,7 +157,14 @@ impl Arm {
             joints,
             local,
             shape_start,
+            bounds,
         }
+    }
+
+    /// Bounds on how far each link's points move per unit of joint motion (the continuous-time
+    /// model's conservative advancement).
+    pub fn motion_bounds(&self) -> &MotionBounds {
+        &self.bounds
     }
 
     pub(crate) fn set_source(&mut self, path: PathBuf) {

@@ -571,6 +571,8 @@ impl Environment {
             horizon: self.preset.horizon,
             speed: self.preset.speed,
             self_collision: false,
+            time_model: Default::default(),
+            clearance: 0.0,
         })
     }
 

@@ -45,6 +45,7 @@ pub mod error;
 pub mod fixtures;
 pub mod geometry;
 pub mod ik;
+pub mod motion_bound;
 pub mod pose;
 pub mod spec;
 pub mod urdf;
@@ -61,5 +62,5 @@ pub use ik::{IkConfig, IkMethod, IkSolution, inverse_kinematics, solve_position}
 pub use spec::{ArmLibrary, ArmSpec, WorldSpec};
 pub use urdf::{PackageMap, UrdfOptions, load_arm, load_arm_from_str};
 pub use world::{
-    CheckCounters, CheckCounts, Cuboid, MotionCheck, ObstacleArm, World, WorldBuilder,
+    CheckCounters, CheckCounts, Cuboid, MotionCheck, ObstacleArm, TimeModel, World, WorldBuilder,
 };

@@ -16,7 +16,7 @@ use crate::error::{Result, RobotError};
 use crate::geometry::MeshMode;
 use crate::pose::{PoseSpec, de_scalar};
 use crate::urdf::{PackageMap, UrdfOptions, load_arm};
-use crate::world::{Cuboid, ObstacleArm, World, WorldBuilder, interpolate_into};
+use crate::world::{Cuboid, ObstacleArm, TimeModel, World, WorldBuilder, interpolate_into};
 
 /// Which URDF, and how to make an arm of it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -217,6 +217,16 @@ pub struct WorldSpec {
     /// Whether ego self-collision is checked.
     #[serde(default)]
     pub self_collision: bool,
+    /// How the time between steps is treated (default: [`TimeModel::default`]).
+    #[serde(default)]
+    pub time_model: TimeModel,
+    /// Distance (metres) the ego must keep from every obstacle (default 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub clearance: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl WorldSpec {
@@ -243,7 +253,9 @@ impl WorldSpec {
             .ego_base(self.ego_base.to_isometry()?)
             .horizon(self.horizon)
             .speed(self.speed)
-            .self_collision(self.self_collision);
+            .self_collision(self.self_collision)
+            .time_model(self.time_model)
+            .clearance(self.clearance);
         for (i, o) in self.obstacles.iter().enumerate() {
             let ctx = |e: RobotError| RobotError::spec(format!("obstacle {i}"), e.to_string());
             b = b.obstacle(ObstacleArm {

@@ -64,7 +64,7 @@ fn search(problem: &Problem) -> SearchResult {
             let here = Waypoint { vertex: v, time: t };
             let qv = roadmap.vertex(v);
             // wait one step (pointless once static: the state is already known)
-            if t < last && checker.is_free(qv, t + 1)? {
+            if t < last && checker.is_free(qv, t + 1)? && checker.is_free_between(qv, qv, t)? {
                 let layer = pending.entry(t + 1).or_default();
                 layer.entry(v).or_insert(here);
             }

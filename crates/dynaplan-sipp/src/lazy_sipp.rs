@@ -13,6 +13,9 @@
 //! there; of an edge only the interior poses are then checked (its start pose was checked when
 //! its source state was popped).
 //!
+//! In the continuous-time model a wait is also certified between its two steps, and an edge's
+//! interior check covers its intervals.
+//!
 //! Optimality: a state's cost is its time, and an edge is either free (cost as assumed) or
 //! absent, so popping in `f = t + h` order and checking on pop is exact A* on the
 //! time-expanded graph, the graph SIPP searches in compressed form — the arrival time equals
@@ -107,10 +110,15 @@ fn search(problem: &Problem) -> SearchResult {
                 None => true,
                 Some(p) => {
                     let (pv, pt) = (nodes[p].vertex, nodes[p].time);
-                    pv == v
-                        || checker
-                            .check_motion_interior(roadmap.vertex(pv), roadmap.vertex(v), pt)?
+                    let qv = roadmap.vertex(v);
+                    if pv == v {
+                        // a wait: free between the two steps too (continuous model)
+                        checker.is_free_between(qv, qv, pt)?
+                    } else {
+                        checker
+                            .check_motion_interior(roadmap.vertex(pv), qv, pt)?
                             .is_free()
+                    }
                 }
             };
         if !free {

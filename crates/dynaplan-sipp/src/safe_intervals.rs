@@ -2,7 +2,9 @@
 //!
 //! Obstacles move during steps `0..T` and hold their last pose afterwards, so a vertex free at
 //! `T − 1` stays free forever: its last interval is open-ended. Computing the intervals of `N`
-//! vertices costs `N · T` collision checks (fewer when planning starts after step 0).
+//! vertices costs `N · T` collision checks (fewer when planning starts after step 0). In the
+//! continuous-time model a run also needs the vertex free *between* its consecutive steps, so a
+//! wait that the obstacles sweep through between two steps splits it.
 
 use dynaplan_core::{CollisionChecker, Roadmap, RobotError};
 
@@ -50,16 +52,19 @@ impl SafeIntervals {
             let mut open: Option<usize> = None;
             for t in first..horizon {
                 let free = checker.is_free(q, t)?;
-                match (free, open) {
-                    (true, None) => open = Some(t.max(from)),
-                    (false, Some(s)) => {
-                        intervals.push(Interval {
-                            start: s,
-                            end: t - 1,
-                        });
-                        open = None;
-                    }
-                    _ => {}
+                // staying from t − 1 to t must be free between the steps too (continuous model):
+                // where it is not, the run ends at t − 1 and a new one may start at t
+                if let Some(s) = open
+                    && (!free || !checker.is_free_between(q, q, t - 1)?)
+                {
+                    intervals.push(Interval {
+                        start: s,
+                        end: t - 1,
+                    });
+                    open = None;
+                }
+                if free && open.is_none() {
+                    open = Some(t.max(from));
                 }
             }
             if let Some(s) = open {

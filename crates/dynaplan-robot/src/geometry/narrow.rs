@@ -156,3 +156,43 @@ pub fn distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
         _ => parry_distance(x, y),
     }
 }
+
+/// A lower bound on the distance between two placed shapes (zero when they may touch), in
+/// closed form wherever one exists: exact for round shapes and round–box pairs; an exact shape
+/// (cylinder, mesh) stands in through its bounding round shape, so the bound can fall short of
+/// the true distance by that shape's slack; two boxes use parry's distance less 1 mm.
+#[inline]
+pub fn lower_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+) -> f32 {
+    match (&x.kind, &y.kind) {
+        (ShapeKind::Round(a), ShapeKind::Round(b)) => round_round_distance(a, b),
+        (ShapeKind::Round(a), ShapeKind::Box(b)) | (ShapeKind::Box(b), ShapeKind::Round(a)) => {
+            round_box_distance(a, b)
+        }
+        _ => match (x.outer(), y.outer(), &x.kind, &y.kind) {
+            (Some(a), Some(b), _, _) => round_round_distance(a, b),
+            (Some(a), None, _, ShapeKind::Box(b)) | (None, Some(a), ShapeKind::Box(b), _) => {
+                round_box_distance(a, b)
+            }
+            _ => (parry_distance(x, y) - 1e-3).max(0.0),
+        },
+    }
+}
+
+/// Whether two placed shapes come within `clearance` of each other (touching counts; with a
+/// zero clearance exactly [`intersects`]). Beyond zero the test is [`lower_distance`]'s, so it
+/// is conservative for exact shapes.
+#[inline]
+pub fn within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    clearance: f32,
+) -> bool {
+    if clearance <= 0.0 {
+        intersects(x, y)
+    } else {
+        intersects(x, y) || lower_distance(x, y) <= clearance
+    }
+}

@@ -14,6 +14,15 @@ pub struct CheckCounts {
     /// validation, `d` the motion's joint-space length (a wait: 1).
     #[serde(default)]
     pub paper_checks: u64,
+    /// Step intervals the continuous-time model certified or rejected (zero in the discrete
+    /// model).
+    #[serde(default)]
+    pub interval_checks: u64,
+    /// Distance evaluations of the continuous-time model: one per advancement step of an
+    /// interval check that its broad phase did not settle (both arms placed, the open shape
+    /// pairs' distances bounded).
+    #[serde(default)]
+    pub distance_queries: u64,
 }
 
 /// The paper's collision-check count of one motion of joint-space length `distance`:
@@ -31,6 +40,10 @@ impl CheckCounts {
                 .saturating_sub(earlier.collision_checks),
             edge_checks: self.edge_checks.saturating_sub(earlier.edge_checks),
             paper_checks: self.paper_checks.saturating_sub(earlier.paper_checks),
+            interval_checks: self.interval_checks.saturating_sub(earlier.interval_checks),
+            distance_queries: self
+                .distance_queries
+                .saturating_sub(earlier.distance_queries),
         }
     }
 }
@@ -42,6 +55,8 @@ impl std::ops::Add for CheckCounts {
             collision_checks: self.collision_checks + rhs.collision_checks,
             edge_checks: self.edge_checks + rhs.edge_checks,
             paper_checks: self.paper_checks + rhs.paper_checks,
+            interval_checks: self.interval_checks + rhs.interval_checks,
+            distance_queries: self.distance_queries + rhs.distance_queries,
         }
     }
 }
@@ -53,6 +68,8 @@ pub struct CheckCounters {
     collision_checks: AtomicU64,
     edge_checks: AtomicU64,
     paper_checks: AtomicU64,
+    interval_checks: AtomicU64,
+    distance_queries: AtomicU64,
 }
 
 impl CheckCounters {
@@ -75,12 +92,26 @@ impl CheckCounters {
             .fetch_add(paper_check_units(distance), Ordering::Relaxed);
     }
 
+    /// Adds one interval check (continuous-time model).
+    #[inline]
+    pub fn add_interval_check(&self) {
+        self.interval_checks.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Adds one distance query (continuous-time model).
+    #[inline]
+    pub fn add_distance_query(&self) {
+        self.distance_queries.fetch_add(1, Ordering::Relaxed);
+    }
+
     /// The current counts.
     pub fn snapshot(&self) -> CheckCounts {
         CheckCounts {
             collision_checks: self.collision_checks.load(Ordering::Relaxed),
             edge_checks: self.edge_checks.load(Ordering::Relaxed),
             paper_checks: self.paper_checks.load(Ordering::Relaxed),
+            interval_checks: self.interval_checks.load(Ordering::Relaxed),
+            distance_queries: self.distance_queries.load(Ordering::Relaxed),
         }
     }
 
@@ -90,6 +121,8 @@ impl CheckCounters {
             collision_checks: self.collision_checks.swap(0, Ordering::Relaxed),
             edge_checks: self.edge_checks.swap(0, Ordering::Relaxed),
             paper_checks: self.paper_checks.swap(0, Ordering::Relaxed),
+            interval_checks: self.interval_checks.swap(0, Ordering::Relaxed),
+            distance_queries: self.distance_queries.swap(0, Ordering::Relaxed),
         }
     }
 }

@@ -7,6 +7,7 @@
 //! places the ego's shapes and walks a two-level bounding-box hierarchy (per obstacle arm, then
 //! per shape) before any narrow-phase test.
 
+mod continuous;
 mod counters;
 mod motion;
 
@@ -15,6 +16,7 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
+pub use continuous::{TOLERANCE, TimeModel};
 pub use counters::{CheckCounters, CheckCounts, paper_check_units};
 pub use motion::{MotionCheck, distance, interpolate_into, steps_for_distance};
 
@@ -101,6 +103,24 @@ impl ShapeGroups {
         })
     }
 
+    /// [`ShapeGroups::hits`] with a clearance the shape must keep.
+    fn hits_within(&self, shape: &PlacedShape<&ExactShape>, clearance: f32) -> bool {
+        if clearance <= 0.0 {
+            return self.hits(shape);
+        }
+        let g = nalgebra::Vector3::repeat(clearance);
+        let grown = Aabb {
+            min: shape.aabb.min - g,
+            max: shape.aabb.max + g,
+        };
+        self.groups.iter().any(|&(aabb, start, end)| {
+            grown.overlaps(&aabb)
+                && self.shapes[start..end]
+                    .iter()
+                    .any(|o| grown.overlaps(&o.aabb) && narrow::within(shape, o, clearance))
+        })
+    }
+
     fn distance(&self, shape: &PlacedShape<&ExactShape>) -> f32 {
         self.shapes
             .iter()
@@ -120,6 +140,10 @@ struct Scene {
     speed: f64,
     /// Link pairs tested for self-collision, `None` when self-collision is off.
     self_pairs: Option<Vec<(usize, usize)>>,
+    /// How the time between steps is treated.
+    time_model: TimeModel,
+    /// Distance (metres) the ego must keep from every obstacle.
+    clearance: f64,
     statics: ShapeGroups,
     /// The ego's first link that moves with the configuration.
     moving_from: usize,
@@ -162,6 +186,8 @@ pub struct WorldBuilder {
     horizon: usize,
     speed: f64,
     self_collision: bool,
+    time_model: TimeModel,
+    clearance: f64,
 }
 
 impl WorldBuilder {
@@ -176,6 +202,8 @@ impl WorldBuilder {
             horizon: 40,
             speed: 1.0 / 19.0,
             self_collision: false,
+            time_model: TimeModel::default(),
+            clearance: 0.0,
         }
     }
 
@@ -215,6 +243,19 @@ impl WorldBuilder {
         self
     }
 
+    /// Sets how the time between steps is treated ([`TimeModel`]).
+    pub fn time_model(mut self, model: TimeModel) -> Self {
+        self.time_model = model;
+        self
+    }
+
+    /// Sets a distance (metres) the ego must keep from every obstacle at all times checked
+    /// (zero by default: touching is a collision).
+    pub fn clearance(mut self, metres: f64) -> Self {
+        self.clearance = metres;
+        self
+    }
+
     /// Validates the description and precomputes every time step.
     pub fn build(self) -> Result<World> {
         if !(self.speed.is_finite() && self.speed > 0.0) {
@@ -225,6 +266,15 @@ impl WorldBuilder {
         }
         if self.horizon == 0 {
             return Err(RobotError::spec("world", "horizon must be at least 1 step"));
+        }
+        if !(self.clearance.is_finite() && self.clearance >= 0.0) {
+            return Err(RobotError::spec(
+                "world",
+                format!(
+                    "clearance {} must be a non-negative number of metres",
+                    self.clearance
+                ),
+            ));
         }
         if !iso_is_finite(&self.ego_base) {
             return Err(RobotError::spec("world", "ego base pose is not finite"));
@@ -293,9 +343,10 @@ impl WorldBuilder {
         let fixed_links_hit = slices
             .iter()
             .map(|slice| {
+                let c = self.clearance as f32;
                 fixed_shapes
                     .iter()
-                    .any(|s| statics.hits(s) || slice.hits(s))
+                    .any(|s| statics.hits_within(s, c) || slice.hits_within(s, c))
             })
             .collect();
         Ok(World {
@@ -310,6 +361,8 @@ impl WorldBuilder {
                 horizon: self.horizon,
                 speed: self.speed,
                 self_pairs,
+                time_model: self.time_model,
+                clearance: self.clearance,
                 statics,
                 slices,
                 token_size,
@@ -361,6 +414,16 @@ impl World {
         self.scene.speed
     }
 
+    /// How the time between steps is treated.
+    pub fn time_model(&self) -> TimeModel {
+        self.scene.time_model
+    }
+
+    /// The distance (metres) the ego must keep from every obstacle.
+    pub fn required_clearance(&self) -> f64 {
+        self.scene.clearance
+    }
+
     /// Whether ego self-collision is checked.
     pub fn self_collision(&self) -> bool {
         self.scene.self_pairs.is_some()
@@ -404,10 +467,11 @@ impl World {
             return true;
         }
         let slice = &s.slices[step];
+        let c = s.clearance as f32;
         let hit = s
             .ego
             .for_each_placed_shape(q, &s.ego_frame, s.moving_from, |_, shape| {
-                if s.statics.hits(&shape) || slice.hits(&shape) {
+                if s.statics.hits_within(&shape, c) || slice.hits_within(&shape, c) {
                     ControlFlow::Break(())
                 } else {
                     ControlFlow::Continue(())

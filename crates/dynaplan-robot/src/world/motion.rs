@@ -2,9 +2,11 @@
 //!
 //! Moving from `qa` to `qb` takes `Δ = ceil(‖qb − qa‖₂ / speed)` steps; interpolated pose
 //! `k = 0..=Δ` (`qa + k/Δ · (qb − qa)`) is checked at time `t₀ + k`, stopping at the first
-//! collision. Each motion counts one edge check plus one collision check per pose checked.
+//! collision. Each motion counts one edge check plus one collision check per pose checked. In
+//! the continuous-time model the step interval between consecutive poses is certified too
+//! ([`World::is_free_between`]), in time order with the poses.
 
-use super::World;
+use super::{TimeModel, World};
 use crate::error::Result;
 
 /// Relative slack on `‖qb − qa‖ / speed` before rounding up, so that an edge exactly `n` steps
@@ -20,7 +22,12 @@ pub struct MotionCheck {
     /// Duration of the motion in steps (`Δ`; the number of poses is `Δ + 1`).
     pub steps: usize,
     /// Index `k` of the first colliding pose (at time `t₀ + k`), `None` when the motion is free.
+    /// With `in_interval`, the motion was not certified between poses `k − 1` and `k` instead
+    /// (pose `k` itself was not checked).
     pub collision: Option<usize>,
+    /// Whether the collision lies between two steps (continuous-time model).
+    #[serde(default)]
+    pub in_interval: bool,
 }
 
 impl MotionCheck {
@@ -89,16 +96,42 @@ impl World {
         };
         let mut checked = 0u64;
         let mut collision = None;
-        for k in poses {
-            interpolate_into(from, to, k, steps, q);
-            checked += 1;
-            if self.collides_unchecked(q, t0 + k) {
-                collision = Some(k);
-                break;
+        let mut in_interval = false;
+        if self.time_model() == TimeModel::Discrete {
+            for k in poses {
+                interpolate_into(from, to, k, steps, q);
+                checked += 1;
+                if self.collides_unchecked(q, t0 + k) {
+                    collision = Some(k);
+                    break;
+                }
+            }
+        } else {
+            // every interval of the motion, with the poses asked for, in time order
+            let mut prev = vec![0.0f64; n];
+            for k in 0..=steps {
+                interpolate_into(from, to, k, steps, q);
+                if k > 0 && !self.is_free_between_unchecked(&prev, q, t0 + k - 1) {
+                    collision = Some(k);
+                    in_interval = true;
+                    break;
+                }
+                if poses.contains(&k) {
+                    checked += 1;
+                    if self.collides_unchecked(q, t0 + k) {
+                        collision = Some(k);
+                        break;
+                    }
+                }
+                prev.copy_from_slice(q);
             }
         }
         self.counters().add_collision_checks(checked);
-        MotionCheck { steps, collision }
+        MotionCheck {
+            steps,
+            collision,
+            in_interval,
+        }
     }
 
     /// Checks the ego waiting at `q` from step `from_t` to step `to_t` (both included).
@@ -108,7 +141,13 @@ impl World {
         let steps = to_t.saturating_sub(from_t);
         let mut checked = 0u64;
         let mut collision = None;
+        let mut in_interval = false;
         for k in 0..=steps {
+            if k > 0 && !self.is_free_between_unchecked(q, q, from_t + k - 1) {
+                collision = Some(k);
+                in_interval = true;
+                break;
+            }
             checked += 1;
             if self.collides_unchecked(q, from_t + k) {
                 collision = Some(k);
@@ -116,7 +155,11 @@ impl World {
             }
         }
         self.counters().add_collision_checks(checked);
-        Ok(MotionCheck { steps, collision })
+        Ok(MotionCheck {
+            steps,
+            collision,
+            in_interval,
+        })
     }
 }
 

@@ -1,0 +1,228 @@
+//! The continuous-time model: intervals that the discrete model lets through are caught,
+//! certified intervals are free under a fine independent check, clearance, counting.
+
+use std::sync::Arc;
+
+use dynaplan_robot::fixtures::fixture;
+use dynaplan_robot::spec::straight_line;
+use dynaplan_robot::world::interpolate_into;
+use dynaplan_robot::{
+    Arm, Cuboid, ObstacleArm, TimeModel, UrdfOptions, World, WorldBuilder, load_arm,
+};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
+
+fn iiwa() -> Arc<Arm> {
+    let options = UrdfOptions {
+        ignore_limits: true,
+        ..UrdfOptions::default()
+    };
+    Arc::new(load_arm(fixture("robots/kuka_iiwa/model_capsules.urdf"), &options).unwrap())
+}
+
+fn planar() -> Arc<Arm> {
+    Arc::new(
+        load_arm(
+            fixture("robots/planar_2dof/planar_2dof.urdf"),
+            &UrdfOptions::default(),
+        )
+        .unwrap(),
+    )
+}
+
+fn pose(x: f64, y: f64, yaw: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(x, y, 0.0),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, yaw),
+    )
+}
+
+/// An iiwa 0.5 m away, its arm held horizontal and swung about its vertical axis from one side
+/// of the ego to the other in one step: through the upright ego between the steps.
+fn swing(model: TimeModel) -> World {
+    let a = iiwa();
+    let side = |j1: f64| vec![j1, std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0, 0.0, 0.0];
+    WorldBuilder::new(a.clone())
+        .obstacle(ObstacleArm {
+            arm: a,
+            base: pose(0.5, 0.0, std::f64::consts::PI),
+            trajectory: vec![side(1.4), side(-1.4)],
+        })
+        .horizon(4)
+        .time_model(model)
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn an_obstacle_swinging_through_the_ego_between_two_steps_is_caught() {
+    let upright = [0.0; 7];
+    let discrete = swing(TimeModel::Discrete);
+    let continuous = swing(TimeModel::Continuous);
+    for w in [&discrete, &continuous] {
+        // free at both steps
+        assert!(w.is_free(&upright, 0).unwrap());
+        assert!(w.is_free(&upright, 1).unwrap());
+    }
+    // the discrete model lets the wait through; the continuous one does not
+    assert!(discrete.check_wait(&upright, 0, 1).unwrap().is_free());
+    assert!(discrete.is_free_between(&upright, &upright, 0).unwrap());
+    let m = continuous.check_wait(&upright, 0, 1).unwrap();
+    assert_eq!((m.collision, m.in_interval), (Some(1), true));
+    assert!(!continuous.is_free_between(&upright, &upright, 0).unwrap());
+    // after the swing nothing moves: the interval is free
+    assert!(continuous.is_free_between(&upright, &upright, 1).unwrap());
+}
+
+#[test]
+fn the_discrete_model_counts_no_interval_checks() {
+    let upright = [0.0; 7];
+    let discrete = swing(TimeModel::Discrete);
+    discrete.check_wait(&upright, 0, 3).unwrap();
+    assert_eq!(discrete.counts().interval_checks, 0);
+    let continuous = swing(TimeModel::Continuous);
+    let before = continuous.counts();
+    continuous.is_free_between(&upright, &upright, 0).unwrap();
+    let c = continuous.counts().since(&before);
+    assert_eq!(c.interval_checks, 1);
+    assert!(
+        c.distance_queries >= 1,
+        "the swing reaches the narrow phase"
+    );
+    // configurations are validated first
+    assert!(continuous.is_free_between(&[0.0; 3], &upright, 0).is_err());
+    assert!(
+        continuous
+            .is_free_between(&upright, &[f64::NAN; 7], 0)
+            .is_err()
+    );
+}
+
+/// Whether the ego collides anywhere on the interval `[t, t + 1]`, sampled at `n` sub-steps:
+/// a world of one instant per sample (the obstacles placed at their interpolated poses).
+fn sampled_collision(w: &World, qa: &[f64], qb: &[f64], t: usize, n: usize) -> bool {
+    let mut q = vec![0.0; qa.len()];
+    (0..=n).any(|k| {
+        let s = k as f64 / n as f64;
+        interpolate_into(qa, qb, k, n, &mut q);
+        let mut b = WorldBuilder::new(w.ego().clone())
+            .ego_base(*w.ego_base())
+            .horizon(1);
+        for o in w.obstacles() {
+            let last = o.trajectory.len() - 1;
+            let (x, y) = (&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
+            let c: Vec<f64> = x.iter().zip(y).map(|(a, b)| a + s * (b - a)).collect();
+            b = b.obstacle(ObstacleArm {
+                arm: o.arm.clone(),
+                base: o.base,
+                trajectory: vec![c],
+            });
+        }
+        for c in w.cuboids() {
+            b = b.cuboid(c.clone());
+        }
+        !b.build().unwrap().is_free(&q, 0).unwrap()
+    })
+}
+
+fn random_world(arm: Arc<Arm>, base: Isometry3<f64>, rng: &mut ChaCha8Rng) -> World {
+    let dof = arm.dof();
+    let mut q = || -> Vec<f64> { (0..dof).map(|_| rng.random_range(0.0..3.1)).collect() };
+    let (a, b) = (q(), q());
+    WorldBuilder::new(arm.clone())
+        .ego_base(if dof == 2 {
+            pose(0.0, 0.0, std::f64::consts::FRAC_PI_2)
+        } else {
+            Isometry3::identity()
+        })
+        .obstacle(ObstacleArm {
+            arm,
+            base,
+            // fast: 1.5 rad in 6 steps, a quarter radian per step
+            trajectory: straight_line(&a, &b, 6),
+        })
+        .cuboid(Cuboid::axis_aligned([0.3, -0.4, 0.3], [0.1, 0.1, 0.2]))
+        .horizon(8)
+        .time_model(TimeModel::Continuous)
+        .build()
+        .unwrap()
+}
+
+/// Every interval the model certifies is free at 100 sub-steps; most free ones are certified.
+fn certified_means_free(arm: Arc<Arm>, base: Isometry3<f64>, seed: u64) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let dof = arm.dof();
+    let (mut certified, mut free_at_ends) = (0, 0);
+    for _ in 0..30 {
+        let w = random_world(arm.clone(), base, &mut rng);
+        for _ in 0..20 {
+            let qa: Vec<f64> = (0..dof).map(|_| rng.random_range(0.0..3.1)).collect();
+            let qb: Vec<f64> = qa
+                .iter()
+                .map(|v| v + rng.random_range(-0.05..0.05))
+                .collect();
+            let t = rng.random_range(0..7);
+            if !(w.is_free(&qa, t).unwrap() && w.is_free(&qb, t + 1).unwrap()) {
+                continue;
+            }
+            free_at_ends += 1;
+            if w.is_free_between(&qa, &qb, t).unwrap() {
+                certified += 1;
+                assert!(
+                    !sampled_collision(&w, &qa, &qb, t, 100),
+                    "certified but collides"
+                );
+            }
+        }
+    }
+    assert!(free_at_ends > 100, "{free_at_ends}");
+    assert!(
+        certified * 10 >= free_at_ends * 8,
+        "{certified} of {free_at_ends} certified"
+    );
+}
+
+#[test]
+fn certified_iiwa_intervals_are_free_at_100_substeps() {
+    certified_means_free(iiwa(), pose(0.52, 0.1, std::f64::consts::PI), 1);
+}
+
+#[test]
+fn certified_planar_intervals_are_free_at_100_substeps() {
+    certified_means_free(planar(), pose(1.2, 0.6, 0.0), 2);
+}
+
+#[test]
+fn a_clearance_is_kept_at_the_steps_and_between() {
+    let a = iiwa();
+    let build = |clearance: f64| {
+        WorldBuilder::new(a.clone())
+            .cuboid(Cuboid::axis_aligned([0.5, 0.0, 0.5], [0.1, 0.1, 0.1]))
+            .time_model(TimeModel::Continuous)
+            .clearance(clearance)
+            .build()
+            .unwrap()
+    };
+    let upright = [0.0; 7];
+    // the upright iiwa is ≈ 0.29 m from the cube
+    let d = build(0.0).clearance(&upright, 0).unwrap();
+    assert!(d > 0.25 && d < 0.35, "{d}");
+    assert!(build(d - 0.02).is_free(&upright, 0).unwrap());
+    assert!(!build(d + 0.02).is_free(&upright, 0).unwrap());
+    // leaning towards the cube from upright: free between the steps only without a margin
+    let lean = [0.0, 0.25, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let closest = build(0.0).clearance(&lean, 0).unwrap();
+    assert!(closest < d);
+    assert!(
+        build(closest - 0.02)
+            .is_free_between(&upright, &lean, 0)
+            .unwrap()
+    );
+    assert!(
+        !build(closest + 0.02)
+            .is_free_between(&upright, &lean, 0)
+            .unwrap()
+    );
+    assert!(WorldBuilder::new(a).clearance(-1.0).build().is_err());
+}
