@@ -131,6 +131,12 @@ pub struct PlanStats {
     /// The paper's unit: `1 + ⌊d / 0.5⌋` per motion validation (`d` its joint-space length).
     #[serde(default)]
     pub paper_checks: u64,
+    /// Step intervals certified between the steps (continuous-time model).
+    #[serde(default)]
+    pub interval_checks: u64,
+    /// Distance evaluations those certificates made.
+    #[serde(default)]
+    pub distance_queries: u64,
     /// Search states expanded (popped and expanded, or steps taken by a greedy planner).
     pub expanded_states: u64,
     /// Wall-clock time in milliseconds.

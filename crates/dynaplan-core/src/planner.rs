@@ -54,6 +54,8 @@ pub fn run_planner(planner: &dyn Planner, problem: &Problem) -> PlanOutcome {
             collision_checks: counts.collision_checks,
             edge_checks: counts.edge_checks,
             paper_checks: counts.paper_checks,
+            interval_checks: counts.interval_checks,
+            distance_queries: counts.distance_queries,
             expanded_states: out.expanded_states,
             wall_ms,
         },

@@ -3,13 +3,15 @@
 //! Measuring planners on problem sets the way the paper does:
 //!
 //! * [`accept`]: which drawn problems a set keeps (SIPP-solvable; `hard`: also Dijkstra-H fails).
-//! * [`run`]: every planner on every problem, in parallel, each plan validated.
+//! * [`run`]: every planner on every problem, in parallel, each plan validated (and, when
+//!   asked, checked between the steps by [`fine`]).
 //! * [`metrics`]: success rate (± std over groups), path time ratio, checks on common
 //!   successes, wall time.
 //! * [`table`]: the report as text.
 //! * [`load_instances`]: a problem set made concrete.
 
 pub mod accept;
+pub mod fine;
 pub mod metrics;
 pub mod ompl;
 pub mod run;
@@ -19,7 +21,8 @@ pub mod table;
 pub use accept::acceptance;
 pub use metrics::{EvalReport, PlannerSummary, summarise};
 pub use ompl::{OmplExperiment, write_ompl_log};
-pub use run::{Run, run_all};
+pub use fine::first_collision_between;
+pub use run::{Run, run_all, run_all_checked};
 pub use runlog::RunLog;
 
 use dynaplan_roadmap::{Instance, ProblemSet};

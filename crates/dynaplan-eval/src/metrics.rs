@@ -35,6 +35,12 @@ pub struct PlannerSummary {
     /// (`1 + ⌊d / 0.5⌋` per edge attempt) on the common successes.
     #[serde(default)]
     pub paper_checks: Option<f64>,
+    /// Mean interval checks (continuous-time model) on the common successes.
+    #[serde(default)]
+    pub interval_checks: Option<f64>,
+    /// Mean distance queries of those interval checks on the common successes.
+    #[serde(default)]
+    pub distance_queries: Option<f64>,
     /// Mean decisions (moves plus waited steps) of the planner's own successful plans.
     #[serde(default)]
     pub decisions: Option<f64>,
@@ -54,6 +60,9 @@ pub struct PlannerSummary {
     pub wall_ms_own: Option<f64>,
     /// Plans returned that failed validation (should be 0).
     pub invalid_plans: usize,
+    /// Valid plans a sub-step check found colliding between two steps (`None`: not checked).
+    #[serde(default)]
+    pub collide_between: Option<usize>,
 }
 
 /// The evaluation of planners on a problem set.
@@ -150,6 +159,8 @@ pub fn summarise(
                 collision_checks: on_common(&|x| x.stats.collision_checks as f64),
                 edge_checks: on_common(&|x| x.stats.edge_checks as f64),
                 paper_checks: on_common(&|x| x.stats.paper_checks as f64),
+                interval_checks: on_common(&|x| x.stats.interval_checks as f64),
+                distance_queries: on_common(&|x| x.stats.distance_queries as f64),
                 decisions: mean(r.iter().filter_map(|x| x.decisions.map(|d| d as f64))),
                 expanded_states: on_common(&|x| x.stats.expanded_states as f64),
                 wall_ms: on_common(&|x| x.stats.wall_ms),
@@ -165,6 +176,11 @@ pub fn summarise(
                 ),
                 wall_ms_own: mean(r.iter().filter(|x| x.success).map(|x| x.stats.wall_ms)),
                 invalid_plans: r.iter().filter(|x| x.invalid_plan).count(),
+                collide_between: r.iter().any(|x| x.collides_between.is_some()).then(|| {
+                    r.iter()
+                        .filter(|x| x.collides_between == Some(true))
+                        .count()
+                }),
             },
         );
     }
@@ -194,6 +210,7 @@ mod tests {
             },
             failure: None,
             invalid_plan: false,
+            collides_between: None,
         }
     }
 

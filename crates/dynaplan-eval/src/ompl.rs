@@ -165,11 +165,14 @@ mod tests {
                 collision_checks: 7,
                 edge_checks: 2,
                 paper_checks: 2,
+                interval_checks: 0,
+                distance_queries: 0,
                 expanded_states: 3,
                 wall_ms: 1.5,
             },
             failure: None,
             invalid_plan: false,
+            collides_between: None,
         };
         let runs = vec![
             vec![run(true, Some(10)), run(true, Some(12))],

@@ -3,6 +3,8 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use dynaplan_core::{PlanOutcome, PlanStats, Planner, Problem, run_planner, validate_plan};
+use dynaplan_roadmap::Instance;
+use dynaplan_robot::World;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -23,6 +25,9 @@ pub struct Run {
     pub failure: Option<String>,
     /// Whether a plan was returned but failed validation (a planner bug).
     pub invalid_plan: bool,
+    /// For a valid plan checked at sub-steps: whether the ego collides between two steps.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub collides_between: Option<bool>,
 }
 
 impl Run {
@@ -37,6 +42,7 @@ impl Run {
                     stats: outcome.stats,
                     failure: None,
                     invalid_plan: false,
+                    collides_between: None,
                 },
                 Err(v) => Run {
                     success: false,
@@ -45,6 +51,7 @@ impl Run {
                     stats: outcome.stats,
                     failure: Some(format!("invalid plan: {v}")),
                     invalid_plan: true,
+                    collides_between: None,
                 },
             },
             Err(f) => Run {
@@ -54,8 +61,30 @@ impl Run {
                 stats: outcome.stats,
                 failure: Some(f.to_string()),
                 invalid_plan: false,
+                collides_between: None,
             },
         }
+    }
+
+    /// [`Run::judge`], then a valid plan checked at `substeps` instants of every step interval
+    /// in `world` ([`crate::fine`]).
+    pub fn judge_between(
+        problem: &Problem,
+        outcome: PlanOutcome,
+        world: &World,
+        substeps: usize,
+    ) -> Run {
+        let plan = outcome.result.as_ref().ok().cloned();
+        let mut run = Run::judge(problem, outcome);
+        if run.success
+            && let Some(plan) = plan
+        {
+            run.collides_between = Some(
+                crate::fine::first_collision_between(world, problem, &plan, substeps)
+                    .map_or(true, |c| c.is_some()),
+            );
+        }
+        run
     }
 }
 
@@ -67,19 +96,57 @@ pub fn run_all(
     planners: &[Box<dyn Planner>],
     progress: &(dyn Fn(usize) + Sync),
 ) -> Vec<Vec<Run>> {
+    transpose(
+        problems
+            .par_iter()
+            .map(|problem| {
+                let runs = planners
+                    .iter()
+                    .map(|p| Run::judge(problem, run_planner(p.as_ref(), problem)))
+                    .collect();
+                runs
+            })
+            .inspect(counter(progress))
+            .collect(),
+        planners.len(),
+    )
+}
+
+/// [`run_all`] on instances, every valid plan also checked between the steps at `substeps`
+/// instants per step interval ([`Run::judge_between`]).
+pub fn run_all_checked(
+    instances: &[Instance],
+    planners: &[Box<dyn Planner>],
+    substeps: usize,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Vec<Vec<Run>> {
+    transpose(
+        instances
+            .par_iter()
+            .map(|i| {
+                planners
+                    .iter()
+                    .map(|p| {
+                        let out = run_planner(p.as_ref(), &i.problem);
+                        Run::judge_between(&i.problem, out, &i.world, substeps)
+                    })
+                    .collect()
+            })
+            .inspect(counter(progress))
+            .collect(),
+        planners.len(),
+    )
+}
+
+/// A callback counting finished problems into `progress`.
+fn counter(progress: &(dyn Fn(usize) + Sync)) -> impl Fn(&Vec<Run>) + Sync + '_ {
     let done = AtomicUsize::new(0);
-    let per_problem: Vec<Vec<Run>> = problems
-        .par_iter()
-        .map(|problem| {
-            let runs = planners
-                .iter()
-                .map(|p| Run::judge(problem, run_planner(p.as_ref(), problem)))
-                .collect();
-            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
-            runs
-        })
-        .collect();
-    (0..planners.len())
+    move |_| progress(done.fetch_add(1, Ordering::Relaxed) + 1)
+}
+
+/// `per_problem[i][p]` → `runs[p][i]`.
+fn transpose(per_problem: Vec<Vec<Run>>, planners: usize) -> Vec<Vec<Run>> {
+    (0..planners)
         .map(|p| per_problem.iter().map(|runs| runs[p].clone()).collect())
         .collect()
 }

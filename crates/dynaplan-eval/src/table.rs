@@ -23,6 +23,7 @@ pub fn render(report: &EvalReport) -> String {
         "paper unit",
         "decisions",
         "expanded",
+        "between",
         "wall ms",
         "wall ms (median, all)",
     ];
@@ -40,6 +41,7 @@ pub fn render(report: &EvalReport) -> String {
             num(s.paper_checks, 1),
             num(s.decisions, 1),
             num(s.expanded_states, 1),
+            s.collide_between.map_or("-".into(), |n| n.to_string()),
             num(s.wall_ms, 3),
             num(s.wall_ms_median, 3),
         ]);

@@ -22,7 +22,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use dynaplan_robot::spec::straight_line;
 use dynaplan_robot::{
-    ArmLibrary, Cuboid, Environment, ObstacleArm, ProblemDistribution, World, WorldBuilder,
+    ArmLibrary, Cuboid, Environment, ObstacleArm, ProblemDistribution, TimeModel, World,
+    WorldBuilder,
 };
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
@@ -67,6 +68,11 @@ pub struct GeneratorConfig {
     pub distribution: Option<ProblemDistribution>,
     /// Obstacle trajectory shape (uniform distribution only).
     pub trajectory: TrajectoryShape,
+    /// The time model of the problems' worlds (also what acceptance plans in); `None`: the
+    /// library's default.
+    pub time_model: Option<TimeModel>,
+    /// A clearance the problems' worlds demand (metres); `None`: none.
+    pub clearance: Option<f64>,
     /// Draws per problem before generation gives up.
     pub max_attempts: u32,
     /// Tries for each random placement (a start and goal pair, a trajectory, a cuboid).
@@ -82,6 +88,8 @@ impl Default for GeneratorConfig {
             reject_final_obstacles: false,
             distribution: None,
             trajectory: TrajectoryShape::Straight,
+            time_model: None,
+            clearance: None,
             max_attempts: 1000,
             placement_tries: 1000,
         }
@@ -269,6 +277,12 @@ impl ProblemGenerator {
         let edges = connect(dof, &flat, self.config.connection);
         let mut world = self.env.world_spec(&bases, &trajectories, &cuboids)?;
         world.speed = preset.speed;
+        if let Some(m) = self.config.time_model {
+            world.time_model = m;
+        }
+        if let Some(c) = self.config.clearance {
+            world.clearance = c;
+        }
         let mut spec = ProblemSpec {
             env: self.env.name().to_string(),
             seed,

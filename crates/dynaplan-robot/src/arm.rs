@@ -161,6 +161,16 @@ impl Arm {
         }
     }
 
+    /// The link of each collision shape, in placement order (the order of
+    /// [`Arm::shape_count`] shapes everywhere shapes are placed).
+    pub fn shape_links(&self) -> Vec<usize> {
+        self.shape_start
+            .windows(2)
+            .enumerate()
+            .flat_map(|(link, w)| std::iter::repeat_n(link, w[1] - w[0]))
+            .collect()
+    }
+
     /// Bounds on how far each link's points move per unit of joint motion (the continuous-time
     /// model's conservative advancement).
     pub fn motion_bounds(&self) -> &MotionBounds {

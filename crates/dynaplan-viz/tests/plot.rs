@@ -14,11 +14,14 @@ fn run(success: bool, duration: Option<usize>, checks: u64) -> Run {
             collision_checks: checks,
             edge_checks: 1,
             paper_checks: 1,
+            interval_checks: 0,
+            distance_queries: 0,
             expanded_states: 1,
             wall_ms: 1.0,
         },
         failure: None,
         invalid_plan: false,
+        collides_between: None,
     }
 }
 

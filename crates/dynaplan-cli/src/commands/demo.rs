@@ -20,6 +20,8 @@ pub struct DemoArgs {
     /// Where `demo.svg` and `demo.html` (pictures of the 2arms plan) go.
     #[arg(long, default_value = ".")]
     out_dir: std::path::PathBuf,
+    #[command(flatten)]
+    world: super::WorldArgs,
 }
 
 /// Runs the demo.
@@ -53,7 +55,11 @@ pub fn run(args: DemoArgs) -> CmdResult {
     for env in ["2arms", "kuka7"] {
         let generator = ProblemGenerator::new(
             Environment::load(env, &library)?,
-            GeneratorConfig::default(),
+            GeneratorConfig {
+                time_model: args.world.time_model,
+                clearance: args.world.clearance,
+                ..GeneratorConfig::default()
+            },
             library.clone(),
         )?;
         let accept = dynaplan_eval::acceptance(false);

@@ -50,8 +50,14 @@ pub struct EvalArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Also check every valid plan between the steps at this many instants per step (an
+    /// independent sampled check; the table's "between" column counts the plans that collide).
+    #[arg(long, value_name = "N")]
+    substeps: Option<usize>,
     #[command(flatten)]
     models: super::ModelArgs,
+    #[command(flatten)]
+    world: super::WorldArgs,
 }
 
 /// Runs `dynaplan eval`.
@@ -81,12 +87,19 @@ pub fn run(a: EvalArgs) -> CmdResult {
     if set.is_empty() {
         return Err(format!("{} holds no problem", a.problems.display()).into());
     }
+    for spec in &mut set.problems {
+        a.world.apply(spec);
+    }
     let library = ArmLibrary::new();
     let instances = dynaplan_eval::load_instances(&set, &library)?;
     let problems: Vec<_> = instances.iter().map(|i| i.problem.clone()).collect();
     let pb = progress::bar(problems.len(), "evaluating", a.quiet);
     let started = std::time::SystemTime::now();
-    let runs = dynaplan_eval::run_all(&problems, &planners, &|n| pb.set_position(n as u64));
+    let tick = |n: usize| pb.set_position(n as u64);
+    let runs = match a.substeps {
+        Some(n) => dynaplan_eval::run_all_checked(&instances, &planners, n, &tick),
+        None => dynaplan_eval::run_all(&problems, &planners, &tick),
+    };
     pb.finish_and_clear();
     // the optimum: stored with the problem, else SIPP's if it was run
     let sipp_index = a.planners.iter().position(|n| n == "sipp");

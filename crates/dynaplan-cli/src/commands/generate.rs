@@ -67,6 +67,8 @@ pub struct GenerateArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    #[command(flatten)]
+    world: super::WorldArgs,
 }
 
 /// Runs `dynaplan generate`.
@@ -97,6 +99,8 @@ pub fn run(a: GenerateArgs) -> CmdResult {
         reject_static: a.reject_static,
         reject_final_obstacles: a.reject_final_obstacles,
         distribution,
+        time_model: a.world.time_model,
+        clearance: a.world.clearance,
         trajectory: match a.waypoints {
             Some(segments) => TrajectoryShape::Waypoints { segments },
             None => TrajectoryShape::Straight,

@@ -89,6 +89,30 @@ impl Default for ModelArgs {
     }
 }
 
+/// How the problems' worlds are checked, overriding what their files say.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct WorldArgs {
+    /// How the time between steps is checked: `continuous` (certified between the steps) or
+    /// `discrete` (the paper's: at the steps only); default: what each problem's world says.
+    #[arg(long, value_name = "MODEL")]
+    pub time_model: Option<dynaplan_robot::TimeModel>,
+    /// A distance (metres) the ego must keep from every obstacle; default: each world's own.
+    #[arg(long, value_name = "METRES")]
+    pub clearance: Option<f64>,
+}
+
+impl WorldArgs {
+    /// Applies the overrides to one problem's world.
+    pub fn apply(&self, spec: &mut dynaplan_roadmap::ProblemSpec) {
+        if let Some(m) = self.time_model {
+            spec.world.time_model = m;
+        }
+        if let Some(c) = self.clearance {
+            spec.world.clearance = c;
+        }
+    }
+}
+
 /// Names of every planner the command line knows.
 pub fn planner_names() -> Vec<&'static str> {
     let mut names = dynaplan_sipp::PLANNER_NAMES.to_vec();

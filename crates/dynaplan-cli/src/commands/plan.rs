@@ -26,8 +26,14 @@ pub struct PlanArgs {
     /// Print JSON.
     #[arg(long)]
     json: bool,
+    /// Also check the plan between the steps at this many instants per step (an independent
+    /// sampled check; reports `collides_between`).
+    #[arg(long, value_name = "N")]
+    substeps: Option<usize>,
     #[command(flatten)]
     models: super::ModelArgs,
+    #[command(flatten)]
+    world: super::WorldArgs,
 }
 
 #[derive(Serialize)]
@@ -44,12 +50,15 @@ struct PlanReport {
     plan: Option<Plan>,
     stats: PlanStats,
     valid: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    collides_between: Option<bool>,
 }
 
 /// Runs `dynaplan plan`.
 pub fn run(a: PlanArgs) -> CmdResult {
     let set = ProblemSet::read(&a.problems)?;
-    let spec = set.get(a.index)?;
+    let mut spec = set.get(a.index)?.clone();
+    a.world.apply(&mut spec);
     let planner = planner_named(&a.planner, &spec.env, &a.models)?;
     let instance = spec.instantiate(&ArmLibrary::new())?;
     let out = run_planner(planner.as_ref(), &instance.problem);
@@ -72,6 +81,13 @@ pub fn run(a: PlanArgs) -> CmdResult {
         plan: out.result.as_ref().ok().cloned(),
         stats: out.stats,
         valid: valid.is_ok(),
+        collides_between: match (&out.result, a.substeps) {
+            (Ok(plan), Some(n)) if valid.is_ok() => Some(
+                dynaplan_eval::first_collision_between(&instance.world, &instance.problem, plan, n)?
+                    .is_some(),
+            ),
+            _ => None,
+        },
     };
     if a.json {
         return print_json(&report);

@@ -34,6 +34,8 @@ pub struct RenderArgs {
     html: Option<PathBuf>,
     #[command(flatten)]
     models: super::ModelArgs,
+    #[command(flatten)]
+    world: super::WorldArgs,
 }
 
 /// Runs `dynaplan render`.
@@ -42,7 +44,8 @@ pub fn run(a: RenderArgs) -> CmdResult {
         return Err("nothing to write: give --out plan.svg and/or --html plan.html".into());
     }
     let set = ProblemSet::read(&a.problems)?;
-    let spec = set.get(a.index)?;
+    let mut spec = set.get(a.index)?.clone();
+    a.world.apply(&mut spec);
     let planner = planner_named(&a.planner, &set.header.env, &a.models)?;
     let instance = spec.instantiate(&ArmLibrary::new())?;
     let out = run_planner(planner.as_ref(), &instance.problem);
@@ -65,7 +68,8 @@ pub fn run(a: RenderArgs) -> CmdResult {
         ),
         ..RenderOptions::default()
     };
-    let roadmap = instance.problem.roadmap();
+    // a plan made after the learned planner's dead-end retry lives on its grown roadmap
+    let roadmap = plan.roadmap_in(&instance.problem);
     if let Some(out) = &a.out {
         std::fs::write(out, render_svg(&instance.world, roadmap, &plan, &options)?)?;
         outln!("wrote {}", out.display());

@@ -25,6 +25,8 @@
 //! most intervals end there at about the cost of one discrete check. Self-collision is checked
 //! at the steps only.
 
+use std::sync::Arc;
+
 use super::{Scene, World};
 use crate::error::Result;
 use crate::geometry::narrow;
@@ -87,14 +89,6 @@ fn abs_diff(a: &[f64], b: &[f64]) -> Vec<f64> {
 /// An arm's shapes placed somewhere, with their link indices.
 type Placed<'a> = Vec<(usize, PlacedShape<&'a ExactShape>)>;
 
-/// One obstacle arm's motion over the interval.
-struct ArmMotion<'a> {
-    from: &'a [f64],
-    to: &'a [f64],
-    dq: Vec<f64>,
-    frame: Frame,
-}
-
 /// An ego shape and an obstacle shape (`arm == None`: a cuboid) still in question, and how fast
 /// their distance can shrink (metres per unit of `s`).
 #[derive(Clone, Copy)]
@@ -129,96 +123,117 @@ impl World {
     }
 }
 
+/// What the obstacles do during one step interval, precomputed when the world is built: which
+/// arms move, how far each of their links can move, and the boxes they sweep.
+#[derive(Clone, Default)]
+pub(crate) struct IntervalBoxes {
+    /// Whether obstacle arm `k` moves.
+    moving: Vec<bool>,
+    /// How far each link of arm `k` can move (metres).
+    link_bound: Vec<Vec<f32>>,
+    /// The box each obstacle shape sweeps (slice order), grown by half its link's bound.
+    shape_box: Vec<Aabb>,
+    /// The box arm `k` sweeps (`None` for an arm without shapes).
+    arm_box: Vec<Option<Aabb>>,
+}
+
+impl IntervalBoxes {
+    /// The interval `[t, t + 1]` of a world whose obstacles and slices are given.
+    pub(crate) fn of(
+        obstacles: &[super::ObstacleArm],
+        obstacle_shapes: &[(usize, Vec<usize>)],
+        slices: &[super::ShapeGroups],
+        t: usize,
+    ) -> IntervalBoxes {
+        let last_slice = slices.len() - 1;
+        let (sa, sb) = (&slices[t.min(last_slice)], &slices[(t + 1).min(last_slice)]);
+        let mut out = IntervalBoxes::default();
+        for (o, (start, links)) in obstacles.iter().zip(obstacle_shapes) {
+            let last = o.trajectory.len() - 1;
+            let dq = abs_diff(&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
+            let bounds: Vec<f32> = (0..o.arm.chain().link_count())
+                .map(|l| o.arm.motion_bounds().link_motion(l, &dq) as f32)
+                .collect();
+            let mut arm = Aabb::EMPTY;
+            for (i, &l) in links.iter().enumerate() {
+                let b = grow(
+                    &sa.shapes[start + i].aabb.merge(&sb.shapes[start + i].aabb),
+                    bounds[l] / 2.0,
+                );
+                arm = arm.merge(&b);
+                out.shape_box.push(b);
+            }
+            out.moving.push(dq.iter().any(|d| *d > 0.0));
+            out.arm_box.push((!links.is_empty()).then_some(arm));
+            out.link_bound.push(bounds);
+        }
+        out
+    }
+
+    /// Whether any obstacle moves during the interval.
+    pub(crate) fn any_moving(&self) -> bool {
+        self.moving.iter().any(|m| *m)
+    }
+}
+
 /// The conservative-advancement certificate of one step interval (see the module docs).
 fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) -> bool {
     let clearance = scene.clearance as f32;
     let ego = &scene.ego;
     let dq = abs_diff(qa, qb);
     let ego_moves = dq.iter().any(|d| *d > 0.0);
-    let motions: Vec<ArmMotion> = scene
-        .obstacles
-        .iter()
-        .map(|o| {
-            let last = o.trajectory.len() - 1;
-            let (from, to) = (&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
-            ArmMotion {
-                from,
-                to,
-                dq: abs_diff(from, to),
-                frame: Frame::from_isometry(&o.base),
-            }
-        })
-        .collect();
-    let moving: Vec<bool> = motions
-        .iter()
-        .map(|m| m.dq.iter().any(|d| *d > 0.0))
-        .collect();
-    if !ego_moves && !moving.iter().any(|m| *m) {
+    let last_slice = scene.slices.len() - 1;
+    let boxes = &scene.intervals[t.min(last_slice)];
+    if !ego_moves && !boxes.any_moving() {
         return true; // nothing moves: the end poses decide
     }
-    // broad phase: swept boxes
-    let ego_a = ego.placed_shapes(qa, &scene.ego_frame);
-    let ego_b = if ego_moves {
-        ego.placed_shapes(qb, &scene.ego_frame)
-    } else {
-        ego_a.clone()
-    };
-    let ego_bound: Vec<f32> = ego_a
-        .iter()
-        .map(|(link, _)| ego.motion_bounds().link_motion(*link, &dq) as f32)
-        .collect();
-    let last_slice = scene.slices.len() - 1;
     let (sa, sb) = (
         &scene.slices[t.min(last_slice)],
         &scene.slices[(t + 1).min(last_slice)],
     );
-    // the slices hold one group per obstacle arm that has shapes, in order
-    let mut group_of = Vec::with_capacity(motions.len());
-    let mut next = 0;
-    for o in &scene.obstacles {
-        group_of.push((o.arm.shape_count() > 0).then_some(next));
-        next += usize::from(o.arm.shape_count() > 0);
-    }
-    let arm_box: Vec<Option<Aabb>> = motions
-        .iter()
-        .enumerate()
-        .map(|(k, m)| {
-            let group = |groups: &[(Aabb, usize, usize)]| {
-                group_of[k].and_then(|g| groups.get(g)).map(|g| g.0)
-            };
-            let reach = scene.obstacles[k].arm.motion_bounds().arm_motion(&m.dq) as f32;
-            match (group(&sa.groups), group(&sb.groups)) {
-                (Some(a), Some(b)) => Some(grow(&a.merge(&b), reach / 2.0)),
-                _ => None,
-            }
-        })
-        .collect();
+    // broad phase: the box each ego shape sweeps against each obstacle arm's, then against
+    // each of its shapes' (the slices hold every obstacle shape placed at the integer steps)
+    let ego_a = ego.placed_shapes(qa, &scene.ego_frame);
+    let ego_b = ego_moves.then(|| ego.placed_shapes(qb, &scene.ego_frame));
     let statics = &scene.statics;
+    let statics_box = scene.statics.groups.first().map(|g| g.0);
     let mut pairs = Vec::new();
-    for (i, ((_, a), (_, b))) in ego_a.iter().zip(&ego_b).enumerate() {
-        let swept = grow(&a.aabb.merge(&b.aabb), ego_bound[i] / 2.0 + clearance);
-        for (k, bx) in arm_box.iter().enumerate() {
-            if !(ego_moves || moving[k]) || !bx.is_some_and(|bx| swept.overlaps(&bx)) {
+    for (i, (link, a)) in ego_a.iter().enumerate() {
+        let bound = if ego_moves {
+            ego.motion_bounds().link_motion(*link, &dq) as f32
+        } else {
+            0.0
+        };
+        let reach = match &ego_b {
+            Some(b) => a.aabb.merge(&b[i].1.aabb),
+            None => a.aabb,
+        };
+        let swept = grow(&reach, bound / 2.0 + clearance);
+        for (k, (start, links)) in scene.obstacle_shapes.iter().enumerate() {
+            if !(ego_moves || boxes.moving[k])
+                || !boxes.arm_box[k].is_some_and(|b| swept.overlaps(&b))
+            {
                 continue;
             }
-            let arm = &scene.obstacles[k].arm;
-            for shape in 0..arm.shape_count() {
-                pairs.push(Pair {
-                    ego: i,
-                    arm: Some(k),
-                    shape,
-                    speed: 0.0,
-                });
+            for (m, &l) in links.iter().enumerate() {
+                if swept.overlaps(&boxes.shape_box[start + m]) {
+                    pairs.push(Pair {
+                        ego: i,
+                        arm: Some(k),
+                        shape: m,
+                        speed: bound + boxes.link_bound[k][l],
+                    });
+                }
             }
         }
-        if ego_moves {
+        if ego_moves && statics_box.is_some_and(|b| swept.overlaps(&b)) {
             for (c, cuboid) in statics.shapes.iter().enumerate() {
                 if swept.overlaps(&cuboid.aabb) {
                     pairs.push(Pair {
                         ego: i,
                         arm: None,
                         shape: c,
-                        speed: ego_bound[i],
+                        speed: bound,
                     });
                 }
             }
@@ -227,68 +242,149 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
     if pairs.is_empty() {
         return true;
     }
-    // narrow phase: conservative advancement
-    let mut s = 0.0f64;
-    let mut first = true;
-    loop {
-        query();
-        let ego_now = if s == 0.0 {
-            ego_a.clone()
-        } else {
-            ego.placed_shapes(&lerp(qa, qb, s), &scene.ego_frame)
-        };
-        let arms_now: Vec<Option<Placed>> = motions
+    // narrow phase: bounds from both ends of a span, the span split where they do not suffice.
+    // The ends of the whole interval are placed already: the ego above, the obstacles in the
+    // slices of steps t and t + 1.
+    let ego_b = ego_b.unwrap_or_else(|| ego_a.clone());
+    fn at_step<'a>(scene: &Scene, slice: &'a super::ShapeGroups) -> Vec<Arms<'a>> {
+        scene
+            .obstacle_shapes
             .iter()
-            .enumerate()
-            .map(|(k, m)| {
-                pairs.iter().any(|p| p.arm == Some(k)).then(|| {
-                    scene.obstacles[k]
-                        .arm
-                        .placed_shapes(&lerp(m.from, m.to, s), &m.frame)
-                })
-            })
-            .collect();
-        if first {
-            // each pair's closing speed, from the links involved
-            for p in &mut pairs {
-                if let Some(k) = p.arm {
-                    let link = arms_now[k].as_ref().expect("placed above")[p.shape].0;
-                    let other = scene.obstacles[k]
-                        .arm
-                        .motion_bounds()
-                        .link_motion(link, &motions[k].dq) as f32;
-                    p.speed = ego_bound[p.ego] + other;
-                }
-            }
-            first = false;
-        }
-        let rest = (1.0 - s) as f32;
-        let mut advance = rest;
-        let mut open = Vec::with_capacity(pairs.len());
-        for p in &pairs {
-            let e = &ego_now[p.ego].1;
-            let d = match p.arm {
-                Some(k) => {
-                    narrow::lower_distance(e, &arms_now[k].as_ref().expect("placed")[p.shape].1)
-                }
-                None => narrow::lower_distance(e, &statics.shapes[p.shape]),
-            } - clearance;
-            if d <= TOLERANCE {
+            .map(|(start, links)| Arms::Slice(&slice.shapes[*start..start + links.len()]))
+            .collect()
+    }
+    let mut snaps = vec![
+        Snapshot {
+            ego: ego_a,
+            arms: at_step(scene, sa),
+        },
+        Snapshot {
+            ego: ego_b,
+            arms: at_step(scene, sb),
+        },
+    ];
+    let mut stack = vec![(0usize, 1usize, 0.0f64, 1.0f64, pairs)];
+    while let Some((ia, ib, a, b, open)) = stack.pop() {
+        query();
+        let span = (b - a) as f32;
+        let mut left = Vec::new();
+        for p in open {
+            let da = snaps[ia].distance(&p, statics) - clearance;
+            let db = snaps[ib].distance(&p, statics) - clearance;
+            if da <= TOLERANCE || db <= TOLERANCE {
                 return false;
             }
-            if p.speed * rest < d {
-                continue; // cannot close the gap before the interval ends
+            // d(s) ≥ max(da − v (s − a), db − v (b − s)) ≥ (da + db − v (b − a)) / 2
+            if (da + db - p.speed * span) / 2.0 > TOLERANCE {
+                continue;
             }
-            advance = advance.min(d / p.speed);
-            open.push(*p);
+            left.push(p);
         }
-        if open.is_empty() {
-            return true;
+        if left.is_empty() {
+            continue;
         }
-        pairs = open;
-        s += advance as f64;
-        if s >= 1.0 {
-            return true;
+        if b - a < MIN_SPAN {
+            return false; // the shapes come within the tolerance: not certified
         }
+        let m = 0.5 * (a + b);
+        let needed = |k: usize| left.iter().any(|p| p.arm == Some(k));
+        snaps.push(Snapshot {
+            ego: ego.placed_shapes(&lerp(qa, qb, m), &scene.ego_frame),
+            arms: scene
+                .obstacles
+                .iter()
+                .enumerate()
+                .map(|(k, o)| {
+                    if !needed(k) {
+                        return Arms::Placed(Vec::new());
+                    }
+                    let last = o.trajectory.len() - 1;
+                    let (from, to) =
+                        (&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
+                    Arms::Placed(
+                        o.arm
+                            .placed_shapes(&lerp(from, to, m), &Frame::from_isometry(&o.base)),
+                    )
+                })
+                .collect(),
+        });
+        let im = snaps.len() - 1;
+        stack.push((ia, im, a, m, left.clone()));
+        stack.push((im, ib, m, b, left));
+    }
+    true
+}
+
+/// The shortest span the narrow phase splits down to (1/65536 of the interval): below it, a
+/// point moving at ~1 m per step covers 15 µm, far below [`TOLERANCE`].
+const MIN_SPAN: f64 = 1.0 / 65536.0;
+
+/// An obstacle arm's shapes at one instant: a precomputed slice, or placed for this query.
+enum Arms<'a> {
+    Slice(&'a [PlacedShape<Arc<ExactShape>>]),
+    Placed(Placed<'a>),
+}
+
+/// Every shape at one instant of the interval.
+struct Snapshot<'a> {
+    ego: Placed<'a>,
+    arms: Vec<Arms<'a>>,
+}
+
+impl Snapshot<'_> {
+    /// The lower bound on `pair`'s distance at this instant.
+    fn distance(&self, pair: &Pair, statics: &super::ShapeGroups) -> f32 {
+        let e = &self.ego[pair.ego].1;
+        match pair.arm {
+            None => narrow::lower_distance(e, &statics.shapes[pair.shape]),
+            Some(k) => match &self.arms[k] {
+                Arms::Slice(shapes) => narrow::lower_distance(e, &shapes[pair.shape]),
+                Arms::Placed(shapes) => narrow::lower_distance(e, &shapes[pair.shape].1),
+            },
+        }
+    }
+}
+
+impl World {
+    /// Is the ego at `q` free at the fractional time `time` (obstacles between their poses at
+    /// `⌊time⌋` and `⌊time⌋ + 1`, in a straight joint-space line)? A direct sampled test,
+    /// independent of the certification above: what fine-grained plan checks are built on.
+    /// Counts one collision check.
+    pub fn is_free_at_time(&self, q: &[f64], time: f64) -> Result<bool> {
+        self.validate(q)?;
+        if !(time.is_finite() && time >= 0.0) {
+            return Err(crate::error::RobotError::spec(
+                "time",
+                format!("{time} is not a non-negative number of steps"),
+            ));
+        }
+        self.counters.add_collision_checks(1);
+        let s = &*self.scene;
+        let t = time.floor() as usize;
+        let frac = time - t as f64;
+        let clearance = s.clearance as f32;
+        let ego = s.ego.placed_shapes(q, &s.ego_frame);
+        let hit = |shape: &PlacedShape<&ExactShape>, other: &PlacedShape<&ExactShape>| {
+            narrow::within(shape, other, clearance)
+        };
+        for o in &s.obstacles {
+            let last = o.trajectory.len() - 1;
+            let c = lerp(
+                &o.trajectory[t.min(last)],
+                &o.trajectory[(t + 1).min(last)],
+                frac,
+            );
+            let theirs = o.arm.placed_shapes(&c, &Frame::from_isometry(&o.base));
+            if ego
+                .iter()
+                .any(|(_, a)| theirs.iter().any(|(_, b)| hit(a, b)))
+            {
+                return Ok(false);
+            }
+        }
+        let statics = &s.statics.shapes;
+        Ok(!ego
+            .iter()
+            .any(|(_, a)| statics.iter().any(|b| narrow::within(a, b, clearance))))
     }
 }

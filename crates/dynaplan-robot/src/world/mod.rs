@@ -151,6 +151,11 @@ struct Scene {
     fixed_links_hit: Vec<bool>,
     /// Obstacle shapes at each time step `0..slices.len()`.
     slices: Vec<ShapeGroups>,
+    /// For each obstacle arm, where its shapes start in a slice's `shapes` (arms without shapes
+    /// have none) and the link of each of its shapes.
+    obstacle_shapes: Vec<(usize, Vec<usize>)>,
+    /// What the obstacles sweep in each step interval `[t, t + 1]`, `t` in `0..slices.len()`.
+    intervals: Vec<continuous::IntervalBoxes>,
     token_size: usize,
     /// `token_size` values per time step.
     tokens: Vec<f32>,
@@ -328,6 +333,22 @@ impl WorldBuilder {
             }
             slices.push(slice);
         }
+        let mut at = 0;
+        let obstacle_shapes: Vec<(usize, Vec<usize>)> = self
+            .obstacles
+            .iter()
+            .map(|o| {
+                let links = o.arm.shape_links();
+                let start = at;
+                at += links.len();
+                (start, links)
+            })
+            .collect();
+        let intervals = (0..slices.len())
+            .map(|t| {
+                continuous::IntervalBoxes::of(&self.obstacles, &obstacle_shapes, &slices, t)
+            })
+            .collect();
         let self_pairs = self.self_collision.then(|| self.ego.self_collision_pairs());
         // The ego's links before its first moving joint never move: settle them once per step.
         let ego_frame = Frame::from_isometry(&self.ego_base);
@@ -365,6 +386,8 @@ impl WorldBuilder {
                 clearance: self.clearance,
                 statics,
                 slices,
+                obstacle_shapes,
+                intervals,
                 token_size,
                 tokens,
             }),
