@@ -2,20 +2,34 @@
 //! cuboids, for the primitive (capsule) and the convex-hull mesh collision models, next to the
 //! same query answered by parry3d alone.
 //!
+//! The `step_interval` group replays the queries SIPP makes in the continuous time model on 16
+//! problems of each environment: every certified step interval (`World::is_free_between`) next to
+//! every configuration-time check (`World::is_free`) of the same plans, one query per iteration,
+//! so each mean is the average over SIPP's queries.
+//!
 //! Run: `cargo bench --bench collision_check` (single-threaded; medians in docs/benchmarks.md).
 
+#[path = "support/recorded_queries.rs"]
+mod recorded_queries;
+
+mod common;
+
 use std::hint::black_box;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use dynaplan::core::run_planner;
 use dynaplan::robot::fixtures::fixture;
 use dynaplan::robot::spec::straight_line;
 use dynaplan::robot::{
-    Arm, ArmLibrary, Cuboid, Environment, ObstacleArm, UrdfOptions, World, WorldBuilder, load_arm,
+    Arm, ArmLibrary, Cuboid, Environment, ObstacleArm, TimeModel, UrdfOptions, World, WorldBuilder,
+    load_arm,
 };
+use dynaplan::sipp::Sipp;
 use nalgebra::Isometry3;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
+use recorded_queries::{Queries, Recorder};
 
 fn random_q(arm: &Arm, rng: &mut StdRng) -> Vec<f64> {
     arm.chain()
@@ -153,5 +167,76 @@ fn collision_checks(c: &mut Criterion) {
     bench_worlds(c, "kuka7_convex_hulls_4cuboids", &worlds);
 }
 
-criterion_group!(benches, collision_checks);
+/// SIPP's queries on 16 problems of `env` in the continuous model, with the worlds they were
+/// made in (`(world index, query)`).
+struct Recorded {
+    worlds: Vec<World>,
+    points: Vec<(usize, Vec<f64>, usize)>,
+    intervals: Vec<(usize, Vec<f64>, Vec<f64>, usize)>,
+}
+
+fn record_sipp(env: &str) -> Recorded {
+    let mut out = Recorded {
+        worlds: Vec::new(),
+        points: Vec::new(),
+        intervals: Vec::new(),
+    };
+    for (w, (spec, problem)) in common::problems(env, WORLDS as usize).iter().enumerate() {
+        let world = common::world_in(spec, TimeModel::Continuous);
+        let queries = Arc::new(Mutex::new(Queries::default()));
+        let recorder = Arc::new(Recorder::new(world.fork(), Arc::clone(&queries)));
+        let plan = run_planner(&Sipp, &common::with_checker(problem, recorder));
+        assert!(plan.result.is_ok(), "SIPP solves the accepted problems");
+        let q = std::mem::take(&mut *queries.lock().unwrap());
+        out.points
+            .extend(q.points.into_iter().map(|(c, t)| (w, c, t)));
+        out.intervals
+            .extend(q.intervals.into_iter().map(|(a, b, t)| (w, a, b, t)));
+        out.worlds.push(world);
+    }
+    out
+}
+
+fn step_intervals(c: &mut Criterion) {
+    let mut group = c.benchmark_group("step_interval");
+    for env in ["2arms", "kuka7"] {
+        let r = record_sipp(env);
+        let free = r
+            .intervals
+            .iter()
+            .filter(|(w, a, b, t)| r.worlds[*w].is_free_between(a, b, *t).unwrap())
+            .count();
+        let queries = r
+            .worlds
+            .iter()
+            .map(|w| w.counts().distance_queries)
+            .sum::<u64>();
+        eprintln!(
+            "{env}: SIPP made {} configuration-time checks and {} interval checks ({free} \
+             certified free, {:.2} distance queries each)",
+            r.points.len(),
+            r.intervals.len(),
+            queries as f64 / r.intervals.len().max(1) as f64,
+        );
+        let mut i = 0usize;
+        group.bench_function(format!("{env}/discrete_check"), |b| {
+            b.iter(|| {
+                let (w, q, t) = &r.points[i % r.points.len()];
+                i += 1;
+                black_box(r.worlds[*w].is_free(black_box(q), *t).unwrap())
+            })
+        });
+        let mut i = 0usize;
+        group.bench_function(format!("{env}/certified_interval"), |b| {
+            b.iter(|| {
+                let (w, a, b_, t) = &r.intervals[i % r.intervals.len()];
+                i += 1;
+                black_box(r.worlds[*w].is_free_between(black_box(a), b_, *t).unwrap())
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, collision_checks, step_intervals);
 criterion_main!(benches);

@@ -1,6 +1,8 @@
 //! Planner benchmarks on `2arms` and `kuka7` (1000 samples, k = 50, T = 40): one group
-//! measured in collision checks (exact, see `support/check_count.rs`), one in wall time. Each
-//! iteration plans the next of 16 SIPP-solvable problems.
+//! measured in collision checks (exact, see `support/check_count.rs`; the paper's discrete time
+//! model, where they are its unit), one in wall time in both time models (`wall/{env}/discrete`,
+//! `wall/{env}/continuous`). Each iteration plans the next of 16 problems SIPP solves in the
+//! continuous model.
 //!
 //! `cargo bench --bench planners` (add `-- checks` or `-- wall` for one group).
 
@@ -8,9 +10,11 @@
 mod check_count;
 
 use std::cell::Cell;
+use std::sync::Arc;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dynaplan::core::{Planner, Problem, run_planner};
+use dynaplan::robot::TimeModel;
 use dynaplan::sipp::{DijkstraH, LazySipp, Sipp};
 
 const PROBLEMS: usize = 16;
@@ -18,10 +22,11 @@ const ENVS: &[&str] = &["2arms", "kuka7"];
 
 mod common;
 
-fn problems(env: &str) -> Vec<Problem> {
+/// The benchmark problems of `env` with their worlds in `model`.
+fn problems(env: &str, model: TimeModel) -> Vec<Problem> {
     common::problems(env, PROBLEMS)
-        .into_iter()
-        .map(|(_, p)| p)
+        .iter()
+        .map(|(spec, p)| common::with_checker(p, Arc::new(common::world_in(spec, model))))
         .collect()
 }
 
@@ -41,7 +46,7 @@ fn cycle<'a>(problems: &'a [Problem], next: &Cell<usize>) -> &'a Problem {
 
 fn checks(c: &mut Criterion<check_count::CollisionChecks>) {
     for env in ENVS {
-        let set = problems(env);
+        let set = problems(env, TimeModel::Discrete);
         let mut group = c.benchmark_group(format!("checks/{env}"));
         for p in planners() {
             let next = Cell::new(0);
@@ -58,15 +63,17 @@ fn checks(c: &mut Criterion<check_count::CollisionChecks>) {
 
 fn wall(c: &mut Criterion) {
     for env in ENVS {
-        let set = problems(env);
-        let mut group = c.benchmark_group(format!("wall/{env}"));
-        for p in planners() {
-            let next = Cell::new(0);
-            group.bench_function(p.name(), |b| {
-                b.iter(|| run_planner(p.as_ref(), cycle(&set, &next)))
-            });
+        for model in [TimeModel::Discrete, TimeModel::Continuous] {
+            let set = problems(env, model);
+            let mut group = c.benchmark_group(format!("wall/{env}/{}", model.name()));
+            for p in planners() {
+                let next = Cell::new(0);
+                group.bench_function(p.name(), |b| {
+                    b.iter(|| run_planner(p.as_ref(), cycle(&set, &next)))
+                });
+            }
+            group.finish();
         }
-        group.finish();
     }
 }
 

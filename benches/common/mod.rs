@@ -39,3 +39,16 @@ pub fn problems(env: &str, n: usize) -> Vec<(ProblemSpec, Problem)> {
         })
         .collect()
 }
+
+/// The world of `spec` (its paths made local) in time model `model`.
+pub fn world_in(spec: &ProblemSpec, model: dynaplan::robot::TimeModel) -> dynaplan::robot::World {
+    let mut world = spec.world.clone();
+    world.map_paths(&|p| dynaplan::robot::fixtures::from_portable(p));
+    world.time_model = model;
+    world.build(&ArmLibrary::new()).expect("shipped world")
+}
+
+/// `p` with its world replaced by `checker` (same roadmap, start and goal).
+pub fn with_checker(p: &Problem, checker: Arc<dyn dynaplan::core::CollisionChecker>) -> Problem {
+    Problem::new(p.roadmap_arc().clone(), checker, p.start(), p.goal(), 0).expect("same roadmap")
+}

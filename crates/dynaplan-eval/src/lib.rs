@@ -19,9 +19,9 @@ pub mod runlog;
 pub mod table;
 
 pub use accept::acceptance;
+pub use fine::first_collision_between;
 pub use metrics::{EvalReport, PlannerSummary, summarise};
 pub use ompl::{OmplExperiment, write_ompl_log};
-pub use fine::first_collision_between;
 pub use run::{Run, run_all, run_all_checked};
 pub use runlog::RunLog;
 

@@ -100,11 +100,10 @@ pub fn run_all(
         problems
             .par_iter()
             .map(|problem| {
-                let runs = planners
+                planners
                     .iter()
                     .map(|p| Run::judge(problem, run_planner(p.as_ref(), problem)))
-                    .collect();
-                runs
+                    .collect()
             })
             .inspect(counter(progress))
             .collect(),

@@ -4,7 +4,7 @@
 
 mod common;
 
-use dynaplan_core::{Planner, run_planner, validate_plan};
+use dynaplan_core::{Planner, TimeModel, run_planner, validate_plan};
 use dynaplan_sipp::{BruteForce, DijkstraH, LazySipp, Sipp};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence, RngAlgorithm, TestRng, TestRunner};
@@ -20,8 +20,8 @@ fn runner(cases: u32) -> TestRunner {
     )
 }
 
-fn check_env(env: &str, samples: usize, k: usize, cases: u32) {
-    let generator = common::generator(env, samples, k);
+fn check_env(env: &str, samples: usize, k: usize, cases: u32, model: TimeModel) {
+    let generator = common::generator_in(env, samples, k, model);
     let solved = std::sync::atomic::AtomicU32::new(0);
     let waited = std::sync::atomic::AtomicU32::new(0);
     runner(cases)
@@ -69,6 +69,11 @@ fn check_env(env: &str, samples: usize, k: usize, cases: u32) {
                         name,
                         validate_plan(&problem, plan)
                     );
+                    if model == TimeModel::Continuous {
+                        // free between the steps too, at 100 sub-steps
+                        let hit = common::sampled_collision(&instance.world, &problem, plan, 100);
+                        prop_assert!(hit.is_none(), "{} plan collides at {:?}", name, hit);
+                    }
                 }
             }
             for p in [DijkstraH::new(), DijkstraH::with_backtracking()] {
@@ -99,17 +104,27 @@ fn check_env(env: &str, samples: usize, k: usize, cases: u32) {
 
 #[test]
 fn sipp_and_lazy_sipp_match_brute_force_on_2arms() {
-    check_env("2arms", 40, 8, 400);
+    check_env("2arms", 40, 8, 400, TimeModel::Discrete);
 }
 
 #[test]
 fn sipp_and_lazy_sipp_match_brute_force_on_3arms() {
-    check_env("3arms", 60, 10, 200);
+    check_env("3arms", 60, 10, 200, TimeModel::Discrete);
 }
 
 #[test]
 fn sipp_and_lazy_sipp_match_brute_force_on_kuka4() {
-    check_env("kuka4", 30, 6, 60);
+    check_env("kuka4", 30, 6, 60, TimeModel::Discrete);
+}
+
+#[test]
+fn sipp_and_lazy_sipp_match_brute_force_in_continuous_time_on_2arms() {
+    check_env("2arms", 40, 8, 200, TimeModel::Continuous);
+}
+
+#[test]
+fn sipp_and_lazy_sipp_match_brute_force_in_continuous_time_on_kuka4() {
+    check_env("kuka4", 30, 6, 60, TimeModel::Continuous);
 }
 
 #[test]

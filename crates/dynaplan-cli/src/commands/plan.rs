@@ -83,8 +83,13 @@ pub fn run(a: PlanArgs) -> CmdResult {
         valid: valid.is_ok(),
         collides_between: match (&out.result, a.substeps) {
             (Ok(plan), Some(n)) if valid.is_ok() => Some(
-                dynaplan_eval::first_collision_between(&instance.world, &instance.problem, plan, n)?
-                    .is_some(),
+                dynaplan_eval::first_collision_between(
+                    &instance.world,
+                    &instance.problem,
+                    plan,
+                    n,
+                )?
+                .is_some(),
             ),
             _ => None,
         },

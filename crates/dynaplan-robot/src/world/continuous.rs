@@ -299,8 +299,7 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
                         return Arms::Placed(Vec::new());
                     }
                     let last = o.trajectory.len() - 1;
-                    let (from, to) =
-                        (&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
+                    let (from, to) = (&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
                     Arms::Placed(
                         o.arm
                             .placed_shapes(&lerp(from, to, m), &Frame::from_isometry(&o.base)),

@@ -345,9 +345,7 @@ impl WorldBuilder {
             })
             .collect();
         let intervals = (0..slices.len())
-            .map(|t| {
-                continuous::IntervalBoxes::of(&self.obstacles, &obstacle_shapes, &slices, t)
-            })
+            .map(|t| continuous::IntervalBoxes::of(&self.obstacles, &obstacle_shapes, &slices, t))
             .collect();
         let self_pairs = self.self_collision.then(|| self.ego.self_collision_pairs());
         // The ego's links before its first moving joint never move: settle them once per step.
