@@ -197,6 +197,17 @@ fn record_sipp(env: &str) -> Recorded {
     out
 }
 
+/// Is the interval free at `n` evenly spaced times strictly inside it (sampled, not certified)?
+fn sampled_free(world: &World, a: &[f64], b: &[f64], t: usize, n: usize) -> bool {
+    let mut q = vec![0.0; a.len()];
+    (1..n).all(|i| {
+        dynaplan::robot::world::interpolate_into(a, b, i, n, &mut q);
+        world
+            .is_free_at_time(&q, t as f64 + i as f64 / n as f64)
+            .unwrap()
+    })
+}
+
 fn step_intervals(c: &mut Criterion) {
     let mut group = c.benchmark_group("step_interval");
     for env in ["2arms", "kuka7"] {
@@ -211,12 +222,23 @@ fn step_intervals(c: &mut Criterion) {
             .iter()
             .map(|w| w.counts().distance_queries)
             .sum::<u64>();
+        // what the tolerance costs: rejected intervals with no collision at 100 sub-steps
+        let rejected_free = r
+            .intervals
+            .iter()
+            .filter(|(w, a, b, t)| {
+                let world = &r.worlds[*w];
+                !world.is_free_between(a, b, *t).unwrap() && sampled_free(world, a, b, *t, 100)
+            })
+            .count();
         eprintln!(
             "{env}: SIPP made {} configuration-time checks and {} interval checks ({free} \
-             certified free, {:.2} distance queries each)",
+             certified free, {:.2} distance queries each; {rejected_free} of the {} rejected \
+             are free at 100 sub-steps)",
             r.points.len(),
             r.intervals.len(),
             queries as f64 / r.intervals.len().max(1) as f64,
+            r.intervals.len() - free,
         );
         let mut i = 0usize;
         group.bench_function(format!("{env}/discrete_check"), |b| {

@@ -4,7 +4,8 @@
 #   benches/paper_tables.sh [OUT_DIR] [COUNT] [HARD_COUNT]
 #
 # Random sets: COUNT problems per environment (default 200), seed 1, the paper's settings
-# (1000 samples, k = 50, T = 40, each preset's generator: workspace-ik for the iiwa presets).
+# (1000 samples, k = 50, T = 40, each preset's generator: workspace-ik for the iiwa presets,
+# the paper's discrete time model: collisions checked at the steps only).
 # The learned planners run with the reference's dead-end retry (the CLI's default); "-bt" is the
 # reference's backtracking, "-dfs" ours. Hard sets (Dijkstra-H fails, SIPP solves): HARD_COUNT per
 # environment (default 200), seed 2. A count of 0 skips that half. Existing sets are extended,
@@ -37,8 +38,9 @@ for env in ${ENVS:-2arms 3arms kuka4 kuka5 kuka7 kuka3arms}; do
     if [ "$kind" = random ]; then n=$count; seed=1; flag=(); suffix=""; else n=$hard; seed=2; flag=(--hard); suffix="-hard"; fi
     [ "$n" -gt 0 ] || continue
     set_file="$out/$env$suffix.dps"
-    $bin generate --env "$env" --count "$n" --seed $seed "${flag[@]}" --out "$set_file" --quiet
-    eval_set() { RAYON_NUM_THREADS=1 $bin eval --problems "$set_file" --quiet "$@"; }
+    $bin generate --env "$env" --count "$n" --seed $seed "${flag[@]}" --time-model discrete \
+      --out "$set_file" --quiet
+    eval_set() { RAYON_NUM_THREADS=1 $bin eval --problems "$set_file" --time-model discrete --quiet "$@"; }
     eval_set --planners "$planners" --runs "$out/$env$suffix.runs.json" --json > "$out/$env$suffix.json"
     echo "evaluated $set_file"
     if [ $learned = 1 ]; then

@@ -17,7 +17,8 @@ cargo build --release -p dynaplan-cli
 bin="$work/dynaplan.$$"
 cp target/release/dynaplan "$bin"
 trap 'rm -f "$bin"' EXIT
-small=(--vertices 200 --k 20 --quiet)
+# the shipped models were trained in the paper's discrete time model
+small=(--vertices 200 --k 20 --time-model discrete --quiet)
 env=2arms
 $bin generate --env $env --count 800 --seed 100 "${small[@]}" --out "$work/$env-train.dps"
 $bin generate --env $env --count 50 --seed 200 "${small[@]}" --out "$work/$env-val.dps"

@@ -24,7 +24,8 @@ cargo build --release -p dynaplan-cli
 bin="$work/dynaplan.$$"
 cp target/release/dynaplan "$bin"
 trap 'rm -f "$bin"' EXIT
-small=(--vertices 200 --k 20 --quiet)
+# the shipped models were trained in the paper's discrete time model
+small=(--vertices 200 --k 20 --time-model discrete --quiet)
 for env in "${envs[@]}"; do
   train=800 pool=100 mine=25
   case $env in

@@ -929,3 +929,62 @@ fn render_draws_a_plan_and_refuses_a_missing_one() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn continuous_time_is_the_default_and_its_plans_are_free_between_steps() {
+    let dir = scratch("continuous");
+    let set = dir.join("set.dps");
+    generate_small(&set, &[]);
+    let s = set.to_str().unwrap();
+    let j = dir.join("p0.json");
+    let o = dynaplan(&[
+        "export",
+        "--problems",
+        s,
+        "--index",
+        "0",
+        "--json",
+        "--out",
+        j.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let exported: Value = serde_json::from_str(&std::fs::read_to_string(&j).unwrap()).unwrap();
+    assert_eq!(exported["world"]["time_model"], "continuous");
+
+    // every planner's plans, checked at 100 instants per step by the independent sampled check
+    let e = json(&[
+        "eval",
+        "--problems",
+        s,
+        "--planners",
+        "sipp,lazy-sipp,dijkstra-h,gnn-te,hybrid",
+        "--substeps",
+        "100",
+        "--quiet",
+        "--json",
+    ]);
+    for p in ["sipp", "lazy-sipp", "dijkstra-h", "gnn-te", "hybrid"] {
+        let summary = &e["planners"][p];
+        assert_eq!(summary["collide_between"], 0, "{p}: {summary}");
+        assert_eq!(summary["invalid_plans"], 0, "{p}");
+    }
+    let sipp = &e["planners"]["sipp"];
+    assert_eq!(sipp["success_rate"], 1.0);
+    assert!(sipp["interval_checks"].as_f64().unwrap() > 0.0);
+
+    // the paper's model stays selectable: no interval checks, the same problems still solved
+    let d = json(&[
+        "eval",
+        "--problems",
+        s,
+        "--planners",
+        "sipp",
+        "--time-model",
+        "discrete",
+        "--quiet",
+        "--json",
+    ]);
+    assert_eq!(d["planners"]["sipp"]["success_rate"], 1.0);
+    assert_eq!(d["planners"]["sipp"]["interval_checks"], 0.0);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -149,7 +149,8 @@ proptest! {
         prop_assert!((d1 - d2).abs() < 1e-6, "{} vs {}", d1, d2);
     }
 
-    /// The counters count exactly what the documentation says, operation by operation.
+    /// The counters count exactly what the documentation says, operation by operation (poses up
+    /// to the first collision; one fewer when it is found between two steps).
     #[test]
     fn counters_count_exactly(ops in proptest::collection::vec((0u8..4, 0usize..40, 0.0f64..3.0, 0.0f64..3.0), 1..30)) {
         let w = planar_world();
@@ -162,12 +163,12 @@ proptest! {
                 2 => {
                     let m = w.check_motion(&q, &[b, a], t).unwrap();
                     ec += 1;
-                    cc += m.collision.map_or(m.steps + 1, |k| k + 1) as u64;
+                    cc += poses_checked(&m, m.steps + 1);
                 }
                 _ => {
                     let m = w.check_wait(&q, t, t + 3).unwrap();
                     ec += 1;
-                    cc += m.collision.map_or(4, |k| k + 1) as u64;
+                    cc += poses_checked(&m, 4);
                 }
             }
             // invalid input counts nothing
@@ -175,6 +176,16 @@ proptest! {
         }
         let c = w.counts();
         prop_assert_eq!((c.collision_checks, c.edge_checks), (cc, ec));
+    }
+}
+
+/// Poses a motion check of `all` poses checked: up to its first collision, which, when found in
+/// the interval before pose `k`, leaves pose `k` unchecked.
+fn poses_checked(m: &dynaplan_robot::MotionCheck, all: usize) -> u64 {
+    match m.collision {
+        None => all as u64,
+        Some(k) if m.in_interval => k as u64,
+        Some(k) => k as u64 + 1,
     }
 }
 

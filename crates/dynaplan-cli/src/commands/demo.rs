@@ -65,7 +65,9 @@ pub fn run(args: DemoArgs) -> CmdResult {
         let accept = dynaplan_eval::acceptance(false);
         let (spec, instance) = generator.generate_one(problem_seed(0, 0), &accept)?;
         outln!(
-            "\nplanning in {env}: {} roadmap vertices, start and goal {:.3} rad apart (seed {})",
+            "\nplanning in {env} ({} time model): {} roadmap vertices, start and goal {:.3} rad \
+             apart (seed {})",
+            instance.problem.checker().time_model().name(),
             instance.problem.roadmap().len(),
             dynaplan_robot::world::distance(
                 instance.problem.roadmap().vertex(spec.start),
@@ -107,9 +109,11 @@ pub fn run(args: DemoArgs) -> CmdResult {
                 Err(f) => format!("fails: {f}"),
             };
             outln!(
-                "  {name:<14} {verdict:<28} {:>7} collision checks {:>6} edge checks {:>8.2} ms",
+                "  {name:<14} {verdict:<28} {:>7} collision checks {:>6} edge checks {:>6} \
+                 interval checks {:>8.2} ms",
                 out.stats.collision_checks,
                 out.stats.edge_checks,
+                out.stats.interval_checks,
                 out.stats.wall_ms
             );
         }

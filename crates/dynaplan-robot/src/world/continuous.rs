@@ -41,9 +41,9 @@ pub const TOLERANCE: f32 = 1e-3;
 #[serde(rename_all = "kebab-case")]
 pub enum TimeModel {
     /// The paper's: the ego is checked at the integer steps only.
-    #[default]
     Discrete,
-    /// Every step interval is certified by conservative advancement as well.
+    /// Every step interval is certified by conservative advancement as well (the default).
+    #[default]
     Continuous,
 }
 
