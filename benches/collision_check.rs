@@ -222,19 +222,19 @@ fn step_intervals(c: &mut Criterion) {
             .iter()
             .map(|w| w.counts().distance_queries)
             .sum::<u64>();
-        // what the tolerance costs: rejected intervals with no collision at 100 sub-steps
+        // what the tolerance costs: rejected intervals with no collision at 1000 sub-steps
         let rejected_free = r
             .intervals
             .iter()
             .filter(|(w, a, b, t)| {
                 let world = &r.worlds[*w];
-                !world.is_free_between(a, b, *t).unwrap() && sampled_free(world, a, b, *t, 100)
+                !world.is_free_between(a, b, *t).unwrap() && sampled_free(world, a, b, *t, 1000)
             })
             .count();
         eprintln!(
             "{env}: SIPP made {} configuration-time checks and {} interval checks ({free} \
              certified free, {:.2} distance queries each; {rejected_free} of the {} rejected \
-             are free at 100 sub-steps)",
+             are free at 1000 sub-steps)",
             r.points.len(),
             r.intervals.len(),
             queries as f64 / r.intervals.len().max(1) as f64,

@@ -34,7 +34,7 @@ pub enum Error {
         message: String,
     },
     /// A problem set written by an unsupported version of the format.
-    #[error("{}: problem-set format version {found} is not supported (this build reads version {supported})", path.display())]
+    #[error("{}: problem-set format version {found} is not supported (this build reads versions 1 to {supported})", path.display())]
     Version {
         /// The file.
         path: PathBuf,

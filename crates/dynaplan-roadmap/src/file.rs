@@ -25,8 +25,15 @@ use crate::spec::ProblemSpec;
 
 /// The bytes every problem-set file starts with.
 pub const MAGIC: &[u8; 18] = b"DYNAPLAN-PROBLEMS\n";
-/// The format version this build writes and reads.
-pub const FORMAT_VERSION: u32 = 1;
+/// The format version this build writes (it reads this one and version 1).
+///
+/// Version 2 changed no byte of the layout, only a default: a world whose record does not say
+/// `time_model` is in the continuous model (the library's default) in version 2, and in the
+/// discrete one in version 1, whose files were all drawn in it.
+pub const FORMAT_VERSION: u32 = 2;
+
+/// The oldest format version this build reads.
+pub const OLDEST_READABLE_VERSION: u32 = 1;
 /// Largest record accepted (guards against reading garbage lengths).
 const MAX_RECORD: u32 = 1 << 30;
 
@@ -122,7 +129,7 @@ impl ProblemSet {
                 .try_into()
                 .expect("4 bytes"),
         );
-        if version != FORMAT_VERSION {
+        if !(OLDEST_READABLE_VERSION..=FORMAT_VERSION).contains(&version) {
             return Err(Error::Version {
                 path: path.to_path_buf(),
                 found: version,
@@ -158,8 +165,12 @@ impl ProblemSet {
                     if crc32fast::hash(body) != crc {
                         return Err(corrupt("checksum does not match".into()));
                     }
-                    let spec: ProblemSpec =
-                        serde_json::from_slice(body).map_err(|e| corrupt(e.to_string()))?;
+                    let spec = if version == 1 {
+                        legacy_spec(body)
+                    } else {
+                        serde_json::from_slice(body)
+                    }
+                    .map_err(|e| corrupt(e.to_string()))?;
                     problems.push(spec);
                     at = next;
                 }
@@ -198,6 +209,17 @@ pub struct ProblemSetWriter {
     path: PathBuf,
     out: BufWriter<File>,
     written: usize,
+}
+
+/// A version-1 record: its world in the discrete time model unless it says otherwise.
+fn legacy_spec(body: &[u8]) -> serde_json::Result<ProblemSpec> {
+    let mut value: serde_json::Value = serde_json::from_slice(body)?;
+    if let Some(world) = value.get_mut("world").and_then(|w| w.as_object_mut()) {
+        world
+            .entry("time_model")
+            .or_insert_with(|| serde_json::Value::from("discrete"));
+    }
+    serde_json::from_value(value)
 }
 
 fn frame(body: &[u8]) -> Vec<u8> {

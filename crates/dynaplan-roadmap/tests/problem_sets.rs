@@ -176,16 +176,16 @@ fn corrupt_and_foreign_files_are_clear_errors() {
     assert!(e.to_string().contains("checksum"), "{e}");
 
     // another version
-    let mut v2 = good.clone();
-    v2[18] = 2;
-    std::fs::write(&path, &v2).unwrap();
+    let mut v3 = good.clone();
+    v3[18] = 3;
+    std::fs::write(&path, &v3).unwrap();
     let e = ProblemSet::read(&path).unwrap_err();
     assert!(
         matches!(
             e,
             Error::Version {
-                found: 2,
-                supported: 1,
+                found: 3,
+                supported: 2,
                 ..
             }
         ),
@@ -235,4 +235,44 @@ fn a_json_problem_round_trips_with_explicit_edges() {
     let mut goal = back;
     goal.goal = 9999;
     assert!(matches!(goal.instantiate(&lib), Err(Error::Problem(_))));
+}
+
+/// A set file of `version` holding `records` (JSON bodies), framed as the writer frames them.
+fn raw_set(version: u32, records: &[Vec<u8>]) -> Vec<u8> {
+    let frame = |body: &[u8]| {
+        let mut v = (body.len() as u32).to_le_bytes().to_vec();
+        v.extend_from_slice(&crc32fast::hash(body).to_le_bytes());
+        v.extend_from_slice(body);
+        v
+    };
+    let mut bytes = b"DYNAPLAN-PROBLEMS\n".to_vec();
+    bytes.extend_from_slice(&version.to_le_bytes());
+    bytes.extend(frame(&serde_json::to_vec(&header()).unwrap()));
+    for r in records {
+        bytes.extend(frame(r));
+    }
+    bytes
+}
+
+#[test]
+fn a_version_1_world_without_a_time_model_stays_discrete() {
+    let dir = std::env::temp_dir().join(format!("dynaplan-v1-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("set.dps");
+    let spec = specs(1).remove(0);
+    let mut value = serde_json::to_value(&spec).unwrap();
+    value["world"].as_object_mut().unwrap().remove("time_model");
+    let silent = serde_json::to_vec(&value).unwrap();
+    value["world"]["time_model"] = "continuous".into();
+    let explicit = serde_json::to_vec(&value).unwrap();
+    for (version, body, model) in [
+        (1, &silent, dynaplan_robot::TimeModel::Discrete),
+        (1, &explicit, dynaplan_robot::TimeModel::Continuous),
+        (2, &silent, dynaplan_robot::TimeModel::Continuous),
+    ] {
+        std::fs::write(&path, raw_set(version, std::slice::from_ref(body))).unwrap();
+        let set = ProblemSet::read(&path).unwrap();
+        assert_eq!(set.problems[0].world.time_model, model, "version {version}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -102,13 +102,18 @@ pub struct WorldArgs {
 }
 
 impl WorldArgs {
-    /// Applies the overrides to one problem's world.
+    /// Applies the overrides to one problem's world. A world they change loses the optimum
+    /// stored with the problem (SIPP's arrival in the world it was drawn in).
     pub fn apply(&self, spec: &mut dynaplan_roadmap::ProblemSpec) {
+        let before = (spec.world.time_model, spec.world.clearance);
         if let Some(m) = self.time_model {
             spec.world.time_model = m;
         }
         if let Some(c) = self.clearance {
             spec.world.clearance = c;
+        }
+        if (spec.world.time_model, spec.world.clearance) != before {
+            spec.sipp_arrival = None;
         }
     }
 }

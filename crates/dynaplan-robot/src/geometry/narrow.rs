@@ -7,7 +7,7 @@ use parry3d::math::Pose;
 use parry3d::query;
 use parry3d::shape::{Ball, Capsule, Cuboid, Shape};
 
-use super::placed::{ExactShape, Frame, PlacedShape, ShapeKind, to_parry, translation_pose};
+use super::placed::{Exact, ExactShape, Frame, PlacedShape, ShapeKind, to_parry, translation_pose};
 use super::primitives::{
     Obb, Round, round_box_distance, round_box_intersect, round_round_distance,
     round_round_intersect,
@@ -159,8 +159,9 @@ pub fn distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 
 /// A lower bound on the distance between two placed shapes (zero when they may touch), in
 /// closed form wherever one exists: exact for round shapes and round–box pairs; an exact shape
-/// (cylinder, mesh) stands in through its bounding round shape, so the bound can fall short of
-/// the true distance by that shape's slack; two boxes use parry's distance less 1 mm.
+/// (cylinder, mesh) stands in through its bounding round shape and its bounding box (the
+/// larger of the bounds they give), so the bound can fall short of the true distance by what
+/// both containers add; two boxes use parry's distance less 1 mm.
 #[inline]
 pub fn lower_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
@@ -171,13 +172,73 @@ pub fn lower_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
         (ShapeKind::Round(a), ShapeKind::Box(b)) | (ShapeKind::Box(b), ShapeKind::Round(a)) => {
             round_box_distance(a, b)
         }
-        _ => match (x.outer(), y.outer(), &x.kind, &y.kind) {
-            (Some(a), Some(b), _, _) => round_round_distance(a, b),
-            (Some(a), None, _, ShapeKind::Box(b)) | (None, Some(a), ShapeKind::Box(b), _) => {
-                round_box_distance(a, b)
-            }
-            _ => (parry_distance(x, y) - 1e-3).max(0.0),
-        },
+        // an exact shape and a round one: the round one against both containers
+        (ShapeKind::Exact(e), ShapeKind::Round(r)) => exact_round_lower(e, r),
+        (ShapeKind::Round(r), ShapeKind::Exact(e)) => exact_round_lower(e, r),
+        (ShapeKind::Exact(e), ShapeKind::Box(b)) => round_box_distance(&e.outer, b),
+        (ShapeKind::Box(b), ShapeKind::Exact(e)) => round_box_distance(&e.outer, b),
+        (ShapeKind::Exact(a), ShapeKind::Exact(b)) => round_round_distance(&a.outer, &b.outer)
+            .max(round_box_distance(&a.outer, &b.outer_box()))
+            .max(round_box_distance(&b.outer, &a.outer_box())),
+        _ => (parry_distance(x, y) - 1e-3).max(0.0),
+    }
+}
+
+/// The cheapest lower bound on the distance between two placed shapes: [`lower_distance`]
+/// with exact shapes through their bounding round shapes alone (no bounding boxes).
+#[inline]
+pub fn coarse_lower_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+) -> f32 {
+    match (x.outer(), y.outer(), &x.kind, &y.kind) {
+        (Some(a), Some(b), _, _) => round_round_distance(a, b),
+        (Some(a), None, _, ShapeKind::Box(b)) | (None, Some(a), ShapeKind::Box(b), _) => {
+            round_box_distance(a, b)
+        }
+        _ => lower_distance(x, y),
+    }
+}
+
+/// A lower bound on the distance between an exact shape and a round one, through the exact
+/// shape's two containers.
+#[inline]
+fn exact_round_lower<S: Borrow<ExactShape>>(e: &Exact<S>, r: &Round) -> f32 {
+    round_round_distance(&e.outer, r).max(round_box_distance(r, &e.outer_box()))
+}
+
+/// How far parry's distance may be trusted to overestimate (metres): what
+/// [`refined_lower_distance`] subtracts from it.
+pub const PARRY_DISTANCE_SLACK: f32 = 1e-4;
+
+/// Whether [`lower_distance`] of this pair may fall short of the true distance by more than
+/// rounding (an exact shape stands in through its bounding shape, or two boxes), so that
+/// [`refined_lower_distance`] can say more.
+#[inline]
+pub fn bound_is_loose<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+) -> bool {
+    !matches!(
+        (&x.kind, &y.kind),
+        (ShapeKind::Round(_), ShapeKind::Round(_))
+            | (ShapeKind::Round(_), ShapeKind::Box(_))
+            | (ShapeKind::Box(_), ShapeKind::Round(_))
+    )
+}
+
+/// A tighter lower bound than [`lower_distance`] for the pairs it bounds loosely: the larger of
+/// that bound and parry's distance between the exact shapes less [`PARRY_DISTANCE_SLACK`]
+/// (closed form, as there, for round shapes and round–box pairs). Costs one parry distance query for an exact pair.
+#[inline]
+pub fn refined_lower_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+) -> f32 {
+    if bound_is_loose(x, y) {
+        lower_distance(x, y).max(parry_distance(x, y) - PARRY_DISTANCE_SLACK)
+    } else {
+        lower_distance(x, y)
     }
 }
 
@@ -194,5 +255,110 @@ pub fn within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
         intersects(x, y)
     } else {
         intersects(x, y) || lower_distance(x, y) <= clearance
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    use parry3d::math::Vector;
+    use parry3d::shape::SharedShape;
+
+    use super::*;
+    use crate::geometry::placed::LocalShape;
+    use crate::geometry::shape::{LinkShape, MeshMode, ShapeGeometry};
+
+    /// A small deterministic generator (xorshift) for uniform numbers in `[lo, hi)`.
+    struct Draw(u64);
+    impl Draw {
+        fn next(&mut self, lo: f64, hi: f64) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            lo + (hi - lo) * (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    fn geometry(kind: u8, d: &mut Draw) -> ShapeGeometry {
+        match kind {
+            0 => ShapeGeometry::Sphere {
+                radius: d.next(0.02, 0.2),
+            },
+            1 => ShapeGeometry::Capsule {
+                radius: d.next(0.02, 0.1),
+                half_length: d.next(0.05, 0.4),
+            },
+            2 => ShapeGeometry::Box {
+                half_extents: Vector3::new(d.next(0.02, 0.2), d.next(0.02, 0.2), d.next(0.02, 0.3)),
+            },
+            3 => ShapeGeometry::Cylinder {
+                radius: d.next(0.02, 0.12),
+                half_length: d.next(0.02, 0.4),
+            },
+            _ => {
+                let points: Vec<Vector> = (0..12)
+                    .map(|_| {
+                        let mut c = || d.next(-0.15, 0.15) as f32;
+                        Vector::new(c(), c(), c() * 2.0)
+                    })
+                    .collect();
+                let shape = SharedShape::convex_hull(&points).unwrap();
+                let (lo, hi) = points.iter().fold(
+                    (
+                        Vector::splat(f32::INFINITY),
+                        Vector::splat(f32::NEG_INFINITY),
+                    ),
+                    |(lo, hi), v| (lo.min(*v), hi.max(*v)),
+                );
+                let c = (lo + hi) * 0.5;
+                let r = points.iter().map(|v| (*v - c).length()).fold(0.0, f32::max);
+                ShapeGeometry::Mesh {
+                    shape,
+                    mode: MeshMode::ConvexHull,
+                    bounding_center: Vector3::new(c.x as f64, c.y as f64, c.z as f64),
+                    bounding_radius: r as f64 * (1.0 + 1e-5) + 1e-6,
+                    vertex_count: 12,
+                }
+            }
+        }
+    }
+
+    fn pose(d: &mut Draw) -> Frame {
+        Frame::from_isometry(&Isometry3::from_parts(
+            Translation3::new(d.next(-0.4, 0.4), d.next(-0.4, 0.4), d.next(-0.4, 0.4)),
+            UnitQuaternion::from_euler_angles(
+                d.next(-3.1, 3.1),
+                d.next(-3.1, 3.1),
+                d.next(-3.1, 3.1),
+            ),
+        ))
+    }
+
+    #[test]
+    fn lower_distances_never_exceed_the_true_distance() {
+        let mut d = Draw(0x9e37_79b9_7f4a_7c15);
+        let mut tighter = 0;
+        for i in 0..20_000 {
+            let (ka, kb) = ((i % 5) as u8, ((i / 5) % 5) as u8);
+            let shape = |k, d: &mut Draw| {
+                LocalShape::compile(&LinkShape {
+                    origin: Isometry3::identity(),
+                    geometry: geometry(k, d),
+                })
+            };
+            let (a, b) = (shape(ka, &mut d), shape(kb, &mut d));
+            let (x, y) = (a.place(&pose(&mut d)), b.place(&pose(&mut d)));
+            let truth = parry_distance(&x, &y);
+            let lower = lower_distance(&x, &y);
+            let refined = refined_lower_distance(&x, &y);
+            assert!(lower <= truth + 1e-5, "{ka}/{kb}: {lower} > {truth}");
+            assert!(refined <= truth + 1e-5, "{ka}/{kb}: {refined} > {truth}");
+            assert!(refined >= lower);
+            if bound_is_loose(&x, &y) && refined > lower + 1e-3 {
+                tighter += 1;
+            }
+        }
+        // the refinement says more than the closed form somewhere
+        assert!(tighter > 100, "{tighter}");
     }
 }

@@ -79,6 +79,30 @@ pub struct ExactShape {
     pub local: Frame,
     /// A round shape contained in the exact shape, in the link frame.
     pub inner: Option<Round>,
+    /// A box containing the exact shape (parry's local AABB), in the link frame: with the
+    /// bounding round shape, what closed-form distance bounds use.
+    pub outer_box: Obb,
+}
+
+impl ExactShape {
+    /// `shape` at `local` in the link frame, with `inner` inside it.
+    fn new(shape: SharedShape, local: Frame, inner: Option<Round>) -> ExactShape {
+        let b = shape.compute_local_aabb();
+        let (c, h) = ((b.mins + b.maxs) * 0.5, (b.maxs - b.mins) * 0.5);
+        // grown by a relative 1e-6 (and 1 µm) against rounding, so that it contains the shape
+        let half = V3::new(h.x, h.y, h.z) * (1.0 + 1e-6) + V3::repeat(1e-6);
+        let outer_box = Obb {
+            center: local.point(&V3::new(c.x, c.y, c.z)),
+            rot: local.rot,
+            half,
+        };
+        ExactShape {
+            shape,
+            local,
+            inner,
+            outer_box,
+        }
+    }
 }
 
 /// An exact parry shape placed in the world with its bounding round shape.
@@ -96,6 +120,17 @@ pub struct Exact<S> {
 }
 
 impl<S: Borrow<ExactShape>> Exact<S> {
+    /// The box containing the exact shape, in the world.
+    #[inline]
+    pub fn outer_box(&self) -> Obb {
+        let b = &self.part.borrow().outer_box;
+        Obb {
+            center: self.link.point(&b.center),
+            rot: self.link.rot * b.rot,
+            half: b.half,
+        }
+    }
+
     /// Pose of the parry shape in the world.
     #[inline]
     pub fn pose(&self) -> Frame {
@@ -230,11 +265,11 @@ impl LocalShape {
                     }
                 };
                 LocalKind::Exact {
-                    part: Arc::new(ExactShape {
-                        shape: SharedShape::cylinder(h, r),
-                        local: frame.then(&y_to_z),
-                        inner: Some(inner),
-                    }),
+                    part: Arc::new(ExactShape::new(
+                        SharedShape::cylinder(h, r),
+                        frame.then(&y_to_z),
+                        Some(inner),
+                    )),
                     outer: round_along_z(&frame, h, r),
                 }
             }
@@ -247,11 +282,7 @@ impl LocalShape {
                 let c: Vector3<f32> = bounding_center.cast::<f32>();
                 let centre = frame.point(&c);
                 LocalKind::Exact {
-                    part: Arc::new(ExactShape {
-                        shape: shape.clone(),
-                        local: frame,
-                        inner: None,
-                    }),
+                    part: Arc::new(ExactShape::new(shape.clone(), frame, None)),
                     outer: Round {
                         a: centre,
                         b: centre,

@@ -8,20 +8,26 @@
 //! obstacle link `l` farther than `Dₒ(l)` ([`crate::motion_bound::MotionBounds`]), so the
 //! distance between the two shapes shrinks at most at rate `Dₑ(j) + Dₒ(l)` per unit of `s`.
 //!
-//! **Conservative advancement**: at `s` (starting at 0) every pair still in question gets a
-//! lower bound `d` on its distance (closed form; cylinders and meshes through their bounding
-//! round shapes, [`crate::geometry::narrow::lower_distance`]). A pair whose `d` exceeds what it
-//! can close in the rest of the interval is settled; otherwise it cannot touch before
-//! `s + d / (Dₑ + Dₒ)`, and the smallest such advance over the pairs gives the next `s`. The
-//! interval is certified free when every pair is settled. It is *not* certified as soon as a
-//! pair's bound falls to the tolerance [`TOLERANCE`] (1 mm) plus the clearance asked for: a real
-//! collision, or shapes within 1 mm of each other (or within the bounding slack of a cylinder
-//! or mesh). So the model never certifies an interval in which the shapes touch, and may reject
-//! one in which they come closer than that tolerance. Each advancement step places both arms
-//! and counts one distance query.
+//! **Conservative advancement**: every pair of shapes still in question gets a lower bound
+//! `d` on its distance at both ends of a span `[a, b]` of the interval (closed form; cylinders
+//! and meshes through their bounding round shapes and bounding boxes,
+//! [`crate::geometry::narrow::lower_distance`], and, where those would reject the pair, parry's
+//! distance between the exact shapes less 0.1 mm,
+//! [`crate::geometry::narrow::refined_lower_distance`]). Inside the span the distance is at
+//! least `max(da − v (s − a), db − v (b − s)) ≥ (da + db − v (b − a)) / 2` with `v = Dₑ + Dₒ`;
+//! a pair whose bound exceeds 0.1 mm is settled for the span, and a span with pairs left is
+//! split in two at its middle, where both arms are placed again. The interval is **certified**
+//! when every pair is settled on every span: the shapes stay more than 0.1 mm (plus the
+//! clearance asked for) apart throughout. It is **rejected** as soon as a pair's bound at an
+//! instant falls to the tolerance [`TOLERANCE`] (1 mm) plus the clearance: a real collision, or
+//! shapes within about 1.1 mm of each other. So the model never certifies an interval in which
+//! the shapes touch, and rejects a free one only when its shapes pass within about 1.1 mm; the
+//! gap between the two thresholds bounds the splitting (a span is settled once `v (b − a)` is
+//! below 1.8 mm). Each placement of the arms (the two ends, then every middle) counts one
+//! distance query.
 //!
-//! A broad phase comes first: the box swept by each ego shape (its boxes at both ends, grown by
-//! half the link's motion bound) against the box swept by each obstacle arm and the cuboids;
+//! A broad phase comes first: the box swept by each ego shape (its box at the start, grown by
+//! the link's motion bound) against the box swept by each obstacle arm and the cuboids;
 //! most intervals end there at about the cost of one discrete check. Self-collision is checked
 //! at the steps only.
 
@@ -33,7 +39,8 @@ use crate::geometry::narrow;
 use crate::geometry::placed::{ExactShape, Frame, PlacedShape};
 use crate::geometry::primitives::{Aabb, V3};
 
-/// Shapes closer than this (metres) are not certified apart.
+/// A step interval in which the lower bound on two shapes' distance falls to this (metres,
+/// beyond the clearance) at some instant is rejected.
 pub const TOLERANCE: f32 = 1e-3;
 
 /// How the world treats the time between two steps.
@@ -97,6 +104,8 @@ struct Pair {
     arm: Option<usize>,
     shape: usize,
     speed: f32,
+    /// Whether the closed-form bound is loose for this pair (an exact shape or two boxes).
+    loose: bool,
 }
 
 impl World {
@@ -194,7 +203,6 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
     // broad phase: the box each ego shape sweeps against each obstacle arm's, then against
     // each of its shapes' (the slices hold every obstacle shape placed at the integer steps)
     let ego_a = ego.placed_shapes(qa, &scene.ego_frame);
-    let ego_b = ego_moves.then(|| ego.placed_shapes(qb, &scene.ego_frame));
     let statics = &scene.statics;
     let statics_box = scene.statics.groups.first().map(|g| g.0);
     let mut pairs = Vec::new();
@@ -204,11 +212,9 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
         } else {
             0.0
         };
-        let reach = match &ego_b {
-            Some(b) => a.aabb.merge(&b[i].1.aabb),
-            None => a.aabb,
-        };
-        let swept = grow(&reach, bound / 2.0 + clearance);
+        // every point of the shape stays within `bound` of where it is at the start (the end
+        // pose is placed only if some pair needs it)
+        let swept = grow(&a.aabb, bound + clearance);
         for (k, (start, links)) in scene.obstacle_shapes.iter().enumerate() {
             if !(ego_moves || boxes.moving[k])
                 || !boxes.arm_box[k].is_some_and(|b| swept.overlaps(&b))
@@ -222,6 +228,7 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
                         arm: Some(k),
                         shape: m,
                         speed: bound + boxes.link_bound[k][l],
+                        loose: narrow::bound_is_loose(a, &sa.shapes[start + m]),
                     });
                 }
             }
@@ -234,6 +241,7 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
                         arm: None,
                         shape: c,
                         speed: bound,
+                        loose: narrow::bound_is_loose(a, cuboid),
                     });
                 }
             }
@@ -245,7 +253,11 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
     // narrow phase: bounds from both ends of a span, the span split where they do not suffice.
     // The ends of the whole interval are placed already: the ego above, the obstacles in the
     // slices of steps t and t + 1.
-    let ego_b = ego_b.unwrap_or_else(|| ego_a.clone());
+    let ego_b = if ego_moves {
+        ego.placed_shapes(qb, &scene.ego_frame)
+    } else {
+        ego_a.clone()
+    };
     fn at_step<'a>(scene: &Scene, slice: &'a super::ShapeGroups) -> Vec<Arms<'a>> {
         scene
             .obstacle_shapes
@@ -253,7 +265,7 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
             .map(|(start, links)| Arms::Slice(&slice.shapes[*start..start + links.len()]))
             .collect()
     }
-    let mut snaps = vec![
+    let ends = [
         Snapshot {
             ego: ego_a,
             arms: at_step(scene, sa),
@@ -263,32 +275,50 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
             arms: at_step(scene, sb),
         },
     ];
-    let mut stack = vec![(0usize, 1usize, 0.0f64, 1.0f64, pairs)];
-    while let Some((ia, ib, a, b, open)) = stack.pop() {
-        query();
-        let span = (b - a) as f32;
-        let mut left = Vec::new();
-        for p in open {
-            let da = snaps[ia].distance(&p, statics) - clearance;
-            let db = snaps[ib].distance(&p, statics) - clearance;
-            if da <= TOLERANCE || db <= TOLERANCE {
-                return false;
-            }
-            // d(s) ≥ max(da − v (s − a), db − v (b − s)) ≥ (da + db − v (b − a)) / 2
-            if (da + db - p.speed * span) / 2.0 > TOLERANCE {
-                continue;
-            }
-            left.push(p);
+    // lower bounds on a pair's distance at one instant: from the bounding round shapes first,
+    // then (for exact shapes, where that settles nothing) the bounding boxes, and the exact
+    // shapes where the bounding shapes alone would reject the pair
+    let coarse = |snap: &Snapshot, p: &Pair| snap.distance(p, statics, Bound::Coarse) - clearance;
+    let tight = |snap: &Snapshot, p: &Pair| {
+        let boxed = snap.distance(p, statics, Bound::Boxes) - clearance;
+        if boxed > TOLERANCE {
+            boxed
+        } else {
+            snap.distance(p, statics, Bound::Exact) - clearance
         }
+    };
+    // d(s) ≥ max(da − v (s − a), db − v (b − s)) ≥ (da + db − v (b − a)) / 2
+    let settled =
+        |p: &Pair, da: f32, db: f32, span: f32| (da + db - p.speed * span) / 2.0 > CERTIFIED;
+    query();
+    let mut open = Vec::with_capacity(pairs.len());
+    for p in pairs {
+        let (mut da, mut db) = (coarse(&ends[0], &p), coarse(&ends[1], &p));
+        if p.loose && !settled(&p, da, db, 1.0) {
+            (da, db) = (tight(&ends[0], &p), tight(&ends[1], &p));
+        }
+        if da <= TOLERANCE || db <= TOLERANCE {
+            return false;
+        }
+        open.push((p, da, db));
+    }
+    // each span carries its pairs with their bounds at both ends
+    let mut stack = vec![(0.0f64, 1.0f64, open)];
+    while let Some((a, b, open)) = stack.pop() {
+        let span = (b - a) as f32;
+        let left: Vec<(Pair, f32, f32)> = open
+            .into_iter()
+            .filter(|(p, da, db)| !settled(p, *da, *db, span))
+            .collect();
         if left.is_empty() {
             continue;
         }
         if b - a < MIN_SPAN {
-            return false; // the shapes come within the tolerance: not certified
+            return false; // cannot happen below ~100 m per step; rejecting is the safe answer
         }
         let m = 0.5 * (a + b);
-        let needed = |k: usize| left.iter().any(|p| p.arm == Some(k));
-        snaps.push(Snapshot {
+        let needed = |k: usize| left.iter().any(|(p, _, _)| p.arm == Some(k));
+        let snap = Snapshot {
             ego: ego.placed_shapes(&lerp(qa, qb, m), &scene.ego_frame),
             arms: scene
                 .obstacles
@@ -306,17 +336,38 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
                     )
                 })
                 .collect(),
-        });
-        let im = snaps.len() - 1;
-        stack.push((ia, im, a, m, left.clone()));
-        stack.push((im, ib, m, b, left));
+        };
+        query();
+        let (mut early, mut late) = (
+            Vec::with_capacity(left.len()),
+            Vec::with_capacity(left.len()),
+        );
+        for (p, da, db) in left {
+            let mut dm = coarse(&snap, &p);
+            let half = span / 2.0;
+            if p.loose && !(settled(&p, da, dm, half) && settled(&p, dm, db, half)) {
+                dm = tight(&snap, &p);
+            }
+            if dm <= TOLERANCE {
+                return false;
+            }
+            early.push((p, da, dm));
+            late.push((p, dm, db));
+        }
+        stack.push((m, b, late));
+        stack.push((a, m, early));
     }
     true
 }
 
-/// The shortest span the narrow phase splits down to (1/65536 of the interval): below it, a
-/// point moving at ~1 m per step covers 15 µm, far below [`TOLERANCE`].
+/// The shortest span the narrow phase splits down to (1/65536 of the interval). A span is
+/// settled once its pairs' closing `v · span` falls below `2 (TOLERANCE − CERTIFIED)`, so
+/// splitting stops far above this unless a point moves ~100 m in one step.
 const MIN_SPAN: f64 = 1.0 / 65536.0;
+
+/// What a certified interval is proved to keep between the shapes (metres, beyond the
+/// clearance): 0.1 mm. Between it and [`TOLERANCE`] lies the gap that bounds the splitting.
+const CERTIFIED: f32 = 1e-4;
 
 /// An obstacle arm's shapes at one instant: a precomputed slice, or placed for this query.
 enum Arms<'a> {
@@ -330,15 +381,37 @@ struct Snapshot<'a> {
     arms: Vec<Arms<'a>>,
 }
 
+/// Which lower bound on a pair's distance to compute, cheapest first.
+#[derive(Clone, Copy)]
+enum Bound {
+    /// [`narrow::coarse_lower_distance`]: bounding round shapes.
+    Coarse,
+    /// [`narrow::lower_distance`]: bounding round shapes and boxes.
+    Boxes,
+    /// [`narrow::refined_lower_distance`]: the exact shapes through parry.
+    Exact,
+}
+
 impl Snapshot<'_> {
-    /// The lower bound on `pair`'s distance at this instant.
-    fn distance(&self, pair: &Pair, statics: &super::ShapeGroups) -> f32 {
+    /// A lower bound on `pair`'s distance at this instant.
+    fn distance(&self, pair: &Pair, statics: &super::ShapeGroups, how: Bound) -> f32 {
+        fn bound<A, B>(x: &PlacedShape<A>, y: &PlacedShape<B>, how: Bound) -> f32
+        where
+            A: std::borrow::Borrow<ExactShape>,
+            B: std::borrow::Borrow<ExactShape>,
+        {
+            match how {
+                Bound::Coarse => narrow::coarse_lower_distance(x, y),
+                Bound::Boxes => narrow::lower_distance(x, y),
+                Bound::Exact => narrow::refined_lower_distance(x, y),
+            }
+        }
         let e = &self.ego[pair.ego].1;
         match pair.arm {
-            None => narrow::lower_distance(e, &statics.shapes[pair.shape]),
+            None => bound(e, &statics.shapes[pair.shape], how),
             Some(k) => match &self.arms[k] {
-                Arms::Slice(shapes) => narrow::lower_distance(e, &shapes[pair.shape]),
-                Arms::Placed(shapes) => narrow::lower_distance(e, &shapes[pair.shape].1),
+                Arms::Slice(shapes) => bound(e, &shapes[pair.shape], how),
+                Arms::Placed(shapes) => bound(e, &shapes[pair.shape].1, how),
             },
         }
     }
