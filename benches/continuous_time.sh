@@ -8,14 +8,15 @@
 # is one SIPP solves there). Each set is evaluated twice on one thread, in the discrete and in
 # the continuous model, with SIPP, lazy SIPP, GNN-TE and the hybrid, every valid plan checked
 # by the independent sampled check at 100 instants per step (the tables' "between" column).
-# Writes OUT_DIR/SET.MODEL.json (default target/continuous-time) and prints the tables.
+# Writes OUT_DIR/SET.MODEL.json (default target/continuous-time) and prints the tables;
+# SETS="2arms kuka7" limits the sets.
 set -euo pipefail
 sets=${1:-target/paper-tables}
 out=${2:-target/continuous-time}
 mkdir -p "$out"
 cargo build --release -p dynaplan-cli
 bin=${DYNAPLAN_BIN:-target/release/dynaplan}
-for set in 2arms 2arms-hard kuka7 kuka7-hard; do
+for set in ${SETS:-2arms 2arms-hard kuka7 kuka7-hard}; do
   file="$sets/$set.dps"
   [ -f "$file" ] || { echo "no $file: run benches/paper_tables.sh first" >&2; exit 1; }
   for model in discrete continuous; do

@@ -71,7 +71,29 @@ fn with_parry<S: Borrow<ExactShape>, R>(
 }
 
 /// parry's answer for a pair. A pair parry cannot handle counts as colliding (the safe answer).
+/// A pair with a cylinder is decided by parry's distance: parry 0.31's `intersection_test`
+/// reports some cylinder pairs millimetres apart as intersecting (see the regression test
+/// `parry_intersection_test_calls_separate_cylinders_intersecting`; the upstream report
+/// dimforge/parry#396 is the opposite error on another pair of cylinders).
 pub fn parry_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+) -> bool {
+    with_parry(x, |px, sx| {
+        with_parry(y, |py, sy| {
+            if sx.as_cylinder().is_some() || sy.as_cylinder().is_some() {
+                return query::distance(px, sx, py, sy).map_or(true, |d| d.distance <= 0.0);
+            }
+            query::intersection_test(px, sx, py, sy)
+                .map(|i| i.intersecting)
+                .unwrap_or(true)
+        })
+    })
+}
+
+/// parry's own `intersection_test` for a pair (for the regression test of its cylinders).
+#[cfg(test)]
+fn raw_intersection_test<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> bool {
@@ -360,5 +382,104 @@ mod tests {
         }
         // the refinement says more than the closed form somewhere
         assert!(tighter > 100, "{tighter}");
+    }
+}
+
+#[cfg(test)]
+mod cylinders {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+
+    use super::*;
+    use crate::geometry::placed::LocalShape;
+    use crate::geometry::primitives::V3;
+    use crate::geometry::shape::{LinkShape, ShapeGeometry};
+
+    /// Whether world point `p` lies inside the placed cylinder `c` (radius `r`, half-length `h`).
+    fn inside(c: &PlacedShape<&ExactShape>, r: f32, h: f32, p: V3) -> bool {
+        let ShapeKind::Exact(x) = &c.kind else {
+            unreachable!("a cylinder is an exact shape")
+        };
+        let f = x.pose();
+        let l: V3 = f.rot.transpose() * (p - f.pos); // parry's cylinder lies along y
+        (l.x * l.x + l.z * l.z).sqrt() <= r && l.y.abs() <= h
+    }
+
+    /// Whether a point of a grid filling cylinder `a` lies inside cylinder `b`.
+    fn grid_overlap(
+        a: &PlacedShape<&ExactShape>,
+        (ra, ha): (f32, f32),
+        b: &PlacedShape<&ExactShape>,
+        (rb, hb): (f32, f32),
+    ) -> bool {
+        let ShapeKind::Exact(x) = &a.kind else {
+            unreachable!("a cylinder is an exact shape")
+        };
+        let f = x.pose();
+        (0..48).any(|i| {
+            (0..=40).any(|j| {
+                (0..=12).any(|k| {
+                    let (rr, th) = (
+                        ra * k as f32 / 12.0,
+                        i as f32 / 48.0 * std::f32::consts::TAU,
+                    );
+                    let p = f.point(&V3::new(
+                        rr * th.cos(),
+                        ha * (j as f32 / 20.0 - 1.0),
+                        rr * th.sin(),
+                    ));
+                    inside(b, rb, hb, p)
+                })
+            })
+        })
+    }
+
+    #[test]
+    fn parry_intersection_test_calls_separate_cylinders_intersecting() {
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut parry_wrong, mut ours_wrong) = (0, 0);
+        for _ in 0..20_000 {
+            // squat cylinders with nearly parallel axes, like the planar arms' joints
+            let (ra, rb) = (0.02 + 0.1 * next(), 0.02 + 0.1 * next());
+            let (ha, hb) = (ra * (0.8 + 0.4 * next()), rb * (0.8 + 0.4 * next()));
+            let cylinder = |r: f64, h: f64| {
+                LocalShape::compile(&LinkShape {
+                    origin: Isometry3::identity(),
+                    geometry: ShapeGeometry::Cylinder {
+                        radius: r,
+                        half_length: h,
+                    },
+                })
+            };
+            let (a, b) = (cylinder(ra, ha), cylinder(rb, hb));
+            let mut pose = || {
+                Frame::from_isometry(&Isometry3::from_parts(
+                    Translation3::new(
+                        0.3 * next() - 0.15,
+                        0.3 * next() - 0.15,
+                        0.3 * next() - 0.15,
+                    ),
+                    UnitQuaternion::from_euler_angles(0.6 * next(), 0.6 * next(), 6.0 * next()),
+                ))
+            };
+            let (x, y) = (a.place(&pose()), b.place(&pose()));
+            let (raw, ours) = (raw_intersection_test(&x, &y), parry_intersects(&x, &y));
+            if raw == ours {
+                continue;
+            }
+            let size = |r: f64, h: f64| (r as f32, h as f32);
+            let truth = grid_overlap(&x, size(ra, ha), &y, size(rb, hb))
+                || grid_overlap(&y, size(rb, hb), &x, size(ra, ha));
+            parry_wrong += usize::from(raw != truth);
+            ours_wrong += usize::from(ours != truth);
+        }
+        // parry's intersection test errs on some pairs; the distance-based answer does not
+        assert!(parry_wrong > 0);
+        assert_eq!(ours_wrong, 0);
     }
 }
