@@ -18,12 +18,13 @@
 //! a pair whose bound exceeds 0.1 mm is settled for the span, and a span with pairs left is
 //! split in two at its middle, where both arms are placed again. The interval is **certified**
 //! when every pair is settled on every span: the shapes stay more than 0.1 mm (plus the
-//! clearance asked for) apart throughout. It is **rejected** as soon as a pair's bound at an
-//! instant falls to the tolerance [`TOLERANCE`] (1 mm) plus the clearance: a real collision, or
-//! shapes within about 1.1 mm of each other. So the model never certifies an interval in which
-//! the shapes touch, and rejects a free one only when its shapes pass within about 1.1 mm; the
-//! gap between the two thresholds bounds the splitting (a span is settled once `v (b − a)` is
-//! below 1.8 mm). Each placement of the arms (the two ends, then every middle) counts one
+//! clearance asked for) apart throughout. It is **rejected** as soon as a pair it cannot settle
+//! has a bound at an instant inside the interval at or below the tolerance [`TOLERANCE`] (1 mm)
+//! plus the clearance, or at one of the interval's ends (the steps) at or below 0.2 mm: a real
+//! collision, or shapes within about 1.1 mm of each other between the steps (0.3 mm at them). So
+//! the model never certifies an interval in which the shapes touch, and rejects a free one only
+//! when its shapes pass that close; the gap between the thresholds bounds the splitting (a span
+//! is settled once `v (b − a)` is below 1 mm). Each placement of the arms (the two ends, then every middle) counts one
 //! distance query.
 //!
 //! A broad phase comes first: the box swept by each ego shape (its box at the start, grown by
@@ -40,7 +41,7 @@ use crate::geometry::placed::{ExactShape, Frame, PlacedShape};
 use crate::geometry::primitives::{Aabb, V3};
 
 /// A step interval in which the lower bound on two shapes' distance falls to this (metres,
-/// beyond the clearance) at some instant is rejected.
+/// beyond the clearance) at some instant between its ends is rejected.
 pub const TOLERANCE: f32 = 1e-3;
 
 /// How the world treats the time between two steps.
@@ -297,7 +298,9 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
         if p.loose && !settled(&p, da, db, 1.0) {
             (da, db) = (tight(&ends[0], &p), tight(&ends[1], &p));
         }
-        if da <= TOLERANCE || db <= TOLERANCE {
+        // at the steps themselves a closer pass is allowed: the end poses are the caller's
+        // exact checks, and the gap from `AT_STEPS` up to `TOLERANCE` still bounds the splitting
+        if !settled(&p, da, db, 1.0) && (da <= AT_STEPS || db <= AT_STEPS) {
             return false;
         }
         open.push((p, da, db));
@@ -343,12 +346,13 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
             Vec::with_capacity(left.len()),
         );
         for (p, da, db) in left {
-            let mut dm = coarse(&snap, &p);
             let half = span / 2.0;
-            if p.loose && !(settled(&p, da, dm, half) && settled(&p, dm, db, half)) {
+            let both = |dm: f32| settled(&p, da, dm, half) && settled(&p, dm, db, half);
+            let mut dm = coarse(&snap, &p);
+            if p.loose && !both(dm) {
                 dm = tight(&snap, &p);
             }
-            if dm <= TOLERANCE {
+            if !both(dm) && dm <= TOLERANCE {
                 return false;
             }
             early.push((p, da, dm));
@@ -368,6 +372,11 @@ const MIN_SPAN: f64 = 1.0 / 65536.0;
 /// What a certified interval is proved to keep between the shapes (metres, beyond the
 /// clearance): 0.1 mm. Between it and [`TOLERANCE`] lies the gap that bounds the splitting.
 const CERTIFIED: f32 = 1e-4;
+
+/// How close a pair may be at the interval's own ends (the steps) before the interval is
+/// rejected (metres, beyond the clearance): 0.2 mm. A span with one end there and the other
+/// above [`TOLERANCE`] settles once `v · span` is below 1 mm.
+const AT_STEPS: f32 = 2.0 * CERTIFIED;
 
 /// An obstacle arm's shapes at one instant: a precomputed slice, or placed for this query.
 enum Arms<'a> {
