@@ -4,8 +4,9 @@
 //!
 //! The `step_interval` group replays the queries SIPP makes in the continuous time model on 16
 //! problems of each environment: every certified step interval (`World::is_free_between`) next to
-//! every configuration-time check (`World::is_free`) of the same plans, one query per iteration,
-//! so each mean is the average over SIPP's queries.
+//! every configuration-time check (`World::is_free`) of the same plans, in the order SIPP asked
+//! them: one iteration replays all of them, so the time per iteration over the query count
+//! (criterion's throughput) is the average over SIPP's queries.
 //!
 //! Run: `cargo bench --bench collision_check` (single-threaded; medians in docs/benchmarks.md).
 
@@ -17,7 +18,7 @@ mod common;
 use std::hint::black_box;
 use std::sync::{Arc, Mutex};
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use dynaplan::core::run_planner;
 use dynaplan::robot::fixtures::fixture;
 use dynaplan::robot::spec::straight_line;
@@ -210,6 +211,11 @@ fn sampled_free(world: &World, a: &[f64], b: &[f64], t: usize, n: usize) -> bool
 
 fn step_intervals(c: &mut Criterion) {
     let mut group = c.benchmark_group("step_interval");
+    // one iteration replays ~700,000 queries (≈ 0.2–0.8 s): few, flat samples
+    group
+        .sample_size(10)
+        .sampling_mode(SamplingMode::Flat)
+        .measurement_time(std::time::Duration::from_secs(20));
     for env in ["2arms", "kuka7"] {
         let r = record_sipp(env);
         let free = r
@@ -240,20 +246,20 @@ fn step_intervals(c: &mut Criterion) {
             queries as f64 / r.intervals.len().max(1) as f64,
             r.intervals.len() - free,
         );
-        let mut i = 0usize;
+        group.throughput(Throughput::Elements(r.points.len() as u64));
         group.bench_function(format!("{env}/discrete_check"), |b| {
             b.iter(|| {
-                let (w, q, t) = &r.points[i % r.points.len()];
-                i += 1;
-                black_box(r.worlds[*w].is_free(black_box(q), *t).unwrap())
+                for (w, q, t) in &r.points {
+                    black_box(r.worlds[*w].is_free(black_box(q), *t).unwrap());
+                }
             })
         });
-        let mut i = 0usize;
+        group.throughput(Throughput::Elements(r.intervals.len() as u64));
         group.bench_function(format!("{env}/certified_interval"), |b| {
             b.iter(|| {
-                let (w, a, b_, t) = &r.intervals[i % r.intervals.len()];
-                i += 1;
-                black_box(r.worlds[*w].is_free_between(black_box(a), b_, *t).unwrap())
+                for (w, a, b_, t) in &r.intervals {
+                    black_box(r.worlds[*w].is_free_between(black_box(a), b_, *t).unwrap());
+                }
             })
         });
     }

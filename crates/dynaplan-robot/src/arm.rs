@@ -266,11 +266,22 @@ impl Arm {
         base: &Frame,
     ) -> Vec<(usize, PlacedShape<&ExactShape>)> {
         let mut out = Vec::with_capacity(self.local.len());
+        self.place_shapes_into(q, base, &mut out);
+        out
+    }
+
+    /// [`Arm::placed_shapes`] into `out` (cleared first), reusing its allocation.
+    pub(crate) fn place_shapes_into<'a>(
+        &'a self,
+        q: &[f64],
+        base: &Frame,
+        out: &mut Vec<(usize, PlacedShape<&'a ExactShape>)>,
+    ) {
+        out.clear();
         let _ = self.for_each_placed_shape(q, base, 0, |link, s| {
             out.push((link, s));
             ControlFlow::Continue(())
         });
-        out
     }
 
     /// All collision shapes placed at `q`, holding shared handles on their parry parts (for

@@ -87,7 +87,15 @@ fn grow(b: &Aabb, by: f32) -> Aabb {
 }
 
 fn lerp(a: &[f64], b: &[f64], s: f64) -> Vec<f64> {
-    a.iter().zip(b).map(|(x, y)| x + s * (y - x)).collect()
+    let mut out = Vec::with_capacity(a.len());
+    lerp_into(a, b, s, &mut out);
+    out
+}
+
+/// `a + s (b − a)` into `out` (resized to fit).
+fn lerp_into(a: &[f64], b: &[f64], s: f64, out: &mut Vec<f64>) {
+    out.clear();
+    out.extend(a.iter().zip(b).map(|(x, y)| x + s * (y - x)));
 }
 
 fn abs_diff(a: &[f64], b: &[f64]) -> Vec<f64> {
@@ -306,13 +314,23 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
         open.push((p, da, db));
     }
     // each span carries its pairs with their bounds at both ends
+    // the middle of a span: placed into buffers kept across the splits
+    let obstacle_frames: Vec<Frame> = scene
+        .obstacles
+        .iter()
+        .map(|o| Frame::from_isometry(&o.base))
+        .collect();
+    let mut mid = Snapshot {
+        ego: Vec::with_capacity(ends[0].ego.len()),
+        arms: (0..scene.obstacles.len())
+            .map(|_| Arms::Placed(Vec::new()))
+            .collect(),
+    };
+    let (mut q_mid, mut c_mid) = (vec![0.0; qa.len()], Vec::new());
     let mut stack = vec![(0.0f64, 1.0f64, open)];
-    while let Some((a, b, open)) = stack.pop() {
+    while let Some((a, b, mut left)) = stack.pop() {
         let span = (b - a) as f32;
-        let left: Vec<(Pair, f32, f32)> = open
-            .into_iter()
-            .filter(|(p, da, db)| !settled(p, *da, *db, span))
-            .collect();
+        left.retain(|(p, da, db)| !settled(p, *da, *db, span));
         if left.is_empty() {
             continue;
         }
@@ -320,46 +338,37 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
             return false; // cannot happen below ~100 m per step; rejecting is the safe answer
         }
         let m = 0.5 * (a + b);
-        let needed = |k: usize| left.iter().any(|(p, _, _)| p.arm == Some(k));
-        let snap = Snapshot {
-            ego: ego.placed_shapes(&lerp(qa, qb, m), &scene.ego_frame),
-            arms: scene
-                .obstacles
-                .iter()
-                .enumerate()
-                .map(|(k, o)| {
-                    if !needed(k) {
-                        return Arms::Placed(Vec::new());
-                    }
-                    let last = o.trajectory.len() - 1;
-                    let (from, to) = (&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
-                    Arms::Placed(
-                        o.arm
-                            .placed_shapes(&lerp(from, to, m), &Frame::from_isometry(&o.base)),
-                    )
-                })
-                .collect(),
-        };
+        lerp_into(qa, qb, m, &mut q_mid);
+        ego.place_shapes_into(&q_mid, &scene.ego_frame, &mut mid.ego);
+        for (k, o) in scene.obstacles.iter().enumerate() {
+            let Arms::Placed(shapes) = &mut mid.arms[k] else {
+                unreachable!("the middle's arms are placed")
+            };
+            shapes.clear();
+            if left.iter().any(|(p, _, _)| p.arm == Some(k)) {
+                let last = o.trajectory.len() - 1;
+                let (from, to) = (&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
+                lerp_into(from, to, m, &mut c_mid);
+                o.arm.place_shapes_into(&c_mid, &obstacle_frames[k], shapes);
+            }
+        }
         query();
-        let (mut early, mut late) = (
-            Vec::with_capacity(left.len()),
-            Vec::with_capacity(left.len()),
-        );
-        for (p, da, db) in left {
-            let half = span / 2.0;
-            let both = |dm: f32| settled(&p, da, dm, half) && settled(&p, dm, db, half);
-            let mut dm = coarse(&snap, &p);
+        let half = span / 2.0;
+        let mut late = Vec::with_capacity(left.len());
+        for (p, da, db) in &mut left {
+            let both = |dm: f32| settled(p, *da, dm, half) && settled(p, dm, *db, half);
+            let mut dm = coarse(&mid, p);
             if p.loose && !both(dm) {
-                dm = tight(&snap, &p);
+                dm = tight(&mid, p);
             }
             if !both(dm) && dm <= TOLERANCE {
                 return false;
             }
-            early.push((p, da, dm));
-            late.push((p, dm, db));
+            late.push((*p, dm, *db));
+            *db = dm; // this entry goes on as the early half's
         }
         stack.push((m, b, late));
-        stack.push((a, m, early));
+        stack.push((a, m, left));
     }
     true
 }
