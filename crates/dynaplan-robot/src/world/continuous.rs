@@ -32,8 +32,6 @@
 //! most intervals end there at about the cost of one discrete check. Self-collision is checked
 //! at the steps only.
 
-use std::sync::Arc;
-
 use super::{Scene, World};
 use crate::error::Result;
 use crate::geometry::narrow;
@@ -214,7 +212,7 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
     let ego_a = ego.placed_shapes(qa, &scene.ego_frame);
     let statics = &scene.statics;
     let statics_box = scene.statics.groups.first().map(|g| g.0);
-    let mut pairs = Vec::new();
+    let mut pairs: Vec<(Pair, f32, f32)> = Vec::new();
     for (i, (link, a)) in ego_a.iter().enumerate() {
         let bound = if ego_moves {
             ego.motion_bounds().link_motion(*link, &dq) as f32
@@ -232,26 +230,28 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
             }
             for (m, &l) in links.iter().enumerate() {
                 if swept.overlaps(&boxes.shape_box[start + m]) {
-                    pairs.push(Pair {
+                    let pair = Pair {
                         ego: i,
                         arm: Some(k),
                         shape: m,
                         speed: bound + boxes.link_bound[k][l],
                         loose: narrow::bound_is_loose(a, &sa.shapes[start + m]),
-                    });
+                    };
+                    pairs.push((pair, 0.0, 0.0));
                 }
             }
         }
         if ego_moves && statics_box.is_some_and(|b| swept.overlaps(&b)) {
             for (c, cuboid) in statics.shapes.iter().enumerate() {
                 if swept.overlaps(&cuboid.aabb) {
-                    pairs.push(Pair {
+                    let pair = Pair {
                         ego: i,
                         arm: None,
                         shape: c,
                         speed: bound,
                         loose: narrow::bound_is_loose(a, cuboid),
-                    });
+                    };
+                    pairs.push((pair, 0.0, 0.0));
                 }
             }
         }
@@ -267,21 +267,14 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
     } else {
         ego_a.clone()
     };
-    fn at_step<'a>(scene: &Scene, slice: &'a super::ShapeGroups) -> Vec<Arms<'a>> {
-        scene
-            .obstacle_shapes
-            .iter()
-            .map(|(start, links)| Arms::Slice(&slice.shapes[*start..start + links.len()]))
-            .collect()
-    }
     let ends = [
         Snapshot {
             ego: ego_a,
-            arms: at_step(scene, sa),
+            arms: Obstacles::Step(sa, &scene.obstacle_shapes),
         },
         Snapshot {
             ego: ego_b,
-            arms: at_step(scene, sb),
+            arms: Obstacles::Step(sb, &scene.obstacle_shapes),
         },
     ];
     // lower bounds on a pair's distance at one instant: from the bounding round shapes first,
@@ -300,34 +293,23 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
     let settled =
         |p: &Pair, da: f32, db: f32, span: f32| (da + db - p.speed * span) / 2.0 > CERTIFIED;
     query();
-    let mut open = Vec::with_capacity(pairs.len());
-    for p in pairs {
-        let (mut da, mut db) = (coarse(&ends[0], &p), coarse(&ends[1], &p));
-        if p.loose && !settled(&p, da, db, 1.0) {
-            (da, db) = (tight(&ends[0], &p), tight(&ends[1], &p));
+    // every pair with its bounds at both ends of the interval
+    for (p, da, db) in &mut pairs {
+        (*da, *db) = (coarse(&ends[0], p), coarse(&ends[1], p));
+        if p.loose && !settled(p, *da, *db, 1.0) {
+            (*da, *db) = (tight(&ends[0], p), tight(&ends[1], p));
         }
         // at the steps themselves a closer pass is allowed: the end poses are the caller's
         // exact checks, and the gap from `AT_STEPS` up to `TOLERANCE` still bounds the splitting
-        if !settled(&p, da, db, 1.0) && (da <= AT_STEPS || db <= AT_STEPS) {
+        if !settled(p, *da, *db, 1.0) && (*da <= AT_STEPS || *db <= AT_STEPS) {
             return false;
         }
-        open.push((p, da, db));
     }
     // each span carries its pairs with their bounds at both ends
-    // the middle of a span: placed into buffers kept across the splits
-    let obstacle_frames: Vec<Frame> = scene
-        .obstacles
-        .iter()
-        .map(|o| Frame::from_isometry(&o.base))
-        .collect();
-    let mut mid = Snapshot {
-        ego: Vec::with_capacity(ends[0].ego.len()),
-        arms: (0..scene.obstacles.len())
-            .map(|_| Arms::Placed(Vec::new()))
-            .collect(),
-    };
-    let (mut q_mid, mut c_mid) = (vec![0.0; qa.len()], Vec::new());
-    let mut stack = vec![(0.0f64, 1.0f64, open)];
+    // the middle of a span: placed into buffers made at the first split and kept
+    let mut mid: Option<Snapshot> = None;
+    let (mut q_mid, mut c_mid) = (Vec::new(), Vec::new());
+    let mut stack = vec![(0.0f64, 1.0f64, pairs)];
     while let Some((a, b, mut left)) = stack.pop() {
         let span = (b - a) as f32;
         left.retain(|(p, da, db)| !settled(p, *da, *db, span));
@@ -338,18 +320,23 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
             return false; // cannot happen below ~100 m per step; rejecting is the safe answer
         }
         let m = 0.5 * (a + b);
+        let mid = mid.get_or_insert_with(|| Snapshot {
+            ego: Vec::with_capacity(ends[0].ego.len()),
+            arms: Obstacles::Placed(vec![Vec::new(); scene.obstacles.len()]),
+        });
         lerp_into(qa, qb, m, &mut q_mid);
         ego.place_shapes_into(&q_mid, &scene.ego_frame, &mut mid.ego);
-        for (k, o) in scene.obstacles.iter().enumerate() {
-            let Arms::Placed(shapes) = &mut mid.arms[k] else {
-                unreachable!("the middle's arms are placed")
-            };
+        let Obstacles::Placed(arms) = &mut mid.arms else {
+            unreachable!("the middle's arms are placed")
+        };
+        for ((k, o), shapes) in scene.obstacles.iter().enumerate().zip(arms.iter_mut()) {
             shapes.clear();
             if left.iter().any(|(p, _, _)| p.arm == Some(k)) {
                 let last = o.trajectory.len() - 1;
                 let (from, to) = (&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
                 lerp_into(from, to, m, &mut c_mid);
-                o.arm.place_shapes_into(&c_mid, &obstacle_frames[k], shapes);
+                o.arm
+                    .place_shapes_into(&c_mid, &Frame::from_isometry(&o.base), shapes);
             }
         }
         query();
@@ -357,9 +344,9 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
         let mut late = Vec::with_capacity(left.len());
         for (p, da, db) in &mut left {
             let both = |dm: f32| settled(p, *da, dm, half) && settled(p, dm, *db, half);
-            let mut dm = coarse(&mid, p);
+            let mut dm = coarse(mid, p);
             if p.loose && !both(dm) {
-                dm = tight(&mid, p);
+                dm = tight(mid, p);
             }
             if !both(dm) && dm <= TOLERANCE {
                 return false;
@@ -387,16 +374,17 @@ const CERTIFIED: f32 = 1e-4;
 /// above [`TOLERANCE`] settles once `v · span` is below 1 mm.
 const AT_STEPS: f32 = 2.0 * CERTIFIED;
 
-/// An obstacle arm's shapes at one instant: a precomputed slice, or placed for this query.
-enum Arms<'a> {
-    Slice(&'a [PlacedShape<Arc<ExactShape>>]),
-    Placed(Placed<'a>),
+/// The obstacle shapes at one instant: a step's precomputed slice (with where each arm's shapes
+/// start in it), or each arm's shapes placed for this instant (none for arms no pair needs).
+enum Obstacles<'a> {
+    Step(&'a super::ShapeGroups, &'a [(usize, Vec<usize>)]),
+    Placed(Vec<Placed<'a>>),
 }
 
 /// Every shape at one instant of the interval.
 struct Snapshot<'a> {
     ego: Placed<'a>,
-    arms: Vec<Arms<'a>>,
+    arms: Obstacles<'a>,
 }
 
 /// Which lower bound on a pair's distance to compute, cheapest first.
@@ -427,9 +415,11 @@ impl Snapshot<'_> {
         let e = &self.ego[pair.ego].1;
         match pair.arm {
             None => bound(e, &statics.shapes[pair.shape], how),
-            Some(k) => match &self.arms[k] {
-                Arms::Slice(shapes) => bound(e, &shapes[pair.shape], how),
-                Arms::Placed(shapes) => bound(e, &shapes[pair.shape].1, how),
+            Some(k) => match &self.arms {
+                Obstacles::Step(slice, starts) => {
+                    bound(e, &slice.shapes[starts[k].0 + pair.shape], how)
+                }
+                Obstacles::Placed(arms) => bound(e, &arms[k][pair.shape].1, how),
             },
         }
     }
