@@ -717,12 +717,27 @@ fn train_writes_a_checkpoint_resumes_and_plans_with_it() {
         assert_eq!(v["planner"], "hybrid", "{v}");
     }
     // another environment's sets are refused in one line
+    let other = dir.join("other");
     fails_with_one_line(
         &[
-            "train", "--env", "kuka7", "--train", s, "--epochs", "1", "--out", o,
+            "train",
+            "--env",
+            "kuka7",
+            "--train",
+            s,
+            "--epochs",
+            "1",
+            "--out",
+            other.to_str().unwrap(),
         ],
         "not `kuka7`",
     );
+    // a trained model is not replaced without --resume
+    let before = std::fs::read(dir.join("model.bpk")).unwrap();
+    let mut again = base.to_vec();
+    again.extend_from_slice(&["--epochs", "1"]);
+    fails_with_one_line(&again, "a model is there already");
+    assert_eq!(std::fs::read(dir.join("model.bpk")).unwrap(), before);
     // DAgger: cloning, then rounds that relabel and mine, resumable like the epochs
     let dagger = dir.join("dagger");
     let d = dagger.to_str().unwrap();
@@ -986,5 +1001,154 @@ fn continuous_time_is_the_default_and_its_plans_are_free_between_steps() {
     ]);
     assert_eq!(d["planners"]["sipp"]["success_rate"], 1.0);
     assert_eq!(d["planners"]["sipp"]["interval_checks"], 0.0);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_cut_set_is_refused_unless_its_readable_part_is_asked_for() {
+    let dir = scratch("cut-set");
+    let set = dir.join("set.dps");
+    generate_small(&set, &[]);
+    let bytes = std::fs::read(&set).unwrap();
+    let cut = dir.join("cut.dps");
+    std::fs::write(&cut, &bytes[..bytes.len() - 50]).unwrap();
+    let c = cut.to_str().unwrap();
+    fails_with_one_line(
+        &["eval", "--problems", c, "--planners", "sipp", "--quiet"],
+        "3 problems before it are readable",
+    );
+    fails_with_one_line(&["plan", "--problems", c, "--index", "0"], "cut off");
+    let e = dynaplan(&[
+        "eval",
+        "--problems",
+        c,
+        "--planners",
+        "sipp",
+        "--quiet",
+        "--json",
+        "--allow-truncated",
+    ]);
+    assert!(e.status.success(), "{}", String::from_utf8_lossy(&e.stderr));
+    let v: Value = serde_json::from_slice(&e.stdout).unwrap();
+    assert_eq!(v["problems"], 3);
+    assert!(String::from_utf8_lossy(&e.stderr).contains("3 whole problems"));
+    // a damaged length field in the first record: an error even with --allow-truncated
+    let header_len = u32::from_le_bytes(bytes[22..26].try_into().unwrap()) as usize;
+    let mut bad = bytes.clone();
+    bad[22 + 8 + header_len + 3] ^= 0x40;
+    let damaged = dir.join("damaged.dps");
+    std::fs::write(&damaged, &bad).unwrap();
+    fails_with_one_line(
+        &[
+            "eval",
+            "--problems",
+            damaged.to_str().unwrap(),
+            "--allow-truncated",
+            "--quiet",
+        ],
+        "length is damaged",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn outputs_never_overwrite_inputs() {
+    let dir = scratch("overwrite");
+    let set = dir.join("set.dps");
+    generate_small(&set, &[]);
+    let s = set.to_str().unwrap();
+    let before = std::fs::read(&set).unwrap();
+    // the same file by another path, and through a hard link
+    let alias = format!(
+        "{}/../{}/set.dps",
+        dir.display(),
+        dir.file_name().unwrap().to_str().unwrap()
+    );
+    let link = dir.join("link.dps");
+    std::fs::hard_link(&set, &link).unwrap();
+    let l = link.to_str().unwrap();
+    for args in [
+        vec![
+            "export",
+            "--problems",
+            s,
+            "--index",
+            "0",
+            "--json",
+            "--out",
+            s,
+        ],
+        vec![
+            "export",
+            "--problems",
+            s,
+            "--index",
+            "0",
+            "--json",
+            "--out",
+            &alias,
+        ],
+        vec![
+            "eval",
+            "--problems",
+            s,
+            "--planners",
+            "sipp",
+            "--quiet",
+            "--runs",
+            l,
+        ],
+        vec![
+            "eval",
+            "--problems",
+            s,
+            "--planners",
+            "sipp",
+            "--quiet",
+            "--ompl-log",
+            s,
+        ],
+        vec![
+            "eval",
+            "--problems",
+            s,
+            "--planners",
+            "sipp",
+            "--quiet",
+            "--plot",
+            s,
+        ],
+        vec!["render", "--problems", s, "--index", "0", "--out", s],
+        vec!["merge", s, l, "--out", s],
+    ] {
+        fails_with_one_line(&args, "refusing to overwrite it");
+        assert_eq!(std::fs::read(&set).unwrap(), before, "{args:?}");
+    }
+    // import onto its own JSON
+    let j = dir.join("p.json");
+    let o = dynaplan(&[
+        "export",
+        "--problems",
+        s,
+        "--index",
+        "0",
+        "--json",
+        "--out",
+        j.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read(&j).unwrap();
+    fails_with_one_line(
+        &["import", j.to_str().unwrap(), "--out", j.to_str().unwrap()],
+        "refusing to overwrite it",
+    );
+    assert_eq!(std::fs::read(&j).unwrap(), text);
+    // outputs go through a temporary file: none is left behind
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp-"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -43,6 +43,19 @@ pub enum Error {
         /// Version this build reads.
         supported: u32,
     },
+    /// A file cut off inside a record (read with `ProblemSet::read_readable` to use the
+    /// problems before the cut).
+    #[error("{}: the file is cut off {cut_bytes} bytes into record {readable} (at byte {offset}); the {readable} problems before it are readable", path.display())]
+    Truncated {
+        /// The file.
+        path: PathBuf,
+        /// Whole problems before the cut.
+        readable: usize,
+        /// Byte offset where the cut record starts.
+        offset: u64,
+        /// Bytes of the cut record present.
+        cut_bytes: u64,
+    },
     /// A record whose checksum or contents are wrong.
     #[error("{}: record {index} at byte {offset} is corrupt: {message}", path.display())]
     Corrupt {

@@ -111,9 +111,38 @@ fn read_frame(bytes: &[u8], at: usize) -> std::result::Result<Option<Frame<'_>>,
     Ok(Some((&rest[8..end], crc, at + end)))
 }
 
+/// Whether a whole, checksummed record starts somewhere in `bytes[from..]` (at a byte where a
+/// frame's JSON body would open with `{`): what tells a damaged length field, which hides the
+/// records after it, from a file cut inside its last record.
+fn whole_record_after(bytes: &[u8], from: usize) -> bool {
+    (from..bytes.len().saturating_sub(8)).any(|at| {
+        bytes.get(at + 8) == Some(&b'{')
+            && matches!(read_frame(bytes, at), Ok(Some((body, crc, _))) if crc32fast::hash(body) == crc)
+    })
+}
+
 impl ProblemSet {
-    /// Reads a problem-set file.
+    /// Reads a problem-set file. A file cut off inside a record is an error
+    /// ([`Error::Truncated`], saying how many problems precede the cut); read it with
+    /// [`ProblemSet::read_readable`] to use those.
     pub fn read(path: &Path) -> Result<ProblemSet> {
+        let set = ProblemSet::read_readable(path)?;
+        if set.truncated_bytes > 0 {
+            return Err(Error::Truncated {
+                path: path.to_path_buf(),
+                readable: set.problems.len(),
+                offset: set.valid_len,
+                cut_bytes: set.truncated_bytes,
+            });
+        }
+        Ok(set)
+    }
+
+    /// Reads a problem-set file, accepting one cut off inside its last record (as an interrupted
+    /// `dynaplan generate` leaves it): the whole records before the cut, and the cut's size in
+    /// [`ProblemSet::truncated_bytes`]. A damaged record is an error all the same, including a
+    /// damaged length field that would make the rest of the file look cut off.
+    pub fn read_readable(path: &Path) -> Result<ProblemSet> {
         let mut bytes = Vec::new();
         File::open(path)
             .and_then(|mut f| f.read_to_end(&mut bytes))
@@ -152,6 +181,21 @@ impl ProblemSet {
             match read_frame(&bytes, at) {
                 Ok(None) => break,
                 Err(n) => {
+                    // the rest whole under the stored checksum: the last record, its length damaged
+                    let rest = &bytes[at..];
+                    let whole_rest = rest.len() > 8
+                        && crc32fast::hash(&rest[8..])
+                            == u32::from_le_bytes(rest[4..8].try_into().expect("4 bytes"));
+                    if whole_rest || whole_record_after(&bytes, at + 1) {
+                        return Err(Error::Corrupt {
+                            path: path.to_path_buf(),
+                            index: problems.len(),
+                            offset: at as u64,
+                            message: "its length field runs past the end of the file, yet whole \
+                                      records follow it: the length is damaged"
+                                .into(),
+                        });
+                    }
                     truncated_bytes = n as u64;
                     break;
                 }
@@ -250,7 +294,7 @@ impl ProblemSetWriter {
     /// Opens an existing set to append to, dropping a record cut off at its end. Returns the
     /// writer and the set as read.
     pub fn resume(path: &Path) -> Result<(ProblemSetWriter, ProblemSet)> {
-        let set = ProblemSet::read(path)?;
+        let set = ProblemSet::read_readable(path)?;
         let mut f = OpenOptions::new()
             .write(true)
             .open(path)

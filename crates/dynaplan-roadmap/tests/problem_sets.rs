@@ -143,7 +143,14 @@ fn files_round_trip_and_resume_after_a_cut() {
     let f = std::fs::OpenOptions::new().write(true).open(&path).unwrap();
     f.set_len(len - 100).unwrap();
     drop(f);
-    let cut = ProblemSet::read(&path).unwrap();
+    // reading it is an error that says what is readable; the readable part on request
+    let e = ProblemSet::read(&path).unwrap_err();
+    assert!(matches!(e, Error::Truncated { readable: 2, .. }), "{e}");
+    assert!(
+        e.to_string().contains("2 problems before it are readable"),
+        "{e}"
+    );
+    let cut = ProblemSet::read_readable(&path).unwrap();
     assert_eq!(cut.len(), 2);
     assert!(cut.truncated_bytes > 0);
     let (mut w, before) = ProblemSetWriter::resume(&path).unwrap();
@@ -274,5 +281,49 @@ fn a_version_1_world_without_a_time_model_stays_discrete() {
         let set = ProblemSet::read(&path).unwrap();
         assert_eq!(set.problems[0].world.time_model, model, "version {version}");
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_damaged_length_field_is_not_taken_for_a_cut_tail() {
+    let dir = std::env::temp_dir().join(format!("dynaplan-len-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("set.dps");
+    let mut w = ProblemSetWriter::create(&path, &header()).unwrap();
+    for p in specs(3) {
+        w.write(&p).unwrap();
+    }
+    drop(w);
+    let good = std::fs::read(&path).unwrap();
+    // the first record starts after the magic, the version and the header frame
+    let header_len = u32::from_le_bytes(good[22..26].try_into().unwrap()) as usize;
+    let first = 22 + 8 + header_len;
+    for bit in [20, 24, 30] {
+        let mut bad = good.clone();
+        bad[first + bit / 8] ^= 1 << (bit % 8);
+        std::fs::write(&path, &bad).unwrap();
+        for e in [
+            ProblemSet::read(&path).unwrap_err(),
+            ProblemSet::read_readable(&path).unwrap_err(),
+        ] {
+            assert!(
+                matches!(e, Error::Corrupt { index: 0, .. }),
+                "bit {bit}: {e}"
+            );
+        }
+        // nor does resuming generation cut the later problems off
+        assert!(ProblemSetWriter::resume(&path).is_err());
+        assert_eq!(std::fs::read(&path).unwrap(), bad);
+    }
+    // the last record's length damaged: its body is still whole under its checksum
+    let one = dir.join("one.dps");
+    let mut w = ProblemSetWriter::create(&one, &header()).unwrap();
+    w.write(&specs(1)[0]).unwrap();
+    drop(w);
+    let mut bad = std::fs::read(&one).unwrap();
+    bad[first + 3] ^= 0x10;
+    std::fs::write(&one, &bad).unwrap();
+    let e = ProblemSet::read_readable(&one).unwrap_err();
+    assert!(matches!(e, Error::Corrupt { index: 0, .. }), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -54,6 +54,10 @@ pub struct EvalArgs {
     /// independent sampled check; the table's "between" column counts the plans that collide).
     #[arg(long, value_name = "N")]
     substeps: Option<usize>,
+    /// Evaluate the whole problems of a set cut off inside a record (an interrupted
+    /// `generate`) instead of refusing it.
+    #[arg(long)]
+    allow_truncated: bool,
     #[command(flatten)]
     models: super::ModelArgs,
     #[command(flatten)]
@@ -62,7 +66,23 @@ pub struct EvalArgs {
 
 /// Runs `dynaplan eval`.
 pub fn run(a: EvalArgs) -> CmdResult {
-    let mut set = ProblemSet::read(&a.problems)?;
+    for out in [&a.runs, &a.ompl_log, &a.plot].into_iter().flatten() {
+        super::output::refuse_inputs(out, &[&a.problems])?;
+    }
+    let mut set = if a.allow_truncated {
+        let set = ProblemSet::read_readable(&a.problems)?;
+        if set.truncated_bytes > 0 {
+            eprintln!(
+                "{}: cut off inside record {}; evaluating the {} whole problems before it",
+                a.problems.display(),
+                set.len(),
+                set.len()
+            );
+        }
+        set
+    } else {
+        ProblemSet::read(&a.problems)?
+    };
     let planners = a
         .planners
         .iter()
@@ -140,9 +160,9 @@ pub fn run(a: EvalArgs) -> CmdResult {
             total_seconds: started.elapsed().map_or(0.0, |d| d.as_secs_f64()),
             first_problem: first,
         };
-        let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
-        dynaplan_eval::write_ompl_log(&mut file, &experiment, &a.planners, &runs, &optimal)?;
-        std::io::Write::flush(&mut file)?;
+        let mut log = Vec::new();
+        dynaplan_eval::write_ompl_log(&mut log, &experiment, &a.planners, &runs, &optimal)?;
+        super::output::write_file(path, log)?;
     }
     let log = dynaplan_eval::RunLog {
         env: set.header.env.clone(),
@@ -153,12 +173,12 @@ pub fn run(a: EvalArgs) -> CmdResult {
         runs,
     };
     if let Some(path) = &a.runs {
-        std::fs::write(path, serde_json::to_string(&log)?)?;
+        super::output::write_file(path, serde_json::to_string(&log)?)?;
     }
     let report = log.summarise(a.groups, a.seed);
     if let Some(path) = &a.plot {
         let title = format!("{} ({} problems)", report.env, report.problems);
-        std::fs::write(
+        super::output::write_file(
             path,
             dynaplan_viz::plot_reports(std::slice::from_ref(&report), &title)?,
         )?;

@@ -27,13 +27,14 @@ pub struct ExportArgs {
 
 /// Runs `dynaplan export`.
 pub fn export(a: ExportArgs) -> CmdResult {
+    if let Some(out) = &a.out {
+        super::output::refuse_inputs(out, &[&a.problems])?;
+    }
     let set = ProblemSet::read(&a.problems)?;
     let spec = set.get(a.index)?.with_explicit_edges(&ArmLibrary::new())?;
     let text = serde_json::to_string_pretty(&spec)?;
     match a.out {
-        Some(path) => {
-            std::fs::write(&path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?
-        }
+        Some(path) => super::output::write_file(&path, text + "\n")?,
         None => outln!("{text}"),
     }
     Ok(())
@@ -52,6 +53,8 @@ pub struct ImportArgs {
 
 /// Runs `dynaplan import`.
 pub fn import(a: ImportArgs) -> CmdResult {
+    let inputs: Vec<&std::path::Path> = a.files.iter().map(|p| p.as_path()).collect();
+    super::output::refuse_inputs(&a.out, &inputs)?;
     let library = ArmLibrary::new();
     let mut specs = Vec::new();
     for path in &a.files {
@@ -89,10 +92,14 @@ pub fn import(a: ImportArgs) -> CmdResult {
         created_by: format!("dynaplan {} import", env!("CARGO_PKG_VERSION")),
         shard: None,
     };
-    let mut writer = ProblemSetWriter::create(&a.out, &header)?;
+    let temp = super::output::temporary(&a.out);
+    let mut writer = ProblemSetWriter::create(&temp, &header)?;
     for s in &specs {
         writer.write(s)?;
     }
-    outln!("wrote {} problems to {}", writer.len(), a.out.display());
+    let written = writer.len();
+    drop(writer);
+    super::output::commit(&temp, &a.out)?;
+    outln!("wrote {written} problems to {}", a.out.display());
     Ok(())
 }

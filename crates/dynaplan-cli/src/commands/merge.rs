@@ -45,6 +45,10 @@ fn is_problem_set(path: &std::path::Path) -> std::io::Result<bool> {
 
 /// Runs `dynaplan merge`.
 pub fn run(a: MergeArgs) -> CmdResult {
+    if let Some(out) = &a.out {
+        let inputs: Vec<&std::path::Path> = a.inputs.iter().map(|p| p.as_path()).collect();
+        super::output::refuse_inputs(out, &inputs)?;
+    }
     let sets = a
         .inputs
         .iter()
@@ -61,14 +65,17 @@ pub fn run(a: MergeArgs) -> CmdResult {
             .map(|p| ProblemSet::read(p))
             .collect::<Result<Vec<_>, _>>()?;
         let (header, problems) = merge_shards(&shards)?;
-        let mut writer = ProblemSetWriter::create(out, &header)?;
+        let temp = super::output::temporary(out);
+        let mut writer = ProblemSetWriter::create(&temp, &header)?;
         for p in &problems {
             writer.write(p)?;
         }
+        let written = writer.len();
+        drop(writer);
+        super::output::commit(&temp, out)?;
         outln!(
-            "merged {} shards: {} problems to {}",
+            "merged {} shards: {written} problems to {}",
             shards.len(),
-            writer.len(),
             out.display()
         );
         return Ok(());
@@ -86,7 +93,7 @@ pub fn run(a: MergeArgs) -> CmdResult {
         merged = merged.select(planners)?;
     }
     if let Some(out) = &a.out {
-        std::fs::write(out, serde_json::to_string(&merged)?)?;
+        super::output::write_file(out, serde_json::to_string(&merged)?)?;
     }
     let report = merged.summarise(a.groups, a.seed);
     if a.json {

@@ -24,12 +24,14 @@ pub struct PlotArgs {
 
 /// Runs `dynaplan plot`.
 pub fn run(a: PlotArgs) -> CmdResult {
+    let inputs: Vec<&std::path::Path> = a.reports.iter().map(|p| p.as_path()).collect();
+    super::output::refuse_inputs(&a.out, &inputs)?;
     let reports = a
         .reports
         .iter()
         .map(|p| read_json::<EvalReport>(p, "an evaluation report"))
         .collect::<Result<Vec<_>, String>>()?;
-    std::fs::write(&a.out, dynaplan_viz::plot_reports(&reports, &a.title)?)?;
+    super::output::write_file(&a.out, dynaplan_viz::plot_reports(&reports, &a.title)?)?;
     outln!("wrote {}", a.out.display());
     Ok(())
 }

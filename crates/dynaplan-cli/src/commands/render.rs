@@ -40,6 +40,9 @@ pub struct RenderArgs {
 
 /// Runs `dynaplan render`.
 pub fn run(a: RenderArgs) -> CmdResult {
+    for out in [&a.out, &a.html].into_iter().flatten() {
+        super::output::refuse_inputs(out, &[&a.problems])?;
+    }
     if a.out.is_none() && a.html.is_none() {
         return Err("nothing to write: give --out plan.svg and/or --html plan.html".into());
     }
@@ -71,12 +74,12 @@ pub fn run(a: RenderArgs) -> CmdResult {
     // a plan made after the learned planner's dead-end retry lives on its grown roadmap
     let roadmap = plan.roadmap_in(&instance.problem);
     if let Some(out) = &a.out {
-        std::fs::write(out, render_svg(&instance.world, roadmap, &plan, &options)?)?;
+        super::output::write_file(out, render_svg(&instance.world, roadmap, &plan, &options)?)?;
         outln!("wrote {}", out.display());
     }
     if let Some(html) = &a.html {
         let page = render_html(&instance.world, roadmap, &plan, &options.title, 360.0)?;
-        std::fs::write(html, page)?;
+        super::output::write_file(html, page)?;
         outln!("wrote {}", html.display());
     }
     Ok(())

@@ -120,6 +120,20 @@ pub fn run(a: TrainArgs) -> CmdResult {
     if a.epochs == 0 {
         return Err("--epochs must be at least 1".into());
     }
+    if !a.resume {
+        // a trained model (or a run to resume) is not silently replaced
+        for ext in ["json", "train.json"] {
+            let existing = a.out.with_extension(ext);
+            if existing.exists() {
+                return Err(format!(
+                    "{}: a model is there already; pass --resume to continue its run, or \
+                     choose another --out",
+                    existing.display()
+                )
+                .into());
+            }
+        }
+    }
     let library = ArmLibrary::new();
     let train = load(&a.train, &a.env, &library)?;
     let val = match &a.val {
