@@ -79,26 +79,21 @@ pub fn parry_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> bool {
-    with_parry(x, |px, sx| {
-        with_parry(y, |py, sy| {
-            if sx.as_cylinder().is_some() || sy.as_cylinder().is_some() {
-                return query::distance(px, sx, py, sy).map_or(true, |d| d.distance <= 0.0);
-            }
-            query::intersection_test(px, sx, py, sy)
-                .map(|i| i.intersecting)
-                .unwrap_or(true)
-        })
-    })
+    parry_test(x, y, true)
 }
 
-/// parry's own `intersection_test` for a pair (for the regression test of its cylinders).
-#[cfg(test)]
-fn raw_intersection_test<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+/// parry's `intersection_test` for a pair, or (`cylinders_by_distance`, for a pair with a
+/// cylinder) whether parry's distance is zero.
+fn parry_test<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
+    cylinders_by_distance: bool,
 ) -> bool {
     with_parry(x, |px, sx| {
         with_parry(y, |py, sy| {
+            if cylinders_by_distance && (sx.as_cylinder().is_some() || sy.as_cylinder().is_some()) {
+                return query::distance(px, sx, py, sy).map_or(true, |d| d.distance <= 0.0);
+            }
             query::intersection_test(px, sx, py, sy)
                 .map(|i| i.intersecting)
                 .unwrap_or(true)
@@ -468,7 +463,7 @@ mod cylinders {
                 ))
             };
             let (x, y) = (a.place(&pose()), b.place(&pose()));
-            let (raw, ours) = (raw_intersection_test(&x, &y), parry_intersects(&x, &y));
+            let (raw, ours) = (parry_test(&x, &y, false), parry_intersects(&x, &y));
             if raw == ours {
                 continue;
             }
