@@ -414,3 +414,35 @@ fn missing_and_corrupt_meshes_name_the_path() {
     .unwrap_err();
     assert!(matches!(err, RobotError::MeshLoad { .. }), "{err}");
 }
+
+#[test]
+fn deeply_nested_xml_is_an_error_not_a_stack_overflow() {
+    let deep = |n: usize| {
+        format!(
+            "<robot name='r'><link name='a'>{}{}</link></robot>",
+            "<x>".repeat(n),
+            "</x>".repeat(n)
+        )
+    };
+    for n in [100, 20_000] {
+        match load_str(&deep(n)) {
+            Err(RobotError::UrdfSyntax { reason, .. }) => {
+                assert!(reason.contains("nested more than"), "{reason}")
+            }
+            other => panic!("{n} levels: {other:?}"),
+        }
+    }
+    // comments, CDATA and self-closing elements do not count as nesting; shipped URDFs load
+    let commented = TWO_LINK.replace(
+        "<robot",
+        &format!("{}<!-- <a><b><c> --><robot", "<?xml version='1.0'?>"),
+    );
+    assert!(load_str(&commented).is_ok());
+    for urdf in [
+        "robots/kuka_iiwa/model.urdf",
+        "robots/iiwa_description/urdf/iiwa7_mesh.urdf",
+        "robots/planar_2dof/planar_2dof.urdf",
+    ] {
+        load_arm(fixture(urdf), &UrdfOptions::default()).unwrap();
+    }
+}

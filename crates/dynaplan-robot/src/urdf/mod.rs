@@ -53,7 +53,62 @@ pub fn load_arm_from_str(text: &str, base_dir: &Path, options: &UrdfOptions) -> 
     build(text, None, base_dir, options)
 }
 
+/// The deepest element nesting a URDF may have. Real URDFs nest a handful of levels; the XML
+/// parser behind urdf-rs recurses once per level, so a hostile file nested tens of thousands
+/// deep would overflow the stack instead of failing.
+pub const MAX_XML_DEPTH: usize = 64;
+
+/// The deepest element nesting of XML `text` (comments, CDATA, declarations and processing
+/// instructions skipped; self-closing elements count one level), or `None` past `limit`.
+fn xml_depth(text: &str, limit: usize) -> Option<usize> {
+    let b = text.as_bytes();
+    let (mut i, mut depth, mut deepest) = (0, 0usize, 0usize);
+    let skip_to = |from: usize, end: &[u8]| {
+        b[from..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(b.len(), |p| from + p + end.len())
+    };
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        if rest.starts_with(b"<!--") {
+            i = skip_to(i + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = skip_to(i + 9, b"]]>");
+        } else if rest.starts_with(b"<?") {
+            i = skip_to(i + 2, b"?>");
+        } else if rest.starts_with(b"<!") {
+            i = skip_to(i + 2, b">");
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            i = skip_to(i + 2, b">");
+        } else {
+            let end = skip_to(i + 1, b">");
+            let self_closing = end >= 2 && b[end - 2] == b'/';
+            deepest = deepest.max(depth + 1);
+            if deepest > limit {
+                return None;
+            }
+            if !self_closing {
+                depth += 1;
+            }
+            i = end;
+        }
+    }
+    Some(deepest)
+}
+
 fn build(text: &str, source: Option<&Path>, dir: &Path, options: &UrdfOptions) -> Result<Arm> {
+    if xml_depth(text, MAX_XML_DEPTH).is_none() {
+        return Err(RobotError::UrdfSyntax {
+            source_path: source.map(Path::to_path_buf),
+            reason: format!("elements are nested more than {MAX_XML_DEPTH} deep"),
+        });
+    }
     let robot = urdf_rs::read_from_string(text).map_err(|e| RobotError::UrdfSyntax {
         source_path: source.map(Path::to_path_buf),
         reason: e.to_string(),
