@@ -1143,6 +1143,34 @@ fn outputs_never_overwrite_inputs() {
         "refusing to overwrite it",
     );
     assert_eq!(std::fs::read(&j).unwrap(), text);
+    // an output that cannot be written is found before the work, and named
+    let nowhere = dir.join("no-such-dir").join("runs.json");
+    let n = nowhere.to_str().unwrap();
+    for args in [
+        vec![
+            "eval",
+            "--problems",
+            s,
+            "--planners",
+            "sipp",
+            "--quiet",
+            "--runs",
+            n,
+        ],
+        vec!["render", "--problems", s, "--index", "0", "--out", n],
+        vec![
+            "export",
+            "--problems",
+            s,
+            "--index",
+            "0",
+            "--json",
+            "--out",
+            n,
+        ],
+    ] {
+        fails_with_one_line(&args, &format!("{n}: cannot write here"));
+    }
     // outputs go through a temporary file: none is left behind
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()

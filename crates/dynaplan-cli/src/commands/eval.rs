@@ -67,7 +67,7 @@ pub struct EvalArgs {
 /// Runs `dynaplan eval`.
 pub fn run(a: EvalArgs) -> CmdResult {
     for out in [&a.runs, &a.ompl_log, &a.plot].into_iter().flatten() {
-        super::output::refuse_inputs(out, &[&a.problems])?;
+        super::output::check_output(out, &[&a.problems])?;
     }
     let mut set = if a.allow_truncated {
         let set = ProblemSet::read_readable(&a.problems)?;

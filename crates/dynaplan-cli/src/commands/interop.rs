@@ -28,7 +28,7 @@ pub struct ExportArgs {
 /// Runs `dynaplan export`.
 pub fn export(a: ExportArgs) -> CmdResult {
     if let Some(out) = &a.out {
-        super::output::refuse_inputs(out, &[&a.problems])?;
+        super::output::check_output(out, &[&a.problems])?;
     }
     let set = ProblemSet::read(&a.problems)?;
     let spec = set.get(a.index)?.with_explicit_edges(&ArmLibrary::new())?;
@@ -54,7 +54,7 @@ pub struct ImportArgs {
 /// Runs `dynaplan import`.
 pub fn import(a: ImportArgs) -> CmdResult {
     let inputs: Vec<&std::path::Path> = a.files.iter().map(|p| p.as_path()).collect();
-    super::output::refuse_inputs(&a.out, &inputs)?;
+    super::output::check_output(&a.out, &inputs)?;
     let library = ArmLibrary::new();
     let mut specs = Vec::new();
     for path in &a.files {

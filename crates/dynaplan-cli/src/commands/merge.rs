@@ -47,7 +47,7 @@ fn is_problem_set(path: &std::path::Path) -> std::io::Result<bool> {
 pub fn run(a: MergeArgs) -> CmdResult {
     if let Some(out) = &a.out {
         let inputs: Vec<&std::path::Path> = a.inputs.iter().map(|p| p.as_path()).collect();
-        super::output::refuse_inputs(out, &inputs)?;
+        super::output::check_output(out, &inputs)?;
     }
     let sets = a
         .inputs

@@ -23,6 +23,16 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
     false
 }
 
+/// Checks, before any work, that `out` is not one of the inputs and that a file can be written
+/// next to it (its temporary file is created and removed again); an error names `out`.
+pub fn check_output(out: &Path, inputs: &[&Path]) -> CmdResult {
+    refuse_inputs(out, inputs)?;
+    let temp = temporary(out);
+    std::fs::write(&temp, b"").map_err(|e| format!("{}: cannot write here: {e}", out.display()))?;
+    let _ = std::fs::remove_file(&temp);
+    Ok(())
+}
+
 /// Refuses an output that is one of the command's inputs.
 pub fn refuse_inputs(out: &Path, inputs: &[&Path]) -> CmdResult {
     match inputs.iter().find(|i| same_file(out, i)) {

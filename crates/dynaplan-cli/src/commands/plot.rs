@@ -25,7 +25,7 @@ pub struct PlotArgs {
 /// Runs `dynaplan plot`.
 pub fn run(a: PlotArgs) -> CmdResult {
     let inputs: Vec<&std::path::Path> = a.reports.iter().map(|p| p.as_path()).collect();
-    super::output::refuse_inputs(&a.out, &inputs)?;
+    super::output::check_output(&a.out, &inputs)?;
     let reports = a
         .reports
         .iter()

@@ -41,7 +41,7 @@ pub struct RenderArgs {
 /// Runs `dynaplan render`.
 pub fn run(a: RenderArgs) -> CmdResult {
     for out in [&a.out, &a.html].into_iter().flatten() {
-        super::output::refuse_inputs(out, &[&a.problems])?;
+        super::output::check_output(out, &[&a.problems])?;
     }
     if a.out.is_none() && a.html.is_none() {
         return Err("nothing to write: give --out plan.svg and/or --html plan.html".into());

@@ -134,6 +134,12 @@ pub fn run(a: TrainArgs) -> CmdResult {
             }
         }
     }
+    let inputs: Vec<&Path> = [Some(&a.train), a.val.as_ref(), a.mine.as_ref()]
+        .into_iter()
+        .flatten()
+        .map(|p| p.as_path())
+        .collect();
+    super::output::check_output(&a.out.with_extension("bpk"), &inputs)?;
     let library = ArmLibrary::new();
     let train = load(&a.train, &a.env, &library)?;
     let val = match &a.val {
