@@ -71,7 +71,13 @@ fn check_env(env: &str, samples: usize, k: usize, cases: u32, model: TimeModel) 
                     );
                     if model == TimeModel::Continuous {
                         // free between the steps too, at 100 sub-steps
-                        let hit = common::sampled_collision(&instance.world, &problem, plan, 100);
+                        let hit = dynaplan_eval::first_collision_between(
+                            &instance.world,
+                            &problem,
+                            plan,
+                            100,
+                        )
+                        .unwrap();
                         prop_assert!(hit.is_none(), "{} plan collides at {:?}", name, hit);
                     }
                 }
