@@ -249,10 +249,26 @@ impl Arm {
         from_link: usize,
         mut f: impl FnMut(usize, PlacedShape<&'a ExactShape>) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
+        self.for_each_shape_frame(q, base, from_link, |link, shape, frame| {
+            f(link, shape.place(frame))
+        })
+    }
+
+    /// Calls `f(link_index, shape, link_frame)` for every collision shape of links
+    /// `from_link..` at `q`, unplaced (the caller places the ones it needs). Stops early when
+    /// `f` breaks.
+    #[inline]
+    pub(crate) fn for_each_shape_frame<'a>(
+        &'a self,
+        q: &[f64],
+        base: &Frame,
+        from_link: usize,
+        mut f: impl FnMut(usize, &'a LocalShape, &Frame) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
         self.for_each_link_frame(q, base, |link, frame| {
             if link >= from_link {
                 for shape in &self.local[self.shape_start[link]..self.shape_start[link + 1]] {
-                    f(link, shape.place(frame))?;
+                    f(link, shape, frame)?;
                 }
             }
             ControlFlow::Continue(())

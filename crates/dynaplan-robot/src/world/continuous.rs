@@ -29,8 +29,12 @@
 //!
 //! A broad phase comes first: the box swept by each ego shape (its box at the start, grown by
 //! the link's motion bound) against the box swept by each obstacle arm and the cuboids;
-//! most intervals end there at about the cost of one discrete check. Self-collision is checked
-//! at the steps only.
+//! most intervals end there at about the cost of one discrete check. What does not depend on
+//! the ego's configuration is settled when the world is built: the ego's fixed links (before
+//! its first moving joint) against the obstacles over every interval, and the obstacles placed
+//! at every interval's middle, where the narrow phase splits first. The narrow phase places only
+//! the ego shapes that are in some pair, and a waiting ego once. Self-collision is checked at the
+//! steps only.
 
 use super::{Scene, World};
 use crate::error::Result;
@@ -133,7 +137,15 @@ impl World {
             return true;
         }
         self.counters.add_interval_check();
-        certify(&self.scene, from, to, t, &|| {
+        let scene = &*self.scene;
+        let last_slice = scene.slices.len() - 1;
+        // the fixed links are settled once per interval when the world is built
+        let first = if scene.intervals[t.min(last_slice)].fixed_links_clear {
+            scene.moving_from
+        } else {
+            0
+        };
+        certify(scene, from, to, t, first..usize::MAX, &|| {
             self.counters.add_distance_query()
         })
     }
@@ -151,6 +163,12 @@ pub(crate) struct IntervalBoxes {
     shape_box: Vec<Aabb>,
     /// The box arm `k` sweeps (`None` for an arm without shapes).
     arm_box: Vec<Option<Aabb>>,
+    /// Whether the ego's fixed links (before its first moving joint) are certified free of the
+    /// obstacles throughout the interval: the same answer for every configuration.
+    pub(crate) fixed_links_clear: bool,
+    /// Every obstacle shape placed at the middle of the interval, where the narrow phase
+    /// splits first (laid out as a step's slice).
+    middle: super::ShapeGroups,
 }
 
 impl IntervalBoxes {
@@ -166,6 +184,15 @@ impl IntervalBoxes {
         let mut out = IntervalBoxes::default();
         for (o, (start, links)) in obstacles.iter().zip(obstacle_shapes) {
             let last = o.trajectory.len() - 1;
+            let middle = lerp(
+                &o.trajectory[t.min(last)],
+                &o.trajectory[(t + 1).min(last)],
+                0.5,
+            );
+            out.middle.push_group(
+                o.arm
+                    .placed_shapes_owned(&middle, &Frame::from_isometry(&o.base)),
+            );
             let dq = abs_diff(&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
             let bounds: Vec<f32> = (0..o.arm.chain().link_count())
                 .map(|l| o.arm.motion_bounds().link_motion(l, &dq) as f32)
@@ -192,11 +219,68 @@ impl IntervalBoxes {
     }
 }
 
-/// The conservative-advancement certificate of one step interval (see the module docs).
-fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) -> bool {
+/// Whether the ego's links before `moving_from` (which never move) stay free of the obstacles
+/// throughout the interval `[t, t + 1]` of `scene`: [`certify`] for those links alone, which
+/// every configuration shares.
+pub(crate) fn fixed_links_clear(scene: &Scene, t: usize) -> bool {
+    let any_q = vec![0.0; scene.ego.dof()];
+    certify(scene, &any_q, &any_q, t, 0..scene.moving_from, &|| {})
+}
+
+/// The ego's shapes numbered in `needed` (ascending; shapes counted from the first of link
+/// `from_link`) placed at `q`, into `out` (cleared first) in that order.
+fn place_ego<'a>(
+    scene: &'a Scene,
+    q: &[f64],
+    from_link: usize,
+    needed: &[usize],
+    out: &mut Placed<'a>,
+) {
+    out.clear();
+    let Some(&last) = needed.last() else {
+        return;
+    };
+    let (mut i, mut next) = (0, needed.iter().peekable());
+    let _ = scene
+        .ego
+        .for_each_shape_frame(q, &scene.ego_frame, from_link, |link, shape, frame| {
+            if next.peek() == Some(&&i) {
+                out.push((link, shape.place(frame)));
+                next.next();
+            }
+            i += 1;
+            if i > last {
+                std::ops::ControlFlow::Break(())
+            } else {
+                std::ops::ControlFlow::Continue(())
+            }
+        });
+}
+
+/// The conservative-advancement certificate of one step interval (see the module docs) for the
+/// ego's shapes on the links in `links`.
+fn certify(
+    scene: &Scene,
+    qa: &[f64],
+    qb: &[f64],
+    t: usize,
+    links: std::ops::Range<usize>,
+    query: &dyn Fn(),
+) -> bool {
     let clearance = scene.clearance as f32;
     let ego = &scene.ego;
-    let dq = abs_diff(qa, qb);
+    // the joint motion, on the stack for arms of up to 16 joints (no allocation per query)
+    let mut dq_stack = [0.0f64; 16];
+    let dq_heap;
+    let dq: &[f64] = if qa.len() <= dq_stack.len() {
+        for ((d, a), b) in dq_stack.iter_mut().zip(qa).zip(qb) {
+            *d = (b - a).abs();
+        }
+        &dq_stack[..qa.len()]
+    } else {
+        dq_heap = abs_diff(qa, qb);
+        &dq_heap
+    };
     let ego_moves = dq.iter().any(|d| *d > 0.0);
     let last_slice = scene.slices.len() - 1;
     let boxes = &scene.intervals[t.min(last_slice)];
@@ -209,13 +293,18 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
     );
     // broad phase: the box each ego shape sweeps against each obstacle arm's, then against
     // each of its shapes' (the slices hold every obstacle shape placed at the integer steps)
-    let ego_a = ego.placed_shapes(qa, &scene.ego_frame);
+    // (the shapes are placed on the fly, kept only once some pair needs them)
     let statics = &scene.statics;
     let statics_box = scene.statics.groups.first().map(|g| g.0);
     let mut pairs: Vec<(Pair, f32, f32)> = Vec::new();
-    for (i, (link, a)) in ego_a.iter().enumerate() {
+    let mut i = 0;
+    let _ = ego.for_each_placed_shape(qa, &scene.ego_frame, links.start, |link, a| {
+        if link >= links.end {
+            return std::ops::ControlFlow::Break(());
+        }
+        let a = &a;
         let bound = if ego_moves {
-            ego.motion_bounds().link_motion(*link, &dq) as f32
+            ego.motion_bounds().link_motion(link, dq) as f32
         } else {
             0.0
         };
@@ -255,25 +344,37 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
                 }
             }
         }
-    }
+        i += 1;
+        std::ops::ControlFlow::Continue(())
+    });
     if pairs.is_empty() {
         return true;
     }
+    // only the ego shapes in some pair are placed again, numbered anew in their order
+    let mut needed: Vec<usize> = pairs.iter().map(|(p, _, _)| p.ego).collect();
+    needed.sort_unstable();
+    needed.dedup();
+    for (p, _, _) in &mut pairs {
+        p.ego = needed.partition_point(|&n| n < p.ego);
+    }
+    let mut ego_a = Vec::with_capacity(needed.len());
+    place_ego(scene, qa, links.start, &needed, &mut ego_a);
     // narrow phase: bounds from both ends of a span, the span split where they do not suffice.
     // The ends of the whole interval are placed already: the ego above, the obstacles in the
     // slices of steps t and t + 1.
-    let ego_b = if ego_moves {
-        ego.placed_shapes(qb, &scene.ego_frame)
-    } else {
-        ego_a.clone()
-    };
+    // (a waiting ego stays where it is: one placement serves the whole interval)
+    let mut ego_b = Vec::new();
+    if ego_moves {
+        ego_b.reserve(ego_a.len());
+        place_ego(scene, qb, links.start, &needed, &mut ego_b);
+    }
     let ends = [
         Snapshot {
-            ego: ego_a,
+            ego: &ego_a,
             arms: Obstacles::Step(sa, &scene.obstacle_shapes),
         },
         Snapshot {
-            ego: ego_b,
+            ego: if ego_moves { &ego_b } else { &ego_a },
             arms: Obstacles::Step(sb, &scene.obstacle_shapes),
         },
     ];
@@ -305,9 +406,9 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
             return false;
         }
     }
-    // each span carries its pairs with their bounds at both ends
-    // the middle of a span: placed into buffers made at the first split and kept
-    let mut mid: Option<Snapshot> = None;
+    // each span carries its pairs with their bounds at both ends; the middle of a span is
+    // placed into buffers made at the first split and kept
+    let (mut ego_mid, mut arms_mid): (Placed, Vec<Placed>) = (Vec::new(), Vec::new());
     let (mut q_mid, mut c_mid) = (Vec::new(), Vec::new());
     let mut stack = vec![(0.0f64, 1.0f64, pairs)];
     while let Some((a, b, mut left)) = stack.pop() {
@@ -320,16 +421,17 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
             return false; // cannot happen below ~100 m per step; rejecting is the safe answer
         }
         let m = 0.5 * (a + b);
-        let mid = mid.get_or_insert_with(|| Snapshot {
-            ego: Vec::with_capacity(ends[0].ego.len()),
-            arms: Obstacles::Placed(vec![Vec::new(); scene.obstacles.len()]),
-        });
-        lerp_into(qa, qb, m, &mut q_mid);
-        ego.place_shapes_into(&q_mid, &scene.ego_frame, &mut mid.ego);
-        let Obstacles::Placed(arms) = &mut mid.arms else {
-            unreachable!("the middle's arms are placed")
-        };
-        for ((k, o), shapes) in scene.obstacles.iter().enumerate().zip(arms.iter_mut()) {
+        if ego_moves {
+            lerp_into(qa, qb, m, &mut q_mid);
+            place_ego(scene, &q_mid, links.start, &needed, &mut ego_mid);
+        }
+        // the obstacles at the interval's middle are placed already
+        let first_split = a == 0.0 && b == 1.0;
+        arms_mid.resize_with(scene.obstacles.len(), Vec::new);
+        for ((k, o), shapes) in scene.obstacles.iter().enumerate().zip(arms_mid.iter_mut()) {
+            if first_split {
+                break;
+            }
             shapes.clear();
             if left.iter().any(|(p, _, _)| p.arm == Some(k)) {
                 let last = o.trajectory.len() - 1;
@@ -339,6 +441,15 @@ fn certify(scene: &Scene, qa: &[f64], qb: &[f64], t: usize, query: &dyn Fn()) ->
                     .place_shapes_into(&c_mid, &Frame::from_isometry(&o.base), shapes);
             }
         }
+        let mid = Snapshot {
+            ego: if ego_moves { &ego_mid } else { &ego_a },
+            arms: if first_split {
+                Obstacles::Step(&boxes.middle, &scene.obstacle_shapes)
+            } else {
+                Obstacles::Placed(&arms_mid)
+            },
+        };
+        let mid = &mid;
         query();
         let half = span / 2.0;
         let mut late = Vec::with_capacity(left.len());
@@ -376,15 +487,15 @@ const AT_STEPS: f32 = 2.0 * CERTIFIED;
 
 /// The obstacle shapes at one instant: a step's precomputed slice (with where each arm's shapes
 /// start in it), or each arm's shapes placed for this instant (none for arms no pair needs).
-enum Obstacles<'a> {
+enum Obstacles<'s, 'a> {
     Step(&'a super::ShapeGroups, &'a [(usize, Vec<usize>)]),
-    Placed(Vec<Placed<'a>>),
+    Placed(&'s [Placed<'a>]),
 }
 
 /// Every shape at one instant of the interval.
-struct Snapshot<'a> {
-    ego: Placed<'a>,
-    arms: Obstacles<'a>,
+struct Snapshot<'s, 'a> {
+    ego: &'s [(usize, PlacedShape<&'a ExactShape>)],
+    arms: Obstacles<'s, 'a>,
 }
 
 /// Which lower bound on a pair's distance to compute, cheapest first.
@@ -398,7 +509,7 @@ enum Bound {
     Exact,
 }
 
-impl Snapshot<'_> {
+impl Snapshot<'_, '_> {
     /// A lower bound on `pair`'s distance at this instant.
     fn distance(&self, pair: &Pair, statics: &super::ShapeGroups, how: Bound) -> f32 {
         fn bound<A, B>(x: &PlacedShape<A>, y: &PlacedShape<B>, how: Bound) -> f32

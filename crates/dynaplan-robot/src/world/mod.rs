@@ -368,27 +368,33 @@ impl WorldBuilder {
                     .any(|s| statics.hits_within(s, c) || slice.hits_within(s, c))
             })
             .collect();
+        let mut scene = Scene {
+            ego_frame,
+            moving_from,
+            fixed_links_hit,
+            ego: self.ego,
+            ego_base: self.ego_base,
+            obstacles: self.obstacles,
+            cuboids: self.cuboids,
+            horizon: self.horizon,
+            speed: self.speed,
+            self_pairs,
+            time_model: self.time_model,
+            clearance: self.clearance,
+            statics,
+            slices,
+            obstacle_shapes,
+            intervals,
+            token_size,
+            tokens,
+        };
+        if scene.time_model == TimeModel::Continuous {
+            for t in 0..scene.intervals.len() {
+                scene.intervals[t].fixed_links_clear = continuous::fixed_links_clear(&scene, t);
+            }
+        }
         Ok(World {
-            scene: Arc::new(Scene {
-                ego_frame,
-                moving_from,
-                fixed_links_hit,
-                ego: self.ego,
-                ego_base: self.ego_base,
-                obstacles: self.obstacles,
-                cuboids: self.cuboids,
-                horizon: self.horizon,
-                speed: self.speed,
-                self_pairs,
-                time_model: self.time_model,
-                clearance: self.clearance,
-                statics,
-                slices,
-                obstacle_shapes,
-                intervals,
-                token_size,
-                tokens,
-            }),
+            scene: Arc::new(scene),
             counters: Arc::new(CheckCounters::new()),
         })
     }
