@@ -683,6 +683,35 @@ fn train_writes_a_checkpoint_resumes_and_plans_with_it() {
     let csv = std::fs::read_to_string(dir.join("model.log.csv")).unwrap();
     assert_eq!(csv.lines().count(), 4, "header and three epochs: {csv}");
     assert!(csv.lines().nth(3).unwrap().starts_with("3,"));
+    // the extended run is the fresh run of the extended schedule: the same loss every epoch
+    let fresh = dir.join("fresh");
+    let mut args = base.to_vec();
+    let at = args.iter().position(|a| *a == o).unwrap();
+    args[at] = fresh.to_str().unwrap();
+    args.extend_from_slice(&["--epochs", "3"]);
+    let r = dynaplan(&args);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let losses = |csv: &str| -> Vec<String> {
+        csv.lines()
+            .skip(1)
+            .map(|l| l.split(',').take(4).collect::<Vec<_>>().join(","))
+            .collect()
+    };
+    let fresh_csv = std::fs::read_to_string(dir.join("fresh.log.csv")).unwrap();
+    assert_eq!(losses(&csv), losses(&fresh_csv));
+    // a resumed run under another training option is refused, and the run is kept
+    let mut other_lr = base.to_vec();
+    let at = other_lr.iter().position(|a| *a == "0.003").unwrap();
+    other_lr[at] = "0.002";
+    other_lr.extend_from_slice(&["--epochs", "4", "--resume"]);
+    fails_with_one_line(&other_lr, "a resumed run keeps the options it began with");
+    let mut fewer = base.to_vec();
+    fewer.extend_from_slice(&["--epochs", "2", "--resume"]);
+    fails_with_one_line(&fewer, "--epochs may only grow");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("model.log.csv")).unwrap(),
+        csv
+    );
     // the checkpoint is what --model takes
     let v = json(&[
         "plan",
@@ -758,6 +787,12 @@ fn train_writes_a_checkpoint_resumes_and_plans_with_it() {
         dir.join("dagger-bc.json").exists(),
         "the behaviour-cloning model is kept"
     );
+    let mut changed = base.to_vec();
+    let at = changed.iter().position(|a| *a == o).unwrap();
+    changed[at] = d;
+    changed.extend_from_slice(&["--epochs", "1", "--round-epochs", "2", "--mine", s]);
+    changed.extend_from_slice(&["--dagger-rounds", "2", "--resume"]);
+    fails_with_one_line(&changed, "--round-epochs 1, not 2");
     let two = with_out(&[&schedule[..], &["--dagger-rounds", "2", "--resume"]].concat());
     assert!(
         two.contains("DAgger round 2:")

@@ -55,9 +55,24 @@ pub enum RoadmapError {
     /// The speed is not a positive number.
     #[error("speed {0} must be a positive number")]
     Speed(f64),
-    /// More vertices than a `u32` can index.
-    #[error("too many vertices ({0})")]
+    /// More vertices than [`MAX_VERTICES`](dynaplan_robot::limits::MAX_VERTICES).
+    #[error("too many vertices ({0}; the limit is {max})", max = dynaplan_robot::limits::MAX_VERTICES)]
     TooLarge(usize),
+    /// An edge takes more steps at the speed than [`MAX_STEPS`](dynaplan_robot::limits::MAX_STEPS).
+    #[error(
+        "edge {from} → {to} ({length:.3e} long) takes more than {max} steps at speed {speed:e}",
+        max = dynaplan_robot::limits::MAX_STEPS
+    )]
+    EdgeTooLong {
+        /// Source vertex.
+        from: usize,
+        /// Target vertex.
+        to: usize,
+        /// The edge's length (joint-space units).
+        length: f64,
+        /// The speed (joint-space units per step).
+        speed: f64,
+    },
 }
 
 /// A graph over ego configurations.
@@ -92,7 +107,7 @@ impl Roadmap {
             return Err(RoadmapError::Speed(speed));
         }
         let n = vertices.len() / dof;
-        if u32::try_from(n).is_err() {
+        if n > dynaplan_robot::limits::MAX_VERTICES {
             return Err(RoadmapError::TooLarge(n));
         }
         if let Some(i) = (0..n).find(|&i| {
@@ -121,11 +136,20 @@ impl Roadmap {
                     &vertices[v * dof..(v + 1) * dof],
                     &vertices[to as usize * dof..(to as usize + 1) * dof],
                 );
+                let steps = steps_for_distance(length, speed);
+                if steps > dynaplan_robot::limits::MAX_STEPS {
+                    return Err(RoadmapError::EdgeTooLong {
+                        from: v,
+                        to: to as usize,
+                        length,
+                        speed,
+                    });
+                }
                 edges.push(Edge {
                     to,
                     // at least one step: a self-loop is a one-step wait, and two distinct
                     // vertices at the same configuration still take a step to traverse
-                    steps: steps_for_distance(length, speed).max(1) as u32,
+                    steps: steps.max(1) as u32,
                     length,
                 });
             }

@@ -100,10 +100,11 @@ pub fn load_checkpoint(
     device: &Device,
 ) -> Result<(GnnTe, Manifest), CheckpointError> {
     let (json, weights) = checkpoint_paths(path);
-    let text = std::fs::read_to_string(&json).map_err(|source| CheckpointError::Io {
-        path: json.clone(),
-        source,
-    })?;
+    let text = dynaplan_robot::limits::read_text(&json, dynaplan_robot::limits::MAX_TEXT_BYTES)
+        .map_err(|source| CheckpointError::Io {
+            path: json.clone(),
+            source,
+        })?;
     let manifest: Manifest =
         serde_json::from_str(&text).map_err(|e| CheckpointError::Manifest {
             path: json.clone(),

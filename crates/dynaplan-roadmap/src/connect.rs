@@ -23,6 +23,25 @@ pub enum Connection {
     },
 }
 
+impl Connection {
+    /// Refuses a `k` of zero or above [`MAX_VERTICES`](dynaplan_robot::limits::MAX_VERTICES)
+    /// and a radius that is not a positive finite number, with the reason.
+    pub fn validate(&self) -> Result<(), String> {
+        match *self {
+            Connection::Knn { k } if k == 0 || k > dynaplan_robot::limits::MAX_VERTICES => {
+                Err(format!(
+                    "k = {k} must be at least 1 and at most {}",
+                    dynaplan_robot::limits::MAX_VERTICES
+                ))
+            }
+            Connection::RDisc { radius } if !(radius.is_finite() && radius > 0.0) => Err(format!(
+                "the connection radius {radius} must be a positive number"
+            )),
+            _ => Ok(()),
+        }
+    }
+}
+
 impl Default for Connection {
     fn default() -> Self {
         Connection::Knn { k: 50 }

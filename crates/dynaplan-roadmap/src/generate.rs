@@ -20,6 +20,7 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use dynaplan_robot::limits::{MAX_STEPS, MAX_VERTICES};
 use dynaplan_robot::spec::straight_line;
 use dynaplan_robot::{
     ArmLibrary, Cuboid, Environment, ObstacleArm, ProblemDistribution, TimeModel, World,
@@ -145,9 +146,21 @@ impl ProblemGenerator {
                 "a waypoint trajectory needs at least one segment".into(),
             ));
         }
-        if let Connection::Knn { k: 0 } = config.connection {
-            return Err(Error::Generation("k must be at least 1".into()));
+        if let TrajectoryShape::Waypoints { segments } = config.trajectory
+            && segments > MAX_STEPS
+        {
+            return Err(Error::Generation(format!(
+                "{segments} waypoint segments is more than the limit of {MAX_STEPS}"
+            )));
         }
+        if config.samples > MAX_VERTICES - 2 {
+            return Err(Error::Generation(format!(
+                "{} samples is more than the limit of {} (with the start and the goal)",
+                config.samples,
+                MAX_VERTICES - 2
+            )));
+        }
+        config.connection.validate().map_err(Error::Generation)?;
         let distribution = config
             .distribution
             .clone()

@@ -50,6 +50,15 @@ impl RoadmapSpec {
 
     /// Builds the roadmap (rebuilding edges from the connection rule if none are stored).
     pub fn build(&self, dof: usize, speed: f64) -> Result<Roadmap> {
+        if self.vertices.len() > dynaplan_robot::limits::MAX_VERTICES {
+            return Err(dynaplan_core::RoadmapError::TooLarge(self.vertices.len()).into());
+        }
+        if let Some(c) = &self.connection {
+            c.validate().map_err(|message| Error::Format {
+                path: "roadmap".into(),
+                message,
+            })?;
+        }
         let flat = self.flat_vertices(dof)?;
         let adjacency = match (&self.edges, self.connection) {
             (Some(e), _) => e.clone(),
@@ -171,6 +180,27 @@ impl ProblemSpec {
             .with_growth(Arc::new(growth));
         problem.validate_vertices()?;
         Ok(Instance { world, problem })
+    }
+
+    /// Checks that every roadmap vertex lies inside the ego's joint limits as its arm was
+    /// loaded (what `dynaplan import` promises; generated sets draw inside them).
+    pub fn check_joint_limits(&self, instance: &Instance) -> Result<()> {
+        let dofs = instance.world.ego().chain().dofs();
+        for (v, q) in self.roadmap.vertices.iter().enumerate() {
+            for (j, (x, d)) in q.iter().zip(dofs).enumerate() {
+                if *x < d.lower - 1e-9 || *x > d.upper + 1e-9 {
+                    return Err(dynaplan_core::ProblemError::BadVertex {
+                        vertex: v as u32,
+                        message: format!(
+                            "joint {j} at {x} is outside its limits [{}, {}]",
+                            d.lower, d.upper
+                        ),
+                    }
+                    .into());
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The spec with the roadmap's edges written out (for export to other tools).

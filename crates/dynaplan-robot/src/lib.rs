@@ -45,6 +45,7 @@ pub mod error;
 pub mod fixtures;
 pub mod geometry;
 pub mod ik;
+pub mod limits;
 pub mod motion_bound;
 pub mod pose;
 pub mod spec;

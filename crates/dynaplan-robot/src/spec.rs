@@ -161,6 +161,15 @@ impl TrajectorySpec {
                         format!("`from` has {} values, `to` {}", from.len(), to.len()),
                     ));
                 }
+                if *steps > crate::limits::MAX_STEPS {
+                    return Err(RobotError::spec(
+                        "trajectory",
+                        format!(
+                            "{steps} steps is more than the limit of {}",
+                            crate::limits::MAX_STEPS
+                        ),
+                    ));
+                }
                 Ok(straight_line(from, to, *steps))
             }
         }
@@ -273,7 +282,8 @@ impl WorldSpec {
 
 /// Reads a TOML (`.toml`) or JSON (anything else) file into `T`, naming the file in errors.
 pub fn read_data_file<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
-    let text = std::fs::read_to_string(path).map_err(|e| RobotError::io(path, &e))?;
+    let text = crate::limits::read_text(path, crate::limits::MAX_TEXT_BYTES)
+        .map_err(|e| RobotError::io(path, &e))?;
     let ctx = path.display().to_string();
     if path.extension().is_some_and(|e| e == "toml") {
         toml::from_str(&text).map_err(|e| RobotError::spec(ctx, e.message().to_string()))

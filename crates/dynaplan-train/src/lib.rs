@@ -17,4 +17,4 @@ pub mod trainer;
 
 pub use dagger::{DaggerConfig, Relabel, RoundLog, Step, TrainingData};
 pub use demonstration::{Demonstration, demonstration, demonstrations};
-pub use trainer::{EpochLog, TrainConfig, TrainError, Trainer};
+pub use trainer::{EpochLog, Schedule, TrainConfig, TrainError, Trainer};

@@ -119,6 +119,19 @@ struct TrainState {
     log: Vec<EpochLog>,
     #[serde(default)]
     rounds: Vec<RoundLog>,
+    /// The whole run's schedule (absent in states written before it was kept).
+    #[serde(default)]
+    schedule: Option<Schedule>,
+}
+
+/// A run's whole schedule: the behaviour-cloning epochs and the DAgger phase after them. Kept
+/// with the training state, so that a resumed run can be held to the schedule it began with.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Schedule {
+    /// Behaviour-cloning epochs before the first DAgger round.
+    pub bc_epochs: usize,
+    /// The DAgger phase.
+    pub dagger: crate::DaggerConfig,
 }
 
 /// A model being trained, with its optimiser and its epoch log.
@@ -129,6 +142,7 @@ pub struct Trainer {
     config: TrainConfig,
     log: Vec<EpochLog>,
     rounds: Vec<RoundLog>,
+    schedule: Option<Schedule>,
     device: Device,
 }
 
@@ -184,6 +198,7 @@ impl Trainer {
             config,
             log: Vec::new(),
             rounds: Vec::new(),
+            schedule: None,
             device,
         })
     }
@@ -201,6 +216,16 @@ impl Trainer {
     /// Records a DAgger round (saved with the next checkpoint).
     pub fn push_round(&mut self, round: RoundLog) {
         self.rounds.push(round);
+    }
+
+    /// Records the run's whole schedule (saved with every checkpoint).
+    pub fn set_schedule(&mut self, schedule: Schedule) {
+        self.schedule = Some(schedule);
+    }
+
+    /// The run's schedule, if one was recorded.
+    pub fn schedule(&self) -> Option<&Schedule> {
+        self.schedule.as_ref()
     }
 
     /// The training configuration.
@@ -305,6 +330,7 @@ impl Trainer {
             config: self.config.clone(),
             log: self.log.clone(),
             rounds: self.rounds.clone(),
+            schedule: self.schedule.clone(),
         })
         .map_err(|e| TrainError::State {
             path: state.clone(),
@@ -328,10 +354,12 @@ impl Trainer {
         backend: ComputeBackend,
     ) -> Result<Trainer, TrainError> {
         let (optim, state) = state_paths(path);
-        let text = std::fs::read_to_string(&state).map_err(|e| TrainError::State {
-            path: state.clone(),
-            message: e.to_string(),
-        })?;
+        let text =
+            dynaplan_robot::limits::read_text(&state, dynaplan_robot::limits::MAX_TEXT_BYTES)
+                .map_err(|e| TrainError::State {
+                    path: state.clone(),
+                    message: e.to_string(),
+                })?;
         let saved: TrainState = serde_json::from_str(&text).map_err(|e| TrainError::State {
             path: state.clone(),
             message: e.to_string(),
@@ -350,6 +378,7 @@ impl Trainer {
             config: saved.config,
             log: saved.log,
             rounds: saved.rounds,
+            schedule: saved.schedule,
             device,
         })
     }

@@ -58,7 +58,8 @@ pub fn import(a: ImportArgs) -> CmdResult {
     let library = ArmLibrary::new();
     let mut specs = Vec::new();
     for path in &a.files {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = dynaplan_robot::limits::read_text(path, dynaplan_robot::limits::MAX_TEXT_BYTES)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
         let mut spec: ProblemSpec =
             serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
         // relative paths (other than `@fixtures/…`) are relative to the JSON file
@@ -73,8 +74,27 @@ pub fn import(a: ImportArgs) -> CmdResult {
                 dir.join(p)
             }
         });
-        spec.instantiate(&library)
+        let instance = spec
+            .instantiate(&library)
+            .and_then(|instance| spec.check_joint_limits(&instance).map(|()| instance))
             .map_err(|e| format!("{}: {e}", path.display()))?;
+        // the optimum that path time ratios are measured against is SIPP's, never the file's
+        let arrival =
+            dynaplan_core::run_planner(&dynaplan_sipp::Sipp, &instance.problem).arrival_time();
+        if let Some(claimed) = spec.sipp_arrival
+            && Some(claimed) != arrival
+        {
+            return Err(format!(
+                "{}: sipp_arrival is {claimed}, but SIPP {} on this problem",
+                path.display(),
+                match arrival {
+                    Some(t) => format!("arrives at step {t}"),
+                    None => "finds no plan".into(),
+                }
+            )
+            .into());
+        }
+        spec.sipp_arrival = arrival;
         spec.make_portable();
         specs.push(spec);
     }

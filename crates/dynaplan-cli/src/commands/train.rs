@@ -10,7 +10,7 @@ use dynaplan_core::{Problem, run_planner, validate_plan};
 use dynaplan_gnn::{ComputeBackend, GnnTeConfig, GnnTePlanner};
 use dynaplan_roadmap::ProblemSet;
 use dynaplan_robot::ArmLibrary;
-use dynaplan_train::{DaggerConfig, Step, TrainConfig, Trainer, TrainingData};
+use dynaplan_train::{DaggerConfig, Schedule, Step, TrainConfig, Trainer, TrainingData};
 use rayon::prelude::*;
 
 use super::{CmdResult, outln, progress};
@@ -79,6 +79,92 @@ pub struct TrainArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+}
+
+/// Refuses to resume `trainer` under options that describe another run than the one it saved:
+/// another network, training configuration or schedule. A schedule may be extended (more
+/// behaviour-cloning epochs before the first DAgger round, more rounds).
+fn same_run(
+    trainer: &Trainer,
+    model: &GnnTeConfig,
+    config: &TrainConfig,
+    schedule: &Schedule,
+) -> Result<(), String> {
+    let differs = |what: &str, asked: String, saved: String| {
+        Err(format!(
+            "the run was started with {what} {saved}, not {asked}; a resumed run keeps the \
+             options it began with"
+        ))
+    };
+    let saved = trainer.config();
+    if config.learning_rate != saved.learning_rate {
+        return differs(
+            "--lr",
+            config.learning_rate.to_string(),
+            saved.learning_rate.to_string(),
+        );
+    }
+    if config.accumulation != saved.accumulation {
+        return differs(
+            "--accumulation",
+            config.accumulation.to_string(),
+            saved.accumulation.to_string(),
+        );
+    }
+    if config.max_loops != saved.max_loops {
+        return differs(
+            "--max-loops",
+            config.max_loops.to_string(),
+            saved.max_loops.to_string(),
+        );
+    }
+    if config.seed != saved.seed {
+        return differs("--seed", config.seed.to_string(), saved.seed.to_string());
+    }
+    if model != trainer.model_config() {
+        return Err(
+            "the run's network differs from the one these options and problem sets make \
+             (--variant, or problem sets of another dimension or horizon)"
+                .into(),
+        );
+    }
+    // a schedule may be extended: more behaviour-cloning epochs before the first DAgger round,
+    // more rounds at any time (the run then equals a fresh one with the extended schedule)
+    if let Some(saved) = trainer.schedule() {
+        let (a, b) = (&schedule.dagger, &saved.dagger);
+        for (what, asked, saved) in [
+            (
+                "--dagger-problems",
+                a.problems_per_round,
+                b.problems_per_round,
+            ),
+            ("--round-epochs", a.epochs_per_round, b.epochs_per_round),
+            (
+                "--mine-per-round (with --mine)",
+                a.mine_per_round,
+                b.mine_per_round,
+            ),
+        ] {
+            if asked != saved {
+                return differs(what, asked.to_string(), saved.to_string());
+            }
+        }
+        let (epochs, rounds) = (trainer.log().len(), trainer.rounds().len());
+        if schedule.bc_epochs != saved.bc_epochs && (rounds > 0 || schedule.bc_epochs < epochs) {
+            return Err(format!(
+                "the run was started with --epochs {}; --epochs may only grow, and only before \
+                 the first DAgger round ({epochs} epochs and {rounds} rounds are done)",
+                saved.bc_epochs
+            ));
+        }
+        if a.rounds < rounds {
+            return Err(format!(
+                "--dagger-rounds {} is fewer than the {rounds} rounds the run has done",
+                a.rounds
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The problems of a set file, checked to be of `env`.
@@ -166,24 +252,29 @@ pub fn run(a: TrainArgs) -> CmdResult {
         return Err("SIPP solved none of the training problems".into());
     }
     let backend: ComputeBackend = a.backend.parse()?;
-    let mut trainer = if a.resume {
-        Trainer::resume_on(&a.out, &a.env, backend)?
-    } else {
-        let config = GnnTeConfig::new(first.roadmap().dof(), first.checker().token_size())
-            .with_horizon(first.horizon())
-            .variant(&a.variant)?;
-        Trainer::on_backend(
-            config,
-            TrainConfig {
-                learning_rate: a.lr,
-                accumulation: a.accumulation,
-                min_loops: 1,
-                max_loops: a.max_loops,
-                seed: a.seed,
-            },
-            backend,
-        )?
+    let model_config = GnnTeConfig::new(first.roadmap().dof(), first.checker().token_size())
+        .with_horizon(first.horizon())
+        .variant(&a.variant)?;
+    let train_config = TrainConfig {
+        learning_rate: a.lr,
+        accumulation: a.accumulation,
+        min_loops: 1,
+        max_loops: a.max_loops,
+        seed: a.seed,
     };
+    let schedule = Schedule {
+        bc_epochs: a.epochs,
+        dagger: dagger.clone(),
+    };
+    let mut trainer = if a.resume {
+        let trainer = Trainer::resume_on(&a.out, &a.env, backend)?;
+        same_run(&trainer, &model_config, &train_config, &schedule)
+            .map_err(|e| format!("{}: {e}", a.out.display()))?;
+        trainer
+    } else {
+        Trainer::on_backend(model_config, train_config, backend)?
+    };
+    trainer.set_schedule(schedule);
     for round in trainer.rounds() {
         data.apply(round, &pool)?;
     }

@@ -25,7 +25,9 @@ pub fn load_mesh_geometry(
         return Err(err(format!("scale {scale:?} must be finite and non-zero")));
     }
     let scene = mesh_loader::Loader::default()
-        .load(path)
+        .load_with_reader(path, |p| {
+            crate::limits::read_bounded(p, crate::limits::MAX_MESH_BYTES)
+        })
         .map_err(|e| err(e.to_string()))?;
     let mut vertices: Vec<Vector> = Vec::new();
     let mut indices: Vec<[u32; 3]> = Vec::new();
@@ -39,6 +41,13 @@ pub fn load_mesh_geometry(
             ];
             if p.iter().any(|c| !c.is_finite()) {
                 return Err(err("a vertex is not a finite number".into()));
+            }
+            if !p.iter().all(|c| crate::limits::within_extent(*c)) {
+                return Err(err(format!(
+                    "a vertex lies {:.3e} m from the link origin (scaled), beyond the limit of {} m",
+                    p.iter().fold(0.0f64, |m, c| m.max(c.abs())),
+                    crate::limits::MAX_EXTENT
+                )));
             }
             vertices.push(Vector::new(p[0] as f32, p[1] as f32, p[2] as f32));
         }

@@ -41,7 +41,8 @@ pub struct UrdfOptions {
 /// Loads an arm from a URDF file. Relative mesh paths are resolved against the file's directory.
 pub fn load_arm(path: impl AsRef<Path>, options: &UrdfOptions) -> Result<Arm> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|e| RobotError::io(path, &e))?;
+    let text = crate::limits::read_text(path, crate::limits::MAX_TEXT_BYTES)
+        .map_err(|e| RobotError::io(path, &e))?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let mut arm = build(&text, Some(path), dir, options)?;
     arm.set_source(path.to_path_buf());
@@ -270,10 +271,14 @@ fn names(robot: &urdf_rs::Robot, links: &[usize]) -> String {
         .join(", ")
 }
 
+/// The pose as an isometry, `None` when a value is not finite or an offset exceeds
+/// [`crate::limits::MAX_EXTENT`].
 fn pose_to_isometry(pose: &urdf_rs::Pose) -> Option<Isometry3<f64>> {
     let [x, y, z] = pose.xyz.0;
     let [r, p, yaw] = pose.rpy.0;
-    if [x, y, z, r, p, yaw].iter().any(|v| !v.is_finite()) {
+    if [x, y, z, r, p, yaw].iter().any(|v| !v.is_finite())
+        || ![x, y, z].iter().all(|v| crate::limits::within_extent(*v))
+    {
         return None;
     }
     Some(Isometry3::from_parts(
@@ -281,6 +286,9 @@ fn pose_to_isometry(pose: &urdf_rs::Pose) -> Option<Isometry3<f64>> {
         UnitQuaternion::from_euler_angles(r, p, yaw),
     ))
 }
+
+/// Why an origin was refused by [`pose_to_isometry`].
+const ORIGIN_REFUSED: &str = "origin holds a value that is not finite or an offset beyond 100 m";
 
 fn resolve_joints(
     robot: &urdf_rs::Robot,
@@ -327,8 +335,8 @@ fn resolve_joints(
     let mut dof = 0usize;
     for &ji in &chain.joints {
         let j = &robot.joints[ji];
-        let origin = pose_to_isometry(&j.origin)
-            .ok_or_else(|| invalid(&j.name, "origin holds a non-finite value".into()))?;
+        let origin =
+            pose_to_isometry(&j.origin).ok_or_else(|| invalid(&j.name, ORIGIN_REFUSED.into()))?;
         let axis = || -> Result<Unit<Vector3<f64>>> {
             let v = Vector3::from(j.axis.xyz.0);
             if !v.iter().all(|c| c.is_finite()) || v.norm() < 1e-12 {
@@ -373,6 +381,25 @@ fn resolve_joints(
                         format!("lower limit {lo} is above upper limit {hi}"),
                     ));
                 }
+                // urdf-rs reads a missing `<limit>` as [0, 0]
+                if lo == 0.0
+                    && hi == 0.0
+                    && j.mimic.is_none()
+                    && !options.frozen.contains_key(&j.name)
+                {
+                    return Err(invalid(
+                        &j.name,
+                        format!(
+                            "a {} joint needs a <limit> with lower < upper (read as [0, 0]); \
+                             make it fixed or freeze it",
+                            if joint_type == JointType::Revolute {
+                                "revolute"
+                            } else {
+                                "prismatic"
+                            }
+                        ),
+                    ));
+                }
                 if joint_type == JointType::Revolute && options.ignore_limits {
                     let turn = 2.0 * std::f64::consts::PI;
                     (-turn, turn)
@@ -383,6 +410,14 @@ fn resolve_joints(
                     return Err(invalid(
                         &j.name,
                         "a prismatic joint needs finite limits".into(),
+                    ));
+                } else if !(crate::limits::within_extent(lo) && crate::limits::within_extent(hi)) {
+                    return Err(invalid(
+                        &j.name,
+                        format!(
+                            "limits [{lo}, {hi}] m reach beyond the limit of {} m",
+                            crate::limits::MAX_EXTENT
+                        ),
                     ));
                 } else {
                     (lo, hi)
@@ -493,16 +528,20 @@ fn link_collision(
         reason,
     };
     let positive = |what: &str, v: f64| -> Result<f64> {
-        if v.is_finite() && v > 0.0 {
-            Ok(v)
-        } else {
+        if !(v.is_finite() && v > 0.0) {
             Err(bad(format!("{what} {v} must be a positive number")))
+        } else if v > crate::limits::MAX_EXTENT {
+            Err(bad(format!(
+                "{what} {v} m is beyond the limit of {} m",
+                crate::limits::MAX_EXTENT
+            )))
+        } else {
+            Ok(v)
         }
     };
     let mut shapes = Vec::with_capacity(link.collision.len());
     for c in &link.collision {
-        let origin = pose_to_isometry(&c.origin)
-            .ok_or_else(|| bad("origin holds a non-finite value".into()))?;
+        let origin = pose_to_isometry(&c.origin).ok_or_else(|| bad(ORIGIN_REFUSED.into()))?;
         let geometry = match &c.geometry {
             urdf_rs::Geometry::Sphere { radius } => ShapeGeometry::Sphere {
                 radius: positive("sphere radius", *radius)?,
@@ -510,6 +549,12 @@ fn link_collision(
             urdf_rs::Geometry::Capsule { radius, length } => {
                 if !length.is_finite() || *length < 0.0 {
                     return Err(bad(format!("capsule length {length} must be ≥ 0")));
+                }
+                if *length > crate::limits::MAX_EXTENT {
+                    return Err(bad(format!(
+                        "capsule length {length} m is beyond the limit of {} m",
+                        crate::limits::MAX_EXTENT
+                    )));
                 }
                 ShapeGeometry::Capsule {
                     radius: positive("capsule radius", *radius)?,

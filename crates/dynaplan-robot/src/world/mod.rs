@@ -26,6 +26,7 @@ use crate::error::{Result, RobotError};
 use crate::geometry::narrow;
 use crate::geometry::placed::{ExactShape, Frame, PlacedShape, placed_box};
 use crate::geometry::primitives::Aabb;
+use crate::limits::{MAX_EXTENT, MAX_STEPS, within_extent};
 
 /// An obstacle arm: an arm at a base pose following a joint trajectory over time steps.
 #[derive(Debug, Clone)]
@@ -272,6 +273,21 @@ impl WorldBuilder {
         if self.horizon == 0 {
             return Err(RobotError::spec("world", "horizon must be at least 1 step"));
         }
+        if self.horizon > MAX_STEPS {
+            return Err(RobotError::spec(
+                "world",
+                format!(
+                    "horizon {} is more than the limit of {MAX_STEPS} steps",
+                    self.horizon
+                ),
+            ));
+        }
+        if !pose_within_extent(&self.ego_base) {
+            return Err(RobotError::spec(
+                "world",
+                format!("ego base lies beyond the limit of {MAX_EXTENT} m"),
+            ));
+        }
         if !(self.clearance.is_finite() && self.clearance >= 0.0) {
             return Err(RobotError::spec(
                 "world",
@@ -289,8 +305,23 @@ impl WorldBuilder {
             if o.trajectory.is_empty() {
                 return Err(RobotError::spec(ctx, "trajectory is empty"));
             }
+            if o.trajectory.len() > MAX_STEPS {
+                return Err(RobotError::spec(
+                    ctx,
+                    format!(
+                        "trajectory of {} steps is more than the limit of {MAX_STEPS}",
+                        o.trajectory.len()
+                    ),
+                ));
+            }
             if !iso_is_finite(&o.base) {
                 return Err(RobotError::spec(ctx, "base pose is not finite"));
+            }
+            if !pose_within_extent(&o.base) {
+                return Err(RobotError::spec(
+                    ctx,
+                    format!("base lies beyond the limit of {MAX_EXTENT} m"),
+                ));
             }
             for (t, q) in o.trajectory.iter().enumerate() {
                 validate_configuration(q, o.arm.dof()).map_err(|e| {
@@ -305,6 +336,17 @@ impl WorldBuilder {
                 return Err(RobotError::spec(
                     format!("cuboid {i}"),
                     "centre and rotation must be finite and half extents positive",
+                ));
+            }
+            if !c
+                .center
+                .iter()
+                .chain(&c.half_extents)
+                .all(|v| within_extent(*v))
+            {
+                return Err(RobotError::spec(
+                    format!("cuboid {i}"),
+                    format!("centre and half extents must be within {MAX_EXTENT} m"),
                 ));
             }
         }
@@ -398,6 +440,11 @@ impl WorldBuilder {
             counters: Arc::new(CheckCounters::new()),
         })
     }
+}
+
+/// Whether the pose's translation is within [`MAX_EXTENT`] of the origin on every axis.
+fn pose_within_extent(iso: &Isometry3<f64>) -> bool {
+    iso.translation.vector.iter().all(|v| within_extent(*v))
 }
 
 fn iso_is_finite(iso: &Isometry3<f64>) -> bool {

@@ -69,11 +69,23 @@ impl World {
         Ok(self.check_poses(from, to, t0, (length, steps), 1..=steps.saturating_sub(1)))
     }
 
-    /// The joint-space length of a motion from `from` to `to` (both validated).
+    /// The joint-space length of a motion from `from` to `to` (both validated), refused when
+    /// it takes more than [`crate::limits::MAX_STEPS`] steps at the world's speed.
     fn motion_length(&self, from: &[f64], to: &[f64]) -> Result<f64> {
         self.validate(from)?;
         self.validate(to)?;
-        Ok(distance(from, to))
+        let length = distance(from, to);
+        if self.steps_for_distance(length) > crate::limits::MAX_STEPS {
+            return Err(crate::error::RobotError::spec(
+                "motion",
+                format!(
+                    "{length:.3e} long, it takes more than the limit of {} steps at speed {:e}",
+                    crate::limits::MAX_STEPS,
+                    self.speed()
+                ),
+            ));
+        }
+        Ok(length)
     }
 
     fn check_poses(
