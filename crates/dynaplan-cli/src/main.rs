@@ -70,8 +70,24 @@ fn main() {
         {
             return;
         }
-        let line = e.to_string().replace('\n', " ");
+        let line = one_line(&e.to_string());
         eprintln!("dynaplan: error: {line}");
         std::process::exit(1);
     }
+}
+
+/// An error message as one readable line: newlines become spaces, and a message longer than
+/// 1000 characters (one that echoes a huge argument, say) keeps its first 500 and last 200.
+fn one_line(message: &str) -> String {
+    let line = message.replace('\n', " ");
+    let chars: Vec<char> = line.chars().collect();
+    if chars.len() <= 1000 {
+        return line;
+    }
+    let head: String = chars[..500].iter().collect();
+    let tail: String = chars[chars.len() - 200..].iter().collect();
+    format!(
+        "{head} … [{} characters left out] … {tail}",
+        chars.len() - 700
+    )
 }

@@ -506,6 +506,48 @@ fn generate_plan_eval_export_import() {
         a["stats"]["collision_checks"],
         b["stats"]["collision_checks"]
     );
+    // what import refuses: a forged optimum, a vertex outside the joint limits, a negative
+    // connection radius, a horizon beyond the limit
+    let forged = dir.join("forged.json");
+    let import_fails = |edit: &dyn Fn(&mut Value), needle: &str| {
+        let mut v = exported.clone();
+        edit(&mut v);
+        std::fs::write(&forged, v.to_string()).unwrap();
+        let out = dir.join("forged.dps");
+        fails_with_one_line(
+            &[
+                "import",
+                forged.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            needle,
+        );
+        assert!(!out.exists());
+    };
+    let arrival = exported["sipp_arrival"].as_u64().unwrap();
+    import_fails(
+        &|v| v["sipp_arrival"] = (arrival + 5).into(),
+        &format!(
+            "sipp_arrival is {}, but SIPP arrives at step {arrival}",
+            arrival + 5
+        ),
+    );
+    import_fails(
+        &|v| v["roadmap"]["vertices"][0][0] = 100.0.into(),
+        "joint 0 at 100 is outside its limits",
+    );
+    import_fails(
+        &|v| {
+            v["roadmap"].as_object_mut().unwrap().remove("edges");
+            v["roadmap"]["connection"] = serde_json::json!({"kind": "r_disc", "radius": -1.0});
+        },
+        "radius -1 must be a positive number",
+    );
+    import_fails(
+        &|v| v["world"]["horizon"] = 1_000_000_000_000u64.into(),
+        "limit of 10000 steps",
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -44,15 +44,14 @@ impl RunLog {
                 ));
             }
             let end = merged.first + merged.optimal.len();
-            if part.first != end {
+            if part.first > end {
+                return Err(format!("problems {end}..{} are missing", part.first));
+            }
+            if part.first < end {
+                let overlap_end = end.min(part.first + part.optimal.len());
                 return Err(format!(
-                    "problems {end}..{} are {}",
-                    part.first,
-                    if part.first > end {
-                        "missing"
-                    } else {
-                        "given twice"
-                    }
+                    "problems {}..{overlap_end} are given twice",
+                    part.first
                 ));
             }
             merged.optimal.extend_from_slice(&part.optimal);
@@ -102,5 +101,33 @@ impl RunLog {
             groups,
             seed,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn part(first: usize, len: usize) -> RunLog {
+        RunLog {
+            env: "2arms".into(),
+            planners: vec![],
+            total: 10,
+            first,
+            optimal: vec![None; len],
+            runs: vec![],
+        }
+    }
+
+    #[test]
+    fn overlapping_logs_name_the_overlap_in_order() {
+        let err = RunLog::merge(vec![part(0, 6), part(4, 6)]).unwrap_err();
+        assert_eq!(err, "problems 4..6 are given twice");
+        let err = RunLog::merge(vec![part(0, 3), part(5, 5)]).unwrap_err();
+        assert_eq!(err, "problems 3..5 are missing");
+        assert_eq!(
+            RunLog::merge(vec![part(4, 6), part(0, 4)]).unwrap().first,
+            0
+        );
     }
 }

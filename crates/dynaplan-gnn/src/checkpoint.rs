@@ -110,6 +110,12 @@ pub fn load_checkpoint(
             path: json.clone(),
             message: e.to_string(),
         })?;
+    if let Err(message) = manifest.config.check() {
+        return Err(CheckpointError::Manifest {
+            path: json,
+            message,
+        });
+    }
     if manifest.format != CHECKPOINT_FORMAT {
         return Err(CheckpointError::Manifest {
             path: json,

@@ -90,6 +90,55 @@ pub struct GnnTeConfig {
 }
 
 impl GnnTeConfig {
+    /// Refuses values no network is built with (a manifest edited by hand, say): zero sizes or
+    /// loops, sizes beyond generous limits (64 joints, width 4096, a horizon of
+    /// [`MAX_STEPS`](dynaplan_robot::limits::MAX_STEPS), …), a temporal-encoding base that is
+    /// not a number above 1.
+    pub fn check(&self) -> Result<(), String> {
+        let positive = [
+            ("dof", self.dof),
+            ("token_size", self.token_size),
+            ("horizon", self.horizon),
+            ("width", self.width),
+            ("attention_blocks", self.attention_blocks),
+            ("loops", self.loops),
+        ];
+        if let Some((name, _)) = positive.iter().find(|(_, v)| *v == 0) {
+            return Err(format!("`{name}` must be at least 1"));
+        }
+        let bounded = [
+            ("dof", self.dof, 64),
+            ("token_size", self.token_size, 4096),
+            ("horizon", self.horizon, dynaplan_robot::limits::MAX_STEPS),
+            ("width", self.width, 4096),
+            ("attention_blocks", self.attention_blocks, 64),
+            ("loops", self.loops, 1000),
+        ];
+        if let Some((name, value, max)) = bounded.iter().find(|(_, v, max)| v > max) {
+            return Err(format!("`{name}` {value} is more than the limit of {max}"));
+        }
+        if !(self.te_base.is_finite() && self.te_base > 1.0) {
+            return Err(format!(
+                "`te_base` {} must be a number above 1",
+                self.te_base
+            ));
+        }
+        if self.scorer_hidden.is_empty() || self.scorer_hidden.iter().any(|w| *w == 0 || *w > 4096)
+        {
+            return Err(format!(
+                "`scorer_hidden` {:?} needs one or more widths from 1 to 4096",
+                self.scorer_hidden
+            ));
+        }
+        if self.window > self.horizon {
+            return Err(format!(
+                "`window` {} is larger than the horizon {}",
+                self.window, self.horizon
+            ));
+        }
+        Ok(())
+    }
+
     /// "GNN-basic" of the paper: no attention, no temporal encoding, only the current step in
     /// Stage 2.
     pub fn basic(dof: usize, token_size: usize) -> GnnTeConfig {

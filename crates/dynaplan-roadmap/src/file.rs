@@ -143,10 +143,16 @@ impl ProblemSet {
     /// [`ProblemSet::truncated_bytes`]. A damaged record is an error all the same, including a
     /// damaged length field that would make the rest of the file look cut off.
     pub fn read_readable(path: &Path) -> Result<ProblemSet> {
+        // the magic bytes first: a file that is not a set (`/dev/zero`, say) is not read whole
+        let mut file = File::open(path).map_err(io(path))?;
         let mut bytes = Vec::new();
-        File::open(path)
-            .and_then(|mut f| f.read_to_end(&mut bytes))
+        (&mut file)
+            .take(MAGIC.len() as u64 + 4)
+            .read_to_end(&mut bytes)
             .map_err(io(path))?;
+        if bytes.len() == MAGIC.len() + 4 && &bytes[..MAGIC.len()] == MAGIC {
+            file.read_to_end(&mut bytes).map_err(io(path))?;
+        }
         if bytes.len() < MAGIC.len() + 4 || &bytes[..MAGIC.len()] != MAGIC {
             return Err(format(
                 path,

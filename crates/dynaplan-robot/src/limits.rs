@@ -31,9 +31,6 @@ pub const MAX_MESH_BYTES: u64 = 256 << 20;
 /// The most vertices of a roadmap (built or read).
 pub const MAX_VERTICES: usize = 1_000_000;
 
-/// The most bytes one record of a problem-set file may declare.
-pub const MAX_RECORD_BYTES: u64 = 1 << 30;
-
 /// Reads the file at `path` whole, refusing one of more than `limit` bytes without reading past
 /// the limit (so that `/dev/zero` or a huge file costs at most `limit` bytes of memory).
 pub fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {

@@ -446,3 +446,56 @@ fn deeply_nested_xml_is_an_error_not_a_stack_overflow() {
         load_arm(fixture(urdf), &UrdfOptions::default()).unwrap();
     }
 }
+
+#[test]
+fn a_revolute_joint_without_a_limit_is_an_error_not_a_joint_that_cannot_move() {
+    let no_limit = TWO_LINK.replace(
+        r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#,
+        "",
+    );
+    match load_str(&no_limit) {
+        Err(RobotError::InvalidJoint { joint, reason }) => {
+            assert_eq!(joint, "j");
+            assert!(reason.contains("needs a <limit>"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // frozen, the joint needs no range
+    let mut options = UrdfOptions::default();
+    options.frozen.insert("j".into(), 0.0);
+    assert!(load_arm_from_str(&no_limit, Path::new("."), &options).is_ok());
+}
+
+#[test]
+fn offsets_and_sizes_beyond_the_extent_limit_are_refused() {
+    let far = TWO_LINK.replace(r#"xyz="0 0 1""#, r#"xyz="0 0 1e20""#);
+    assert!(
+        matches!(load_str(&far), Err(RobotError::InvalidJoint { ref reason, .. }) if reason.contains("beyond 100 m")),
+        "{:?}",
+        load_str(&far)
+    );
+    let huge_box = TWO_LINK.replace(
+        r#"<link name="b"/>"#,
+        r#"<link name="b"><collision><geometry><box size="1e39 1 1"/></geometry></collision></link>"#,
+    );
+    match load_str(&huge_box) {
+        Err(RobotError::InvalidGeometry { reason, .. }) => {
+            assert!(reason.contains("beyond the limit"), "{reason}")
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn dev_zero_as_a_urdf_is_refused_without_reading_it_all() {
+    let zero = Path::new("/dev/zero");
+    if !zero.exists() {
+        return;
+    }
+    match load_arm(zero, &UrdfOptions::default()) {
+        Err(RobotError::Io { reason, .. }) => {
+            assert!(reason.contains("larger than the limit"), "{reason}")
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -385,3 +385,46 @@ fn the_papers_unit_counts_one_plus_half_radians_per_motion() {
     assert!(w.check_motion(&a, &[0.0; 3], 0).is_err());
     assert_eq!(w.counts().since(&before).paper_checks, 7);
 }
+
+#[test]
+fn sizes_and_extents_beyond_the_limits_are_refused_before_allocating() {
+    let a = arm(PLANAR);
+    let base = |b: WorldBuilder| b.ego_base(pose(0.0, 0.0, 0.0));
+    let err = |w: Result<World, RobotError>| w.unwrap_err().to_string();
+    let long = err(base(WorldBuilder::new(Arc::clone(&a)))
+        .horizon(1_000_000_000_000)
+        .build());
+    assert!(long.contains("limit of 10000 steps"), "{long}");
+    // a cuboid around the ego larger than f32 can hold is refused, not reported free
+    let huge = err(base(WorldBuilder::new(Arc::clone(&a)))
+        .cuboid(Cuboid::axis_aligned([0.0; 3], [1e39; 3]))
+        .build());
+    assert!(huge.contains("within 100 m"), "{huge}");
+    // arms 1e20 m apart are refused, not reported in collision
+    let far = err(base(WorldBuilder::new(Arc::clone(&a)))
+        .obstacle(ObstacleArm {
+            arm: Arc::clone(&a),
+            base: pose(1e20, 0.0, 0.0),
+            trajectory: vec![vec![0.0, 0.0]],
+        })
+        .build());
+    assert!(far.contains("beyond the limit of 100 m"), "{far}");
+    let steps = err(base(WorldBuilder::new(Arc::clone(&a)))
+        .obstacle(ObstacleArm {
+            arm: Arc::clone(&a),
+            base: pose(1.0, 0.0, 0.0),
+            trajectory: vec![vec![0.0, 0.0]; 10_001],
+        })
+        .build());
+    assert!(steps.contains("more than the limit of 10000"), "{steps}");
+    // a motion that would take more steps than the limit is an error, not a hang
+    let slow = base(WorldBuilder::new(Arc::clone(&a)))
+        .speed(1e-300)
+        .build()
+        .unwrap();
+    let motion = slow.check_motion(&[0.0, 0.0], &[1.0, 0.0], 0).unwrap_err();
+    assert!(
+        motion.to_string().contains("limit of 10000 steps"),
+        "{motion}"
+    );
+}

@@ -66,6 +66,9 @@ pub struct EvalArgs {
 
 /// Runs `dynaplan eval`.
 pub fn run(a: EvalArgs) -> CmdResult {
+    if a.groups == 0 {
+        return Err("--groups must be at least 1".into());
+    }
     for out in [&a.runs, &a.ompl_log, &a.plot].into_iter().flatten() {
         super::output::check_output(out, &[&a.problems])?;
     }

@@ -29,9 +29,9 @@ pub struct GenerateArgs {
     /// Roadmap samples besides start and goal.
     #[arg(long, default_value_t = 1000)]
     vertices: usize,
-    /// Nearest neighbours per vertex.
-    #[arg(long, default_value_t = 50)]
-    k: usize,
+    /// Nearest neighbours per vertex (default 50; not with `--radius`).
+    #[arg(long)]
+    k: Option<usize>,
     /// Connect all pairs within this radius instead of k nearest neighbours.
     #[arg(long)]
     radius: Option<f64>,
@@ -92,9 +92,14 @@ pub fn run(a: GenerateArgs) -> CmdResult {
     };
     let config = GeneratorConfig {
         samples: a.vertices,
-        connection: match a.radius {
-            Some(radius) => Connection::RDisc { radius },
-            None => Connection::Knn { k: a.k },
+        connection: match (a.radius, a.k) {
+            (Some(_), Some(_)) => {
+                return Err(
+                    "--radius and --k are two ways to connect the roadmap; give one".into(),
+                );
+            }
+            (Some(radius), None) => Connection::RDisc { radius },
+            (None, k) => Connection::Knn { k: k.unwrap_or(50) },
         },
         reject_static: a.reject_static,
         reject_final_obstacles: a.reject_final_obstacles,

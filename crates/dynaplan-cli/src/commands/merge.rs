@@ -45,6 +45,9 @@ fn is_problem_set(path: &std::path::Path) -> std::io::Result<bool> {
 
 /// Runs `dynaplan merge`.
 pub fn run(a: MergeArgs) -> CmdResult {
+    if a.groups == 0 {
+        return Err("--groups must be at least 1".into());
+    }
     if let Some(out) = &a.out {
         let inputs: Vec<&std::path::Path> = a.inputs.iter().map(|p| p.as_path()).collect();
         super::output::check_output(out, &inputs)?;

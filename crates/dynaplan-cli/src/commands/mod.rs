@@ -53,7 +53,12 @@ pub fn parse_frozen(
         let (name, value) = s
             .split_once('=')
             .ok_or_else(|| format!("--freeze `{s}` is not of the form JOINT=VALUE"))?;
-        out.insert(name.to_string(), dynaplan_robot::pose::parse_scalar(value)?);
+        if out
+            .insert(name.to_string(), dynaplan_robot::pose::parse_scalar(value)?)
+            .is_some()
+        {
+            return Err(format!("--freeze names joint `{name}` more than once").into());
+        }
     }
     Ok(out)
 }
