@@ -1257,3 +1257,111 @@ fn outputs_never_overwrite_inputs() {
     assert!(leftovers.is_empty(), "{leftovers:?}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn careless_options_are_refused_and_empty_shards_merge() {
+    let dir = scratch("careless");
+    let path = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let generate = |out: &str, extra: &[&str]| {
+        let mut args = vec![
+            "generate",
+            "--env",
+            "2arms",
+            "--count",
+            "3",
+            "--seed",
+            "1",
+            "--vertices",
+            "60",
+            "--quiet",
+            "--out",
+            out,
+        ];
+        args.extend_from_slice(extra);
+        dynaplan(&args)
+    };
+    let (set, x) = (path("set.dps"), path("x.dps"));
+    assert!(generate(&set, &["--k", "8"]).status.success());
+    let refused = |extra: &[&str], needle: &str| {
+        let mut args = vec![
+            "generate",
+            "--env",
+            "2arms",
+            "--count",
+            "3",
+            "--seed",
+            "1",
+            "--vertices",
+            "60",
+            "--quiet",
+            "--out",
+            &x,
+        ];
+        args.extend_from_slice(extra);
+        fails_with_one_line(&args, needle);
+    };
+    refused(&["--k", "8", "--radius", "1"], "give one");
+    refused(&["--radius", "0"], "radius 0 must be a positive number");
+    refused(&["--radius", "NaN"], "must be a positive number");
+    refused(
+        &["--waypoints", "1000000000"],
+        "more than the limit of 10000",
+    );
+    fails_with_one_line(
+        &["eval", "--problems", &set, "--groups", "0"],
+        "--groups must be at least 1",
+    );
+    fails_with_one_line(
+        &[
+            "robot",
+            "inspect",
+            dynaplan_robot::fixtures::fixture("robots/kuka_iiwa/model.urdf")
+                .to_str()
+                .unwrap(),
+            "--freeze",
+            "lbr_iiwa_joint_7=0",
+            "--freeze",
+            "lbr_iiwa_joint_7=1",
+        ],
+        "more than once",
+    );
+    // an argument of 100,000 characters is not echoed whole
+    let long = "x".repeat(100_000);
+    let out = dynaplan(&["plan", "--problems", &set, "--planner", &long]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.len() < 2_000 && err.contains("characters left out"),
+        "{}",
+        err.len()
+    );
+    // more shards than problems: the empty ones evaluate to empty run logs that merge
+    let mut logs = Vec::new();
+    for i in 0..5 {
+        let (shard, log) = (path(&format!("s{i}.dps")), path(&format!("s{i}.json")));
+        let spec = format!("{i}/5");
+        assert!(
+            generate(&shard, &["--k", "8", "--shard", &spec])
+                .status
+                .success()
+        );
+        let r = dynaplan(&[
+            "eval",
+            "--problems",
+            &shard,
+            "--planners",
+            "sipp",
+            "--runs",
+            &log,
+        ]);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        logs.push(log);
+    }
+    let mut merge = vec!["merge", "--json"];
+    merge.extend(logs.iter().map(String::as_str));
+    let merged = json(&merge);
+    let whole = json(&["eval", "--problems", &set, "--planners", "sipp", "--json"]);
+    assert_eq!(merged["problems"], 3);
+    assert_eq!(merged["problems"], whole["problems"]);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -28,7 +28,8 @@ impl RunLog {
     /// Joins logs of contiguous slices of one set (in any order) into one; refuses logs of
     /// other sets or planners, gaps and overlaps.
     pub fn merge(mut parts: Vec<RunLog>) -> Result<RunLog, String> {
-        parts.sort_by_key(|p| p.first);
+        // an empty slice (an empty shard) sorts before the slice that starts where it does
+        parts.sort_by_key(|p| (p.first, p.optimal.len()));
         let mut merged = parts.first().cloned().ok_or("no run log to merge")?;
         if merged.first != 0 {
             return Err(format!("problems 0..{} are missing", merged.first));
@@ -129,5 +130,8 @@ mod tests {
             RunLog::merge(vec![part(4, 6), part(0, 4)]).unwrap().first,
             0
         );
+        // empty shards merge wherever they start
+        let merged = RunLog::merge(vec![part(4, 6), part(10, 0), part(4, 0), part(0, 4)]);
+        assert_eq!(merged.unwrap().optimal.len(), 10);
     }
 }

@@ -108,7 +108,25 @@ pub fn run(a: EvalArgs) -> CmdResult {
         set.problems = set.problems[range].to_vec();
     }
     if set.is_empty() {
-        return Err(format!("{} holds no problem", a.problems.display()).into());
+        let is_shard = set.header.shard.is_some() || a.shard.is_some();
+        if !is_shard {
+            return Err(format!("{} holds no problem", a.problems.display()).into());
+        }
+        // an empty shard (more shards than problems) is a job with nothing to do: its run
+        // log still merges with the others
+        if let Some(path) = &a.runs {
+            let log = dynaplan_eval::RunLog {
+                env: set.header.env.clone(),
+                planners: a.planners.clone(),
+                total,
+                first,
+                optimal: Vec::new(),
+                runs: vec![Vec::new(); a.planners.len()],
+            };
+            super::output::write_file(path, serde_json::to_string(&log)?)?;
+        }
+        outln!("this shard of {total} problems holds none (it starts at problem {first})");
+        return Ok(());
     }
     for spec in &mut set.problems {
         a.world.apply(spec);
