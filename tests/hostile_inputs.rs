@@ -118,6 +118,16 @@ fn huge_number(text: &str, rng: &mut StdRng) -> (String, String) {
     )
 }
 
+/// Mutation `i` of a text file: a hostile number for even `i`, a byte mutation for odd.
+fn mutate_text(text: &str, i: usize, rng: &mut StdRng) -> (String, String) {
+    if i.is_multiple_of(2) {
+        huge_number(text, rng)
+    } else {
+        let (case, bytes) = mutate(text.as_bytes(), rng);
+        (case, String::from_utf8_lossy(&bytes).into_owned())
+    }
+}
+
 fn small_set(dir: &Path) -> (PathBuf, Vec<ProblemSpec>) {
     let lib = Arc::new(ArmLibrary::new());
     let env = Environment::load("2arms", &lib).unwrap();
@@ -202,12 +212,7 @@ fn mutated_problem_json_never_panics_and_never_allocates_without_bound() {
     let mut rng = StdRng::seed_from_u64(0x1505);
     let mut built = 0;
     for i in 0..1500 {
-        let (case, mutated) = if i % 2 == 0 {
-            huge_number(&text, &mut rng)
-        } else {
-            let (case, bytes) = mutate(text.as_bytes(), &mut rng);
-            (case, String::from_utf8_lossy(&bytes).into_owned())
-        };
+        let (case, mutated) = mutate_text(&text, i, &mut rng);
         no_panic(&case, || {
             if let Ok(spec) = serde_json::from_str::<ProblemSpec>(&mutated)
                 && spec.instantiate(&library).is_ok()
@@ -233,12 +238,7 @@ fn mutated_scene_files_never_panic() {
     let library = ArmLibrary::new();
     let mut rng = StdRng::seed_from_u64(0x5ce7e);
     for i in 0..600 {
-        let (case, mutated) = if i % 2 == 0 {
-            huge_number(&original, &mut rng)
-        } else {
-            let (case, bytes) = mutate(original.as_bytes(), &mut rng);
-            (case, String::from_utf8_lossy(&bytes).into_owned())
-        };
+        let (case, mutated) = mutate_text(&original, i, &mut rng);
         let file = dir.join("scene.toml");
         std::fs::write(&file, &mutated).unwrap();
         no_panic(&case, || {
@@ -257,12 +257,7 @@ fn mutated_urdfs_never_panic() {
     let dir = planar_path.parent().unwrap().to_path_buf();
     let mut rng = StdRng::seed_from_u64(0x0d7f);
     for i in 0..3000 {
-        let (case, mutated) = if i % 2 == 0 {
-            huge_number(&planar, &mut rng)
-        } else {
-            let (case, bytes) = mutate(planar.as_bytes(), &mut rng);
-            (case, String::from_utf8_lossy(&bytes).into_owned())
-        };
+        let (case, mutated) = mutate_text(&planar, i, &mut rng);
         no_panic(&case, || {
             let _ = load_arm_from_str(&mutated, &dir, &UrdfOptions::default());
         });
