@@ -1262,7 +1262,8 @@ fn outputs_never_overwrite_inputs() {
 fn careless_options_are_refused_and_empty_shards_merge() {
     let dir = scratch("careless");
     let path = |name: &str| dir.join(name).to_str().unwrap().to_string();
-    let generate = |out: &str, extra: &[&str]| {
+    // `generate` of three small 2arms problems into `out`, with `extra` options
+    fn generate_args<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
         let mut args = vec![
             "generate",
             "--env",
@@ -1278,27 +1279,13 @@ fn careless_options_are_refused_and_empty_shards_merge() {
             out,
         ];
         args.extend_from_slice(extra);
-        dynaplan(&args)
-    };
+        args
+    }
+    let generate = |out: &str, extra: &[&str]| dynaplan(&generate_args(out, extra));
     let (set, x) = (path("set.dps"), path("x.dps"));
     assert!(generate(&set, &["--k", "8"]).status.success());
     let refused = |extra: &[&str], needle: &str| {
-        let mut args = vec![
-            "generate",
-            "--env",
-            "2arms",
-            "--count",
-            "3",
-            "--seed",
-            "1",
-            "--vertices",
-            "60",
-            "--quiet",
-            "--out",
-            &x,
-        ];
-        args.extend_from_slice(extra);
-        fails_with_one_line(&args, needle);
+        fails_with_one_line(&generate_args(&x, extra), needle);
     };
     refused(&["--k", "8", "--radius", "1"], "give one");
     refused(&["--radius", "0"], "radius 0 must be a positive number");

@@ -97,29 +97,27 @@ fn same_run(
         ))
     };
     let saved = trainer.config();
-    if config.learning_rate != saved.learning_rate {
-        return differs(
+    for (what, asked, saved) in [
+        (
             "--lr",
             config.learning_rate.to_string(),
             saved.learning_rate.to_string(),
-        );
-    }
-    if config.accumulation != saved.accumulation {
-        return differs(
+        ),
+        (
             "--accumulation",
             config.accumulation.to_string(),
             saved.accumulation.to_string(),
-        );
-    }
-    if config.max_loops != saved.max_loops {
-        return differs(
+        ),
+        (
             "--max-loops",
             config.max_loops.to_string(),
             saved.max_loops.to_string(),
-        );
-    }
-    if config.seed != saved.seed {
-        return differs("--seed", config.seed.to_string(), saved.seed.to_string());
+        ),
+        ("--seed", config.seed.to_string(), saved.seed.to_string()),
+    ] {
+        if asked != saved {
+            return differs(what, asked, saved);
+        }
     }
     if model != trainer.model_config() {
         return Err(
@@ -245,12 +243,6 @@ pub fn run(a: TrainArgs) -> CmdResult {
         epochs_per_round: a.round_epochs,
         mine_per_round: if pool.is_empty() { 0 } else { a.mine_per_round },
     };
-    let pb = progress::bar(train.len(), "demonstrating (SIPP)", a.quiet);
-    let mut data = TrainingData::new(&train);
-    pb.finish_and_clear();
-    if data.demos().is_empty() {
-        return Err("SIPP solved none of the training problems".into());
-    }
     let backend: ComputeBackend = a.backend.parse()?;
     let model_config = GnnTeConfig::new(first.roadmap().dof(), first.checker().token_size())
         .with_horizon(first.horizon())
@@ -275,6 +267,13 @@ pub fn run(a: TrainArgs) -> CmdResult {
         Trainer::on_backend(model_config, train_config, backend)?
     };
     trainer.set_schedule(schedule);
+    // the SIPP demonstrations, once the options are known to describe this run
+    let pb = progress::bar(train.len(), "demonstrating (SIPP)", a.quiet);
+    let mut data = TrainingData::new(&train);
+    pb.finish_and_clear();
+    if data.demos().is_empty() {
+        return Err("SIPP solved none of the training problems".into());
+    }
     for round in trainer.rounds() {
         data.apply(round, &pool)?;
     }
