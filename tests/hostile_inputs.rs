@@ -268,15 +268,20 @@ fn mutated_urdfs_never_panic() {
 fn mutated_checkpoints_never_panic() {
     let dir = scratch("model");
     let models = fixtures_dir().join("models");
-    let manifest = std::fs::read_to_string(models.join("2arms.json")).unwrap();
+    let summed = std::fs::read_to_string(models.join("2arms.json")).unwrap();
+    // without the checksum, mutations reach the network's construction and burn's loader
+    let mut value: serde_json::Value = serde_json::from_str(&summed).unwrap();
+    assert!(value.as_object_mut().unwrap().remove("checksum").is_some());
+    let unsummed = serde_json::to_string_pretty(&value).unwrap();
     let weights = std::fs::read(models.join("2arms.bpk")).unwrap();
     let device = dynaplan::gnn::ComputeBackend::Flex.device();
     let path = dir.join("m");
     let mut rng = StdRng::seed_from_u64(0xb9c);
     let mut loaded = 0;
     for i in 0..400 {
+        let manifest = if i % 4 < 2 { &summed } else { &unsummed };
         let (case, json, bpk) = if i % 2 == 0 {
-            let (case, json) = huge_number(&manifest, &mut rng);
+            let (case, json) = huge_number(manifest, &mut rng);
             (case, json.into_bytes(), weights.clone())
         } else {
             let (case, bpk) = mutate(&weights, &mut rng);
@@ -288,12 +293,33 @@ fn mutated_checkpoints_never_panic() {
         };
         std::fs::write(path.with_extension("json"), &json).unwrap();
         std::fs::write(path.with_extension("bpk"), &bpk).unwrap();
-        no_panic(&case, || {
-            if load_checkpoint(&path, Some("2arms"), &device).is_ok() {
-                loaded += 1;
-            }
+        let ok = no_panic(&case, || {
+            load_checkpoint(&path, Some("2arms"), &device).is_ok()
         });
+        // changed weights under a checksum are always refused
+        assert!(
+            !(ok && i % 4 == 1 && bpk != weights),
+            "{case}: accepted despite the checksum"
+        );
+        loaded += usize::from(ok);
     }
     assert!(loaded < 400, "some mutations are refused");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn every_shipped_model_carries_a_checksum_that_matches() {
+    let device = dynaplan::gnn::ComputeBackend::Flex.device();
+    let mut manifests: Vec<PathBuf> = std::fs::read_dir(fixtures_dir().join("models"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    manifests.sort();
+    assert!(manifests.len() >= 6, "{manifests:?}");
+    for path in manifests {
+        let (_, manifest) = load_checkpoint(&path, None, &device)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(manifest.checksum.is_some(), "{}", path.display());
+    }
 }

@@ -1,5 +1,11 @@
 //! Checkpoints: the weights (burnpack, `NAME.bpk`) beside a JSON manifest (`NAME.json`) with the
 //! configuration and the environment the model was trained for.
+//!
+//! The manifest carries a checksum (CRC-32) of its environment, its configuration and the bytes
+//! of the weights file, so that an edit that keeps valid values (loops 5 → 3, an ablation flag
+//! flipped) or weights swapped from another checkpoint are refused on loading rather than
+//! silently giving another network. The notes are free text and not covered. A manifest without
+//! a checksum (written by hand, or by an older build) is loaded on its values alone.
 
 use std::path::{Path, PathBuf};
 
@@ -62,6 +68,36 @@ pub struct Manifest {
     /// Free-form notes on training (epochs, data, seed).
     #[serde(default)]
     pub notes: String,
+    /// CRC-32 (8 hex digits) of `env`, `config` and the weights file, set by [`save_checkpoint`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checksum: Option<String>,
+}
+
+impl Manifest {
+    /// A manifest of `config` for `env`, with notes and no checksum yet.
+    pub fn new(env: impl Into<String>, config: GnnTeConfig, notes: impl Into<String>) -> Self {
+        Self {
+            format: CHECKPOINT_FORMAT,
+            env: env.into(),
+            config,
+            notes: notes.into(),
+            checksum: None,
+        }
+    }
+
+    /// The checksum this manifest's environment and configuration give with `weights` (the bytes
+    /// of the weights file).
+    pub fn checksum_with(&self, weights: &[u8]) -> String {
+        let mut hasher = crc32fast::Hasher::new();
+        // serde_json writes the same text for the same values (fields in declaration order,
+        // shortest round-trip floats), so the checksum does not depend on the file's layout
+        let described = serde_json::to_string(&(&self.format, &self.env, &self.config))
+            .expect("a manifest always serialises");
+        hasher.update(described.as_bytes());
+        hasher.update(&(weights.len() as u64).to_le_bytes());
+        hasher.update(weights);
+        format!("{:08x}", hasher.finalize())
+    }
 }
 
 /// The manifest and weights paths of checkpoint `path` (with or without extension).
@@ -70,26 +106,47 @@ pub fn checkpoint_paths(path: &Path) -> (PathBuf, PathBuf) {
     (stem.with_extension("json"), stem.with_extension("bpk"))
 }
 
-/// Saves `model` with its manifest at `path` (`.json` and `.bpk` beside each other).
+/// Reads the weights file `path` (bounded by [`MAX_WEIGHTS_BYTES`]).
+fn read_weights(path: &Path) -> Result<Vec<u8>, CheckpointError> {
+    dynaplan_robot::limits::read_bounded(path, MAX_WEIGHTS_BYTES).map_err(|source| {
+        CheckpointError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    })
+}
+
+/// The largest weights file a checkpoint may have (the shipped ones are under 1 MiB).
+pub const MAX_WEIGHTS_BYTES: u64 = 1 << 30;
+
+/// Saves `model` with its manifest at `path` (`.json` and `.bpk` beside each other); the manifest
+/// written carries the checksum of the weights written (whatever `manifest.checksum` was).
 pub fn save_checkpoint(
     model: GnnTe,
     manifest: &Manifest,
     path: &Path,
 ) -> Result<(), CheckpointError> {
     let (json, weights) = checkpoint_paths(path);
-    let text = serde_json::to_string_pretty(manifest).map_err(|e| CheckpointError::Manifest {
-        path: json.clone(),
-        message: e.to_string(),
-    })?;
-    std::fs::write(&json, text).map_err(|source| CheckpointError::Io {
-        path: json.clone(),
-        source,
-    })?;
     model
         .save_file(&weights)
         .map_err(|e| CheckpointError::Weights {
             path: weights.clone(),
             message: e.to_string(),
+        })?;
+    let mut manifest = manifest.clone();
+    manifest.checksum = Some(manifest.checksum_with(&read_weights(&weights)?));
+    let text = serde_json::to_string_pretty(&manifest).map_err(|e| CheckpointError::Manifest {
+        path: json.clone(),
+        message: e.to_string(),
+    })?;
+    // the manifest last, through a temporary file: a checkpoint cut short by an interruption has
+    // an old manifest whose checksum refuses the new weights, never a new one that looks whole
+    let temp = json.with_extension("json.partial");
+    std::fs::write(&temp, text)
+        .and_then(|()| std::fs::rename(&temp, &json))
+        .map_err(|source| CheckpointError::Io {
+            path: json.clone(),
+            source,
         })
 }
 
@@ -138,6 +195,19 @@ pub fn load_checkpoint(
             path: weights,
             source: std::io::Error::new(std::io::ErrorKind::NotFound, "weights file missing"),
         });
+    }
+    if let Some(stored) = &manifest.checksum {
+        let found = manifest.checksum_with(&read_weights(&weights)?);
+        if !stored.eq_ignore_ascii_case(&found) {
+            return Err(CheckpointError::Manifest {
+                path: json,
+                message: format!(
+                    "its checksum {stored} does not match its environment, configuration and \
+                     weights ({found}): the manifest was edited or the weights replaced after \
+                     saving"
+                ),
+            });
+        }
     }
     let model = manifest
         .config

@@ -203,16 +203,50 @@ fn checkpoints_round_trip_and_refuse_the_wrong_thing() {
     let dir = std::env::temp_dir().join(format!("dynaplan-ckpt-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("m");
-    let manifest = Manifest {
-        format: dynaplan_gnn::checkpoint::CHECKPOINT_FORMAT,
-        env: "2arms".into(),
-        config: config.clone(),
-        notes: "test".into(),
-    };
+    let manifest = Manifest::new("2arms", config.clone(), "test");
     save_checkpoint(model, &manifest, &path).unwrap();
     let (loaded, m) = load_checkpoint(&path, Some("2arms"), &device).unwrap();
     assert_eq!(m.config, config);
+    assert!(m.checksum.is_some());
     assert_eq!(scores(&loaded, &config, &input, &device, 2, 3), before);
+    let saved = m.clone();
+
+    // edits that keep valid values: refused by the checksum; the free-text notes are not covered
+    let write = |m: &Manifest| {
+        std::fs::write(dir.join("m.json"), serde_json::to_string_pretty(m).unwrap()).unwrap()
+    };
+    let mut fewer_loops = saved.clone();
+    fewer_loops.config.loops = config.loops - 1;
+    let mut no_te = saved.clone();
+    no_te.config.ablation.temporal_encoding = !config.ablation.temporal_encoding;
+    let mut renamed = saved.clone();
+    renamed.env = "3arms".into();
+    for edited in [&fewer_loops, &no_te, &renamed] {
+        write(edited);
+        let e = load_checkpoint(&path, None, &device).unwrap_err();
+        assert!(e.to_string().contains("checksum"), "{e}");
+    }
+    let mut renoted = saved.clone();
+    renoted.notes = "retrained by hand".into();
+    write(&renoted);
+    assert!(load_checkpoint(&path, Some("2arms"), &device).is_ok());
+    // without a checksum (a manifest written by hand) the values alone decide
+    let mut unsummed = fewer_loops.clone();
+    unsummed.checksum = None;
+    write(&unsummed);
+    let (_, m) = load_checkpoint(&path, None, &device).unwrap();
+    assert_eq!(m.config.loops, config.loops - 1);
+    // weights from another save of the same configuration (burn stores random ids): refused
+    write(&saved);
+    let other_dir = dir.join("other");
+    std::fs::create_dir_all(&other_dir).unwrap();
+    save_checkpoint(config.init(&device), &manifest, &other_dir.join("m")).unwrap();
+    std::fs::copy(other_dir.join("m.bpk"), dir.join("m.bpk")).unwrap();
+    let e = load_checkpoint(&path, None, &device).unwrap_err();
+    assert!(e.to_string().contains("checksum"), "{e}");
+    // below, manifests without a checksum, to reach the weights
+    let mut manifest = unsummed;
+    manifest.config = config.clone();
 
     let e = load_checkpoint(&path, Some("kuka7"), &device).unwrap_err();
     assert!(e.to_string().contains("trained for `2arms`"), "{e}");

@@ -20,8 +20,8 @@ use burn::optim::{
 };
 use burn::tensor::{Device, Tensor};
 use dynaplan_gnn::{
-    CHECKPOINT_FORMAT, CheckpointError, ComputeBackend, GnnTe, GnnTeConfig, GraphTensors, Manifest,
-    imitation_loss, load_checkpoint, save_checkpoint,
+    CheckpointError, ComputeBackend, GnnTe, GnnTeConfig, GraphTensors, Manifest, imitation_loss,
+    load_checkpoint, save_checkpoint,
 };
 use rand::rngs::ChaCha8Rng;
 use rand::seq::SliceRandom;
@@ -300,17 +300,16 @@ impl Trainer {
 
     /// Writes only the model (`NAME.json` + `NAME.bpk`, what the planners load) for `env`.
     pub fn save_model(&self, path: &Path, env: &str) -> Result<(), TrainError> {
-        let manifest = Manifest {
-            format: CHECKPOINT_FORMAT,
-            env: env.to_string(),
-            config: self.model_config.clone(),
-            notes: format!(
+        let manifest = Manifest::new(
+            env,
+            self.model_config.clone(),
+            format!(
                 "imitation of SIPP: {} epochs, {} DAgger rounds, seed {}",
                 self.log.len(),
                 self.rounds.len(),
                 self.config.seed
             ),
-        };
+        );
         Ok(save_checkpoint(self.model(), &manifest, path)?)
     }
 
