@@ -45,6 +45,20 @@ pub enum CheckpointError {
         /// burn's reason.
         message: String,
     },
+    /// A manifest whose checksum does not match its values and weights (edited after saving).
+    #[error(
+        "{}: the checksum {stored} does not match the environment, configuration and weights \
+         ({found}): the manifest was edited or the weights replaced after saving",
+        path.display()
+    )]
+    Checksum {
+        /// The manifest.
+        path: PathBuf,
+        /// The checksum the manifest stores.
+        stored: String,
+        /// The checksum its values and weights give.
+        found: String,
+    },
     /// A checkpoint for another environment.
     #[error("the checkpoint was trained for `{found}`, not `{wanted}`")]
     WrongEnvironment {
@@ -199,13 +213,10 @@ pub fn load_checkpoint(
     if let Some(stored) = &manifest.checksum {
         let found = manifest.checksum_with(&read_weights(&weights)?);
         if !stored.eq_ignore_ascii_case(&found) {
-            return Err(CheckpointError::Manifest {
+            return Err(CheckpointError::Checksum {
                 path: json,
-                message: format!(
-                    "its checksum {stored} does not match its environment, configuration and \
-                     weights ({found}): the manifest was edited or the weights replaced after \
-                     saving"
-                ),
+                stored: stored.clone(),
+                found,
             });
         }
     }
