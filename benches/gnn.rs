@@ -24,14 +24,13 @@ fn problem(env: &str) -> (ProblemSpec, Problem) {
 fn bench(c: &mut Criterion) {
     for env in ["2arms", "kuka7"] {
         let (spec, p) = problem(env);
-        let config =
-            GnnTeConfig::new(p.roadmap().dof(), p.checker().token_size()).with_horizon(p.horizon());
+        let config = GnnTeConfig::for_problem(&p).unwrap();
         let mut group = c.benchmark_group(format!("gnn/{env}"));
         group.sample_size(10);
         {
             let model = config.init(&ComputeBackend::Fused.device());
             let fused = FusedGnnTe::new(&model, &config);
-            let input = GraphInput::from_problem(&p);
+            let input = GraphInput::from_problem(&p).unwrap();
             group.bench_function("encode_fused", |b| {
                 b.iter(|| fused.encode(&input, config.loops))
             });
@@ -41,7 +40,7 @@ fn bench(c: &mut Criterion) {
         for backend in [ComputeBackend::Flex, ComputeBackend::NdArray] {
             let device = backend.device();
             let model = config.init(&device);
-            let input = GraphInput::from_problem(&p);
+            let input = GraphInput::from_problem(&p).unwrap();
             group.bench_function(format!("encode_{}", backend.name()), |b| {
                 b.iter(|| {
                     let g = GraphTensors::new(&input, config.width, config.te_base, &device);

@@ -23,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .generate_one(problem_seed(2026, 0), &accept)?
         .1
         .problem;
-    let input = GraphInput::from_problem(&problem);
+    let input = GraphInput::from_problem(&problem)?;
     println!(
         "{env_name}: N = {}, K = {} slots per vertex, {} real edges of {} slots",
         input.vertices,

@@ -6,7 +6,7 @@
 
 use std::sync::Arc;
 
-use dynaplan::core::{CollisionChecker, Planner, Problem, Roadmap, run_planner, validate_plan};
+use dynaplan::core::{Planner, Problem, Roadmap, run_planner, validate_plan};
 use dynaplan::roadmap::{Connection, connect};
 use dynaplan::robot::fixtures::fixture;
 use dynaplan::robot::spec::straight_line;
@@ -71,8 +71,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let roadmap = Arc::new(Roadmap::new(2, vertices, &adjacency, world.speed())?);
     // from (0, 0) to (1.6, 1.6), starting at step 0; the problem owns the counted world
     let goal = (n * n - 1) as u32;
-    let world: Arc<dyn CollisionChecker> = Arc::new(world.fork());
-    let problem = Problem::new(roadmap, world, 0, goal, 0)?;
+    let problem = Problem::in_world(roadmap, Arc::new(world.fork()), 0, goal, 0)?;
     let out = run_planner(&Sipp, &problem);
     match &out.result {
         Ok(plan) => {

@@ -18,9 +18,8 @@ pub fn with_hulls(p: &Problem, spec: &ProblemSpec) -> Problem {
     for o in &mut world.obstacles {
         o.arm.urdf = mesh.clone();
     }
-    let world: Arc<dyn dynaplan::core::CollisionChecker> =
-        Arc::new(world.build(&ArmLibrary::new()).expect("mesh world"));
-    Problem::new(p.roadmap_arc().clone(), world, p.start(), p.goal(), 0).expect("same roadmap")
+    let world = Arc::new(world.build(&ArmLibrary::new()).expect("mesh world"));
+    Problem::in_world(p.roadmap_arc().clone(), world, p.start(), p.goal(), 0).expect("same roadmap")
 }
 
 /// `n` accepted full-size problems of `env` (1000 samples, k = 50), seed 2026.
@@ -48,7 +47,13 @@ pub fn world_in(spec: &ProblemSpec, model: dynaplan::robot::TimeModel) -> dynapl
     world.build(&ArmLibrary::new()).expect("shipped world")
 }
 
-/// `p` with its world replaced by `checker` (same roadmap, start and goal).
+/// `p` with its world replaced by `checker` (same roadmap, start, goal and observations; no
+/// roadmap growth, so the learned planner does not retry on a grown roadmap).
 pub fn with_checker(p: &Problem, checker: Arc<dyn dynaplan::core::CollisionChecker>) -> Problem {
-    Problem::new(p.roadmap_arc().clone(), checker, p.start(), p.goal(), 0).expect("same roadmap")
+    let mut q = Problem::new(p.roadmap_arc().clone(), checker, p.start(), p.goal(), 0)
+        .expect("same roadmap");
+    if let Some(observations) = p.observations_arc() {
+        q = q.with_observations(observations.clone());
+    }
+    q
 }

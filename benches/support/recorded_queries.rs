@@ -125,10 +125,4 @@ impl CollisionChecker for Recorder {
     fn fork(&self) -> Arc<dyn CollisionChecker> {
         Arc::new(Recorder::new(self.world.fork(), Arc::clone(&self.queries)))
     }
-    fn token_size(&self) -> usize {
-        self.world.token_size()
-    }
-    fn obstacle_tokens(&self, t: usize) -> &[f32] {
-        self.world.obstacle_tokens(t)
-    }
 }

@@ -238,10 +238,4 @@ impl CollisionChecker for CheckCache {
     fn fork(&self) -> Arc<dyn CollisionChecker> {
         Arc::new(CheckCache::new(self.inner.fork()))
     }
-    fn token_size(&self) -> usize {
-        self.inner.token_size()
-    }
-    fn obstacle_tokens(&self, t: usize) -> &[f32] {
-        self.inner.obstacle_tokens(t)
-    }
 }

@@ -1,5 +1,6 @@
-//! The collision-checking interface planners see: state validity over time, motion validation,
-//! counters, and the obstacle observations a learned planner reads.
+//! The collision-checking interface planners see: state validity over time, motion validation
+//! and counters. (What a learned planner reads of the obstacles is
+//! [`ObstacleObservations`](crate::ObstacleObservations).)
 
 use std::sync::Arc;
 
@@ -44,10 +45,6 @@ pub trait CollisionChecker: Send + Sync {
     fn counts(&self) -> CheckCounts;
     /// The same checker with fresh counters.
     fn fork(&self) -> Arc<dyn CollisionChecker>;
-    /// Size of one obstacle token.
-    fn token_size(&self) -> usize;
-    /// The obstacle token at step `t` (not a collision check).
-    fn obstacle_tokens(&self, t: usize) -> &[f32];
 }
 
 impl CollisionChecker for World {
@@ -91,11 +88,5 @@ impl CollisionChecker for World {
     }
     fn fork(&self) -> Arc<dyn CollisionChecker> {
         Arc::new(World::fork(self))
-    }
-    fn token_size(&self) -> usize {
-        World::token_size(self)
-    }
-    fn obstacle_tokens(&self, t: usize) -> &[f32] {
-        World::obstacle_tokens(self, t)
     }
 }

@@ -8,13 +8,7 @@ use crate::roadmap::{Roadmap, RoadmapError};
 /// Makes a larger roadmap from a problem's one.
 pub trait RoadmapGrowth: Send + Sync + std::fmt::Debug {
     /// `roadmap` with `extra` more vertices drawn from `seed` appended after its own (which keep
-    /// their indices) and every edge rebuilt by the rule the roadmap was made with; `speed` is the
-    /// world's, for the edge durations.
-    fn grow(
-        &self,
-        roadmap: &Roadmap,
-        extra: usize,
-        seed: u64,
-        speed: f64,
-    ) -> Result<Roadmap, RoadmapError>;
+    /// their indices) and every edge rebuilt by the rule the roadmap was made with, at the roadmap's
+    /// speed.
+    fn grow(&self, roadmap: &Roadmap, extra: usize, seed: u64) -> Result<Roadmap, RoadmapError>;
 }

@@ -5,6 +5,8 @@
 //! * [`Roadmap`]: a graph over ego configurations with per-edge durations in steps.
 //! * [`CollisionChecker`]: the only way a planner sees the world. Every query is counted;
 //!   [`World`](dynaplan_robot::World) implements it, and wrappers (caches) can too.
+//! * [`ObstacleObservations`]: what a learned planner reads of the obstacles (tokens per step),
+//!   apart from the counted checks.
 //! * [`Problem`]: a world, a roadmap, a start vertex, a goal vertex and a start time.
 //! * [`Plan`]: vertices with arrival times, waits explicit; [`PlanStats`] its cost.
 //! * [`Planner`]: plans a problem, or fails with a typed [`PlanFailure`]; [`run_planner`] runs
@@ -22,6 +24,7 @@ pub mod cache;
 pub mod checker;
 pub mod fallback;
 pub mod growth;
+pub mod observations;
 pub mod plan;
 pub mod planner;
 pub mod problem;
@@ -34,6 +37,7 @@ pub use checker::CollisionChecker;
 pub use dynaplan_robot::{CheckCounts, MotionCheck, RobotError, TimeModel};
 pub use fallback::Fallback;
 pub use growth::RoadmapGrowth;
+pub use observations::ObstacleObservations;
 pub use plan::{Plan, PlanFailure, PlanStats, Waypoint};
 pub use planner::{PlanOutcome, Planner, PlannerOutput, run_planner};
 pub use problem::{Problem, ProblemError};

@@ -2,12 +2,15 @@
 
 use std::sync::Arc;
 
+use dynaplan_robot::World;
+
 use crate::checker::CollisionChecker;
 use crate::growth::RoadmapGrowth;
+use crate::observations::ObstacleObservations;
 use crate::roadmap::{Roadmap, RoadmapError};
 
 /// Why a problem cannot be formed.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ProblemError {
     /// The roadmap's configurations do not have the ego's dimension.
     #[error("roadmap vertices have {roadmap} values but the ego has {ego} degrees of freedom")]
@@ -26,6 +29,16 @@ pub enum ProblemError {
         vertex: u32,
         /// Number of vertices.
         len: usize,
+    },
+    /// The roadmap's edge durations were computed at another speed than the world's.
+    #[error(
+        "the roadmap's edge durations are for speed {roadmap}, but the world's ego moves at {world}"
+    )]
+    Speed {
+        /// Speed of the roadmap's edge durations.
+        roadmap: f64,
+        /// The world's ego speed.
+        world: f64,
     },
     /// A roadmap vertex the world rejects (outside the joint limits, say).
     #[error("roadmap vertex {vertex}: {message}")]
@@ -47,6 +60,7 @@ pub struct Problem {
     goal: u32,
     start_time: usize,
     growth: Option<Arc<dyn RoadmapGrowth>>,
+    observations: Option<Arc<dyn ObstacleObservations>>,
 }
 
 impl std::fmt::Debug for Problem {
@@ -61,7 +75,8 @@ impl std::fmt::Debug for Problem {
 }
 
 impl Problem {
-    /// A problem, after checking that the roadmap fits the world and names both vertices.
+    /// A problem, after checking that the roadmap fits the world (dimension, speed) and names
+    /// both vertices.
     pub fn new(
         roadmap: Arc<Roadmap>,
         checker: Arc<dyn CollisionChecker>,
@@ -73,6 +88,12 @@ impl Problem {
             return Err(ProblemError::Dimension {
                 roadmap: roadmap.dof(),
                 ego: checker.dof(),
+            });
+        }
+        if roadmap.speed() != checker.speed() {
+            return Err(ProblemError::Speed {
+                roadmap: roadmap.speed(),
+                world: checker.speed(),
             });
         }
         for (what, vertex) in [("start", start), ("goal", goal)] {
@@ -91,7 +112,36 @@ impl Problem {
             goal,
             start_time,
             growth: None,
+            observations: None,
         })
+    }
+
+    /// A problem in `world`, which is both its checker and its obstacle observations (what
+    /// [`Problem::new`] checks, it checks).
+    pub fn in_world(
+        roadmap: Arc<Roadmap>,
+        world: Arc<World>,
+        start: u32,
+        goal: u32,
+        start_time: usize,
+    ) -> Result<Problem, ProblemError> {
+        Ok(Problem::new(roadmap, world.clone(), start, goal, start_time)?.with_observations(world))
+    }
+
+    /// The same problem, with what a learned planner reads of its obstacles.
+    pub fn with_observations(mut self, observations: Arc<dyn ObstacleObservations>) -> Problem {
+        self.observations = Some(observations);
+        self
+    }
+
+    /// What a learned planner reads of the obstacles, if the problem's maker gave it.
+    pub fn observations(&self) -> Option<&dyn ObstacleObservations> {
+        self.observations.as_deref()
+    }
+
+    /// The shared obstacle observations, if any.
+    pub fn observations_arc(&self) -> Option<&Arc<dyn ObstacleObservations>> {
+        self.observations.as_ref()
     }
 
     /// The same problem, with a way to grow its roadmap ([`Problem::grown`]).
@@ -111,7 +161,7 @@ impl Problem {
         let growth = self.growth.as_ref()?;
         Some(
             growth
-                .grow(&self.roadmap, extra, seed, self.checker.speed())
+                .grow(&self.roadmap, extra, seed)
                 .map(|roadmap| Problem {
                     roadmap: Arc::new(roadmap),
                     ..self.clone()
@@ -194,6 +244,7 @@ impl Problem {
             self.start_time,
         )?;
         p.growth.clone_from(&self.growth);
+        p.observations.clone_from(&self.observations);
         Ok(p)
     }
 
@@ -207,6 +258,7 @@ impl Problem {
             start_time,
         )?;
         p.growth.clone_from(&self.growth);
+        p.observations.clone_from(&self.observations);
         Ok(p)
     }
 }

@@ -85,6 +85,8 @@ pub struct Roadmap {
     /// Whether every edge `u → v` has its reverse `v → u` (then distances *to* a vertex are
     /// distances *from* it, and no reversed graph is needed).
     symmetric: bool,
+    /// The ego speed the edge durations were computed at.
+    speed: f64,
 }
 
 impl Roadmap {
@@ -161,6 +163,7 @@ impl Roadmap {
             offsets,
             edges,
             symmetric: false,
+            speed,
         };
         roadmap.symmetric = (0..n as u32).all(|v| {
             roadmap
@@ -184,6 +187,12 @@ impl Roadmap {
     /// Dimension of the configurations.
     pub fn dof(&self) -> usize {
         self.dof
+    }
+
+    /// The ego speed (configuration-space distance per step) the edge durations were computed at;
+    /// a [`Problem`](crate::Problem) requires its world's speed to be this one.
+    pub fn speed(&self) -> f64 {
+        self.speed
     }
 
     /// Configuration of vertex `v`.

@@ -13,20 +13,14 @@ use dynaplan_robot::{UrdfOptions, WorldBuilder, load_arm};
 struct Line;
 
 impl RoadmapGrowth for Line {
-    fn grow(
-        &self,
-        roadmap: &Roadmap,
-        extra: usize,
-        seed: u64,
-        speed: f64,
-    ) -> Result<Roadmap, RoadmapError> {
+    fn grow(&self, roadmap: &Roadmap, extra: usize, seed: u64) -> Result<Roadmap, RoadmapError> {
         let mut v = roadmap.vertices().to_vec();
         for i in 0..extra {
             v.extend([0.3 + 0.01 * (i as f64 + seed as f64), 0.3]);
         }
         let n = v.len() / 2;
         let all: Vec<Vec<u32>> = (0..n).map(|_| (0..n as u32).collect()).collect();
-        Roadmap::new(2, v, &all, speed)
+        Roadmap::new(2, v, &all, roadmap.speed())
     }
 }
 

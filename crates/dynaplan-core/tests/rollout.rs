@@ -81,12 +81,6 @@ impl CollisionChecker for Scripted {
     fn fork(&self) -> Arc<dyn CollisionChecker> {
         unreachable!("not forked in these tests")
     }
-    fn token_size(&self) -> usize {
-        0
-    }
-    fn obstacle_tokens(&self, _t: usize) -> &[f32] {
-        &[]
-    }
 }
 
 /// Ranks by a fixed preference: vertices earlier in the list first, waits last.

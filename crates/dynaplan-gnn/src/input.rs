@@ -43,11 +43,23 @@ pub struct GraphInput {
     pub tokens: Vec<f32>,
 }
 
+/// Why a problem gives no network input.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GraphInputError {
+    /// The problem carries no obstacle observations (made with `Problem::new` and a checker
+    /// alone); `Problem::in_world` or `Problem::with_observations` gives them.
+    #[error("the problem has no obstacle observations for the learned planner to read")]
+    NoObservations,
+}
+
 impl GraphInput {
     /// The input for `problem` (its goal vertex marks the goal features).
-    pub fn from_problem(problem: &Problem) -> GraphInput {
+    pub fn from_problem(problem: &Problem) -> Result<GraphInput, GraphInputError> {
         let r = problem.roadmap();
-        let checker = problem.checker();
+        let observations = problem
+            .observations()
+            .ok_or(GraphInputError::NoObservations)?;
         let (n, d) = (r.len(), r.dof());
         let k = r.max_degree().max(1);
         let goal = r.vertex(problem.goal());
@@ -84,13 +96,13 @@ impl GraphInput {
                 }
             }
         }
-        let horizon = checker.horizon();
-        let token_size = checker.token_size();
+        let horizon = problem.horizon();
+        let token_size = observations.token_size();
         let mut tokens = Vec::with_capacity(horizon * token_size);
         for t in 0..horizon {
-            tokens.extend_from_slice(checker.obstacle_tokens(t));
+            tokens.extend_from_slice(observations.obstacle_tokens(t));
         }
-        GraphInput {
+        Ok(GraphInput {
             vertices: n,
             slots: k,
             dof: d,
@@ -103,7 +115,7 @@ impl GraphInput {
             slot_edges,
             edges: real,
             tokens,
-        }
+        })
     }
 
     /// The same input with `slots ≥ self.slots` slots per vertex (more padding).

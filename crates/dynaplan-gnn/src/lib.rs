@@ -33,7 +33,7 @@ pub use checkpoint::{
     CHECKPOINT_FORMAT, CheckpointError, Manifest, load_checkpoint, save_checkpoint,
 };
 pub use fused::{FusedEncoding, FusedGnnTe};
-pub use input::GraphInput;
+pub use input::{GraphInput, GraphInputError};
 pub use loss::{Decision, decisions, imitation_loss};
 pub use model::{Ablation, Encoding, GnnTe, GnnTeConfig, GraphTensors, VARIANTS};
 pub use planner::{GnnTePlanner, Resample};

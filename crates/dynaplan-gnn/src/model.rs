@@ -139,6 +139,19 @@ impl GnnTeConfig {
         Ok(())
     }
 
+    /// The default network for `problem`'s degrees of freedom, obstacle tokens and horizon.
+    pub fn for_problem(
+        problem: &dynaplan_core::Problem,
+    ) -> Result<GnnTeConfig, crate::input::GraphInputError> {
+        let observations = problem
+            .observations()
+            .ok_or(crate::input::GraphInputError::NoObservations)?;
+        Ok(
+            GnnTeConfig::new(problem.roadmap().dof(), observations.token_size())
+                .with_horizon(problem.horizon()),
+        )
+    }
+
     /// "GNN-basic" of the paper: no attention, no temporal encoding, only the current step in
     /// Stage 2.
     pub fn basic(dof: usize, token_size: usize) -> GnnTeConfig {

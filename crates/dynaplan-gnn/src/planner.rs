@@ -271,7 +271,15 @@ impl GnnTePlanner {
 
     /// [`Planner::plan`], recording the ranked states into `trace` when given.
     fn plan_traced(&self, problem: &Problem, trace: Option<&mut Vec<Waypoint>>) -> PlannerOutput {
-        let input = GraphInput::from_problem(problem);
+        let input = match GraphInput::from_problem(problem) {
+            Ok(input) => input,
+            Err(e) => {
+                return PlannerOutput {
+                    result: Err(PlanFailure::Invalid(e.to_string())),
+                    expanded_states: 0,
+                };
+            }
+        };
         if input.dof != self.config.dof || input.token_size != self.config.token_size {
             return PlannerOutput {
                 result: Err(PlanFailure::Invalid(format!(

@@ -77,7 +77,7 @@ fn compare(config: &GnnTeConfig, input: &GraphInput, loops: usize) {
 fn fused_engine_matches_burn_for_every_ablation() {
     let p = problem("2arms", 70, 8, 11);
     let base = config_for(&p);
-    let input = GraphInput::from_problem(&p);
+    let input = GraphInput::from_problem(&p).unwrap();
     let mut variants = vec![base.clone()];
     variants.extend(common::ablations(&base));
     for config in variants {
@@ -90,7 +90,9 @@ fn fused_engine_matches_burn_for_every_ablation() {
 #[test]
 fn fused_engine_matches_burn_on_kuka_with_padding_and_other_widths() {
     let p = problem("kuka7", 50, 6, 12);
-    let input = GraphInput::from_problem(&p).padded_to(GraphInput::from_problem(&p).slots + 5);
+    let input = GraphInput::from_problem(&p)
+        .unwrap()
+        .padded_to(GraphInput::from_problem(&p).unwrap().slots + 5);
     // a width that is not a whole number of 16-column tiles, and a deeper scorer
     let config = config_for(&p)
         .with_width(24)

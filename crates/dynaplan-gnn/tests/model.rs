@@ -38,7 +38,7 @@ fn scores(
 fn shapes_of_each_stage_on_both_backends() {
     let p = problem("2arms", 60, 8, 1);
     let config = config_for(&p);
-    let input = GraphInput::from_problem(&p);
+    let input = GraphInput::from_problem(&p).unwrap();
     for backend in [ComputeBackend::Flex, ComputeBackend::NdArray] {
         let device = backend.device();
         let model = config.init(&device);
@@ -66,7 +66,7 @@ fn same_weights_and_input_give_the_same_scores() {
     let config = config_for(&p);
     let device = ComputeBackend::Flex.device();
     let model = config.init(&device);
-    let input = GraphInput::from_problem(&p);
+    let input = GraphInput::from_problem(&p).unwrap();
     assert_eq!(
         scores(&model, &config, &input, &device, 3, 7),
         scores(&model, &config, &input, &device, 3, 7)
@@ -84,7 +84,7 @@ fn padding_never_changes_a_score() {
     let config = config_for(&p);
     let device = ComputeBackend::Flex.device();
     let model = config.init(&device);
-    let input = GraphInput::from_problem(&p);
+    let input = GraphInput::from_problem(&p).unwrap();
     let padded = input.padded_to(input.slots + 7);
     for v in [0usize, 5, 17] {
         let a = scores(&model, &config, &input, &device, v, 9);
@@ -124,8 +124,7 @@ fn relabelling_the_vertices_relabels_the_scores() {
         vertices[nv * r.dof()..(nv + 1) * r.dof()].copy_from_slice(r.vertex(v));
         adjacency[nv] = r.neighbors(v).iter().map(|e| perm[e.to as usize]).collect();
     }
-    let speed = p.checker().speed();
-    let permuted = Roadmap::new(r.dof(), vertices, &adjacency, speed).unwrap();
+    let permuted = Roadmap::new(r.dof(), vertices, &adjacency, r.speed()).unwrap();
     let q = Problem::new(
         Arc::new(permuted),
         p.checker_arc().clone(),
@@ -133,11 +132,15 @@ fn relabelling_the_vertices_relabels_the_scores() {
         perm[p.goal() as usize],
         0,
     )
-    .unwrap();
+    .unwrap()
+    .with_observations(p.observations_arc().unwrap().clone());
     let config = config_for(&p);
     let device = ComputeBackend::Flex.device();
     let model = config.init(&device);
-    let (a_in, b_in) = (GraphInput::from_problem(&p), GraphInput::from_problem(&q));
+    let (a_in, b_in) = (
+        GraphInput::from_problem(&p).unwrap(),
+        GraphInput::from_problem(&q).unwrap(),
+    );
     for v in [0u32, 9, 33] {
         let a = scores(&model, &config, &a_in, &device, v as usize, 5);
         let b = scores(
@@ -170,7 +173,7 @@ fn a_few_adam_steps_on_one_problem_drive_the_imitation_loss_down() {
     let config = config_for(&p);
     let device = ComputeBackend::Flex.device().autodiff();
     let mut model = config.init(&device);
-    let input = GraphInput::from_problem(&p);
+    let input = GraphInput::from_problem(&p).unwrap();
     let expert = decisions(&input, &plan).unwrap();
     assert!(!expert.is_empty());
     let g = GraphTensors::new(&input, config.width, config.te_base, &device);
@@ -198,7 +201,7 @@ fn checkpoints_round_trip_and_refuse_the_wrong_thing() {
     let config = config_for(&p);
     let device = ComputeBackend::Flex.device();
     let model = config.init(&device);
-    let input = GraphInput::from_problem(&p);
+    let input = GraphInput::from_problem(&p).unwrap();
     let before = scores(&model, &config, &input, &device, 2, 3);
     let dir = std::env::temp_dir().join(format!("dynaplan-ckpt-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -296,7 +299,7 @@ fn every_ablation_builds_encodes_and_scores() {
     let p = problem("2arms", 40, 6, 7);
     let base = config_for(&p);
     let device = ComputeBackend::Flex.device();
-    let input = GraphInput::from_problem(&p);
+    let input = GraphInput::from_problem(&p).unwrap();
     let full = base.init(&device).num_params();
     let variants = common::ablations(&base);
     for config in variants {

@@ -18,13 +18,7 @@ pub struct UniformGrowth {
 }
 
 impl RoadmapGrowth for UniformGrowth {
-    fn grow(
-        &self,
-        roadmap: &Roadmap,
-        extra: usize,
-        seed: u64,
-        speed: f64,
-    ) -> Result<Roadmap, RoadmapError> {
+    fn grow(&self, roadmap: &Roadmap, extra: usize, seed: u64) -> Result<Roadmap, RoadmapError> {
         let dof = roadmap.dof();
         if self.samples.dof() != dof {
             return Err(RoadmapError::Shape {
@@ -39,6 +33,6 @@ impl RoadmapGrowth for UniformGrowth {
             flat.extend(self.samples.sample(&mut rng));
         }
         let adjacency = connect(dof, &flat, self.connection);
-        Roadmap::new(dof, flat, &adjacency, speed)
+        Roadmap::new(dof, flat, &adjacency, roadmap.speed())
     }
 }

@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use dynaplan_core::{CollisionChecker, Problem, Roadmap};
+use dynaplan_core::{Problem, Roadmap};
 use dynaplan_robot::fixtures::{from_portable, to_portable};
 use dynaplan_robot::{ArmLibrary, World, WorldSpec};
 use serde::{Deserialize, Serialize};
@@ -147,7 +147,7 @@ pub struct ProblemSpec {
 pub struct Instance {
     /// The world (counted).
     pub world: Arc<World>,
-    /// The problem (its checker is the world).
+    /// The problem (its checker and its obstacle observations are the world).
     pub problem: Problem,
 }
 
@@ -175,9 +175,14 @@ impl ProblemSpec {
                 .growth_box(JointBox::of_chain(world.ego().chain()))?,
             connection: self.roadmap.connection.unwrap_or_default(),
         };
-        let checker: Arc<dyn CollisionChecker> = world.clone();
-        let problem = Problem::new(roadmap, checker, self.start, self.goal, self.start_time)?
-            .with_growth(Arc::new(growth));
+        let problem = Problem::in_world(
+            roadmap,
+            world.clone(),
+            self.start,
+            self.goal,
+            self.start_time,
+        )?
+        .with_growth(Arc::new(growth));
         problem.validate_vertices()?;
         Ok(Instance { world, problem })
     }

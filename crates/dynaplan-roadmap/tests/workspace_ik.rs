@@ -219,5 +219,5 @@ fn growth_keeps_the_roadmap_and_adds_samples_in_the_box() {
         samples: dynaplan_roadmap::JointBox::new(vec![0.0; 2], vec![1.0; 2]),
         connection: Connection::Knn { k: 5 },
     };
-    assert!(wrong.grow(old, 5, 1, 0.05).is_err());
+    assert!(wrong.grow(old, 5, 1).is_err());
 }

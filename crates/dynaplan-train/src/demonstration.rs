@@ -15,7 +15,7 @@ pub struct Demonstration {
 }
 
 /// Demonstrations of `problems` by SIPP, in order; problems SIPP cannot solve (or whose plan
-/// is a single waypoint) give `None`.
+/// is a single waypoint, or that carry no obstacle observations) give `None`.
 pub fn demonstrations(problems: &[Problem]) -> Vec<Option<Demonstration>> {
     problems.par_iter().map(demonstration).collect()
 }
@@ -23,7 +23,7 @@ pub fn demonstrations(problems: &[Problem]) -> Vec<Option<Demonstration>> {
 /// SIPP's demonstration of one problem (`None` as in [`demonstrations`]).
 pub fn demonstration(problem: &Problem) -> Option<Demonstration> {
     let plan = run_planner(&Sipp, problem).result.ok()?;
-    let input = GraphInput::from_problem(problem);
+    let input = GraphInput::from_problem(problem).ok()?;
     let decisions = decisions(&input, &plan)?;
     (!decisions.is_empty()).then_some(Demonstration { input, decisions })
 }

@@ -244,9 +244,7 @@ pub fn run(a: TrainArgs) -> CmdResult {
         mine_per_round: if pool.is_empty() { 0 } else { a.mine_per_round },
     };
     let backend: ComputeBackend = a.backend.parse()?;
-    let model_config = GnnTeConfig::new(first.roadmap().dof(), first.checker().token_size())
-        .with_horizon(first.horizon())
-        .variant(&a.variant)?;
+    let model_config = GnnTeConfig::for_problem(first)?.variant(&a.variant)?;
     let train_config = TrainConfig {
         learning_rate: a.lr,
         accumulation: a.accumulation,

@@ -893,9 +893,8 @@ mod tests {
             .unwrap()
             .1
             .problem;
-        let input = GraphInput::from_problem(&p);
-        let config =
-            GnnTeConfig::new(p.roadmap().dof(), input.token_size).with_horizon(p.horizon());
+        let input = GraphInput::from_problem(&p).unwrap();
+        let config = GnnTeConfig::for_problem(&p).unwrap();
         let model = config.init(&ComputeBackend::Flex.device());
         let fused = FusedGnnTe::new(&model, &config);
         let best = fused.encode(&input, 3);

@@ -47,8 +47,8 @@ pub fn setup() -> (GnnTeConfig, Vec<Demonstration>) {
     let demos: Vec<Demonstration> = demonstrations(&ps).into_iter().flatten().collect();
     assert!(demos.len() >= 4, "SIPP solves accepted problems");
     let p = &ps[0];
-    let config = GnnTeConfig::new(p.roadmap().dof(), p.checker().token_size())
-        .with_horizon(p.horizon())
+    let config = GnnTeConfig::for_problem(p)
+        .unwrap()
         .with_attention_blocks(1);
     (config, demos)
 }
