@@ -39,7 +39,7 @@ fn drawn(env: &str, samples: usize, k: usize, seed: u64, hard: bool) -> Problem 
 
 /// The default network for `p`'s robot, obstacle tokens and horizon.
 pub fn config_for(p: &Problem) -> GnnTeConfig {
-    GnnTeConfig::for_problem(&p).unwrap()
+    GnnTeConfig::for_problem(p).unwrap()
 }
 
 /// The paper's four ablations of `base`: no TE, no global obstacles, no local obstacles,
