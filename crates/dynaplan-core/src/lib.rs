@@ -11,6 +11,7 @@
 //! * [`Plan`]: vertices with arrival times, waits explicit; [`PlanStats`] its cost.
 //! * [`Planner`]: plans a problem, or fails with a typed [`PlanFailure`]; [`run_planner`] runs
 //!   one with fresh counters and a clock.
+//! * [`PlannerRegistry`]: planners by name, extensible; what the command line offers.
 //! * [`mod@rollout`]: greedy stepping with the learned planner's rules and optional top-k
 //!   backtracking (the reference's stack or our depth-first search), shared by Dijkstra-H and
 //!   GNN-TE; an [`EdgeRanker`] orders the edges.
@@ -19,6 +20,37 @@
 //!   learned planner's dead-end retry.
 //! * [`CheckCache`]: a checker that remembers (and derives) answers; [`Fallback`]: a fast
 //!   planner first, a complete one after it, sharing one cache.
+//!
+//! ## Example
+//!
+//! A problem by hand — two configurations of the planar arm, upright and leaning away from an
+//! obstacle arm that leans in — and two plans for it, checked by the validator:
+//!
+//! ```
+//! use std::sync::Arc;
+//! use dynaplan_core::{Plan, Problem, Roadmap, Waypoint, validate_plan};
+//! use dynaplan_robot::{nalgebra::Isometry3, spec::straight_line, fixtures::fixture};
+//! use dynaplan_robot::{ObstacleArm, UrdfOptions, WorldBuilder, load_arm};
+//!
+//! let urdf = fixture("robots/planar_2dof/planar_2dof.urdf");
+//! let arm = Arc::new(load_arm(urdf, &UrdfOptions::default())?);
+//! let trajectory = straight_line(&[0.0, 0.0], &[1.0, 0.0], 20);
+//! let base = Isometry3::translation(0.0, 1.0, 0.0);
+//! let world = WorldBuilder::new(arm.clone())
+//!     .obstacle(ObstacleArm { arm, base, trajectory })
+//!     .build()?;
+//! // vertex 0 upright, vertex 1 leaning away; each joined to both (a self-loop is a wait)
+//! let vertices = vec![0.0, 0.0, 1.5, 0.0];
+//! let roadmap = Roadmap::new(2, vertices, &[vec![0, 1], vec![0, 1]], world.speed())?;
+//! let steps = roadmap.edge(0, 1).unwrap().steps as usize;
+//! let problem = Problem::in_world(Arc::new(roadmap), Arc::new(world), 0, 1, 0)?;
+//! let at = |vertex, time| Waypoint { vertex, time };
+//! let leave = Plan::new(vec![at(0, 0), at(1, steps)]);
+//! assert!(validate_plan(&problem, &leave).is_ok());
+//! let linger = Plan::new(vec![at(0, 0), at(0, 19), at(1, 19 + steps)]);
+//! assert!(validate_plan(&problem, &linger).is_err()); // the obstacle reaches the upright ego
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod cache;
 pub mod checker;
@@ -28,6 +60,7 @@ pub mod observations;
 pub mod plan;
 pub mod planner;
 pub mod problem;
+pub mod registry;
 pub mod roadmap;
 pub mod rollout;
 pub mod validate;
@@ -41,6 +74,7 @@ pub use observations::ObstacleObservations;
 pub use plan::{Plan, PlanFailure, PlanStats, Waypoint};
 pub use planner::{PlanOutcome, Planner, PlannerOutput, run_planner};
 pub use problem::{Problem, ProblemError};
+pub use registry::{PlannerFactory, PlannerRegistry, PlannerSettings, RegistryError};
 pub use roadmap::{Edge, EdgeMetric, Roadmap, RoadmapError};
 pub use rollout::{Backtracking, EdgeRanker, RolloutConfig, rollout};
 pub use validate::{PlanViolation, validate_plan};

@@ -45,17 +45,23 @@ impl ComputeBackend {
     }
 }
 
+/// A backend name that is not one of `fused`, `flex`, `ndarray`, `auto`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "unknown backend `{0}` (known: fused, flex, ndarray, auto; a GPU runs as `auto` in a build \
+     with the `cuda` or `wgpu` feature of dynaplan-gnn)"
+)]
+pub struct UnknownBackend(pub String);
+
 impl std::str::FromStr for ComputeBackend {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = UnknownBackend;
+    fn from_str(s: &str) -> Result<Self, UnknownBackend> {
         match s {
             "fused" => Ok(ComputeBackend::Fused),
             "flex" => Ok(ComputeBackend::Flex),
             "ndarray" => Ok(ComputeBackend::NdArray),
             "auto" => Ok(ComputeBackend::Auto),
-            _ => Err(format!(
-                "unknown backend `{s}` (known: fused, flex, ndarray, auto; for a GPU build with --features dynaplan-gnn/cuda or dynaplan-gnn/wgpu and pass --backend auto)"
-            )),
+            _ => Err(UnknownBackend(s.to_string())),
         }
     }
 }

@@ -26,9 +26,10 @@ pub mod loss;
 pub mod mlp;
 pub mod model;
 pub mod planner;
+pub mod registry;
 pub mod temporal;
 
-pub use backend::ComputeBackend;
+pub use backend::{ComputeBackend, UnknownBackend};
 pub use checkpoint::{
     CHECKPOINT_FORMAT, CheckpointError, Manifest, load_checkpoint, save_checkpoint,
 };
@@ -37,3 +38,4 @@ pub use input::{GraphInput, GraphInputError};
 pub use loss::{Decision, decisions, imitation_loss};
 pub use model::{Ablation, Encoding, GnnTe, GnnTeConfig, GraphTensors, VARIANTS};
 pub use planner::{GnnTePlanner, Resample};
+pub use registry::{LEARNED_PLANNERS, MissingModel, register, shipped_model};

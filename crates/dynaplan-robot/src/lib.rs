@@ -23,6 +23,35 @@
 //!   edge check, in atomic [`CheckCounters`] that stay exact when planners share a world across
 //!   threads; [`World::fork`] gives the same geometry fresh counters.
 //!
+//! ## Example
+//!
+//! Load the planar arm, put a second one beside it that leans towards it over 20 steps, and
+//! ask when the upright ego is free:
+//!
+//! ```
+//! use std::sync::Arc;
+//! use dynaplan_robot::nalgebra::Isometry3;
+//! use dynaplan_robot::spec::straight_line;
+//! use dynaplan_robot::{ObstacleArm, UrdfOptions, WorldBuilder, fixtures::fixture, load_arm};
+//!
+//! let urdf = fixture("robots/planar_2dof/planar_2dof.urdf");
+//! let arm = Arc::new(load_arm(urdf, &UrdfOptions::default())?);
+//! let world = WorldBuilder::new(arm.clone())
+//!     .obstacle(ObstacleArm {
+//!         arm,
+//!         base: Isometry3::translation(0.0, 1.0, 0.0),
+//!         trajectory: straight_line(&[0.0, 0.0], &[1.0, 0.0], 20), // joint 1: 0 → 1 rad
+//!     })
+//!     .horizon(20)
+//!     .build()?;
+//! let free: Vec<bool> = (0..20)
+//!     .map(|t| world.is_free(&[0.0, 0.0], t))
+//!     .collect::<Result<_, _>>()?;
+//! assert!(free[0] && !free[19]); // free while the obstacle stands, hit once it leans in
+//! assert_eq!(world.counts().collision_checks, 20);
+//! # Ok::<(), dynaplan_robot::RobotError>(())
+//! ```
+//!
 //! ## Speed
 //!
 //! Capsules, balls and boxes — the shapes of the shipped arms and the static obstacles — are
@@ -51,6 +80,9 @@ pub mod pose;
 pub mod spec;
 pub mod urdf;
 pub mod world;
+
+/// The linear algebra of poses and configurations, at the version this crate uses.
+pub use nalgebra;
 
 pub use arm::Arm;
 pub use chain::{Dof, JointType, KinematicChain};

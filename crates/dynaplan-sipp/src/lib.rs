@@ -8,7 +8,43 @@
 //! * [`LazySipp`]: the same optimum with checks deferred until a state is popped.
 //! * [`DijkstraH`]: the paper's greedy baseline, with the reference's backtracking or ours.
 //! * [`BruteForce`]: exhaustive time-expanded search, the reference in tests.
-//! * [`planner_by_name`]: the planners above by their command-line names.
+//! * [`register`]: the planners above in a [`PlannerRegistry`] under their command-line names.
+//!
+//! The seams they plan through ([`Problem`], [`Roadmap`], [`run_planner`], [`validate_plan`], …)
+//! are re-exported from `dynaplan-core`, so this crate and `dynaplan-robot` are all a program
+//! needs to plan.
+//!
+//! ## Example
+//!
+//! A roadmap of four configurations of the planar arm beside an obstacle arm that leans in; SIPP
+//! finds the earliest arrival and the validator re-simulates its plan:
+//!
+//! ```
+//! use std::sync::Arc;
+//! use dynaplan_robot::{nalgebra::Isometry3, spec::straight_line, fixtures::fixture};
+//! use dynaplan_robot::{ObstacleArm, UrdfOptions, WorldBuilder, load_arm};
+//! use dynaplan_sipp::{EdgeMetric, Problem, Roadmap, Sipp, run_planner, validate_plan};
+//!
+//! let urdf = fixture("robots/planar_2dof/planar_2dof.urdf");
+//! let arm = Arc::new(load_arm(urdf, &UrdfOptions::default())?);
+//! let trajectory = straight_line(&[0.0, 0.0], &[1.0, 0.0], 20);
+//! let base = Isometry3::translation(0.0, 1.0, 0.0);
+//! let world = WorldBuilder::new(arm.clone())
+//!     .obstacle(ObstacleArm { arm, base, trajectory })
+//!     .build()?;
+//! // a chain 0 – 1 – 2 – 3 leaning further away, each vertex with a self-loop (a wait)
+//! let vertices = vec![0.0, 0.0, 0.5, 0.0, 1.0, 0.0, 1.5, 0.0];
+//! let edges = [vec![0, 1], vec![0, 1, 2], vec![1, 2, 3], vec![2, 3]];
+//! let roadmap = Roadmap::new(2, vertices, &edges, world.speed())?;
+//! let fastest = roadmap.distances_to(3, EdgeMetric::Steps)[0] as usize; // ignoring obstacles
+//! let problem = Problem::in_world(Arc::new(roadmap), Arc::new(world), 0, 3, 0)?;
+//! let outcome = run_planner(&Sipp, &problem);
+//! let plan = outcome.result.as_ref().expect("the ego can lean away in time");
+//! validate_plan(&problem, plan)?;
+//! assert_eq!(plan.arrival_time(), Some(fastest));
+//! assert!(outcome.stats.collision_checks > 0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod brute_force;
 pub mod dijkstra_h;
@@ -23,27 +59,50 @@ pub use lazy_sipp::LazySipp;
 pub use safe_intervals::{FOREVER, Interval, SafeIntervals};
 pub use sipp::Sipp;
 
-use dynaplan_core::Planner;
+pub use dynaplan_core::{
+    CollisionChecker, EdgeMetric, Plan, PlanFailure, PlanOutcome, PlanStats, Planner,
+    PlannerRegistry, PlannerSettings, Problem, Roadmap, Waypoint, run_planner, validate_plan,
+};
 
-/// Names accepted by [`planner_by_name`].
-pub const PLANNER_NAMES: &[&str] = &[
-    "sipp",
-    "lazy-sipp",
-    "dijkstra-h",
-    "dijkstra-h-bt",
-    "dijkstra-h-dfs",
-    "brute-force",
-];
+/// Registers the planners of this crate under their command-line names: `sipp`, `lazy-sipp`,
+/// `dijkstra-h`, `dijkstra-h-bt`, `dijkstra-h-dfs`, `brute-force`.
+pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
+    registry
+        .register(
+            "sipp",
+            "SIPP: optimal and complete on the roadmap",
+            |_, _| Ok(Box::new(Sipp)),
+        )
+        .register(
+            "lazy-sipp",
+            "lazy SIPP: SIPP's optimum, every check deferred to the pop",
+            |_, _| Ok(Box::new(LazySipp)),
+        )
+        .register(
+            "dijkstra-h",
+            "Dijkstra-H: greedy by static distance to the goal (the paper's baseline)",
+            |_, _| Ok(Box::new(DijkstraH::new())),
+        )
+        .register(
+            "dijkstra-h-bt",
+            "Dijkstra-H with the reference's backtracking stack",
+            |_, _| Ok(Box::new(DijkstraH::with_backtracking())),
+        )
+        .register(
+            "dijkstra-h-dfs",
+            "Dijkstra-H with depth-first backtracking over the top 5 edges",
+            |_, _| Ok(Box::new(DijkstraH::depth_first())),
+        )
+        .register(
+            "brute-force",
+            "breadth-first search over (vertex, step): the reference in tests",
+            |_, _| Ok(Box::new(BruteForce)),
+        )
+}
 
-/// The planner called `name`, or `None` for an unknown name.
-pub fn planner_by_name(name: &str) -> Option<Box<dyn Planner>> {
-    Some(match name {
-        "sipp" => Box::new(Sipp),
-        "lazy-sipp" => Box::new(LazySipp),
-        "dijkstra-h" => Box::new(DijkstraH::new()),
-        "dijkstra-h-bt" => Box::new(DijkstraH::with_backtracking()),
-        "dijkstra-h-dfs" => Box::new(DijkstraH::depth_first()),
-        "brute-force" => Box::new(BruteForce),
-        _ => return None,
-    })
+/// A registry holding this crate's planners ([`register`]).
+pub fn registry() -> PlannerRegistry {
+    let mut registry = PlannerRegistry::new();
+    register(&mut registry);
+    registry
 }

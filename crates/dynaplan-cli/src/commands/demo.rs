@@ -75,26 +75,28 @@ pub fn run(args: DemoArgs) -> CmdResult {
             ),
             spec.seed
         );
-        let names = dynaplan_sipp::PLANNER_NAMES
-            .iter()
-            .filter(|n| **n != "brute-force")
-            .chain(&["gnn-te", "gnn-te-bt", "gnn-te-dfs", "hybrid"]);
+        let registry = super::planners();
+        let names = registry
+            .names()
+            .into_iter()
+            .filter(|n| !["brute-force", "gnn-te-bc"].contains(n));
         // the plan drawn: the learned planner's when it has one, else SIPP's
         let mut drawn: Option<(String, dynaplan_core::Plan, u64)> = None;
         for name in names {
-            let planner = match super::planner_named(name, env, &super::ModelArgs::default()) {
+            let settings = super::ModelArgs::default().settings(env);
+            let planner = match registry.make(name, &settings) {
                 Ok(p) => p,
                 // the learned planners need the shipped model; say so and go on
-                Err(e) if name.starts_with("gnn-te") || *name == "hybrid" => {
+                Err(e) if dynaplan_gnn::LEARNED_PLANNERS.contains(&name) => {
                     outln!("  {name:<14} skipped: {e}");
                     continue;
                 }
-                Err(e) => return Err(e),
+                Err(e) => return Err(e.into()),
             };
             let out = run_planner(planner.as_ref(), &instance.problem);
             if let Ok(plan) = &out.result {
                 let better = drawn.as_ref().is_none_or(|(n, _, _)| n == "sipp");
-                if (*name == "sipp" || *name == "gnn-te") && better {
+                if (name == "sipp" || name == "gnn-te") && better {
                     drawn = Some((name.to_string(), plan.clone(), out.stats.collision_checks));
                 }
             }

@@ -125,11 +125,24 @@ impl WorldArgs {
     }
 }
 
-/// Names of every planner the command line knows.
-pub fn planner_names() -> Vec<&'static str> {
-    let mut names = dynaplan_sipp::PLANNER_NAMES.to_vec();
-    names.extend(["gnn-te", "gnn-te-bt", "gnn-te-dfs", "gnn-te-bc", "hybrid"]);
-    names
+/// Every planner the command line knows: the complete ones, then the learned ones.
+pub fn planners() -> dynaplan_core::PlannerRegistry {
+    let mut registry = dynaplan_sipp::registry();
+    dynaplan_gnn::register(&mut registry);
+    registry
+}
+
+impl ModelArgs {
+    /// The registry's settings for problems of `env`.
+    pub fn settings(&self, env: &str) -> dynaplan_core::PlannerSettings {
+        dynaplan_core::PlannerSettings {
+            env: Some(env.to_string()),
+            model: self.model.clone(),
+            backend: self.backend.clone(),
+            edge_budget: self.budget,
+            resample: !self.no_resample,
+        }
+    }
 }
 
 /// The planner called `name` for problems of environment `env`, or an error listing the known
@@ -139,66 +152,5 @@ pub fn planner_named(
     env: &str,
     models: &ModelArgs,
 ) -> Result<Box<dyn dynaplan_core::Planner>, Box<dyn std::error::Error>> {
-    if let Some(p) = dynaplan_sipp::planner_by_name(name) {
-        return Ok(p);
-    }
-    if name == "hybrid" {
-        // GNN-TE with depth-first backtracking under a budget, then lazy SIPP from the start
-        // through the same cache
-        let mut learned = learned_planner("gnn-te-dfs", env, models)?;
-        learned.resample = None;
-        return Ok(Box::new(
-            learned.hybrid(models.budget, Box::new(dynaplan_sipp::LazySipp)),
-        ));
-    }
-    Ok(Box::new(learned_planner(name, env, models)?))
-}
-
-/// The learned planner called `name` (`gnn-te`, `gnn-te-bt`, `gnn-te-dfs`, `gnn-te-bc`) for
-/// `env`, with the reference's dead-end retry unless `--no-resample`.
-fn learned_planner(
-    name: &str,
-    env: &str,
-    models: &ModelArgs,
-) -> Result<dynaplan_gnn::GnnTePlanner, Box<dyn std::error::Error>> {
-    if !["gnn-te", "gnn-te-bt", "gnn-te-dfs", "gnn-te-bc"].contains(&name) {
-        return Err(format!(
-            "unknown planner `{name}` (known: {})",
-            planner_names().join(", ")
-        )
-        .into());
-    }
-    let backend: dynaplan_gnn::ComputeBackend = models.backend.parse()?;
-    let device = backend.device();
-    // gnn-te-bc: the same run's model at the end of behaviour cloning (`NAME-bc`)
-    let suffix = if name == "gnn-te-bc" { "-bc" } else { "" };
-    let path = match &models.model {
-        Some(p) => {
-            let mut name = p.with_extension("").into_os_string();
-            name.push(suffix);
-            std::path::PathBuf::from(name)
-        }
-        None => {
-            let p = dynaplan_robot::fixtures::fixture(&format!("models/{env}{suffix}.json"));
-            if !p.is_file() {
-                return Err(format!(
-                    "no trained GNN-TE model is shipped for `{env}` (looked for {}); pass --model CHECKPOINT",
-                    p.display()
-                )
-                .into());
-            }
-            p
-        }
-    };
-    let (model, manifest) = dynaplan_gnn::load_checkpoint(&path, Some(env), &device)?;
-    let mut planner = dynaplan_gnn::GnnTePlanner::on_backend(model, manifest.config, backend);
-    if !models.no_resample {
-        planner = planner.with_resampling(dynaplan_gnn::Resample::default());
-    }
-    Ok(match name {
-        "gnn-te-bt" => planner.with_backtracking(),
-        "gnn-te-dfs" => planner.with_depth_first(5),
-        "gnn-te-bc" => planner.named("gnn-te-bc"),
-        _ => planner,
-    })
+    Ok(planners().make(name, &models.settings(env))?)
 }

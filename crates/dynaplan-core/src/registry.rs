@@ -1,0 +1,170 @@
+//! Planners by name: one table that the command line, the evaluator and a user's own program
+//! share. Each crate that ships planners registers them (`dynaplan_sipp::register`,
+//! `dynaplan_gnn::register`); a user adds their own with [`PlannerRegistry::register`], and every
+//! command that takes planner names then knows it.
+//!
+//! A planner is made on demand by its factory from [`PlannerSettings`] — the environment the
+//! problems come from and the options a learned planner needs — and may build on other entries
+//! of the same registry (the hybrid planner asks it for lazy SIPP).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use crate::planner::Planner;
+
+/// What a factory may read to make its planner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerSettings {
+    /// The environment the problems come from (a learned planner loads its model for it).
+    pub env: Option<String>,
+    /// A learned planner's checkpoint; default: the environment's shipped model.
+    pub model: Option<PathBuf>,
+    /// What runs a learned planner: `fused` (the fused CPU engine) or a burn backend name.
+    pub backend: String,
+    /// Edge attempts a learned planner may make inside a fallback before the complete planner
+    /// takes over.
+    pub edge_budget: u64,
+    /// Whether a learned planner retries on a grown roadmap at a dead end (the reference's rule).
+    pub resample: bool,
+}
+
+impl Default for PlannerSettings {
+    fn default() -> Self {
+        PlannerSettings {
+            env: None,
+            model: None,
+            backend: "fused".into(),
+            edge_budget: 200,
+            resample: true,
+        }
+    }
+}
+
+impl PlannerSettings {
+    /// Default settings for problems of environment `env`.
+    pub fn for_env(env: impl Into<String>) -> Self {
+        PlannerSettings {
+            env: Some(env.into()),
+            ..PlannerSettings::default()
+        }
+    }
+}
+
+/// Why a planner cannot be made.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RegistryError {
+    /// No planner of that name is registered.
+    #[error("unknown planner `{name}` (known: {})", known.join(", "))]
+    Unknown {
+        /// The name asked for.
+        name: String,
+        /// The registered names.
+        known: Vec<String>,
+    },
+    /// The planner exists but cannot be made with these settings (its model is missing, say).
+    #[error("planner `{name}`: {source}")]
+    Unavailable {
+        /// The planner's name.
+        name: String,
+        /// What stopped its factory.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+}
+
+/// Makes one planner from the registry it is in and the settings.
+pub type PlannerFactory = dyn Fn(
+        &PlannerRegistry,
+        &PlannerSettings,
+    ) -> Result<Box<dyn Planner>, Box<dyn std::error::Error + Send + Sync>>
+    + Send
+    + Sync;
+
+/// One registered planner.
+#[derive(Clone)]
+struct Entry {
+    name: String,
+    summary: String,
+    factory: Arc<PlannerFactory>,
+}
+
+/// Planners by name, in registration order.
+#[derive(Clone, Default)]
+pub struct PlannerRegistry {
+    entries: Vec<Entry>,
+}
+
+impl std::fmt::Debug for PlannerRegistry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.names()).finish()
+    }
+}
+
+impl PlannerRegistry {
+    /// An empty registry.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Registers (or replaces) the planner `name`, described in one line by `summary`.
+    pub fn register<F>(&mut self, name: &str, summary: &str, factory: F) -> &mut Self
+    where
+        F: Fn(
+                &PlannerRegistry,
+                &PlannerSettings,
+            ) -> Result<Box<dyn Planner>, Box<dyn std::error::Error + Send + Sync>>
+            + Send
+            + Sync
+            + 'static,
+    {
+        let entry = Entry {
+            name: name.to_string(),
+            summary: summary.to_string(),
+            factory: Arc::new(factory),
+        };
+        match self.entries.iter_mut().find(|e| e.name == name) {
+            Some(old) => *old = entry,
+            None => self.entries.push(entry),
+        }
+        self
+    }
+
+    /// The registered names, in registration order.
+    pub fn names(&self) -> Vec<&str> {
+        self.entries.iter().map(|e| e.name.as_str()).collect()
+    }
+
+    /// Whether `name` is registered.
+    pub fn contains(&self, name: &str) -> bool {
+        self.entries.iter().any(|e| e.name == name)
+    }
+
+    /// The one-line summary of planner `name`.
+    pub fn summary(&self, name: &str) -> Option<&str> {
+        self.entries
+            .iter()
+            .find(|e| e.name == name)
+            .map(|e| e.summary.as_str())
+    }
+
+    /// Makes the planner called `name` with `settings`.
+    pub fn make(
+        &self,
+        name: &str,
+        settings: &PlannerSettings,
+    ) -> Result<Box<dyn Planner>, RegistryError> {
+        let entry = self
+            .entries
+            .iter()
+            .find(|e| e.name == name)
+            .ok_or_else(|| RegistryError::Unknown {
+                name: name.to_string(),
+                known: self.entries.iter().map(|e| e.name.clone()).collect(),
+            })?;
+        (entry.factory)(self, settings).map_err(|source| RegistryError::Unavailable {
+            name: name.to_string(),
+            source,
+        })
+    }
+}

@@ -1,0 +1,108 @@
+//! The learned planners in a [`PlannerRegistry`]: `gnn-te`, `gnn-te-bt`, `gnn-te-dfs`,
+//! `gnn-te-bc` and `hybrid` (GNN-TE with depth-first backtracking under an edge budget, then the
+//! registry's `lazy-sipp` on the same problem through one check cache).
+
+use std::path::{Path, PathBuf};
+
+use dynaplan_core::{Planner, PlannerRegistry, PlannerSettings};
+
+use crate::backend::ComputeBackend;
+use crate::checkpoint::load_checkpoint;
+use crate::planner::{GnnTePlanner, Resample};
+
+/// The learned planners [`register`] adds, `hybrid` last.
+pub const LEARNED_PLANNERS: &[&str] = &["gnn-te", "gnn-te-bt", "gnn-te-dfs", "gnn-te-bc", "hybrid"];
+
+/// A learned planner asked for without a checkpoint, for an environment with no shipped model.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum MissingModel {
+    /// No environment was given to look a shipped model up for.
+    #[error("a learned planner needs a checkpoint or an environment whose shipped model it loads")]
+    NoEnvironment,
+    /// Nothing is shipped for the environment.
+    #[error(
+        "no trained GNN-TE model is shipped for `{env}` (looked for {}); name a checkpoint",
+        path.display()
+    )]
+    NotShipped {
+        /// The environment.
+        env: String,
+        /// Where the shipped model would be.
+        path: PathBuf,
+    },
+}
+
+/// The manifest path of the model shipped for `env` (`fixtures/models/ENV.json`), whether or not
+/// it exists.
+pub fn shipped_model(env: &str) -> PathBuf {
+    dynaplan_robot::fixtures::fixture(&format!("models/{env}.json"))
+}
+
+/// `path` with `suffix` added to its stem (`m.json` + `-bc` → `m-bc`).
+fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
+    let mut name = path.with_extension("").into_os_string();
+    name.push(suffix);
+    PathBuf::from(name)
+}
+
+/// The learned planner `name` (one of the first four of [`LEARNED_PLANNERS`]) with `settings`.
+fn learned(
+    name: &str,
+    settings: &PlannerSettings,
+) -> Result<GnnTePlanner, Box<dyn std::error::Error + Send + Sync>> {
+    let backend: ComputeBackend = settings.backend.parse()?;
+    // gnn-te-bc: the same run's model at the end of behaviour cloning (`NAME-bc`)
+    let suffix = if name == "gnn-te-bc" { "-bc" } else { "" };
+    let path = match (&settings.model, &settings.env) {
+        (Some(model), _) => with_suffix(model, suffix),
+        (None, Some(env)) => {
+            let path = with_suffix(&shipped_model(env), suffix).with_extension("json");
+            if !path.is_file() {
+                return Err(Box::new(MissingModel::NotShipped {
+                    env: env.clone(),
+                    path,
+                }));
+            }
+            path
+        }
+        (None, None) => return Err(Box::new(MissingModel::NoEnvironment)),
+    };
+    let (model, manifest) = load_checkpoint(&path, settings.env.as_deref(), &backend.device())?;
+    let mut planner = GnnTePlanner::on_backend(model, manifest.config, backend);
+    if settings.resample {
+        planner = planner.with_resampling(Resample::default());
+    }
+    Ok(match name {
+        "gnn-te-bt" => planner.with_backtracking(),
+        "gnn-te-dfs" => planner.with_depth_first(5),
+        "gnn-te-bc" => planner.named("gnn-te-bc"),
+        _ => planner,
+    })
+}
+
+/// Registers the learned planners ([`LEARNED_PLANNERS`]). `hybrid` makes `lazy-sipp` from the
+/// registry when it is made, so register the complete planners too (`dynaplan_sipp::register`).
+pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
+    let summaries = [
+        "GNN-TE: the learned planner, greedy on its edge scores",
+        "GNN-TE with the reference's backtracking stack",
+        "GNN-TE with depth-first backtracking over the top 5 edges",
+        "GNN-TE with the model at the end of behaviour cloning (NAME-bc)",
+    ];
+    for (&name, summary) in LEARNED_PLANNERS.iter().zip(summaries) {
+        registry.register(name, summary, move |_, settings| {
+            Ok(Box::new(learned(name, settings)?) as Box<dyn Planner>)
+        });
+    }
+    registry.register(
+        "hybrid",
+        "GNN-TE (depth-first) under an edge budget, then lazy SIPP through the same cache",
+        |registry, settings| {
+            let mut first = learned("gnn-te-dfs", settings)?;
+            // the complete planner after it replaces the dead-end retry
+            first.resample = None;
+            let complete = registry.make("lazy-sipp", settings)?;
+            Ok(Box::new(first.hybrid(settings.edge_budget, complete)))
+        },
+    )
+}
