@@ -1,20 +1,20 @@
 //! Write your own planner and evaluate it with the paper's metrics: a greedy planner that ranks
 //! edges by straight-line distance to the goal in configuration space (Dijkstra-H ranks by the
 //! roadmap's shortest distance instead), run with the learned planner's stepping rules and
-//! compared with Dijkstra-H and SIPP on the same problems.
+//! compared with Dijkstra-H and SIPP on the same problems. It joins the planner registry, so that
+//! it is made by name like the shipped ones.
 //!
 //! `cargo run --release --example custom_planner [PROBLEMS]`
 
 use std::sync::Arc;
 
 use dynaplan::core::{
-    Backtracking, Edge, EdgeRanker, Planner, PlannerOutput, Problem, RolloutConfig, Waypoint,
-    rollout,
+    Backtracking, Edge, EdgeRanker, Planner, PlannerOutput, PlannerSettings, Problem,
+    RolloutConfig, Waypoint, rollout,
 };
 use dynaplan::roadmap::{Connection, GeneratorConfig, ProblemGenerator, problem_seed};
 use dynaplan::robot::world::distance;
 use dynaplan::robot::{ArmLibrary, Environment};
-use dynaplan::sipp::{DijkstraH, Sipp};
 
 /// Orders a vertex's edges by the straight-line distance of their ends to the goal.
 struct StraightLineToGoal;
@@ -64,24 +64,32 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let generator = ProblemGenerator::new(env, config, library)?;
     let accept = dynaplan::eval::acceptance(false);
-    let problems = (0..count)
+    let (specs, problems): (Vec<_>, Vec<_>) = (0..count)
         .map(|i| {
-            Ok(generator
-                .generate_one(problem_seed(3, i), &accept)?
-                .1
-                .problem)
+            let (spec, instance) = generator.generate_one(problem_seed(3, i), &accept)?;
+            Ok((spec, instance.problem))
         })
-        .collect::<Result<Vec<_>, Box<dyn std::error::Error>>>()?;
+        .collect::<Result<Vec<_>, Box<dyn std::error::Error>>>()?
+        .into_iter()
+        .unzip();
 
+    // our planner beside the shipped ones, made by name like them
+    let mut registry = dynaplan::sipp::registry();
+    registry.register(
+        "straight-line-bt",
+        "greedy by straight-line distance to the goal, depth-first backtracking",
+        |_, _| Ok(Box::new(Greedy)),
+    );
     let names = ["sipp", "dijkstra-h-bt", "straight-line-bt"].map(String::from);
-    let planners: Vec<Box<dyn Planner>> = vec![
-        Box::new(Sipp),
-        Box::new(DijkstraH::with_backtracking()),
-        Box::new(Greedy),
-    ];
+    let settings = PlannerSettings::for_env("2arms");
+    let planners = names
+        .iter()
+        .map(|n| registry.make(n, &settings))
+        .collect::<Result<Vec<_>, _>>()?;
     // every plan is validated; runs[p][i] is planner p on problem i
     let runs = dynaplan::eval::run_all(&problems, &planners, &|_| {});
-    let optimal: Vec<Option<usize>> = runs[0].iter().map(|r| r.duration).collect();
+    // the optimum: SIPP's arrival stored with each problem by the acceptance test
+    let optimal = dynaplan::eval::optimal_durations(&specs, &names, &runs);
     let report = dynaplan::eval::summarise("2arms", &names, &runs, &optimal, 5, 0);
     println!("{}", dynaplan::eval::table::render(&report));
     Ok(())

@@ -9,6 +9,37 @@
 //!   successes, wall time.
 //! * [`table`]: the report as text.
 //! * [`load_instances`]: a problem set made concrete.
+//!
+//! ## Example
+//!
+//! SIPP and Dijkstra-H on six small 2Arms problems, summarised as the paper's table:
+//!
+//! ```
+//! use std::sync::Arc;
+//! use dynaplan_roadmap::{GeneratorConfig, ProblemGenerator};
+//! use dynaplan_robot::{ArmLibrary, Environment};
+//!
+//! let library = Arc::new(ArmLibrary::new());
+//! let env = Environment::load("2arms", &library)?;
+//! let config = GeneratorConfig { samples: 200, ..Default::default() };
+//! let generator = ProblemGenerator::new(env, config, library.clone())?;
+//! let specs = generator.generate(5, 0..6, &dynaplan_eval::acceptance(false), &|_| {})?;
+//! let problems: Vec<_> = specs
+//!     .iter()
+//!     .map(|s| Ok(s.instantiate(&library)?.problem))
+//!     .collect::<Result<_, dynaplan_roadmap::Error>>()?;
+//! let names = ["sipp", "dijkstra-h"].map(String::from);
+//! let registry = dynaplan_sipp::registry();
+//! let settings = dynaplan_core::PlannerSettings::for_env("2arms");
+//! let planners: Vec<_> = names.iter().map(|n| registry.make(n, &settings)).collect::<Result<_, _>>()?;
+//! let runs = dynaplan_eval::run_all(&problems, &planners, &|_| {}); // runs[planner][problem]
+//! let optimal = dynaplan_eval::optimal_durations(&specs, &names, &runs);
+//! let report = dynaplan_eval::summarise("2arms", &names, &runs, &optimal, 1, 0);
+//! assert_eq!(report.planners["sipp"].success_rate, 1.0); // every kept problem is SIPP-solvable
+//! assert_eq!(report.planners["sipp"].path_time_ratio, Some(1.0)); // and it is the optimum
+//! println!("{}", dynaplan_eval::table::render(&report));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod accept;
 pub mod fine;
@@ -20,7 +51,7 @@ pub mod table;
 
 pub use accept::acceptance;
 pub use fine::first_collision_between;
-pub use metrics::{EvalReport, PlannerSummary, summarise};
+pub use metrics::{EvalReport, PlannerSummary, optimal_durations, summarise};
 pub use ompl::{OmplExperiment, write_ompl_log};
 pub use run::{Run, run_all, run_all_checked};
 pub use runlog::RunLog;

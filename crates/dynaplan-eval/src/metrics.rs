@@ -113,6 +113,26 @@ fn std_dev(xs: &[f64]) -> Option<f64> {
     Some((xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (xs.len() - 1) as f64).sqrt())
 }
 
+/// The optimal duration of every problem of `problems` (steps from its start time): the SIPP
+/// arrival stored with the problem, else that of a planner called `sipp` among `names` that was
+/// run on it (`runs[p][i]`), else unknown. What [`summarise`] takes as `optimal`.
+pub fn optimal_durations(
+    problems: &[dynaplan_roadmap::ProblemSpec],
+    names: &[String],
+    runs: &[Vec<Run>],
+) -> Vec<Option<usize>> {
+    let sipp = names.iter().position(|n| n == "sipp");
+    problems
+        .iter()
+        .enumerate()
+        .map(|(i, spec)| {
+            spec.sipp_arrival
+                .map(|t| t.saturating_sub(spec.start_time))
+                .or_else(|| sipp.and_then(|p| runs.get(p)?.get(i)?.duration))
+        })
+        .collect()
+}
+
 /// Summarises `runs[p][i]` (planner `p`, problem `i`) for the planners `names`.
 /// `optimal[i]` is the optimal duration of problem `i` (SIPP's), if known; the groups are drawn
 /// with `seed`.

@@ -16,6 +16,34 @@
 //! * [`checkpoint`]: weights (burnpack) with a manifest of configuration and environment.
 //! * [`backend`]: the fused engine (inference default), or burn's flex or ndarray; burn picks its
 //!   backend by the device at run time.
+//! * [`mod@registry`]: the learned planners by name in a `PlannerRegistry`.
+//!
+//! ## Example
+//!
+//! Load the model shipped for 2Arms and plan a problem drawn as the paper draws them:
+//!
+//! ```
+//! use std::sync::Arc;
+//! use dynaplan_core::{run_planner, validate_plan};
+//! use dynaplan_gnn::{ComputeBackend, GnnTePlanner, load_checkpoint, shipped_model};
+//! use dynaplan_roadmap::{GeneratorConfig, ProblemGenerator};
+//! use dynaplan_robot::{ArmLibrary, Environment};
+//!
+//! let device = ComputeBackend::Flex.device();
+//! let (model, manifest) = load_checkpoint(&shipped_model("2arms"), Some("2arms"), &device)?;
+//! let planner = GnnTePlanner::fused(&model, manifest.config); // the fused CPU engine
+//!
+//! let library = Arc::new(ArmLibrary::new());
+//! let env = Environment::load("2arms", &library)?;
+//! let generator = ProblemGenerator::new(env, GeneratorConfig::default(), library)?;
+//! let accept = dynaplan_eval::acceptance(false); // SIPP solves it
+//! let (spec, instance) = generator.generate_one(1, &accept)?;
+//! let outcome = run_planner(&planner, &instance.problem);
+//! let plan = outcome.result.as_ref().expect("GNN-TE solves this one");
+//! validate_plan(&instance.problem, plan)?;
+//! assert!(plan.arrival_time() >= spec.sipp_arrival); // SIPP's is the optimum
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod attention;
 pub mod backend;

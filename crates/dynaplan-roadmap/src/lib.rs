@@ -15,6 +15,39 @@
 //!
 //! The roadmap type itself lives in `dynaplan-core` so that planners need not depend on
 //! this crate.
+//!
+//! ## Example
+//!
+//! Three problems of the paper's 2Arms environment on small roadmaps, drawn twice from the same
+//! seed (the same problems), each kept when a test of your own accepts it:
+//!
+//! ```
+//! use std::sync::Arc;
+//! use dynaplan_robot::{ArmLibrary, Environment};
+//! use dynaplan_roadmap::{Connection, GeneratorConfig, ProblemGenerator, Verdict};
+//!
+//! let library = Arc::new(ArmLibrary::new());
+//! let env = Environment::load("2arms", &library)?;
+//! let config = GeneratorConfig {
+//!     samples: 100,
+//!     connection: Connection::Knn { k: 10 },
+//!     ..GeneratorConfig::default()
+//! };
+//! let generator = ProblemGenerator::new(env, config, library.clone())?;
+//! // keep problems whose start and goal are not joined by an edge
+//! let accept = |i: &dynaplan_roadmap::Instance| {
+//!     let p = &i.problem;
+//!     match p.roadmap().edge(p.start(), p.goal()) {
+//!         None => Verdict::Keep { sipp_arrival: None },
+//!         Some(_) => Verdict::Reject,
+//!     }
+//! };
+//! let set = generator.generate(7, 0..3, &accept, &|_done| {})?;
+//! assert_eq!(set, generator.generate(7, 0..3, &accept, &|_done| {})?);
+//! let instance = set[0].instantiate(&library)?;
+//! assert_eq!(instance.problem.roadmap().len(), 102); // the samples, the start and the goal
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod connect;
 pub mod error;

@@ -10,6 +10,33 @@
 //!   (weights, optimiser state, the epoch log and the DAgger rounds).
 //! * [`mod@dagger`]: the training data ([`TrainingData`]) grows by DAgger rounds (SIPP labels the
 //!   states the current model reaches) and hard-problem mining (pool problems it fails on).
+//!
+//! ## Example
+//!
+//! Behaviour cloning on SIPP's demonstrations of four small 2Arms problems, two epochs:
+//!
+//! ```
+//! use std::sync::Arc;
+//! use dynaplan_gnn::GnnTeConfig;
+//! use dynaplan_roadmap::{Connection, GeneratorConfig, ProblemGenerator};
+//! use dynaplan_robot::{ArmLibrary, Environment};
+//! use dynaplan_train::{TrainConfig, Trainer, demonstrations};
+//!
+//! let library = Arc::new(ArmLibrary::new());
+//! let env = Environment::load("2arms", &library)?;
+//! let config = GeneratorConfig { samples: 60, connection: Connection::Knn { k: 8 }, ..Default::default() };
+//! let generator = ProblemGenerator::new(env, config, library.clone())?;
+//! let specs = generator.generate(1, 0..4, &dynaplan_eval::acceptance(false), &|_| {})?;
+//! let problems = specs.iter().map(|s| Ok(s.instantiate(&library)?.problem));
+//! let problems = problems.collect::<Result<Vec<_>, dynaplan_roadmap::Error>>()?;
+//! let demos: Vec<_> = demonstrations(&problems).into_iter().flatten().collect();
+//! let network = GnnTeConfig::for_problem(&problems[0])?.with_width(16).with_attention_blocks(1);
+//! let mut trainer = Trainer::new(network, TrainConfig::default())?;
+//! let first = trainer.epoch(&demos, |_done, _total, _loss| {});
+//! let second = trainer.epoch(&demos, |_, _, _| {});
+//! assert!(second.mean_loss < first.mean_loss, "{first:?} → {second:?}");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod dagger;
 pub mod demonstration;

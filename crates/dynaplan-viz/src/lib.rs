@@ -10,6 +10,30 @@
 //!   scenes from the front and from above.
 //! * [`svg`]: the drawing; [`html`]: the same scene as a self-contained animated page.
 //! * [`plot`]: the paper's overall-performance figure from evaluation reports.
+//!
+//! ## Example
+//!
+//! SIPP's plan of a 2Arms problem as an SVG of six snapshots:
+//!
+//! ```
+//! use std::sync::Arc;
+//! use dynaplan_core::run_planner;
+//! use dynaplan_roadmap::{GeneratorConfig, ProblemGenerator};
+//! use dynaplan_robot::{ArmLibrary, Environment};
+//! use dynaplan_viz::{RenderOptions, render_svg};
+//!
+//! let library = Arc::new(ArmLibrary::new());
+//! let env = Environment::load("2arms", &library)?;
+//! let config = GeneratorConfig { samples: 200, ..Default::default() };
+//! let generator = ProblemGenerator::new(env, config, library)?;
+//! let (_, instance) = generator.generate_one(3, &dynaplan_eval::acceptance(false))?;
+//! let outcome = run_planner(&dynaplan_sipp::Sipp, &instance.problem);
+//! let plan = outcome.result.as_ref().expect("accepted problems are SIPP-solvable");
+//! let options = RenderOptions { snapshots: 6, ..RenderOptions::default() };
+//! let svg = render_svg(&instance.world, instance.problem.roadmap(), plan, &options)?;
+//! assert!(svg.starts_with("<svg") && svg.matches("<g").count() >= 6);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod html;
 pub mod plot;

@@ -142,16 +142,7 @@ pub fn run(a: EvalArgs) -> CmdResult {
         None => dynaplan_eval::run_all(&problems, &planners, &tick),
     };
     pb.finish_and_clear();
-    // the optimum: stored with the problem, else SIPP's if it was run
-    let sipp_index = a.planners.iter().position(|n| n == "sipp");
-    let optimal: Vec<Option<usize>> = (0..problems.len())
-        .map(|i| {
-            set.problems[i]
-                .sipp_arrival
-                .map(|t| t - set.problems[i].start_time)
-                .or_else(|| sipp_index.and_then(|p| runs[p][i].duration))
-        })
-        .collect();
+    let optimal = dynaplan_eval::optimal_durations(&set.problems, &a.planners, &runs);
     if let Some(path) = &a.ompl_log {
         let experiment = dynaplan_eval::OmplExperiment {
             name: a
