@@ -127,9 +127,7 @@ impl WorldArgs {
 
 /// Every planner the command line knows: the complete ones, then the learned ones.
 pub fn planners() -> dynaplan_core::PlannerRegistry {
-    let mut registry = dynaplan_sipp::registry();
-    dynaplan_gnn::register(&mut registry);
-    registry
+    dynaplan::planners()
 }
 
 impl ModelArgs {
