@@ -65,5 +65,5 @@ pub use fused::{FusedEncoding, FusedGnnTe};
 pub use input::{GraphInput, GraphInputError};
 pub use loss::{Decision, decisions, imitation_loss};
 pub use model::{Ablation, Encoding, GnnTe, GnnTeConfig, GraphTensors, VARIANTS};
-pub use planner::{GnnTePlanner, Resample};
+pub use planner::{GnnTePlanner, LEARNED_ROLLOUT, Resample};
 pub use registry::{LEARNED_PLANNERS, MissingModel, register, shipped_model};

@@ -51,15 +51,22 @@ impl Default for Resample {
     }
 }
 
+/// How the learned planner's rollout searches by default: no backtracking, at most 10,000 edge
+/// attempts per plan (a tenth of Dijkstra-H's: each attempt of the learned planner costs a
+/// score, and a model that has not reached the goal in 10,000 attempts rarely will).
+pub const LEARNED_ROLLOUT: RolloutConfig = RolloutConfig {
+    backtracking: Backtracking::None,
+    max_attempts: 10_000,
+};
+
 /// The learned planner.
 #[derive(Debug)]
 pub struct GnnTePlanner {
     engine: Engine,
     config: GnnTeConfig,
-    /// How a dead end is recovered from.
-    pub backtracking: Backtracking,
-    /// Most edge attempts per plan before giving up.
-    pub max_attempts: u64,
+    /// How the rollout searches (backtracking, edge attempts per plan); [`LEARNED_ROLLOUT`]
+    /// unless changed.
+    pub rollout: RolloutConfig,
     /// The dead-end retry (off unless set).
     pub resample: Option<Resample>,
     /// A name for tables instead of `gnn-te` / `gnn-te-bt`.
@@ -75,8 +82,7 @@ impl GnnTePlanner {
                 device,
             },
             config,
-            backtracking: Backtracking::None,
-            max_attempts: 10_000,
+            rollout: LEARNED_ROLLOUT,
             resample: None,
             label: None,
         }
@@ -87,8 +93,7 @@ impl GnnTePlanner {
         GnnTePlanner {
             engine: Engine::Fused(Arc::new(FusedGnnTe::new(model, &config))),
             config,
-            backtracking: Backtracking::None,
-            max_attempts: 10_000,
+            rollout: LEARNED_ROLLOUT,
             resample: None,
             label: None,
         }
@@ -104,14 +109,14 @@ impl GnnTePlanner {
 
     /// The same model with the reference's backtracking, a global stack, top-5 (`gnn-te-bt`).
     pub fn with_backtracking(mut self) -> GnnTePlanner {
-        self.backtracking = Backtracking::Stack { push: 4 };
+        self.rollout.backtracking = Backtracking::Stack { push: 4 };
         self
     }
 
     /// The same model with our depth-first backtracking over the `k` best free edges of each
     /// vertex (`gnn-te-dfs`).
     pub fn with_depth_first(mut self, k: usize) -> GnnTePlanner {
-        self.backtracking = Backtracking::DepthFirst { top_k: k };
+        self.rollout.backtracking = Backtracking::DepthFirst { top_k: k };
         self
     }
 
@@ -124,7 +129,7 @@ impl GnnTePlanner {
     /// The hybrid planner: this one under a budget of `budget` edge attempts, then `complete`
     /// from the start through the same check cache (complete when `complete` is).
     pub fn hybrid(mut self, budget: u64, complete: Box<dyn Planner>) -> Fallback {
-        self.max_attempts = budget;
+        self.rollout.max_attempts = budget;
         Fallback::new("hybrid", Box::new(self), complete)
     }
 
@@ -202,7 +207,7 @@ impl Planner for GnnTePlanner {
         if let Some(label) = &self.label {
             return label;
         }
-        match self.backtracking {
+        match self.rollout.backtracking {
             Backtracking::None => "gnn-te",
             Backtracking::Stack { .. } => "gnn-te-bt",
             Backtracking::DepthFirst { .. } => "gnn-te-dfs",
@@ -289,10 +294,7 @@ impl GnnTePlanner {
                 expanded_states: 0,
             };
         }
-        let config = RolloutConfig {
-            backtracking: self.backtracking,
-            max_attempts: self.max_attempts,
-        };
+        let config = self.rollout;
         match &self.engine {
             Engine::Fused(model) => {
                 let encoding = model.encode(&input, self.config.loops);

@@ -16,35 +16,38 @@ use dynaplan_core::{
 /// Dijkstra-H, optionally with backtracking.
 #[derive(Debug, Clone, Copy)]
 pub struct DijkstraH {
-    /// How a dead end is recovered from.
-    pub backtracking: Backtracking,
-    /// Most edge attempts before giving up.
-    pub max_attempts: u64,
+    /// How the rollout searches: backtracking, and the most edge attempts before giving up
+    /// (by default [`RolloutConfig::default`]'s).
+    pub rollout: RolloutConfig,
 }
 
 impl DijkstraH {
     /// Dijkstra-H without backtracking.
     pub fn new() -> DijkstraH {
         DijkstraH {
-            backtracking: Backtracking::None,
-            max_attempts: 100_000,
+            rollout: RolloutConfig::default(),
         }
+    }
+
+    /// Dijkstra-H that searches as `rollout` says.
+    pub fn with_rollout(rollout: RolloutConfig) -> DijkstraH {
+        DijkstraH { rollout }
     }
 
     /// Dijkstra-H w. BT as the paper's reference backtracks (a global stack, top-5).
     pub fn with_backtracking() -> DijkstraH {
-        DijkstraH {
+        DijkstraH::with_rollout(RolloutConfig {
             backtracking: Backtracking::Stack { push: 4 },
-            ..DijkstraH::new()
-        }
+            ..RolloutConfig::default()
+        })
     }
 
     /// Dijkstra-H with our depth-first backtracking over the five best free edges of a vertex.
     pub fn depth_first() -> DijkstraH {
-        DijkstraH {
+        DijkstraH::with_rollout(RolloutConfig {
             backtracking: Backtracking::DepthFirst { top_k: 5 },
-            ..DijkstraH::new()
-        }
+            ..RolloutConfig::default()
+        })
     }
 }
 
@@ -90,7 +93,7 @@ impl EdgeRanker for StaticDistanceRanker {
 
 impl Planner for DijkstraH {
     fn name(&self) -> &str {
-        match self.backtracking {
+        match self.rollout.backtracking {
             Backtracking::None => "dijkstra-h",
             Backtracking::Stack { .. } => "dijkstra-h-bt",
             Backtracking::DepthFirst { .. } => "dijkstra-h-dfs",
@@ -99,13 +102,6 @@ impl Planner for DijkstraH {
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
         let mut ranker = StaticDistanceRanker::new(problem);
-        rollout(
-            problem,
-            &mut ranker,
-            RolloutConfig {
-                backtracking: self.backtracking,
-                max_attempts: self.max_attempts,
-            },
-        )
+        rollout(problem, &mut ranker, self.rollout)
     }
 }
