@@ -145,6 +145,7 @@ pub struct PlanStats {
 
 /// Why a planner returned no plan.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error, Serialize, Deserialize)]
+#[non_exhaustive]
 pub enum PlanFailure {
     /// The search space was exhausted without reaching the goal.
     #[error("no collision-free path to the goal exists on the roadmap")]

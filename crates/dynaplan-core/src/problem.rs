@@ -11,6 +11,7 @@ use crate::roadmap::{Roadmap, RoadmapError};
 
 /// Why a problem cannot be formed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ProblemError {
     /// The roadmap's configurations do not have the ego's dimension.
     #[error("roadmap vertices have {roadmap} values but the ego has {ego} degrees of freedom")]

@@ -30,6 +30,7 @@ pub enum EdgeMetric {
 
 /// Why a roadmap cannot be built.
 #[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
 pub enum RoadmapError {
     /// The vertex array is not a whole number of configurations.
     #[error("{values} vertex values are not a multiple of the dimension {dof}")]

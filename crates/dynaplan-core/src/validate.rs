@@ -8,6 +8,7 @@ use crate::problem::Problem;
 
 /// What is wrong with a plan.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlanViolation {
     /// The plan has no waypoint.
     #[error("the plan is empty")]

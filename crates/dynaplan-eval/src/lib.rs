@@ -27,7 +27,7 @@
 //! let problems: Vec<_> = specs
 //!     .iter()
 //!     .map(|s| Ok(s.instantiate(&library)?.problem))
-//!     .collect::<Result<_, dynaplan_roadmap::Error>>()?;
+//!     .collect::<Result<_, dynaplan_roadmap::ProblemSetError>>()?;
 //! let names = ["sipp", "dijkstra-h"].map(String::from);
 //! let registry = dynaplan_sipp::registry();
 //! let settings = dynaplan_core::PlannerSettings::for_env("2arms");

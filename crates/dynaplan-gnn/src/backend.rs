@@ -10,6 +10,7 @@ use burn::tensor::Device;
 
 /// The backend the network runs on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum ComputeBackend {
     /// The fused CPU engine for inference (the default); weights are loaded on flex first.
     #[default]

@@ -20,6 +20,7 @@ pub const CHECKPOINT_FORMAT: u32 = 1;
 
 /// Why a checkpoint cannot be saved or loaded.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum CheckpointError {
     /// Reading or writing a file.
     #[error("{}: {source}", path.display())]

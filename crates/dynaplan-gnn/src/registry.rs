@@ -15,6 +15,7 @@ pub const LEARNED_PLANNERS: &[&str] = &["gnn-te", "gnn-te-bt", "gnn-te-dfs", "gn
 
 /// A learned planner asked for without a checkpoint, for an environment with no shipped model.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum MissingModel {
     /// No environment was given to look a shipped model up for.
     #[error("a learned planner needs a checkpoint or an environment whose shipped model it loads")]

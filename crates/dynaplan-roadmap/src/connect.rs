@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 /// How vertices are connected.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "kind")]
+#[non_exhaustive]
 pub enum Connection {
     /// Each vertex to its `k` nearest others (Euclidean in configuration space), then made
     /// symmetric.

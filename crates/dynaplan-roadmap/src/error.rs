@@ -5,9 +5,10 @@ use std::path::PathBuf;
 use dynaplan_core::{ProblemError, RoadmapError};
 use dynaplan_robot::RobotError;
 
-/// Why a roadmap, a problem or a problem file could not be made or read.
+/// Why a roadmap, a problem, a generated set or a problem-set file could not be made or read.
 #[derive(Debug, thiserror::Error)]
-pub enum Error {
+#[non_exhaustive]
+pub enum ProblemSetError {
     /// The robot, the world or an environment preset.
     #[error(transparent)]
     Robot(#[from] RobotError),
@@ -84,5 +85,5 @@ pub enum Error {
     NoEdges,
 }
 
-/// Result with this crate's [`Error`].
-pub type Result<T, E = Error> = std::result::Result<T, E>;
+/// Result with this crate's [`ProblemSetError`].
+pub type Result<T, E = ProblemSetError> = std::result::Result<T, E>;

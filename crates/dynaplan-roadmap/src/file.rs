@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result};
+use crate::error::{ProblemSetError, Result};
 use crate::generate::GeneratorConfig;
 use crate::spec::ProblemSpec;
 
@@ -75,15 +75,15 @@ pub struct ProblemSet {
     pub valid_len: u64,
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-    move |source| Error::Io {
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ProblemSetError + '_ {
+    move |source| ProblemSetError::Io {
         path: path.to_path_buf(),
         source,
     }
 }
 
-fn format(path: &Path, message: impl Into<String>) -> Error {
-    Error::Format {
+fn format(path: &Path, message: impl Into<String>) -> ProblemSetError {
+    ProblemSetError::Format {
         path: path.to_path_buf(),
         message: message.into(),
     }
@@ -123,12 +123,12 @@ fn whole_record_after(bytes: &[u8], from: usize) -> bool {
 
 impl ProblemSet {
     /// Reads a problem-set file. A file cut off inside a record is an error
-    /// ([`Error::Truncated`], saying how many problems precede the cut); read it with
+    /// ([`ProblemSetError::Truncated`], saying how many problems precede the cut); read it with
     /// [`ProblemSet::read_readable`] to use those.
     pub fn read(path: &Path) -> Result<ProblemSet> {
         let set = ProblemSet::read_readable(path)?;
         if set.truncated_bytes > 0 {
-            return Err(Error::Truncated {
+            return Err(ProblemSetError::Truncated {
                 path: path.to_path_buf(),
                 readable: set.problems.len(),
                 offset: set.valid_len,
@@ -165,7 +165,7 @@ impl ProblemSet {
                 .expect("4 bytes"),
         );
         if !(OLDEST_READABLE_VERSION..=FORMAT_VERSION).contains(&version) {
-            return Err(Error::Version {
+            return Err(ProblemSetError::Version {
                 path: path.to_path_buf(),
                 found: version,
                 supported: FORMAT_VERSION,
@@ -193,7 +193,7 @@ impl ProblemSet {
                         && crc32fast::hash(&rest[8..])
                             == u32::from_le_bytes(rest[4..8].try_into().expect("4 bytes"));
                     if whole_rest || whole_record_after(&bytes, at + 1) {
-                        return Err(Error::Corrupt {
+                        return Err(ProblemSetError::Corrupt {
                             path: path.to_path_buf(),
                             index: problems.len(),
                             offset: at as u64,
@@ -206,7 +206,7 @@ impl ProblemSet {
                     break;
                 }
                 Ok(Some((body, crc, next))) => {
-                    let corrupt = |message: String| Error::Corrupt {
+                    let corrupt = |message: String| ProblemSetError::Corrupt {
                         path: path.to_path_buf(),
                         index: problems.len(),
                         offset: at as u64,
@@ -236,7 +236,7 @@ impl ProblemSet {
 
     /// Problem `index`, or an error naming the set's size.
     pub fn get(&self, index: usize) -> Result<&ProblemSpec> {
-        self.problems.get(index).ok_or(Error::Index {
+        self.problems.get(index).ok_or(ProblemSetError::Index {
             index,
             len: self.problems.len(),
         })

@@ -32,7 +32,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::connect::{Connection, connect};
-use crate::error::{Error, Result};
+use crate::error::{ProblemSetError, Result};
 use crate::sampling::JointBox;
 use crate::spec::{Instance, ProblemSpec, RoadmapSpec};
 use crate::workspace_ik;
@@ -142,25 +142,28 @@ impl ProblemGenerator {
         library: Arc<ArmLibrary>,
     ) -> Result<Self> {
         if let TrajectoryShape::Waypoints { segments: 0 } = config.trajectory {
-            return Err(Error::Generation(
+            return Err(ProblemSetError::Generation(
                 "a waypoint trajectory needs at least one segment".into(),
             ));
         }
         if let TrajectoryShape::Waypoints { segments } = config.trajectory
             && segments > MAX_STEPS
         {
-            return Err(Error::Generation(format!(
+            return Err(ProblemSetError::Generation(format!(
                 "{segments} waypoint segments is more than the limit of {MAX_STEPS}"
             )));
         }
         if config.samples > MAX_VERTICES - 2 {
-            return Err(Error::Generation(format!(
+            return Err(ProblemSetError::Generation(format!(
                 "{} samples is more than the limit of {} (with the start and the goal)",
                 config.samples,
                 MAX_VERTICES - 2
             )));
         }
-        config.connection.validate().map_err(Error::Generation)?;
+        config
+            .connection
+            .validate()
+            .map_err(ProblemSetError::Generation)?;
         let distribution = config
             .distribution
             .clone()
@@ -169,7 +172,7 @@ impl ProblemGenerator {
             ProblemDistribution::Uniform => Vec::new(),
             ProblemDistribution::WorkspaceIk(params) => {
                 if config.trajectory != TrajectoryShape::Straight {
-                    return Err(Error::Generation(
+                    return Err(ProblemSetError::Generation(
                         "waypoint trajectories need the uniform generator (the workspace-ik one draws straight sweeps)".into(),
                     ));
                 }
@@ -343,7 +346,7 @@ impl ProblemGenerator {
                 return Ok((spec, instance));
             }
         }
-        Err(Error::Generation(format!(
+        Err(ProblemSetError::Generation(format!(
             "no acceptable problem for seed {seed} in {} attempts",
             self.config.max_attempts
         )))

@@ -60,7 +60,7 @@ pub mod spec;
 pub mod workspace_ik;
 
 pub use connect::{Connection, connect};
-pub use error::{Error, Result};
+pub use error::{ProblemSetError, Result};
 pub use file::{FORMAT_VERSION, ProblemSet, ProblemSetWriter, SetHeader};
 pub use generate::{GeneratorConfig, ProblemGenerator, TrajectoryShape, Verdict, problem_seed};
 pub use growth::UniformGrowth;

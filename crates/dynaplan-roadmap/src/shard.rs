@@ -62,14 +62,14 @@ fn common(header: &SetHeader) -> SetHeader {
 pub fn merge_shards(sets: &[ProblemSet]) -> Result<(SetHeader, Vec<ProblemSpec>), String> {
     let first = sets.first().ok_or("no shard to merge")?;
     let Some(model) = first.header.shard else {
-        return Err("the first set is not a shard (it was generated without --shard)".into());
+        return Err("the first set is not a shard (it was generated whole)".into());
     };
     let mut slots: Vec<Option<&ProblemSet>> = vec![None; model.count];
     for set in sets {
         let shard = set
             .header
             .shard
-            .ok_or("a set to merge is not a shard (generated without --shard)")?;
+            .ok_or("a set to merge is not a shard (it was generated whole)")?;
         if common(&set.header) != common(&first.header)
             || shard.count != model.count
             || shard.total != model.total

@@ -9,7 +9,7 @@ use dynaplan_robot::{ArmLibrary, World, WorldSpec};
 use serde::{Deserialize, Serialize};
 
 use crate::connect::{Connection, connect};
-use crate::error::{Error, Result};
+use crate::error::{ProblemSetError, Result};
 use crate::growth::UniformGrowth;
 use crate::sampling::JointBox;
 
@@ -54,7 +54,7 @@ impl RoadmapSpec {
             return Err(dynaplan_core::RoadmapError::TooLarge(self.vertices.len()).into());
         }
         if let Some(c) = &self.connection {
-            c.validate().map_err(|message| Error::Format {
+            c.validate().map_err(|message| ProblemSetError::Format {
                 path: "roadmap".into(),
                 message,
             })?;
@@ -63,10 +63,10 @@ impl RoadmapSpec {
         let adjacency = match (&self.edges, self.connection) {
             (Some(e), _) => e.clone(),
             (None, Some(c)) => connect(dof, &flat, c),
-            (None, None) => return Err(Error::NoEdges),
+            (None, None) => return Err(ProblemSetError::NoEdges),
         };
         if adjacency.len() != self.vertices.len() {
-            return Err(Error::Format {
+            return Err(ProblemSetError::Format {
                 path: "roadmap".into(),
                 message: format!(
                     "{} adjacency lists for {} vertices",
@@ -99,7 +99,7 @@ impl RoadmapSpec {
             || b.iter()
                 .any(|[lo, hi]| !(lo.is_finite() && hi.is_finite() && lo <= hi))
         {
-            return Err(Error::Format {
+            return Err(ProblemSetError::Format {
                 path: "roadmap".into(),
                 message: format!(
                     "sample_box needs {} finite [lower, upper] pairs",

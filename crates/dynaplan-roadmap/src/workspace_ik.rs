@@ -30,7 +30,7 @@ use nalgebra::{Isometry3, Point3};
 use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 
-use crate::error::{Error, Result};
+use crate::error::{ProblemSetError, Result};
 use crate::sampling::JointBox;
 
 /// What one draw placed: obstacle bases and trajectories, the ego's start and goal.
@@ -51,7 +51,7 @@ pub(crate) fn ik_links(env: &Environment, params: &WorkspaceIk) -> Result<Vec<us
         .chain(env.obstacle_arms())
         .map(|arm| {
             arm.chain().link_index(&params.link).ok_or_else(|| {
-                Error::Generation(format!(
+                ProblemSetError::Generation(format!(
                     "the workspace-ik generator places link `{}`, which arm `{}` does not have (links: {})",
                     params.link,
                     arm.name(),

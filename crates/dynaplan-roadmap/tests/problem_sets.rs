@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use dynaplan_roadmap::{
-    Connection, Error, GeneratorConfig, ProblemGenerator, ProblemSet, ProblemSetWriter,
+    Connection, GeneratorConfig, ProblemGenerator, ProblemSet, ProblemSetError, ProblemSetWriter,
     ProblemSpec, SetHeader, TrajectoryShape, Verdict, problem_seed,
 };
 use dynaplan_robot::{ArmLibrary, Environment};
@@ -145,7 +145,10 @@ fn files_round_trip_and_resume_after_a_cut() {
     drop(f);
     // reading it is an error that says what is readable; the readable part on request
     let e = ProblemSet::read(&path).unwrap_err();
-    assert!(matches!(e, Error::Truncated { readable: 2, .. }), "{e}");
+    assert!(
+        matches!(e, ProblemSetError::Truncated { readable: 2, .. }),
+        "{e}"
+    );
     assert!(
         e.to_string().contains("2 problems before it are readable"),
         "{e}"
@@ -179,7 +182,10 @@ fn corrupt_and_foreign_files_are_clear_errors() {
     bad[n - 10] ^= 0x55;
     std::fs::write(&path, &bad).unwrap();
     let e = ProblemSet::read(&path).unwrap_err();
-    assert!(matches!(e, Error::Corrupt { index: 0, .. }), "{e}");
+    assert!(
+        matches!(e, ProblemSetError::Corrupt { index: 0, .. }),
+        "{e}"
+    );
     assert!(e.to_string().contains("checksum"), "{e}");
 
     // another version
@@ -190,7 +196,7 @@ fn corrupt_and_foreign_files_are_clear_errors() {
     assert!(
         matches!(
             e,
-            Error::Version {
+            ProblemSetError::Version {
                 found: 3,
                 supported: 2,
                 ..
@@ -209,12 +215,15 @@ fn corrupt_and_foreign_files_are_clear_errors() {
 
     // missing
     let e = ProblemSet::read(&dir.join("absent.dps")).unwrap_err();
-    assert!(matches!(e, Error::Io { .. }), "{e}");
+    assert!(matches!(e, ProblemSetError::Io { .. }), "{e}");
 
     // an index past the end
     std::fs::write(&path, &good).unwrap();
     let set = ProblemSet::read(&path).unwrap();
-    assert!(matches!(set.get(7), Err(Error::Index { index: 7, len: 1 })));
+    assert!(matches!(
+        set.get(7),
+        Err(ProblemSetError::Index { index: 7, len: 1 })
+    ));
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -238,10 +247,16 @@ fn a_json_problem_round_trips_with_explicit_edges() {
     assert!(wrong.instantiate(&lib).is_err());
     let mut edge = back.clone();
     edge.roadmap.edges.as_mut().unwrap()[0].push(100_000);
-    assert!(matches!(edge.instantiate(&lib), Err(Error::Roadmap(_))));
+    assert!(matches!(
+        edge.instantiate(&lib),
+        Err(ProblemSetError::Roadmap(_))
+    ));
     let mut goal = back;
     goal.goal = 9999;
-    assert!(matches!(goal.instantiate(&lib), Err(Error::Problem(_))));
+    assert!(matches!(
+        goal.instantiate(&lib),
+        Err(ProblemSetError::Problem(_))
+    ));
 }
 
 /// A set file of `version` holding `records` (JSON bodies), framed as the writer frames them.
@@ -307,7 +322,7 @@ fn a_damaged_length_field_is_not_taken_for_a_cut_tail() {
             ProblemSet::read_readable(&path).unwrap_err(),
         ] {
             assert!(
-                matches!(e, Error::Corrupt { index: 0, .. }),
+                matches!(e, ProblemSetError::Corrupt { index: 0, .. }),
                 "bit {bit}: {e}"
             );
         }
@@ -324,6 +339,9 @@ fn a_damaged_length_field_is_not_taken_for_a_cut_tail() {
     bad[first + 3] ^= 0x10;
     std::fs::write(&one, &bad).unwrap();
     let e = ProblemSet::read_readable(&one).unwrap_err();
-    assert!(matches!(e, Error::Corrupt { index: 0, .. }), "{e}");
+    assert!(
+        matches!(e, ProblemSetError::Corrupt { index: 0, .. }),
+        "{e}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

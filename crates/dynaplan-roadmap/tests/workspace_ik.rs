@@ -7,8 +7,8 @@ use std::sync::Arc;
 
 use dynaplan_core::RoadmapGrowth;
 use dynaplan_roadmap::{
-    Connection, Error, GeneratorConfig, Instance, ProblemGenerator, ProblemSpec, TrajectoryShape,
-    UniformGrowth, Verdict,
+    Connection, GeneratorConfig, Instance, ProblemGenerator, ProblemSetError, ProblemSpec,
+    TrajectoryShape, UniformGrowth, Verdict,
 };
 use dynaplan_robot::world::distance;
 use dynaplan_robot::{
@@ -171,7 +171,7 @@ fn unusable_settings_are_errors() {
         lib.clone(),
     )
     .unwrap_err();
-    assert!(matches!(err, Error::Generation(_)), "{err}");
+    assert!(matches!(err, ProblemSetError::Generation(_)), "{err}");
     // a link the arm does not have
     let mut preset: EnvPreset =
         EnvPreset::load(&dynaplan_robot::env::preset_path("kuka7").unwrap()).unwrap();

@@ -5,14 +5,16 @@ use std::path::PathBuf;
 
 /// Everything that can go wrong when loading robots, building worlds or querying them.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum RobotError {
     /// A file could not be read from disk.
-    #[error("cannot read {path}: {reason}")]
+    #[error("cannot read {}: {source}", path.display())]
     Io {
         /// The file that could not be read.
         path: PathBuf,
         /// The operating system's reason.
-        reason: String,
+        #[source]
+        source: std::io::Error,
     },
     /// The URDF text is not well-formed XML or does not follow the URDF schema.
     #[error("malformed URDF{}: {reason}", source_suffix(.source_path))]
@@ -73,7 +75,7 @@ pub enum RobotError {
     },
     /// A `package://NAME/...` URI whose package could not be found.
     #[error(
-        "URDF link `{link}`: cannot resolve `{uri}`: package `{package}` is not in the package map and no directory of that name was found above the URDF (pass --package {package}=DIR)"
+        "URDF link `{link}`: cannot resolve `{uri}`: package `{package}` is not in the package map, no directory of that name was found above the URDF, and ROS_PACKAGE_PATH does not name it"
     )]
     UnknownPackage {
         /// The link that owns the collision element.
@@ -157,10 +159,10 @@ fn source_suffix(path: &Option<PathBuf>) -> String {
 
 impl RobotError {
     /// Builds an [`RobotError::Io`] from a path and an I/O error.
-    pub fn io(path: impl Into<PathBuf>, err: &std::io::Error) -> Self {
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Self::Io {
             path: path.into(),
-            reason: err.to_string(),
+            source,
         }
     }
 

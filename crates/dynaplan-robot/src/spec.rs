@@ -135,6 +135,7 @@ impl ArmLibrary {
 /// An obstacle arm's trajectory: explicit poses, or a straight joint-space line.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
+#[non_exhaustive]
 pub enum TrajectorySpec {
     /// One configuration per time step.
     Poses(Vec<Vec<f64>>),
@@ -283,7 +284,7 @@ impl WorldSpec {
 /// Reads a TOML (`.toml`) or JSON (anything else) file into `T`, naming the file in errors.
 pub fn read_data_file<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
     let text = crate::limits::read_text(path, crate::limits::MAX_TEXT_BYTES)
-        .map_err(|e| RobotError::io(path, &e))?;
+        .map_err(|e| RobotError::io(path, e))?;
     let ctx = path.display().to_string();
     if path.extension().is_some_and(|e| e == "toml") {
         toml::from_str(&text).map_err(|e| RobotError::spec(ctx, e.message().to_string()))

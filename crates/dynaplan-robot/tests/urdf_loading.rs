@@ -493,8 +493,11 @@ fn dev_zero_as_a_urdf_is_refused_without_reading_it_all() {
         return;
     }
     match load_arm(zero, &UrdfOptions::default()) {
-        Err(RobotError::Io { reason, .. }) => {
-            assert!(reason.contains("larger than the limit"), "{reason}")
+        Err(RobotError::Io { source, .. }) => {
+            assert!(
+                source.to_string().contains("larger than the limit"),
+                "{source}"
+            )
         }
         other => panic!("{other:?}"),
     }

@@ -28,7 +28,7 @@
 //! let generator = ProblemGenerator::new(env, config, library.clone())?;
 //! let specs = generator.generate(1, 0..4, &dynaplan_eval::acceptance(false), &|_| {})?;
 //! let problems = specs.iter().map(|s| Ok(s.instantiate(&library)?.problem));
-//! let problems = problems.collect::<Result<Vec<_>, dynaplan_roadmap::Error>>()?;
+//! let problems = problems.collect::<Result<Vec<_>, dynaplan_roadmap::ProblemSetError>>()?;
 //! let demos: Vec<_> = demonstrations(&problems).into_iter().flatten().collect();
 //! let network = GnnTeConfig::for_problem(&problems[0])?.with_width(16).with_attention_blocks(1);
 //! let mut trainer = Trainer::new(network, TrainConfig::default())?;

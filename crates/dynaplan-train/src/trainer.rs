@@ -87,6 +87,7 @@ pub struct EpochLog {
 
 /// Why training could not go on.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum TrainError {
     /// The model checkpoint could not be written or read.
     #[error(transparent)]

@@ -8,6 +8,7 @@ use plotters::prelude::*;
 
 /// Why a figure cannot be drawn.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlotError {
     /// There is nothing to draw.
     #[error("no evaluation to plot")]

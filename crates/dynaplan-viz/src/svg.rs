@@ -11,6 +11,7 @@ use crate::timeline::{Snapshot, Timeline};
 
 /// Why a plan cannot be drawn.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum RenderError {
     /// The plan has no waypoint.
     #[error("the plan is empty")]

@@ -19,6 +19,7 @@ pub enum MeshMode {
 ///
 /// Capsules and cylinders lie along their frame's z axis, as in URDF.
 #[derive(Clone)]
+#[non_exhaustive]
 pub enum ShapeGeometry {
     /// A ball.
     Sphere {

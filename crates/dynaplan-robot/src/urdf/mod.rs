@@ -42,7 +42,7 @@ pub struct UrdfOptions {
 pub fn load_arm(path: impl AsRef<Path>, options: &UrdfOptions) -> Result<Arm> {
     let path = path.as_ref();
     let text = crate::limits::read_text(path, crate::limits::MAX_TEXT_BYTES)
-        .map_err(|e| RobotError::io(path, &e))?;
+        .map_err(|e| RobotError::io(path, e))?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let mut arm = build(&text, Some(path), dir, options)?;
     arm.set_source(path.to_path_buf());
