@@ -1,0 +1,190 @@
+//! Stage 1 of the fused engine: the encoders, the attention blocks over the obstacle sequence,
+//! and message passing on the real edges.
+
+use super::attention::FoldedAttention;
+use super::edges::{Endpoints, MergeInto, merge_edge_mlp};
+use super::kernels::{Kernels, LANES};
+use super::layers::{CHUNK, Scratch, mlp_all};
+use super::weights::Dense;
+use super::{FusedEncoding, FusedGnnTe};
+use crate::input::GraphInput;
+use crate::temporal::temporal_encoding;
+
+/// Split first layer of a message MLP: `[x·(W_a + W_b) | x·(W_c − W_a) + b]` and `W_d` (if any).
+#[derive(Debug, Clone)]
+pub(super) struct SplitFirst {
+    pub(super) from_vertices: Dense,
+    pub(super) from_edge: Option<Dense>,
+}
+
+impl SplitFirst {
+    pub(super) fn new(first: &Dense, c: usize, with_edge: bool) -> SplitFirst {
+        let out = first.out;
+        let row = |k: usize, j: usize| first.w[k * first.stride + j];
+        let mut w = vec![0.0; c * 2 * out];
+        for k in 0..c {
+            for j in 0..out {
+                w[k * 2 * out + j] = row(k, j) + row(c + k, j);
+                w[k * 2 * out + out + j] = row(2 * c + k, j) - row(k, j);
+            }
+        }
+        let mut b = vec![0.0; 2 * out];
+        b[out..].copy_from_slice(&first.b[..out]);
+        let from_edge = with_edge.then(|| {
+            let wd: Vec<f32> = (0..c)
+                .flat_map(|k| (0..out).map(move |j| (k, j)))
+                .map(|(k, j)| row(3 * c + k, j))
+                .collect();
+            Dense::from_parts(&wd, None, c, out)
+        });
+        SplitFirst {
+            from_vertices: Dense::from_parts(&w, Some(&b), c, 2 * out),
+            from_edge,
+        }
+    }
+}
+
+impl FusedGnnTe {
+    #[inline(always)]
+    pub(super) fn encode_with<K: Kernels>(
+        &self,
+        input: &GraphInput,
+        loops: usize,
+    ) -> FusedEncoding {
+        let cfg = &self.config;
+        let (c, n, t, k) = (cfg.width, input.vertices, input.horizon, input.slots);
+        let widest = self.widest(t);
+        let mut s = Scratch::new(widest);
+        let te = temporal_encoding(t, c, cfg.te_base);
+        let mut obstacles = mlp_all::<K>(
+            &self.obstacle_encoder,
+            &input.tokens,
+            input.token_size,
+            t,
+            &mut s,
+        );
+        if cfg.ablation.temporal_encoding {
+            for (o, e) in obstacles.iter_mut().zip(&te) {
+                *o += e;
+            }
+        }
+        let mut x = mlp_all::<K>(
+            &self.node_encoder,
+            &input.node_features,
+            4 * input.dof,
+            n,
+            &mut s,
+        );
+        let mut y = mlp_all::<K>(
+            &self.edge_encoder,
+            &input.edge_features,
+            3 * input.dof,
+            input.edges,
+            &mut s,
+        );
+        for (blocks, rows) in [
+            (&self.vertex_attention, &mut x),
+            (&self.edge_attention, &mut y),
+        ] {
+            let folded: Vec<FoldedAttention> = blocks
+                .iter()
+                .map(|b| b.fold::<K>(&obstacles, t, c))
+                .collect();
+            if folded.is_empty() {
+                continue;
+            }
+            let mut xt = vec![0.0f32; c * LANES];
+            for chunk in rows.chunks_mut(LANES * c) {
+                if chunk.len() < LANES * c {
+                    // the last, partial block: its unused lanes start as zeros
+                    xt.fill(0.0);
+                }
+                for (r, row) in chunk.chunks_exact(c).enumerate() {
+                    for (v, &x) in xt[r..].iter_mut().step_by(LANES).zip(row) {
+                        *v = x;
+                    }
+                }
+                for f in &folded {
+                    f.apply::<K>(&mut xt, c, &mut s);
+                }
+                for (r, row) in chunk.chunks_exact_mut(c).enumerate() {
+                    for (x, &v) in row.iter_mut().zip(xt[r..].iter().step_by(LANES)) {
+                        *x = v;
+                    }
+                }
+            }
+        }
+        // the real edges' endpoints
+        let mut src = vec![0usize; input.edges];
+        let mut dst = vec![0usize; input.edges];
+        let mut slot_edges = vec![None; n * k];
+        for (slot, _) in input.valid.iter().enumerate().filter(|(_, ok)| **ok) {
+            let e = input.slot_edges[slot] as usize;
+            src[e] = slot / k;
+            dst[e] = input.neighbors[slot] as usize;
+            slot_edges[slot] = Some(e);
+        }
+        let mut pq = vec![0.0; n * 2 * c];
+        let edges = Endpoints {
+            src: &src,
+            dst: &dst,
+        };
+        for _ in 0..loops {
+            // x_i = max(x_i, max_j f_x(x_j − x_i, x_j, x_i, y_ij))
+            self.vertex_terms::<K>(&self.node_first, &x, n, &mut pq, &mut s);
+            merge_edge_mlp::<K>(
+                &self.node_first,
+                &self.node_rest,
+                Some(&y),
+                &pq,
+                edges,
+                MergeInto::Source(&mut x),
+                c,
+                &mut s,
+            );
+            // y_ij = max(y_ij, f_y(x_j − x_i, x_j, x_i))
+            self.vertex_terms::<K>(&self.edge_first, &x, n, &mut pq, &mut s);
+            merge_edge_mlp::<K>(
+                &self.edge_first,
+                &self.edge_rest,
+                None,
+                &pq,
+                edges,
+                MergeInto::Edge(&mut y),
+                c,
+                &mut s,
+            );
+        }
+        FusedEncoding {
+            x,
+            y,
+            obstacles,
+            te,
+            slot_edges,
+            slots: k,
+        }
+    }
+
+    /// `[N, 2·out]`: each vertex's `[x·(W_a + W_b) | x·(W_c − W_a) + b]`, compact.
+    #[inline(always)]
+    fn vertex_terms<K: Kernels>(
+        &self,
+        split: &SplitFirst,
+        x: &[f32],
+        n: usize,
+        pq: &mut Vec<f32>,
+        s: &mut Scratch,
+    ) {
+        let c = self.config.width;
+        let d = &split.from_vertices;
+        pq.resize(n * d.out, 0.0);
+        for r0 in (0..n).step_by(CHUNK) {
+            let m = CHUNK.min(n - r0);
+            K::dense(&x[r0 * c..], c, m, d, &mut s.a);
+            for r in 0..m {
+                pq[(r0 + r) * d.out..(r0 + r + 1) * d.out]
+                    .copy_from_slice(&s.a[r * d.stride..r * d.stride + d.out]);
+            }
+        }
+    }
+}
