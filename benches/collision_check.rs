@@ -65,7 +65,7 @@ struct Setup {
 fn setup(env: &Environment, cuboids: usize, seed: u64) -> Setup {
     let mut rng = StdRng::seed_from_u64(seed);
     let bases = (0..env.obstacle_arms().len())
-        .map(|i| env.sample_obstacle_base(i, &mut rng).unwrap())
+        .map(|i| dynaplan::roadmap::env_sampling::obstacle_base(env, i, &mut rng).unwrap())
         .collect();
     let p = env.preset();
     let trajectories = env
@@ -73,7 +73,9 @@ fn setup(env: &Environment, cuboids: usize, seed: u64) -> Setup {
         .iter()
         .map(|a| trajectory(a, p.trajectory_length, p.horizon, &mut rng))
         .collect();
-    let cuboids = (0..cuboids).map(|_| env.sample_cuboid(&mut rng)).collect();
+    let cuboids = (0..cuboids)
+        .map(|_| dynaplan::roadmap::env_sampling::cuboid(env, &mut rng))
+        .collect();
     Setup {
         bases,
         trajectories,

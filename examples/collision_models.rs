@@ -8,7 +8,7 @@
 //!
 //! `benches/pybullet_check.py` compares the same models with pybullet itself.
 
-use dynaplan::robot::agreement::model_agreement;
+use dynaplan::eval::agreement::model_agreement;
 use dynaplan::robot::fixtures::fixture;
 use dynaplan::robot::{ArmLibrary, Environment, UrdfOptions, load_arm};
 

@@ -2,6 +2,8 @@
 //!
 //! Measuring planners on problem sets the way the paper does:
 //!
+//! * [`agreement`]: how often two collision models of an arm agree on placements drawn as an
+//!   environment draws them.
 //! * [`accept`]: which drawn problems a set keeps (SIPP-solvable; `hard`: also Dijkstra-H fails).
 //! * [`run`]: every planner on every problem, in parallel, each plan validated (and, when
 //!   asked, checked between the steps by [`fine`]).
@@ -42,6 +44,7 @@
 //! ```
 
 pub mod accept;
+pub mod agreement;
 pub mod fine;
 pub mod metrics;
 pub mod ompl;

@@ -232,7 +232,7 @@ impl ProblemGenerator {
                 let mut bases = Vec::new();
                 let mut trajectories = Vec::new();
                 for (i, b) in self.obstacle_boxes.iter().enumerate() {
-                    bases.push(self.env.sample_obstacle_base(i, &mut rng)?);
+                    bases.push(crate::env_sampling::obstacle_base(&self.env, i, &mut rng)?);
                     match self.trajectory(b, preset.trajectory_length, horizon, tries, &mut rng) {
                         Some(t) => trajectories.push(t),
                         None => return Ok(None),
@@ -256,11 +256,11 @@ impl ProblemGenerator {
         };
 
         // cuboids
-        let count = self.env.sample_cuboid_count(&mut rng);
+        let count = crate::env_sampling::cuboid_count(&self.env, &mut rng);
         let mut cuboids = Vec::with_capacity(count);
         for _ in 0..count {
             for _ in 0..preset.cuboids.max_tries.max(1) {
-                let c = self.env.sample_cuboid(&mut rng);
+                let c = crate::env_sampling::cuboid(&self.env, &mut rng);
                 if self.cuboid_is_clear(&c, &start, &goal, &bases, &trajectories)? {
                     cuboids.push(c);
                     break;

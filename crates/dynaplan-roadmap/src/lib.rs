@@ -4,6 +4,7 @@
 //!
 //! * [`sampling`]: uniform configurations inside joint limits, and points a given distance away.
 //! * [`mod@connect`]: k-nearest-neighbour (k-d tree) or r-disc edges, symmetric, with self-loops.
+//! * [`env_sampling`]: an environment preset's draws — obstacle bases, cuboids.
 //! * [`generate`]: problems for an environment preset drawn from one seed each, as the paper's
 //!   reference draws them, in parallel.
 //! * [`workspace_ik`]: the reference's iiwa problems, coupled in the workspace by inverse
@@ -50,6 +51,7 @@
 //! ```
 
 pub mod connect;
+pub mod env_sampling;
 pub mod error;
 pub mod file;
 pub mod generate;

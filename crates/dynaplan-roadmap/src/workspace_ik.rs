@@ -121,7 +121,7 @@ pub(crate) fn draw(
 
     // 1. bases, the source target, the obstacles' sources
     let bases = (0..arms.len())
-        .map(|i| env.sample_obstacle_base(i, rng))
+        .map(|i| crate::env_sampling::obstacle_base(env, i, rng))
         .collect::<dynaplan_robot::Result<Vec<_>>>()?;
     let (bx, by) = (bases[0].translation.x, bases[0].translation.y);
     let x = rng.random::<f64>() * bx / 4.0 + bx / 2.0;

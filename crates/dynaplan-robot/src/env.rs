@@ -1,17 +1,15 @@
 //! Environment presets: the paper's six environments (and any a user adds) as TOML data files
-//! under `fixtures/envs/`, and the loaded [`Environment`] that samples obstacle bases and cuboids
-//! and builds worlds.
+//! under `fixtures/envs/`, and the loaded [`Environment`] that builds worlds.
 //!
 //! A preset says which URDFs the ego and the obstacle arms are, which joints are frozen, how
 //! obstacle bases and cuboids are drawn, the speed, the horizon and the lengths of obstacle
-//! trajectories and start–goal pairs. Sampling problems from it is the roadmap crate's business;
-//! this module provides the per-element draws, each from a caller-given seeded RNG.
+//! trajectories and start–goal pairs. Drawing from it (obstacle bases, cuboids, problems) is the
+//! roadmap crate's business (`dynaplan_roadmap::env_sampling`).
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
-use rand::{Rng, RngExt};
+use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
 use crate::arm::Arm;
@@ -399,10 +397,6 @@ pub fn preset_path(name_or_path: &str) -> Result<PathBuf> {
     })
 }
 
-fn uniform(rng: &mut impl Rng, range: [f64; 2]) -> f64 {
-    range[0] + (range[1] - range[0]) * rng.random::<f64>()
-}
-
 /// A preset with its arms loaded.
 #[derive(Debug, Clone)]
 pub struct Environment {
@@ -469,69 +463,6 @@ impl Environment {
     /// Size of one obstacle token (3 per non-root link of every obstacle arm).
     pub fn token_size(&self) -> usize {
         self.obstacle_arms.iter().map(|a| a.token_size()).sum()
-    }
-
-    /// Draws obstacle arm `i`'s base pose.
-    pub fn sample_obstacle_base(&self, i: usize, rng: &mut impl Rng) -> Result<Isometry3<f64>> {
-        let o = self.preset.obstacles.get(i).ok_or_else(|| {
-            RobotError::spec(self.name(), format!("there is no obstacle arm {i}"))
-        })?;
-        match &o.base {
-            BaseDistribution::Fixed { pose } => pose.to_isometry(),
-            BaseDistribution::Polar {
-                radius,
-                angle,
-                x_offset,
-                z,
-                min_y,
-                yaw_offset,
-            } => {
-                const TRIES: usize = 10_000;
-                for _ in 0..TRIES {
-                    let r = uniform(rng, *radius);
-                    let a = uniform(rng, *angle);
-                    let x0 = uniform(rng, *x_offset);
-                    let (x, y) = (x0 + r * a.cos(), r * a.sin());
-                    if min_y.is_some_and(|m| y <= m) {
-                        continue;
-                    }
-                    return Ok(Isometry3::from_parts(
-                        Translation3::new(x, y, *z),
-                        UnitQuaternion::from_euler_angles(0.0, 0.0, yaw_offset + a),
-                    ));
-                }
-                Err(RobotError::spec(
-                    self.name(),
-                    format!("obstacle {i}: no base with y > {min_y:?} in {TRIES} draws"),
-                ))
-            }
-        }
-    }
-
-    /// Draws the number of cuboids.
-    pub fn sample_cuboid_count(&self, rng: &mut impl Rng) -> usize {
-        let [lo, hi] = self.preset.cuboids.count;
-        if lo == hi {
-            lo
-        } else {
-            rng.random_range(lo..=hi)
-        }
-    }
-
-    /// Draws one axis-aligned cuboid (callers reject it against starts, goals and obstacles).
-    pub fn sample_cuboid(&self, rng: &mut impl Rng) -> Cuboid {
-        let c = &self.preset.cuboids;
-        let center = [
-            uniform(rng, c.center),
-            uniform(rng, c.center),
-            uniform(rng, c.center),
-        ];
-        let half = [
-            uniform(rng, c.half_extent),
-            uniform(rng, c.half_extent),
-            uniform(rng, c.half_extent),
-        ];
-        Cuboid::axis_aligned(center, half)
     }
 
     /// The plain-data world for given obstacle bases, trajectories and cuboids.

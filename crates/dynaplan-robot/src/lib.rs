@@ -55,7 +55,7 @@
 //! ## Speed
 //!
 //! Capsules, balls and boxes — the shapes of the shipped arms and the static obstacles — are
-//! tested by specialised closed-form routines ([`geometry::primitives`]); cylinders and meshes are
+//! tested by specialised closed-form routines (`geometry/primitives.rs`); cylinders and meshes are
 //! first filtered by a bounding capsule (and an inner capsule that proves contact), then handed to
 //! parry3d, which is also the reference the specialised routines are property-tested against.
 //! Configurations are `f64`; the collision model works in `f32`.
@@ -66,7 +66,6 @@
 //! `kuka7`, `kuka3arms`) as TOML data under `fixtures/envs/`, and [`WorldSpec`] is the plain-data
 //! description of one concrete world (scene files, problem exports).
 
-pub mod agreement;
 pub mod arm;
 pub mod chain;
 pub mod env;

@@ -1,5 +1,5 @@
-//! Poses as plain data (`xyz` + `rpy` or a quaternion), numbers written as expressions
-//! (`"1/19"`, `"3pi/2"`), and the command-line pose form `"x y z qx qy qz qw"`.
+//! Poses as plain data (`xyz` + `rpy` or a quaternion), and numbers written as expressions
+//! (`"1/19"`, `"3pi/2"`) in data files.
 
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use serde::{Deserialize, Deserializer, Serialize};
@@ -69,34 +69,6 @@ fn quaternion([x, y, z, w]: [f64; 4]) -> Result<UnitQuaternion<f64>> {
         ));
     }
     Ok(UnitQuaternion::from_quaternion(q))
-}
-
-/// Parses `"x y z qx qy qz qw"` (spaces or commas), the command-line pose form.
-pub fn parse_pose_xyz_quat(text: &str) -> Result<Isometry3<f64>> {
-    let values: Vec<f64> = parse_list(text)?;
-    let [x, y, z, qx, qy, qz, qw] = values[..] else {
-        return Err(RobotError::spec(
-            "pose",
-            format!(
-                "`{text}` has {} numbers; expected 7: x y z qx qy qz qw",
-                values.len()
-            ),
-        ));
-    };
-    PoseSpec {
-        xyz: [x, y, z],
-        rpy: [0.0; 3],
-        quat_xyzw: Some([qx, qy, qz, qw]),
-    }
-    .to_isometry()
-}
-
-/// Parses a list of numbers separated by commas and/or spaces; each may be an expression.
-pub fn parse_list(text: &str) -> Result<Vec<f64>> {
-    text.split(|c: char| c == ',' || c.is_whitespace())
-        .filter(|s| !s.is_empty())
-        .map(parse_scalar)
-        .collect()
 }
 
 /// Parses a number written as a float or a simple expression: `0.5`, `1/19`, `39/19`, `pi`,

@@ -16,7 +16,7 @@ use crate::error::{Result, RobotError};
 use crate::geometry::MeshMode;
 use crate::pose::{PoseSpec, de_scalar};
 use crate::urdf::{PackageMap, UrdfOptions, load_arm};
-use crate::world::{Cuboid, ObstacleArm, TimeModel, World, WorldBuilder, interpolate_into};
+use crate::world::{Cuboid, ObstacleArm, TimeModel, World, WorldBuilder};
 
 /// Which URDF, and how to make an arm of it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -293,7 +293,7 @@ pub fn read_data_file<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> 
     }
 }
 
-/// A scene file: a world plus the checks to run on it (`dynaplan scene check`).
+/// A scene file: a world plus the checks to run on it (`dynaplan scene check` runs them).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
@@ -329,109 +329,5 @@ impl SceneFile {
         let mut scene: SceneFile = read_data_file(path)?;
         scene.world.rebase(path.parent().unwrap_or(Path::new(".")));
         Ok(scene)
-    }
-}
-
-/// What one scene check found.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct CheckReport {
-    /// The check's name.
-    pub name: String,
-    /// `pose` (a configuration held over the horizon) or `motion`.
-    pub kind: String,
-    /// For a pose: whether it is free at each step `0..T`; for a motion: whether each pose
-    /// checked was free (the last one is the collision, if any).
-    pub free: Vec<bool>,
-    /// The first time step in collision, if any.
-    pub first_collision_time: Option<usize>,
-    /// Smallest clearance (metres) over the checked steps.
-    pub min_clearance: f64,
-    /// For a motion: its duration in steps.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub steps: Option<usize>,
-}
-
-/// The result of running a scene file's checks.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SceneReport {
-    /// The scene's description.
-    pub description: String,
-    /// The ego robot's name.
-    pub ego: String,
-    /// Its degrees of freedom.
-    pub dof: usize,
-    /// Number of obstacle arms.
-    pub obstacle_arms: usize,
-    /// Number of cuboids.
-    pub cuboids: usize,
-    /// Horizon in steps.
-    pub horizon: usize,
-    /// One report per check.
-    pub checks: Vec<CheckReport>,
-    /// Checks counted while running (clearance queries included).
-    pub counts: crate::world::CheckCounts,
-}
-
-impl SceneFile {
-    /// Runs every check on `world` (built from this file's spec).
-    pub fn run(&self, world: &World) -> Result<SceneReport> {
-        let start = world.counts();
-        let mut checks = Vec::with_capacity(self.checks.len());
-        for c in &self.checks {
-            let ctx =
-                |e: RobotError| RobotError::spec(format!("check `{}`", c.name), e.to_string());
-            let report = match &c.to {
-                None => {
-                    let mut free = Vec::with_capacity(world.horizon());
-                    let mut min_clearance = f64::INFINITY;
-                    for t in 0..world.horizon() {
-                        free.push(world.is_free(&c.q, t).map_err(ctx)?);
-                        min_clearance = min_clearance.min(world.clearance(&c.q, t).map_err(ctx)?);
-                    }
-                    CheckReport {
-                        name: c.name.clone(),
-                        kind: "pose".into(),
-                        first_collision_time: free.iter().position(|f| !f),
-                        free,
-                        min_clearance,
-                        steps: None,
-                    }
-                }
-                Some(to) => {
-                    let m = world.check_motion(&c.q, to, c.start_time).map_err(ctx)?;
-                    let checked = m.collision.map_or(m.steps + 1, |k| k + 1);
-                    let mut free = vec![true; checked];
-                    if m.collision.is_some() {
-                        free[checked - 1] = false;
-                    }
-                    let mut min_clearance = f64::INFINITY;
-                    let mut q = c.q.clone();
-                    for k in 0..checked {
-                        interpolate_into(&c.q, to, k, m.steps, &mut q);
-                        min_clearance =
-                            min_clearance.min(world.clearance(&q, c.start_time + k).map_err(ctx)?);
-                    }
-                    CheckReport {
-                        name: c.name.clone(),
-                        kind: "motion".into(),
-                        free,
-                        first_collision_time: m.collision.map(|k| c.start_time + k),
-                        min_clearance,
-                        steps: Some(m.steps),
-                    }
-                }
-            };
-            checks.push(report);
-        }
-        Ok(SceneReport {
-            description: self.description.clone(),
-            ego: world.ego().name().to_string(),
-            dof: world.dof(),
-            obstacle_arms: world.obstacles().len(),
-            cuboids: world.cuboids().len(),
-            horizon: world.horizon(),
-            checks,
-            counts: world.counts().since(&start),
-        })
     }
 }

@@ -1,11 +1,9 @@
-//! The six environment presets, their sampling laws, and scene files.
+//! The six environment presets and scene files.
 
-use dynaplan_robot::env::{known_environments, preset_path};
+use dynaplan_robot::env::known_environments;
 use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::spec::{SceneFile, WorldSpec, read_data_file};
 use dynaplan_robot::{ArmLibrary, EnvPreset, Environment, RobotError};
-use rand::SeedableRng;
-use rand::rngs::StdRng;
 
 #[test]
 fn the_six_paper_environments_ship() {
@@ -47,70 +45,6 @@ fn unknown_environment_lists_the_known_ones() {
 }
 
 #[test]
-fn bases_follow_the_reference_laws_and_the_seed() {
-    let lib = ArmLibrary::new();
-    let two = Environment::load("2arms", &lib).unwrap();
-    let kuka = Environment::load("kuka7", &lib).unwrap();
-    let mut rng = StdRng::seed_from_u64(7);
-    for _ in 0..500 {
-        let b = two.sample_obstacle_base(0, &mut rng).unwrap();
-        assert!(b.translation.y > 0.5);
-        let b = kuka.sample_obstacle_base(0, &mut rng).unwrap();
-        let r = b.translation.vector.xy().norm();
-        assert!((0.5..0.55).contains(&r), "{r}");
-        assert!(b.translation.x >= -1e-12, "angle in [-pi/2, pi/2)");
-        assert!(b.translation.y > 0.01, "redrawn until y > 0.01");
-        // yaw = angle + pi/2: the base's x axis is the radial direction turned by +90 degrees
-        let x_axis = b.rotation * nalgebra::Vector3::x();
-        let radial = b.translation.vector.normalize();
-        let turned = nalgebra::Vector3::new(-radial.y, radial.x, 0.0);
-        assert!((x_axis - turned).norm() < 1e-9);
-    }
-    let draw = |seed| {
-        let mut rng = StdRng::seed_from_u64(seed);
-        (
-            kuka.sample_obstacle_base(0, &mut rng).unwrap(),
-            kuka.sample_cuboid(&mut rng),
-            kuka.sample_cuboid_count(&mut rng),
-        )
-    };
-    assert_eq!(draw(3), draw(3));
-    assert_ne!(draw(3).0, draw(4).0);
-    let mut rng = StdRng::seed_from_u64(1);
-    for _ in 0..200 {
-        let n = kuka.sample_cuboid_count(&mut rng);
-        assert!((2..=4).contains(&n));
-        let c = kuka.sample_cuboid(&mut rng);
-        assert!(c.half_extents.iter().all(|h| (0.1..=0.2).contains(h)));
-        assert!(c.center.iter().all(|x| (-0.5..=0.6).contains(x)));
-    }
-}
-
-#[test]
-fn a_seventh_environment_needs_no_rust() {
-    let dir = std::env::temp_dir().join(format!("dynaplan-preset-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string(preset_path("kuka7").unwrap())
-        .unwrap()
-        .replace("name = \"kuka7\"", "name = \"kuka7-far\"")
-        .replace("radius = [0.5, 0.55]", "radius = [0.9, 1.0]")
-        .replace("../robots/", &format!("{}/", fixture("robots").display()));
-    let path = dir.join("kuka7-far.toml");
-    std::fs::write(&path, text).unwrap();
-    let env = Environment::load(path.to_str().unwrap(), &ArmLibrary::new()).unwrap();
-    assert_eq!(env.name(), "kuka7-far");
-    let mut rng = StdRng::seed_from_u64(0);
-    let r = env
-        .sample_obstacle_base(0, &mut rng)
-        .unwrap()
-        .translation
-        .vector
-        .xy()
-        .norm();
-    assert!((0.9..1.0).contains(&r));
-}
-
-#[test]
 fn corrupt_preset_and_scene_files_are_errors() {
     let dir = std::env::temp_dir().join(format!("dynaplan-corrupt-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -126,39 +60,6 @@ fn corrupt_preset_and_scene_files_are_errors() {
     let j = dir.join("bad.json");
     std::fs::write(&j, "{\"ego\": ").unwrap();
     assert!(read_data_file::<WorldSpec>(&j).is_err());
-}
-
-#[test]
-fn shipped_scenes_run() {
-    for name in ["scenes/2arms_crossing.toml", "scenes/kuka7_cuboids.toml"] {
-        let scene = SceneFile::load(&fixture(name)).unwrap();
-        let world = scene.world.build(&ArmLibrary::new()).unwrap();
-        let report = scene.run(&world).unwrap();
-        assert_eq!(report.checks.len(), scene.checks.len());
-        // each shipped scene shows both outcomes
-        assert!(
-            report
-                .checks
-                .iter()
-                .any(|c| c.first_collision_time.is_none()),
-            "{name}"
-        );
-        assert!(
-            report
-                .checks
-                .iter()
-                .any(|c| c.first_collision_time.is_some()),
-            "{name}"
-        );
-        for c in &report.checks {
-            assert_eq!(
-                c.first_collision_time.is_some(),
-                c.min_clearance == 0.0,
-                "{name}: {}",
-                c.name
-            );
-        }
-    }
 }
 
 #[test]

@@ -6,6 +6,7 @@ pub mod eval;
 pub mod generate;
 pub mod interop;
 pub mod merge;
+pub mod numbers;
 pub mod output;
 pub mod plan;
 pub mod plot;

@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
+use super::numbers::{parse_list, parse_pose_xyz_quat};
 use clap::{Args, Subcommand};
-use dynaplan_robot::pose::{parse_list, parse_pose_xyz_quat};
 use dynaplan_robot::{MeshMode, PackageMap, UrdfOptions, load_arm};
 use nalgebra::Isometry3;
 use serde::Serialize;

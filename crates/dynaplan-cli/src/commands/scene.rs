@@ -3,8 +3,10 @@
 use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
-use dynaplan_robot::ArmLibrary;
-use dynaplan_robot::spec::{SceneFile, SceneReport};
+use dynaplan_robot::spec::SceneFile;
+use dynaplan_robot::world::interpolate_into;
+use dynaplan_robot::{ArmLibrary, CheckCounts, RobotError, World};
+use serde::{Deserialize, Serialize};
 
 use super::{CmdResult, outln, print_json};
 
@@ -29,7 +31,108 @@ pub struct CheckArgs {
 pub fn check_scene(path: &std::path::Path) -> Result<SceneReport, Box<dyn std::error::Error>> {
     let scene = SceneFile::load(path)?;
     let world = scene.world.build(&ArmLibrary::new())?;
-    Ok(scene.run(&world)?)
+    Ok(run_checks(&scene, &world)?)
+}
+
+/// What one scene check found.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CheckReport {
+    /// The check's name.
+    pub name: String,
+    /// `pose` (a configuration held over the horizon) or `motion`.
+    pub kind: String,
+    /// For a pose: whether it is free at each step `0..T`; for a motion: whether each pose
+    /// checked was free (the last one is the collision, if any).
+    pub free: Vec<bool>,
+    /// The first time step in collision, if any.
+    pub first_collision_time: Option<usize>,
+    /// Smallest clearance (metres) over the checked steps.
+    pub min_clearance: f64,
+    /// For a motion: its duration in steps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub steps: Option<usize>,
+}
+
+/// The result of running a scene file's checks.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SceneReport {
+    /// The scene's description.
+    pub description: String,
+    /// The ego robot's name.
+    pub ego: String,
+    /// Its degrees of freedom.
+    pub dof: usize,
+    /// Number of obstacle arms.
+    pub obstacle_arms: usize,
+    /// Number of cuboids.
+    pub cuboids: usize,
+    /// Horizon in steps.
+    pub horizon: usize,
+    /// One report per check.
+    pub checks: Vec<CheckReport>,
+    /// Checks counted while running (clearance queries included).
+    pub counts: CheckCounts,
+}
+
+/// Runs every check of `scene` on `world` (built from the scene's spec).
+pub fn run_checks(scene: &SceneFile, world: &World) -> Result<SceneReport, RobotError> {
+    let start = world.counts();
+    let mut checks = Vec::with_capacity(scene.checks.len());
+    for c in &scene.checks {
+        let ctx = |e: RobotError| RobotError::spec(format!("check `{}`", c.name), e.to_string());
+        let report = match &c.to {
+            None => {
+                let mut free = Vec::with_capacity(world.horizon());
+                let mut min_clearance = f64::INFINITY;
+                for t in 0..world.horizon() {
+                    free.push(world.is_free(&c.q, t).map_err(ctx)?);
+                    min_clearance = min_clearance.min(world.clearance(&c.q, t).map_err(ctx)?);
+                }
+                CheckReport {
+                    name: c.name.clone(),
+                    kind: "pose".into(),
+                    first_collision_time: free.iter().position(|f| !f),
+                    free,
+                    min_clearance,
+                    steps: None,
+                }
+            }
+            Some(to) => {
+                let m = world.check_motion(&c.q, to, c.start_time).map_err(ctx)?;
+                let checked = m.collision.map_or(m.steps + 1, |k| k + 1);
+                let mut free = vec![true; checked];
+                if m.collision.is_some() {
+                    free[checked - 1] = false;
+                }
+                let mut min_clearance = f64::INFINITY;
+                let mut q = c.q.clone();
+                for k in 0..checked {
+                    interpolate_into(&c.q, to, k, m.steps, &mut q);
+                    min_clearance =
+                        min_clearance.min(world.clearance(&q, c.start_time + k).map_err(ctx)?);
+                }
+                CheckReport {
+                    name: c.name.clone(),
+                    kind: "motion".into(),
+                    free,
+                    first_collision_time: m.collision.map(|k| c.start_time + k),
+                    min_clearance,
+                    steps: Some(m.steps),
+                }
+            }
+        };
+        checks.push(report);
+    }
+    Ok(SceneReport {
+        description: scene.description.clone(),
+        ego: world.ego().name().to_string(),
+        dof: world.dof(),
+        obstacle_arms: world.obstacles().len(),
+        cuboids: world.cuboids().len(),
+        horizon: world.horizon(),
+        checks,
+        counts: world.counts().since(&start),
+    })
 }
 
 /// Prints a scene report as a table.
@@ -75,6 +178,28 @@ pub fn run(cmd: SceneCommand) -> CmdResult {
                 print_json(&report)
             } else {
                 print_report(&report)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use dynaplan_robot::fixtures::fixture;
+
+    use super::*;
+
+    #[test]
+    fn shipped_scenes_show_both_outcomes() {
+        for name in ["scenes/2arms_crossing.toml", "scenes/kuka7_cuboids.toml"] {
+            let scene = SceneFile::load(&fixture(name)).unwrap();
+            let report = check_scene(&fixture(name)).unwrap();
+            assert_eq!(report.checks.len(), scene.checks.len());
+            let collides = |c: &CheckReport| c.first_collision_time.is_some();
+            assert!(report.checks.iter().any(|c| !collides(c)), "{name}");
+            assert!(report.checks.iter().any(collides), "{name}");
+            for c in &report.checks {
+                assert_eq!(collides(c), c.min_clearance == 0.0, "{name}: {}", c.name);
             }
         }
     }

@@ -57,7 +57,7 @@ impl Frame {
     }
 
     /// The same frame as a parry pose.
-    pub fn to_pose(&self) -> Pose {
+    pub fn to_pose(self) -> Pose {
         let c = |i: usize| Vector::new(self.rot[(0, i)], self.rot[(1, i)], self.rot[(2, i)]);
         let rotation = Rotation::from_mat3(&Matrix::from_cols(c(0), c(1), c(2))).normalize();
         Pose::from_parts(to_parry(&self.pos), rotation)

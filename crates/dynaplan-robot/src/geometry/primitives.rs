@@ -47,16 +47,6 @@ impl Aabb {
             max: self.max.sup(&other.max),
         }
     }
-
-    /// The box around a ball.
-    #[inline]
-    pub fn around_ball(center: V3, radius: f32) -> Aabb {
-        let r = V3::repeat(radius);
-        Aabb {
-            min: center - r,
-            max: center + r,
-        }
-    }
 }
 
 /// A segment swept by a ball: a capsule, or a ball when `a == b`.

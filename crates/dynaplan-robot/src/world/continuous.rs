@@ -11,9 +11,9 @@
 //! **Conservative advancement**: every pair of shapes still in question gets a lower bound
 //! `d` on its distance at both ends of a span `[a, b]` of the interval (closed form; cylinders
 //! and meshes through their bounding round shapes and bounding boxes,
-//! [`crate::geometry::narrow::lower_distance`], and, where those would reject the pair, parry's
+//! `geometry::narrow::lower_distance`, and, where those would reject the pair, parry's
 //! distance between the exact shapes less 0.1 mm,
-//! [`crate::geometry::narrow::refined_lower_distance`]). Inside the span the distance is at
+//! `geometry::narrow::refined_lower_distance`). Inside the span the distance is at
 //! least `max(da − v (s − a), db − v (b − s)) ≥ (da + db − v (b − a)) / 2` with `v = Dₑ + Dₒ`;
 //! a pair whose bound exceeds 0.1 mm is settled for the span, and a span with pairs left is
 //! split in two at its middle, where both arms are placed again. The interval is **certified**

@@ -1,7 +1,7 @@
 //! The iiwa presets' fitted capsules against the convex hulls of pybullet's kuka_iiwa meshes
 //! (the authors' collision model): the bar is 97% agreement on arm–arm placements.
 
-use dynaplan_robot::agreement::model_agreement;
+use dynaplan_eval::agreement::model_agreement;
 use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::{ArmLibrary, Environment, UrdfOptions, load_arm};
 

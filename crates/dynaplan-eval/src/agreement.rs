@@ -7,14 +7,13 @@
 //! configurations uniform in the preset's sample range within the joint limits, and asks each
 //! model whether the two copies touch.
 
-use nalgebra::Isometry3;
+use dynaplan_robot::nalgebra::Isometry3;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use serde::Serialize;
 
-use crate::arm::Arm;
-use crate::env::Environment;
-use crate::error::{Result, RobotError};
+use dynaplan_roadmap::env_sampling;
+use dynaplan_robot::{Arm, Environment, Result, RobotError};
 
 /// Counts of the answers of model A and model B on the same placements.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -93,7 +92,7 @@ pub fn model_agreement(
     let ego_base: Isometry3<f64> = *env.ego_base();
     let mut out = Agreement::default();
     for _ in 0..placements {
-        let base = env.sample_obstacle_base(0, &mut rng)?;
+        let base = env_sampling::obstacle_base(env, 0, &mut rng)?;
         let qa = uniform_in(a, range, &mut rng);
         let qb = uniform_in(a, range, &mut rng);
         let in_a = a.intersects_arm(&ego_base, &qa, a, &base, &qb)?;
