@@ -2,8 +2,6 @@
 //! random problems; every plan they return passes the validator; greedy planners never beat
 //! SIPP; the same problem gives the same counts.
 
-mod common;
-
 use dynaplan_core::{Planner, TimeModel, run_planner, validate_plan};
 use dynaplan_sipp::{BruteForce, DijkstraH, LazySipp, Sipp};
 use proptest::prelude::*;
@@ -21,12 +19,12 @@ fn runner(cases: u32) -> TestRunner {
 }
 
 fn check_env(env: &str, samples: usize, k: usize, cases: u32, model: TimeModel) {
-    let generator = common::generator_in(env, samples, k, model);
+    let generator = dynaplan_testkit::generator_in(env, samples, k, model);
     let solved = std::sync::atomic::AtomicU32::new(0);
     let waited = std::sync::atomic::AtomicU32::new(0);
     runner(cases)
         .run(&(any::<u64>(), 0usize..30), |(seed, start_time)| {
-            let instance = common::any_problem(&generator, seed);
+            let instance = dynaplan_testkit::any_problem(&generator, seed);
             // also plan from a later start time (as DAgger queries SIPP mid-rollout)
             let problem = if start_time > 0 {
                 instance
@@ -135,9 +133,9 @@ fn sipp_and_lazy_sipp_match_brute_force_in_continuous_time_on_kuka4() {
 
 #[test]
 fn same_problem_same_counts() {
-    let generator = common::generator("2arms", 200, 20);
-    let a = common::any_problem(&generator, 11);
-    let b = common::any_problem(&generator, 11);
+    let generator = dynaplan_testkit::generator("2arms", 200, 20);
+    let a = dynaplan_testkit::any_problem(&generator, 11);
+    let b = dynaplan_testkit::any_problem(&generator, 11);
     for p in [&Sipp as &dyn Planner, &LazySipp, &DijkstraH::new()] {
         let (x, y) = (run_planner(p, &a.problem), run_planner(p, &b.problem));
         assert_eq!(x.result, y.result, "{}", p.name());

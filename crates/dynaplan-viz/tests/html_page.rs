@@ -2,9 +2,6 @@
 //! (headless Chromium, when installed) the ego arm is drawn in different places at the start
 //! and at the arrival.
 
-mod common;
-
-use common::solved;
 use std::path::Path;
 use std::process::Command;
 
@@ -20,7 +17,7 @@ fn embedded(page: &str) -> Value {
 
 #[test]
 fn the_page_embeds_every_step_of_the_plan() {
-    let (instance, plan) = solved("2arms");
+    let (instance, plan) = dynaplan_testkit::solved_small("2arms");
     let page = render_html(
         &instance.world,
         instance.problem.roadmap(),
@@ -83,7 +80,7 @@ fn in_a_browser_the_arm_is_elsewhere_at_the_arrival() {
         eprintln!("skipped: no headless Chromium on this machine");
         return;
     };
-    let (instance, plan) = solved("2arms");
+    let (instance, plan) = dynaplan_testkit::solved_small("2arms");
     let page = render_html(
         &instance.world,
         instance.problem.roadmap(),

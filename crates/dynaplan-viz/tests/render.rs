@@ -1,16 +1,12 @@
 //! Pictures of real plans: the planar arms get one view in their plane, the iiwa two; each
 //! panel shows the ego at its snapshot time, where the timeline puts it exactly on the plan.
 
-mod common;
-
-use common::solved;
-
 use dynaplan_core::Plan;
 use dynaplan_viz::{RenderOptions, Timeline, render_svg};
 
 #[test]
 fn the_timeline_is_the_plan_at_its_waypoints_and_between_them() {
-    let (instance, plan) = solved("2arms");
+    let (instance, plan) = dynaplan_testkit::solved_small("2arms");
     let roadmap = instance.problem.roadmap();
     let timeline = Timeline::new(&instance.world, roadmap, &plan);
     for w in &plan.waypoints {
@@ -32,7 +28,7 @@ fn count(svg: &str, needle: &str) -> usize {
 #[test]
 fn planar_arms_get_one_view_and_the_iiwa_two() {
     for (env, views) in [("2arms", 1), ("kuka7", 2)] {
-        let (instance, plan) = solved(env);
+        let (instance, plan) = dynaplan_testkit::solved_small(env);
         let options = RenderOptions {
             snapshots: 5,
             title: format!("{env} <SIPP>"),
@@ -68,7 +64,7 @@ fn planar_arms_get_one_view_and_the_iiwa_two() {
 
 #[test]
 fn an_empty_plan_is_an_error() {
-    let (instance, _) = solved("2arms");
+    let (instance, _) = dynaplan_testkit::solved_small("2arms");
     let empty = Plan::new(Vec::new());
     assert!(
         render_svg(

@@ -2,38 +2,14 @@
 
 #![allow(dead_code)]
 
-use std::sync::Arc;
-
 use dynaplan_core::Problem;
 use dynaplan_gnn::{FusedGnnTe, GnnTeConfig, GraphInput};
-use dynaplan_roadmap::{Connection, GeneratorConfig, ProblemGenerator, problem_seed};
-use dynaplan_robot::{ArmLibrary, Environment};
 use dynaplan_train::{Demonstration, TrainConfig, Trainer, demonstrations};
 
 /// `n` accepted 2arms problems on roadmaps of `samples` samples and `k` neighbours, drawn
 /// from `seed`.
 pub fn problems_of_size(n: usize, seed: u64, samples: usize, k: usize) -> Vec<Problem> {
-    let lib = Arc::new(ArmLibrary::new());
-    let env = Environment::load("2arms", &lib).unwrap();
-    let g = ProblemGenerator::new(
-        env,
-        GeneratorConfig {
-            samples,
-            connection: Connection::Knn { k },
-            ..GeneratorConfig::default()
-        },
-        lib,
-    )
-    .unwrap();
-    let accept = dynaplan_eval::acceptance(false);
-    (0..n)
-        .map(|i| {
-            g.generate_one(problem_seed(seed, i), &accept)
-                .unwrap()
-                .1
-                .problem
-        })
-        .collect()
+    dynaplan_testkit::accepted_set(&dynaplan_testkit::generator("2arms", samples, k), n, seed)
 }
 
 /// `n` accepted 2arms problems on 40-sample roadmaps (k = 6), drawn from `seed`.

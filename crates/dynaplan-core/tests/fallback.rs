@@ -2,13 +2,11 @@
 //! fallback from an incomplete planner to lazy SIPP is complete and optimal where the first
 //! planner fails, and pays only for the checks the first did not make.
 
-mod common;
-
 use std::sync::Arc;
 
-use common::{any_problem, generator};
 use dynaplan_core::{CheckCache, Fallback, Planner, Problem, run_planner, validate_plan};
 use dynaplan_sipp::{DijkstraH, LazySipp, Sipp};
+use dynaplan_testkit::{any_problem, generator};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 

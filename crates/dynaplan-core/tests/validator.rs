@@ -1,14 +1,12 @@
 //! The plan validator catches every kind of broken plan.
 
-mod common;
-
 use dynaplan_core::{Plan, PlanViolation, Problem, Waypoint, run_planner, validate_plan};
 use dynaplan_sipp::Sipp;
 
 fn solved() -> (Problem, Plan) {
-    let generator = common::generator("2arms", 200, 20);
+    let generator = dynaplan_testkit::generator("2arms", 200, 20);
     for seed in 0.. {
-        let instance = common::any_problem(&generator, seed);
+        let instance = dynaplan_testkit::any_problem(&generator, seed);
         if let Ok(plan) = run_planner(&Sipp, &instance.problem).result
             && plan.waypoints.len() >= 3
         {
@@ -120,10 +118,10 @@ fn collision_points(problem: &Problem) -> Option<((u32, usize), (u32, usize))> {
 
 #[test]
 fn collisions_at_the_start_and_during_a_wait_are_caught() {
-    let generator = common::generator("2arms", 200, 20);
+    let generator = dynaplan_testkit::generator("2arms", 200, 20);
     let (problem, ((v, t), (wv, wt))) = (0..)
         .find_map(|seed| {
-            let p = common::any_problem(&generator, seed).problem;
+            let p = dynaplan_testkit::any_problem(&generator, seed).problem;
             collision_points(&p).map(|c| (p, c))
         })
         .expect("some obstacle sweeps the roadmap");
