@@ -145,6 +145,7 @@ pub struct PlanStats {
 
 /// Why a planner returned no plan.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum PlanFailure {
     /// The search space was exhausted without reaching the goal.

@@ -7,7 +7,8 @@ use crate::plan::{Plan, Waypoint};
 use crate::problem::Problem;
 
 /// What is wrong with a plan.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum PlanViolation {
     /// The plan has no waypoint.

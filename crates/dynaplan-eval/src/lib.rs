@@ -56,7 +56,7 @@ pub use accept::acceptance;
 pub use fine::first_collision_between;
 pub use metrics::{EvalReport, PlannerSummary, optimal_durations, summarise};
 pub use ompl::{OmplExperiment, write_ompl_log};
-pub use run::{Run, run_all, run_all_checked};
+pub use run::{Run, RunResult, run_all, run_all_checked};
 pub use runlog::RunLog;
 
 use dynaplan_roadmap::{Instance, ProblemSet};

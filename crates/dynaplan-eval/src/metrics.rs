@@ -128,7 +128,7 @@ pub fn optimal_durations(
         .map(|(i, spec)| {
             spec.sipp_arrival
                 .map(|t| t.saturating_sub(spec.start_time))
-                .or_else(|| sipp.and_then(|p| runs.get(p)?.get(i)?.duration))
+                .or_else(|| sipp.and_then(|p| runs.get(p)?.get(i)?.duration()))
         })
         .collect()
 }
@@ -146,7 +146,7 @@ pub fn summarise(
 ) -> EvalReport {
     let n = optimal.len();
     let common: Vec<usize> = (0..n)
-        .filter(|&i| runs.iter().all(|r| r[i].success))
+        .filter(|&i| runs.iter().all(|r| r[i].success()))
         .collect();
     let mut order: Vec<usize> = (0..n).collect();
     order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
@@ -157,7 +157,8 @@ pub fn summarise(
             .filter_map(|g| {
                 let members: Vec<usize> = order.iter().copied().skip(g).step_by(groups).collect();
                 (!members.is_empty()).then(|| {
-                    members.iter().filter(|&&i| r[i].success).count() as f64 / members.len() as f64
+                    members.iter().filter(|&&i| r[i].success()).count() as f64
+                        / members.len() as f64
                 })
             })
             .collect();
@@ -168,10 +169,10 @@ pub fn summarise(
                 success_rate: if n == 0 {
                     0.0
                 } else {
-                    r.iter().filter(|x| x.success).count() as f64 / n as f64
+                    r.iter().filter(|x| x.success()).count() as f64 / n as f64
                 },
                 success_rate_std: std_dev(&group_rates),
-                path_time_ratio: mean((0..n).filter_map(|i| match (r[i].duration, optimal[i]) {
+                path_time_ratio: mean((0..n).filter_map(|i| match (r[i].duration(), optimal[i]) {
                     (Some(d), Some(o)) if o > 0 => Some(d as f64 / o as f64),
                     (Some(d), Some(0)) => Some(if d == 0 { 1.0 } else { f64::INFINITY }),
                     _ => None,
@@ -181,7 +182,7 @@ pub fn summarise(
                 paper_checks: on_common(&|x| x.stats.paper_checks as f64),
                 interval_checks: on_common(&|x| x.stats.interval_checks as f64),
                 distance_queries: on_common(&|x| x.stats.distance_queries as f64),
-                decisions: mean(r.iter().filter_map(|x| x.decisions.map(|d| d as f64))),
+                decisions: mean(r.iter().filter_map(|x| x.decisions().map(|d| d as f64))),
                 expanded_states: on_common(&|x| x.stats.expanded_states as f64),
                 wall_ms: on_common(&|x| x.stats.wall_ms),
                 wall_ms_median: median(r.iter().map(|x| x.stats.wall_ms).collect()),
@@ -191,14 +192,14 @@ pub fn summarise(
                 collision_checks_all: mean(r.iter().map(|x| x.stats.collision_checks as f64)),
                 collision_checks_own: mean(
                     r.iter()
-                        .filter(|x| x.success)
+                        .filter(|x| x.success())
                         .map(|x| x.stats.collision_checks as f64),
                 ),
-                wall_ms_own: mean(r.iter().filter(|x| x.success).map(|x| x.stats.wall_ms)),
-                invalid_plans: r.iter().filter(|x| x.invalid_plan).count(),
-                collide_between: r.iter().any(|x| x.collides_between.is_some()).then(|| {
+                wall_ms_own: mean(r.iter().filter(|x| x.success()).map(|x| x.stats.wall_ms)),
+                invalid_plans: r.iter().filter(|x| x.invalid_plan()).count(),
+                collide_between: r.iter().any(|x| x.collides_between().is_some()).then(|| {
                     r.iter()
-                        .filter(|x| x.collides_between == Some(true))
+                        .filter(|x| x.collides_between() == Some(true))
                         .count()
                 }),
             },
@@ -220,17 +221,14 @@ mod tests {
     use dynaplan_core::PlanStats;
 
     fn run(success: bool, duration: usize, checks: u64) -> Run {
-        Run {
-            success,
-            duration: success.then_some(duration),
-            decisions: success.then_some(duration / 10),
-            stats: PlanStats {
-                collision_checks: checks,
-                ..PlanStats::default()
-            },
-            failure: None,
-            invalid_plan: false,
-            collides_between: None,
+        let stats = PlanStats {
+            collision_checks: checks,
+            ..PlanStats::default()
+        };
+        if success {
+            Run::solved(duration, duration / 10, stats)
+        } else {
+            Run::failed(dynaplan_core::PlanFailure::NoPath, stats)
         }
     }
 

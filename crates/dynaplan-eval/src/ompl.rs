@@ -98,7 +98,7 @@ pub fn write_ompl_log(
         }
         writeln!(out, "{} runs", planner_runs.len())?;
         for (i, r) in planner_runs.iter().enumerate() {
-            let ratio = match (r.duration, optimal.get(i).copied().flatten()) {
+            let ratio = match (r.duration(), optimal.get(i).copied().flatten()) {
                 (Some(d), Some(o)) if o > 0 => Some(d as f64 / o as f64),
                 _ => None,
             };
@@ -106,12 +106,12 @@ pub fn write_ompl_log(
                 out,
                 "{}; {}; {}; {}; {}; {}; {}; {}; {}; ",
                 real(Some(r.stats.wall_ms / 1e3)),
-                u8::from(r.success),
-                u8::from(!r.invalid_plan),
+                u8::from(r.success()),
+                u8::from(!r.invalid_plan()),
                 r.stats.collision_checks,
                 r.stats.edge_checks,
                 r.stats.expanded_states,
-                real(r.duration.map(|d| d as f64)),
+                real(r.duration().map(|d| d as f64)),
                 real(ratio),
                 experiment.first_problem + i
             )?;
@@ -157,11 +157,8 @@ mod tests {
 
     #[test]
     fn the_log_has_one_block_per_planner_and_one_line_per_run() {
-        let run = |success: bool, duration| Run {
-            success,
-            duration,
-            decisions: duration.map(|d| d / 4),
-            stats: PlanStats {
+        let run = |success: bool, duration: Option<usize>| {
+            let stats = PlanStats {
                 collision_checks: 7,
                 edge_checks: 2,
                 paper_checks: 2,
@@ -169,10 +166,11 @@ mod tests {
                 distance_queries: 0,
                 expanded_states: 3,
                 wall_ms: 1.5,
-            },
-            failure: None,
-            invalid_plan: false,
-            collides_between: None,
+            };
+            match (success, duration) {
+                (true, Some(d)) => Run::solved(d, d / 4, stats),
+                _ => Run::failed(dynaplan_core::PlanFailure::NoPath, stats),
+            }
         };
         let runs = vec![
             vec![run(true, Some(10)), run(true, Some(12))],

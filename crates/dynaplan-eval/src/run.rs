@@ -2,67 +2,129 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use dynaplan_core::{PlanOutcome, PlanStats, Planner, Problem, run_planner, validate_plan};
+use dynaplan_core::{
+    PlanFailure, PlanOutcome, PlanStats, PlanViolation, Planner, Problem, run_planner,
+    validate_plan,
+};
 use dynaplan_roadmap::Instance;
 use dynaplan_robot::World;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// One planner on one problem.
+/// How one planner's attempt at one problem ended, as judged by the validator.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunResult {
+    /// A plan that passed the validator.
+    Solved {
+        /// Steps from the start time to the arrival at the goal.
+        duration: usize,
+        /// The plan's decisions: moves plus waited steps (SIPP's are the expert's).
+        decisions: usize,
+        /// When checked at sub-steps: whether the ego collides between two steps.
+        collides_between: Option<bool>,
+    },
+    /// No plan, and why.
+    Failed(PlanFailure),
+    /// A plan the validator rejected (a planner bug), and what is wrong with it.
+    Rejected(PlanViolation),
+}
+
+/// One planner on one problem: how it ended and what it cost.
+///
+/// Run logs store it flat — `success`, `duration`, `decisions`, `stats`, `failure` (the
+/// message), `invalid_plan`, `collides_between`, as scripts read them — with the typed cause of
+/// a failure in `cause`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(into = "RunRecord", try_from = "RunRecord")]
 pub struct Run {
-    /// Whether the planner returned a plan that passed the validator.
-    pub success: bool,
-    /// Steps from the start time to the arrival at the goal (for a success).
-    pub duration: Option<usize>,
-    /// The plan's decisions: moves plus waited steps (for a success; SIPP's are the expert's).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub decisions: Option<usize>,
+    /// How it ended.
+    pub result: RunResult,
     /// What planning cost.
     pub stats: PlanStats,
-    /// Why there is no plan, or why the plan returned was rejected.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub failure: Option<String>,
-    /// Whether a plan was returned but failed validation (a planner bug).
-    pub invalid_plan: bool,
-    /// For a valid plan checked at sub-steps: whether the ego collides between two steps.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub collides_between: Option<bool>,
 }
 
 impl Run {
-    /// Judges an outcome on `problem`.
-    pub fn judge(problem: &Problem, outcome: PlanOutcome) -> Run {
-        match &outcome.result {
-            Ok(plan) => match validate_plan(problem, plan) {
-                Ok(()) => Run {
-                    success: true,
-                    duration: Some(plan.duration()),
-                    decisions: Some(plan.decisions()),
-                    stats: outcome.stats,
-                    failure: None,
-                    invalid_plan: false,
-                    collides_between: None,
-                },
-                Err(v) => Run {
-                    success: false,
-                    duration: None,
-                    decisions: None,
-                    stats: outcome.stats,
-                    failure: Some(format!("invalid plan: {v}")),
-                    invalid_plan: true,
-                    collides_between: None,
-                },
-            },
-            Err(f) => Run {
-                success: false,
-                duration: None,
-                decisions: None,
-                stats: outcome.stats,
-                failure: Some(f.to_string()),
-                invalid_plan: false,
+    /// A valid plan of `duration` steps and `decisions` decisions that cost `stats`.
+    pub fn solved(duration: usize, decisions: usize, stats: PlanStats) -> Run {
+        Run {
+            result: RunResult::Solved {
+                duration,
+                decisions,
                 collides_between: None,
             },
+            stats,
+        }
+    }
+
+    /// No plan, because of `failure`, after spending `stats`.
+    pub fn failed(failure: PlanFailure, stats: PlanStats) -> Run {
+        Run {
+            result: RunResult::Failed(failure),
+            stats,
+        }
+    }
+
+    /// Whether the planner returned a plan that passed the validator.
+    pub fn success(&self) -> bool {
+        matches!(self.result, RunResult::Solved { .. })
+    }
+
+    /// Steps from the start time to the arrival (for a success).
+    pub fn duration(&self) -> Option<usize> {
+        match self.result {
+            RunResult::Solved { duration, .. } => Some(duration),
+            _ => None,
+        }
+    }
+
+    /// The plan's decisions (for a success).
+    pub fn decisions(&self) -> Option<usize> {
+        match self.result {
+            RunResult::Solved { decisions, .. } => Some(decisions),
+            _ => None,
+        }
+    }
+
+    /// For a success checked at sub-steps: whether the ego collides between two steps.
+    pub fn collides_between(&self) -> Option<bool> {
+        match self.result {
+            RunResult::Solved {
+                collides_between, ..
+            } => collides_between,
+            _ => None,
+        }
+    }
+
+    /// Whether a plan was returned but failed validation (a planner bug).
+    pub fn invalid_plan(&self) -> bool {
+        matches!(self.result, RunResult::Rejected(_))
+    }
+
+    /// Why there is no plan, or why the plan returned was rejected, in words.
+    pub fn failure(&self) -> Option<String> {
+        match &self.result {
+            RunResult::Solved { .. } => None,
+            RunResult::Failed(f) => Some(f.to_string()),
+            RunResult::Rejected(v) => Some(format!("invalid plan: {v}")),
+        }
+    }
+
+    /// Judges an outcome on `problem`.
+    pub fn judge(problem: &Problem, outcome: PlanOutcome) -> Run {
+        let result = match &outcome.result {
+            Ok(plan) => match validate_plan(problem, plan) {
+                Ok(()) => RunResult::Solved {
+                    duration: plan.duration(),
+                    decisions: plan.decisions(),
+                    collides_between: None,
+                },
+                Err(v) => RunResult::Rejected(v),
+            },
+            Err(f) => RunResult::Failed(f.clone()),
+        };
+        Run {
+            result,
+            stats: outcome.stats,
         }
     }
 
@@ -76,15 +138,104 @@ impl Run {
     ) -> Run {
         let plan = outcome.result.as_ref().ok().cloned();
         let mut run = Run::judge(problem, outcome);
-        if run.success
-            && let Some(plan) = plan
+        if let (
+            RunResult::Solved {
+                collides_between, ..
+            },
+            Some(plan),
+        ) = (&mut run.result, plan)
         {
-            run.collides_between = Some(
+            *collides_between = Some(
                 crate::fine::first_collision_between(world, problem, &plan, substeps)
                     .map_or(true, |c| c.is_some()),
             );
         }
         run
+    }
+}
+
+/// The typed cause of a failed run, as a run log stores it.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum Cause {
+    /// The planner's failure.
+    Failed(PlanFailure),
+    /// The validator's objection to the plan returned.
+    Rejected(PlanViolation),
+}
+
+/// A [`Run`] as run logs store it.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct RunRecord {
+    success: bool,
+    duration: Option<usize>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    decisions: Option<usize>,
+    stats: PlanStats,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    failure: Option<String>,
+    invalid_plan: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    collides_between: Option<bool>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    cause: Option<Cause>,
+}
+
+impl From<Run> for RunRecord {
+    fn from(run: Run) -> RunRecord {
+        let (failure, invalid_plan) = (run.failure(), run.invalid_plan());
+        let (success, duration, decisions) = (run.success(), run.duration(), run.decisions());
+        let collides_between = run.collides_between();
+        let cause = match run.result {
+            RunResult::Solved { .. } => None,
+            RunResult::Failed(f) => Some(Cause::Failed(f)),
+            RunResult::Rejected(v) => Some(Cause::Rejected(v)),
+        };
+        RunRecord {
+            success,
+            duration,
+            decisions,
+            stats: run.stats,
+            failure,
+            invalid_plan,
+            collides_between,
+            cause,
+        }
+    }
+}
+
+impl TryFrom<RunRecord> for Run {
+    type Error = String;
+    fn try_from(r: RunRecord) -> Result<Run, String> {
+        let result = match (r.success, r.duration, r.decisions, r.cause) {
+            (true, Some(duration), Some(decisions), None) if !r.invalid_plan => RunResult::Solved {
+                duration,
+                decisions,
+                collides_between: r.collides_between,
+            },
+            (false, None, None, Some(Cause::Failed(f))) if !r.invalid_plan => RunResult::Failed(f),
+            (false, None, None, Some(Cause::Rejected(v))) if r.invalid_plan => {
+                RunResult::Rejected(v)
+            }
+            (false, None, None, None) => {
+                return Err(
+                    "a failed run without its typed `cause` (a run log written before \
+                     dynaplan recorded causes: evaluate again)"
+                        .into(),
+                );
+            }
+            _ => {
+                return Err(
+                    "a run whose `success`, `duration`, `decisions`, `invalid_plan` \
+                     and `cause` contradict each other"
+                        .into(),
+                );
+            }
+        };
+        Ok(Run {
+            result,
+            stats: r.stats,
+        })
     }
 }
 

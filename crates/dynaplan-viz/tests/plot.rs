@@ -6,22 +6,18 @@ use dynaplan_eval::{Run, summarise};
 use dynaplan_viz::plot_reports;
 
 fn run(success: bool, duration: Option<usize>, checks: u64) -> Run {
-    Run {
-        success,
-        duration,
-        decisions: duration,
-        stats: PlanStats {
-            collision_checks: checks,
-            edge_checks: 1,
-            paper_checks: 1,
-            interval_checks: 0,
-            distance_queries: 0,
-            expanded_states: 1,
-            wall_ms: 1.0,
-        },
-        failure: None,
-        invalid_plan: false,
-        collides_between: None,
+    let stats = PlanStats {
+        collision_checks: checks,
+        edge_checks: 1,
+        paper_checks: 1,
+        interval_checks: 0,
+        distance_queries: 0,
+        expanded_states: 1,
+        wall_ms: 1.0,
+    };
+    match (success, duration) {
+        (true, Some(d)) => Run::solved(d, d, stats),
+        _ => Run::failed(dynaplan_core::PlanFailure::NoPath, stats),
     }
 }
 
