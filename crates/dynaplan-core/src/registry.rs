@@ -108,6 +108,28 @@ impl PlannerRegistry {
     }
 
     /// Registers (or replaces) the planner `name`, described in one line by `summary`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use dynaplan_core::{PlanFailure, Planner, PlannerOutput, PlannerRegistry, PlannerSettings, Problem};
+    ///
+    /// /// A planner that never finds anything.
+    /// struct Never;
+    /// impl Planner for Never {
+    ///     fn name(&self) -> &str { "never" }
+    ///     fn plan(&self, _: &Problem) -> PlannerOutput {
+    ///         PlannerOutput { result: Err(PlanFailure::NoPath), expanded_states: 0 }
+    ///     }
+    /// }
+    ///
+    /// let mut registry = PlannerRegistry::new();
+    /// registry.register("never", "gives up at once", |_, _| Ok(Box::new(Never)));
+    /// let planner = registry.make("never", &PlannerSettings::default())?;
+    /// assert_eq!(planner.name(), "never");
+    /// assert!(registry.make("always", &PlannerSettings::default()).is_err());
+    /// # Ok::<(), dynaplan_core::RegistryError>(())
+    /// ```
     pub fn register<F>(&mut self, name: &str, summary: &str, factory: F) -> &mut Self
     where
         F: Fn(

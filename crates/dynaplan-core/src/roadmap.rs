@@ -94,6 +94,22 @@ impl Roadmap {
     /// Builds a roadmap from `dof`-dimensional vertices (flattened) and adjacency lists.
     /// Edge durations are `max(1, ceil(length / speed))`. Duplicate edges in a list are merged; lists
     /// are sorted by target.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use dynaplan_core::Roadmap;
+    ///
+    /// // three planar configurations in a row, each joined to its neighbours and to itself
+    /// let vertices = vec![0.0, 0.0, 0.5, 0.0, 1.0, 0.0];
+    /// let edges = [vec![0, 1], vec![0, 1, 2], vec![1, 2]];
+    /// let roadmap = Roadmap::new(2, vertices, &edges, 0.1)?;
+    /// assert_eq!(roadmap.edge(0, 1).unwrap().steps, 5); // 0.5 rad at 0.1 rad per step
+    /// assert_eq!(roadmap.edge(1, 1).unwrap().steps, 1); // a self-loop waits one step
+    /// assert!(roadmap.edge(0, 2).is_none() && roadmap.is_symmetric());
+    /// assert!(Roadmap::new(2, vec![0.0, f64::NAN], &[], 0.1).is_err());
+    /// # Ok::<(), dynaplan_core::RoadmapError>(())
+    /// ```
     pub fn new(
         dof: usize,
         vertices: Vec<f64>,

@@ -2,15 +2,17 @@
 
 use std::path::PathBuf;
 
-/// The fixtures directory: `$DYNAPLAN_FIXTURES` if set, else the workspace's `fixtures/`
-/// (found from this crate's source location), else `fixtures/` of the workspace the running
-/// binary was built in (`target/<profile>/..`), else `./fixtures`; always absolute when it
-/// exists, so that paths inside it are stored portably.
+/// The fixtures directory: `$DYNAPLAN_FIXTURES` if set, else this crate's own `fixtures/`
+/// (shipped inside the package, so found from the crate's source location wherever cargo put
+/// it: a checkout, or the registry for a crate used from elsewhere; the workspace's
+/// `fixtures` is a link to it), else `fixtures/` of the workspace the running binary was built
+/// in (`target/<profile>/..`), else `./fixtures`; always absolute when it exists, so that paths
+/// inside it are stored portably.
 pub fn fixtures_dir() -> PathBuf {
     if let Some(dir) = std::env::var_os("DYNAPLAN_FIXTURES") {
         return PathBuf::from(dir);
     }
-    let built = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures"));
+    let built = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures"));
     // the source tree can move (or a shared target/ can hold another clone's build): then
     // look beside the binary and in the working directory
     let beside_binary = std::env::current_exe()
@@ -57,6 +59,25 @@ pub fn from_portable(path: &std::path::Path) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_fixtures_ship_inside_this_crate_not_beside_the_checkout() {
+        let dir = fixtures_dir();
+        let package = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .canonicalize()
+            .unwrap();
+        if std::env::var_os("DYNAPLAN_FIXTURES").is_none() {
+            assert!(
+                dir.starts_with(&package),
+                "{} outside {}",
+                dir.display(),
+                package.display()
+            );
+        }
+        for needed in ["envs", "robots", "models", "scenes"] {
+            assert!(dir.join(needed).is_dir(), "{needed}");
+        }
+    }
 
     #[test]
     fn the_fixtures_dir_is_absolute_so_paths_inside_it_are_stored_portably() {

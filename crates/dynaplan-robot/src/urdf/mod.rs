@@ -39,6 +39,21 @@ pub struct UrdfOptions {
 }
 
 /// Loads an arm from a URDF file. Relative mesh paths are resolved against the file's directory.
+///
+/// # Examples
+///
+/// ```
+/// use dynaplan_robot::{UrdfOptions, fixtures::fixture, load_arm};
+///
+/// let urdf = fixture("robots/kuka_iiwa/model_capsules.urdf");
+/// let iiwa = load_arm(&urdf, &UrdfOptions::default())?;
+/// assert_eq!(iiwa.dof(), 7);
+/// // the same arm with joint A7 frozen at 0.5 rad: six degrees of freedom
+/// let options = UrdfOptions { frozen: [("lbr_iiwa_joint_7".to_string(), 0.5)].into(), ..Default::default() };
+/// assert_eq!(load_arm(&urdf, &options)?.dof(), 6);
+/// assert!(load_arm("no/such.urdf", &UrdfOptions::default()).is_err());
+/// # Ok::<(), dynaplan_robot::RobotError>(())
+/// ```
 pub fn load_arm(path: impl AsRef<Path>, options: &UrdfOptions) -> Result<Arm> {
     let path = path.as_ref();
     let text = crate::limits::read_text(path, crate::limits::MAX_TEXT_BYTES)
