@@ -4,6 +4,12 @@
 //! on roadmaps of a chosen size, accepted as the problem sets accept them (SIPP solves them; for
 //! hard ones Dijkstra-H does not) or whatever their solvability, and a problem with SIPP's plan.
 //! A dev-dependency only; not published.
+//!
+//! ```
+//! let generator = dynaplan_testkit::generator("2arms", 60, 8);
+//! let problem = dynaplan_testkit::accepted(&generator, 3, false).problem;
+//! assert_eq!(problem.roadmap().len(), 62); // the samples, the start and the goal
+//! ```
 
 use std::sync::{Arc, OnceLock};
 
