@@ -118,7 +118,8 @@ impl GraphInput {
         })
     }
 
-    /// The same input with `slots ≥ self.slots` slots per vertex (more padding).
+    /// The same input with `slots ≥ self.slots` slots per vertex (more padding): inputs of several
+    /// problems padded to one slot count batch together; the network's output does not change.
     pub fn padded_to(&self, slots: usize) -> GraphInput {
         let (n, k) = (self.vertices, self.slots);
         let slots = slots.max(k);
