@@ -136,6 +136,24 @@ pub struct ProblemGenerator {
 
 impl ProblemGenerator {
     /// A generator for `env`, loading arms through `library`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use dynaplan_roadmap::{GeneratorConfig, ProblemGenerator};
+    /// use dynaplan_robot::{ArmLibrary, Environment};
+    ///
+    /// let library = Arc::new(ArmLibrary::new());
+    /// let env = Environment::load("kuka7", &library)?;
+    /// let config = GeneratorConfig { samples: 0, ..GeneratorConfig::default() };
+    /// let generator = ProblemGenerator::new(env.clone(), config, library.clone())?;
+    /// assert_eq!(generator.env().dof(), 7);
+    /// // a roadmap past the size limit is refused up front, not at the first draw
+    /// let huge = GeneratorConfig { samples: 10_000_000, ..GeneratorConfig::default() };
+    /// assert!(ProblemGenerator::new(env, huge, library).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(
         env: Environment,
         config: GeneratorConfig,

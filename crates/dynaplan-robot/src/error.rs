@@ -17,12 +17,13 @@ pub enum RobotError {
         source: std::io::Error,
     },
     /// The URDF text is not well-formed XML or does not follow the URDF schema.
-    #[error("malformed URDF{}: {reason}", source_suffix(.source_path))]
+    #[error("malformed URDF{}: {source}", source_suffix(.source_path))]
     UrdfSyntax {
         /// The file the text came from, if any.
         source_path: Option<PathBuf>,
-        /// The parser's reason.
-        reason: String,
+        /// The parser's error (urdf-rs's), or this crate's reason in words.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
     /// A joint names a parent or child link that the URDF does not define.
     #[error("URDF joint `{joint}` names {role} link `{link}`, which is not defined")]
@@ -86,14 +87,16 @@ pub enum RobotError {
         package: String,
     },
     /// A mesh file exists but could not be parsed or is unusable.
-    #[error("URDF link `{link}`: cannot load mesh {}: {reason}", .path.display())]
+    #[error("URDF link `{link}`: cannot load mesh {}: {source}", .path.display())]
     MeshLoad {
         /// The link that owns the collision element.
         link: String,
         /// The resolved mesh path.
         path: PathBuf,
-        /// The loader's reason.
-        reason: String,
+        /// The loader's error (mesh-loader's, or reading the file), or this crate's reason in
+        /// words.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
     /// A joint asked to be frozen is unknown or not movable.
     #[error("cannot freeze joint `{joint}`: {reason}")]

@@ -206,11 +206,11 @@ fn mimic_joints_follow_their_leader() {
 
 #[test]
 fn malformed_urdfs_are_typed_errors() {
-    // broken XML
-    assert!(matches!(
-        load_str("<robot name='x'><link name='a'>"),
-        Err(RobotError::UrdfSyntax { .. })
-    ));
+    // broken XML: the parser's own error is the source
+    let e = load_str("<robot name='x'><link name='a'>").unwrap_err();
+    assert!(matches!(e, RobotError::UrdfSyntax { .. }), "{e}");
+    let cause = std::error::Error::source(&e).expect("the parser's error");
+    assert!(e.to_string().ends_with(&cause.to_string()), "{e}");
     // a joint naming a missing link
     let missing = TWO_LINK.replace(r#"<child link="b"/>"#, r#"<child link="ghost"/>"#);
     match load_str(&missing) {
@@ -413,6 +413,8 @@ fn missing_and_corrupt_meshes_name_the_path() {
     )
     .unwrap_err();
     assert!(matches!(err, RobotError::MeshLoad { .. }), "{err}");
+    // the loader's own error is the source
+    assert!(std::error::Error::source(&err).is_some(), "{err}");
 }
 
 #[test]
@@ -426,8 +428,8 @@ fn deeply_nested_xml_is_an_error_not_a_stack_overflow() {
     };
     for n in [100, 20_000] {
         match load_str(&deep(n)) {
-            Err(RobotError::UrdfSyntax { reason, .. }) => {
-                assert!(reason.contains("nested more than"), "{reason}")
+            Err(RobotError::UrdfSyntax { source, .. }) => {
+                assert!(source.to_string().contains("nested more than"), "{source}")
             }
             other => panic!("{n} levels: {other:?}"),
         }

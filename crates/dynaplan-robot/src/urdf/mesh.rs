@@ -16,23 +16,24 @@ pub fn load_mesh_geometry(
     mode: MeshMode,
     link: &str,
 ) -> Result<ShapeGeometry> {
-    let err = |reason: String| RobotError::MeshLoad {
+    let err = |source: Box<dyn std::error::Error + Send + Sync>| RobotError::MeshLoad {
         link: link.to_string(),
         path: path.to_path_buf(),
-        reason,
+        source,
     };
+    let said = |reason: String| err(reason.into());
     if scale.iter().any(|s| !s.is_finite() || *s == 0.0) {
-        return Err(err(format!("scale {scale:?} must be finite and non-zero")));
+        return Err(said(format!("scale {scale:?} must be finite and non-zero")));
     }
     let scene = mesh_loader::Loader::default()
         .load_with_reader(path, |p| {
             crate::limits::read_bounded(p, crate::limits::MAX_MESH_BYTES)
         })
-        .map_err(|e| err(e.to_string()))?;
+        .map_err(|e| err(Box::new(e)))?;
     let mut vertices: Vec<Vector> = Vec::new();
     let mut indices: Vec<[u32; 3]> = Vec::new();
     for mesh in &scene.meshes {
-        let offset = u32::try_from(vertices.len()).map_err(|_| err("too many vertices".into()))?;
+        let offset = u32::try_from(vertices.len()).map_err(|_| said("too many vertices".into()))?;
         for v in &mesh.vertices {
             let p = [
                 v[0] as f64 * scale[0],
@@ -43,7 +44,7 @@ pub fn load_mesh_geometry(
                 return Err(err("a vertex is not a finite number".into()));
             }
             if !p.iter().all(|c| crate::limits::within_extent(*c)) {
-                return Err(err(format!(
+                return Err(said(format!(
                     "a vertex lies {:.3e} m from the link origin (scaled), beyond the limit of {} m",
                     p.iter().fold(0.0f64, |m, c| m.max(c.abs())),
                     crate::limits::MAX_EXTENT
@@ -59,7 +60,7 @@ pub fn load_mesh_geometry(
         }
     }
     if vertices.len() < 4 {
-        return Err(err(format!(
+        return Err(said(format!(
             "the mesh has {} vertices; a collision mesh needs at least 4",
             vertices.len()
         )));
@@ -93,7 +94,7 @@ pub fn load_mesh_geometry(
             }
             let n = vertices.len();
             let shape = SharedShape::trimesh(vertices, indices)
-                .map_err(|e| err(format!("invalid triangle mesh: {e}")))?;
+                .map_err(|e| said(format!("invalid triangle mesh: {e}")))?;
             (shape, n)
         }
     };

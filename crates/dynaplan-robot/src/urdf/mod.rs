@@ -122,12 +122,12 @@ fn build(text: &str, source: Option<&Path>, dir: &Path, options: &UrdfOptions) -
     if xml_depth(text, MAX_XML_DEPTH).is_none() {
         return Err(RobotError::UrdfSyntax {
             source_path: source.map(Path::to_path_buf),
-            reason: format!("elements are nested more than {MAX_XML_DEPTH} deep"),
+            source: format!("elements are nested more than {MAX_XML_DEPTH} deep").into(),
         });
     }
     let robot = urdf_rs::read_from_string(text).map_err(|e| RobotError::UrdfSyntax {
         source_path: source.map(Path::to_path_buf),
-        reason: e.to_string(),
+        source: Box::new(e),
     })?;
     let chain = select_chain(&robot, options)?;
     let joints = resolve_joints(&robot, &chain, options)?;

@@ -199,6 +199,25 @@ pub struct WorldBuilder {
 impl WorldBuilder {
     /// Starts a world around `ego` at the identity base, with the paper's horizon (40 steps) and
     /// speed (1/19 rad per step).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use dynaplan_robot::{Cuboid, UrdfOptions, WorldBuilder, fixtures::fixture, load_arm};
+    ///
+    /// let urdf = fixture("robots/planar_2dof/planar_2dof.urdf");
+    /// let arm = Arc::new(load_arm(urdf, &UrdfOptions::default())?);
+    /// // a box over the arm's head: upright collides, leaning far over does not
+    /// let world = WorldBuilder::new(arm)
+    ///     .cuboid(Cuboid::axis_aligned([0.0, 0.0, 1.5], [0.2, 0.2, 0.1]))
+    ///     .horizon(10)
+    ///     .build()?;
+    /// assert!(!world.is_free(&[0.0, 0.0], 0)?);
+    /// assert!(world.is_free(&[1.5, 0.0], 0)?);
+    /// assert!(world.is_free(&[0.0], 0).is_err()); // the wrong dimension is an error
+    /// # Ok::<(), dynaplan_robot::RobotError>(())
+    /// ```
     pub fn new(ego: Arc<Arm>) -> Self {
         Self {
             ego,
