@@ -134,6 +134,19 @@ fn read_weights(path: &Path) -> Result<Vec<u8>, CheckpointError> {
 /// The largest weights file a checkpoint may have (the shipped ones are under 1 MiB).
 pub const MAX_WEIGHTS_BYTES: u64 = 1 << 30;
 
+/// Writes `bytes` to `path` through a temporary file renamed into place.
+fn write_replacing(path: &Path, bytes: &[u8]) -> Result<(), CheckpointError> {
+    let mut temp = path.as_os_str().to_owned();
+    temp.push(".partial");
+    let temp = PathBuf::from(temp);
+    std::fs::write(&temp, bytes)
+        .and_then(|()| std::fs::rename(&temp, path))
+        .map_err(|source| CheckpointError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+}
+
 /// Saves `model` with its manifest at `path` (`.json` and `.bpk` beside each other); the manifest
 /// written carries the checksum of the weights written (whatever `manifest.checksum` was).
 pub fn save_checkpoint(
@@ -142,27 +155,23 @@ pub fn save_checkpoint(
     path: &Path,
 ) -> Result<(), CheckpointError> {
     let (json, weights) = checkpoint_paths(path);
-    model
-        .save_file(&weights)
+    let bytes = model
+        .into_record()
+        .into_bytes()
         .map_err(|e| CheckpointError::Weights {
             path: weights.clone(),
             message: e.to_string(),
         })?;
     let mut manifest = manifest.clone();
-    manifest.checksum = Some(manifest.checksum_with(&read_weights(&weights)?));
+    manifest.checksum = Some(manifest.checksum_with(&bytes));
     let text = serde_json::to_string_pretty(&manifest).map_err(|e| CheckpointError::Manifest {
         path: json.clone(),
         message: e.to_string(),
     })?;
-    // the manifest last, through a temporary file: a checkpoint cut short by an interruption has
-    // an old manifest whose checksum refuses the new weights, never a new one that looks whole
-    let temp = json.with_extension("json.partial");
-    std::fs::write(&temp, text)
-        .and_then(|()| std::fs::rename(&temp, &json))
-        .map_err(|source| CheckpointError::Io {
-            path: json.clone(),
-            source,
-        })
+    // the weights first, the manifest last: a checkpoint cut short by an interruption has an old
+    // manifest whose checksum refuses the new weights, never a new one that looks whole
+    write_replacing(&weights, &bytes)?;
+    write_replacing(&json, text.as_bytes())
 }
 
 /// Loads checkpoint `path` onto `device`; with `env`, refuses a model trained for another one.
@@ -211,8 +220,10 @@ pub fn load_checkpoint(
             source: std::io::Error::new(std::io::ErrorKind::NotFound, "weights file missing"),
         });
     }
+    // read once: checked against the checksum, then loaded
+    let bytes = read_weights(&weights)?;
     if let Some(stored) = &manifest.checksum {
-        let found = manifest.checksum_with(&read_weights(&weights)?);
+        let found = manifest.checksum_with(&bytes);
         if !stored.eq_ignore_ascii_case(&found) {
             return Err(CheckpointError::Checksum {
                 path: json,
@@ -221,13 +232,16 @@ pub fn load_checkpoint(
             });
         }
     }
+    let weights_error = |e: burn::store::RecordError| CheckpointError::Weights {
+        path: weights.clone(),
+        message: e.to_string(),
+    };
+    let record = burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
+        .map_err(weights_error)?;
     let model = manifest
         .config
         .init(device)
-        .try_load_file(&weights)
-        .map_err(|e| CheckpointError::Weights {
-            path: weights.clone(),
-            message: e.to_string(),
-        })?;
+        .try_load_record(record)
+        .map_err(weights_error)?;
     Ok((model, manifest))
 }

@@ -75,7 +75,7 @@ pub fn run(args: DemoArgs) -> CmdResult {
             ),
             spec.seed
         );
-        let registry = super::planners();
+        let registry = dynaplan::planners();
         let names = registry
             .names()
             .into_iter()

@@ -126,11 +126,6 @@ impl WorldArgs {
     }
 }
 
-/// Every planner the command line knows: the complete ones, then the learned ones.
-pub fn planners() -> dynaplan_core::PlannerRegistry {
-    dynaplan::planners()
-}
-
 impl ModelArgs {
     /// The registry's settings for problems of `env`.
     pub fn settings(&self, env: &str) -> dynaplan_core::PlannerSettings {
@@ -151,5 +146,5 @@ pub fn planner_named(
     env: &str,
     models: &ModelArgs,
 ) -> Result<Box<dyn dynaplan_core::Planner>, Box<dyn std::error::Error>> {
-    Ok(planners().make(name, &models.settings(env))?)
+    Ok(dynaplan::planners().make(name, &models.settings(env))?)
 }
