@@ -34,6 +34,13 @@ struct FastJoint {
     origin: Frame,
     motion: FastMotion,
     value: JointValue,
+    /// The parent link (the child is the joint's index + 1).
+    parent: usize,
+}
+
+thread_local! {
+    /// Link frames of a branching arm during one placement (plain data, reused per thread).
+    static TREE_FRAMES: std::cell::RefCell<Vec<Frame>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 impl FastJoint {
@@ -84,6 +91,8 @@ pub struct Arm {
     /// For link `i`, its compiled shapes are `local[shape_start[i]..shape_start[i + 1]]`.
     shape_start: Vec<usize>,
     bounds: MotionBounds,
+    /// Whether joint `i` joins links `i` and `i + 1` throughout (no branch).
+    serial: bool,
 }
 
 impl std::fmt::Debug for Arm {
@@ -131,6 +140,7 @@ impl Arm {
                             origin: fixed,
                             motion: FastMotion::Fixed,
                             value: JointValue::None,
+                            parent: 0,
                         };
                     }
                     (m, _) => m,
@@ -139,9 +149,16 @@ impl Arm {
                     origin,
                     motion,
                     value: j.value,
+                    parent: 0,
                 }
             })
+            .enumerate()
+            .map(|(i, j)| FastJoint {
+                parent: chain.parent_link(i),
+                ..j
+            })
             .collect();
+        let serial = chain.is_serial();
         let mut local = Vec::new();
         let mut shape_start = vec![0];
         for shapes in &link_shapes {
@@ -158,6 +175,7 @@ impl Arm {
             local,
             shape_start,
             bounds,
+            serial,
         }
     }
 
@@ -220,8 +238,9 @@ impl Arm {
         self.chain.forward_kinematics(q, base)
     }
 
-    /// Calls `f(link_index, frame)` for every link in chain order (`f32` fast path, `q` must be
-    /// valid). Stops early when `f` breaks.
+    /// Calls `f(link_index, frame)` for every link in link order (`f32` fast path, `q` must be
+    /// valid). Stops early when `f` breaks. No allocation (a branching arm keeps its frames in a
+    /// buffer reused per thread).
     #[inline]
     pub(crate) fn for_each_link_frame(
         &self,
@@ -229,13 +248,32 @@ impl Arm {
         base: &Frame,
         mut f: impl FnMut(usize, &Frame) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
-        let mut frame = *base;
-        f(0, &frame)?;
-        for (i, j) in self.joints.iter().enumerate() {
-            frame = j.child_frame(&frame, q);
-            f(i + 1, &frame)?;
+        if self.serial {
+            let mut frame = *base;
+            f(0, &frame)?;
+            for (i, j) in self.joints.iter().enumerate() {
+                frame = j.child_frame(&frame, q);
+                f(i + 1, &frame)?;
+            }
+            return ControlFlow::Continue(());
         }
-        ControlFlow::Continue(())
+        let walk = |frames: &mut Vec<Frame>,
+                    f: &mut dyn FnMut(usize, &Frame) -> ControlFlow<()>| {
+            frames.clear();
+            frames.push(*base);
+            f(0, base)?;
+            for (i, j) in self.joints.iter().enumerate() {
+                let frame = j.child_frame(&frames[j.parent], q);
+                frames.push(frame);
+                f(i + 1, &frame)?;
+            }
+            ControlFlow::Continue(())
+        };
+        TREE_FRAMES.with(|buffer| match buffer.try_borrow_mut() {
+            Ok(mut frames) => walk(&mut frames, &mut f),
+            // a placement inside another one's callback: a buffer of its own
+            Err(_) => walk(&mut Vec::with_capacity(self.joints.len() + 1), &mut f),
+        })
     }
 
     /// Calls `f(link_index, shape)` for every collision shape of links `from_link..` placed at
@@ -403,12 +441,10 @@ impl Arm {
         ))
     }
 
-    /// Pairs of links whose collisions are ignored in self-collision checks: adjacent links and
-    /// links that already touch at the all-zero (or mid-limit) configuration, as MoveIt's setup
-    /// assistant disables "adjacent" and "default" collisions.
-    pub(crate) fn self_collision_pairs(&self) -> Vec<(usize, usize)> {
-        let home: Vec<f64> = self
-            .chain
+    /// The default configuration: zero for every degree of freedom whose limits hold it, else
+    /// the middle of its limits.
+    pub fn default_configuration(&self) -> Vec<f64> {
+        self.chain
             .dofs()
             .iter()
             .map(|d| {
@@ -418,23 +454,41 @@ impl Arm {
                     0.5 * (d.lower + d.upper)
                 }
             })
-            .collect();
-        let placed = self.placed_shapes(&home, &Frame::IDENTITY);
-        let n = self.chain.link_count();
-        let mut pairs = Vec::new();
-        for i in 0..n {
-            for j in (i + 2)..n {
-                let touching = placed.iter().filter(|(l, _)| *l == i).any(|(_, a)| {
-                    placed
-                        .iter()
-                        .filter(|(l, _)| *l == j)
-                        .any(|(_, b)| a.aabb.overlaps(&b.aabb) && narrow::intersects(a, b))
-                });
-                if !touching {
-                    pairs.push((i, j));
+            .collect()
+    }
+
+    /// Every pair `(a, b)`, `a < b`, of this arm's links whose shapes touch at `q` (root at the
+    /// identity), by testing every pair of shapes: adjacent links included, no allow list.
+    pub fn self_contacts(&self, q: &[f64]) -> Result<Vec<(usize, usize)>> {
+        self.chain.validate(q)?;
+        Ok(self.contacts_unchecked(q))
+    }
+
+    /// [`Arm::self_contacts`] for a `q` already validated.
+    pub(crate) fn contacts_unchecked(&self, q: &[f64]) -> Vec<(usize, usize)> {
+        let placed = self.placed_shapes(q, &Frame::IDENTITY);
+        let mut out = Vec::new();
+        for (i, (la, a)) in placed.iter().enumerate() {
+            for (lb, b) in &placed[i + 1..] {
+                if la != lb && a.aabb.overlaps(&b.aabb) && narrow::intersects(a, b) {
+                    let pair = (*la.min(lb), *la.max(lb));
+                    if !out.contains(&pair) {
+                        out.push(pair);
+                    }
                 }
             }
         }
-        pairs
+        out.sort_unstable();
+        out
+    }
+
+    /// The compiled shapes in placement order.
+    pub(crate) fn local_shapes(&self) -> &[LocalShape] {
+        &self.local
+    }
+
+    /// The indices (in placement order) of link `link`'s shapes.
+    pub(crate) fn link_shape_range(&self, link: usize) -> std::ops::Range<usize> {
+        self.shape_start[link]..self.shape_start[link + 1]
     }
 }

@@ -114,6 +114,22 @@ pub enum RobotError {
         /// The number of values given.
         got: usize,
     },
+    /// A configuration value lies outside its joint's limits.
+    #[error(
+        "configuration value {index} ({value}) is outside the limits [{lower}, {upper}] of joint `{joint}`"
+    )]
+    OutOfLimits {
+        /// Index of the value in the configuration.
+        index: usize,
+        /// The joint's name.
+        joint: String,
+        /// The value.
+        value: f64,
+        /// The joint's lower limit.
+        lower: f64,
+        /// The joint's upper limit.
+        upper: f64,
+    },
     /// A configuration holding NaN or an infinity.
     #[error("configuration value {index} is not a finite number ({value})")]
     NonFinite {

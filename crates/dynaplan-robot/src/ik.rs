@@ -138,8 +138,9 @@ impl KinematicChain {
         }
         let p = Point3::from(poses[link].translation.vector);
         let mut jac = Matrix3xX::zeros(self.dof());
-        // joint j moves links j + 1 and beyond
-        for (j, joint) in self.joints().iter().enumerate().take(link) {
+        // the joints on the path from the link up to the root move it
+        for j in self.joints_above(link) {
+            let joint = &self.joints()[j];
             let (dof, factor) = match joint.value {
                 JointValue::Dof(i) => (i, 1.0),
                 JointValue::Mimic {
@@ -147,7 +148,7 @@ impl KinematicChain {
                 } => (dof, multiplier),
                 JointValue::None | JointValue::Constant(_) => continue,
             };
-            let frame = poses[j] * joint.origin;
+            let frame = poses[self.parent_link(j)] * joint.origin;
             let column: Vector3<f64> = match joint.motion {
                 JointMotion::Fixed => continue,
                 JointMotion::Revolute { axis } => {
@@ -195,7 +196,8 @@ pub fn solve_position(
     seed: &[f64],
     config: &IkConfig,
 ) -> Result<IkSolution> {
-    chain.validate(seed)?;
+    // a seed is a guess: it may lie outside the limits (it is clamped when they are respected)
+    crate::chain::validate_configuration(seed, chain.dof())?;
     check_target(target)?;
     if chain.dof() == 0 {
         return Err(RobotError::spec(

@@ -76,6 +76,7 @@ pub mod ik;
 pub mod limits;
 pub mod motion_bound;
 pub mod pose;
+pub mod self_collision;
 pub mod spec;
 pub mod urdf;
 pub mod world;
@@ -91,6 +92,7 @@ pub use env::{
 pub use error::{Result, RobotError};
 pub use geometry::{LinkShape, MeshMode, ShapeGeometry};
 pub use ik::{IkConfig, IkMethod, IkSolution, inverse_kinematics, solve_position};
+pub use self_collision::{AllowListConfig, AllowedCollisions, DisableReason};
 pub use spec::{ArmLibrary, ArmSpec, WorldSpec};
 pub use urdf::{PackageMap, UrdfOptions, load_arm, load_arm_from_str};
 pub use world::{

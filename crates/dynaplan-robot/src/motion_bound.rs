@@ -4,7 +4,8 @@
 //! A revolute joint turned by `δ` moves a point at distance `ρ` from its axis along an arc of
 //! length `ρ·|δ|`; a prismatic joint moved by `δ` moves it by `|δ|`. For link `j` and joint `i`
 //! before it, `ρ` is at most the length of the chain from joint `i`'s frame origin to link
-//! `j`'s frame (the joint origins' translations, plus the travel of prismatic joints between)
+//! `j`'s frame along the tree (the joint origins' translations, plus the travel of prismatic
+//! joints between)
 //! plus the reach of link `j`'s shapes from its frame. So along a straight joint-space motion
 //! `q(s) = qa + s·(qb − qa)`, `s ∈ [0, 1]`, every point of link `j` moves at most
 //! `Σ_d C[j][d] · |qb_d − qa_d|`, with `C[j][d]` the sum of those levers over the joints driven by
@@ -82,12 +83,17 @@ impl MotionBounds {
                 } => (dof, multiplier.abs()),
                 JointValue::None | JointValue::Constant(_) => continue,
             };
-            // joint i moves links i + 1 and beyond
-            let mut chain_length = 0.0;
+            // joint i moves its child, link i + 1, and the links below it; the lever reaches
+            // from the joint's frame down the path to link j
             for j in i + 1..links {
-                if j > i + 1 {
-                    chain_length += hop[j - 1];
+                if !chain.is_below(j, i + 1) {
+                    continue;
                 }
+                let chain_length: f64 = chain
+                    .joints_above(j)
+                    .take_while(|&k| k != i)
+                    .map(|k| hop[k])
+                    .sum();
                 let lever = match joint.motion {
                     JointMotion::Revolute { .. } => chain_length + extent[j],
                     JointMotion::Prismatic { .. } => 1.0,

@@ -30,12 +30,16 @@ pub struct ArmSpec {
     /// Directories of `package://` packages.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub packages: BTreeMap<String, PathBuf>,
-    /// First link of the chain (default: the URDF's root).
+    /// The robot's first link (default: the URDF's root).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub root_link: Option<String>,
-    /// Last link of the chain (default: the only leaf).
+    /// Keep only the chain from the root to this link (default: the whole tree).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tip_link: Option<String>,
+    /// The planning joints, when not every movable joint (see
+    /// [`UrdfOptions::planning_joints`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planning_joints: Option<Vec<String>>,
     /// How meshes become collision shapes.
     #[serde(default, skip_serializing_if = "is_default_mesh_mode")]
     pub mesh_mode: MeshMode,
@@ -58,6 +62,7 @@ impl ArmSpec {
             packages: BTreeMap::new(),
             root_link: None,
             tip_link: None,
+            planning_joints: None,
             mesh_mode: MeshMode::default(),
             ignore_limits: false,
         }
@@ -74,6 +79,7 @@ impl ArmSpec {
             mesh_mode: self.mesh_mode,
             root_link: self.root_link.clone(),
             tip_link: self.tip_link.clone(),
+            planning_joints: self.planning_joints.clone(),
             frozen: self.frozen.clone(),
             ignore_limits: self.ignore_limits,
         }

@@ -158,9 +158,10 @@ fn certified_means_free(arm: Arc<Arm>, base: Isometry3<f64>, seed: u64) {
         let w = random_world(arm.clone(), base, &mut rng);
         for _ in 0..20 {
             let qa: Vec<f64> = (0..dof).map(|_| rng.random_range(0.0..3.1)).collect();
+            // within the planar arm's limits [0, 3.14]
             let qb: Vec<f64> = qa
                 .iter()
-                .map(|v| v + rng.random_range(-0.05..0.05))
+                .map(|v| (v + rng.random_range(-0.05..0.05)).clamp(0.0, 3.14))
                 .collect();
             let t = rng.random_range(0..7);
             if !(w.is_free(&qa, t).unwrap() && w.is_free(&qb, t + 1).unwrap()) {

@@ -118,18 +118,18 @@ fn third_party_tags_are_ignored() {
 }
 
 #[test]
-fn chain_selection_and_multiple_leaves() {
+fn a_tree_loads_whole_and_a_tip_selects_one_chain() {
     let text = r#"<robot name="y">
       <link name="base"/><link name="left"/><link name="right"/>
       <joint name="jl" type="revolute"><parent link="base"/><child link="left"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
       <joint name="jr" type="prismatic"><parent link="base"/><child link="right"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
     </robot>"#;
-    let err = load_str(text).unwrap_err();
-    assert!(matches!(err, RobotError::KinematicTree(_)), "{err}");
-    assert!(
-        err.to_string().contains("`left`") && err.to_string().contains("`right`"),
-        "{err}"
-    );
+    // both branches, in URDF joint order
+    let tree = load_str(text).unwrap();
+    assert_eq!(tree.chain().link_names(), ["base", "left", "right"]);
+    assert_eq!(tree.dof(), 2);
+    assert_eq!(tree.chain().parent_link(1), 0);
+    assert!(!tree.chain().is_serial());
     let opts = UrdfOptions {
         tip_link: Some("right".into()),
         ..Default::default()

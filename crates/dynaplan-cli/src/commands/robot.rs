@@ -19,6 +19,61 @@ pub enum RobotCommand {
     Distance(DistanceArgs),
     /// Inverse kinematics: a configuration that puts a link's origin at a position.
     Ik(IkArgs),
+    /// The automatic self-collision allow list (adjacent, default, always and never-colliding
+    /// link pairs, as MoveIt's setup assistant), written as SRDF.
+    AllowedCollisions(AllowedCollisionsArgs),
+}
+
+/// Arguments of `dynaplan robot allowed-collisions`.
+#[derive(Args)]
+pub struct AllowedCollisionsArgs {
+    #[command(flatten)]
+    load: LoadArgs,
+    /// Random configurations sampled within the limits.
+    #[arg(long, default_value_t = 10_000)]
+    samples: usize,
+    /// Seed of the samples.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Write the SRDF here instead of printing it.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn allowed_collisions(args: AllowedCollisionsArgs) -> CmdResult {
+    let arm = args.load.load()?;
+    let config = dynaplan_robot::AllowListConfig {
+        samples: args.samples,
+        seed: args.seed,
+        ..Default::default()
+    };
+    let list = dynaplan_robot::AllowedCollisions::generate(&arm, &config);
+    let srdf = list.to_srdf(arm.name());
+    let mut counts = std::collections::BTreeMap::new();
+    for (_, _, reason) in list.iter() {
+        *counts.entry(reason.as_str()).or_insert(0usize) += 1;
+    }
+    let summary = counts
+        .iter()
+        .map(|(r, n)| format!("{n} {r}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    match &args.out {
+        Some(path) => {
+            super::output::write_file(path, srdf.as_bytes())?;
+            outln!(
+                "{} allowed pairs ({summary}) over {} samples -> {}",
+                list.len(),
+                args.samples,
+                path.display()
+            );
+        }
+        None => {
+            print!("{srdf}");
+            eprintln!("{} allowed pairs ({summary})", list.len());
+        }
+    }
+    Ok(())
 }
 
 /// How to load the URDF (shared by the robot subcommands).
@@ -32,12 +87,16 @@ pub struct LoadArgs {
     /// Freeze a joint at a value, as JOINT=VALUE (repeatable).
     #[arg(long = "freeze", value_name = "JOINT=VALUE")]
     frozen: Vec<String>,
-    /// First link of the chain (default: the URDF's root).
+    /// The robot's first link (default: the URDF's root).
     #[arg(long)]
     root: Option<String>,
-    /// Last link of the chain (default: the only leaf).
+    /// Keep only the chain from the root to this link (default: the whole tree).
     #[arg(long)]
     tip: Option<String>,
+    /// Plan only these joints, comma-separated (default: every movable joint that is neither
+    /// frozen nor a mimic joint); the others are held at their --freeze value or nearest zero.
+    #[arg(long, value_delimiter = ',', value_name = "JOINTS")]
+    planning_joints: Option<Vec<String>>,
     /// Use exact triangle meshes instead of convex hulls.
     #[arg(long)]
     trimesh: bool,
@@ -61,6 +120,7 @@ impl LoadArgs {
             },
             root_link: self.root.clone(),
             tip_link: self.tip.clone(),
+            planning_joints: self.planning_joints.clone(),
             frozen: parse_frozen(&self.frozen)?,
             ignore_limits: self.ignore_limits,
         };
@@ -73,7 +133,8 @@ impl LoadArgs {
 pub struct InspectArgs {
     #[command(flatten)]
     load: LoadArgs,
-    /// Configuration as comma-separated values (default: zeros).
+    /// Configuration as comma-separated values (default: zero, or the middle of limits that
+    /// exclude zero).
     #[arg(long, allow_hyphen_values = true)]
     q: Option<String>,
     /// Print JSON.
@@ -88,6 +149,8 @@ struct JointReport {
     joint_type: &'static str,
     lower: f64,
     upper: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    max_velocity: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -110,8 +173,9 @@ fn inspect(args: InspectArgs) -> CmdResult {
     let arm = args.load.load()?;
     let q = match &args.q {
         Some(text) => parse_list(text)?,
-        None => vec![0.0; arm.dof()],
+        None => arm.default_configuration(),
     };
+    arm.chain().validate(&q)?;
     let poses = arm.forward_kinematics(&q, &Isometry3::identity())?;
     let report = InspectReport {
         name: arm.name().to_string(),
@@ -125,6 +189,7 @@ fn inspect(args: InspectArgs) -> CmdResult {
                 joint_type: d.joint_type.as_str(),
                 lower: d.lower,
                 upper: d.upper,
+                max_velocity: d.max_velocity,
             })
             .collect(),
         links: arm
@@ -386,5 +451,6 @@ pub fn run(cmd: RobotCommand) -> CmdResult {
         RobotCommand::Inspect(a) => inspect(a),
         RobotCommand::Distance(a) => distance(a),
         RobotCommand::Ik(a) => ik(a),
+        RobotCommand::AllowedCollisions(a) => allowed_collisions(a),
     }
 }

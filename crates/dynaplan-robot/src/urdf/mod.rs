@@ -26,12 +26,17 @@ pub struct UrdfOptions {
     pub packages: PackageMap,
     /// How meshes become collision shapes (convex hulls by default).
     pub mesh_mode: MeshMode,
-    /// The chain's first link (default: the tree's root).
+    /// The robot's first link (default: the tree's root).
     pub root_link: Option<String>,
-    /// The chain's last link (default: the only leaf below the root).
+    /// Keep only the serial chain from the root to this link (default: the whole tree below
+    /// the root, every link colliding, branches such as both gripper fingers included).
     pub tip_link: Option<String>,
     /// Movable joints to hold at a constant value (they stop being degrees of freedom).
     pub frozen: BTreeMap<String, f64>,
+    /// The planning joints, when not every movable joint: the degrees of freedom are these (in
+    /// link order), and every other movable, non-mimic joint is held at its `frozen` value or,
+    /// without one, at the value within its limits nearest zero.
+    pub planning_joints: Option<Vec<String>>,
     /// Let every revolute joint range over `[−2π, 2π]` whatever the URDF's limits say, as
     /// pybullet does (it does not enforce URDF limits, and the GNN-TE authors' iiwa problems
     /// leave them). Prismatic joints keep their limits.
@@ -76,7 +81,7 @@ pub const MAX_XML_DEPTH: usize = 64;
 
 /// The deepest element nesting of XML `text` (comments, CDATA, declarations and processing
 /// instructions skipped; self-closing elements count one level), or `None` past `limit`.
-fn xml_depth(text: &str, limit: usize) -> Option<usize> {
+pub(crate) fn xml_depth(text: &str, limit: usize) -> Option<usize> {
     let b = text.as_bytes();
     let (mut i, mut depth, mut deepest) = (0, 0usize, 0usize);
     let skip_to = |from: usize, end: &[u8]| {
@@ -146,14 +151,16 @@ fn build(text: &str, source: Option<&Path>, dir: &Path, options: &UrdfOptions) -
         .iter()
         .map(|&i| robot.links[i].name.clone())
         .collect();
-    let kin = KinematicChain::new(link_names, joints);
+    let kin = KinematicChain::new(link_names, joints, chain.parents);
     Ok(Arm::new(robot.name.clone(), kin, link_shapes))
 }
 
-/// The chosen chain: link indices root→tip and the joint indices between them.
+/// The chosen links in link order (parents first), the joint above each non-root link
+/// (`joints[i]` is the joint above `links[i + 1]`), and each joint's parent position in `links`.
 struct ChainIndices {
     links: Vec<usize>,
     joints: Vec<usize>,
+    parents: Vec<usize>,
 }
 
 fn select_chain(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<ChainIndices> {
@@ -222,60 +229,89 @@ fn select_chain(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<ChainIn
             }
         }
     };
-    let tip = match &options.tip_link {
-        Some(name) => *link_index.get(name.as_str()).ok_or_else(|| {
-            RobotError::KinematicTree(format!("tip link `{name}` is not defined"))
-        })?,
-        None => {
-            // leaves below the root
-            let mut leaves = Vec::new();
-            let mut stack = vec![root];
-            let mut seen = vec![false; robot.links.len()];
-            while let Some(l) = stack.pop() {
-                if std::mem::replace(&mut seen[l], true) {
-                    continue;
-                }
-                if children[l].is_empty() {
-                    leaves.push(l);
-                }
-                for &ji in &children[l] {
-                    stack.push(link_index[robot.joints[ji].child.link.as_str()]);
-                }
-            }
-            leaves.sort_unstable();
-            match leaves.as_slice() {
-                [l] => *l,
-                many => {
+    let child_of = |ji: usize| link_index[robot.joints[ji].child.link.as_str()];
+    let (links, joints, parents) = match &options.tip_link {
+        Some(name) => {
+            let tip = *link_index.get(name.as_str()).ok_or_else(|| {
+                RobotError::KinematicTree(format!("tip link `{name}` is not defined"))
+            })?;
+            let mut links = vec![tip];
+            let mut joints = Vec::new();
+            let mut cur = tip;
+            while cur != root {
+                let Some(ji) = parent_joint[cur] else {
                     return Err(RobotError::KinematicTree(format!(
-                        "{} leaf links below `{}` ({}); choose the chain's tip link",
-                        many.len(),
-                        robot.links[root].name,
-                        names(robot, many)
+                        "tip link `{}` is not below root link `{}`",
+                        robot.links[tip].name, robot.links[root].name
                     )));
+                };
+                joints.push(ji);
+                cur = link_index[robot.joints[ji].parent.link.as_str()];
+                if links.len() > robot.links.len() {
+                    return Err(RobotError::KinematicTree("the joints form a cycle".into()));
+                }
+                links.push(cur);
+            }
+            links.reverse();
+            joints.reverse();
+            let parents = (0..joints.len()).collect();
+            (links, joints, parents)
+        }
+        None => {
+            // the whole tree below the root, depth first (children in URDF joint order)
+            let mut order: Vec<(usize, Option<usize>)> = Vec::new(); // (link, joint above it)
+            let mut stack = vec![(root, None)];
+            let mut seen = vec![false; robot.links.len()];
+            while let Some((l, ji)) = stack.pop() {
+                if std::mem::replace(&mut seen[l], true) {
+                    return Err(RobotError::KinematicTree("the joints form a cycle".into()));
+                }
+                order.push((l, ji));
+                for &cj in children[l].iter().rev() {
+                    stack.push((child_of(cj), Some(cj)));
                 }
             }
+            // links fixed to the root first (in that order), then the moving ones: the world
+            // settles the links that never move once
+            let mut moving = vec![false; robot.links.len()];
+            for &(l, ji) in &order {
+                if let Some(ji) = ji {
+                    let j = &robot.joints[ji];
+                    let parent = link_index[j.parent.link.as_str()];
+                    let held = options.frozen.contains_key(&j.name)
+                        || (j.mimic.is_none()
+                            && options
+                                .planning_joints
+                                .as_ref()
+                                .is_some_and(|names| !names.contains(&j.name)));
+                    moving[l] =
+                        moving[parent] || (j.joint_type != urdf_rs::JointType::Fixed && !held);
+                }
+            }
+            let order: Vec<(usize, Option<usize>)> = order
+                .iter()
+                .filter(|(l, _)| !moving[*l])
+                .chain(order.iter().filter(|(l, _)| moving[*l]))
+                .copied()
+                .collect();
+            let mut position = vec![usize::MAX; robot.links.len()];
+            for (i, &(l, _)) in order.iter().enumerate() {
+                position[l] = i;
+            }
+            let links = order.iter().map(|&(l, _)| l).collect();
+            let joints: Vec<usize> = order.iter().filter_map(|&(_, j)| j).collect();
+            let parents = joints
+                .iter()
+                .map(|&ji| position[link_index[robot.joints[ji].parent.link.as_str()]])
+                .collect();
+            (links, joints, parents)
         }
     };
-    let mut links = vec![tip];
-    let mut joints = Vec::new();
-    let mut cur = tip;
-    while cur != root {
-        let Some(ji) = parent_joint[cur] else {
-            return Err(RobotError::KinematicTree(format!(
-                "tip link `{}` is not below root link `{}`",
-                robot.links[tip].name, robot.links[root].name
-            )));
-        };
-        joints.push(ji);
-        cur = link_index[robot.joints[ji].parent.link.as_str()];
-        if links.len() > robot.links.len() {
-            return Err(RobotError::KinematicTree("the joints form a cycle".into()));
-        }
-        links.push(cur);
-    }
-    links.reverse();
-    joints.reverse();
-    Ok(ChainIndices { links, joints })
+    Ok(ChainIndices {
+        links,
+        joints,
+        parents,
+    })
 }
 
 fn names(robot: &urdf_rs::Robot, links: &[usize]) -> String {
@@ -344,6 +380,36 @@ fn resolve_joints(
                 joint: name.clone(),
                 reason: format!("value {value} is not finite"),
             });
+        }
+    }
+    if let Some(names) = &options.planning_joints {
+        for name in names {
+            let Some(j) = chain
+                .joints
+                .iter()
+                .map(|&ji| &robot.joints[ji])
+                .find(|j| &j.name == name)
+            else {
+                return Err(RobotError::spec(
+                    "planning joints",
+                    format!("no joint `{name}` in the robot"),
+                ));
+            };
+            let reason = if j.joint_type == urdf_rs::JointType::Fixed {
+                Some("it is a fixed joint")
+            } else if j.mimic.is_some() {
+                Some("it is a mimic joint, which follows its leader")
+            } else if options.frozen.contains_key(name) {
+                Some("it is also frozen")
+            } else {
+                None
+            };
+            if let Some(reason) = reason {
+                return Err(RobotError::spec(
+                    "planning joints",
+                    format!("`{name}` cannot be planned: {reason}"),
+                ));
+            }
         }
     }
     let mut out: Vec<ChainJoint> = Vec::with_capacity(chain.joints.len());
@@ -419,8 +485,13 @@ fn resolve_joints(
                     let turn = 2.0 * std::f64::consts::PI;
                     (-turn, turn)
                 } else if joint_type == JointType::Revolute {
-                    // URDF 1.2: an omitted limit is infinite; sample a full turn then
-                    (lo.max(-std::f64::consts::PI), hi.min(std::f64::consts::PI))
+                    // exactly as the URDF gives them; an infinite limit (URDF 1.2: omitted)
+                    // becomes a half turn
+                    let pi = std::f64::consts::PI;
+                    (
+                        if lo.is_finite() { lo } else { -pi },
+                        if hi.is_finite() { hi } else { pi },
+                    )
                 } else if !lo.is_finite() || !hi.is_finite() {
                     return Err(invalid(
                         &j.name,
@@ -439,11 +510,17 @@ fn resolve_joints(
                 }
             }
         };
+        let held = options
+            .planning_joints
+            .as_ref()
+            .is_some_and(|names| !names.contains(&j.name));
         let value = if joint_type == JointType::Fixed {
             JointValue::None
         } else if j.mimic.is_some() {
             // resolved below, once every leader's value is known
             JointValue::None
+        } else if held && !options.frozen.contains_key(&j.name) {
+            JointValue::Constant(0.0f64.clamp(limits.0, limits.1))
         } else if let Some(&v) = options.frozen.get(&j.name) {
             if v < limits.0 - 1e-9 || v > limits.1 + 1e-9 {
                 return Err(RobotError::FreezeJoint {
@@ -459,6 +536,7 @@ fn resolve_joints(
             dof += 1;
             JointValue::Dof(dof - 1)
         };
+        let velocity = j.limit.velocity;
         out.push(ChainJoint {
             name: j.name.clone(),
             joint_type,
@@ -466,6 +544,7 @@ fn resolve_joints(
             motion,
             value,
             limits,
+            max_velocity: (velocity.is_finite() && velocity > 0.0).then_some(velocity),
         });
     }
     // mimic joints follow a leader in the chain (possibly through other mimic joints)

@@ -21,12 +21,12 @@ pub use counters::{CheckCounters, CheckCounts, paper_check_units};
 pub use motion::{MotionCheck, distance, interpolate_into, steps_for_distance};
 
 use crate::arm::Arm;
-use crate::chain::validate_configuration;
 use crate::error::{Result, RobotError};
 use crate::geometry::narrow;
 use crate::geometry::placed::{ExactShape, Frame, PlacedShape, placed_box};
 use crate::geometry::primitives::Aabb;
 use crate::limits::{MAX_EXTENT, MAX_STEPS, within_extent};
+use crate::self_collision::{AllowedCollisions, SelfCollisionCheck};
 
 /// An obstacle arm: an arm at a base pose following a joint trajectory over time steps.
 #[derive(Debug, Clone)]
@@ -139,8 +139,8 @@ struct Scene {
     cuboids: Vec<Cuboid>,
     horizon: usize,
     speed: f64,
-    /// Link pairs tested for self-collision, `None` when self-collision is off.
-    self_pairs: Option<Vec<(usize, usize)>>,
+    /// The ego's shape pairs tested for self-collision, `None` when self-collision is off.
+    self_check: Option<SelfCollisionCheck>,
     /// How the time between steps is treated.
     time_model: TimeModel,
     /// Distance (metres) the ego must keep from every obstacle.
@@ -191,7 +191,7 @@ pub struct WorldBuilder {
     cuboids: Vec<Cuboid>,
     horizon: usize,
     speed: f64,
-    self_collision: bool,
+    self_collision: Option<AllowedCollisions>,
     time_model: TimeModel,
     clearance: f64,
 }
@@ -226,7 +226,7 @@ impl WorldBuilder {
             cuboids: Vec::new(),
             horizon: 40,
             speed: 1.0 / 19.0,
-            self_collision: false,
+            self_collision: None,
             time_model: TimeModel::default(),
             clearance: 0.0,
         }
@@ -262,9 +262,19 @@ impl WorldBuilder {
         self
     }
 
-    /// Turns ego self-collision checking on or off (off by default, as in the paper).
+    /// Turns ego self-collision checking on or off (off by default, as in the paper). On, every
+    /// pair of links is checked but adjacent ones and those touching at the default
+    /// configuration ([`AllowedCollisions::adjacent_and_default`]); give a list with
+    /// [`WorldBuilder::allowed_collisions`] instead.
     pub fn self_collision(mut self, on: bool) -> Self {
-        self.self_collision = on;
+        self.self_collision = on.then(|| AllowedCollisions::adjacent_and_default(&self.ego));
+        self
+    }
+
+    /// Turns ego self-collision checking on, checking every pair of links with shapes that
+    /// `allowed` does not allow (an SRDF allow list, or [`AllowedCollisions::generate`]'s).
+    pub fn allowed_collisions(mut self, allowed: AllowedCollisions) -> Self {
+        self.self_collision = Some(allowed);
         self
     }
 
@@ -343,7 +353,7 @@ impl WorldBuilder {
                 ));
             }
             for (t, q) in o.trajectory.iter().enumerate() {
-                validate_configuration(q, o.arm.dof()).map_err(|e| {
+                o.arm.chain().validate(q).map_err(|e| {
                     RobotError::spec(format!("{ctx}, trajectory step {t}"), e.to_string())
                 })?;
             }
@@ -408,7 +418,11 @@ impl WorldBuilder {
         let intervals = (0..slices.len())
             .map(|t| continuous::IntervalBoxes::of(&self.obstacles, &obstacle_shapes, &slices, t))
             .collect();
-        let self_pairs = self.self_collision.then(|| self.ego.self_collision_pairs());
+        let self_check = self
+            .self_collision
+            .as_ref()
+            .map(|allowed| SelfCollisionCheck::new(&self.ego, allowed))
+            .transpose()?;
         // The ego's links before its first moving joint never move: settle them once per step.
         let ego_frame = Frame::from_isometry(&self.ego_base);
         let moving_from = self.ego.first_moving_link();
@@ -439,7 +453,7 @@ impl WorldBuilder {
             cuboids: self.cuboids,
             horizon: self.horizon,
             speed: self.speed,
-            self_pairs,
+            self_check,
             time_model: self.time_model,
             clearance: self.clearance,
             statics,
@@ -519,7 +533,12 @@ impl World {
 
     /// Whether ego self-collision is checked.
     pub fn self_collision(&self) -> bool {
-        self.scene.self_pairs.is_some()
+        self.scene.self_check.is_some()
+    }
+
+    /// The ego's self-collision pairs, `None` when self-collision is off.
+    pub fn self_collision_check(&self) -> Option<&SelfCollisionCheck> {
+        self.scene.self_check.as_ref()
     }
 
     /// The counters every query of this world (and of its clones) adds to.
@@ -540,9 +559,10 @@ impl World {
         }
     }
 
-    /// Checks that `q` is a valid ego configuration.
+    /// Checks that `q` is a valid ego configuration: one finite value per degree of freedom,
+    /// each within its joint's limits.
     pub fn validate(&self, q: &[f64]) -> Result<()> {
-        validate_configuration(q, self.dof())
+        self.scene.ego.chain().validate(q)
     }
 
     /// Is the ego at `q` free of collision at time step `t`? Counts one collision check.
@@ -573,20 +593,9 @@ impl World {
         if hit.is_break() {
             return true;
         }
-        match &s.self_pairs {
-            None => false,
-            Some(pairs) => {
-                let placed = s.ego.placed_shapes(q, &s.ego_frame);
-                pairs.iter().any(|&(i, j)| {
-                    placed.iter().filter(|(l, _)| *l == i).any(|(_, a)| {
-                        placed
-                            .iter()
-                            .filter(|(l, _)| *l == j)
-                            .any(|(_, b)| a.aabb.overlaps(&b.aabb) && narrow::intersects(a, b))
-                    })
-                })
-            }
-        }
+        s.self_check
+            .as_ref()
+            .is_some_and(|check| check.collides(&s.ego, q, &s.ego_frame))
     }
 
     /// The same question as [`World::is_free`] answered by parry3d alone, pair by pair, with no
