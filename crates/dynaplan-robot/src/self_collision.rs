@@ -17,10 +17,9 @@
 //!   within the limits (a heuristic, as MoveIt's: a pair that collides in a rare corner of the
 //!   joint space can be missed with too few samples).
 //!
-//! A world checks the remaining pairs with precomputed shape pairs ([`SelfCollisionCheck`]): the
-//! link frames of one configuration are computed once into a buffer kept per thread, the
-//! bounding box of every shape in some pair once, and only pairs whose boxes overlap reach the
-//! narrow phase.
+//! A world checks the remaining pairs with precomputed shape pairs ([`SelfCollisionCheck`]) in
+//! the same pass that tests the obstacles: each shape is placed once, its link frame and box are
+//! kept in buffers reused per thread, and only pairs whose boxes overlap reach the narrow phase.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -30,7 +29,7 @@ use std::path::Path;
 use crate::arm::Arm;
 use crate::error::{Result, RobotError};
 use crate::geometry::narrow;
-use crate::geometry::placed::Frame;
+use crate::geometry::placed::{ExactShape, Frame, PlacedShape};
 use crate::geometry::primitives::Aabb;
 
 /// Why a pair of links is allowed to touch (SRDF's `reason` attribute).
@@ -349,8 +348,6 @@ thread_local! {
 pub struct SelfCollisionCheck {
     /// `(shape a, shape b)` indices into the arm's placement order.
     pairs: Vec<(u32, u32)>,
-    /// The shapes in some pair, ascending.
-    involved: Vec<u32>,
     /// The link of every shape.
     shape_link: Vec<u32>,
     /// Link pairs checked.
@@ -382,12 +379,8 @@ impl SelfCollisionCheck {
                 }
             }
         }
-        let mut involved: Vec<u32> = pairs.iter().flat_map(|&(a, b)| [a, b]).collect();
-        involved.sort_unstable();
-        involved.dedup();
         Ok(SelfCollisionCheck {
             pairs,
-            involved,
             shape_link,
             link_pairs,
         })
@@ -403,23 +396,34 @@ impl SelfCollisionCheck {
         self.pairs.len()
     }
 
-    /// Whether `arm` at `q` (valid, root at `base`) touches itself in a checked pair.
-    pub(crate) fn collides(&self, arm: &Arm, q: &[f64], base: &Frame) -> bool {
-        if self.pairs.is_empty() {
-            return false;
-        }
-        let run = |frames: &mut Vec<Frame>, boxes: &mut Vec<Aabb>| {
+    /// Whether `arm` at `q` (valid, root at `base`) touches an obstacle or itself: every shape
+    /// is placed once, those of links `from_link..` are handed to `hits_obstacle` (the first hit
+    /// ends the query), and the checked pairs reuse the placements' boxes and link frames.
+    pub(crate) fn collides<'a>(
+        &self,
+        arm: &'a Arm,
+        q: &[f64],
+        base: &Frame,
+        from_link: usize,
+        mut hits_obstacle: impl FnMut(&PlacedShape<&'a ExactShape>) -> bool,
+    ) -> bool {
+        let local = arm.local_shapes();
+        let mut run = |frames: &mut Vec<Frame>, boxes: &mut Vec<Aabb>| {
             frames.clear();
-            let _ = arm.for_each_link_frame(q, base, |_, f| {
-                frames.push(*f);
+            boxes.clear();
+            let hit = arm.for_each_link_frame(q, base, |link, frame| {
+                frames.push(*frame);
+                for shape in &local[arm.link_shape_range(link)] {
+                    let placed = shape.place(frame);
+                    if link >= from_link && hits_obstacle(&placed) {
+                        return ControlFlow::Break(());
+                    }
+                    boxes.push(placed.aabb);
+                }
                 ControlFlow::Continue(())
             });
-            boxes.clear();
-            boxes.resize(self.shape_link.len(), Aabb::EMPTY);
-            let local = arm.local_shapes();
-            for &s in &self.involved {
-                let s = s as usize;
-                boxes[s] = local[s].place(&frames[self.shape_link[s] as usize]).aabb;
+            if hit.is_break() {
+                return true;
             }
             self.pairs.iter().any(|&(a, b)| {
                 let (a, b) = (a as usize, b as usize);

@@ -146,6 +146,12 @@ fn exact_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     if separated {
         return false;
     }
+    // Containing boxes separated (exact shapes and boxes): the shapes are separated.
+    if let (Some(a), Some(b)) = (outer_box(&x.kind), outer_box(&y.kind))
+        && a.separated_from(&b)
+    {
+        return false;
+    }
     // Inner shapes overlapping: the shapes overlap.
     let overlapping = match (x.inner(), y.inner(), &x.kind, &y.kind) {
         (Some(a), Some(b), _, _) => round_round_intersect(&a, &b),
@@ -158,6 +164,16 @@ fn exact_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
         return true;
     }
     parry_intersects(x, y)
+}
+
+/// A box containing the shape, for exact shapes and boxes.
+#[inline]
+fn outer_box<S: Borrow<ExactShape>>(kind: &ShapeKind<S>) -> Option<super::primitives::Obb> {
+    match kind {
+        ShapeKind::Exact(e) => Some(e.outer_box()),
+        ShapeKind::Box(b) => Some(*b),
+        ShapeKind::Round(_) => None,
+    }
 }
 
 /// Distance between two placed shapes, zero when they overlap.
@@ -377,6 +393,37 @@ mod tests {
         }
         // the refinement says more than the closed form somewhere
         assert!(tighter > 100, "{tighter}");
+    }
+
+    #[test]
+    fn the_fast_intersection_test_agrees_with_parry() {
+        // every kind against every kind, the containing-box test among the filters
+        let mut d = Draw(0x2545_f491_4f6c_dd1d);
+        let (mut hits, mut box_separated) = (0, 0);
+        for i in 0..20_000 {
+            let (ka, kb) = ((i % 5) as u8, ((i / 5) % 5) as u8);
+            let shape = |k, d: &mut Draw| {
+                LocalShape::compile(&LinkShape {
+                    origin: Isometry3::identity(),
+                    geometry: geometry(k, d),
+                })
+            };
+            let (a, b) = (shape(ka, &mut d), shape(kb, &mut d));
+            let (x, y) = (a.place(&pose(&mut d)), b.place(&pose(&mut d)));
+            let truth = parry_intersects(&x, &y);
+            assert_eq!(intersects(&x, &y), truth, "{ka}/{kb}");
+            hits += truth as usize;
+            if let (Some(p), Some(q)) = (outer_box(&x.kind), outer_box(&y.kind))
+                && p.separated_from(&q)
+            {
+                assert!(!truth, "{ka}/{kb}: separated boxes, touching shapes");
+                box_separated += 1;
+            }
+        }
+        assert!(
+            hits > 2_000 && box_separated > 500,
+            "{hits} {box_separated}"
+        );
     }
 }
 

@@ -95,6 +95,47 @@ impl Obb {
     }
 }
 
+impl Obb {
+    /// Whether the two boxes are separated by one of the 15 axes of the separating-axis test
+    /// with a margin of `1e-5 · (1 + scale)` metres, so that rounding never declares touching
+    /// boxes separated. `false` means they may overlap.
+    pub fn separated_from(&self, other: &Obb) -> bool {
+        let (ra, rb) = (&self.rot, &other.rot);
+        // `other`'s axes in `self`'s frame, and the centre offset in `self`'s frame
+        let r = ra.transpose() * rb;
+        let t = ra.transpose() * (other.center - self.center);
+        let eps = 1e-5 * (1.0 + self.half.max() + other.half.max() + t.abs().max());
+        let abs_r = r.abs().add_scalar(1e-6);
+        let (a, b) = (self.half, other.half);
+        for i in 0..3 {
+            let rb_i = b.x * abs_r[(i, 0)] + b.y * abs_r[(i, 1)] + b.z * abs_r[(i, 2)];
+            if t[i].abs() > a[i] + rb_i + eps {
+                return true;
+            }
+        }
+        for j in 0..3 {
+            let ra_j = a.x * abs_r[(0, j)] + a.y * abs_r[(1, j)] + a.z * abs_r[(2, j)];
+            let tj = t.x * r[(0, j)] + t.y * r[(1, j)] + t.z * r[(2, j)];
+            if tj.abs() > ra_j + b[j] + eps {
+                return true;
+            }
+        }
+        for i in 0..3 {
+            let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+            for j in 0..3 {
+                let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+                let ra_ = a[i1] * abs_r[(i2, j)] + a[i2] * abs_r[(i1, j)];
+                let rb_ = b[j1] * abs_r[(i, j2)] + b[j2] * abs_r[(i, j1)];
+                let d = (t[i2] * r[(i1, j)] - t[i1] * r[(i2, j)]).abs();
+                if d > ra_ + rb_ + eps {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
 #[inline]
 fn clamp01(x: f32) -> f32 {
     x.clamp(0.0, 1.0)

@@ -581,21 +581,21 @@ impl World {
         }
         let slice = &s.slices[step];
         let c = s.clearance as f32;
-        let hit = s
-            .ego
+        let hits = |shape: &PlacedShape<&ExactShape>| {
+            s.statics.hits_within(shape, c) || slice.hits_within(shape, c)
+        };
+        if let Some(check) = &s.self_check {
+            return check.collides(&s.ego, q, &s.ego_frame, s.moving_from, hits);
+        }
+        s.ego
             .for_each_placed_shape(q, &s.ego_frame, s.moving_from, |_, shape| {
-                if s.statics.hits_within(&shape, c) || slice.hits_within(&shape, c) {
+                if hits(&shape) {
                     ControlFlow::Break(())
                 } else {
                     ControlFlow::Continue(())
                 }
-            });
-        if hit.is_break() {
-            return true;
-        }
-        s.self_check
-            .as_ref()
-            .is_some_and(|check| check.collides(&s.ego, q, &s.ego_frame))
+            })
+            .is_break()
     }
 
     /// The same question as [`World::is_free`] answered by parry3d alone, pair by pair, with no

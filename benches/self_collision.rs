@@ -1,0 +1,90 @@
+//! The cost of self-collision on the Franka Panda (the whole tree, both fingers): one
+//! configuration-time check (`World::is_free`) among a second Panda on a joint trajectory and a
+//! cuboid, without self-collision, with the shipped SRDF allow list
+//! (`fixtures/robots/franka_panda/panda.srdf`, written by `dynaplan robot allowed-collisions`),
+//! and with only adjacent and default pairs allowed (`WorldBuilder::self_collision(true)`).
+//!
+//! One iteration answers the same 1,000 seeded queries (random configurations within the
+//! limits at random steps); criterion's throughput is per query.
+//!
+//! Run: `cargo bench --bench self_collision` (medians and the ratio in docs/benchmarks.md).
+
+use std::hint::black_box;
+use std::sync::Arc;
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use dynaplan::robot::fixtures::fixture;
+use dynaplan::robot::spec::straight_line;
+use dynaplan::robot::{
+    AllowedCollisions, Arm, Cuboid, ObstacleArm, UrdfOptions, World, WorldBuilder, load_arm,
+};
+use nalgebra::{Isometry3, Vector3};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+
+fn random_q(arm: &Arm, rng: &mut StdRng) -> Vec<f64> {
+    arm.chain()
+        .dofs()
+        .iter()
+        .map(|d| rng.random_range(d.lower..=d.upper))
+        .collect()
+}
+
+fn worlds() -> (Vec<(&'static str, World)>, Vec<(Vec<f64>, usize)>) {
+    let urdf = fixture("robots/franka_panda/panda.urdf");
+    let arm = Arc::new(load_arm(&urdf, &UrdfOptions::default()).unwrap());
+    let mut rng = StdRng::seed_from_u64(16);
+    let (a, b) = (random_q(&arm, &mut rng), random_q(&arm, &mut rng));
+    let base = || {
+        WorldBuilder::new(arm.clone())
+            .obstacle(ObstacleArm {
+                arm: arm.clone(),
+                base: Isometry3::new(
+                    Vector3::new(0.9, 0.0, 0.0),
+                    Vector3::z() * std::f64::consts::PI,
+                ),
+                trajectory: straight_line(&a, &b, 40),
+            })
+            .cuboid(Cuboid::axis_aligned([0.45, 0.4, 0.3], [0.1, 0.1, 0.3]))
+            .horizon(40)
+    };
+    let srdf = AllowedCollisions::load_srdf(fixture("robots/franka_panda/panda.srdf")).unwrap();
+    let worlds = vec![
+        ("off", base().build().unwrap()),
+        ("srdf", base().allowed_collisions(srdf).build().unwrap()),
+        (
+            "adjacent_default",
+            base().self_collision(true).build().unwrap(),
+        ),
+    ];
+    let queries = (0..1000)
+        .map(|_| (random_q(&arm, &mut rng), rng.random_range(0..40)))
+        .collect();
+    (worlds, queries)
+}
+
+fn self_collision(c: &mut Criterion) {
+    let (worlds, queries) = worlds();
+    let mut group = c.benchmark_group("panda_is_free");
+    group.throughput(Throughput::Elements(queries.len() as u64));
+    for (name, world) in &worlds {
+        let free = queries
+            .iter()
+            .filter(|(q, t)| world.is_free(q, *t).unwrap())
+            .count();
+        eprintln!("{name}: {free} of {} queries free", queries.len());
+        group.bench_function(*name, |b| {
+            b.iter(|| {
+                let mut free = 0;
+                for (q, t) in &queries {
+                    free += world.is_free(black_box(q), *t).unwrap() as usize;
+                }
+                free
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, self_collision);
+criterion_main!(benches);
