@@ -5,18 +5,25 @@
 //!
 //! ## The model
 //!
-//! * An [`Arm`] is a serial [`KinematicChain`] loaded from URDF ([`load_arm`]): revolute,
-//!   continuous, prismatic and fixed joints; chosen joints can be frozen (this is how Kuka-4DoF
-//!   and Kuka-5DoF are made from the 7-DoF iiwa) and mimic joints follow their leader. Each link
-//!   carries the [`LinkShape`]s of its `<collision>` elements: spheres, capsules, cylinders,
-//!   boxes and meshes (convex hulls by default, as pybullet does, or exact triangle meshes).
+//! * An [`Arm`] is a robot loaded from URDF ([`load_arm`]) as the whole [`KinematicChain`] tree
+//!   below its root (or one chain of it): revolute, continuous, prismatic and fixed joints, every
+//!   link colliding, branches such as both fingers of a gripper moving with their parents. The
+//!   planning joints are the movable joints less frozen ones (this is how Kuka-4DoF and
+//!   Kuka-5DoF are made from the 7-DoF iiwa) and mimic joints, or a chosen subset. Limits are
+//!   exactly the URDF's (only infinite ones become a half turn) and a configuration outside them
+//!   is an error wherever one enters; velocity limits are loaded. Each link carries the
+//!   [`LinkShape`]s of its `<collision>` elements: spheres, capsules, cylinders, boxes and meshes
+//!   (convex hulls by default, as pybullet does, or exact triangle meshes).
 //! * [`ik`] solves inverse kinematics for the position of any link of a chain: a converging
 //!   damped least-squares solver inside the joint limits ([`inverse_kinematics`] reports an
 //!   unreachable target as [`RobotError::Unreachable`]) and pybullet's own fixed-damping solver,
 //!   reproduced exactly, with which the GNN-TE authors drew their iiwa problems.
 //! * A [`World`] places the ego arm at a base pose among obstacle arms that follow joint
-//!   trajectories over integer time steps (holding their last pose after the end) and static
-//!   [`Cuboid`]s. Obstacle shapes are placed once per time step when the world is built.
+//!   trajectories over integer time steps (holding their last pose after the end), static
+//!   [`Cuboid`]s, and rigid [`MovingShape`]s of any kind (boxes, spheres, capsules, cylinders,
+//!   meshes) static or on pose keyframes. Obstacle shapes are placed once per time step when the
+//!   world is built. Self-collision is off by default (as in the paper); an SRDF allow list or
+//!   MoveIt's automatic one ([`AllowedCollisions`]) turns it on.
 //! * The core query is [`World::is_free`]: is the ego at `q` free of collision at step `t`?
 //!   Motions ([`World::check_motion`], [`World::check_wait`]) check one interpolated pose per
 //!   step. **Every** configuration-time query counts one collision check and every motion one
@@ -96,5 +103,6 @@ pub use self_collision::{AllowListConfig, AllowedCollisions, DisableReason};
 pub use spec::{ArmLibrary, ArmSpec, WorldSpec};
 pub use urdf::{PackageMap, UrdfOptions, load_arm, load_arm_from_str};
 pub use world::{
-    CheckCounters, CheckCounts, Cuboid, MotionCheck, ObstacleArm, TimeModel, World, WorldBuilder,
+    CheckCounters, CheckCounts, Cuboid, MotionCheck, MovingShape, ObstacleArm, PoseKeyframe,
+    TimeModel, World, WorldBuilder,
 };

@@ -23,7 +23,7 @@ pub struct MotionBounds {
 }
 
 /// Farthest any point of `shape` lies from its link's frame origin.
-fn reach(shape: &LinkShape) -> f64 {
+pub(crate) fn reach(shape: &LinkShape) -> f64 {
     let o = shape.origin.translation.vector;
     match &shape.geometry {
         ShapeGeometry::Sphere { radius } => o.norm() + radius,

@@ -107,3 +107,25 @@ pub fn load_mesh_geometry(
         vertex_count,
     })
 }
+
+impl ShapeGeometry {
+    /// Loads a mesh file (STL, OBJ, COLLADA) as a collision shape outside any URDF (a scene's
+    /// static or moving obstacle), its vertices scaled by `scale`: a convex hull or an exact
+    /// triangle mesh as `mode` says.
+    pub fn load_mesh(path: impl AsRef<Path>, scale: [f64; 3], mode: MeshMode) -> Result<Self> {
+        let path = path.as_ref();
+        if !path.is_file() {
+            return Err(RobotError::io(
+                path,
+                std::io::Error::new(std::io::ErrorKind::NotFound, "no such mesh file"),
+            ));
+        }
+        load_mesh_geometry(path, scale, mode, "").map_err(|e| match e {
+            RobotError::MeshLoad { path, source, .. } => RobotError::spec(
+                format!("mesh {}", path.display()),
+                format!("cannot load it: {source}"),
+            ),
+            other => other,
+        })
+    }
+}

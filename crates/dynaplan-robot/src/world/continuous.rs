@@ -39,7 +39,7 @@
 use super::{Scene, World};
 use crate::error::Result;
 use crate::geometry::narrow;
-use crate::geometry::placed::{ExactShape, Frame, PlacedShape};
+use crate::geometry::placed::{ExactShape, PlacedShape};
 use crate::geometry::primitives::{Aabb, V3};
 
 /// A step interval in which the lower bound on two shapes' distance falls to this (metres,
@@ -86,12 +86,6 @@ fn grow(b: &Aabb, by: f32) -> Aabb {
         min: b.min - g,
         max: b.max + g,
     }
-}
-
-fn lerp(a: &[f64], b: &[f64], s: f64) -> Vec<f64> {
-    let mut out = Vec::with_capacity(a.len());
-    lerp_into(a, b, s, &mut out);
-    out
 }
 
 /// `a + s (b − a)` into `out` (resized to fit).
@@ -174,7 +168,7 @@ pub(crate) struct IntervalBoxes {
 impl IntervalBoxes {
     /// The interval `[t, t + 1]` of a world whose obstacles and slices are given.
     pub(crate) fn of(
-        obstacles: &[super::ObstacleArm],
+        movers: &super::Movers,
         obstacle_shapes: &[(usize, Vec<usize>)],
         slices: &[super::ShapeGroups],
         t: usize,
@@ -182,21 +176,9 @@ impl IntervalBoxes {
         let last_slice = slices.len() - 1;
         let (sa, sb) = (&slices[t.min(last_slice)], &slices[(t + 1).min(last_slice)]);
         let mut out = IntervalBoxes::default();
-        for (o, (start, links)) in obstacles.iter().zip(obstacle_shapes) {
-            let last = o.trajectory.len() - 1;
-            let middle = lerp(
-                &o.trajectory[t.min(last)],
-                &o.trajectory[(t + 1).min(last)],
-                0.5,
-            );
-            out.middle.push_group(
-                o.arm
-                    .placed_shapes_owned(&middle, &Frame::from_isometry(&o.base)),
-            );
-            let dq = abs_diff(&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
-            let bounds: Vec<f32> = (0..o.arm.chain().link_count())
-                .map(|l| o.arm.motion_bounds().link_motion(l, &dq) as f32)
-                .collect();
+        for (k, (start, links)) in obstacle_shapes.iter().enumerate().take(movers.len()) {
+            out.middle.push_group(movers.place_owned(k, t, 0.5));
+            let bounds = movers.link_bounds(k, t);
             let mut arm = Aabb::EMPTY;
             for (i, &l) in links.iter().enumerate() {
                 let b = grow(
@@ -206,7 +188,7 @@ impl IntervalBoxes {
                 arm = arm.merge(&b);
                 out.shape_box.push(b);
             }
-            out.moving.push(dq.iter().any(|d| *d > 0.0));
+            out.moving.push(bounds.iter().any(|b| *b > 0.0));
             out.arm_box.push((!links.is_empty()).then_some(arm));
             out.link_bound.push(bounds);
         }
@@ -409,7 +391,8 @@ fn certify(
     // each span carries its pairs with their bounds at both ends; the middle of a span is
     // placed into buffers made at the first split and kept
     let (mut ego_mid, mut arms_mid): (Placed, Vec<Placed>) = (Vec::new(), Vec::new());
-    let (mut q_mid, mut c_mid) = (Vec::new(), Vec::new());
+    let mut q_mid = Vec::new();
+    let movers = scene.movers();
     let mut stack = vec![(0.0f64, 1.0f64, pairs)];
     while let Some((a, b, mut left)) = stack.pop() {
         let span = (b - a) as f32;
@@ -427,18 +410,14 @@ fn certify(
         }
         // the obstacles at the interval's middle are placed already
         let first_split = a == 0.0 && b == 1.0;
-        arms_mid.resize_with(scene.obstacles.len(), Vec::new);
-        for ((k, o), shapes) in scene.obstacles.iter().enumerate().zip(arms_mid.iter_mut()) {
+        arms_mid.resize_with(movers.len(), Vec::new);
+        for (k, shapes) in arms_mid.iter_mut().enumerate() {
             if first_split {
                 break;
             }
             shapes.clear();
             if left.iter().any(|(p, _, _)| p.arm == Some(k)) {
-                let last = o.trajectory.len() - 1;
-                let (from, to) = (&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
-                lerp_into(from, to, m, &mut c_mid);
-                o.arm
-                    .place_shapes_into(&c_mid, &Frame::from_isometry(&o.base), shapes);
+                movers.place_into(k, t, m, shapes);
             }
         }
         let mid = Snapshot {
@@ -558,14 +537,10 @@ impl World {
         let hit = |shape: &PlacedShape<&ExactShape>, other: &PlacedShape<&ExactShape>| {
             narrow::within(shape, other, clearance)
         };
-        for o in &s.obstacles {
-            let last = o.trajectory.len() - 1;
-            let c = lerp(
-                &o.trajectory[t.min(last)],
-                &o.trajectory[(t + 1).min(last)],
-                frac,
-            );
-            let theirs = o.arm.placed_shapes(&c, &Frame::from_isometry(&o.base));
+        let movers = s.movers();
+        let mut theirs = Vec::new();
+        for k in 0..movers.len() {
+            movers.place_into(k, t, frac, &mut theirs);
             if ego
                 .iter()
                 .any(|(_, a)| theirs.iter().any(|(_, b)| hit(a, b)))

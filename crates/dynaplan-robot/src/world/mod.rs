@@ -10,6 +10,7 @@
 mod continuous;
 mod counters;
 mod motion;
+mod moving;
 
 use std::ops::ControlFlow;
 use std::sync::Arc;
@@ -19,11 +20,12 @@ use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 pub use continuous::{TOLERANCE, TimeModel};
 pub use counters::{CheckCounters, CheckCounts, paper_check_units};
 pub use motion::{MotionCheck, distance, interpolate_into, steps_for_distance};
+pub use moving::{MovingShape, PoseKeyframe};
 
 use crate::arm::Arm;
 use crate::error::{Result, RobotError};
 use crate::geometry::narrow;
-use crate::geometry::placed::{ExactShape, Frame, PlacedShape, placed_box};
+use crate::geometry::placed::{ExactShape, Frame, LocalShape, PlacedShape, placed_box};
 use crate::geometry::primitives::Aabb;
 use crate::limits::{MAX_EXTENT, MAX_STEPS, within_extent};
 use crate::self_collision::{AllowedCollisions, SelfCollisionCheck};
@@ -37,6 +39,25 @@ pub struct ObstacleArm {
     pub base: Isometry3<f64>,
     /// Joint configuration at time steps `0..trajectory.len()`; held after the last.
     pub trajectory: Vec<Vec<f64>>,
+}
+
+impl ObstacleArm {
+    /// The configuration at the fractional time `time` (steps): on the straight joint-space line
+    /// between the poses at `⌊time⌋` and `⌊time⌋ + 1`, held after the trajectory ends.
+    pub fn configuration_at(&self, time: f64) -> Vec<f64> {
+        let t = time.max(0.0).floor();
+        self.configuration_between(t as usize, time.max(0.0) - t)
+    }
+
+    /// The configuration the fraction `frac` of the way from step `t` to step `t + 1`.
+    pub(crate) fn configuration_between(&self, t: usize, frac: f64) -> Vec<f64> {
+        let last = self.trajectory.len() - 1;
+        let (a, b) = (
+            &self.trajectory[t.min(last)],
+            &self.trajectory[(t + 1).min(last)],
+        );
+        a.iter().zip(b).map(|(x, y)| x + frac * (y - x)).collect()
+    }
 }
 
 /// A static box obstacle.
@@ -137,6 +158,11 @@ struct Scene {
     ego_frame: Frame,
     obstacles: Vec<ObstacleArm>,
     cuboids: Vec<Cuboid>,
+    /// The rigid obstacles as given (static and moving).
+    shapes: Vec<MovingShape>,
+    /// The moving ones among `shapes`, compiled: they follow the arms as movers
+    /// `obstacles.len()..` of the slices and intervals.
+    bodies: Vec<Body>,
     horizon: usize,
     speed: f64,
     /// The ego's shape pairs tested for self-collision, `None` when self-collision is off.
@@ -160,6 +186,116 @@ struct Scene {
     token_size: usize,
     /// `token_size` values per time step.
     tokens: Vec<f32>,
+}
+
+/// A moving rigid obstacle compiled for placement.
+pub(crate) struct Body {
+    /// Its index in [`Scene::shapes`].
+    index: usize,
+    local: LocalShape,
+    /// The farthest point of the shape from its frame's origin (metres).
+    reach: f64,
+}
+
+impl Body {
+    fn compile(index: usize, shape: &MovingShape) -> Body {
+        let link = crate::geometry::LinkShape {
+            origin: Isometry3::identity(),
+            geometry: shape.geometry.clone(),
+        };
+        Body {
+            index,
+            local: LocalShape::compile(&link),
+            reach: crate::motion_bound::reach(&link),
+        }
+    }
+}
+
+/// The obstacles that move, numbered as the slices group them: the arms `0..arms.len()`, then
+/// the moving rigid shapes.
+pub(crate) struct Movers<'a> {
+    pub(crate) arms: &'a [ObstacleArm],
+    pub(crate) bodies: &'a [Body],
+    pub(crate) shapes: &'a [MovingShape],
+}
+
+impl Movers<'_> {
+    /// Number of movers.
+    pub(crate) fn len(&self) -> usize {
+        self.arms.len() + self.bodies.len()
+    }
+
+    /// How far each "link" of mover `k` (an arm's links; a body is one link) can move during
+    /// the step interval `[t, t + 1]` (metres).
+    pub(crate) fn link_bounds(&self, k: usize, t: usize) -> Vec<f32> {
+        match k.checked_sub(self.arms.len()) {
+            None => {
+                let o = &self.arms[k];
+                let last = o.trajectory.len() - 1;
+                let (a, b) = (&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
+                let dq: Vec<f64> = a.iter().zip(b).map(|(x, y)| (y - x).abs()).collect();
+                (0..o.arm.chain().link_count())
+                    .map(|l| o.arm.motion_bounds().link_motion(l, &dq) as f32)
+                    .collect()
+            }
+            Some(i) => {
+                let (body, shape) = (&self.bodies[i], &self.shapes[self.bodies[i].index]);
+                let (a, b) = (shape.pose_at(t as f64), shape.pose_at(t as f64 + 1.0));
+                let moved = (b.translation.vector - a.translation.vector).norm()
+                    + a.rotation.angle_to(&b.rotation) * body.reach;
+                // f32 rounding of the placed shapes: a hair more
+                vec![(moved * (1.0 + 1e-6)) as f32 + if moved > 0.0 { 1e-7 } else { 0.0 }]
+            }
+        }
+    }
+
+    /// Mover `k`'s shapes the fraction `frac` of the way from step `t` to `t + 1`, holding
+    /// shared handles on their parry parts.
+    pub(crate) fn place_owned(
+        &self,
+        k: usize,
+        t: usize,
+        frac: f64,
+    ) -> Vec<PlacedShape<Arc<ExactShape>>> {
+        match k.checked_sub(self.arms.len()) {
+            None => {
+                let o = &self.arms[k];
+                let q = o.configuration_between(t, frac);
+                o.arm
+                    .placed_shapes_owned(&q, &Frame::from_isometry(&o.base))
+            }
+            Some(i) => {
+                let body = &self.bodies[i];
+                let pose = Frame::from_isometry(&self.shapes[body.index].pose_at(t as f64 + frac));
+                vec![body.local.place_owned(&pose)]
+            }
+        }
+    }
+
+    /// Mover `k`'s shapes the fraction `frac` of the way from step `t` to `t + 1`, into `out`
+    /// (cleared first).
+    pub(crate) fn place_into<'s>(
+        &'s self,
+        k: usize,
+        t: usize,
+        frac: f64,
+        out: &mut Vec<(usize, PlacedShape<&'s ExactShape>)>,
+    ) {
+        match k.checked_sub(self.arms.len()) {
+            None => {
+                let o = &self.arms[k];
+                let q = o.configuration_between(t, frac);
+                o.arm
+                    .place_shapes_into(&q, &Frame::from_isometry(&o.base), out);
+            }
+            Some(i) => {
+                out.clear();
+                let body = &self.bodies[i];
+                let pose = Frame::from_isometry(&self.shapes[body.index].pose_at(t as f64 + frac));
+                out.push((0, body.local.place(&pose)));
+            }
+        }
+    }
 }
 
 /// A world with counted collision queries. Cloning shares the counters; [`World::fork`] shares
@@ -189,6 +325,7 @@ pub struct WorldBuilder {
     ego_base: Isometry3<f64>,
     obstacles: Vec<ObstacleArm>,
     cuboids: Vec<Cuboid>,
+    shapes: Vec<MovingShape>,
     horizon: usize,
     speed: f64,
     self_collision: Option<AllowedCollisions>,
@@ -224,6 +361,7 @@ impl WorldBuilder {
             ego_base: Isometry3::identity(),
             obstacles: Vec::new(),
             cuboids: Vec::new(),
+            shapes: Vec::new(),
             horizon: 40,
             speed: 1.0 / 19.0,
             self_collision: None,
@@ -247,6 +385,13 @@ impl WorldBuilder {
     /// Adds a static cuboid.
     pub fn cuboid(mut self, cuboid: Cuboid) -> Self {
         self.cuboids.push(cuboid);
+        self
+    }
+
+    /// Adds a rigid obstacle of any shape, static ([`MovingShape::fixed`]) or following pose
+    /// keyframes ([`MovingShape::through`]).
+    pub fn shape(mut self, shape: MovingShape) -> Self {
+        self.shapes.push(shape);
         self
     }
 
@@ -379,12 +524,30 @@ impl WorldBuilder {
                 ));
             }
         }
+        for (i, shape) in self.shapes.iter().enumerate() {
+            shape.validate(&format!("shape {i} (`{}`)", shape.name))?;
+        }
+        // the static shapes join the cuboids; the moving ones follow the arms
         let mut statics = ShapeGroups::default();
-        statics.push_group(self.cuboids.iter().map(Cuboid::placed));
+        statics.push_group(self.cuboids.iter().map(Cuboid::placed).chain(
+            self.shapes.iter().filter(|m| !m.moves()).map(|m| {
+                Body::compile(0, m)
+                    .local
+                    .place_owned(&Frame::from_isometry(&m.keyframes[0].pose))
+            }),
+        ));
+        let bodies: Vec<Body> = self
+            .shapes
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| m.moves())
+            .map(|(i, m)| Body::compile(i, m))
+            .collect();
         let steps = self
             .obstacles
             .iter()
             .map(|o| o.trajectory.len())
+            .chain(bodies.iter().map(|b| self.shapes[b.index].last_step() + 1))
             .max()
             .unwrap_or(1);
         let frames: Vec<Frame> = self
@@ -393,7 +556,12 @@ impl WorldBuilder {
             .map(|o| Frame::from_isometry(&o.base))
             .collect();
         let mut slices = Vec::with_capacity(steps);
-        let token_size: usize = self.obstacles.iter().map(|o| o.arm.token_size()).sum();
+        let token_size: usize = self
+            .obstacles
+            .iter()
+            .map(|o| o.arm.token_size())
+            .sum::<usize>()
+            + 3 * bodies.len();
         let mut tokens = Vec::with_capacity(steps * token_size);
         for t in 0..steps {
             let mut slice = ShapeGroups::default();
@@ -402,21 +570,32 @@ impl WorldBuilder {
                 slice.push_group(o.arm.placed_shapes_owned(q, frame));
                 o.arm.link_origins_into(q, frame, &mut tokens);
             }
+            for b in &bodies {
+                let pose = Frame::from_isometry(&self.shapes[b.index].pose_at(t as f64));
+                slice.push_group([b.local.place_owned(&pose)]);
+                tokens.extend_from_slice(&[pose.pos.x, pose.pos.y, pose.pos.z]);
+            }
             slices.push(slice);
         }
         let mut at = 0;
         let obstacle_shapes: Vec<(usize, Vec<usize>)> = self
             .obstacles
             .iter()
-            .map(|o| {
-                let links = o.arm.shape_links();
+            .map(|o| o.arm.shape_links())
+            .chain(bodies.iter().map(|_| vec![0]))
+            .map(|links| {
                 let start = at;
                 at += links.len();
                 (start, links)
             })
             .collect();
+        let movers = Movers {
+            arms: &self.obstacles,
+            bodies: &bodies,
+            shapes: &self.shapes,
+        };
         let intervals = (0..slices.len())
-            .map(|t| continuous::IntervalBoxes::of(&self.obstacles, &obstacle_shapes, &slices, t))
+            .map(|t| continuous::IntervalBoxes::of(&movers, &obstacle_shapes, &slices, t))
             .collect();
         let self_check = self
             .self_collision
@@ -451,6 +630,8 @@ impl WorldBuilder {
             ego_base: self.ego_base,
             obstacles: self.obstacles,
             cuboids: self.cuboids,
+            shapes: self.shapes,
+            bodies,
             horizon: self.horizon,
             speed: self.speed,
             self_check,
@@ -472,6 +653,17 @@ impl WorldBuilder {
             scene: Arc::new(scene),
             counters: Arc::new(CheckCounters::new()),
         })
+    }
+}
+
+impl Scene {
+    /// The obstacles that move, numbered as the slices group them.
+    pub(crate) fn movers(&self) -> Movers<'_> {
+        Movers {
+            arms: &self.obstacles,
+            bodies: &self.bodies,
+            shapes: &self.shapes,
+        }
     }
 }
 
@@ -509,6 +701,11 @@ impl World {
     /// The static cuboids.
     pub fn cuboids(&self) -> &[Cuboid] {
         &self.scene.cuboids
+    }
+
+    /// The rigid obstacles of any shape, static and moving, as given.
+    pub fn shapes(&self) -> &[MovingShape] {
+        &self.scene.shapes
     }
 
     /// The planning horizon `T`: plans live in steps `0..T`.
