@@ -16,6 +16,8 @@
 //!   backtracking (the reference's stack or our depth-first search), shared by Dijkstra-H and
 //!   GNN-TE; an [`EdgeRanker`] orders the edges.
 //! * [`validate_plan`]: re-simulates a plan independently of the planner that made it.
+//! * [`JointTrajectory`]: a plan as a trajectory in seconds, positions and velocities per step,
+//!   within the joints' velocity limits.
 //! * [`RoadmapGrowth`]: how a problem's roadmap grows (more samples, edges rebuilt), for the
 //!   learned planner's dead-end retry.
 //! * [`CheckCache`]: a checker that remembers (and derives) answers; [`Fallback`]: a fast
@@ -63,6 +65,7 @@ pub mod problem;
 pub mod registry;
 pub mod roadmap;
 pub mod rollout;
+pub mod trajectory;
 pub mod validate;
 
 pub use cache::CheckCache;
@@ -77,4 +80,5 @@ pub use problem::{Problem, ProblemError};
 pub use registry::{PlannerFactory, PlannerRegistry, PlannerSettings, RegistryError};
 pub use roadmap::{Edge, EdgeMetric, Roadmap, RoadmapError};
 pub use rollout::{Backtracking, EdgeRanker, RolloutConfig, rollout};
+pub use trajectory::{JointTrajectory, TrajectoryError, TrajectorySample, min_step_seconds};
 pub use validate::{PlanViolation, validate_plan};

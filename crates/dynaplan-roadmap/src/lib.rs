@@ -2,6 +2,7 @@
 //!
 //! Where planning problems come from:
 //!
+//! * [`builder`]: a roadmap and a problem for any robot in any world ([`RoadmapBuilder`]).
 //! * [`sampling`]: uniform configurations inside joint limits, and points a given distance away.
 //! * [`mod@connect`]: k-nearest-neighbour (k-d tree) or r-disc edges, symmetric, with self-loops.
 //! * [`env_sampling`]: an environment preset's draws — obstacle bases, cuboids.
@@ -50,6 +51,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod builder;
 pub mod connect;
 pub mod env_sampling;
 pub mod error;
@@ -61,6 +63,7 @@ pub mod shard;
 pub mod spec;
 pub mod workspace_ik;
 
+pub use builder::{RoadmapBuildError, RoadmapBuilder};
 pub use connect::{Connection, connect};
 pub use error::{ProblemSetError, Result};
 pub use file::{FORMAT_VERSION, ProblemSet, ProblemSetWriter, SetHeader};

@@ -167,6 +167,8 @@ struct Scene {
     speed: f64,
     /// The ego's shape pairs tested for self-collision, `None` when self-collision is off.
     self_check: Option<SelfCollisionCheck>,
+    /// The allow list they were compiled from.
+    allowed: Option<AllowedCollisions>,
     /// How the time between steps is treated.
     time_model: TimeModel,
     /// Distance (metres) the ego must keep from every obstacle.
@@ -635,6 +637,7 @@ impl WorldBuilder {
             horizon: self.horizon,
             speed: self.speed,
             self_check,
+            allowed: self.self_collision,
             time_model: self.time_model,
             clearance: self.clearance,
             statics,
@@ -731,6 +734,33 @@ impl World {
     /// Whether ego self-collision is checked.
     pub fn self_collision(&self) -> bool {
         self.scene.self_check.is_some()
+    }
+
+    /// The self-collision allow list, `None` when self-collision is off.
+    pub fn allowed_collisions(&self) -> Option<&AllowedCollisions> {
+        self.scene.allowed.as_ref()
+    }
+
+    /// The ego among this world's static geometry only (cuboids and static shapes, with the
+    /// same self-collision and clearance), for one step: where roadmap samples are filtered.
+    pub fn static_world(&self) -> Result<World> {
+        let s = &*self.scene;
+        let mut b = WorldBuilder::new(s.ego.clone())
+            .ego_base(s.ego_base)
+            .horizon(1)
+            .speed(s.speed)
+            .clearance(s.clearance)
+            .time_model(s.time_model);
+        if let Some(allowed) = &s.allowed {
+            b = b.allowed_collisions(allowed.clone());
+        }
+        for c in &s.cuboids {
+            b = b.cuboid(c.clone());
+        }
+        for m in s.shapes.iter().filter(|m| !m.moves()) {
+            b = b.shape(m.clone());
+        }
+        b.build()
     }
 
     /// The ego's self-collision pairs, `None` when self-collision is off.
