@@ -54,7 +54,9 @@ pub enum TrajectoryError {
         upper: f64,
     },
     /// A sample whose velocity exceeds a joint's limit.
-    #[error("sample {sample}: joint `{joint}` moves at {value} per second, above its limit {limit}")]
+    #[error(
+        "sample {sample}: joint `{joint}` moves at {value} per second, above its limit {limit}"
+    )]
     Velocity {
         /// The sample.
         sample: usize,
@@ -69,7 +71,10 @@ pub enum TrajectoryError {
 
 /// The shortest step (seconds) at which moving `speed` per step keeps every joint within its
 /// velocity limit: `speed / min(limits)` over the joints that have one.
-pub fn min_step_seconds(speed: f64, velocity_limits: &[Option<f64>]) -> Result<f64, TrajectoryError> {
+pub fn min_step_seconds(
+    speed: f64,
+    velocity_limits: &[Option<f64>],
+) -> Result<f64, TrajectoryError> {
     velocity_limits
         .iter()
         .flatten()

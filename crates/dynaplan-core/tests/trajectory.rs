@@ -32,9 +32,17 @@ fn at(vertex: u32, time: usize) -> Waypoint {
 fn a_plan_becomes_one_sample_per_step_within_the_velocity_limits() {
     let p = problem();
     let r = p.roadmap();
-    let (e01, e12) = (r.edge(0, 1).unwrap().steps as usize, r.edge(1, 2).unwrap().steps as usize);
+    let (e01, e12) = (
+        r.edge(0, 1).unwrap().steps as usize,
+        r.edge(1, 2).unwrap().steps as usize,
+    );
     // leave at step 3, wait 4 steps at vertex 1, go on to the goal
-    let plan = Plan::new(vec![at(0, 3), at(1, 3 + e01), at(1, 7 + e01), at(2, 7 + e01 + e12)]);
+    let plan = Plan::new(vec![
+        at(0, 3),
+        at(1, 3 + e01),
+        at(1, 7 + e01),
+        at(2, 7 + e01 + e12),
+    ]);
     let world_dofs = {
         let arm = load_arm(
             fixture("robots/planar_2dof/planar_2dof.urdf"),
@@ -45,7 +53,10 @@ fn a_plan_becomes_one_sample_per_step_within_the_velocity_limits() {
     };
     let traj = JointTrajectory::from_plan(&plan, r, &world_dofs, None).unwrap();
     // the planar arm's joints are limited to 1 rad/s: a step of speed / 1 seconds
-    assert_eq!(traj.step_seconds, min_step_seconds(r.speed(), &[Some(1.0), Some(1.0)]).unwrap());
+    assert_eq!(
+        traj.step_seconds,
+        min_step_seconds(r.speed(), &[Some(1.0), Some(1.0)]).unwrap()
+    );
     assert!((traj.step_seconds - 1.0 / 19.0).abs() < 1e-15);
     assert_eq!(traj.samples.len(), plan.duration() + 1);
     assert_eq!(traj.samples[0].step, 3);
@@ -75,11 +86,17 @@ fn a_plan_becomes_one_sample_per_step_within_the_velocity_limits() {
     // CSV: a header and one row per sample
     let csv = traj.to_csv();
     let mut lines = csv.lines();
-    assert_eq!(lines.next().unwrap(), "step,time,joint1,joint2,joint1_velocity,joint2_velocity");
+    assert_eq!(
+        lines.next().unwrap(),
+        "step,time,joint1,joint2,joint1_velocity,joint2_velocity"
+    );
     assert_eq!(lines.count(), traj.samples.len());
     // JSON round trip
     let json = serde_json::to_string(&traj).unwrap();
-    assert_eq!(serde_json::from_str::<JointTrajectory>(&json).unwrap(), traj);
+    assert_eq!(
+        serde_json::from_str::<JointTrajectory>(&json).unwrap(),
+        traj
+    );
 }
 
 #[test]
@@ -104,5 +121,8 @@ fn plans_that_cannot_be_followed_are_errors() {
         Err(TrajectoryError::StepSeconds(_))
     ));
     assert!(JointTrajectory::from_plan(&Plan::new(vec![at(0, 0)]), r, &dofs[..1], None).is_err());
-    assert_eq!(min_step_seconds(0.1, &[None, None]), Err(TrajectoryError::NoVelocityLimits));
+    assert_eq!(
+        min_step_seconds(0.1, &[None, None]),
+        Err(TrajectoryError::NoVelocityLimits)
+    );
 }

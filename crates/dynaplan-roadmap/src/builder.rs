@@ -128,7 +128,10 @@ impl RoadmapBuilder {
         if self.samples > dynaplan_robot::limits::MAX_VERTICES - 2 {
             return Err(RoadmapError::TooLarge(self.samples + 2).into());
         }
-        let filter = self.reject_static.then(|| world.static_world()).transpose()?;
+        let filter = self
+            .reject_static
+            .then(|| world.static_world())
+            .transpose()?;
         if let Some(f) = &filter {
             for (which, q) in [("start", start), ("goal", goal)] {
                 if !f.is_free(q, 0)? {

@@ -3,12 +3,12 @@
 
 use std::sync::Arc;
 
+use dynaplan_roadmap::{Connection, RoadmapBuildError, RoadmapBuilder};
 use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::nalgebra::Isometry3;
 use dynaplan_robot::{
     Cuboid, MovingShape, ShapeGeometry, UrdfOptions, World, WorldBuilder, load_arm,
 };
-use dynaplan_roadmap::{Connection, RoadmapBuildError, RoadmapBuilder};
 
 fn panda_world(self_collision: bool) -> World {
     let arm = Arc::new(
@@ -90,13 +90,19 @@ fn bad_starts_and_goals_are_refused() {
     let mut outside = START;
     outside[3] = 1.0; // joint 4 lies in [−3.1416, 0]
     let err = builder.build(&world, &outside, &GOAL).unwrap_err();
-    assert!(matches!(err, RoadmapBuildError::Configuration { which: "start", .. }), "{err}");
+    assert!(
+        matches!(err, RoadmapBuildError::Configuration { which: "start", .. }),
+        "{err}"
+    );
     assert!(err.to_string().contains("panda_joint4"), "{err}");
     assert!(builder.build(&world, &START, &[0.0; 6]).is_err());
     // straight up with the elbow folded into the box
     let into_box = [0.0, 1.2, 0.0, -0.3, 0.0, 1.6, 0.8];
     let err = builder.build(&world, &START, &into_box).unwrap_err();
-    assert!(matches!(err, RoadmapBuildError::Blocked { which: "goal" }), "{err}");
+    assert!(
+        matches!(err, RoadmapBuildError::Blocked { which: "goal" }),
+        "{err}"
+    );
     let zero_k = RoadmapBuilder {
         connection: Connection::Knn { k: 0 },
         ..builder

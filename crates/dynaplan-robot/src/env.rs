@@ -499,9 +499,11 @@ impl Environment {
                 })
                 .collect(),
             cuboids: cuboids.to_vec(),
+            shapes: Vec::new(),
             horizon: self.preset.horizon,
             speed: self.preset.speed,
             self_collision: false,
+            allowed_collisions: None,
             time_model: Default::default(),
             clearance: 0.0,
         })

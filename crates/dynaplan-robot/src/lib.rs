@@ -83,7 +83,9 @@ pub mod ik;
 pub mod limits;
 pub mod motion_bound;
 pub mod pose;
+pub mod scene_plan;
 pub mod self_collision;
+pub mod shape_spec;
 pub mod spec;
 pub mod urdf;
 pub mod world;
@@ -99,8 +101,10 @@ pub use env::{
 pub use error::{Result, RobotError};
 pub use geometry::{LinkShape, MeshMode, ShapeGeometry};
 pub use ik::{IkConfig, IkMethod, IkSolution, inverse_kinematics, solve_position};
+pub use scene_plan::{RoadmapSettings, ScenePlan};
 pub use self_collision::{AllowListConfig, AllowedCollisions, DisableReason};
-pub use spec::{ArmLibrary, ArmSpec, WorldSpec};
+pub use shape_spec::{AllowedCollisionsSpec, GeometrySpec, ShapeSpec};
+pub use spec::{ArmLibrary, ArmSpec, SceneFile, WorldSpec};
 pub use urdf::{PackageMap, UrdfOptions, load_arm, load_arm_from_str};
 pub use world::{
     CheckCounters, CheckCounts, Cuboid, MotionCheck, MovingShape, ObstacleArm, PoseKeyframe,

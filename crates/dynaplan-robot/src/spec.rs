@@ -15,6 +15,8 @@ use crate::arm::Arm;
 use crate::error::{Result, RobotError};
 use crate::geometry::MeshMode;
 use crate::pose::{PoseSpec, de_scalar};
+use crate::scene_plan::ScenePlan;
+use crate::shape_spec::{AllowedCollisionsSpec, ShapeSpec};
 use crate::urdf::{PackageMap, UrdfOptions, load_arm};
 use crate::world::{Cuboid, ObstacleArm, TimeModel, World, WorldBuilder};
 
@@ -225,14 +227,21 @@ pub struct WorldSpec {
     /// Static cuboids.
     #[serde(default)]
     pub cuboids: Vec<Cuboid>,
+    /// Rigid obstacles of any shape, static or on pose keyframes.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shapes: Vec<ShapeSpec>,
     /// Planning horizon `T` in steps.
     pub horizon: usize,
     /// Ego speed, configuration-space distance per step (a number or `"1/19"`).
     #[serde(deserialize_with = "de_scalar")]
     pub speed: f64,
-    /// Whether ego self-collision is checked.
+    /// Whether ego self-collision is checked (with adjacent links and links touching at the
+    /// default configuration allowed, unless `allowed_collisions` says otherwise).
     #[serde(default)]
     pub self_collision: bool,
+    /// The self-collision allow list; giving one turns self-collision on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub allowed_collisions: Option<AllowedCollisionsSpec>,
     /// How the time between steps is treated (default: [`TimeModel::default`]).
     #[serde(default)]
     pub time_model: TimeModel,
@@ -252,6 +261,12 @@ impl WorldSpec {
         for o in &mut self.obstacles {
             o.arm.rebase(dir);
         }
+        for s in &mut self.shapes {
+            s.rebase(dir);
+        }
+        if let Some(a) = &mut self.allowed_collisions {
+            a.rebase(dir);
+        }
     }
 
     /// Rewrites every arm's paths with `f` (see [`ArmSpec::map_paths`]).
@@ -260,18 +275,36 @@ impl WorldSpec {
         for o in &mut self.obstacles {
             o.arm.map_paths(f);
         }
+        for s in &mut self.shapes {
+            if let crate::shape_spec::GeometrySpec::Mesh { file, .. } = &mut s.geometry {
+                *file = f(file);
+            }
+        }
+        if let Some(p) = self
+            .allowed_collisions
+            .as_mut()
+            .and_then(|a| a.srdf.as_mut())
+        {
+            *p = f(p);
+        }
     }
 
     /// Builds the world, loading arms through `library`.
     pub fn build(&self, library: &ArmLibrary) -> Result<World> {
         let ego = library.get(&self.ego)?;
-        let mut b = WorldBuilder::new(ego)
+        let mut b = WorldBuilder::new(ego.clone())
             .ego_base(self.ego_base.to_isometry()?)
             .horizon(self.horizon)
             .speed(self.speed)
             .self_collision(self.self_collision)
             .time_model(self.time_model)
             .clearance(self.clearance);
+        if let Some(allowed) = &self.allowed_collisions {
+            b = b.allowed_collisions(allowed.build(&ego)?);
+        }
+        for s in &self.shapes {
+            b = b.shape(s.build()?);
+        }
         for (i, o) in self.obstacles.iter().enumerate() {
             let ctx = |e: RobotError| RobotError::spec(format!("obstacle {i}"), e.to_string());
             b = b.obstacle(ObstacleArm {
@@ -311,6 +344,9 @@ pub struct SceneFile {
     /// Checks to run.
     #[serde(default, rename = "check")]
     pub checks: Vec<SceneCheck>,
+    /// What to plan (`dynaplan plan --scene`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plan: Option<ScenePlan>,
 }
 
 /// One check of a scene file: a configuration over time, or a motion.

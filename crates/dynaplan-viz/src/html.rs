@@ -71,7 +71,7 @@ pub fn render_html(
     let data = format!(
         r#"{{"start":{},"obstacles":{},"views":[{}]}}"#,
         scene.start,
-        world.obstacles().len(),
+        scene.steps[0].obstacles.len(),
         views_json.join(",")
     );
     let mut page = String::new();

@@ -36,6 +36,7 @@
 //! ```
 
 pub mod html;
+pub mod outline;
 pub mod plot;
 pub mod projection;
 pub mod svg;

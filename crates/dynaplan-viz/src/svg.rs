@@ -42,7 +42,7 @@ impl Default for RenderOptions {
     }
 }
 
-/// The eight corners of each cuboid.
+/// The eight corners of each cuboid, then of the box around each static shape.
 fn cuboid_corners(world: &World) -> Vec<[Point3<f64>; 8]> {
     world
         .cuboids()
@@ -56,6 +56,13 @@ fn cuboid_corners(world: &World) -> Vec<[Point3<f64>; 8]> {
                 Point3::from(centre + r * Vector3::new(s(0, 0), s(1, 1), s(2, 2)))
             })
         })
+        .chain(
+            world
+                .shapes()
+                .iter()
+                .filter(|m| !m.moves())
+                .map(|m| crate::outline::shape_corners(&m.geometry, &m.pose_at(0.0))),
+        )
         .collect()
 }
 
@@ -112,7 +119,7 @@ impl Scene {
             .map(|t| timeline.at(t))
             .collect::<Result<_, _>>()?;
         let mut groups = vec![steps.iter().flat_map(|s| s.ego.iter().copied()).collect()];
-        for i in 0..world.obstacles().len() {
+        for i in 0..steps[0].obstacles.len() {
             groups.push(
                 steps
                     .iter()

@@ -2,17 +2,20 @@
 
 use dynaplan_core::{Plan, Roadmap};
 use dynaplan_robot::world::interpolate_into;
-use dynaplan_robot::{Arm, RobotError, World};
-use nalgebra::{Isometry3, Point3};
+use dynaplan_robot::{RobotError, World};
+use nalgebra::Point3;
 
-/// The scene at one step: each arm as the chain of its link frames' origins.
+use crate::outline::{arm_line as chain, shape_line};
+
+/// The scene at one step: each arm as the line through its link frames' origins
+/// ([`crate::outline::arm_line`]), each moving shape as the line along its box's edges.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Snapshot {
     /// The step.
     pub time: usize,
-    /// The ego's link origins, root first.
+    /// The ego's line, root first, its tip last.
     pub ego: Vec<Point3<f64>>,
-    /// Each obstacle arm's link origins.
+    /// Each obstacle arm's line, then each moving shape's.
     pub obstacles: Vec<Vec<Point3<f64>>>,
 }
 
@@ -22,15 +25,6 @@ pub struct Timeline<'a> {
     world: &'a World,
     roadmap: &'a Roadmap,
     plan: &'a Plan,
-}
-
-/// The origins of `arm`'s link frames at `q`, placed at `base`.
-fn chain(arm: &Arm, q: &[f64], base: &Isometry3<f64>) -> Result<Vec<Point3<f64>>, RobotError> {
-    Ok(arm
-        .forward_kinematics(q, base)?
-        .iter()
-        .map(|pose| Point3::from(pose.translation.vector))
-        .collect())
 }
 
 impl<'a> Timeline<'a> {
@@ -82,7 +76,7 @@ impl<'a> Timeline<'a> {
             &self.ego_configuration(t),
             self.world.ego_base(),
         )?;
-        let obstacles = (0..self.world.obstacles().len())
+        let mut obstacles: Vec<Vec<Point3<f64>>> = (0..self.world.obstacles().len())
             .map(|i| {
                 let o = &self.world.obstacles()[i];
                 let q = self
@@ -93,6 +87,13 @@ impl<'a> Timeline<'a> {
                 chain(&o.arm, &q, &o.base)
             })
             .collect::<Result<_, _>>()?;
+        obstacles.extend(
+            self.world
+                .shapes()
+                .iter()
+                .filter(|m| m.moves())
+                .map(|m| shape_line(m, t)),
+        );
         Ok(Snapshot {
             time: t,
             ego,

@@ -14,6 +14,7 @@ pub mod progress;
 pub mod render;
 pub mod robot;
 pub mod scene;
+pub mod source;
 pub mod train;
 
 /// `println!` that returns the write error instead of panicking (a closed pipe ends the

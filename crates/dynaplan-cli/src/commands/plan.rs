@@ -1,24 +1,20 @@
-//! `dynaplan plan`: plan one problem of a set with one planner.
+//! `dynaplan plan`: plan one problem of a set, or a scene, with one planner; optionally write
+//! the plan as a joint trajectory in seconds.
 
 use std::path::PathBuf;
 
 use clap::Args;
-use dynaplan_core::{Plan, PlanStats, run_planner, validate_plan};
-use dynaplan_roadmap::ProblemSet;
-use dynaplan_robot::ArmLibrary;
+use dynaplan_core::{JointTrajectory, Plan, PlanStats, run_planner, validate_plan};
 use serde::Serialize;
 
-use super::{CmdResult, outln, planner_named, print_json};
+use super::source::{SourceArgs, planner_for};
+use super::{CmdResult, outln, print_json};
 
 /// Arguments of `dynaplan plan`.
 #[derive(Args)]
 pub struct PlanArgs {
-    /// Problem-set file.
-    #[arg(long)]
-    problems: PathBuf,
-    /// Index of the problem in the set.
-    #[arg(long, default_value_t = 0)]
-    index: usize,
+    #[command(flatten)]
+    source: SourceArgs,
     /// Planner: sipp, lazy-sipp, dijkstra-h, dijkstra-h-bt, brute-force, gnn-te, gnn-te-bt,
     /// gnn-te-bc (the model before DAgger), hybrid (GNN-TE w. BT, then lazy SIPP).
     #[arg(long, default_value = "sipp")]
@@ -30,6 +26,14 @@ pub struct PlanArgs {
     /// sampled check; reports `collides_between`).
     #[arg(long, value_name = "N")]
     substeps: Option<usize>,
+    /// Write the plan as a joint trajectory in seconds (positions and velocities per step,
+    /// within the URDF velocity limits): CSV for a `.csv` file, JSON otherwise.
+    #[arg(long, value_name = "FILE")]
+    trajectory: Option<PathBuf>,
+    /// Seconds per step of the trajectory (default: the scene's, or the shortest step the
+    /// velocity limits allow at the world's speed).
+    #[arg(long, value_name = "SECONDS")]
+    step_seconds: Option<f64>,
     #[command(flatten)]
     models: super::ModelArgs,
     #[command(flatten)]
@@ -38,8 +42,9 @@ pub struct PlanArgs {
 
 #[derive(Serialize)]
 struct PlanReport {
-    problem: usize,
-    env: String,
+    problem: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    env: Option<String>,
     planner: String,
     success: bool,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -56,19 +61,20 @@ struct PlanReport {
 
 /// Runs `dynaplan plan`.
 pub fn run(a: PlanArgs) -> CmdResult {
-    let set = ProblemSet::read(&a.problems)?;
-    let mut spec = set.get(a.index)?.clone();
-    a.world.apply(&mut spec);
-    let planner = planner_named(&a.planner, &spec.env, &a.models)?;
-    let instance = spec.instantiate(&ArmLibrary::new())?;
-    let out = run_planner(planner.as_ref(), &instance.problem);
+    if let Some(out) = &a.trajectory {
+        super::output::check_output(out, &a.source.inputs())?;
+    }
+    let loaded = a.source.load(&a.world)?;
+    let planner = planner_for(&a.planner, &loaded, &a.models)?;
+    let problem = &loaded.problem;
+    let out = run_planner(planner.as_ref(), problem);
     let valid = match &out.result {
-        Ok(plan) => validate_plan(&instance.problem, plan).map_err(|v| v.to_string()),
+        Ok(plan) => validate_plan(problem, plan).map_err(|v| v.to_string()),
         Err(_) => Ok(()),
     };
     let report = PlanReport {
-        problem: a.index,
-        env: spec.env.clone(),
+        problem: loaded.label.clone(),
+        env: loaded.env.clone(),
         planner: planner.name().to_string(),
         success: out.result.is_ok() && valid.is_ok(),
         failure: match (&out.result, &valid) {
@@ -77,30 +83,48 @@ pub fn run(a: PlanArgs) -> CmdResult {
             _ => None,
         },
         arrival_time: out.arrival_time(),
-        sipp_arrival: spec.sipp_arrival,
+        sipp_arrival: loaded.sipp_arrival,
         plan: out.result.as_ref().ok().cloned(),
         stats: out.stats,
         valid: valid.is_ok(),
         collides_between: match (&out.result, a.substeps) {
             (Ok(plan), Some(n)) if valid.is_ok() => Some(
-                dynaplan_eval::first_collision_between(
-                    &instance.world,
-                    &instance.problem,
-                    plan,
-                    n,
-                )?
-                .is_some(),
+                dynaplan_eval::first_collision_between(&loaded.world, problem, plan, n)?.is_some(),
             ),
             _ => None,
         },
     };
+    if let (Some(path), Ok(plan), true) = (&a.trajectory, &out.result, valid.is_ok()) {
+        let dofs = loaded.world.ego().chain().dofs();
+        let trajectory = JointTrajectory::from_plan(
+            plan,
+            plan.roadmap_in(problem),
+            dofs,
+            a.step_seconds.or(loaded.step_seconds),
+        )?;
+        trajectory.check_limits(dofs)?;
+        let text = if path.extension().is_some_and(|e| e == "csv") {
+            trajectory.to_csv()
+        } else {
+            serde_json::to_string_pretty(&trajectory)?
+        };
+        super::output::write_file(path, text)?;
+        if !a.json {
+            outln!(
+                "wrote {} ({} samples, {:.3} s at {:.4} s per step)",
+                path.display(),
+                trajectory.samples.len(),
+                trajectory.duration(),
+                trajectory.step_seconds
+            );
+        }
+    }
     if a.json {
         return print_json(&report);
     }
     outln!(
-        "problem {} ({}), planner {}: {}",
+        "{}, planner {}: {}",
         report.problem,
-        report.env,
         report.planner,
         match &report.failure {
             None => "solved".to_string(),

@@ -5,21 +5,16 @@ use std::path::PathBuf;
 
 use clap::Args;
 use dynaplan_core::run_planner;
-use dynaplan_roadmap::ProblemSet;
-use dynaplan_robot::ArmLibrary;
 use dynaplan_viz::{RenderOptions, render_html, render_svg};
 
-use super::{CmdResult, outln, planner_named};
+use super::source::{SourceArgs, planner_for};
+use super::{CmdResult, outln};
 
 /// Arguments of `dynaplan render`.
 #[derive(Args)]
 pub struct RenderArgs {
-    /// Problem-set file.
-    #[arg(long)]
-    problems: PathBuf,
-    /// Index of the problem in the set.
-    #[arg(long, default_value_t = 0)]
-    index: usize,
+    #[command(flatten)]
+    source: SourceArgs,
     /// Planner whose plan is drawn (any name `dynaplan plan` takes).
     #[arg(long, default_value = "sipp")]
     planner: String,
@@ -41,30 +36,26 @@ pub struct RenderArgs {
 /// Runs `dynaplan render`.
 pub fn run(a: RenderArgs) -> CmdResult {
     for out in [&a.out, &a.html].into_iter().flatten() {
-        super::output::check_output(out, &[&a.problems])?;
+        super::output::check_output(out, &a.source.inputs())?;
     }
     if a.out.is_none() && a.html.is_none() {
         return Err("nothing to write: give --out plan.svg and/or --html plan.html".into());
     }
-    let set = ProblemSet::read(&a.problems)?;
-    let mut spec = set.get(a.index)?.clone();
-    a.world.apply(&mut spec);
-    let planner = planner_named(&a.planner, &set.header.env, &a.models)?;
-    let instance = spec.instantiate(&ArmLibrary::new())?;
+    let instance = a.source.load(&a.world)?;
+    let planner = planner_for(&a.planner, &instance, &a.models)?;
     let out = run_planner(planner.as_ref(), &instance.problem);
     let plan = out.result.map_err(|f| {
         format!(
-            "{} finds no plan for problem {} ({f}); nothing to draw",
+            "{} finds no plan for {} ({f}); nothing to draw",
             planner.name(),
-            a.index
+            instance.label
         )
     })?;
     let options = RenderOptions {
         snapshots: a.snapshots,
         title: format!(
-            "{} problem {} — {}: arrival at step {}, {} collision checks",
-            set.header.env,
-            a.index,
+            "{} — {}: arrival at step {}, {} collision checks",
+            instance.label,
             planner.name(),
             plan.arrival_time().unwrap_or(0),
             out.stats.collision_checks

@@ -66,6 +66,8 @@ pub struct SceneReport {
     pub obstacle_arms: usize,
     /// Number of cuboids.
     pub cuboids: usize,
+    /// Number of rigid shapes (static and moving).
+    pub shapes: usize,
     /// Horizon in steps.
     pub horizon: usize,
     /// One report per check.
@@ -129,6 +131,7 @@ pub fn run_checks(scene: &SceneFile, world: &World) -> Result<SceneReport, Robot
         dof: world.dof(),
         obstacle_arms: world.obstacles().len(),
         cuboids: world.cuboids().len(),
+        shapes: world.shapes().len(),
         horizon: world.horizon(),
         checks,
         counts: world.counts().since(&start),
@@ -139,11 +142,12 @@ pub fn run_checks(scene: &SceneFile, world: &World) -> Result<SceneReport, Robot
 pub fn print_report(report: &SceneReport) -> CmdResult {
     outln!("{}", report.description);
     outln!(
-        "ego `{}` ({} DoF), {} obstacle arm(s), {} cuboid(s), horizon {} steps",
+        "ego `{}` ({} DoF), {} obstacle arm(s), {} cuboid(s), {} shape(s), horizon {} steps",
         report.ego,
         report.dof,
         report.obstacle_arms,
         report.cuboids,
+        report.shapes,
         report.horizon
     );
     for c in &report.checks {

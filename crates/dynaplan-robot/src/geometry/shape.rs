@@ -99,6 +99,34 @@ impl ShapeGeometry {
             } => "trimesh",
         }
     }
+
+    /// A box containing the shape, in its frame: `(centre, half extents)` (a mesh's is the box
+    /// around its bounding sphere).
+    pub fn bounding_box(&self) -> (Vector3<f64>, Vector3<f64>) {
+        match self {
+            Self::Box { half_extents } => (Vector3::zeros(), *half_extents),
+            Self::Sphere { radius } => (Vector3::zeros(), Vector3::repeat(*radius)),
+            Self::Capsule {
+                radius,
+                half_length,
+            } => (
+                Vector3::zeros(),
+                Vector3::new(*radius, *radius, half_length + radius),
+            ),
+            Self::Cylinder {
+                radius,
+                half_length,
+            } => (
+                Vector3::zeros(),
+                Vector3::new(*radius, *radius, *half_length),
+            ),
+            Self::Mesh {
+                bounding_center,
+                bounding_radius,
+                ..
+            } => (*bounding_center, Vector3::repeat(*bounding_radius)),
+        }
+    }
 }
 
 /// One collision shape of a link: a geometry placed at an origin in the link frame.
