@@ -12,6 +12,15 @@ use dynaplan::eval::agreement::model_agreement;
 use dynaplan::robot::fixtures::fixture;
 use dynaplan::robot::{ArmLibrary, Environment, UrdfOptions, load_arm};
 
+/// The loader options of the iiwa presets: revolute joints over [−2π, 2π] (pybullet does not
+/// enforce the URDF's limits, and the presets' configurations leave them).
+fn as_in_the_presets() -> UrdfOptions {
+    UrdfOptions {
+        ignore_limits: true,
+        ..UrdfOptions::default()
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let placements: usize = args
@@ -21,10 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or(20_000);
     let seed: u64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1);
     let env = Environment::load("kuka7", &ArmLibrary::new())?;
-    let hulls = load_arm(
-        fixture("robots/kuka_iiwa/model.urdf"),
-        &UrdfOptions::default(),
-    )?;
+    let hulls = load_arm(fixture("robots/kuka_iiwa/model.urdf"), &as_in_the_presets())?;
     println!("{placements} placements of two iiwa arms as kuka7 draws them (seed {seed}),");
     println!("each model against the convex hulls of pybullet's meshes:");
     for (name, path) in [
@@ -37,7 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "robots/iiwa_description/urdf/iiwa7.urdf",
         ),
     ] {
-        let model = load_arm(fixture(path), &UrdfOptions::default())?;
+        let model = load_arm(fixture(path), &as_in_the_presets())?;
         let a = model_agreement(&env, &model, &hulls, placements, seed)?;
         println!(
             "  {name:<38} agreement {:6.2}%  ({} colliding in both, {} only in this model, {} only in the hulls)",

@@ -535,7 +535,7 @@ fn generate_plan_eval_export_import() {
     );
     import_fails(
         &|v| v["roadmap"]["vertices"][0][0] = 100.0.into(),
-        "joint 0 at 100 is outside its limits",
+        "configuration value 0 (100) is outside the limits [0, 3.14] of joint `joint1`",
     );
     import_fails(
         &|v| {

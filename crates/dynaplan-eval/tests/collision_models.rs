@@ -5,14 +5,19 @@ use dynaplan_eval::agreement::model_agreement;
 use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::{ArmLibrary, Environment, UrdfOptions, load_arm};
 
+/// The loader options of the iiwa presets: revolute joints over [−2π, 2π] (pybullet does not
+/// enforce the URDF's limits, and the presets' configurations leave them).
+fn as_in_the_presets() -> UrdfOptions {
+    UrdfOptions {
+        ignore_limits: true,
+        ..UrdfOptions::default()
+    }
+}
+
 #[test]
 fn fitted_capsules_agree_with_pybullet_hulls() {
     let env = Environment::load("kuka7", &ArmLibrary::new()).unwrap();
-    let hulls = load_arm(
-        fixture("robots/kuka_iiwa/model.urdf"),
-        &UrdfOptions::default(),
-    )
-    .unwrap();
+    let hulls = load_arm(fixture("robots/kuka_iiwa/model.urdf"), &as_in_the_presets()).unwrap();
     // the presets' arm is the fitted-capsule model
     assert!(env.ego().source().unwrap().ends_with("model_capsules.urdf"));
     let a = model_agreement(&env, env.ego(), &hulls, 3000, 11).unwrap();
@@ -27,14 +32,10 @@ fn the_earlier_capsules_fall_short() {
     // the capsules of iiwa_description are thinner than the real links: the reason the presets
     // moved to fitted ones
     let env = Environment::load("kuka7", &ArmLibrary::new()).unwrap();
-    let hulls = load_arm(
-        fixture("robots/kuka_iiwa/model.urdf"),
-        &UrdfOptions::default(),
-    )
-    .unwrap();
+    let hulls = load_arm(fixture("robots/kuka_iiwa/model.urdf"), &as_in_the_presets()).unwrap();
     let old = load_arm(
         fixture("robots/iiwa_description/urdf/iiwa7.urdf"),
-        &UrdfOptions::default(),
+        &as_in_the_presets(),
     )
     .unwrap();
     let a = model_agreement(&env, &old, &hulls, 3000, 11).unwrap();
@@ -46,7 +47,7 @@ fn models_of_other_arms_are_rejected() {
     let env = Environment::load("kuka7", &ArmLibrary::new()).unwrap();
     let planar = load_arm(
         fixture("robots/planar_2dof/planar_2dof.urdf"),
-        &UrdfOptions::default(),
+        &as_in_the_presets(),
     )
     .unwrap();
     assert!(model_agreement(&env, &planar, &planar, 10, 1).is_err());

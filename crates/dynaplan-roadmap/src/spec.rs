@@ -187,27 +187,6 @@ impl ProblemSpec {
         Ok(Instance { world, problem })
     }
 
-    /// Checks that every roadmap vertex lies inside the ego's joint limits as its arm was
-    /// loaded (what `dynaplan import` promises; generated sets draw inside them).
-    pub fn check_joint_limits(&self, instance: &Instance) -> Result<()> {
-        let dofs = instance.world.ego().chain().dofs();
-        for (v, q) in self.roadmap.vertices.iter().enumerate() {
-            for (j, (x, d)) in q.iter().zip(dofs).enumerate() {
-                if *x < d.lower - 1e-9 || *x > d.upper + 1e-9 {
-                    return Err(dynaplan_core::ProblemError::BadVertex {
-                        vertex: v as u32,
-                        message: format!(
-                            "joint {j} at {x} is outside its limits [{}, {}]",
-                            d.lower, d.upper
-                        ),
-                    }
-                    .into());
-                }
-            }
-        }
-        Ok(())
-    }
-
     /// The spec with the roadmap's edges written out (for export to other tools).
     pub fn with_explicit_edges(&self, library: &ArmLibrary) -> Result<ProblemSpec> {
         let instance = self.instantiate(library)?;

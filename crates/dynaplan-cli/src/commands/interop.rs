@@ -74,9 +74,9 @@ pub fn import(a: ImportArgs) -> CmdResult {
                 dir.join(p)
             }
         });
+        // (instantiating refuses vertices outside the joint limits, as every world does)
         let instance = spec
             .instantiate(&library)
-            .and_then(|instance| spec.check_joint_limits(&instance).map(|()| instance))
             .map_err(|e| format!("{}: {e}", path.display()))?;
         // the optimum that path time ratios are measured against is SIPP's, never the file's
         let arrival =
