@@ -87,7 +87,11 @@ fn mesh_world(s: &Setup) -> World {
     let mesh: Arc<Arm> = Arc::new(
         load_arm(
             fixture("robots/iiwa_description/urdf/iiwa7_mesh.urdf"),
-            &UrdfOptions::default(),
+            // as the presets load the iiwa: their trajectories leave the URDF's limits
+            &UrdfOptions {
+                ignore_limits: true,
+                ..UrdfOptions::default()
+            },
         )
         .unwrap(),
     );

@@ -138,3 +138,27 @@ fn the_compiled_check_agrees_with_every_pair_tested() {
     // the random samples do fold the arm into itself now and then
     assert!(hits > 0 && hits < tried, "{hits} of {tried}");
 }
+
+#[test]
+fn the_shipped_srdf_leaves_twenty_of_the_pandas_pairs_to_check() {
+    // the figures docs/benchmarks.md quotes
+    let arm = panda();
+    let srdf = AllowedCollisions::load_srdf(fixture("robots/franka_panda/panda.srdf")).unwrap();
+    assert_eq!(srdf.len(), 35);
+    let world = |allowed| {
+        WorldBuilder::new(arm.clone())
+            .allowed_collisions(allowed)
+            .horizon(1)
+            .build()
+            .unwrap()
+    };
+    let checked = |w: &dynaplan_robot::World| w.self_collision_check().unwrap().link_pairs();
+    assert_eq!(checked(&world(srdf.clone())), 20);
+    assert_eq!(
+        checked(&world(AllowedCollisions::adjacent_and_default(&arm))),
+        42
+    );
+    // the shipped file is what the command writes today
+    let generated = AllowedCollisions::generate(&arm, &AllowListConfig::default());
+    assert_eq!(generated, srdf);
+}
