@@ -30,7 +30,11 @@ fn random_q(arm: &Arm, rng: &mut StdRng) -> Vec<f64> {
         .collect()
 }
 
-fn worlds() -> (Vec<(&'static str, World)>, Vec<(Vec<f64>, usize)>) {
+/// A query: a configuration at a step.
+type Query = (Vec<f64>, usize);
+
+/// The three worlds by name, and the queries.
+fn worlds() -> (Vec<(&'static str, World)>, Vec<Query>) {
     let urdf = fixture("robots/franka_panda/panda.urdf");
     let arm = Arc::new(load_arm(&urdf, &UrdfOptions::default()).unwrap());
     let mut rng = StdRng::seed_from_u64(16);

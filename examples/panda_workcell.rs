@@ -101,7 +101,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         problem.roadmap().edge_count()
     );
     let sipp = run_planner(&Sipp, &problem);
-    let lazy = run_planner(&LazySipp::default(), &problem);
+    let lazy = run_planner(&LazySipp, &problem);
     for (name, out) in [("sipp", &sipp), ("lazy-sipp", &lazy)] {
         println!(
             "{name:>9}: arrival at step {:?}, {} collision checks, {:.2} ms",

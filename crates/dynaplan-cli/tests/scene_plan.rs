@@ -178,7 +178,7 @@ fn learned_planners_say_no_model_fits_the_scene_and_bad_scenes_are_one_line() {
         assert!(err.contains("no shipped model fits a scene"), "{err}");
     }
     let dir = scratch("bad");
-    let text = std::fs::read_to_string(&scene()).unwrap();
+    let text = std::fs::read_to_string(scene()).unwrap();
     let cases = [
         (
             "noplan",

@@ -153,15 +153,16 @@ fn random_world(arm: Arc<Arm>, base: Isometry3<f64>, rng: &mut ChaCha8Rng) -> Wo
 fn certified_means_free(arm: Arc<Arm>, base: Isometry3<f64>, seed: u64) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let dof = arm.dof();
+    // within the arm's limits [0, upper] (the planar arm's; the iiwa's reach further)
+    let upper = arm.chain().dofs()[0].upper;
     let (mut certified, mut free_at_ends) = (0, 0);
     for _ in 0..30 {
         let w = random_world(arm.clone(), base, &mut rng);
         for _ in 0..20 {
             let qa: Vec<f64> = (0..dof).map(|_| rng.random_range(0.0..3.1)).collect();
-            // within the planar arm's limits [0, 3.14]
             let qb: Vec<f64> = qa
                 .iter()
-                .map(|v| (v + rng.random_range(-0.05..0.05)).clamp(0.0, 3.14))
+                .map(|v| (v + rng.random_range(-0.05..0.05)).clamp(0.0, upper))
                 .collect();
             let t = rng.random_range(0..7);
             if !(w.is_free(&qa, t).unwrap() && w.is_free(&qb, t + 1).unwrap()) {

@@ -166,6 +166,8 @@ fn certified_intervals_among_moving_shapes_are_free_at_100_substeps() {
         },
         finger_mesh(),
     ];
+    // within the planar arm's limits [0, upper]
+    let upper = arm.chain().dofs()[0].upper;
     let (mut certified, mut free_at_ends, mut rejected) = (0, 0, 0);
     for world in 0..40 {
         let mut b = WorldBuilder::new(arm.clone())
@@ -196,7 +198,7 @@ fn certified_intervals_among_moving_shapes_are_free_at_100_substeps() {
             let qa: Vec<f64> = (0..2).map(|_| rng.random_range(0.0..3.1)).collect();
             let qb: Vec<f64> = qa
                 .iter()
-                .map(|v| (v + rng.random_range(-0.05..0.05)).clamp(0.0, 3.14))
+                .map(|v| (v + rng.random_range(-0.05..0.05)).clamp(0.0, upper))
                 .collect();
             let t = rng.random_range(0..7);
             if !(w.is_free(&qa, t).unwrap() && w.is_free(&qb, t + 1).unwrap()) {

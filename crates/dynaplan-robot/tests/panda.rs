@@ -12,6 +12,7 @@ fn panda(options: &UrdfOptions) -> dynaplan_robot::Arm {
 }
 
 #[test]
+#[allow(clippy::approx_constant)] // -3.1416 is the URDF's own figure, not π
 fn the_panda_loads_as_a_whole_tree_with_its_limits() {
     let arm = panda(&UrdfOptions::default());
     let chain = arm.chain();
