@@ -121,7 +121,10 @@ fn the_panda_workcell_plans_and_its_trajectory_passes_an_independent_check() {
 
     // collisions: the distance to every obstacle (parry's distance queries, not the checks the
     // planner made) is positive at every sample and at 8 instants between samples, each instant
-    // a world of its own with the obstacles placed where they are then
+    // a world of its own with the obstacles placed where they are then. (Not parry's
+    // intersection test: on this plan it reports the ego's hand touching the other Panda's
+    // link7 between steps 43 and 44 where parry's distance says 5.3 mm and a separating plane
+    // of the two hulls' vertices leaves at least 3.2 mm.)
     let file = SceneFile::load(&scene()).unwrap();
     let library = ArmLibrary::new();
     let world = file.world.build(&library).unwrap();
@@ -237,5 +240,51 @@ fn render_draws_the_scene_with_its_moving_box() {
     let page = std::fs::read_to_string(&html).unwrap();
     // the obstacle arm and the moving box are drawn; the static mesh is an outline
     assert!(page.contains(r#""obstacles":2"#), "{}", &page[..400]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_panda_inspects_as_a_tree_and_the_command_writes_its_allow_list() {
+    let urdf = root().join("fixtures/robots/franka_panda/panda.urdf");
+    let urdf = urdf.to_str().unwrap();
+    let out = dynaplan(&["robot", "inspect", urdf, "--json"]);
+    assert!(out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["dof"], 8);
+    let links = v["links"].as_array().unwrap();
+    let parent = |name: &str| {
+        links.iter().find(|l| l["name"] == name).unwrap()["parent"]
+            .as_str()
+            .map(String::from)
+    };
+    assert_eq!(parent("panda_leftfinger").as_deref(), Some("panda_hand"));
+    assert_eq!(parent("panda_rightfinger").as_deref(), Some("panda_hand"));
+    assert_eq!(parent("panda_link0"), None);
+    assert_eq!(v["joints"][0]["max_velocity"], 2.175);
+    // a configuration outside the limits is one line
+    let out = dynaplan(&["robot", "inspect", urdf, "--q", "0,0,0,2.5,0,0,0,0"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("panda_joint4"), "{err}");
+    // the allow list the command writes is the shipped one
+    let dir = scratch("srdf");
+    let srdf = dir.join("panda.srdf");
+    let out = dynaplan(&[
+        "robot",
+        "allowed-collisions",
+        urdf,
+        "--out",
+        srdf.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(&srdf).unwrap(),
+        std::fs::read_to_string(root().join("fixtures/robots/franka_panda/panda.srdf")).unwrap()
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

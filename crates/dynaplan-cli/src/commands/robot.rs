@@ -156,6 +156,8 @@ struct JointReport {
 #[derive(Serialize)]
 struct LinkReport {
     name: String,
+    /// The parent link (`None` for the root).
+    parent: Option<String>,
     position: [f64; 3],
     quaternion_xyzw: [f64; 4],
     shapes: Vec<String>,
@@ -198,11 +200,13 @@ fn inspect(args: InspectArgs) -> CmdResult {
             .iter()
             .zip(&poses)
             .zip(arm.link_shapes())
-            .map(|((name, pose), shapes)| {
+            .zip(arm.chain().link_parents())
+            .map(|(((name, pose), shapes), parent)| {
                 let t = pose.translation.vector;
                 let r = pose.rotation.quaternion();
                 LinkReport {
                     name: name.clone(),
+                    parent: parent.map(|p| arm.chain().link_names()[p].clone()),
                     position: [t.x, t.y, t.z],
                     quaternion_xyzw: [r.i, r.j, r.k, r.w],
                     shapes: shapes
