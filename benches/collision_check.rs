@@ -18,6 +18,7 @@ mod common;
 use std::hint::black_box;
 use std::sync::{Arc, Mutex};
 
+use common::random_q;
 use criterion::{Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use dynaplan::core::run_planner;
 use dynaplan::robot::fixtures::fixture;
@@ -31,14 +32,6 @@ use nalgebra::Isometry3;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use recorded_queries::{Queries, Recorder};
-
-fn random_q(arm: &Arm, rng: &mut StdRng) -> Vec<f64> {
-    arm.chain()
-        .dofs()
-        .iter()
-        .map(|d| rng.random_range(d.lower..=d.upper))
-        .collect()
-}
 
 /// A straight joint-space trajectory of `length` rad from a random pose, clipped to the limits.
 fn trajectory(arm: &Arm, length: f64, steps: usize, rng: &mut StdRng) -> Vec<Vec<f64>> {

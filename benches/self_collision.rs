@@ -9,26 +9,21 @@
 //!
 //! Run: `cargo bench --bench self_collision` (medians and the ratio in docs/benchmarks.md).
 
+mod common;
+
 use std::hint::black_box;
 use std::sync::Arc;
 
+use common::random_q;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use dynaplan::robot::fixtures::fixture;
 use dynaplan::robot::spec::straight_line;
 use dynaplan::robot::{
-    AllowedCollisions, Arm, Cuboid, ObstacleArm, UrdfOptions, World, WorldBuilder, load_arm,
+    AllowedCollisions, Cuboid, ObstacleArm, UrdfOptions, World, WorldBuilder, load_arm,
 };
 use nalgebra::{Isometry3, Vector3};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
-
-fn random_q(arm: &Arm, rng: &mut StdRng) -> Vec<f64> {
-    arm.chain()
-        .dofs()
-        .iter()
-        .map(|d| rng.random_range(d.lower..=d.upper))
-        .collect()
-}
 
 /// A query: a configuration at a step.
 type Query = (Vec<f64>, usize);

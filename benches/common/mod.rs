@@ -6,7 +6,8 @@ use std::sync::Arc;
 
 use dynaplan::core::Problem;
 use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, ProblemSpec, problem_seed};
-use dynaplan::robot::{ArmLibrary, Environment};
+use dynaplan::robot::{Arm, ArmLibrary, Environment};
+use rand::RngExt;
 
 /// The same problem with the convex hulls of pybullet's iiwa meshes (the authors' collision
 /// model) for the ego and the obstacle instead of the fitted capsules.
@@ -56,4 +57,13 @@ pub fn with_checker(p: &Problem, checker: Arc<dyn dynaplan::core::CollisionCheck
         q = q.with_observations(observations.clone());
     }
     q
+}
+
+/// A configuration drawn uniformly within `arm`'s joint limits.
+pub fn random_q(arm: &Arm, rng: &mut impl rand::Rng) -> Vec<f64> {
+    arm.chain()
+        .dofs()
+        .iter()
+        .map(|d| rng.random_range(d.lower..=d.upper))
+        .collect()
 }

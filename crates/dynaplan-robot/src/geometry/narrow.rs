@@ -356,6 +356,14 @@ mod tests {
         }
     }
 
+    /// A random shape of kind `kind` in its own frame, compiled.
+    fn shape(kind: u8, d: &mut Draw) -> LocalShape {
+        LocalShape::compile(&LinkShape {
+            origin: Isometry3::identity(),
+            geometry: geometry(kind, d),
+        })
+    }
+
     fn pose(d: &mut Draw) -> Frame {
         Frame::from_isometry(&Isometry3::from_parts(
             Translation3::new(d.next(-0.4, 0.4), d.next(-0.4, 0.4), d.next(-0.4, 0.4)),
@@ -373,12 +381,6 @@ mod tests {
         let mut tighter = 0;
         for i in 0..20_000 {
             let (ka, kb) = ((i % 5) as u8, ((i / 5) % 5) as u8);
-            let shape = |k, d: &mut Draw| {
-                LocalShape::compile(&LinkShape {
-                    origin: Isometry3::identity(),
-                    geometry: geometry(k, d),
-                })
-            };
             let (a, b) = (shape(ka, &mut d), shape(kb, &mut d));
             let (x, y) = (a.place(&pose(&mut d)), b.place(&pose(&mut d)));
             let truth = parry_distance(&x, &y);
@@ -402,12 +404,6 @@ mod tests {
         let (mut hits, mut box_separated) = (0, 0);
         for i in 0..20_000 {
             let (ka, kb) = ((i % 5) as u8, ((i / 5) % 5) as u8);
-            let shape = |k, d: &mut Draw| {
-                LocalShape::compile(&LinkShape {
-                    origin: Isometry3::identity(),
-                    geometry: geometry(k, d),
-                })
-            };
             let (a, b) = (shape(ka, &mut d), shape(kb, &mut d));
             let (x, y) = (a.place(&pose(&mut d)), b.place(&pose(&mut d)));
             let truth = parry_intersects(&x, &y);

@@ -350,14 +350,16 @@ fn resolve_joints(
         joint: joint.to_string(),
         reason,
     };
-    // the frozen names must all be movable joints of the chain
-    for (name, value) in &options.frozen {
-        let Some(j) = chain
+    let joint_named = |name: &str| {
+        chain
             .joints
             .iter()
             .map(|&ji| &robot.joints[ji])
-            .find(|j| &j.name == name)
-        else {
+            .find(|j| j.name == name)
+    };
+    // the frozen names must all be movable joints of the chain
+    for (name, value) in &options.frozen {
+        let Some(j) = joint_named(name) else {
             return Err(RobotError::FreezeJoint {
                 joint: name.clone(),
                 reason: "no joint of that name in the chain".into(),
@@ -384,12 +386,7 @@ fn resolve_joints(
     }
     if let Some(names) = &options.planning_joints {
         for name in names {
-            let Some(j) = chain
-                .joints
-                .iter()
-                .map(|&ji| &robot.joints[ji])
-                .find(|j| &j.name == name)
-            else {
+            let Some(j) = joint_named(name) else {
                 return Err(RobotError::spec(
                     "planning joints",
                     format!("no joint `{name}` in the robot"),

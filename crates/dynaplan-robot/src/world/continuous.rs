@@ -391,7 +391,7 @@ fn certify(
     // each span carries its pairs with their bounds at both ends; the middle of a span is
     // placed into buffers made at the first split and kept
     let (mut ego_mid, mut arms_mid): (Placed, Vec<Placed>) = (Vec::new(), Vec::new());
-    let mut q_mid = Vec::new();
+    let (mut q_mid, mut c_mid) = (Vec::new(), Vec::new());
     let movers = scene.movers();
     let mut stack = vec![(0.0f64, 1.0f64, pairs)];
     while let Some((a, b, mut left)) = stack.pop() {
@@ -417,7 +417,7 @@ fn certify(
             }
             shapes.clear();
             if left.iter().any(|(p, _, _)| p.arm == Some(k)) {
-                movers.place_into(k, t, m, shapes);
+                movers.place_into(k, t, m, &mut c_mid, shapes);
             }
         }
         let mid = Snapshot {
@@ -538,9 +538,9 @@ impl World {
             narrow::within(shape, other, clearance)
         };
         let movers = s.movers();
-        let mut theirs = Vec::new();
+        let (mut c, mut theirs) = (Vec::new(), Vec::new());
         for k in 0..movers.len() {
-            movers.place_into(k, t, frac, &mut theirs);
+            movers.place_into(k, t, frac, &mut c, &mut theirs);
             if ego
                 .iter()
                 .any(|(_, a)| theirs.iter().any(|(_, b)| hit(a, b)))

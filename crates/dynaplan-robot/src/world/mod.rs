@@ -51,12 +51,20 @@ impl ObstacleArm {
 
     /// The configuration the fraction `frac` of the way from step `t` to step `t + 1`.
     pub(crate) fn configuration_between(&self, t: usize, frac: f64) -> Vec<f64> {
+        let mut q = Vec::with_capacity(self.arm.dof());
+        self.configuration_between_into(t, frac, &mut q);
+        q
+    }
+
+    /// [`ObstacleArm::configuration_between`] into `q` (cleared first).
+    pub(crate) fn configuration_between_into(&self, t: usize, frac: f64, q: &mut Vec<f64>) {
         let last = self.trajectory.len() - 1;
         let (a, b) = (
             &self.trajectory[t.min(last)],
             &self.trajectory[(t + 1).min(last)],
         );
-        a.iter().zip(b).map(|(x, y)| x + frac * (y - x)).collect()
+        q.clear();
+        q.extend(a.iter().zip(b).map(|(x, y)| x + frac * (y - x)));
     }
 }
 
@@ -275,20 +283,22 @@ impl Movers<'_> {
     }
 
     /// Mover `k`'s shapes the fraction `frac` of the way from step `t` to `t + 1`, into `out`
-    /// (cleared first).
+    /// (cleared first); an arm's configuration goes through `q` (reused: no allocation once it
+    /// has grown).
     pub(crate) fn place_into<'s>(
         &'s self,
         k: usize,
         t: usize,
         frac: f64,
+        q: &mut Vec<f64>,
         out: &mut Vec<(usize, PlacedShape<&'s ExactShape>)>,
     ) {
         match k.checked_sub(self.arms.len()) {
             None => {
                 let o = &self.arms[k];
-                let q = o.configuration_between(t, frac);
+                o.configuration_between_into(t, frac, q);
                 o.arm
-                    .place_shapes_into(&q, &Frame::from_isometry(&o.base), out);
+                    .place_shapes_into(q, &Frame::from_isometry(&o.base), out);
             }
             Some(i) => {
                 out.clear();
