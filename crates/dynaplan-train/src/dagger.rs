@@ -18,7 +18,7 @@ use std::collections::HashSet;
 use std::time::Instant;
 
 use dynaplan_core::{Problem, run_planner};
-use dynaplan_gnn::{Decision, GnnTe, GnnTeConfig, GnnTePlanner, decisions};
+use dynaplan_gnn::{Decision, GnnTe, GnnTeConfig, GnnTePlanner, StepRules};
 use dynaplan_sipp::Sipp;
 use rand::rngs::ChaCha8Rng;
 use rand::seq::SliceRandom;
@@ -26,7 +26,7 @@ use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::demonstration::{Demonstration, demonstration};
+use crate::demonstration::{Demonstration, LabelScheme, demonstration_labelled};
 
 /// How the DAgger phase runs (after the behaviour-cloning epochs).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -39,6 +39,10 @@ pub struct DaggerConfig {
     pub epochs_per_round: usize,
     /// Most pool problems the model fails on added per round (hard-problem mining).
     pub mine_per_round: usize,
+    /// Which of the expert's steps label the demonstrations, the relabelled states and the
+    /// mined problems.
+    #[serde(default)]
+    pub labels: LabelScheme,
 }
 
 impl Default for DaggerConfig {
@@ -48,6 +52,7 @@ impl Default for DaggerConfig {
             problems_per_round: 0,
             epochs_per_round: 2,
             mine_per_round: 0,
+            labels: LabelScheme::PerStep,
         }
     }
 }
@@ -124,12 +129,21 @@ pub struct TrainingData {
     demos: Vec<Demonstration>,
     /// Pool indices already added by mining.
     mined: HashSet<usize>,
+    /// How the expert's plans are labelled.
+    labels: LabelScheme,
 }
 
 impl TrainingData {
-    /// SIPP's demonstrations of `problems` (problems SIPP does not solve are left out).
+    /// SIPP's demonstrations of `problems` (problems SIPP does not solve are left out),
+    /// labelled [`LabelScheme::PerStep`].
     pub fn new(problems: &[Problem]) -> TrainingData {
-        let demos = crate::demonstration::demonstrations(problems);
+        TrainingData::labelled(problems, LabelScheme::PerStep)
+    }
+
+    /// [`TrainingData::new`] labelled by `labels` (DAgger's rounds and mining label the same
+    /// way).
+    pub fn labelled(problems: &[Problem], labels: LabelScheme) -> TrainingData {
+        let demos = crate::demonstration::demonstrations_labelled(problems, labels);
         let (problems, demos) = problems
             .iter()
             .zip(demos)
@@ -139,6 +153,7 @@ impl TrainingData {
             problems,
             demos,
             mined: HashSet::new(),
+            labels,
         }
     }
 
@@ -179,7 +194,7 @@ impl TrainingData {
                     pool.len()
                 )
             })?;
-            let demo = demonstration(problem).ok_or_else(|| {
+            let demo = demonstration_labelled(problem, self.labels).ok_or_else(|| {
                 format!(
                     "round {}: SIPP does not solve pool problem {i}",
                     round.round
@@ -251,7 +266,8 @@ impl TrainingData {
         if states.is_empty() {
             return (solved, None);
         }
-        let at = states[rng.random_range(0..states.len())];
+        let pick = rng.random_range(0..states.len());
+        let at = states[pick];
         let Ok(from) = problem.with_start(at.vertex, at.time) else {
             return (solved, None);
         };
@@ -261,7 +277,12 @@ impl TrainingData {
         let demo = &self.demos[i];
         let known: HashSet<(usize, usize)> =
             demo.decisions.iter().map(|d| (d.vertex, d.time)).collect();
-        let new: Vec<Decision> = decisions(&demo.input, &plan)
+        // the rollout's rule state where it stopped (it does not backtrack in a round)
+        let rules = (self.labels == LabelScheme::Followable)
+            .then(|| StepRules::after(demo.input.vertices, &states[..=pick]));
+        let new: Vec<Decision> = self
+            .labels
+            .label(&demo.input, &plan, rules)
             .unwrap_or_default()
             .into_iter()
             .filter(|d| !known.contains(&(d.vertex, d.time)))
@@ -289,7 +310,7 @@ impl TrainingData {
                 .copied()
                 .filter(|&i| {
                     run_planner(planner, &pool[i]).result.is_err()
-                        && demonstration(&pool[i]).is_some()
+                        && demonstration_labelled(&pool[i], self.labels).is_some()
                 })
                 .collect();
             found.extend(failed);
@@ -309,7 +330,7 @@ fn merge(demo: &mut Demonstration, new: &[Decision]) {
     demo.decisions.extend(
         new.iter()
             .filter(|d| !known.contains(&(d.vertex, d.time)))
-            .copied(),
+            .cloned(),
     );
 }
 

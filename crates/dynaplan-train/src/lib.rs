@@ -43,5 +43,8 @@ pub mod demonstration;
 pub mod trainer;
 
 pub use dagger::{DaggerConfig, Relabel, RoundLog, Step, TrainingData};
-pub use demonstration::{Demonstration, demonstration, demonstrations};
+pub use demonstration::{
+    Demonstration, LabelScheme, demonstration, demonstration_labelled, demonstrations,
+    demonstrations_labelled,
+};
 pub use trainer::{EpochLog, Schedule, TrainConfig, TrainError, Trainer};

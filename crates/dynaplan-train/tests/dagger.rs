@@ -30,6 +30,7 @@ fn a_round_adds_the_experts_continuations_and_replays_exactly() {
         problems_per_round: 0,
         epochs_per_round: 1,
         mine_per_round: 3,
+        ..DaggerConfig::default()
     };
     let model = trainer.model();
     let log = data.round(&model, &config, &dagger, &pool, 1, 9);

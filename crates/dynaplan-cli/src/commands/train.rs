@@ -57,6 +57,11 @@ pub struct TrainArgs {
     /// basic).
     #[arg(long, default_value = "full")]
     variant: String,
+    /// Which of SIPP's steps become labels: per-step (every step, an n-step wait as n waits,
+    /// against every slot; the shipped models') or followable (only the steps the learned
+    /// planner's rules allow, each against the slots they allow there).
+    #[arg(long, default_value = "per-step")]
+    labels: dynaplan_train::LabelScheme,
     /// Seed of the initial weights, epoch orders and loop counts.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -242,6 +247,7 @@ pub fn run(a: TrainArgs) -> CmdResult {
         problems_per_round: a.dagger_problems,
         epochs_per_round: a.round_epochs,
         mine_per_round: if pool.is_empty() { 0 } else { a.mine_per_round },
+        labels: a.labels,
     };
     let backend: ComputeBackend = a.backend.parse()?;
     let model_config = GnnTeConfig::for_problem(first)?.variant(&a.variant)?;
@@ -267,7 +273,7 @@ pub fn run(a: TrainArgs) -> CmdResult {
     trainer.set_schedule(schedule);
     // the SIPP demonstrations, once the options are known to describe this run
     let pb = progress::bar(train.len(), "demonstrating (SIPP)", a.quiet);
-    let mut data = TrainingData::new(&train);
+    let mut data = TrainingData::labelled(&train, a.labels);
     pb.finish_and_clear();
     if data.demos().is_empty() {
         return Err("SIPP solved none of the training problems".into());
