@@ -16,6 +16,10 @@
 # Work files go to target/models/ (override with MODELS_WORK=DIR).
 set -euo pipefail
 work=${MODELS_WORK:-target/models}
+# LABELS=followable trains with the followable labels (docs/training.md); SHIP=0 leaves
+# fixtures/models/ alone (for experiments)
+labels=${LABELS:-per-step}
+ship=${SHIP:-1}
 envs=("$@")
 [ ${#envs[@]} -gt 0 ] || envs=(2arms 3arms kuka4 kuka5 kuka7 kuka3arms)
 mkdir -p "$work" fixtures/models
@@ -39,7 +43,8 @@ for env in "${envs[@]}"; do
   [ -f "$work/$env.train.json" ] && resume=(--resume)
   $bin train --env "$env" --train "$work/$env-train.dps" --val "$work/$env-val.dps" \
     --mine "$work/$env-pool.dps" --mine-per-round $mine "${schedule[@]}" --seed 0 \
-    --out "$work/$env" "${resume[@]}"
+    --labels "$labels" --out "$work/$env" "${resume[@]}"
+  [ "$ship" = 1 ] || continue
   for name in "$env" "$env-bc"; do
     cp "$work/$name.json" "$work/$name.bpk" fixtures/models/
   done
