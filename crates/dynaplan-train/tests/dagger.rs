@@ -52,13 +52,13 @@ fn a_round_adds_the_experts_continuations_and_replays_exactly() {
             );
         }
         // the labels are SIPP's optimal continuation from the first labelled state
-        let first = r.decisions[0];
+        let first = &r.decisions[0];
         let from = data.problems()[r.demo]
             .with_start(first.vertex as u32, first.time)
             .unwrap();
         let plan = run_planner(&Sipp, &from).result.unwrap();
         validate_plan(&from, &plan).unwrap();
-        assert_eq!(decisions(&demo.input, &plan).unwrap()[0], first);
+        assert_eq!(&decisions(&demo.input, &plan).unwrap()[0], first);
     }
     // mined: pool problems the model fails on, in pool order
     let planner = GnnTePlanner::fused(&model, config.clone());
