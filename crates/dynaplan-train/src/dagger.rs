@@ -40,7 +40,9 @@ pub struct DaggerConfig {
     /// Most pool problems the model fails on added per round (hard-problem mining).
     pub mine_per_round: usize,
     /// Which of the expert's steps label the demonstrations, the relabelled states and the
-    /// mined problems.
+    /// mined problems: recorded with the run's schedule (a resume with another is refused).
+    /// The labelling itself follows the scheme the [`TrainingData`] was made with
+    /// ([`TrainingData::labelled`]); give both the same.
     #[serde(default)]
     pub labels: LabelScheme,
 }
