@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use dynaplan_robot::{ArmLibrary, MovingShape, ObstacleArm, SceneFile, WorldBuilder};
+use dynaplan_robot::{ArmLibrary, SceneFile};
 use serde_json::Value;
 
 fn root() -> PathBuf {
@@ -126,28 +126,8 @@ fn the_panda_workcell_plans_and_its_trajectory_passes_an_independent_check() {
     // link7 between steps 43 and 44 where parry's distance says 5.3 mm and a separating plane
     // of the two hulls' vertices leaves at least 3.2 mm.)
     let file = SceneFile::load(&scene()).unwrap();
-    let library = ArmLibrary::new();
-    let world = file.world.build(&library).unwrap();
-    let instant = |time: f64| {
-        let mut b = WorldBuilder::new(world.ego().clone())
-            .ego_base(*world.ego_base())
-            .horizon(1);
-        for o in world.obstacles() {
-            b = b.obstacle(ObstacleArm {
-                arm: o.arm.clone(),
-                base: o.base,
-                trajectory: vec![o.configuration_at(time)],
-            });
-        }
-        for m in world.shapes() {
-            b = b.shape(MovingShape::fixed(
-                m.name.clone(),
-                m.geometry.clone(),
-                m.pose_at(time),
-            ));
-        }
-        b.build().unwrap()
-    };
+    let world = file.world.build(&ArmLibrary::new()).unwrap();
+    let instant = |time: f64| world.frozen_at(time).unwrap();
     let s = samples(&text);
     let mut closest = f64::INFINITY;
     for (k, (step, q)) in s.iter().enumerate() {

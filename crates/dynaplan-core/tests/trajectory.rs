@@ -6,10 +6,12 @@ use std::sync::Arc;
 use dynaplan_core::{
     JointTrajectory, Plan, Problem, Roadmap, TrajectoryError, Waypoint, min_step_seconds,
 };
+use dynaplan_robot::chain::Dof;
 use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::{UrdfOptions, WorldBuilder, load_arm};
 
-fn problem() -> Problem {
+/// A problem of the planar arm in an empty world, and the arm's joints.
+fn problem() -> (Problem, Vec<Dof>) {
     let arm = Arc::new(
         load_arm(
             fixture("robots/planar_2dof/planar_2dof.urdf"),
@@ -17,11 +19,13 @@ fn problem() -> Problem {
         )
         .unwrap(),
     );
+    let dofs = arm.chain().dofs().to_vec();
     let world = WorldBuilder::new(arm).horizon(60).build().unwrap();
     let vertices = vec![0.0, 0.0, 1.0, 0.5, 2.0, 0.5];
     let edges = [vec![0, 1], vec![0, 1, 2], vec![1, 2]];
     let roadmap = Roadmap::new(2, vertices, &edges, world.speed()).unwrap();
-    Problem::in_world(Arc::new(roadmap), Arc::new(world), 0, 2, 3).unwrap()
+    let problem = Problem::in_world(Arc::new(roadmap), Arc::new(world), 0, 2, 3).unwrap();
+    (problem, dofs)
 }
 
 fn at(vertex: u32, time: usize) -> Waypoint {
@@ -30,7 +34,7 @@ fn at(vertex: u32, time: usize) -> Waypoint {
 
 #[test]
 fn a_plan_becomes_one_sample_per_step_within_the_velocity_limits() {
-    let p = problem();
+    let (p, world_dofs) = problem();
     let r = p.roadmap();
     let (e01, e12) = (
         r.edge(0, 1).unwrap().steps as usize,
@@ -43,14 +47,6 @@ fn a_plan_becomes_one_sample_per_step_within_the_velocity_limits() {
         at(1, 7 + e01),
         at(2, 7 + e01 + e12),
     ]);
-    let world_dofs = {
-        let arm = load_arm(
-            fixture("robots/planar_2dof/planar_2dof.urdf"),
-            &UrdfOptions::default(),
-        )
-        .unwrap();
-        arm.chain().dofs().to_vec()
-    };
     let traj = JointTrajectory::from_plan(&plan, r, &world_dofs, None).unwrap();
     // the planar arm's joints are limited to 1 rad/s: a step of speed / 1 seconds
     assert_eq!(
@@ -101,14 +97,9 @@ fn a_plan_becomes_one_sample_per_step_within_the_velocity_limits() {
 
 #[test]
 fn plans_that_cannot_be_followed_are_errors() {
-    let p = problem();
+    let (p, dofs) = problem();
     let r = p.roadmap();
-    let arm = load_arm(
-        fixture("robots/planar_2dof/planar_2dof.urdf"),
-        &UrdfOptions::default(),
-    )
-    .unwrap();
-    let dofs = arm.chain().dofs();
+    let dofs = &dofs[..];
     let jump = Plan::new(vec![at(0, 0), at(2, 5)]);
     assert!(matches!(
         JointTrajectory::from_plan(&jump, r, dofs, None),

@@ -1,11 +1,12 @@
 //! The continuous-time model: intervals that the discrete model lets through are caught,
 //! certified intervals are free under a fine independent check, clearance, counting.
 
+mod common;
+
 use std::sync::Arc;
 
 use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::spec::straight_line;
-use dynaplan_robot::world::interpolate_into;
 use dynaplan_robot::{
     Arm, Cuboid, ObstacleArm, TimeModel, UrdfOptions, World, WorldBuilder, load_arm,
 };
@@ -99,33 +100,6 @@ fn the_discrete_model_counts_no_interval_checks() {
     );
 }
 
-/// Whether the ego collides anywhere on the interval `[t, t + 1]`, sampled at `n` sub-steps:
-/// a world of one instant per sample (the obstacles placed at their interpolated poses).
-fn sampled_collision(w: &World, qa: &[f64], qb: &[f64], t: usize, n: usize) -> bool {
-    let mut q = vec![0.0; qa.len()];
-    (0..=n).any(|k| {
-        let s = k as f64 / n as f64;
-        interpolate_into(qa, qb, k, n, &mut q);
-        let mut b = WorldBuilder::new(w.ego().clone())
-            .ego_base(*w.ego_base())
-            .horizon(1);
-        for o in w.obstacles() {
-            let last = o.trajectory.len() - 1;
-            let (x, y) = (&o.trajectory[t.min(last)], &o.trajectory[(t + 1).min(last)]);
-            let c: Vec<f64> = x.iter().zip(y).map(|(a, b)| a + s * (b - a)).collect();
-            b = b.obstacle(ObstacleArm {
-                arm: o.arm.clone(),
-                base: o.base,
-                trajectory: vec![c],
-            });
-        }
-        for c in w.cuboids() {
-            b = b.cuboid(c.clone());
-        }
-        !b.build().unwrap().is_free(&q, 0).unwrap()
-    })
-}
-
 fn random_world(arm: Arc<Arm>, base: Isometry3<f64>, rng: &mut ChaCha8Rng) -> World {
     let dof = arm.dof();
     let mut q = || -> Vec<f64> { (0..dof).map(|_| rng.random_range(0.0..3.1)).collect() };
@@ -152,37 +126,15 @@ fn random_world(arm: Arc<Arm>, base: Isometry3<f64>, rng: &mut ChaCha8Rng) -> Wo
 /// Every interval the model certifies is free at 100 sub-steps; most free ones are certified.
 fn certified_means_free(arm: Arc<Arm>, base: Isometry3<f64>, seed: u64) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let dof = arm.dof();
-    // within the arm's limits [0, upper] (the planar arm's; the iiwa's reach further)
-    let upper = arm.chain().dofs()[0].upper;
-    let (mut certified, mut free_at_ends) = (0, 0);
+    let mut tally = common::Tally::default();
     for _ in 0..30 {
         let w = random_world(arm.clone(), base, &mut rng);
         for _ in 0..20 {
-            let qa: Vec<f64> = (0..dof).map(|_| rng.random_range(0.0..3.1)).collect();
-            let qb: Vec<f64> = qa
-                .iter()
-                .map(|v| (v + rng.random_range(-0.05..0.05)).clamp(0.0, upper))
-                .collect();
-            let t = rng.random_range(0..7);
-            if !(w.is_free(&qa, t).unwrap() && w.is_free(&qb, t + 1).unwrap()) {
-                continue;
-            }
-            free_at_ends += 1;
-            if w.is_free_between(&qa, &qb, t).unwrap() {
-                certified += 1;
-                assert!(
-                    !sampled_collision(&w, &qa, &qb, t, 100),
-                    "certified but collides"
-                );
-            }
+            tally.add(common::interval_trial(&w, &mut rng));
         }
     }
-    assert!(free_at_ends > 100, "{free_at_ends}");
-    assert!(
-        certified * 10 >= free_at_ends * 8,
-        "{certified} of {free_at_ends} certified"
-    );
+    assert!(tally.free_at_ends > 100, "{tally:?}");
+    assert!(tally.certified * 10 >= tally.free_at_ends * 8, "{tally:?}");
 }
 
 #[test]

@@ -2,11 +2,12 @@
 //! discrete and continuous checks against them, certified intervals free under a fine sampled
 //! check, and bad keyframes refused.
 
+mod common;
+
 use std::sync::Arc;
 
 use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use dynaplan_robot::world::interpolate_into;
 use dynaplan_robot::{
     Arm, MeshMode, MovingShape, RobotError, ShapeGeometry, TimeModel, UrdfOptions, World,
     WorldBuilder, load_arm,
@@ -92,6 +93,10 @@ fn a_box_jumping_through_the_ego_between_two_steps_is_caught_in_continuous_time(
     assert!(slow.is_free(&upright, 0).unwrap());
     // leaning far over, the arm lets it pass
     assert!(slow.is_free(&[1.5, 0.0], 3).unwrap());
+    // the world frozen at a step has the box where it is then
+    assert!(!slow.frozen_at(3.0).unwrap().is_free(&upright, 0).unwrap());
+    assert!(slow.frozen_at(0.0).unwrap().is_free(&upright, 0).unwrap());
+    assert!(slow.frozen_at(f64::NAN).is_err() && slow.frozen_at(-1.0).is_err());
     // the shape's position is part of the obstacle tokens
     assert_eq!(slow.token_size(), 3);
     assert!((slow.obstacle_tokens(3)[0] - 0.0).abs() < 1e-6);
@@ -128,27 +133,6 @@ fn a_static_mesh_is_an_obstacle() {
     assert!(matches!(missing, Err(RobotError::Io { .. })));
 }
 
-/// Whether the ego collides anywhere on `[t, t + 1]`, sampled at `n` sub-steps: a world of one
-/// instant per sample, each shape fixed at its interpolated pose.
-fn sampled_collision(w: &World, qa: &[f64], qb: &[f64], t: usize, n: usize) -> bool {
-    let mut q = vec![0.0; qa.len()];
-    (0..=n).any(|k| {
-        let s = k as f64 / n as f64;
-        interpolate_into(qa, qb, k, n, &mut q);
-        let mut b = WorldBuilder::new(w.ego().clone())
-            .ego_base(*w.ego_base())
-            .horizon(1);
-        for m in w.shapes() {
-            b = b.shape(MovingShape::fixed(
-                m.name.clone(),
-                m.geometry.clone(),
-                m.pose_at(t as f64 + s),
-            ));
-        }
-        !b.build().unwrap().is_free(&q, 0).unwrap()
-    })
-}
-
 #[test]
 fn certified_intervals_among_moving_shapes_are_free_at_100_substeps() {
     let arm = planar();
@@ -166,9 +150,7 @@ fn certified_intervals_among_moving_shapes_are_free_at_100_substeps() {
         },
         finger_mesh(),
     ];
-    // within the planar arm's limits [0, upper]
-    let upper = arm.chain().dofs()[0].upper;
-    let (mut certified, mut free_at_ends, mut rejected) = (0, 0, 0);
+    let mut tally = common::Tally::default();
     for world in 0..40 {
         let mut b = WorldBuilder::new(arm.clone())
             .ego_base(at(0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2))
@@ -195,33 +177,15 @@ fn certified_intervals_among_moving_shapes_are_free_at_100_substeps() {
         }
         let w = b.build().unwrap();
         for _ in 0..15 {
-            let qa: Vec<f64> = (0..2).map(|_| rng.random_range(0.0..3.1)).collect();
-            let qb: Vec<f64> = qa
-                .iter()
-                .map(|v| (v + rng.random_range(-0.05..0.05)).clamp(0.0, upper))
-                .collect();
-            let t = rng.random_range(0..7);
-            if !(w.is_free(&qa, t).unwrap() && w.is_free(&qb, t + 1).unwrap()) {
-                continue;
-            }
-            free_at_ends += 1;
-            if w.is_free_between(&qa, &qb, t).unwrap() {
-                certified += 1;
-                assert!(
-                    !sampled_collision(&w, &qa, &qb, t, 100),
-                    "certified but collides (world {world}, t {t})"
-                );
-            } else {
-                rejected += 1;
-            }
+            tally.add(common::interval_trial(&w, &mut rng));
         }
     }
-    assert!(free_at_ends > 150, "{free_at_ends}");
+    assert!(tally.free_at_ends > 150, "{tally:?}");
+    assert!(tally.certified * 10 >= tally.free_at_ends * 7, "{tally:?}");
     assert!(
-        certified * 10 >= free_at_ends * 7,
-        "{certified} of {free_at_ends}"
+        tally.rejected > 0,
+        "the shapes never cross the arm between steps"
     );
-    assert!(rejected > 0, "the shapes never cross the arm between steps");
 }
 
 #[test]

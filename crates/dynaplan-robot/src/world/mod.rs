@@ -754,6 +754,25 @@ impl World {
     /// The ego among this world's static geometry only (cuboids and static shapes, with the
     /// same self-collision and clearance), for one step: where roadmap samples are filtered.
     pub fn static_world(&self) -> Result<World> {
+        self.one_step(None)
+    }
+
+    /// This world frozen at the fractional time `time` (steps), as a one-step world: every
+    /// obstacle arm at its configuration then, every moving shape at its pose then, the static
+    /// geometry, self-collision and clearance as they are. The ground of sampled checks between
+    /// steps that are independent of the continuous model's certificate.
+    pub fn frozen_at(&self, time: f64) -> Result<World> {
+        if !(time.is_finite() && time >= 0.0) {
+            return Err(RobotError::spec(
+                "time",
+                format!("{time} is not a non-negative number of steps"),
+            ));
+        }
+        self.one_step(Some(time))
+    }
+
+    /// The one-step world of [`World::static_world`] (`None`) or [`World::frozen_at`].
+    fn one_step(&self, time: Option<f64>) -> Result<World> {
         let s = &*self.scene;
         let mut b = WorldBuilder::new(s.ego.clone())
             .ego_base(s.ego_base)
@@ -767,8 +786,27 @@ impl World {
         for c in &s.cuboids {
             b = b.cuboid(c.clone());
         }
-        for m in s.shapes.iter().filter(|m| !m.moves()) {
-            b = b.shape(m.clone());
+        for m in &s.shapes {
+            match time {
+                None if m.moves() => {}
+                None => b = b.shape(m.clone()),
+                Some(t) => {
+                    b = b.shape(MovingShape::fixed(
+                        m.name.clone(),
+                        m.geometry.clone(),
+                        m.pose_at(t),
+                    ))
+                }
+            }
+        }
+        if let Some(t) = time {
+            for o in &s.obstacles {
+                b = b.obstacle(ObstacleArm {
+                    arm: o.arm.clone(),
+                    base: o.base,
+                    trajectory: vec![o.configuration_at(t)],
+                });
+            }
         }
         b.build()
     }
