@@ -172,6 +172,11 @@ fn a_few_adam_steps_on_one_problem_drive_the_imitation_loss_down() {
     let plan = run_planner(&Sipp, &p).result.unwrap();
     let config = config_for(&p);
     let device = ComputeBackend::Flex.device().autodiff();
+    // The initialisation is drawn lazily from a global generator that other
+    // tests share, so it differs per run: at a step of 5e-3 one CI run spiked
+    // in its last steps (stop 23). A smaller step, more steps and the mean of
+    // the tail passed at each of 19 seeds tried.
+    device.seed(11);
     let mut model = config.init(&device);
     let input = GraphInput::from_problem(&p).unwrap();
     let expert = decisions(&input, &plan).unwrap();
@@ -179,7 +184,7 @@ fn a_few_adam_steps_on_one_problem_drive_the_imitation_loss_down() {
     let g = GraphTensors::new(&input, config.width, config.te_base, &device);
     let mut optim = AdamConfig::new().init();
     let mut losses = Vec::new();
-    for step in 0..40 {
+    for step in 0..60 {
         let enc = model.encode(&g, &config, 2);
         let loss = imitation_loss(&model, &config, &enc, &expert);
         losses.push(loss.clone().into_scalar::<f32>());
@@ -189,10 +194,11 @@ fn a_few_adam_steps_on_one_problem_drive_the_imitation_loss_down() {
             model.visit(&mut count);
             assert_eq!(grads.len(), count.0, "every parameter gets a gradient");
         }
-        model = optim.step(5e-3, model, grads);
+        model = optim.step(2e-3, model, grads);
     }
-    let (first, last) = (losses[0], *losses.last().unwrap());
-    assert!(last < 0.7 * first, "loss {first} → {last}: {losses:?}");
+    let first = losses[0];
+    let tail = losses[losses.len() - 5..].iter().sum::<f32>() / 5.0;
+    assert!(tail < 0.5 * first, "loss {first} → {tail} (mean of the last 5): {losses:?}");
 }
 
 #[test]
