@@ -64,6 +64,8 @@ pub use checkpoint::{
 pub use fused::{FusedEncoding, FusedGnnTe};
 pub use input::{GraphInput, GraphInputError};
 pub use loss::{Decision, StepRules, decisions, followable_decisions, imitation_loss};
-pub use model::{Ablation, Encoding, GnnTe, GnnTeConfig, GraphTensors, VARIANTS};
+pub use model::{
+    Ablation, EXTRA_VARIANTS, Encoding, GnnTe, GnnTeConfig, GraphTensors, LocalInput, VARIANTS,
+};
 pub use planner::{GnnTePlanner, LEARNED_ROLLOUT, Resample};
 pub use registry::{LEARNED_PLANNERS, MissingModel, register, shipped_model};

@@ -15,6 +15,10 @@
 //! local planner at (v, t): score_e = f_p(y_e, 𝒪_{t−w}, …, 𝒪_{t+w})   [K, C + (2w+1)C] → [K]
 //! ```
 //!
+//! With [`LocalInput::Raw`] (the authors' code) the window is the raw tokens plus a temporal
+//! encoding of their own width instead, `O_s + TE_o(s)`, and the scorer's input is
+//! `[K, C + (2w+1)o]`.
+//!
 //! The first layers of `f_x` and `f_y` are never applied to a concatenation: their weight is
 //! split by input block, so `W·[x_j − x_i, x_j, x_i] = x_j(W_a + W_b) + x_i(W_c − W_a)` costs two
 //! `[N, C] × [C, C]` products and a gather instead of an `[N·K, 3C] × [3C, C]` product.
@@ -39,8 +43,31 @@ pub struct Ablation {
     pub temporal_encoding: bool,
     /// Stage 1 attends over the obstacle sequence (off: obstacles only in Stage 2).
     pub global_obstacles: bool,
-    /// Stage 2 sees the encoded obstacle tokens of its window (off: only TE of the window).
+    /// Stage 2 sees the obstacle tokens of its window (off: only TE of the window).
     pub local_obstacles: bool,
+    /// What Stage 2 reads of the obstacle tokens in its window (absent from manifests written
+    /// before the switch existed, which all mean [`LocalInput::Encoded`]).
+    #[serde(default, skip_serializing_if = "LocalInput::is_encoded")]
+    pub local_input: LocalInput,
+}
+
+/// The form in which Stage 2 sees the obstacle tokens of its window.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LocalInput {
+    /// The tokens as Stage 1 encoded them, 𝒪 = g_o(O) + TE (ours; `C` values a step).
+    #[default]
+    Encoded,
+    /// The raw tokens plus a temporal encoding of their width, O + TE_o (the authors' code;
+    /// `o` values a step).
+    Raw,
+}
+
+impl LocalInput {
+    /// Whether this is the default, [`LocalInput::Encoded`] (left out of manifests).
+    pub fn is_encoded(&self) -> bool {
+        *self == LocalInput::Encoded
+    }
 }
 
 impl Default for Ablation {
@@ -49,12 +76,17 @@ impl Default for Ablation {
             temporal_encoding: true,
             global_obstacles: true,
             local_obstacles: true,
+            local_input: LocalInput::Encoded,
         }
     }
 }
 
 /// Names of the paper's variants of the network ([`GnnTeConfig::variant`]).
 pub const VARIANTS: [&str; 5] = ["full", "no-te", "no-global", "no-local", "basic"];
+
+/// Names of the variants beyond the paper's ([`GnnTeConfig::variant`]): `raw-local`, Stage 2 on
+/// the raw tokens plus TE as in the authors' code ([`LocalInput::Raw`]).
+pub const EXTRA_VARIANTS: [&str; 1] = ["raw-local"];
 
 /// Configuration of [`GnnTe`].
 #[derive(Config, Debug, PartialEq)]
@@ -161,12 +193,24 @@ impl GnnTeConfig {
                 temporal_encoding: false,
                 global_obstacles: false,
                 local_obstacles: true,
+                local_input: LocalInput::Encoded,
             })
+    }
+
+    /// Values a step of Stage 2's window: the token size `o` for [`LocalInput::Raw`] with local
+    /// obstacles on, the width `C` otherwise (encoded tokens, or TE alone).
+    pub fn local_width(&self) -> usize {
+        if self.ablation.local_obstacles && self.ablation.local_input == LocalInput::Raw {
+            self.token_size
+        } else {
+            self.width
+        }
     }
 
     /// This configuration as one of the paper's variants, by name: `full` (unchanged), `no-te`
     /// (no temporal encoding), `no-global` (no global obstacle encoding), `no-local` (no local
-    /// obstacle encoding) or `basic` (GNN-basic); see [`VARIANTS`].
+    /// obstacle encoding) or `basic` (GNN-basic); see [`VARIANTS`]. Also `raw-local`, Stage 2 on
+    /// raw tokens ([`EXTRA_VARIANTS`]).
     pub fn variant(self, name: &str) -> Result<GnnTeConfig, String> {
         let off = |f: fn(&mut Ablation)| {
             let mut a = Ablation::default();
@@ -178,14 +222,16 @@ impl GnnTeConfig {
             "no-te" => off(|a| a.temporal_encoding = false),
             "no-global" => off(|a| a.global_obstacles = false),
             "no-local" => off(|a| a.local_obstacles = false),
+            "raw-local" => off(|a| a.local_input = LocalInput::Raw),
             "basic" => {
                 let basic = GnnTeConfig::basic(self.dof, self.token_size);
                 self.with_window(basic.window).with_ablation(basic.ablation)
             }
             other => {
                 return Err(format!(
-                    "unknown GNN-TE variant `{other}` (known: {})",
-                    VARIANTS.join(", ")
+                    "unknown GNN-TE variant `{other}` (known: {}, {})",
+                    VARIANTS.join(", "),
+                    EXTRA_VARIANTS.join(", ")
                 ));
             }
         })
@@ -204,7 +250,7 @@ impl GnnTeConfig {
         } else {
             0
         };
-        let mut scorer = vec![c + (2 * self.window + 1) * c];
+        let mut scorer = vec![c + (2 * self.window + 1) * self.local_width()];
         scorer.extend_from_slice(&self.scorer_hidden);
         scorer.push(1);
         GnnTe {
@@ -250,6 +296,8 @@ pub struct GraphTensors {
     pub tokens: Tensor<2>,
     /// `[T, C]` temporal encoding.
     pub te: Tensor<2>,
+    /// `[T, o]` temporal encoding of the tokens' width (for [`LocalInput::Raw`]).
+    pub token_te: Tensor<2>,
     /// N.
     pub vertices: usize,
     /// K.
@@ -285,6 +333,10 @@ impl GraphTensors {
                 &temporal_encoding(input.horizon, width, base),
                 [input.horizon, width],
             ),
+            token_te: f(
+                &temporal_encoding(input.horizon, input.token_size, base),
+                [input.horizon, input.token_size],
+            ),
             vertices: n,
             slots: k,
         }
@@ -310,6 +362,9 @@ pub struct Encoding {
     pub obstacles: Tensor<2>,
     /// `[T, C]` temporal encoding.
     pub te: Tensor<2>,
+    /// `[T, L]` what Stage 2 reads for each step of its window, `L` =
+    /// [`GnnTeConfig::local_width`]: 𝒪, TE alone, or the raw tokens plus their TE.
+    pub local: Tensor<2>,
     /// `[N·K, 1]` padding offsets.
     pub padding: Tensor<2>,
 }
@@ -377,11 +432,20 @@ impl GnnTe {
             }
             y = y.max_pair(self.edge_update.forward_after_first(first));
         }
+        let local = match (config.ablation.local_obstacles, config.ablation.local_input) {
+            (false, _) => g.te.clone(),
+            (true, LocalInput::Encoded) => obstacles.clone(),
+            (true, LocalInput::Raw) if config.ablation.temporal_encoding => {
+                g.tokens.clone() + g.token_te.clone()
+            }
+            (true, LocalInput::Raw) => g.tokens.clone(),
+        };
         Encoding {
             x,
             y: y.reshape([n, k, c]),
             obstacles,
             te: g.te.clone(),
+            local,
             padding: g.padding.clone(),
         }
     }
@@ -390,7 +454,7 @@ impl GnnTe {
     /// large negative score.
     pub fn score(&self, enc: &Encoding, config: &GnnTeConfig, v: usize, t: usize) -> Tensor<1> {
         let [_, k, c] = enc.y.dims();
-        let horizon = enc.obstacles.dims()[0];
+        let [horizon, l] = enc.local.dims();
         let device = enc.y.device();
         let w = config.window as i64;
         let times: Vec<i64> = (-w..=w)
@@ -398,17 +462,16 @@ impl GnnTe {
             .collect();
         let idx =
             Tensor::<1, Int>::from_data(TensorData::new(times.clone(), [times.len()]), &device);
-        let source = if config.ablation.local_obstacles {
-            enc.obstacles.clone()
-        } else {
-            enc.te.clone()
-        };
-        let window = source.select(0, idx).reshape([1, times.len() * c]); // [1, (2w+1)C]
+        let window = enc
+            .local
+            .clone()
+            .select(0, idx)
+            .reshape([1, times.len() * l]); // [1, (2w+1)L]
         let y_v = enc.y.clone().slice([v..v + 1, 0..k, 0..c]).reshape([k, c]);
         let (wt, b) = self.scorer.first_layer();
         let hidden = wt.dims()[1];
         let w_y = wt.clone().slice([0..c, 0..hidden]);
-        let w_win = wt.slice([c..c + times.len() * c, 0..hidden]);
+        let w_win = wt.slice([c..c + times.len() * l, 0..hidden]);
         let mut first = y_v.matmul(w_y) + window.matmul(w_win);
         if let Some(b) = b {
             first = first + b.unsqueeze::<2>();

@@ -198,7 +198,10 @@ fn a_few_adam_steps_on_one_problem_drive_the_imitation_loss_down() {
     }
     let first = losses[0];
     let tail = losses[losses.len() - 5..].iter().sum::<f32>() / 5.0;
-    assert!(tail < 0.5 * first, "loss {first} → {tail} (mean of the last 5): {losses:?}");
+    assert!(
+        tail < 0.5 * first,
+        "loss {first} → {tail} (mean of the last 5): {losses:?}"
+    );
 }
 
 #[test]
@@ -324,6 +327,23 @@ fn every_ablation_builds_encodes_and_scores() {
                 .all(|x| x.is_finite())
         );
     }
+    // raw-local: the scorer's window weights shrink from C to o values a step, and the switch
+    // is written to a manifest only when it is on (older manifests keep their checksums)
+    let raw = base.clone().variant("raw-local").unwrap();
+    let w = 2 * raw.window + 1;
+    assert_eq!(
+        full - raw.init(&device).num_params(),
+        raw.scorer_hidden[0] * w * (raw.width - raw.token_size)
+    );
+    let text = serde_json::to_string(&raw).unwrap();
+    assert!(text.contains(r#""local_input":"raw""#), "{text}");
+    assert!(
+        !serde_json::to_string(&base)
+            .unwrap()
+            .contains("local_input")
+    );
+    let back: dynaplan_gnn::GnnTeConfig = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, raw);
     // without local obstacles the window is TE only: scores still move with time
     let config = base.with_ablation(Ablation {
         local_obstacles: false,

@@ -95,7 +95,7 @@ fn search(problem: &Problem) -> SearchResult {
         parent: None,
     }];
     let mut open = OpenList::default();
-    open.push(t0 + h0, t0, 0);
+    open.push(t0, h0, 0);
     let mut expanded = 0u64;
     while let Some(id) = open.pop() {
         let (v, t) = (nodes[id].vertex, nodes[id].time);
@@ -146,7 +146,7 @@ fn search(problem: &Problem) -> SearchResult {
                 time: arrival,
                 parent: Some(id),
             });
-            open.push(arrival + hu, arrival, nodes.len() - 1);
+            open.push(arrival, hu, nodes.len() - 1);
         }
         if t < last && !is_closed(v, t + 1, false) {
             let hv = h[v as usize].unwrap_or(0);
@@ -155,7 +155,7 @@ fn search(problem: &Problem) -> SearchResult {
                 time: t + 1,
                 parent: Some(id),
             });
-            open.push(t + 1 + hv, t + 1, nodes.len() - 1);
+            open.push(t + 1, hv, nodes.len() - 1);
         }
     }
     Ok((Err(PlanFailure::NoPath), expanded))

@@ -71,7 +71,7 @@ fn search(problem: &Problem) -> SearchResult {
     }];
     best[base[problem.start() as usize] + start_interval] = t0;
     let mut open = OpenList::default();
-    open.push(t0 + h0, t0, 0);
+    open.push(t0, h0, 0);
     let mut expanded = 0u64;
     while let Some(id) = open.pop() {
         let (v, iv, g) = (nodes[id].vertex, nodes[id].interval, nodes[id].arrival);
@@ -126,7 +126,7 @@ fn search(problem: &Problem) -> SearchResult {
                             parent: Some(id),
                             departure: dep,
                         });
-                        open.push(arrival + hu, arrival, nodes.len() - 1);
+                        open.push(arrival, hu, nodes.len() - 1);
                         break;
                     }
                     dep += 1;

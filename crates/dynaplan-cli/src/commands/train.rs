@@ -53,8 +53,8 @@ pub struct TrainArgs {
     /// Continue the run saved at `--out` (with the same problem sets and schedule).
     #[arg(long)]
     resume: bool,
-    /// Network variant: full, or one of the paper's ablations (no-te, no-global, no-local,
-    /// basic).
+    /// Network variant: full, one of the paper's ablations (no-te, no-global, no-local,
+    /// basic), or raw-local (Stage 2 on the raw obstacle tokens plus TE, as the authors' code).
     #[arg(long, default_value = "full")]
     variant: String,
     /// Which of SIPP's steps become labels: per-step (every step, an n-step wait as n waits,

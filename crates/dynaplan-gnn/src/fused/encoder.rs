@@ -8,6 +8,7 @@ use super::layers::{CHUNK, Scratch, mlp_all};
 use super::weights::Dense;
 use super::{FusedEncoding, FusedGnnTe};
 use crate::input::GraphInput;
+use crate::model::LocalInput;
 use crate::temporal::temporal_encoding;
 
 /// Split first layer of a message MLP: `[x·(W_a + W_b) | x·(W_c − W_a) + b]` and `W_d` (if any).
@@ -155,11 +156,26 @@ impl FusedGnnTe {
                 &mut s,
             );
         }
+        let local = match (cfg.ablation.local_obstacles, cfg.ablation.local_input) {
+            (false, _) => te.clone(),
+            (true, LocalInput::Encoded) => obstacles.clone(),
+            (true, LocalInput::Raw) => {
+                let mut raw = input.tokens.clone();
+                if cfg.ablation.temporal_encoding {
+                    let token_te = temporal_encoding(t, input.token_size, cfg.te_base);
+                    for (o, e) in raw.iter_mut().zip(&token_te) {
+                        *o += e;
+                    }
+                }
+                raw
+            }
+        };
         FusedEncoding {
             x,
             y,
             obstacles,
             te,
+            local,
             slot_edges,
             slots: k,
         }

@@ -54,6 +54,8 @@ pub struct FusedEncoding {
     pub obstacles: Vec<f32>,
     /// `[T, C]` temporal encoding.
     pub te: Vec<f32>,
+    /// `[T, L]` what Stage 2 reads for each step of its window (as [`crate::Encoding::local`]).
+    pub local: Vec<f32>,
     /// `[N, K]` real edge of each slot, `None` for padding.
     slot_edges: Vec<Option<usize>>,
     /// K.

@@ -15,17 +15,13 @@ impl FusedGnnTe {
     ) -> Vec<f32> {
         let c = self.config.width;
         let k = enc.slots;
-        let horizon = enc.obstacles.len() / c;
+        let l = self.config.local_width();
+        let horizon = enc.local.len() / l;
         let w = self.config.window as i64;
-        let source = if self.config.ablation.local_obstacles {
-            &enc.obstacles
-        } else {
-            &enc.te
-        };
         let window: Vec<f32> = (-w..=w)
             .flat_map(|d| {
                 let s = (t as i64 + d).clamp(0, horizon as i64 - 1) as usize;
-                source[s * c..(s + 1) * c].iter().copied()
+                enc.local[s * l..(s + 1) * l].iter().copied()
             })
             .collect();
         let mut from_window = vec![0.0; self.scorer_window.stride];

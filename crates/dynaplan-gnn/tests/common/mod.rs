@@ -19,12 +19,13 @@ pub fn config_for(p: &Problem) -> GnnTeConfig {
     GnnTeConfig::for_problem(p).unwrap()
 }
 
-/// The paper's four ablations of `base`: no TE, no global obstacles, no local obstacles,
-/// GNN-basic.
+/// The paper's four ablations of `base` (no TE, no global obstacles, no local obstacles,
+/// GNN-basic) and ours (Stage 2 on raw tokens).
 #[allow(dead_code)] // each test binary uses its own subset of these helpers
 pub fn ablations(base: &GnnTeConfig) -> Vec<GnnTeConfig> {
     dynaplan_gnn::VARIANTS[1..]
         .iter()
+        .chain(&dynaplan_gnn::EXTRA_VARIANTS)
         .map(|v| base.clone().variant(v).unwrap())
         .collect()
 }
