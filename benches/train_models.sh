@@ -20,6 +20,9 @@ work=${MODELS_WORK:-target/models}
 # fixtures/models/ alone (for experiments)
 labels=${LABELS:-per-step}
 ship=${SHIP:-1}
+# TRAIN_ARGS="--width 16 --loops 2" passes more options to `dynaplan train` (issue 18's smaller
+# networks; with SHIP=0 and a MODELS_WORK of their own)
+read -r -a extra <<< "${TRAIN_ARGS:-}"
 envs=("$@")
 [ ${#envs[@]} -gt 0 ] || envs=(2arms 3arms kuka4 kuka5 kuka7 kuka3arms)
 mkdir -p "$work" fixtures/models
@@ -43,7 +46,7 @@ for env in "${envs[@]}"; do
   [ -f "$work/$env.train.json" ] && resume=(--resume)
   $bin train --env "$env" --train "$work/$env-train.dps" --val "$work/$env-val.dps" \
     --mine "$work/$env-pool.dps" --mine-per-round $mine "${schedule[@]}" --seed 0 \
-    --labels "$labels" --out "$work/$env" "${resume[@]}"
+    --labels "$labels" --out "$work/$env" "${extra[@]}" "${resume[@]}"
   [ "$ship" = 1 ] || continue
   for name in "$env" "$env-bc"; do
     cp "$work/$name.json" "$work/$name.bpk" fixtures/models/

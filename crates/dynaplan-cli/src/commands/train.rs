@@ -57,6 +57,16 @@ pub struct TrainArgs {
     /// basic), or raw-local (Stage 2 on the raw obstacle tokens plus TE, as the authors' code).
     #[arg(long, default_value = "full")]
     variant: String,
+    /// Embedding width `C` of the network (default: 32, the paper's); a smaller one encodes
+    /// faster (issue 18's distilled network).
+    #[arg(long)]
+    width: Option<usize>,
+    /// Attention blocks over the obstacles, for vertices and for edges each (default: 3).
+    #[arg(long)]
+    attention_blocks: Option<usize>,
+    /// Message-passing loops the trained model encodes with at inference (default: 5).
+    #[arg(long)]
+    loops: Option<usize>,
     /// Which of SIPP's steps become labels: per-step (every step, an n-step wait as n waits,
     /// against every slot; the shipped models') or followable (only the steps the learned
     /// planner's rules allow, each against the slots they allow there).
@@ -250,7 +260,19 @@ pub fn run(a: TrainArgs) -> CmdResult {
         labels: a.labels,
     };
     let backend: ComputeBackend = a.backend.parse()?;
-    let model_config = GnnTeConfig::for_problem(first)?.variant(&a.variant)?;
+    let mut model_config = GnnTeConfig::for_problem(first)?.variant(&a.variant)?;
+    if let Some(width) = a.width {
+        model_config.width = width;
+    }
+    if let Some(blocks) = a.attention_blocks {
+        model_config.attention_blocks = blocks;
+    }
+    if let Some(loops) = a.loops {
+        model_config.loops = loops;
+    }
+    model_config
+        .check()
+        .map_err(|e| format!("the network's configuration: {e}"))?;
     let train_config = TrainConfig {
         learning_rate: a.lr,
         accumulation: a.accumulation,
