@@ -57,11 +57,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     let config = GnnTeConfig::new(dof, token);
-    let fmas = encode_fmas(
+    let fmas = dynaplan::gnn::encode_multiply_adds(
+        &config,
         input.vertices,
         problem.roadmap().edge_count(),
         input.horizon,
-        config.width,
         5,
     ) / 16.0;
     match fma_rate() {
@@ -75,17 +75,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         None => println!("floor: {:.0} M 16-lane FMAs (no AVX-512 here)", fmas / 1e6),
     }
     Ok(())
-}
-
-/// Multiply-adds of the fused Stage 1 with 3 + 3 attention blocks (the obstacle encoder and the
-/// node and edge encoders left out: they are ≈ 10 % of the time): per row and block the folded
-/// `[C, 2C + T]` layer, the `[T, C]` value product and the two feed-forward layers; per edge and
-/// loop three `C × C` layers; per vertex and loop the two split first layers (`C × 2C` each).
-fn encode_fmas(vertices: usize, edges: usize, t: usize, c: usize, loops: usize) -> f64 {
-    let block = c * (2 * c + t) + t * c + 2 * c * c;
-    let rows = (vertices + edges) * 3 * block;
-    let message = loops * (edges * 3 * c * c + vertices * 2 * (c * 2 * c));
-    (rows + message) as f64
 }
 
 /// 16-lane FMA instructions per second on this core (16 independent dependency chains, so that

@@ -23,6 +23,14 @@ pub trait Planner: Send + Sync {
     fn name(&self) -> &str;
     /// Plans `problem`.
     fn plan(&self, problem: &Problem) -> PlannerOutput;
+    /// Plans `problem` as [`plan`](Self::plan) does, but gives up
+    /// ([`PlanFailure::Budget`](crate::PlanFailure::Budget)) after expanding `expansions` states
+    /// without a plan: a cheap first try before something costlier. `None`: this planner has no
+    /// such budget (the default).
+    fn plan_within(&self, problem: &Problem, expansions: u64) -> Option<PlannerOutput> {
+        let _ = (problem, expansions);
+        None
+    }
 }
 
 /// A plan (or failure) with what it cost.

@@ -26,6 +26,11 @@ pub struct PlannerSettings {
     pub edge_budget: u64,
     /// Whether a learned planner retries on a grown roadmap at a dead end (the reference's rule).
     pub resample: bool,
+    /// Message-passing loops a learned planner encodes with; default: its model's.
+    pub loops: Option<usize>,
+    /// A learned planner encodes only the vertices on some path from start to goal at most this
+    /// many times the static shortest one (in steps); default: the whole roadmap.
+    pub focus: Option<f64>,
 }
 
 impl Default for PlannerSettings {
@@ -36,6 +41,8 @@ impl Default for PlannerSettings {
             backend: "fused".into(),
             edge_budget: 200,
             resample: true,
+            loops: None,
+            focus: None,
         }
     }
 }

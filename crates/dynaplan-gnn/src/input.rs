@@ -41,6 +41,28 @@ pub struct GraphInput {
     pub edges: usize,
     /// `[T, o]` obstacle tokens.
     pub tokens: Vec<f32>,
+    /// The roadmap vertices the rows stand for, when the input shows part of the roadmap
+    /// ([`GraphInput::from_problem_within`]); `None`: row `i` is vertex `i`.
+    pub subset: Option<VertexSubset>,
+}
+
+/// Which roadmap vertices an input shows: the roadmap vertex of each row and back.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct VertexSubset {
+    /// The roadmap vertex of each input row, increasing.
+    pub ids: Vec<u32>,
+    /// The input row of each roadmap vertex (`u32::MAX`: not shown).
+    rows: Vec<u32>,
+}
+
+impl VertexSubset {
+    /// The input row of roadmap vertex `v`, if shown.
+    pub fn row(&self, v: u32) -> Option<usize> {
+        match self.rows.get(v as usize) {
+            Some(&r) if r != u32::MAX => Some(r as usize),
+            _ => None,
+        }
+    }
 }
 
 /// Why a problem gives no network input.
@@ -51,21 +73,75 @@ pub enum GraphInputError {
     /// alone); `Problem::in_world` or `Problem::with_observations` gives them.
     #[error("the problem has no obstacle observations for the learned planner to read")]
     NoObservations,
+    /// A vertex subset with the wrong number of entries, or without the goal.
+    #[error(
+        "a vertex subset needs one entry per roadmap vertex ({vertices}; it has {entries}) and \
+         must keep the goal"
+    )]
+    BadSubset {
+        /// Entries given.
+        entries: usize,
+        /// Vertices of the roadmap.
+        vertices: usize,
+    },
 }
 
 impl GraphInput {
     /// The input for `problem` (its goal vertex marks the goal features).
     pub fn from_problem(problem: &Problem) -> Result<GraphInput, GraphInputError> {
+        GraphInput::build(problem, None)
+    }
+
+    /// The input for the part of `problem`'s roadmap where `keep[v]` holds, with the edges
+    /// between kept vertices only; [`GraphInput::subset`] maps its rows to roadmap vertices.
+    /// `keep` must hold for the goal (its features are read) and have one entry per vertex.
+    pub fn from_problem_within(
+        problem: &Problem,
+        keep: &[bool],
+    ) -> Result<GraphInput, GraphInputError> {
+        let n = problem.roadmap().len();
+        if keep.len() != n || !keep[problem.goal() as usize] {
+            return Err(GraphInputError::BadSubset {
+                entries: keep.len(),
+                vertices: n,
+            });
+        }
+        let ids: Vec<u32> = (0..n as u32).filter(|&v| keep[v as usize]).collect();
+        let mut rows = vec![u32::MAX; n];
+        for (i, &v) in ids.iter().enumerate() {
+            rows[v as usize] = i as u32;
+        }
+        GraphInput::build(problem, Some(VertexSubset { ids, rows }))
+    }
+
+    fn build(
+        problem: &Problem,
+        subset: Option<VertexSubset>,
+    ) -> Result<GraphInput, GraphInputError> {
         let r = problem.roadmap();
         let observations = problem
             .observations()
             .ok_or(GraphInputError::NoObservations)?;
-        let (n, d) = (r.len(), r.dof());
-        let k = r.max_degree().max(1);
+        let d = r.dof();
+        let n = subset.as_ref().map_or(r.len(), |s| s.ids.len());
+        // roadmap vertex of input row i, and input row of roadmap vertex v
+        let id = |i: usize| subset.as_ref().map_or(i as u32, |s| s.ids[i]);
+        let row = |v: u32| subset.as_ref().map_or(Some(v as usize), |s| s.row(v));
+        let shown = |v: usize| -> Vec<(usize, u32)> {
+            r.neighbors(id(v))
+                .iter()
+                .filter_map(|e| Some((row(e.to)?, e.to)))
+                .collect()
+        };
+        let k = match &subset {
+            None => r.max_degree(),
+            Some(_) => (0..n).map(|v| shown(v).len()).max().unwrap_or(0),
+        }
+        .max(1);
         let goal = r.vertex(problem.goal());
         let mut node_features = Vec::with_capacity(n * 4 * d);
-        for v in 0..n as u32 {
-            let q = r.vertex(v);
+        for v in 0..n {
+            let q = r.vertex(id(v));
             node_features.extend(q.iter().map(|&x| x as f32));
             node_features.extend(goal.iter().map(|&x| x as f32));
             node_features.extend(q.iter().zip(goal).map(|(a, b)| (a - b) as f32));
@@ -73,28 +149,35 @@ impl GraphInput {
         }
         let mut neighbors = vec![0i64; n * k];
         let mut valid = vec![false; n * k];
-        let mut edge_features = Vec::with_capacity(r.edge_count() * 3 * d);
-        let mut slot_edges = vec![r.edge_count() as i64; n * k];
+        let mut edge_features = Vec::with_capacity(n * k * 3 * d);
+        let mut slot_edges = vec![0i64; n * k];
         let mut real = 0usize;
         for v in 0..n {
-            let qi = r.vertex(v as u32);
-            let edges = r.neighbors(v as u32);
+            let qi = r.vertex(id(v));
+            let edges = shown(v);
             for s in 0..k {
                 let slot = v * k + s;
                 match edges.get(s) {
-                    Some(e) => {
-                        neighbors[slot] = e.to as i64;
+                    Some(&(to_row, to)) => {
+                        neighbors[slot] = to_row as i64;
                         valid[slot] = true;
-                        let qj = r.vertex(e.to);
+                        let qj = r.vertex(to);
                         edge_features.extend(qj.iter().zip(qi).map(|(b, a)| (b - a) as f32));
                         edge_features.extend(qj.iter().map(|&x| x as f32));
                         edge_features.extend(qi.iter().map(|&x| x as f32));
                         slot_edges[slot] = real as i64;
                         real += 1;
                     }
-                    None => neighbors[slot] = v as i64,
+                    None => {
+                        neighbors[slot] = v as i64;
+                        slot_edges[slot] = -1;
+                    }
                 }
             }
+        }
+        // padding slots point one past the last real edge
+        for e in slot_edges.iter_mut().filter(|e| **e < 0) {
+            *e = real as i64;
         }
         let horizon = problem.horizon();
         let token_size = observations.token_size();
@@ -115,7 +198,16 @@ impl GraphInput {
             slot_edges,
             edges: real,
             tokens,
+            subset,
         })
+    }
+
+    /// The input row of roadmap vertex `v`, if the input shows it.
+    pub fn row_of(&self, v: u32) -> Option<usize> {
+        match &self.subset {
+            None => ((v as usize) < self.vertices).then_some(v as usize),
+            Some(s) => s.row(v),
+        }
     }
 
     /// The same input with `slots ≥ self.slots` slots per vertex (more padding): inputs of several
@@ -145,10 +237,12 @@ impl GraphInput {
         out
     }
 
-    /// The slot of edge `from → to` in the neighbour table, if the edge exists.
+    /// The slot of edge `from → to` (roadmap vertices) in the neighbour table, if the input shows
+    /// the edge.
     pub fn slot_of(&self, from: u32, to: u32) -> Option<usize> {
-        let row = &self.neighbors[from as usize * self.slots..(from as usize + 1) * self.slots];
-        let valid = &self.valid[from as usize * self.slots..(from as usize + 1) * self.slots];
+        let (from, to) = (self.row_of(from)?, self.row_of(to)?);
+        let row = &self.neighbors[from * self.slots..(from + 1) * self.slots];
+        let valid = &self.valid[from * self.slots..(from + 1) * self.slots];
         row.iter()
             .zip(valid)
             .position(|(&u, &ok)| ok && u == to as i64)

@@ -48,6 +48,7 @@
 pub mod attention;
 pub mod backend;
 pub mod checkpoint;
+pub mod cost_model;
 pub mod fused;
 pub mod input;
 pub mod loss;
@@ -61,11 +62,12 @@ pub use backend::{ComputeBackend, UnknownBackend};
 pub use checkpoint::{
     CHECKPOINT_FORMAT, CheckpointError, Manifest, load_checkpoint, save_checkpoint,
 };
+pub use cost_model::{CostModel, CostModelPlanner, encode_multiply_adds};
 pub use fused::{FusedEncoding, FusedGnnTe};
-pub use input::{GraphInput, GraphInputError};
+pub use input::{GraphInput, GraphInputError, VertexSubset};
 pub use loss::{Decision, StepRules, decisions, followable_decisions, imitation_loss};
 pub use model::{
     Ablation, EXTRA_VARIANTS, Encoding, GnnTe, GnnTeConfig, GraphTensors, LocalInput, VARIANTS,
 };
-pub use planner::{GnnTePlanner, LEARNED_ROLLOUT, Resample};
+pub use planner::{Focus, FocusError, GnnTePlanner, LEARNED_ROLLOUT, Resample};
 pub use registry::{LEARNED_PLANNERS, MissingModel, register, shipped_model};

@@ -51,6 +51,54 @@ impl Default for Resample {
     }
 }
 
+/// The part of the roadmap the learned planner encodes: the vertices `v` on some path from start
+/// to goal at most `stretch` times the static shortest one, `d(start, v) + d(v, goal) ≤ stretch ·
+/// d(start, goal)` in steps (the ellipse of the static distances). Stage 1's cost falls with the
+/// vertices and edges left out; a plan that needs a longer detour than the ellipse allows meets a
+/// dead end (the hybrid planner's complete search then plans it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Focus {
+    stretch: f64,
+}
+
+impl Focus {
+    /// A focus of `stretch` (a number ≥ 1: 1 keeps only the static shortest paths).
+    pub fn new(stretch: f64) -> Result<Focus, FocusError> {
+        if stretch.is_finite() && stretch >= 1.0 {
+            Ok(Focus { stretch })
+        } else {
+            Err(FocusError(stretch))
+        }
+    }
+
+    /// The stretch.
+    pub fn stretch(&self) -> f64 {
+        self.stretch
+    }
+
+    /// Which of `problem`'s vertices lie in the focus (all of them when the roadmap is not
+    /// symmetric, where distances from the start are not distances to it).
+    pub fn keep(&self, problem: &Problem) -> Vec<bool> {
+        let r = problem.roadmap();
+        if !r.is_symmetric() {
+            return vec![true; r.len()];
+        }
+        let to_goal = r.distances_to(problem.goal(), dynaplan_core::EdgeMetric::Steps);
+        let from_start = r.distances_to(problem.start(), dynaplan_core::EdgeMetric::Steps);
+        let bound = self.stretch * to_goal[problem.start() as usize] + 1e-9;
+        from_start
+            .iter()
+            .zip(&to_goal)
+            .map(|(a, b)| a + b <= bound)
+            .collect()
+    }
+}
+
+/// A focus stretch that is not a number of at least 1.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("a focus stretch must be a number of at least 1, not {0}")]
+pub struct FocusError(pub f64);
+
 /// How the learned planner's rollout searches by default: no backtracking, at most 10,000 edge
 /// attempts per plan (a tenth of Dijkstra-H's: each attempt of the learned planner costs a
 /// score, and a model that has not reached the goal in 10,000 attempts rarely will).
@@ -69,6 +117,8 @@ pub struct GnnTePlanner {
     pub rollout: RolloutConfig,
     /// The dead-end retry (off unless set).
     pub resample: Option<Resample>,
+    /// The part of the roadmap Stage 1 encodes (the whole roadmap unless set).
+    pub focus: Option<Focus>,
     /// A name for tables instead of `gnn-te` / `gnn-te-bt`.
     label: Option<String>,
 }
@@ -84,6 +134,7 @@ impl GnnTePlanner {
             config,
             rollout: LEARNED_ROLLOUT,
             resample: None,
+            focus: None,
             label: None,
         }
     }
@@ -95,6 +146,7 @@ impl GnnTePlanner {
             config,
             rollout: LEARNED_ROLLOUT,
             resample: None,
+            focus: None,
             label: None,
         }
     }
@@ -131,6 +183,23 @@ impl GnnTePlanner {
     pub fn hybrid(mut self, budget: u64, complete: Box<dyn Planner>) -> Fallback {
         self.rollout.max_attempts = budget;
         Fallback::new("hybrid", Box::new(self), complete)
+    }
+
+    /// The same model encoding with `loops` message-passing loops instead of its
+    /// configuration's (fewer: a cheaper Stage 1); an error for 0 or more than the
+    /// configuration allows.
+    pub fn with_loops(mut self, loops: usize) -> Result<GnnTePlanner, String> {
+        let mut config = self.config.clone();
+        config.loops = loops;
+        config.check()?;
+        self.config = config;
+        Ok(self)
+    }
+
+    /// The same model encoding only the part of each roadmap in `focus`.
+    pub fn with_focus(mut self, focus: Focus) -> GnnTePlanner {
+        self.focus = Some(focus);
+        self
     }
 
     /// The same planner reported as `name` (e.g. `gnn-te-bc` for a model without DAgger).
@@ -188,7 +257,10 @@ impl EdgeRanker for ScoreRanker<'_> {
         if let Some(trace) = self.trace.as_deref_mut() {
             trace.push(at);
         }
-        let scores = self.scores.at(at.vertex as usize, at.time);
+        let Some(row) = self.input.row_of(at.vertex) else {
+            return Vec::new(); // outside the encoded part: nothing ranked, a dead end
+        };
+        let scores = self.scores.at(row, at.time);
         let mut order: Vec<(f32, usize)> = edges
             .iter()
             .enumerate()
@@ -276,7 +348,11 @@ impl GnnTePlanner {
 
     /// [`Planner::plan`], recording the ranked states into `trace` when given.
     fn plan_traced(&self, problem: &Problem, trace: Option<&mut Vec<Waypoint>>) -> PlannerOutput {
-        let input = match GraphInput::from_problem(problem) {
+        let input = match self.focus {
+            None => GraphInput::from_problem(problem),
+            Some(focus) => GraphInput::from_problem_within(problem, &focus.keep(problem)),
+        };
+        let input = match input {
             Ok(input) => input,
             Err(e) => {
                 return PlannerOutput {

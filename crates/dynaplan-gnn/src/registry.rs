@@ -1,6 +1,7 @@
 //! The learned planners in a [`PlannerRegistry`]: `gnn-te`, `gnn-te-bt`, `gnn-te-dfs`,
-//! `gnn-te-bc` and `hybrid` (GNN-TE with depth-first backtracking under an edge budget, then the
-//! registry's `lazy-sipp` on the same problem through one check cache).
+//! `gnn-te-bc`, `hybrid` (GNN-TE with depth-first backtracking under an edge budget, then the
+//! registry's `lazy-sipp` on the same problem through one check cache) and `auto` (lazy SIPP
+//! under a budget worth one encode, then the hybrid: [`crate::cost_model`]).
 
 use std::path::{Path, PathBuf};
 
@@ -8,10 +9,18 @@ use dynaplan_core::{Planner, PlannerRegistry, PlannerSettings};
 
 use crate::backend::ComputeBackend;
 use crate::checkpoint::load_checkpoint;
-use crate::planner::{GnnTePlanner, Resample};
+use crate::cost_model::{CostModel, CostModelPlanner};
+use crate::planner::{Focus, GnnTePlanner, Resample};
 
-/// The learned planners [`register`] adds, `hybrid` last.
-pub const LEARNED_PLANNERS: &[&str] = &["gnn-te", "gnn-te-bt", "gnn-te-dfs", "gnn-te-bc", "hybrid"];
+/// The learned planners [`register`] adds, `hybrid` and `auto` last.
+pub const LEARNED_PLANNERS: &[&str] = &[
+    "gnn-te",
+    "gnn-te-bt",
+    "gnn-te-dfs",
+    "gnn-te-bc",
+    "hybrid",
+    "auto",
+];
 
 /// A learned planner asked for without a checkpoint, for an environment with no shipped model.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -73,6 +82,12 @@ fn learned(
     if settings.resample {
         planner = planner.with_resampling(Resample::default());
     }
+    if let Some(loops) = settings.loops {
+        planner = planner.with_loops(loops)?;
+    }
+    if let Some(stretch) = settings.focus {
+        planner = planner.with_focus(Focus::new(stretch)?);
+    }
     Ok(match name {
         "gnn-te-bt" => planner.with_backtracking(),
         "gnn-te-dfs" => planner.with_depth_first(5),
@@ -104,6 +119,21 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
             first.resample = None;
             let complete = registry.make("lazy-sipp", settings)?;
             Ok(Box::new(first.hybrid(settings.edge_budget, complete)))
+        },
+    );
+    registry.register(
+        "auto",
+        "lazy SIPP under a budget worth one encode, then the hybrid (a cost model picks)",
+        |registry, settings| {
+            let mut learned = learned("gnn-te-dfs", settings)?;
+            learned.resample = None;
+            learned.rollout.max_attempts = settings.edge_budget;
+            let complete = registry.make("lazy-sipp", settings)?;
+            Ok(Box::new(CostModelPlanner::new(
+                learned,
+                complete,
+                CostModel::default(),
+            )))
         },
     )
 }

@@ -45,11 +45,16 @@ impl Planner for LazySipp {
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
-        into_output(search(problem))
+        into_output(search(problem, u64::MAX))
+    }
+
+    fn plan_within(&self, problem: &Problem, expansions: u64) -> Option<PlannerOutput> {
+        Some(into_output(search(problem, expansions)))
     }
 }
 
-fn search(problem: &Problem) -> SearchResult {
+/// The search, giving up after `budget` expansions.
+fn search(problem: &Problem, budget: u64) -> SearchResult {
     let roadmap = problem.roadmap();
     let checker = problem.checker();
     let last = problem.horizon().saturating_sub(1);
@@ -130,6 +135,9 @@ fn search(problem: &Problem) -> SearchResult {
         is_closed(v, t, true);
         if v == problem.goal() {
             return Ok((Ok(reconstruct(&nodes, id)), expanded));
+        }
+        if expanded >= budget {
+            return Ok((Err(PlanFailure::Budget(expanded)), expanded));
         }
         expanded += 1;
         for e in roadmap.neighbors(v) {

@@ -85,6 +85,13 @@ pub struct ModelArgs {
     /// `gnn-te-bc` (200 more samples, a new graph, a new encoding, one more try).
     #[arg(long)]
     pub no_resample: bool,
+    /// Message-passing loops the learned planners encode with (default: the model's).
+    #[arg(long)]
+    pub loops: Option<usize>,
+    /// Learned planners encode only the vertices on some path from start to goal at most this
+    /// many times the static shortest one, in steps (e.g. 1.5; default: the whole roadmap).
+    #[arg(long, value_name = "STRETCH")]
+    pub focus: Option<f64>,
 }
 
 impl Default for ModelArgs {
@@ -94,6 +101,8 @@ impl Default for ModelArgs {
             backend: "fused".into(),
             budget: 200,
             no_resample: false,
+            loops: None,
+            focus: None,
         }
     }
 }
@@ -136,6 +145,8 @@ impl ModelArgs {
             backend: self.backend.clone(),
             edge_budget: self.budget,
             resample: !self.no_resample,
+            loops: self.loops,
+            focus: self.focus,
         }
     }
 }

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Issue #18: the speed/quality frontier of GNN-TE's Stage 1 encode on the held-out 2arms sets of
+# docs/results.md (200 random, seed 1; 200 hard, seed 2; discrete time). Per choice of model,
+# message-passing loops and focus (the part of the roadmap encoded): the encode's mean time over
+# the random set (examples/encode_frontier.rs, fused engine, one thread) and GNN-TE's success,
+# path time ratio and mean wall time per plan on both sets (`dynaplan eval`, one thread).
+#
+# Run: benches/encode_frontier.sh [SETS_DIR] [WORK_DIR]
+#   ROWS (one choice per line, "MODEL LOOPS STRETCH", STRETCH "-" for the whole roadmap)
+#   overrides the default grid over the shipped model and target/models-w16/2arms (trained by
+#   SHIP=0 MODELS_WORK=target/models-w16 TRAIN_ARGS="--width 16 --attention-blocks 1 --loops 2
+#   --max-loops 3" benches/train_models.sh 2arms).
+set -euo pipefail
+sets=${1:-target/paper-tables}
+work=${2:-target/encode-frontier}
+mkdir -p "$work"
+cargo build --release -p dynaplan-cli
+cargo build --release --features gnn --example encode_frontier
+bin=target/release/dynaplan
+default_rows="fixtures/models/2arms 5 -
+fixtures/models/2arms 5 1.5
+fixtures/models/2arms 5 1.25
+fixtures/models/2arms 2 -
+fixtures/models/2arms 2 1.25
+target/models-w16/2arms 2 -
+target/models-w16/2arms 2 1.5
+target/models-w16/2arms 2 1.25
+target/models-w16/2arms 1 1.5"
+rows=${ROWS:-$default_rows}
+for s in 2arms 2arms-hard; do
+  [ -f "$sets/$s.dps" ] || { echo "missing $sets/$s.dps (benches/paper_tables.sh writes it)" >&2; exit 1; }
+done
+i=0
+while read -r model loops stretch; do
+  [ -n "$model" ] || continue
+  [ -f "$model.json" ] || { echo "skipping $model: no $model.json" >&2; continue; }
+  i=$((i + 1))
+  focus=() stretch_arg=()
+  if [ "$stretch" != - ]; then focus=(--focus "$stretch"); stretch_arg=("$stretch"); fi
+  target/release/examples/encode_frontier "$sets/2arms.dps" "$model.json" "$loops" "${stretch_arg[@]}" \
+    > "$work/row$i.encode.json"
+  for s in 2arms 2arms-hard; do
+    RAYON_NUM_THREADS=1 $bin eval --problems "$sets/$s.dps" --planners gnn-te --model "$model" \
+      --loops "$loops" "${focus[@]}" --quiet --json > "$work/row$i.$s.json"
+  done
+  echo "$model $loops $stretch" > "$work/row$i.choice"
+done <<< "$rows"
+python3 - "$work" "$i" <<'PY'
+import json, sys
+work, n = sys.argv[1], int(sys.argv[2])
+print("| model | width, blocks | loops | focus | vertices, edges encoded | encode (mean) | success random | success hard | path time ratio random | GNN-TE wall random | GNN-TE wall hard |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+for i in range(1, n + 1):
+    model, loops, stretch = open(f"{work}/row{i}.choice").read().split()
+    e = json.load(open(f"{work}/row{i}.encode.json"))
+    r = json.load(open(f"{work}/row{i}.2arms.json"))["planners"]["gnn-te"]
+    h = json.load(open(f"{work}/row{i}.2arms-hard.json"))["planners"]["gnn-te"]
+    print(f"| {model} | {e['width']}, {e['attention_blocks']} | {loops} | {'whole' if stretch == '-' else stretch} | "
+          f"{e['vertices_mean']:.0f}, {e['edges_mean']:,.0f} | {e['encode_ms_mean']:.2f} ms | "
+          f"{100 * r['success_rate']:.1f}% | {100 * h['success_rate']:.1f}% | {100 * r['path_time_ratio']:.1f}% | "
+          f"{r['wall_ms']:.2f} ms | {h['wall_ms']:.2f} ms |")
+PY

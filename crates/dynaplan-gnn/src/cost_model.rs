@@ -1,0 +1,186 @@
+//! Picking the planner by cost: lazy SIPP while it stays cheaper than an encode, then the hybrid.
+//!
+//! Lazy SIPP is the fastest planner on the problems that need little search, and the learned
+//! planner pays for its Stage 1 encode only on those where lazy SIPP's search grows. Which kind a
+//! problem is cannot be told before searching, so [`CostModelPlanner`] decides while it plans,
+//! as in the ski-rental problem: it runs lazy SIPP under a budget of expanded states worth one
+//! encode ([`CostModel::break_even`]), and only if that runs out does it encode and run the
+//! hybrid (GNN-TE under an edge budget, then lazy SIPP to completion), all through one check
+//! cache, so the states lazy SIPP checked are not checked again. On a problem lazy SIPP solves
+//! within the budget it costs what lazy SIPP costs; otherwise at most the budget (≈ one encode)
+//! more than the hybrid. Complete, as its last stage is.
+//!
+//! The budget comes from two figures of [`CostModel`]: how fast the fused engine does the
+//! encode's multiply-adds, and what one expanded state of lazy SIPP costs in the world at hand
+//! (its checks and its queue; a world of mesh links costs more per state than one of capsules).
+//! The defaults were measured on the machine the benchmarks ran on (docs/benchmarks.md); the
+//! budget depends on no clock, so plans and counts stay reproducible.
+
+use std::sync::Arc;
+
+use dynaplan_core::{CheckCache, PlanFailure, Planner, PlannerOutput, Problem};
+
+use crate::model::GnnTeConfig;
+use crate::planner::GnnTePlanner;
+
+/// Multiply-adds of the fused Stage 1 of `config` on `vertices` vertices and `edges` edges over
+/// a horizon of `horizon` steps with `loops` message-passing loops: per vertex and edge row and
+/// attention block, the folded `[C, 2C + T]` layer, the `[T, C]` value product and the two
+/// feed-forward layers; per edge and loop three `C × C` layers; per vertex and loop the two
+/// split first layers (`C × 2C` each). The obstacle, node and edge encoders are left out
+/// (≈ 10 % of the time).
+pub fn encode_multiply_adds(
+    config: &GnnTeConfig,
+    vertices: usize,
+    edges: usize,
+    horizon: usize,
+    loops: usize,
+) -> f64 {
+    let (c, t) = (config.width, horizon);
+    let blocks = if config.ablation.global_obstacles {
+        config.attention_blocks
+    } else {
+        0
+    };
+    let block = c * (2 * c + t) + t * c + 2 * c * c;
+    let rows = (vertices + edges) * blocks * block;
+    let message = loops * (edges * 3 * c * c + vertices * 2 * (c * 2 * c));
+    (rows + message) as f64
+}
+
+/// What an encode and a state of lazy SIPP cost, for [`CostModelPlanner`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CostModel {
+    /// Multiply-adds per microsecond the fused engine sustains in an encode.
+    pub encode_multiply_adds_per_us: f64,
+    /// Microseconds lazy SIPP spends per expanded state in the world at hand.
+    pub expansion_us: f64,
+}
+
+impl Default for CostModel {
+    /// The figures measured for the benchmarks (docs/benchmarks.md, "Picking the planner by
+    /// cost"): the shipped 2arms model's encode on the held-out sets, and lazy SIPP's mean wall
+    /// time per expanded state on the hard 2arms set.
+    fn default() -> Self {
+        CostModel {
+            encode_multiply_adds_per_us: 37_000.0,
+            expansion_us: 5.8,
+        }
+    }
+}
+
+impl CostModel {
+    /// Predicted microseconds of an encode by `config` (with its loops) of `vertices` vertices
+    /// and `edges` edges over `horizon` steps.
+    pub fn encode_us(
+        &self,
+        config: &GnnTeConfig,
+        vertices: usize,
+        edges: usize,
+        horizon: usize,
+    ) -> f64 {
+        encode_multiply_adds(config, vertices, edges, horizon, config.loops)
+            / self.encode_multiply_adds_per_us
+    }
+
+    /// States of lazy SIPP that cost as much as that encode: the budget of the first try.
+    pub fn break_even(
+        &self,
+        config: &GnnTeConfig,
+        vertices: usize,
+        edges: usize,
+        horizon: usize,
+    ) -> u64 {
+        (self.encode_us(config, vertices, edges, horizon) / self.expansion_us).max(1.0) as u64
+    }
+}
+
+/// Lazy SIPP under a budget worth one encode, then the hybrid (see the module's docs).
+pub struct CostModelPlanner {
+    learned: GnnTePlanner,
+    complete: Box<dyn Planner>,
+    cost: CostModel,
+}
+
+impl std::fmt::Debug for CostModelPlanner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CostModelPlanner")
+            .field("learned", &self.learned.name())
+            .field("complete", &self.complete.name())
+            .field("cost", &self.cost)
+            .finish()
+    }
+}
+
+impl CostModelPlanner {
+    /// `learned` (under its own edge budget) between a first try and the last stage of
+    /// `complete`, which must support [`Planner::plan_within`] (lazy SIPP does) for the first
+    /// try to happen at all.
+    pub fn new(learned: GnnTePlanner, complete: Box<dyn Planner>, cost: CostModel) -> Self {
+        CostModelPlanner {
+            learned,
+            complete,
+            cost,
+        }
+    }
+
+    /// The expansions the first try may spend on `problem`: the break-even of an encode of the
+    /// part of its roadmap the learned planner would encode.
+    pub fn budget(&self, problem: &Problem) -> u64 {
+        let r = problem.roadmap();
+        let (vertices, edges) = match self.learned.focus {
+            None => (r.len(), r.edge_count()),
+            Some(focus) => {
+                let keep = focus.keep(problem);
+                let kept = |v: u32| keep[v as usize];
+                let vertices = (0..r.len() as u32).filter(|&v| kept(v));
+                let edges = vertices
+                    .clone()
+                    .map(|v| r.neighbors(v).iter().filter(|e| kept(e.to)).count())
+                    .sum();
+                (vertices.count(), edges)
+            }
+        };
+        self.cost
+            .break_even(self.learned.config(), vertices, edges, problem.horizon())
+    }
+}
+
+impl Planner for CostModelPlanner {
+    fn name(&self) -> &str {
+        "auto"
+    }
+
+    fn plan(&self, problem: &Problem) -> PlannerOutput {
+        let cache = Arc::new(CheckCache::new(problem.checker_arc().clone()));
+        let cached = match problem.with_checker(cache) {
+            Ok(p) => p,
+            Err(e) => {
+                return PlannerOutput {
+                    result: Err(PlanFailure::Invalid(e.to_string())),
+                    expanded_states: 0,
+                };
+            }
+        };
+        let mut expanded = 0;
+        if let Some(first) = self.complete.plan_within(&cached, self.budget(&cached)) {
+            if !matches!(first.result, Err(PlanFailure::Budget(_))) {
+                return first;
+            }
+            expanded += first.expanded_states;
+        }
+        let learned = self.learned.plan(&cached);
+        expanded += learned.expanded_states;
+        if matches!(learned.result, Ok(_) | Err(PlanFailure::Invalid(_))) {
+            return PlannerOutput {
+                result: learned.result,
+                expanded_states: expanded,
+            };
+        }
+        let last = self.complete.plan(&cached);
+        PlannerOutput {
+            result: last.result,
+            expanded_states: expanded + last.expanded_states,
+        }
+    }
+}

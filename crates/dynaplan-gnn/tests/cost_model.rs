@@ -1,0 +1,85 @@
+//! The planner picked by cost (`auto`, issue 18): lazy SIPP under a budget worth one encode,
+//! then the hybrid; complete, and exactly lazy SIPP where the budget suffices.
+
+mod common;
+
+use common::{config_for, hard_problem, problem};
+use dynaplan_core::{PlanFailure, Planner, run_planner, validate_plan};
+use dynaplan_gnn::{
+    ComputeBackend, CostModel, CostModelPlanner, GnnTePlanner, encode_multiply_adds,
+};
+use dynaplan_sipp::{LazySipp, Sipp};
+
+fn auto(cost: CostModel, p: &dynaplan_core::Problem) -> CostModelPlanner {
+    let config = config_for(p);
+    let model = config.init(&ComputeBackend::Flex.device());
+    let mut learned = GnnTePlanner::fused(&model, config).with_depth_first(5);
+    learned.rollout.max_attempts = 50;
+    CostModelPlanner::new(learned, Box::new(LazySipp), cost)
+}
+
+#[test]
+fn lazy_sipp_within_a_budget_is_lazy_sipp_or_gives_up() {
+    let p = hard_problem("2arms", 80, 10, 31);
+    let whole = LazySipp.plan(&p);
+    let roomy = LazySipp.plan_within(&p, u64::MAX).unwrap();
+    assert_eq!(whole.result, roomy.result);
+    let tight = LazySipp.plan_within(&p, 1).unwrap();
+    assert_eq!(tight.result, Err(PlanFailure::Budget(1)));
+    // planners without a budget say so
+    assert!(Sipp.plan_within(&p, 10).is_none());
+}
+
+#[test]
+fn a_budget_that_suffices_gives_lazy_sipps_plan_and_one_that_does_not_stays_complete() {
+    let roomy = CostModel {
+        encode_multiply_adds_per_us: 1e-6,
+        expansion_us: 1.0,
+    };
+    let tight = CostModel {
+        encode_multiply_adds_per_us: 1e12,
+        expansion_us: 1.0,
+    };
+    for seed in 0..4 {
+        for p in [
+            problem("2arms", 80, 10, 40 + seed),
+            hard_problem("2arms", 80, 10, 50 + seed),
+        ] {
+            let lazy = run_planner(&LazySipp, &p);
+            let sipp = run_planner(&Sipp, &p).result.unwrap();
+            let a = auto(roomy, &p);
+            assert!(a.budget(&p) > 1_000_000);
+            assert_eq!(run_planner(&a, &p).result, lazy.result);
+            let b = auto(tight, &p);
+            assert_eq!(b.budget(&p), 1);
+            let out = run_planner(&b, &p);
+            let plan = out.result.expect("complete: SIPP solves it");
+            validate_plan(&p, &plan).unwrap();
+            assert!(plan.arrival_time() >= sipp.arrival_time());
+            assert_eq!(b.name(), "auto");
+        }
+    }
+}
+
+#[test]
+fn the_break_even_grows_with_the_encode_and_falls_with_the_check_cost() {
+    let p = problem("2arms", 60, 8, 7);
+    let config = config_for(&p);
+    let cost = CostModel::default();
+    let (n, e, t) = (1000, 50_000, 40);
+    let full = cost.break_even(&config, n, e, t);
+    assert!(cost.break_even(&config, n / 4, e / 4, t) < full);
+    let small = config.clone().with_width(16).with_attention_blocks(1);
+    assert!(cost.break_even(&small, n, e, t) < full);
+    let costly_checks = CostModel {
+        expansion_us: cost.expansion_us * 10.0,
+        ..cost
+    };
+    assert!(costly_checks.break_even(&config, n, e, t) < full);
+    // the count itself: per row and block C(2C + T) + TC + 2C², per edge and loop 3C²,
+    // per vertex and loop 4C²
+    let c = 32;
+    let want =
+        (n + e) * 3 * (c * (2 * c + t) + t * c + 2 * c * c) + 5 * (e * 3 * c * c + n * 4 * c * c);
+    assert_eq!(encode_multiply_adds(&config, n, e, t, 5), want as f64);
+}

@@ -1,0 +1,75 @@
+//! The Stage 1 encode of a trained model on every problem of a set, timed on the fused CPU
+//! engine (one thread): what a choice of model, message-passing loops and focus costs
+//! (`benches/encode_frontier.sh` puts it beside the success it keeps).
+//!
+//! `cargo run --release --features gnn --example encode_frontier -- SET.dps MODEL.json [LOOPS]
+//! [STRETCH]` prints one JSON line: mean and median encode milliseconds, the mean vertices and
+//! edges encoded, and the roadmap's.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use dynaplan::gnn::{ComputeBackend, Focus, FusedGnnTe, GraphInput, load_checkpoint};
+use dynaplan::roadmap::ProblemSet;
+use dynaplan::robot::ArmLibrary;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let usage = "usage: encode_frontier SET.dps MODEL.json [LOOPS] [STRETCH]";
+    let (Some(set), Some(model)) = (args.first(), args.get(1)) else {
+        return Err(usage.into());
+    };
+    let set = ProblemSet::read(&PathBuf::from(set))?;
+    let library = Arc::new(ArmLibrary::new());
+    let instances = dynaplan::eval::load_instances(&set, &library)?;
+    let (model, manifest) = load_checkpoint(
+        &PathBuf::from(model),
+        Some(&set.header.env),
+        &ComputeBackend::Flex.device(),
+    )?;
+    let loops = match args.get(2) {
+        Some(l) => l.parse().map_err(|_| format!("loops `{l}`: {usage}"))?,
+        None => manifest.config.loops,
+    };
+    let focus = match args.get(3) {
+        Some(s) => Some(Focus::new(
+            s.parse().map_err(|_| format!("stretch `{s}`: {usage}"))?,
+        )?),
+        None => None,
+    };
+    let fused = FusedGnnTe::new(&model, &manifest.config);
+    let (mut times, mut vertices, mut edges, mut all_edges) = (Vec::new(), 0, 0, 0);
+    for instance in &instances {
+        let p = &instance.problem;
+        // the input is built inside the timed span: the focus's distances are part of its cost
+        let start = Instant::now();
+        let input = match focus {
+            None => GraphInput::from_problem(p)?,
+            Some(f) => GraphInput::from_problem_within(p, &f.keep(p))?,
+        };
+        let enc = fused.encode(&input, loops);
+        std::hint::black_box(&enc);
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+        vertices += input.vertices;
+        edges += input.edges;
+        all_edges += p.roadmap().edge_count();
+    }
+    let n = times.len().max(1) as f64;
+    let mean = times.iter().sum::<f64>() / n;
+    times.sort_by(f64::total_cmp);
+    let median = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
+    println!(
+        "{{\"problems\": {}, \"loops\": {loops}, \"stretch\": {}, \"width\": {}, \
+         \"attention_blocks\": {}, \"encode_ms_mean\": {mean:.3}, \"encode_ms_median\": {median:.3}, \
+         \"vertices_mean\": {:.1}, \"edges_mean\": {:.1}, \"roadmap_edges_mean\": {:.1}}}",
+        times.len(),
+        focus.map_or("null".to_string(), |f| f.stretch().to_string()),
+        manifest.config.width,
+        manifest.config.attention_blocks,
+        vertices as f64 / n,
+        edges as f64 / n,
+        all_edges as f64 / n,
+    );
+    Ok(())
+}
