@@ -27,8 +27,8 @@ use crate::planner::GnnTePlanner;
 /// a horizon of `horizon` steps with `loops` message-passing loops: per vertex and edge row and
 /// attention block, the folded `[C, 2C + T]` layer, the `[T, C]` value product and the two
 /// feed-forward layers; per edge and loop three `C × C` layers; per vertex and loop the two
-/// split first layers (`C × 2C` each). The obstacle, node and edge encoders are left out
-/// (≈ 10 % of the time).
+/// split first layers (`C × 2C` each). With late edge attention only the vertex rows attend
+/// in Stage 1. The obstacle, node and edge encoders are left out (≈ 10 % of the time).
 pub fn encode_multiply_adds(
     config: &GnnTeConfig,
     vertices: usize,
@@ -43,27 +43,43 @@ pub fn encode_multiply_adds(
         0
     };
     let block = c * (2 * c + t) + t * c + 2 * c * c;
-    let rows = (vertices + edges) * blocks * block;
+    let rows = attending_rows(config, vertices, edges) * blocks * block;
     let message = loops * (edges * 3 * c * c + vertices * 2 * (c * 2 * c));
     (rows + message) as f64
 }
 
-/// What an encode and a state of lazy SIPP cost, for [`CostModelPlanner`].
+/// Rows that attend over the obstacles in Stage 1: the vertices, and the edges unless they
+/// attend only when scored.
+fn attending_rows(config: &GnnTeConfig, vertices: usize, edges: usize) -> usize {
+    if config.ablation.late_edge_attention {
+        vertices
+    } else {
+        vertices + edges
+    }
+}
+
+/// What an encode and a state of lazy SIPP cost, for [`CostModelPlanner`]: an encode costs its
+/// multiply-adds at the engine's rate plus a fixed time per row and attention block (the
+/// softmax's `exp` over the obstacle tokens and two LayerNorms, which do few multiply-adds).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CostModel {
     /// Multiply-adds per microsecond the fused engine sustains in an encode.
     pub encode_multiply_adds_per_us: f64,
+    /// Microseconds per vertex or edge row and attention block besides its multiply-adds.
+    pub row_block_us: f64,
     /// Microseconds lazy SIPP spends per expanded state in the world at hand.
     pub expansion_us: f64,
 }
 
 impl Default for CostModel {
     /// The figures measured for the benchmarks (docs/benchmarks.md, "Picking the planner by
-    /// cost"): the shipped 2arms model's encode on the held-out sets, and lazy SIPP's mean wall
+    /// cost"): fitted to the mean encodes of two 2arms models (width 32 with 3 blocks and 5
+    /// loops, width 16 with 1 block and 2 loops) on the held-out set, and lazy SIPP's mean wall
     /// time per expanded state on the hard 2arms set.
     fn default() -> Self {
         CostModel {
-            encode_multiply_adds_per_us: 37_000.0,
+            encode_multiply_adds_per_us: 78_000.0,
+            row_block_us: 0.148,
             expansion_us: 5.8,
         }
     }
@@ -79,8 +95,14 @@ impl CostModel {
         edges: usize,
         horizon: usize,
     ) -> f64 {
+        let blocks = if config.ablation.global_obstacles {
+            config.attention_blocks
+        } else {
+            0
+        };
         encode_multiply_adds(config, vertices, edges, horizon, config.loops)
             / self.encode_multiply_adds_per_us
+            + (attending_rows(config, vertices, edges) * blocks) as f64 * self.row_block_us
     }
 
     /// States of lazy SIPP that cost as much as that encode: the budget of the first try.

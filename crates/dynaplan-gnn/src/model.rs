@@ -15,6 +15,9 @@
 //! local planner at (v, t): score_e = f_p(y_e, 𝒪_{t−w}, …, 𝒪_{t+w})   [K, C + (2w+1)C] → [K]
 //! ```
 //!
+//! With [`Ablation::late_edge_attention`] the edges skip their attention blocks in Stage 1
+//! (message passing reads `g_y`'s output) and Stage 2 applies them to the `K` edges it scores.
+//!
 //! With [`LocalInput::Raw`] (the authors' code) the window is the raw tokens plus a temporal
 //! encoding of their own width instead, `O_s + TE_o(s)`, and the scorer's input is
 //! `[K, C + (2w+1)o]`.
@@ -49,6 +52,11 @@ pub struct Ablation {
     /// before the switch existed, which all mean [`LocalInput::Encoded`]).
     #[serde(default, skip_serializing_if = "LocalInput::is_encoded")]
     pub local_input: LocalInput,
+    /// The edges attend over the obstacles only when Stage 2 scores them, after message passing
+    /// (which then reads the edges' static encodings): Stage 1 attends for the vertices alone,
+    /// and a step attends for the `K` edges it scores. Absent from older manifests (off).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub late_edge_attention: bool,
 }
 
 /// The form in which Stage 2 sees the obstacle tokens of its window.
@@ -77,6 +85,7 @@ impl Default for Ablation {
             global_obstacles: true,
             local_obstacles: true,
             local_input: LocalInput::Encoded,
+            late_edge_attention: false,
         }
     }
 }
@@ -85,8 +94,10 @@ impl Default for Ablation {
 pub const VARIANTS: [&str; 5] = ["full", "no-te", "no-global", "no-local", "basic"];
 
 /// Names of the variants beyond the paper's ([`GnnTeConfig::variant`]): `raw-local`, Stage 2 on
-/// the raw tokens plus TE as in the authors' code ([`LocalInput::Raw`]).
-pub const EXTRA_VARIANTS: [&str; 1] = ["raw-local"];
+/// the raw tokens plus TE as in the authors' code ([`LocalInput::Raw`]), and
+/// `late-edge-attention`, edges attending over the obstacles only when scored
+/// ([`Ablation::late_edge_attention`]).
+pub const EXTRA_VARIANTS: [&str; 2] = ["raw-local", "late-edge-attention"];
 
 /// Configuration of [`GnnTe`].
 #[derive(Config, Debug, PartialEq)]
@@ -194,6 +205,7 @@ impl GnnTeConfig {
                 global_obstacles: false,
                 local_obstacles: true,
                 local_input: LocalInput::Encoded,
+                late_edge_attention: false,
             })
     }
 
@@ -223,6 +235,7 @@ impl GnnTeConfig {
             "no-global" => off(|a| a.global_obstacles = false),
             "no-local" => off(|a| a.local_obstacles = false),
             "raw-local" => off(|a| a.local_input = LocalInput::Raw),
+            "late-edge-attention" => off(|a| a.late_edge_attention = true),
             "basic" => {
                 let basic = GnnTeConfig::basic(self.dof, self.token_size);
                 self.with_window(basic.window).with_ablation(basic.ablation)
@@ -382,8 +395,10 @@ impl GnnTe {
         for block in &self.vertex_attention {
             x = block.forward(x, obstacles.clone());
         }
-        for block in &self.edge_attention {
-            y = block.forward(y, obstacles.clone());
+        if !config.ablation.late_edge_attention {
+            for block in &self.edge_attention {
+                y = block.forward(y, obstacles.clone());
+            }
         }
         let c = x.dims()[1];
         // real edges into the padded table: padding slots take a zero row (masked below)
@@ -467,7 +482,12 @@ impl GnnTe {
             .clone()
             .select(0, idx)
             .reshape([1, times.len() * l]); // [1, (2w+1)L]
-        let y_v = enc.y.clone().slice([v..v + 1, 0..k, 0..c]).reshape([k, c]);
+        let mut y_v = enc.y.clone().slice([v..v + 1, 0..k, 0..c]).reshape([k, c]);
+        if config.ablation.late_edge_attention {
+            for block in &self.edge_attention {
+                y_v = block.forward(y_v, enc.obstacles.clone());
+            }
+        }
         let (wt, b) = self.scorer.first_layer();
         let hidden = wt.dims()[1];
         let w_y = wt.clone().slice([0..c, 0..hidden]);

@@ -34,10 +34,12 @@ fn lazy_sipp_within_a_budget_is_lazy_sipp_or_gives_up() {
 fn a_budget_that_suffices_gives_lazy_sipps_plan_and_one_that_does_not_stays_complete() {
     let roomy = CostModel {
         encode_multiply_adds_per_us: 1e-6,
+        row_block_us: 0.0,
         expansion_us: 1.0,
     };
     let tight = CostModel {
         encode_multiply_adds_per_us: 1e12,
+        row_block_us: 0.0,
         expansion_us: 1.0,
     };
     for seed in 0..4 {

@@ -68,16 +68,15 @@ impl AttentionWeights {
 }
 
 /// An attention block folded with one problem's obstacle tokens, with every weight transposed
-/// for feature-major blocks.
-#[derive(Debug)]
-pub(super) struct FoldedAttention<'a> {
+/// for feature-major blocks (applied together with the block's [`AttentionWeights`]).
+#[derive(Debug, Clone)]
+pub(super) struct FoldedAttention {
     /// `x → [x·W_q W_kᵀ + r | x·W_v + b_v | scores over 𝒪]`: `C` inputs, `2C + T` outputs.
     combined: DenseFm,
     /// Constant part of the self score.
     self_constant: f32,
     /// The obstacle values: `T` attention weights in, `C` out.
     values: DenseFm,
-    weights: &'a AttentionWeights,
 }
 
 impl AttentionWeights {
@@ -88,7 +87,7 @@ impl AttentionWeights {
         obstacles: &[f32],
         t: usize,
         c: usize,
-    ) -> FoldedAttention<'_> {
+    ) -> FoldedAttention {
         let scale = 1.0 / (c as f32).sqrt();
         let mut keys = vec![0.0; t * self.key.stride];
         K::dense(obstacles, c, t, &self.key, &mut keys);
@@ -141,15 +140,21 @@ impl AttentionWeights {
                 wt: transpose(&vals, t, c),
                 bias: None,
             },
-            weights: self,
         }
     }
 }
 
-impl FoldedAttention<'_> {
-    /// Applies the block in place to a feature-major block `xt: [C, LANES]`.
+impl FoldedAttention {
+    /// Applies the block (folded from `weights`) in place to a feature-major block
+    /// `xt: [C, LANES]`.
     #[inline(always)]
-    pub(super) fn apply<K: Kernels>(&self, xt: &mut [f32], c: usize, s: &mut Scratch) {
+    pub(super) fn apply<K: Kernels>(
+        &self,
+        weights: &AttentionWeights,
+        xt: &mut [f32],
+        c: usize,
+        s: &mut Scratch,
+    ) {
         let t = self.values.inp;
         let width = self.combined.outs;
         K::dense_fm(&self.combined, xt, &mut s.a);
@@ -200,10 +205,10 @@ impl FoldedAttention<'_> {
                 x[l] += self_weight[l] * v[l] + att[l];
             }
         }
-        layer_norm_fm(xt, c, &self.weights.norm_attention);
+        layer_norm_fm(xt, c, &weights.norm_attention);
         // out = LN(h + FF(h)); `in_c` says which scratch buffer holds the current layer's input
         let mut in_c: Option<bool> = None;
-        let layers = &self.weights.feed_forward_fm;
+        let layers = &weights.feed_forward_fm;
         for (i, layer) in layers.iter().enumerate() {
             let (input, output): (&[f32], &mut Vec<f32>) = match in_c {
                 None => (xt, &mut s.b),
@@ -232,6 +237,41 @@ impl FoldedAttention<'_> {
                 x[l] += f[l];
             }
         }
-        layer_norm_fm(xt, c, &self.weights.norm_output);
+        layer_norm_fm(xt, c, &weights.norm_output);
+    }
+}
+
+/// Applies the attention blocks `blocks` (folded as `folds`) in place to every row of
+/// `rows: [R, C]`, `LANES` rows at a time in feature-major blocks.
+#[inline(always)]
+pub(super) fn attend_rows<K: Kernels>(
+    blocks: &[AttentionWeights],
+    folds: &[FoldedAttention],
+    rows: &mut [f32],
+    c: usize,
+    s: &mut Scratch,
+) {
+    if folds.is_empty() {
+        return;
+    }
+    let mut xt = vec![0.0f32; c * LANES];
+    for chunk in rows.chunks_mut(LANES * c) {
+        if chunk.len() < LANES * c {
+            // the last, partial block: its unused lanes start as zeros
+            xt.fill(0.0);
+        }
+        for (r, row) in chunk.chunks_exact(c).enumerate() {
+            for (v, &x) in xt[r..].iter_mut().step_by(LANES).zip(row) {
+                *v = x;
+            }
+        }
+        for (f, w) in folds.iter().zip(blocks) {
+            f.apply::<K>(w, &mut xt, c, s);
+        }
+        for (r, row) in chunk.chunks_exact_mut(c).enumerate() {
+            for (x, &v) in row.iter_mut().zip(xt[r..].iter().step_by(LANES)) {
+                *x = v;
+            }
+        }
     }
 }

@@ -1,9 +1,9 @@
 //! Stage 1 of the fused engine: the encoders, the attention blocks over the obstacle sequence,
 //! and message passing on the real edges.
 
-use super::attention::FoldedAttention;
+use super::attention::{AttentionWeights, FoldedAttention, attend_rows};
 use super::edges::{Endpoints, MergeInto, merge_edge_mlp};
-use super::kernels::{Kernels, LANES};
+use super::kernels::Kernels;
 use super::layers::{CHUNK, Scratch, mlp_all};
 use super::weights::Dense;
 use super::{FusedEncoding, FusedGnnTe};
@@ -83,37 +83,18 @@ impl FusedGnnTe {
             input.edges,
             &mut s,
         );
-        for (blocks, rows) in [
-            (&self.vertex_attention, &mut x),
-            (&self.edge_attention, &mut y),
-        ] {
-            let folded: Vec<FoldedAttention> = blocks
+        let fold = |blocks: &[AttentionWeights]| -> Vec<FoldedAttention> {
+            blocks
                 .iter()
                 .map(|b| b.fold::<K>(&obstacles, t, c))
-                .collect();
-            if folded.is_empty() {
-                continue;
-            }
-            let mut xt = vec![0.0f32; c * LANES];
-            for chunk in rows.chunks_mut(LANES * c) {
-                if chunk.len() < LANES * c {
-                    // the last, partial block: its unused lanes start as zeros
-                    xt.fill(0.0);
-                }
-                for (r, row) in chunk.chunks_exact(c).enumerate() {
-                    for (v, &x) in xt[r..].iter_mut().step_by(LANES).zip(row) {
-                        *v = x;
-                    }
-                }
-                for f in &folded {
-                    f.apply::<K>(&mut xt, c, &mut s);
-                }
-                for (r, row) in chunk.chunks_exact_mut(c).enumerate() {
-                    for (x, &v) in row.iter_mut().zip(xt[r..].iter().step_by(LANES)) {
-                        *x = v;
-                    }
-                }
-            }
+                .collect()
+        };
+        let vertex_folds = fold(&self.vertex_attention);
+        let edge_folds = fold(&self.edge_attention);
+        let late = cfg.ablation.late_edge_attention;
+        attend_rows::<K>(&self.vertex_attention, &vertex_folds, &mut x, c, &mut s);
+        if !late {
+            attend_rows::<K>(&self.edge_attention, &edge_folds, &mut y, c, &mut s);
         }
         // the real edges' endpoints
         let mut src = vec![0usize; input.edges];
@@ -176,6 +157,7 @@ impl FusedGnnTe {
             obstacles,
             te,
             local,
+            late_edge_folds: if late { edge_folds } else { Vec::new() },
             slot_edges,
             slots: k,
         }

@@ -56,6 +56,9 @@ pub struct FusedEncoding {
     pub te: Vec<f32>,
     /// `[T, L]` what Stage 2 reads for each step of its window (as [`crate::Encoding::local`]).
     pub local: Vec<f32>,
+    /// The edge attention blocks folded with this problem's obstacles, applied by Stage 2 to the
+    /// edges it scores (with late edge attention; empty otherwise).
+    late_edge_folds: Vec<attention::FoldedAttention>,
     /// `[N, K]` real edge of each slot, `None` for padding.
     slot_edges: Vec<Option<usize>>,
     /// K.

@@ -1,6 +1,7 @@
 //! Stage 2 of the fused engine: the scores of one vertex's edges at one step, from their edge
 //! embeddings and the obstacle window around the step.
 
+use super::attention::attend_rows;
 use super::kernels::Kernels;
 use super::layers::{CHUNK, Scratch, after_first};
 use super::{FusedEncoding, FusedGnnTe, NEG};
@@ -38,12 +39,19 @@ impl FusedGnnTe {
             .enumerate()
             .filter_map(|(s, e)| e.map(|e| (s, e)))
             .collect();
-        let rows: Vec<f32> = real
+        let mut rows: Vec<f32> = real
             .iter()
             .flat_map(|&(_, e)| enc.y[e * c..(e + 1) * c].iter().copied())
             .collect();
         let mut out = vec![NEG; k];
         let mut s = Scratch::new(self.widest(horizon));
+        attend_rows::<K>(
+            &self.edge_attention,
+            &enc.late_edge_folds,
+            &mut rows,
+            c,
+            &mut s,
+        );
         for (i0, chunk) in real.chunks(CHUNK).enumerate() {
             let m = chunk.len();
             let stride = self.scorer_edge.stride;
