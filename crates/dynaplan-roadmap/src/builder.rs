@@ -96,6 +96,29 @@ pub struct RoadmapBuilder {
     pub seed: u64,
 }
 
+impl RoadmapBuilder {
+    /// The builder a scene file's `[plan.roadmap]` settings describe (`k` or `radius`, not
+    /// both; neither: the default connection).
+    pub fn from_settings(s: &dynaplan_robot::RoadmapSettings) -> Result<Self, RoadmapBuildError> {
+        let connection = match (s.k, s.radius) {
+            (Some(_), Some(_)) => {
+                return Err(RoadmapBuildError::Connection(
+                    "a scene's roadmap takes `k` or `radius`, not both".into(),
+                ));
+            }
+            (_, Some(radius)) => Connection::RDisc { radius },
+            (Some(k), None) => Connection::Knn { k },
+            (None, None) => Connection::default(),
+        };
+        Ok(RoadmapBuilder {
+            samples: s.samples,
+            connection,
+            reject_static: s.reject_static,
+            seed: s.seed,
+        })
+    }
+}
+
 impl Default for RoadmapBuilder {
     /// The paper's size: 1000 samples, 50 nearest neighbours, nothing rejected, seed 0.
     fn default() -> Self {

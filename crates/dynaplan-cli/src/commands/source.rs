@@ -6,8 +6,8 @@ use std::sync::Arc;
 
 use clap::Args;
 use dynaplan_core::{Planner, Problem};
-use dynaplan_roadmap::{Connection, ProblemSet, RoadmapBuilder};
-use dynaplan_robot::{ArmLibrary, RoadmapSettings, SceneFile, World};
+use dynaplan_roadmap::{ProblemSet, RoadmapBuilder};
+use dynaplan_robot::{ArmLibrary, SceneFile, World};
 
 /// A problem of a set, or a scene.
 #[derive(Args)]
@@ -96,7 +96,7 @@ fn load_scene(
         spec.clearance = c;
     }
     let world = Arc::new(spec.build(&ArmLibrary::new())?);
-    let problem = roadmap_builder(&plan.roadmap)?.problem(
+    let problem = RoadmapBuilder::from_settings(&plan.roadmap)?.problem(
         world.clone(),
         &plan.start,
         &plan.goal,
@@ -109,24 +109,6 @@ fn load_scene(
         problem,
         sipp_arrival: None,
         step_seconds: plan.step_seconds,
-    })
-}
-
-/// The roadmap builder a scene's settings describe.
-fn roadmap_builder(s: &RoadmapSettings) -> Result<RoadmapBuilder, String> {
-    let connection = match (s.k, s.radius) {
-        (Some(_), Some(_)) => {
-            return Err("a scene's roadmap takes `k` or `radius`, not both".into());
-        }
-        (_, Some(radius)) => Connection::RDisc { radius },
-        (Some(k), None) => Connection::Knn { k },
-        (None, None) => Connection::default(),
-    };
-    Ok(RoadmapBuilder {
-        samples: s.samples,
-        connection,
-        reject_static: s.reject_static,
-        seed: s.seed,
     })
 }
 

@@ -1,0 +1,42 @@
+//! Python bindings of dynaplan (the `dynaplan` Python package, built by maturin).
+//!
+//! The package wraps the library, it does not reimplement it: problem sets are the CLI's `.dps`
+//! files, planners come from the same registry as `dynaplan plan --planner NAME`, plans are
+//! judged by the same validator, and every error is the library's message raised as
+//! [`DynaplanError`] (or [`InvalidPlanError`] for a plan the validator rejects). Planning and
+//! generation release the GIL; the batch calls (`Planner.plan_many`, `evaluate`, `generate`)
+//! run on all cores.
+//!
+//! Arrays cross as NumPy arrays built from the Rust data in one copy (the interpreter owns
+//! them afterwards); nothing is copied back into Rust except what a call reads.
+
+mod errors;
+mod evaluate;
+mod expert;
+mod planning;
+mod problems;
+
+use pyo3::prelude::*;
+
+pub use errors::{DynaplanError, InvalidPlanError};
+
+/// The extension module `dynaplan._dynaplan` (re-exported by the `dynaplan` package).
+#[pymodule]
+fn _dynaplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("DynaplanError", py.get_type::<DynaplanError>())?;
+    m.add("InvalidPlanError", py.get_type::<InvalidPlanError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<problems::PyProblem>()?;
+    m.add_class::<problems::PyProblemSet>()?;
+    m.add_class::<planning::PyPlanner>()?;
+    m.add_class::<planning::PyPlan>()?;
+    m.add_function(wrap_pyfunction!(problems::environments, m)?)?;
+    m.add_function(wrap_pyfunction!(problems::generate, m)?)?;
+    m.add_function(wrap_pyfunction!(planning::planners, m)?)?;
+    m.add_function(wrap_pyfunction!(planning::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(planning::validate, m)?)?;
+    m.add_function(wrap_pyfunction!(expert::expert_decisions, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluate::evaluate, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,307 @@
+//! Planners by name, plans with their stats and joint trajectories, and the validator for plans
+//! made elsewhere (by a user's own network, say).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use dynaplan_core::{
+    JointTrajectory, Plan, PlanFailure, PlanOutcome, Planner, PlannerSettings, Waypoint,
+    run_planner, validate_plan,
+};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+use crate::errors::{InvalidPlanError, library};
+use crate::problems::{Loaded, PyProblem};
+
+/// A planner made by name from dynaplan's registry (`planners()` lists the names), with the
+/// settings of `dynaplan plan`: the learned ones load `model` (a checkpoint `NAME.json`) or the
+/// shipped model of `env`.
+#[pyclass(name = "Planner", module = "dynaplan._dynaplan", frozen)]
+pub struct PyPlanner {
+    planner: Arc<dyn Planner>,
+}
+
+#[pymethods]
+impl PyPlanner {
+    #[new]
+    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, resample=true, loops=None, focus=None))]
+    #[allow(clippy::too_many_arguments)] // the registry's settings, one keyword argument each
+    fn new(
+        py: Python<'_>,
+        name: String,
+        env: Option<String>,
+        model: Option<PathBuf>,
+        backend: String,
+        budget: u64,
+        resample: bool,
+        loops: Option<usize>,
+        focus: Option<f64>,
+    ) -> PyResult<PyPlanner> {
+        let settings = PlannerSettings {
+            env,
+            model,
+            backend,
+            edge_budget: budget,
+            resample,
+            loops,
+            focus,
+        };
+        let planner = py
+            .detach(|| dynaplan::planners().make(&name, &settings))
+            .map_err(library)?;
+        Ok(PyPlanner {
+            planner: Arc::from(planner),
+        })
+    }
+
+    /// The planner's name as tables print it.
+    #[getter]
+    fn name(&self) -> String {
+        self.planner.name().to_string()
+    }
+
+    /// Plans `problem` (the GIL is released while it plans).
+    fn plan(&self, py: Python<'_>, problem: &PyProblem) -> PyPlan {
+        let loaded = problem.inner.clone();
+        let planner = self.planner.clone();
+        let outcome = py.detach(|| run_planner(planner.as_ref(), &loaded.problem));
+        PyPlan::new(outcome, loaded)
+    }
+
+    /// Plans every problem of `problems` in parallel on all cores (or `threads`), in order.
+    #[pyo3(signature = (problems, threads=None))]
+    fn plan_many(
+        &self,
+        py: Python<'_>,
+        problems: Vec<PyRef<'_, PyProblem>>,
+        threads: Option<usize>,
+    ) -> PyResult<Vec<PyPlan>> {
+        let loaded: Vec<Arc<Loaded>> = problems.iter().map(|p| p.inner.clone()).collect();
+        let planner = self.planner.clone();
+        let outcomes = py
+            .detach(|| {
+                in_pool(threads, || {
+                    loaded
+                        .par_iter()
+                        .map(|l| run_planner(planner.as_ref(), &l.problem))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .map_err(library)?;
+        Ok(outcomes
+            .into_iter()
+            .zip(loaded)
+            .map(|(o, l)| PyPlan::new(o, l))
+            .collect())
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Planner({:?})", self.planner.name())
+    }
+}
+
+/// Runs `work` on a pool of `threads` threads (all cores when `None`).
+pub(crate) fn in_pool<T: Send>(
+    threads: Option<usize>,
+    work: impl FnOnce() -> T + Send,
+) -> Result<T, String> {
+    match threads {
+        None => Ok(work()),
+        Some(0) => Err("threads must be at least 1".into()),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map(|pool| pool.install(work))
+            .map_err(|e| e.to_string()),
+    }
+}
+
+/// What a planner made of a problem: the plan (or why there is none) and what it cost.
+#[pyclass(name = "Plan", module = "dynaplan._dynaplan", frozen)]
+pub struct PyPlan {
+    outcome: PlanOutcome,
+    problem: Arc<Loaded>,
+}
+
+impl PyPlan {
+    pub(crate) fn new(outcome: PlanOutcome, problem: Arc<Loaded>) -> PyPlan {
+        PyPlan { outcome, problem }
+    }
+}
+
+#[pymethods]
+impl PyPlan {
+    /// Whether a plan was found.
+    #[getter]
+    fn success(&self) -> bool {
+        self.outcome.result.is_ok()
+    }
+
+    /// Why no plan was found (`None` on success).
+    #[getter]
+    fn failure(&self) -> Option<String> {
+        self.outcome.result.as_ref().err().map(PlanFailure::to_string)
+    }
+
+    /// The step at which the plan reaches the goal (`None` without a plan).
+    #[getter]
+    fn arrival(&self) -> Option<usize> {
+        self.outcome.arrival_time()
+    }
+
+    /// `[n, 2]` int64: the plan's waypoints `(vertex, step)`; empty without a plan. Between two
+    /// waypoints the ego waits (same vertex) or moves along the edge.
+    fn waypoints<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        let flat: Vec<i64> = match &self.outcome.result {
+            Ok(plan) => plan
+                .waypoints
+                .iter()
+                .flat_map(|w| [w.vertex as i64, w.time as i64])
+                .collect(),
+            Err(_) => Vec::new(),
+        };
+        Array2::from_shape_vec((flat.len() / 2, 2), flat)
+            .expect("two values per waypoint")
+            .into_pyarray(py)
+    }
+
+    /// What planning cost: collision checks (three ways), expanded states and wall time.
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = &self.outcome.stats;
+        let d = PyDict::new(py);
+        d.set_item("collision_checks", s.collision_checks)?;
+        d.set_item("edge_checks", s.edge_checks)?;
+        d.set_item("paper_checks", s.paper_checks)?;
+        d.set_item("interval_checks", s.interval_checks)?;
+        d.set_item("distance_queries", s.distance_queries)?;
+        d.set_item("expanded_states", s.expanded_states)?;
+        d.set_item("wall_ms", s.wall_ms)?;
+        Ok(d)
+    }
+
+    /// The plan as a joint trajectory in seconds: a dict of `time` `[S]`, `positions` and
+    /// `velocities` `[S, dof]` and `joint_names`; one sample per step, a step lasting
+    /// `step_seconds` (default: the scene's, else the shortest the roadmap's speed and the
+    /// joints' velocity limits allow).
+    #[pyo3(signature = (step_seconds=None))]
+    fn trajectory<'py>(
+        &self,
+        py: Python<'py>,
+        step_seconds: Option<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let plan = self
+            .outcome
+            .result
+            .as_ref()
+            .map_err(|e| library(format!("no plan to time: {e}")))?;
+        let p = &self.problem;
+        let dofs = p.world.ego().chain().dofs();
+        let roadmap = plan.roadmap_in(&p.problem);
+        let t = JointTrajectory::from_plan(plan, roadmap, dofs, step_seconds.or(p.step_seconds))
+            .map_err(library)?;
+        let dof = roadmap.dof();
+        let n = t.samples.len();
+        let time: Vec<f64> = t.samples.iter().map(|s| s.time).collect();
+        let pos: Vec<f64> = t.samples.iter().flat_map(|s| s.positions.clone()).collect();
+        let vel: Vec<f64> = t
+            .samples
+            .iter()
+            .flat_map(|s| s.velocities.clone())
+            .collect();
+        let d = PyDict::new(py);
+        d.set_item("time", time.into_pyarray(py))?;
+        d.set_item(
+            "positions",
+            Array2::from_shape_vec((n, dof), pos)
+                .map_err(library)?
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "velocities",
+            Array2::from_shape_vec((n, dof), vel)
+                .map_err(library)?
+                .into_pyarray(py),
+        )?;
+        d.set_item("joint_names", t.joint_names.clone())?;
+        d.set_item("step_seconds", t.step_seconds)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        match &self.outcome.result {
+            Ok(plan) => format!(
+                "Plan(arrival={}, waypoints={}, collision_checks={})",
+                plan.arrival_time().unwrap_or(0),
+                plan.waypoints.len(),
+                self.outcome.stats.collision_checks
+            ),
+            Err(e) => format!("Plan(failure={:?})", e.to_string()),
+        }
+    }
+}
+
+/// The names and one-line summaries of every planner (`(name, summary)` pairs).
+#[pyfunction]
+pub fn planners() -> Vec<(String, String)> {
+    let registry = dynaplan::planners();
+    registry
+        .names()
+        .into_iter()
+        .map(|n| (n.to_string(), registry.summary(n).unwrap_or("").to_string()))
+        .collect()
+}
+
+/// Plans `problem` with the planner called `planner` (the learned ones with the shipped model
+/// of the problem's environment unless `model` names a checkpoint). For many problems, make a
+/// `Planner` once and call `plan_many`.
+#[pyfunction]
+#[pyo3(signature = (problem, planner="sipp".to_string(), model=None))]
+pub fn plan(
+    py: Python<'_>,
+    problem: &PyProblem,
+    planner: String,
+    model: Option<PathBuf>,
+) -> PyResult<PyPlan> {
+    let p = PyPlanner::new(
+        py,
+        planner,
+        problem.inner.env.clone(),
+        model,
+        "fused".into(),
+        200,
+        true,
+        None,
+        None,
+    )?;
+    Ok(p.plan(py, problem))
+}
+
+/// Checks a plan made elsewhere against `problem`: `waypoints` is a sequence of `(vertex, step)`
+/// pairs (a list of tuples or an `[n, 2]` integer array) from the start at the start time to
+/// the goal, each move along a roadmap edge taking the edge's steps. Returns `None` for a valid
+/// plan; raises `InvalidPlanError` saying what is wrong otherwise.
+#[pyfunction]
+pub fn validate(py: Python<'_>, problem: &PyProblem, waypoints: Vec<Vec<i64>>) -> PyResult<()> {
+    let mut ws = Vec::with_capacity(waypoints.len());
+    for (i, w) in waypoints.iter().enumerate() {
+        let (Some(&v), Some(&t), 2) = (w.first(), w.get(1), w.len()) else {
+            return Err(library(format!(
+                "waypoint {i} has {} values, not (vertex, step)",
+                w.len()
+            )));
+        };
+        let (Ok(vertex), Ok(time)) = (u32::try_from(v), usize::try_from(t)) else {
+            return Err(library(format!(
+                "waypoint {i} ({v}, {t}) is not a vertex and a step"
+            )));
+        };
+        ws.push(Waypoint { vertex, time });
+    }
+    let loaded = problem.inner.clone();
+    let verdict = py.detach(|| validate_plan(&loaded.problem, &Plan::new(ws)));
+    verdict.map_err(|e| InvalidPlanError::new_err(e.to_string()))
+}

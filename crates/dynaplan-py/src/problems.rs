@@ -1,0 +1,400 @@
+//! Problems and problem sets: presets, the seeded (and sharded) generator, `.dps` files, scenes,
+//! and a problem's roadmap, obstacle trajectories and tokens as NumPy arrays.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use dynaplan_core::Problem;
+use dynaplan_roadmap::{
+    Connection, GeneratorConfig, ProblemGenerator, ProblemSet, ProblemSetWriter, ProblemSpec,
+    RoadmapBuilder, SetHeader, Shard,
+};
+use dynaplan_robot::{ArmLibrary, Environment, SceneFile, TimeModel, World};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2};
+use pyo3::prelude::*;
+use rayon::prelude::*;
+
+use crate::errors::library;
+
+/// A problem made concrete, with what the bindings report about it.
+pub(crate) struct Loaded {
+    /// The preset it was drawn for (`None` for a scene).
+    pub env: Option<String>,
+    /// The world (for obstacle trajectories and joint limits).
+    pub world: Arc<World>,
+    /// The problem.
+    pub problem: Problem,
+    /// SIPP's optimal arrival, when the set stores it.
+    pub optimal_arrival: Option<usize>,
+    /// Seconds per step a scene asks of its trajectory.
+    pub step_seconds: Option<f64>,
+}
+
+/// One planning problem: a roadmap in the ego's configuration space, a world of moving
+/// obstacles over a horizon of steps, a start and a goal vertex.
+#[pyclass(name = "Problem", module = "dynaplan._dynaplan", frozen)]
+pub struct PyProblem {
+    pub(crate) inner: Arc<Loaded>,
+}
+
+impl PyProblem {
+    pub(crate) fn new(loaded: Loaded) -> PyProblem {
+        PyProblem {
+            inner: Arc::new(loaded),
+        }
+    }
+}
+
+/// Loads the problem of a spec (a set's record).
+fn load_spec(spec: &ProblemSpec, library: &ArmLibrary) -> PyResult<Loaded> {
+    let instance = spec.instantiate(library).map_err(library_err)?;
+    Ok(Loaded {
+        env: Some(spec.env.clone()),
+        world: instance.world,
+        problem: instance.problem,
+        optimal_arrival: spec.sipp_arrival,
+        step_seconds: None,
+    })
+}
+
+fn library_err(e: impl std::fmt::Display) -> PyErr {
+    library(e)
+}
+
+#[pymethods]
+impl PyProblem {
+    /// The problem a scene file (TOML or JSON) with a `[plan]` section describes: its world,
+    /// start and goal configurations and roadmap settings.
+    #[staticmethod]
+    fn from_scene(py: Python<'_>, path: PathBuf) -> PyResult<PyProblem> {
+        let loaded = py.detach(|| -> Result<Loaded, String> {
+            let scene = SceneFile::load(&path).map_err(|e| e.to_string())?;
+            let plan = scene.plan.as_ref().ok_or_else(|| {
+                format!(
+                    "scene {} has no [plan] section: give the start and goal configurations there",
+                    path.display()
+                )
+            })?;
+            let world = Arc::new(
+                scene
+                    .world
+                    .build(&ArmLibrary::new())
+                    .map_err(|e| e.to_string())?,
+            );
+            let problem = RoadmapBuilder::from_settings(&plan.roadmap)
+                .map_err(|e| e.to_string())?
+                .problem(world.clone(), &plan.start, &plan.goal, plan.start_time)
+                .map_err(|e| e.to_string())?;
+            Ok(Loaded {
+                env: None,
+                world,
+                problem,
+                optimal_arrival: None,
+                step_seconds: plan.step_seconds,
+            })
+        });
+        Ok(PyProblem::new(loaded.map_err(library)?))
+    }
+
+    /// The environment preset the problem was drawn for (`None` for a scene).
+    #[getter]
+    fn env(&self) -> Option<String> {
+        self.inner.env.clone()
+    }
+
+    /// Degrees of freedom of the ego (columns of `vertices`).
+    #[getter]
+    fn dof(&self) -> usize {
+        self.inner.problem.roadmap().dof()
+    }
+
+    /// Steps during which the obstacles move (they hold their last pose afterwards).
+    #[getter]
+    fn horizon(&self) -> usize {
+        self.inner.problem.horizon()
+    }
+
+    /// The start vertex.
+    #[getter]
+    fn start(&self) -> u32 {
+        self.inner.problem.start()
+    }
+
+    /// The goal vertex.
+    #[getter]
+    fn goal(&self) -> u32 {
+        self.inner.problem.goal()
+    }
+
+    /// The step at which the ego is at the start.
+    #[getter]
+    fn start_time(&self) -> usize {
+        self.inner.problem.start_time()
+    }
+
+    /// SIPP's optimal arrival step, when the problem set stores it.
+    #[getter]
+    fn optimal_arrival(&self) -> Option<usize> {
+        self.inner.optimal_arrival
+    }
+
+    /// The names of the ego's planning joints, in configuration order.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.inner
+            .world
+            .ego()
+            .chain()
+            .dofs()
+            .iter()
+            .map(|d| d.joint_name.clone())
+            .collect()
+    }
+
+    /// `[N, dof]` float64: the roadmap's vertices (configurations), row `v` is vertex `v`.
+    fn vertices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let r = self.inner.problem.roadmap();
+        Array2::from_shape_vec((r.len(), r.dof()), r.vertices().to_vec())
+            .expect("the roadmap stores len × dof values")
+            .into_pyarray(py)
+    }
+
+    /// `[E, 2]` int64: every directed edge `(from, to)` of the roadmap, self-loops included, in
+    /// the order of each vertex's neighbours.
+    fn edges<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        let r = self.inner.problem.roadmap();
+        let mut flat = Vec::with_capacity(2 * r.edge_count());
+        for v in 0..r.len() as u32 {
+            for e in r.neighbors(v) {
+                flat.extend([v as i64, e.to as i64]);
+            }
+        }
+        Array2::from_shape_vec((flat.len() / 2, 2), flat)
+            .expect("two values per edge")
+            .into_pyarray(py)
+    }
+
+    /// `[E]` int64: the steps each edge of `edges()` takes (same order).
+    fn edge_steps<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let r = self.inner.problem.roadmap();
+        (0..r.len() as u32)
+            .flat_map(|v| r.neighbors(v).iter().map(|e| e.steps as i64))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+
+    /// `[T, o]` float32: the obstacle tokens the learned planner reads at each step (the
+    /// obstacle links' world positions, then the moving shapes'), `T` = `horizon`.
+    fn tokens<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let p = &self.inner.problem;
+        let obs = p
+            .observations()
+            .ok_or_else(|| library("the problem has no obstacle observations"))?;
+        let (t, o) = (p.horizon(), obs.token_size());
+        let mut flat = Vec::with_capacity(t * o);
+        for step in 0..t {
+            flat.extend_from_slice(obs.obstacle_tokens(step));
+        }
+        Ok(Array2::from_shape_vec((t, o), flat)
+            .expect("t × o tokens")
+            .into_pyarray(py))
+    }
+
+    /// The obstacle arms' joint trajectories: one `[steps, dof_i]` float64 array per arm (the
+    /// arm holds its last row after the end).
+    fn obstacle_trajectories<'py>(&self, py: Python<'py>) -> Vec<Bound<'py, PyArray2<f64>>> {
+        self.inner
+            .world
+            .obstacles()
+            .iter()
+            .map(|o| {
+                let cols = o.trajectory.first().map_or(0, Vec::len);
+                let flat: Vec<f64> = o.trajectory.iter().flatten().copied().collect();
+                Array2::from_shape_vec((o.trajectory.len(), cols), flat)
+                    .expect("rows of one arm's dimension")
+                    .into_pyarray(py)
+            })
+            .collect()
+    }
+
+    fn __repr__(&self) -> String {
+        let p = &self.inner.problem;
+        format!(
+            "Problem(env={}, vertices={}, edges={}, dof={}, horizon={}, start={}, goal={})",
+            self.inner.env.as_deref().unwrap_or("scene"),
+            p.roadmap().len(),
+            p.roadmap().edge_count(),
+            p.roadmap().dof(),
+            p.horizon(),
+            p.start(),
+            p.goal()
+        )
+    }
+}
+
+/// A set of problems: what `dynaplan generate` writes and `dynaplan eval` reads (`.dps`).
+#[pyclass(name = "ProblemSet", module = "dynaplan._dynaplan", frozen)]
+pub struct PyProblemSet {
+    pub(crate) header: SetHeader,
+    pub(crate) specs: Arc<Vec<ProblemSpec>>,
+}
+
+impl PyProblemSet {
+    /// Every problem, loaded in parallel.
+    pub(crate) fn load_all(&self) -> Result<Vec<Loaded>, String> {
+        let library = ArmLibrary::new();
+        self.specs
+            .par_iter()
+            .map(|s| load_spec(s, &library).map_err(|e| e.to_string()))
+            .collect()
+    }
+}
+
+#[pymethods]
+impl PyProblemSet {
+    /// Reads a `.dps` file (a corrupt or cut-off file raises `DynaplanError`).
+    #[staticmethod]
+    fn read(py: Python<'_>, path: PathBuf) -> PyResult<PyProblemSet> {
+        let set = py.detach(|| ProblemSet::read(&path)).map_err(library)?;
+        Ok(PyProblemSet {
+            header: set.header,
+            specs: Arc::new(set.problems),
+        })
+    }
+
+    /// Writes the set to `path` as a `.dps` file (replacing it).
+    fn write(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        py.detach(|| -> Result<(), String> {
+            let mut w = ProblemSetWriter::create(&path, &self.header).map_err(|e| e.to_string())?;
+            for s in self.specs.iter() {
+                w.write(s).map_err(|e| e.to_string())?;
+            }
+            Ok(())
+        })
+        .map_err(library)
+    }
+
+    /// The environment preset of the set's problems.
+    #[getter]
+    fn env(&self) -> String {
+        self.header.env.clone()
+    }
+
+    /// Whether the set holds hard problems (Dijkstra-H fails, SIPP solves).
+    #[getter]
+    fn hard(&self) -> bool {
+        self.header.hard
+    }
+
+    /// The seed the set was generated with, if recorded.
+    #[getter]
+    fn seed(&self) -> Option<u64> {
+        self.header.set_seed
+    }
+
+    fn __len__(&self) -> usize {
+        self.specs.len()
+    }
+
+    fn __getitem__(&self, py: Python<'_>, index: isize) -> PyResult<PyProblem> {
+        let n = self.specs.len() as isize;
+        let i = if index < 0 { index + n } else { index };
+        if !(0..n).contains(&i) {
+            return Err(pyo3::exceptions::PyIndexError::new_err(format!(
+                "problem {index} of a set of {n}"
+            )));
+        }
+        let spec = &self.specs[i as usize];
+        let loaded = py.detach(|| load_spec(spec, &ArmLibrary::new()))?;
+        Ok(PyProblem::new(loaded))
+    }
+
+    /// Every problem of the set, loaded in parallel.
+    fn problems(&self, py: Python<'_>) -> PyResult<Vec<PyProblem>> {
+        let all = py.detach(|| self.load_all()).map_err(library)?;
+        Ok(all.into_iter().map(PyProblem::new).collect())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ProblemSet(env={}, problems={}, hard={})",
+            self.header.env,
+            self.specs.len(),
+            self.header.hard
+        )
+    }
+}
+
+/// The names of the environment presets (`2arms`, `kuka7`, …).
+#[pyfunction]
+pub fn environments() -> Vec<String> {
+    dynaplan_robot::env::known_environments()
+}
+
+/// Draws `count` problems of the preset `env` as `dynaplan generate` does, seeded: the same
+/// arguments give the same problems. `hard` keeps only problems Dijkstra-H fails and SIPP
+/// solves; `shard="I/N"` draws slice `I` of `N` of the `count` problems (for a cluster; the
+/// slices of one seed join into the whole set). Uses every core; the GIL is released.
+#[pyfunction]
+#[pyo3(signature = (env, count, seed=0, hard=false, vertices=1000, k=50, time_model=None, shard=None))]
+#[allow(clippy::too_many_arguments)] // one keyword argument per option of `dynaplan generate`
+pub fn generate(
+    py: Python<'_>,
+    env: String,
+    count: usize,
+    seed: u64,
+    hard: bool,
+    vertices: usize,
+    k: usize,
+    time_model: Option<String>,
+    shard: Option<String>,
+) -> PyResult<PyProblemSet> {
+    let time_model: Option<TimeModel> = time_model
+        .map(|m| m.parse())
+        .transpose()
+        .map_err(library)?;
+    let (header, specs) = py
+        .detach(|| -> Result<(SetHeader, Vec<ProblemSpec>), String> {
+            let library = Arc::new(ArmLibrary::new());
+            let environment = Environment::load(&env, &library).map_err(|e| e.to_string())?;
+            let config = GeneratorConfig {
+                samples: vertices,
+                connection: Connection::Knn { k },
+                time_model,
+                max_attempts: if hard { 100_000 } else { 1000 },
+                ..GeneratorConfig::default()
+            };
+            let shard = shard
+                .as_deref()
+                .map(|s| Shard::parse(s, count))
+                .transpose()
+                .map_err(|e| e.to_string())?;
+            let header = SetHeader {
+                env: environment.name().to_string(),
+                set_seed: Some(seed),
+                hard,
+                generator: Some(config.clone()),
+                preset: Some({
+                    let mut p = environment.preset().clone();
+                    p.map_paths(&|p| dynaplan_robot::fixtures::to_portable(p));
+                    p
+                }),
+                created_by: format!("dynaplan (Python) {}", env!("CARGO_PKG_VERSION")),
+                shard,
+            };
+            let range = shard.map_or(0..count, |s| s.range());
+            let generator =
+                ProblemGenerator::new(environment, config, library).map_err(|e| e.to_string())?;
+            let accept = dynaplan_eval::acceptance(hard);
+            let specs = generator
+                .generate(seed, range, &accept, &|_| {})
+                .map_err(|e| e.to_string())?;
+            Ok((header, specs))
+        })
+        .map_err(library)?;
+    Ok(PyProblemSet {
+        header,
+        specs: Arc::new(specs),
+    })
+}
