@@ -7,9 +7,11 @@
 #
 # Run: benches/encode_frontier.sh [SETS_DIR] [WORK_DIR]
 #   ROWS (one choice per line, "MODEL LOOPS STRETCH", STRETCH "-" for the whole roadmap)
-#   overrides the default grid over the shipped model and target/models-w16/2arms (trained by
+#   overrides the default grid over the shipped model, target/models-w16/2arms (trained by
 #   SHIP=0 MODELS_WORK=target/models-w16 TRAIN_ARGS="--width 16 --attention-blocks 1 --loops 2
-#   --max-loops 3" benches/train_models.sh 2arms).
+#   --max-loops 3" benches/train_models.sh 2arms) and target/models-late/2arms (the same with
+#   TRAIN_ARGS="--variant late-edge-attention --loops 2 --max-loops 4"; rows of a missing model
+#   are skipped).
 set -euo pipefail
 sets=${1:-target/paper-tables}
 work=${2:-target/encode-frontier}
@@ -21,11 +23,14 @@ default_rows="fixtures/models/2arms 5 -
 fixtures/models/2arms 5 1.5
 fixtures/models/2arms 5 1.25
 fixtures/models/2arms 2 -
-fixtures/models/2arms 2 1.25
 target/models-w16/2arms 2 -
 target/models-w16/2arms 2 1.5
 target/models-w16/2arms 2 1.25
-target/models-w16/2arms 1 1.5"
+target/models-w16/2arms 1 1.5
+target/models-late/2arms 2 -
+target/models-late/2arms 2 1.5
+target/models-late/2arms 2 1.25
+target/models-late/2arms 1 -"
 rows=${ROWS:-$default_rows}
 for s in 2arms 2arms-hard; do
   [ -f "$sets/$s.dps" ] || { echo "missing $sets/$s.dps (benches/paper_tables.sh writes it)" >&2; exit 1; }
@@ -55,7 +60,8 @@ for i in range(1, n + 1):
     e = json.load(open(f"{work}/row{i}.encode.json"))
     r = json.load(open(f"{work}/row{i}.2arms.json"))["planners"]["gnn-te"]
     h = json.load(open(f"{work}/row{i}.2arms-hard.json"))["planners"]["gnn-te"]
-    print(f"| {model} | {e['width']}, {e['attention_blocks']} | {loops} | {'whole' if stretch == '-' else stretch} | "
+    late = ", late edge attention" if e.get("late_edge_attention") else ""
+    print(f"| {model} | {e['width']}, {e['attention_blocks']}{late} | {loops} | {'whole' if stretch == '-' else stretch} | "
           f"{e['vertices_mean']:.0f}, {e['edges_mean']:,.0f} | {e['encode_ms_mean']:.2f} ms | "
           f"{100 * r['success_rate']:.1f}% | {100 * h['success_rate']:.1f}% | {100 * r['path_time_ratio']:.1f}% | "
           f"{r['wall_ms']:.2f} ms | {h['wall_ms']:.2f} ms |")

@@ -61,12 +61,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let median = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
     println!(
         "{{\"problems\": {}, \"loops\": {loops}, \"stretch\": {}, \"width\": {}, \
-         \"attention_blocks\": {}, \"encode_ms_mean\": {mean:.3}, \"encode_ms_median\": {median:.3}, \
+         \"attention_blocks\": {}, \"late_edge_attention\": {}, \"encode_ms_mean\": {mean:.3}, \"encode_ms_median\": {median:.3}, \
          \"vertices_mean\": {:.1}, \"edges_mean\": {:.1}, \"roadmap_edges_mean\": {:.1}}}",
         times.len(),
         focus.map_or("null".to_string(), |f| f.stretch().to_string()),
         manifest.config.width,
         manifest.config.attention_blocks,
+        manifest.config.ablation.late_edge_attention,
         vertices as f64 / n,
         edges as f64 / n,
         all_edges as f64 / n,

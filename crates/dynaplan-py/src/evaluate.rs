@@ -15,7 +15,8 @@ use crate::problems::PyProblemSet;
 
 /// Runs each planner of `planners` on each problem of `problems` (in parallel over problems,
 /// on all cores or `threads`; the GIL is released) and judges every plan with the validator.
-/// One record per run: `problem` (index), `planner`, `success`, `arrival`, `duration`,
+/// One record per run: `problem` (index), `seed` (the problem's own seed: it names the problem
+/// across shards), `planner`, `success`, `arrival`, `duration`,
 /// `optimal` (SIPP's arrival when the set stores it), `path_time_ratio`, `failure`, and the
 /// stats (`collision_checks`, `edge_checks`, `paper_checks`, `expanded_states`, `wall_ms`).
 #[pyfunction]
@@ -29,42 +30,45 @@ pub fn evaluate<'py>(
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let env = problems.header.env.clone();
     let runs = py
-        .detach(|| -> Result<Vec<(usize, String, Run, Option<usize>, usize)>, String> {
-            let settings = PlannerSettings {
-                model,
-                ..PlannerSettings::for_env(env)
-            };
-            let registry = dynaplan::planners();
-            let made = planners
-                .iter()
-                .map(|n| registry.make(n, &settings).map_err(|e| e.to_string()))
-                .collect::<Result<Vec<_>, _>>()?;
-            let loaded = problems.load_all()?;
-            in_pool(threads, || {
-                loaded
-                    .par_iter()
-                    .enumerate()
-                    .flat_map_iter(|(i, l)| {
-                        made.iter().map(move |planner| {
-                            let outcome = run_planner(planner.as_ref(), &l.problem);
-                            let run = Run::judge(&l.problem, outcome);
-                            (
-                                i,
-                                planner.name().to_string(),
-                                run,
-                                l.optimal_arrival,
-                                l.problem.start_time(),
-                            )
+        .detach(
+            || -> Result<Vec<(usize, String, Run, Option<usize>, usize)>, String> {
+                let settings = PlannerSettings {
+                    model,
+                    ..PlannerSettings::for_env(env)
+                };
+                let registry = dynaplan::planners();
+                let made = planners
+                    .iter()
+                    .map(|n| registry.make(n, &settings).map_err(|e| e.to_string()))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let loaded = problems.load_all()?;
+                in_pool(threads, || {
+                    loaded
+                        .par_iter()
+                        .enumerate()
+                        .flat_map_iter(|(i, l)| {
+                            made.iter().map(move |planner| {
+                                let outcome = run_planner(planner.as_ref(), &l.problem);
+                                let run = Run::judge(&l.problem, outcome);
+                                (
+                                    i,
+                                    planner.name().to_string(),
+                                    run,
+                                    l.optimal_arrival,
+                                    l.problem.start_time(),
+                                )
+                            })
                         })
-                    })
-                    .collect()
-            })
-        })
+                        .collect()
+                })
+            },
+        )
         .map_err(library)?;
     runs.into_iter()
         .map(|(i, name, run, optimal, t0)| {
             let d = PyDict::new(py);
             d.set_item("problem", i)?;
+            d.set_item("seed", problems.specs[i].seed)?;
             d.set_item("planner", name)?;
             d.set_item("success", run.success())?;
             d.set_item("duration", run.duration())?;

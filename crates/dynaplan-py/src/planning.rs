@@ -144,7 +144,11 @@ impl PyPlan {
     /// Why no plan was found (`None` on success).
     #[getter]
     fn failure(&self) -> Option<String> {
-        self.outcome.result.as_ref().err().map(PlanFailure::to_string)
+        self.outcome
+            .result
+            .as_ref()
+            .err()
+            .map(PlanFailure::to_string)
     }
 
     /// The step at which the plan reaches the goal (`None` without a plan).

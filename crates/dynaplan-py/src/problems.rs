@@ -350,10 +350,8 @@ pub fn generate(
     time_model: Option<String>,
     shard: Option<String>,
 ) -> PyResult<PyProblemSet> {
-    let time_model: Option<TimeModel> = time_model
-        .map(|m| m.parse())
-        .transpose()
-        .map_err(library)?;
+    let time_model: Option<TimeModel> =
+        time_model.map(|m| m.parse()).transpose().map_err(library)?;
     let (header, specs) = py
         .detach(|| -> Result<(SetHeader, Vec<ProblemSpec>), String> {
             let library = Arc::new(ArmLibrary::new());
