@@ -157,11 +157,11 @@ mod tests {
             let mut heap = BinaryHeap::new();
             let (mut seq, mut base) = (0usize, 30usize);
             for _ in 0..2000 {
-                if next(&mut rng) % 3 == 0 {
+                if next(&mut rng).is_multiple_of(3) {
                     let want = heap.pop().map(|Reverse((_, _, _, node))| node);
                     assert_eq!(open.pop(), want, "seed {seed}");
                     // mostly monotone, as A* with a consistent heuristic, sometimes not
-                    if next(&mut rng) % 4 != 0 {
+                    if !next(&mut rng).is_multiple_of(4) {
                         base += 1;
                     } else {
                         base = base.saturating_sub(5);
