@@ -9,6 +9,7 @@
 #
 # Run: benches/auto_vs_lazy.sh ENV MODEL [STRETCH] [SETS_DIR] [WORK_DIR]
 #   e.g. benches/auto_vs_lazy.sh 2arms target/models-w16/2arms 1.25
+#   LOOPS=N encodes with N message-passing loops instead of the model's.
 set -euo pipefail
 env=${1:?ENV}
 model=${2:?MODEL (a checkpoint without .json)}
@@ -20,15 +21,16 @@ cargo build --release -p dynaplan-cli
 bin=${DYNAPLAN_BIN:-target/release/dynaplan}
 focus=()
 [ "$stretch" = - ] || focus=(--focus "$stretch")
+[ -z "${LOOPS:-}" ] || focus+=(--loops "$LOOPS")
 for s in $env $env-hard; do
   RAYON_NUM_THREADS=1 $bin eval --problems "$sets/$s.dps" --time-model discrete --quiet \
     --planners lazy-sipp,hybrid,auto,gnn-te-dfs --model "$model" "${focus[@]}" \
     --runs "$work/$s.runs.json" --json > "$work/$s.json"
 done
 python3 - "$work" "$env" "$model" "$stretch" <<'PY'
-import json, statistics as st, sys
+import json, os, statistics as st, sys
 work, env, model, stretch = sys.argv[1:]
-print(f"model {model}, focus {stretch}")
+print(f"model {model}, focus {stretch}, loops {os.environ.get('LOOPS') or 'the model' + chr(39) + 's'}")
 print("| set | planner | success | path time ratio | wall mean | wall median |")
 print("|---|---|---|---|---|---|")
 for s in (env, env + "-hard"):

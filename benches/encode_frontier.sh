@@ -10,8 +10,9 @@
 #   overrides the default grid over the shipped model, target/models-w16/2arms (trained by
 #   SHIP=0 MODELS_WORK=target/models-w16 TRAIN_ARGS="--width 16 --attention-blocks 1 --loops 2
 #   --max-loops 3" benches/train_models.sh 2arms) and target/models-late/2arms (the same with
-#   TRAIN_ARGS="--variant late-edge-attention --loops 2 --max-loops 4"; rows of a missing model
-#   are skipped).
+#   TRAIN_ARGS="--variant late-edge-attention --loops 2 --max-loops 4") and
+#   target/models-late16/2arms (TRAIN_ARGS="--variant late-edge-attention --width 16 --loops 1
+#   --max-loops 3"); rows of a missing model are skipped.
 set -euo pipefail
 sets=${1:-target/paper-tables}
 work=${2:-target/encode-frontier}
@@ -30,7 +31,10 @@ target/models-w16/2arms 1 1.5
 target/models-late/2arms 2 -
 target/models-late/2arms 2 1.5
 target/models-late/2arms 2 1.25
-target/models-late/2arms 1 -"
+target/models-late/2arms 1 -
+target/models-late16/2arms 1 -
+target/models-late16/2arms 1 1.5
+target/models-late16/2arms 2 -"
 rows=${ROWS:-$default_rows}
 for s in 2arms 2arms-hard; do
   [ -f "$sets/$s.dps" ] || { echo "missing $sets/$s.dps (benches/paper_tables.sh writes it)" >&2; exit 1; }

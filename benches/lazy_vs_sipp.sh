@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Issue #18: lazy SIPP against SIPP on the held-out sets of docs/results.md (2arms and kuka7,
 # random and hard), in the paper's discrete time model and in the continuous one, one thread,
-# one run. Prints per set: mean and median wall time of each, mean collision checks, and how
-# many arrival times differ (must be none: both are optimal).
+# one run. Prints per set: mean and median wall time of each, mean collision checks, lazy SIPP's
+# mean expanded states, and how many arrival times differ (must be none: both are optimal).
 #
 # Run: benches/lazy_vs_sipp.sh [SETS_DIR] [WORK_DIR]
 #   SETS_DIR holds ENV.dps and ENV-hard.dps as benches/paper_tables.sh writes them
@@ -28,8 +28,8 @@ done
 python3 - "$work" ${ENVS:-2arms kuka7} <<'PY'
 import json, statistics, sys
 work, envs = sys.argv[1], sys.argv[2:]
-print("| set | time model | SIPP mean | SIPP median | lazy SIPP mean | lazy SIPP median | lazy / SIPP (mean) | checks SIPP | checks lazy | arrivals differing |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+print("| set | time model | SIPP mean | SIPP median | lazy SIPP mean | lazy SIPP median | lazy / SIPP (mean) | checks SIPP | checks lazy | lazy SIPP's states | arrivals differing |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 for env in envs:
     for s in (env, env + "-hard"):
         for tm in ("discrete", "continuous"):
@@ -41,5 +41,6 @@ for env in envs:
             differ = sum(1 for x, y in zip(a, b) if (x["success"], x.get("duration")) != (y["success"], y.get("duration")))
             ma, mb = statistics.mean(wall(a)), statistics.mean(wall(b))
             print(f"| {'hard ' if s.endswith('hard') else ''}{env} | {tm} | {ma:.2f} ms | {statistics.median(wall(a)):.2f} ms | "
-                  f"{mb:.2f} ms | {statistics.median(wall(b)):.2f} ms | {mb / ma:.2f} | {checks(a):,.0f} | {checks(b):,.0f} | {differ} of {len(a)} |")
+                  f"{mb:.2f} ms | {statistics.median(wall(b)):.2f} ms | {mb / ma:.2f} | {checks(a):,.0f} | {checks(b):,.0f} | "
+                  f"{statistics.mean(x['stats']['expanded_states'] for x in b):,.0f} | {differ} of {len(a)} |")
 PY

@@ -80,7 +80,7 @@ impl Default for CostModel {
         CostModel {
             encode_multiply_adds_per_us: 78_000.0,
             row_block_us: 0.148,
-            expansion_us: 5.8,
+            expansion_us: 6.0,
         }
     }
 }
