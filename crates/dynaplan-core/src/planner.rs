@@ -24,7 +24,7 @@ pub trait Planner: Send + Sync {
     /// Plans `problem`.
     fn plan(&self, problem: &Problem) -> PlannerOutput;
     /// Plans `problem` as [`plan`](Self::plan) does, but gives up
-    /// ([`PlanFailure::Budget`](crate::PlanFailure::Budget)) after expanding `expansions` states
+    /// ([`crate::PlanFailure::Budget`]) after expanding `expansions` states
     /// without a plan: a cheap first try before something costlier. `None`: this planner has no
     /// such budget (the default).
     fn plan_within(&self, problem: &Problem, expansions: u64) -> Option<PlannerOutput> {

@@ -7,8 +7,9 @@
 //! generation release the GIL; the batch calls (`Planner.plan_many`, `evaluate`, `generate`)
 //! run on all cores.
 //!
-//! Arrays cross as NumPy arrays built from the Rust data in one copy (the interpreter owns
-//! them afterwards); nothing is copied back into Rust except what a call reads.
+//! A problem's vertices cross without a copy (a read-only NumPy view of the roadmap, kept alive
+//! by the problem); the other arrays are built from the Rust data in one copy that the
+//! interpreter owns afterwards. Nothing is copied back into Rust except what a call reads.
 
 mod errors;
 mod evaluate;

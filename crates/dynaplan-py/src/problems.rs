@@ -10,8 +10,8 @@ use dynaplan_roadmap::{
     RoadmapBuilder, SetHeader, Shard,
 };
 use dynaplan_robot::{ArmLibrary, Environment, SceneFile, TimeModel, World};
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2};
+use numpy::ndarray::{Array2, ArrayView2};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
@@ -152,12 +152,19 @@ impl PyProblem {
             .collect()
     }
 
-    /// `[N, dof]` float64: the roadmap's vertices (configurations), row `v` is vertex `v`.
-    fn vertices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let r = self.inner.problem.roadmap();
-        Array2::from_shape_vec((r.len(), r.dof()), r.vertices().to_vec())
-            .expect("the roadmap stores len × dof values")
-            .into_pyarray(py)
+    /// `[N, dof]` float64: the roadmap's vertices (configurations), row `v` is vertex `v`. Not a
+    /// copy: a read-only view of the roadmap's own memory, which the problem keeps alive.
+    fn vertices<'py>(this: Bound<'py, Self>) -> Bound<'py, PyArray2<f64>> {
+        let inner = this.get().inner.clone();
+        let r = inner.problem.roadmap();
+        let view = ArrayView2::from_shape((r.len(), r.dof()), r.vertices())
+            .expect("the roadmap stores len × dof values");
+        // SAFETY: the values live in the roadmap behind the `Arc` this (frozen) Problem object
+        // holds, never change and never move while it lives; the array keeps the object alive
+        // as its base, and is made read-only below.
+        let array = unsafe { PyArray2::borrow_from_array(&view, this.into_any()) };
+        drop(array.readwrite().make_nonwriteable());
+        array
     }
 
     /// `[E, 2]` int64: every directed edge `(from, to)` of the roadmap, self-loops included, in

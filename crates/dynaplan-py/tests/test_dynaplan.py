@@ -194,3 +194,18 @@ def test_bad_names_and_settings_raise_the_librarys_errors():
         dynaplan.Planner("gnn-te", env="2arms", focus=0.5)
     with pytest.raises(dynaplan.DynaplanError):
         dynaplan.Problem.from_scene("/nonexistent/scene.toml")
+
+
+def test_vertices_are_a_read_only_view_that_outlives_its_problem():
+    p = dynaplan.generate("2arms", count=1, seed=9, **SMALL)[0]
+    a, b = p.vertices(), p.vertices()
+    assert not a.flags.writeable and not a.flags.owndata
+    assert a.ctypes.data == b.ctypes.data  # the same memory, not two copies
+    with pytest.raises(ValueError):
+        a[0, 0] = 1.0
+    first = a[p.start].copy()
+    del p, b
+    import gc
+
+    gc.collect()
+    assert np.array_equal(a[0], first)  # the array keeps the roadmap alive
