@@ -39,21 +39,25 @@ impl Fallback {
     }
 }
 
+/// `problem` seen through a fresh [`CheckCache`], for planners that run several searches on it
+/// and share their answers; the error is the output to return (the cache does not fit).
+pub fn through_one_cache(problem: &Problem) -> Result<Problem, PlannerOutput> {
+    let cache = Arc::new(CheckCache::new(problem.checker_arc().clone()));
+    problem.with_checker(cache).map_err(|e| PlannerOutput {
+        result: Err(PlanFailure::Invalid(e.to_string())),
+        expanded_states: 0,
+    })
+}
+
 impl Planner for Fallback {
     fn name(&self) -> &str {
         &self.name
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
-        let cache = Arc::new(CheckCache::new(problem.checker_arc().clone()));
-        let cached = match problem.with_checker(cache) {
+        let cached = match through_one_cache(problem) {
             Ok(p) => p,
-            Err(e) => {
-                return PlannerOutput {
-                    result: Err(PlanFailure::Invalid(e.to_string())),
-                    expanded_states: 0,
-                };
-            }
+            Err(out) => return out,
         };
         let first = self.first.plan(&cached);
         if matches!(first.result, Ok(_) | Err(PlanFailure::Invalid(_))) {

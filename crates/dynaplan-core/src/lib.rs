@@ -71,7 +71,7 @@ pub mod validate;
 pub use cache::CheckCache;
 pub use checker::CollisionChecker;
 pub use dynaplan_robot::{CheckCounts, MotionCheck, RobotError, TimeModel};
-pub use fallback::Fallback;
+pub use fallback::{Fallback, through_one_cache};
 pub use growth::RoadmapGrowth;
 pub use observations::ObstacleObservations;
 pub use plan::{Plan, PlanFailure, PlanStats, Waypoint};

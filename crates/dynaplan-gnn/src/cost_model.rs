@@ -16,9 +16,7 @@
 //! The defaults were measured on the machine the benchmarks ran on (docs/benchmarks.md); the
 //! budget depends on no clock, so plans and counts stay reproducible.
 
-use std::sync::Arc;
-
-use dynaplan_core::{CheckCache, PlanFailure, Planner, PlannerOutput, Problem};
+use dynaplan_core::{PlanFailure, Planner, PlannerOutput, Problem, through_one_cache};
 
 use crate::model::GnnTeConfig;
 use crate::planner::GnnTePlanner;
@@ -174,15 +172,9 @@ impl Planner for CostModelPlanner {
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
-        let cache = Arc::new(CheckCache::new(problem.checker_arc().clone()));
-        let cached = match problem.with_checker(cache) {
+        let cached = match through_one_cache(problem) {
             Ok(p) => p,
-            Err(e) => {
-                return PlannerOutput {
-                    result: Err(PlanFailure::Invalid(e.to_string())),
-                    expanded_states: 0,
-                };
-            }
+            Err(out) => return out,
         };
         let mut expanded = 0;
         if let Some(first) = self.complete.plan_within(&cached, self.budget(&cached)) {

@@ -127,15 +127,15 @@ impl GraphInput {
         // roadmap vertex of input row i, and input row of roadmap vertex v
         let id = |i: usize| subset.as_ref().map_or(i as u32, |s| s.ids[i]);
         let row = |v: u32| subset.as_ref().map_or(Some(v as usize), |s| s.row(v));
-        let shown = |v: usize| -> Vec<(usize, u32)> {
+        // the edges row `v` shows: (target row, target vertex)
+        let shown = |v: usize| {
             r.neighbors(id(v))
                 .iter()
-                .filter_map(|e| Some((row(e.to)?, e.to)))
-                .collect()
+                .filter_map(move |e| Some((row(e.to)?, e.to)))
         };
         let k = match &subset {
             None => r.max_degree(),
-            Some(_) => (0..n).map(|v| shown(v).len()).max().unwrap_or(0),
+            Some(_) => (0..n).map(|v| shown(v).count()).max().unwrap_or(0),
         }
         .max(1);
         let goal = r.vertex(problem.goal());
@@ -154,11 +154,11 @@ impl GraphInput {
         let mut real = 0usize;
         for v in 0..n {
             let qi = r.vertex(id(v));
-            let edges = shown(v);
+            let mut edges = shown(v);
             for s in 0..k {
                 let slot = v * k + s;
-                match edges.get(s) {
-                    Some(&(to_row, to)) => {
+                match edges.next() {
+                    Some((to_row, to)) => {
                         neighbors[slot] = to_row as i64;
                         valid[slot] = true;
                         let qj = r.vertex(to);

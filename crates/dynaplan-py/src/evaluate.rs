@@ -10,7 +10,7 @@ use pyo3::types::PyDict;
 use rayon::prelude::*;
 
 use crate::errors::library;
-use crate::planning::in_pool;
+use crate::planning::{in_pool, put_stats};
 use crate::problems::PyProblemSet;
 
 /// One run, judged, with what its record reports besides.
@@ -27,7 +27,8 @@ struct Judged {
 /// One record per run: `problem` (index), `seed` (the problem's own seed: it names the problem
 /// across shards), `planner`, `success`, `arrival`, `duration`, `optimal` (SIPP's arrival when
 /// the set stores it), `path_time_ratio`, `failure`, and the stats (`collision_checks`,
-/// `edge_checks`, `paper_checks`, `expanded_states`, `wall_ms`).
+/// `edge_checks`, `paper_checks`, `interval_checks`, `distance_queries`, `expanded_states`,
+/// `wall_ms`).
 #[pyfunction]
 #[pyo3(signature = (problems, planners, model=None, threads=None))]
 pub fn evaluate<'py>(
@@ -101,11 +102,6 @@ fn record<'py>(
     };
     d.set_item("path_time_ratio", ratio)?;
     d.set_item("failure", j.run.failure())?;
-    let s = &j.run.stats;
-    d.set_item("collision_checks", s.collision_checks)?;
-    d.set_item("edge_checks", s.edge_checks)?;
-    d.set_item("paper_checks", s.paper_checks)?;
-    d.set_item("expanded_states", s.expanded_states)?;
-    d.set_item("wall_ms", s.wall_ms)?;
+    put_stats(&d, &j.run.stats)?;
     Ok(d)
 }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use dynaplan_core::{
-    JointTrajectory, Plan, PlanFailure, PlanOutcome, Planner, PlannerSettings, Waypoint,
+    JointTrajectory, Plan, PlanFailure, PlanOutcome, PlanStats, Planner, PlannerSettings, Waypoint,
     run_planner, validate_plan,
 };
 use numpy::ndarray::Array2;
@@ -104,6 +104,17 @@ impl PyPlanner {
     }
 }
 
+/// Writes `s` into `d` under the names of [`PlanStats`]'s fields.
+pub(crate) fn put_stats(d: &Bound<'_, PyDict>, s: &PlanStats) -> PyResult<()> {
+    d.set_item("collision_checks", s.collision_checks)?;
+    d.set_item("edge_checks", s.edge_checks)?;
+    d.set_item("paper_checks", s.paper_checks)?;
+    d.set_item("interval_checks", s.interval_checks)?;
+    d.set_item("distance_queries", s.distance_queries)?;
+    d.set_item("expanded_states", s.expanded_states)?;
+    d.set_item("wall_ms", s.wall_ms)
+}
+
 /// Runs `work` on a pool of `threads` threads (all cores when `None`).
 pub(crate) fn in_pool<T: Send>(
     threads: Option<usize>,
@@ -175,15 +186,8 @@ impl PyPlan {
 
     /// What planning cost: collision checks (three ways), expanded states and wall time.
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = &self.outcome.stats;
         let d = PyDict::new(py);
-        d.set_item("collision_checks", s.collision_checks)?;
-        d.set_item("edge_checks", s.edge_checks)?;
-        d.set_item("paper_checks", s.paper_checks)?;
-        d.set_item("interval_checks", s.interval_checks)?;
-        d.set_item("distance_queries", s.distance_queries)?;
-        d.set_item("expanded_states", s.expanded_states)?;
-        d.set_item("wall_ms", s.wall_ms)?;
+        put_stats(&d, &self.outcome.stats)?;
         Ok(d)
     }
 
