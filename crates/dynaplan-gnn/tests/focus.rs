@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{config_for, problem};
+use common::problem;
 use dynaplan_core::{EdgeMetric, run_planner, validate_plan};
 use dynaplan_gnn::{ComputeBackend, Focus, GnnTePlanner, GraphInput, GraphInputError};
 
@@ -102,8 +102,14 @@ fn the_focus_keeps_the_static_shortest_paths_and_shrinks_with_the_stretch() {
 
 #[test]
 fn a_focused_planner_with_fewer_loops_makes_valid_plans_of_the_whole_problem() {
-    let config = config_for(&problem("2arms", 60, 8, 6));
-    let model = config.init(&ComputeBackend::Flex.device());
+    // the shipped model: fixed weights (an untrained one is drawn anew each run)
+    let (model, manifest) = dynaplan_gnn::load_checkpoint(
+        &dynaplan_robot::fixtures::fixture("models/2arms.json"),
+        Some("2arms"),
+        &ComputeBackend::Flex.device(),
+    )
+    .unwrap();
+    let config = manifest.config;
     let planner = GnnTePlanner::fused(&model, config.clone())
         .with_depth_first(5)
         .with_loops(2)
@@ -118,7 +124,8 @@ fn a_focused_planner_with_fewer_loops_makes_valid_plans_of_the_whole_problem() {
             planned += 1;
         }
     }
-    assert!(planned > 0, "no plan in six problems");
+    // all six on the day this was written; depth-first search inside the focus rarely fails
+    assert!(planned >= 4, "{planned} plans of six problems");
     assert!(
         GnnTePlanner::fused(&model, config.clone())
             .with_loops(0)
