@@ -15,6 +15,7 @@ pub fn hard_problem(env: &str, samples: usize, k: usize, seed: u64) -> Problem {
 }
 
 /// The default network for `p`'s robot, obstacle tokens and horizon.
+#[allow(dead_code)] // each test binary uses its own subset of these helpers
 pub fn config_for(p: &Problem) -> GnnTeConfig {
     GnnTeConfig::for_problem(p).unwrap()
 }
