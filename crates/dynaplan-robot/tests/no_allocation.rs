@@ -2,9 +2,9 @@
 //! self-collision on (its link frames and shape boxes live in buffers reused per thread), and
 //! a check among moving shapes. A counting allocator, counting only this test's thread.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::sync::Arc;
+
+use dynaplan_testkit::{CountingAllocator, allocations_of};
 
 use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::nalgebra::{Isometry3, Vector3};
@@ -13,35 +13,8 @@ use dynaplan_robot::{
     AllowedCollisions, MovingShape, ObstacleArm, ShapeGeometry, UrdfOptions, WorldBuilder, load_arm,
 };
 
-struct Counting;
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.with(Cell::get) {
-            ALLOCATIONS.with(|a| a.set(a.get() + 1));
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
-
-fn allocations_of(f: impl FnOnce()) -> usize {
-    ALLOCATIONS.with(|a| a.set(0));
-    COUNTING.with(|c| c.set(true));
-    f();
-    COUNTING.with(|c| c.set(false));
-    ALLOCATIONS.with(Cell::get)
-}
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 #[test]
 fn checks_of_a_branching_robot_with_self_collision_allocate_nothing() {

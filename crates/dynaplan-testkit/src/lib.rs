@@ -11,6 +11,8 @@
 //! assert_eq!(problem.roadmap().len(), 62); // the samples, the start and the goal
 //! ```
 
+pub mod allocations;
+pub use allocations::{CountingAllocator, allocations_of};
 use std::sync::{Arc, OnceLock};
 
 use dynaplan_core::{Plan, Problem, run_planner};

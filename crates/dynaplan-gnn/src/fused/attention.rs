@@ -242,7 +242,7 @@ impl FoldedAttention {
 }
 
 /// Applies the attention blocks `blocks` (folded as `folds`) in place to every row of
-/// `rows: [R, C]`, `LANES` rows at a time in feature-major blocks.
+/// `rows: [R, C]`, `LANES` rows at a time in feature-major blocks (`xt` holds the block).
 #[inline(always)]
 pub(super) fn attend_rows<K: Kernels>(
     blocks: &[AttentionWeights],
@@ -250,11 +250,13 @@ pub(super) fn attend_rows<K: Kernels>(
     rows: &mut [f32],
     c: usize,
     s: &mut Scratch,
+    xt: &mut Vec<f32>,
 ) {
     if folds.is_empty() {
         return;
     }
-    let mut xt = vec![0.0f32; c * LANES];
+    xt.clear();
+    xt.resize(c * LANES, 0.0);
     for chunk in rows.chunks_mut(LANES * c) {
         if chunk.len() < LANES * c {
             // the last, partial block: its unused lanes start as zeros
@@ -266,7 +268,7 @@ pub(super) fn attend_rows<K: Kernels>(
             }
         }
         for (f, w) in folds.iter().zip(blocks) {
-            f.apply::<K>(w, &mut xt, c, s);
+            f.apply::<K>(w, xt, c, s);
         }
         for (r, row) in chunk.chunks_exact_mut(c).enumerate() {
             for (x, &v) in row.iter_mut().zip(xt[r..].iter().step_by(LANES)) {

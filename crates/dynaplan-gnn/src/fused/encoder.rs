@@ -92,9 +92,24 @@ impl FusedGnnTe {
         let vertex_folds = fold(&self.vertex_attention);
         let edge_folds = fold(&self.edge_attention);
         let late = cfg.ablation.late_edge_attention;
-        attend_rows::<K>(&self.vertex_attention, &vertex_folds, &mut x, c, &mut s);
+        let mut xt = Vec::new();
+        attend_rows::<K>(
+            &self.vertex_attention,
+            &vertex_folds,
+            &mut x,
+            c,
+            &mut s,
+            &mut xt,
+        );
         if !late {
-            attend_rows::<K>(&self.edge_attention, &edge_folds, &mut y, c, &mut s);
+            attend_rows::<K>(
+                &self.edge_attention,
+                &edge_folds,
+                &mut y,
+                c,
+                &mut s,
+                &mut xt,
+            );
         }
         // the real edges' endpoints
         let mut src = vec![0usize; input.edges];

@@ -1,10 +1,31 @@
 //! Stage 2 of the fused engine: the scores of one vertex's edges at one step, from their edge
 //! embeddings and the obstacle window around the step.
+//!
+//! A plan scores tens of steps on one encoding, so a step allocates nothing but the scores it
+//! returns: its buffers live per thread between steps ([`StepBuffers`]).
+
+use std::cell::RefCell;
 
 use super::attention::attend_rows;
 use super::kernels::Kernels;
 use super::layers::{CHUNK, Scratch, after_first};
 use super::{FusedEncoding, FusedGnnTe, NEG};
+
+/// Stage 2's working memory, kept per thread from one step to the next.
+#[derive(Default)]
+struct StepBuffers {
+    window: Vec<f32>,
+    from_window: Vec<f32>,
+    real: Vec<(usize, usize)>,
+    rows: Vec<f32>,
+    xt: Vec<f32>,
+    /// The scratch and the width it was made for.
+    scratch: Option<(usize, Scratch)>,
+}
+
+thread_local! {
+    static STEP: RefCell<StepBuffers> = RefCell::new(StepBuffers::default());
+}
 
 impl FusedGnnTe {
     #[inline(always)]
@@ -14,54 +35,82 @@ impl FusedGnnTe {
         v: usize,
         t: usize,
     ) -> Vec<f32> {
+        // the buffers are moved out and back rather than used inside `with`'s closure, so that
+        // the step runs here, in the function compiled for this CPU's instruction set
+        let mut buffers = STEP.with(|b| b.take());
+        let scores = self.score_into::<K>(enc, v, t, &mut buffers);
+        STEP.with(|b| b.replace(buffers));
+        scores
+    }
+
+    #[inline(always)]
+    fn score_into<K: Kernels>(
+        &self,
+        enc: &FusedEncoding,
+        v: usize,
+        t: usize,
+        b: &mut StepBuffers,
+    ) -> Vec<f32> {
         let c = self.config.width;
         let k = enc.slots;
         let l = self.config.local_width();
         let horizon = enc.local.len() / l;
         let w = self.config.window as i64;
-        let window: Vec<f32> = (-w..=w)
-            .flat_map(|d| {
-                let s = (t as i64 + d).clamp(0, horizon as i64 - 1) as usize;
-                enc.local[s * l..(s + 1) * l].iter().copied()
-            })
-            .collect();
-        let mut from_window = vec![0.0; self.scorer_window.stride];
+        b.window.clear();
+        for d in -w..=w {
+            let s = (t as i64 + d).clamp(0, horizon as i64 - 1) as usize;
+            b.window.extend_from_slice(&enc.local[s * l..(s + 1) * l]);
+        }
+        b.from_window.clear();
+        b.from_window.resize(self.scorer_window.stride, 0.0);
         K::dense(
-            &window,
-            window.len(),
+            &b.window,
+            b.window.len(),
             1,
             &self.scorer_window,
-            &mut from_window,
+            &mut b.from_window,
         );
         let slots = &enc.slot_edges[v * k..(v + 1) * k];
-        let real: Vec<(usize, usize)> = slots
-            .iter()
-            .enumerate()
-            .filter_map(|(s, e)| e.map(|e| (s, e)))
-            .collect();
-        let mut rows: Vec<f32> = real
-            .iter()
-            .flat_map(|&(_, e)| enc.y[e * c..(e + 1) * c].iter().copied())
-            .collect();
-        let mut out = vec![NEG; k];
-        let mut s = Scratch::new(self.widest(horizon));
+        b.real.clear();
+        b.real.extend(
+            slots
+                .iter()
+                .enumerate()
+                .filter_map(|(s, e)| e.map(|e| (s, e))),
+        );
+        b.rows.clear();
+        for &(_, e) in &b.real {
+            b.rows.extend_from_slice(&enc.y[e * c..(e + 1) * c]);
+        }
+        let widest = self.widest(horizon);
+        if b.scratch
+            .as_ref()
+            .is_some_and(|(width, _)| *width != widest)
+        {
+            b.scratch = None;
+        }
+        let (_, s) = b
+            .scratch
+            .get_or_insert_with(|| (widest, Scratch::new(widest)));
         attend_rows::<K>(
             &self.edge_attention,
             &enc.late_edge_folds,
-            &mut rows,
+            &mut b.rows,
             c,
-            &mut s,
+            s,
+            &mut b.xt,
         );
-        for (i0, chunk) in real.chunks(CHUNK).enumerate() {
+        let mut out = vec![NEG; k];
+        for (i0, chunk) in b.real.chunks(CHUNK).enumerate() {
             let m = chunk.len();
             let stride = self.scorer_edge.stride;
-            K::dense(&rows[i0 * CHUNK * c..], c, m, &self.scorer_edge, &mut s.b);
+            K::dense(&b.rows[i0 * CHUNK * c..], c, m, &self.scorer_edge, &mut s.b);
             for r in 0..m {
-                for (a, b) in s.b[r * stride..(r + 1) * stride]
+                for (a, w) in s.b[r * stride..(r + 1) * stride]
                     .iter_mut()
-                    .zip(&from_window)
+                    .zip(&b.from_window)
                 {
-                    *a += b;
+                    *a += w;
                 }
             }
             let sc = after_first::<K>(&self.scorer_rest, stride, m, &mut s.b, &mut s.c);
