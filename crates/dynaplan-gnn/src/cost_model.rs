@@ -70,14 +70,16 @@ pub struct CostModel {
 }
 
 impl Default for CostModel {
-    /// The figures measured for the benchmarks (docs/benchmarks.md, "Picking the planner by
-    /// cost"): fitted to the mean encodes of two 2arms models (width 32 with 3 blocks and 5
-    /// loops, width 16 with 1 block and 2 loops) on the held-out set, and lazy SIPP's mean wall
-    /// time per expanded state on the hard 2arms set.
+    /// The figures measured for the benchmarks (docs/benchmarks.md): the two encode figures
+    /// solve `t = F / rate + R · row_block` for the frontier table's whole-roadmap rows of the
+    /// shipped network (F = [`encode_multiply_adds`] of width 32, 3 blocks, 5 loops on 1,002
+    /// vertices and 56,589 edges; R = 3 · 57,591 row-blocks; t = 50.16 ms) and the width-16,
+    /// one-block network at 2 loops (R = 57,591; t = 10.91 ms); the state's cost is lazy SIPP's
+    /// mean wall time per expanded state on the hard 2arms set (7.44 ms over 1,239 states).
     fn default() -> Self {
         CostModel {
-            encode_multiply_adds_per_us: 78_000.0,
-            row_block_us: 0.148,
+            encode_multiply_adds_per_us: 78_900.0,
+            row_block_us: 0.141,
             expansion_us: 6.0,
         }
     }

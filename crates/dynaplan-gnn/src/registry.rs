@@ -96,6 +96,17 @@ fn learned(
     })
 }
 
+/// The two stages of `hybrid` and `auto`: GNN-TE with depth-first backtracking (no dead-end
+/// retry: the complete planner after it replaces it) and the registry's `lazy-sipp`.
+fn learned_then_complete(
+    registry: &PlannerRegistry,
+    settings: &PlannerSettings,
+) -> Result<(GnnTePlanner, Box<dyn Planner>), Box<dyn std::error::Error + Send + Sync>> {
+    let mut first = learned("gnn-te-dfs", settings)?;
+    first.resample = None;
+    Ok((first, registry.make("lazy-sipp", settings)?))
+}
+
 /// Registers the learned planners ([`LEARNED_PLANNERS`]). `hybrid` makes `lazy-sipp` from the
 /// registry when it is made, so register the complete planners too (`dynaplan_sipp::register`).
 pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
@@ -114,10 +125,7 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
         "hybrid",
         "GNN-TE (depth-first) under an edge budget, then lazy SIPP through the same cache",
         |registry, settings| {
-            let mut first = learned("gnn-te-dfs", settings)?;
-            // the complete planner after it replaces the dead-end retry
-            first.resample = None;
-            let complete = registry.make("lazy-sipp", settings)?;
+            let (first, complete) = learned_then_complete(registry, settings)?;
             Ok(Box::new(first.hybrid(settings.edge_budget, complete)))
         },
     );
@@ -125,10 +133,8 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
         "auto",
         "lazy SIPP under a budget worth one encode, then the hybrid (a cost model picks)",
         |registry, settings| {
-            let mut learned = learned("gnn-te-dfs", settings)?;
-            learned.resample = None;
+            let (mut learned, complete) = learned_then_complete(registry, settings)?;
             learned.rollout.max_attempts = settings.edge_budget;
-            let complete = registry.make("lazy-sipp", settings)?;
             Ok(Box::new(CostModelPlanner::new(
                 learned,
                 complete,
