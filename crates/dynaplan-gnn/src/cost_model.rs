@@ -57,29 +57,33 @@ fn attending_rows(config: &GnnTeConfig, vertices: usize, edges: usize) -> usize 
 }
 
 /// What an encode and a state of lazy SIPP cost, for [`CostModelPlanner`]: an encode costs its
-/// multiply-adds at the engine's rate plus a fixed time per row and attention block (the
-/// softmax's `exp` over the obstacle tokens and two LayerNorms, which do few multiply-adds).
+/// multiply-adds at the engine's rate, plus a fixed time per row and attention block (the
+/// softmax's `exp` over the obstacle tokens and two LayerNorms, which do few multiply-adds),
+/// plus a fixed time per edge (its input row, its encoder and the message-passing gathers).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CostModel {
     /// Multiply-adds per microsecond the fused engine sustains in an encode.
     pub encode_multiply_adds_per_us: f64,
     /// Microseconds per vertex or edge row and attention block besides its multiply-adds.
     pub row_block_us: f64,
+    /// Microseconds per edge of the encoded roadmap besides its multiply-adds.
+    pub edge_us: f64,
     /// Microseconds lazy SIPP spends per expanded state in the world at hand.
     pub expansion_us: f64,
 }
 
 impl Default for CostModel {
-    /// The figures measured for the benchmarks (docs/benchmarks.md): the two encode figures
-    /// solve `t = F / rate + R · row_block` for the frontier table's whole-roadmap rows of the
-    /// shipped network (F = [`encode_multiply_adds`] of width 32, 3 blocks, 5 loops on 1,002
-    /// vertices and 56,589 edges; R = 3 · 57,591 row-blocks; t = 50.16 ms) and the width-16,
-    /// one-block network at 2 loops (R = 57,591; t = 10.91 ms); the state's cost is lazy SIPP's
-    /// mean wall time per expanded state on the hard 2arms set (7.44 ms over 1,239 states).
+    /// The figures measured for the benchmarks (docs/benchmarks.md): the three encode figures
+    /// are the least-squares fit of `t = F / rate + R · row_block + E · edge` to the frontier
+    /// table's fifteen rows (`python3 benches/fit_cost_model.py`: F = [`encode_multiply_adds`],
+    /// R the attending rows times the attention blocks, E the encoded edges; every row within
+    /// 34 % of its measured encode); the state's cost is lazy SIPP's mean wall time per
+    /// expanded state on the hard 2arms set (7.44 ms over 1,239 states).
     fn default() -> Self {
         CostModel {
-            encode_multiply_adds_per_us: 78_900.0,
-            row_block_us: 0.141,
+            encode_multiply_adds_per_us: 50_100.0,
+            row_block_us: 0.0282,
+            edge_us: 0.0785,
             expansion_us: 6.0,
         }
     }
@@ -103,6 +107,7 @@ impl CostModel {
         encode_multiply_adds(config, vertices, edges, horizon, config.loops)
             / self.encode_multiply_adds_per_us
             + (attending_rows(config, vertices, edges) * blocks) as f64 * self.row_block_us
+            + edges as f64 * self.edge_us
     }
 
     /// States of lazy SIPP that cost as much as that encode: the budget of the first try.

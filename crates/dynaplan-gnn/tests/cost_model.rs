@@ -35,11 +35,13 @@ fn a_budget_that_suffices_gives_lazy_sipps_plan_and_one_that_does_not_stays_comp
     let roomy = CostModel {
         encode_multiply_adds_per_us: 1e-6,
         row_block_us: 0.0,
+        edge_us: 0.0,
         expansion_us: 1.0,
     };
     let tight = CostModel {
         encode_multiply_adds_per_us: 1e12,
         row_block_us: 0.0,
+        edge_us: 0.0,
         expansion_us: 1.0,
     };
     for seed in 0..4 {
@@ -84,4 +86,22 @@ fn the_break_even_grows_with_the_encode_and_falls_with_the_check_cost() {
     let want =
         (n + e) * 3 * (c * (2 * c + t) + t * c + 2 * c * c) + 5 * (e * 3 * c * c + n * 4 * c * c);
     assert_eq!(encode_multiply_adds(&config, n, e, t, 5), want as f64);
+}
+
+/// Regression: the two-term encode model (multiply-adds and row-blocks alone) predicted 2.9 ms
+/// for the late-attention network at one loop where 7.97 ms were measured, so `auto` gave up on
+/// lazy SIPP too early for it. With the per-edge term both kinds of network are predicted within
+/// the fit's error (docs/benchmarks.md's frontier rows, `benches/fit_cost_model.py`).
+#[test]
+fn the_encode_model_predicts_late_attention_and_full_networks_alike() {
+    let p = problem("2arms", 60, 8, 7);
+    let config = config_for(&p).with_width(32).with_attention_blocks(3);
+    let cost = CostModel::default();
+    let (n, e, t) = (1002, 56_589, 40);
+    let full = config.clone().with_loops(5);
+    let late = config.variant("late-edge-attention").unwrap().with_loops(1);
+    for (net, measured_ms) in [(full, 50.16), (late, 7.97)] {
+        let ratio = cost.encode_us(&net, n, e, t) / 1000.0 / measured_ms;
+        assert!((0.75..1.35).contains(&ratio), "predicted/measured {ratio}");
+    }
 }
