@@ -41,12 +41,14 @@ fn compare(config: &GnnTeConfig, input: &GraphInput, loops: usize) {
         .into_data()
         .try_to_vec::<f32>()
         .unwrap();
-    for slot in 0..input.vertices * input.slots {
-        if input.valid[slot] {
-            let e = input.slot_edges[slot] as usize;
+    let k = input.slots;
+    for v in 0..input.vertices {
+        let got = fused.edge_embeddings(&mine, v);
+        for s in (0..k).filter(|s| input.valid[v * k + s]) {
+            let slot = v * k + s;
             assert_close(
                 "y",
-                &mine.y[e * c..(e + 1) * c],
+                &got[s * c..(s + 1) * c],
                 &y[slot * c..(slot + 1) * c],
                 2e-4,
             );
@@ -85,6 +87,20 @@ fn fused_engine_matches_burn_for_every_ablation() {
     }
     // zero loops: Stage 1 without message passing
     compare(&base, &input, 0);
+}
+
+/// Late edge attention at one loop never stores the edge encoder's output (its second layer is
+/// folded into the node messages and Stage 2 encodes the edges it scores): the same network.
+#[test]
+fn fused_engine_without_stored_edge_embeddings_matches_burn() {
+    for (env, seed) in [("2arms", 13), ("kuka7", 14)] {
+        let p = problem(env, 60, 7, seed);
+        let late = config_for(&p).variant("late-edge-attention").unwrap();
+        let input = GraphInput::from_problem(&p).unwrap();
+        compare(&late, &input, 1);
+        compare(&late, &input.clone().padded_to(input.slots + 3), 1);
+        compare(&late.clone().with_width(24), &input, 1);
+    }
 }
 
 #[test]

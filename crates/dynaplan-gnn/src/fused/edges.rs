@@ -24,15 +24,33 @@ pub(super) enum MergeInto<'a> {
     Edge(&'a mut [f32]),
 }
 
+/// What the first layer of a message MLP reads of each edge besides its endpoints' terms.
+#[derive(Clone, Copy)]
+pub(super) enum EdgeInput<'a> {
+    /// Nothing (the edge update's MLP).
+    None,
+    /// The `[E, C]` edge embeddings, through the split first layer's `W_d`.
+    Embeddings(&'a [f32]),
+    /// The edge encoder's output, never stored: its first layer from the per-vertex table
+    /// `terms` (as [`SplitFirst`] on the configurations), through a ReLU, then `fold`, its
+    /// second layer multiplied into `W_d` (`[W₂·W_d | b₂·W_d]`).
+    Encoded {
+        /// `[N, 2C]` per-vertex terms of the edge encoder's first layer.
+        terms: &'a [f32],
+        /// The edge encoder's second layer folded into `W_d`.
+        fold: &'a Dense,
+    },
+}
+
 /// Half a message-passing loop: for every real edge (i → j), the message MLP on
 /// `y_ij·W_d + P[j] + Q[i]` (the split first layer: `pq` holds `[P | Q]` per vertex,
-/// `edge_input` the edge embeddings when the first layer reads them), max-merged into `into`.
+/// `edge_input` what it reads of the edge), max-merged into `into`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(super) fn merge_edge_mlp<K: Kernels>(
     first: &SplitFirst,
     rest: &[Dense],
-    edge_input: Option<&[f32]>,
+    edge_input: EdgeInput<'_>,
     pq: &[f32],
     edges: Endpoints<'_>,
     mut into: MergeInto<'_>,
@@ -47,10 +65,17 @@ pub(super) fn merge_edge_mlp<K: Kernels>(
         let m = CHUNK.min(count - e0);
         let (src, dst) = (&edges.src[e0..e0 + m], &edges.dst[e0..e0 + m]);
         let stride = match (&first.from_edge, edge_input) {
-            (Some(d), Some(y)) => {
+            (Some(d), EdgeInput::Embeddings(y)) => {
                 K::dense(&y[e0 * c..], c, m, d, &mut s.b);
                 add_vertex_terms::<true>(&mut s.b, d.stride, pq, width, src, dst, relu_first);
                 d.stride
+            }
+            (Some(_), EdgeInput::Encoded { terms, fold }) => {
+                let hidden = c.div_ceil(TILE_MIN) * TILE_MIN;
+                add_vertex_terms::<false>(&mut s.a, hidden, terms, c, src, dst, true);
+                K::dense(&s.a, hidden, m, fold, &mut s.b);
+                add_vertex_terms::<true>(&mut s.b, fold.stride, pq, width, src, dst, relu_first);
+                fold.stride
             }
             _ => {
                 let stride = width.div_ceil(TILE_MIN) * TILE_MIN;
@@ -74,7 +99,7 @@ pub(super) fn merge_edge_mlp<K: Kernels>(
 /// `[N, 2·width]` table), through a ReLU when `relu`; columns past `width` up to `stride`
 /// become 0.
 #[inline(always)]
-fn add_vertex_terms<const ADD: bool>(
+pub(super) fn add_vertex_terms<const ADD: bool>(
     buf: &mut [f32],
     stride: usize,
     pq: &[f32],

@@ -2,7 +2,7 @@
 //! and message passing on the real edges.
 
 use super::attention::{AttentionWeights, FoldedAttention, attend_rows};
-use super::edges::{Endpoints, MergeInto, merge_edge_mlp};
+use super::edges::{EdgeInput, Endpoints, MergeInto, merge_edge_mlp};
 use super::kernels::Kernels;
 use super::layers::{CHUNK, Scratch, mlp_all};
 use super::weights::Dense;
@@ -45,6 +45,42 @@ impl SplitFirst {
     }
 }
 
+/// The edge encoder rewritten for encodes that never store its output: its first layer split
+/// by endpoint (its input is `[q_j − q_i, q_j, q_i]`), its second folded into the node
+/// messages' `W_d`.
+#[derive(Debug, Clone)]
+pub(super) struct EdgeFold {
+    /// The first layer as per-vertex terms of the configurations.
+    pub(super) split: SplitFirst,
+    /// `[W₂·W_d | b₂·W_d]`: the second layer through the node messages' edge block.
+    pub(super) fold: Dense,
+}
+
+impl EdgeFold {
+    /// `None` unless the edge encoder has two layers and the node messages read edges.
+    pub(super) fn new(encoder: &[Dense], node_first: &SplitFirst, dof: usize) -> Option<EdgeFold> {
+        let ([first, second], Some(wd)) = (encoder, &node_first.from_edge) else {
+            return None;
+        };
+        let (c, out) = (second.inp, wd.out);
+        let mut w = vec![0.0; second.inp * out];
+        let mut b = vec![0.0; out];
+        for j in 0..out {
+            for m in 0..second.out {
+                let wd_mj = wd.w[m * wd.stride + j];
+                for k in 0..c {
+                    w[k * out + j] += second.w[k * second.stride + m] * wd_mj;
+                }
+                b[j] += second.b[m] * wd_mj;
+            }
+        }
+        Some(EdgeFold {
+            split: SplitFirst::new(first, dof, false),
+            fold: Dense::from_parts(&w, Some(&b), c, out),
+        })
+    }
+}
+
 impl FusedGnnTe {
     #[inline(always)]
     pub(super) fn encode_with<K: Kernels>(
@@ -76,13 +112,22 @@ impl FusedGnnTe {
             n,
             &mut s,
         );
-        let mut y = mlp_all::<K>(
-            &self.edge_encoder,
-            &input.edge_features,
-            3 * input.dof,
-            input.edges,
-            &mut s,
-        );
+        let late = cfg.ablation.late_edge_attention;
+        // One loop with late edge attention: the edge encoder's output is read only through the
+        // node messages' W_d, so it is never stored (`EdgeInput::Encoded`); Stage 2 computes the
+        // embeddings of the edges it scores.
+        let unstored = late && loops == 1 && self.edge_fold.is_some();
+        let mut y = if unstored {
+            Vec::new()
+        } else {
+            mlp_all::<K>(
+                &self.edge_encoder,
+                &input.edge_features,
+                3 * input.dof,
+                input.edges,
+                &mut s,
+            )
+        };
         let fold = |blocks: &[AttentionWeights]| -> Vec<FoldedAttention> {
             blocks
                 .iter()
@@ -91,7 +136,6 @@ impl FusedGnnTe {
         };
         let vertex_folds = fold(&self.vertex_attention);
         let edge_folds = fold(&self.edge_attention);
-        let late = cfg.ablation.late_edge_attention;
         let mut xt = Vec::new();
         attend_rows::<K>(
             &self.vertex_attention,
@@ -121,36 +165,59 @@ impl FusedGnnTe {
             dst[e] = input.neighbors[slot] as usize;
             slot_edges[slot] = Some(e);
         }
+        let encoder_terms = match (&self.edge_fold, unstored) {
+            (Some(f), true) => {
+                let mut terms = Vec::new();
+                let q = &input.node_features;
+                self.rows_terms::<K>(&f.split, q, 4 * input.dof, n, &mut terms, &mut s);
+                terms
+            }
+            _ => Vec::new(),
+        };
         let mut pq = vec![0.0; n * 2 * c];
         let edges = Endpoints {
             src: &src,
             dst: &dst,
         };
-        for _ in 0..loops {
+        for l in 0..loops {
             // x_i = max(x_i, max_j f_x(x_j − x_i, x_j, x_i, y_ij))
             self.vertex_terms::<K>(&self.node_first, &x, n, &mut pq, &mut s);
+            let edge_input = match &self.edge_fold {
+                Some(f) if unstored => EdgeInput::Encoded {
+                    terms: &encoder_terms,
+                    fold: &f.fold,
+                },
+                _ => EdgeInput::Embeddings(&y),
+            };
             merge_edge_mlp::<K>(
                 &self.node_first,
                 &self.node_rest,
-                Some(&y),
+                edge_input,
                 &pq,
                 edges,
                 MergeInto::Source(&mut x),
                 c,
                 &mut s,
             );
-            // y_ij = max(y_ij, f_y(x_j − x_i, x_j, x_i))
-            self.vertex_terms::<K>(&self.edge_first, &x, n, &mut pq, &mut s);
-            merge_edge_mlp::<K>(
-                &self.edge_first,
-                &self.edge_rest,
-                None,
-                &pq,
-                edges,
-                MergeInto::Edge(&mut y),
-                c,
-                &mut s,
-            );
+            // y_ij = max(y_ij, f_y(x_j − x_i, x_j, x_i)); the last loop's is left to Stage 2,
+            // which needs it only for the edges it scores
+            if l + 1 < loops {
+                self.vertex_terms::<K>(&self.edge_first, &x, n, &mut pq, &mut s);
+                merge_edge_mlp::<K>(
+                    &self.edge_first,
+                    &self.edge_rest,
+                    EdgeInput::None,
+                    &pq,
+                    edges,
+                    MergeInto::Edge(&mut y),
+                    c,
+                    &mut s,
+                );
+            }
+        }
+        let mut last_update = Vec::new();
+        if loops > 0 {
+            self.vertex_terms::<K>(&self.edge_first, &x, n, &mut last_update, &mut s);
         }
         let local = match (cfg.ablation.local_obstacles, cfg.ablation.local_input) {
             (false, _) => te.clone(),
@@ -169,11 +236,14 @@ impl FusedGnnTe {
         FusedEncoding {
             x,
             y,
+            encoder_terms,
+            last_update,
             obstacles,
             te,
             local,
             late_edge_folds: if late { edge_folds } else { Vec::new() },
             slot_edges,
+            targets: input.neighbors.iter().map(|&j| j as usize).collect(),
             slots: k,
         }
     }
@@ -188,12 +258,25 @@ impl FusedGnnTe {
         pq: &mut Vec<f32>,
         s: &mut Scratch,
     ) {
-        let c = self.config.width;
+        self.rows_terms::<K>(split, x, self.config.width, n, pq, s);
+    }
+
+    /// [`Self::vertex_terms`] of rows `ldx` apart whose first `split`-input values are read.
+    #[inline(always)]
+    fn rows_terms<K: Kernels>(
+        &self,
+        split: &SplitFirst,
+        x: &[f32],
+        ldx: usize,
+        n: usize,
+        pq: &mut Vec<f32>,
+        s: &mut Scratch,
+    ) {
         let d = &split.from_vertices;
         pq.resize(n * d.out, 0.0);
         for r0 in (0..n).step_by(CHUNK) {
             let m = CHUNK.min(n - r0);
-            K::dense(&x[r0 * c..], c, m, d, &mut s.a);
+            K::dense(&x[r0 * ldx..], ldx, m, d, &mut s.a);
             for r in 0..m {
                 pq[(r0 + r) * d.out..(r0 + r + 1) * d.out]
                     .copy_from_slice(&s.a[r * d.stride..r * d.stride + d.out]);

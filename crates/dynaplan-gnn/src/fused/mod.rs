@@ -31,7 +31,7 @@ mod weights;
 
 use attention::AttentionWeights;
 use dispatch::{WithKernels, dispatch};
-use encoder::SplitFirst;
+use encoder::{EdgeFold, SplitFirst};
 use kernels::Kernels;
 use weights::{Dense, dense_layers};
 
@@ -48,8 +48,14 @@ const TILE_MIN: usize = kernels::TILE;
 pub struct FusedEncoding {
     /// `[N, C]` vertex embeddings.
     pub x: Vec<f32>,
-    /// `[E, C]` embeddings of the real edges, in slot order.
-    pub y: Vec<f32>,
+    /// `[E, C]` embeddings of the real edges, in slot order, before the last loop's edge
+    /// update (Stage 2 applies it to the edges it scores; [`FusedGnnTe::edge_embeddings`]);
+    /// empty when the edge encoder's output is never stored (late edge attention, one loop).
+    y: Vec<f32>,
+    /// `[N, 2C]` per-vertex terms of the edge encoder's first layer when `y` is not stored.
+    encoder_terms: Vec<f32>,
+    /// `[N, 2C]` per-vertex terms of the last loop's edge update (empty without loops).
+    last_update: Vec<f32>,
     /// `[T, C]` encoded obstacle tokens 𝒪 (with TE when it is on).
     pub obstacles: Vec<f32>,
     /// `[T, C]` temporal encoding.
@@ -61,6 +67,8 @@ pub struct FusedEncoding {
     late_edge_folds: Vec<attention::FoldedAttention>,
     /// `[N, K]` real edge of each slot, `None` for padding.
     slot_edges: Vec<Option<usize>>,
+    /// `[N, K]` the vertex each slot leads to.
+    targets: Vec<usize>,
     /// K.
     slots: usize,
 }
@@ -78,6 +86,8 @@ pub struct FusedGnnTe {
     node_rest: Vec<Dense>,
     edge_first: SplitFirst,
     edge_rest: Vec<Dense>,
+    /// The edge encoder for encodes that do not store its output.
+    edge_fold: Option<EdgeFold>,
     /// Scorer's first layer on the edge embedding (with the bias).
     scorer_edge: Dense,
     /// Scorer's first layer on the window `[(2w+1)·C]`.
@@ -104,11 +114,14 @@ impl FusedGnnTe {
                 first.out,
             )
         };
+        let node_first = SplitFirst::new(&node[0], c, true);
+        let edge_encoder = dense_layers(&model.edge_encoder);
         FusedGnnTe {
             config: config.clone(),
             obstacle_encoder: dense_layers(&model.obstacle_encoder),
             node_encoder: dense_layers(&model.node_encoder),
-            edge_encoder: dense_layers(&model.edge_encoder),
+            edge_fold: EdgeFold::new(&edge_encoder, &node_first, config.dof),
+            edge_encoder,
             vertex_attention: model
                 .vertex_attention
                 .iter()
@@ -119,7 +132,7 @@ impl FusedGnnTe {
                 .iter()
                 .map(AttentionWeights::new)
                 .collect(),
-            node_first: SplitFirst::new(&node[0], c, true),
+            node_first,
             node_rest: node[1..].to_vec(),
             edge_first: SplitFirst::new(&edge[0], c, false),
             edge_rest: edge[1..].to_vec(),
@@ -151,6 +164,16 @@ impl FusedGnnTe {
             encoding: enc,
             v,
             t,
+        })
+    }
+
+    /// `[K, C]`: the final embeddings of the `K` slots of vertex `v` (zero rows for padding),
+    /// before Stage 2's late edge attention (as [`GnnTe::encode`]'s `y` at `v`).
+    pub fn edge_embeddings(&self, enc: &FusedEncoding, v: usize) -> Vec<f32> {
+        dispatch(EdgeRows {
+            net: self,
+            encoding: enc,
+            v,
         })
     }
 
@@ -195,6 +218,21 @@ impl WithKernels for Encode<'_> {
     #[inline(always)]
     fn run<K: Kernels>(self) -> FusedEncoding {
         self.net.encode_with::<K>(self.input, self.loops)
+    }
+}
+
+/// The final edge embeddings at vertex `v`, as work for [`dispatch`].
+struct EdgeRows<'a> {
+    net: &'a FusedGnnTe,
+    encoding: &'a FusedEncoding,
+    v: usize,
+}
+
+impl WithKernels for EdgeRows<'_> {
+    type Output = Vec<f32>;
+    #[inline(always)]
+    fn run<K: Kernels>(self) -> Vec<f32> {
+        self.net.slot_embeddings::<K>(self.encoding, self.v)
     }
 }
 
@@ -256,6 +294,10 @@ mod tests {
             fused.encode_with::<Portable<true>>(&input, 3),
         ] {
             assert!(close(&plain.x, &best.x) && close(&plain.y, &best.y));
+            assert!(close(
+                &fused.slot_embeddings::<Portable<false>>(&plain, 4),
+                &fused.edge_embeddings(&best, 4)
+            ));
             assert!(close(
                 &fused.score_with::<Portable<false>>(&plain, 4, 2),
                 &fused.score(&best, 4, 2)

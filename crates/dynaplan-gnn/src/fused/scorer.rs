@@ -7,9 +7,10 @@
 use std::cell::RefCell;
 
 use super::attention::attend_rows;
+use super::edges::add_vertex_terms;
 use super::kernels::Kernels;
-use super::layers::{CHUNK, Scratch, after_first};
-use super::{FusedEncoding, FusedGnnTe, NEG};
+use super::layers::{CHUNK, Scratch, after_first, after_relu};
+use super::{FusedEncoding, FusedGnnTe, NEG, TILE_MIN};
 
 /// Stage 2's working memory, kept per thread from one step to the next.
 #[derive(Default)]
@@ -19,6 +20,8 @@ struct StepBuffers {
     real: Vec<(usize, usize)>,
     rows: Vec<f32>,
     xt: Vec<f32>,
+    /// Source and target vertices of a block of scored edges.
+    ends: (Vec<usize>, Vec<usize>),
     /// The scratch and the width it was made for.
     scratch: Option<(usize, Scratch)>,
 }
@@ -78,10 +81,6 @@ impl FusedGnnTe {
                 .enumerate()
                 .filter_map(|(s, e)| e.map(|e| (s, e))),
         );
-        b.rows.clear();
-        for &(_, e) in &b.real {
-            b.rows.extend_from_slice(&enc.y[e * c..(e + 1) * c]);
-        }
         let widest = self.widest(horizon);
         if b.scratch
             .as_ref()
@@ -92,6 +91,7 @@ impl FusedGnnTe {
         let (_, s) = b
             .scratch
             .get_or_insert_with(|| (widest, Scratch::new(widest)));
+        self.final_rows::<K>(enc, v, &b.real, &mut b.rows, &mut b.ends, s);
         attend_rows::<K>(
             &self.edge_attention,
             &enc.late_edge_folds,
@@ -120,5 +120,93 @@ impl FusedGnnTe {
             }
         }
         out
+    }
+
+    /// `[K, C]`: the final embeddings of vertex `v`'s slots, zero rows for padding.
+    #[inline(always)]
+    pub(super) fn slot_embeddings<K: Kernels>(&self, enc: &FusedEncoding, v: usize) -> Vec<f32> {
+        let (c, k) = (self.config.width, enc.slots);
+        let real: Vec<(usize, usize)> = enc.slot_edges[v * k..(v + 1) * k]
+            .iter()
+            .enumerate()
+            .filter_map(|(s, e)| e.map(|e| (s, e)))
+            .collect();
+        let mut rows = Vec::new();
+        let mut s = Scratch::new(self.widest(enc.te.len() / c.max(1)));
+        self.final_rows::<K>(enc, v, &real, &mut rows, &mut Default::default(), &mut s);
+        let mut out = vec![0.0; k * c];
+        for (r, &(slot, _)) in real.iter().enumerate() {
+            out[slot * c..(slot + 1) * c].copy_from_slice(&rows[r * c..(r + 1) * c]);
+        }
+        out
+    }
+
+    /// The final embeddings (before late edge attention) of the edges `real` (slot, edge) of
+    /// vertex `v` into `rows`, `[real, C]`: the stored ones, or the edge encoder's output when
+    /// none is stored, then the last loop's edge update `y = max(y, f_y(…))`, which Stage 1
+    /// leaves to the edges Stage 2 scores.
+    #[inline(always)]
+    fn final_rows<K: Kernels>(
+        &self,
+        enc: &FusedEncoding,
+        v: usize,
+        real: &[(usize, usize)],
+        rows: &mut Vec<f32>,
+        ends: &mut (Vec<usize>, Vec<usize>),
+        s: &mut Scratch,
+    ) {
+        let (c, k) = (self.config.width, enc.slots);
+        let (src, dst) = ends;
+        rows.clear();
+        for chunk in real.chunks(CHUNK) {
+            let m = chunk.len();
+            src.clear();
+            src.resize(m, v);
+            dst.clear();
+            dst.extend(chunk.iter().map(|&(slot, _)| enc.targets[v * k + slot]));
+            let base = rows.len();
+            match (enc.encoder_terms.is_empty(), self.edge_encoder.as_slice()) {
+                (false, [_, second]) => {
+                    let hidden = c.div_ceil(TILE_MIN) * TILE_MIN;
+                    add_vertex_terms::<false>(
+                        &mut s.a,
+                        hidden,
+                        &enc.encoder_terms,
+                        c,
+                        src,
+                        dst,
+                        true,
+                    );
+                    K::dense(&s.a, hidden, m, second, &mut s.b);
+                    for r in 0..m {
+                        rows.extend_from_slice(&s.b[r * second.stride..][..c]);
+                    }
+                }
+                _ => {
+                    for &(_, e) in chunk {
+                        rows.extend_from_slice(&enc.y[e * c..(e + 1) * c]);
+                    }
+                }
+            }
+            if !enc.last_update.is_empty() {
+                let width = self.edge_first.from_vertices.out / 2;
+                let stride = width.div_ceil(TILE_MIN) * TILE_MIN;
+                let relu_first = !self.edge_rest.is_empty();
+                add_vertex_terms::<false>(
+                    &mut s.b,
+                    stride,
+                    &enc.last_update,
+                    width,
+                    src,
+                    dst,
+                    relu_first,
+                );
+                let out = after_relu::<K>(&self.edge_rest, stride, m, &mut s.b, &mut s.c);
+                let os = self.edge_rest.last().map_or(stride, |d| d.stride);
+                for r in 0..m {
+                    K::max_merge(&mut rows[base + r * c..][..c], &out[r * os..][..c]);
+                }
+            }
+        }
     }
 }
