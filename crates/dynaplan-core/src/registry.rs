@@ -31,6 +31,9 @@ pub struct PlannerSettings {
     /// A learned planner encodes only the vertices on some path from start to goal at most this
     /// many times the static shortest one (in steps); default: the whole roadmap.
     pub focus: Option<f64>,
+    /// Most one-step waits in a row a rollout planner (Dijkstra-H, the learned planners) may
+    /// take: 1 is the paper's rule.
+    pub max_waits: usize,
 }
 
 impl Default for PlannerSettings {
@@ -43,6 +46,7 @@ impl Default for PlannerSettings {
             resample: true,
             loops: None,
             focus: None,
+            max_waits: 1,
         }
     }
 }

@@ -2,7 +2,8 @@
 //! backtracking. Dijkstra-H and GNN-TE differ only in how they rank the edges.
 //!
 //! Rules (paper, §4 and Algorithm 3): from the current vertex at step `t` the candidates are its
-//! edges, self-loop included; a self-loop (waiting one step) is allowed at most once in a row;
+//! edges, self-loop included; a self-loop (waiting one step) is allowed at most once in a row
+//! ([`RolloutConfig::max_waits`] raises that: ours, not the paper's);
 //! no step goes straight back to the previous vertex; no vertex is visited twice. Candidates are
 //! tried best first, each checked as a motion starting at `t`; the first free one is taken.
 //! Without backtracking, a vertex with no free candidate is a dead end. Two ways to backtrack
@@ -59,6 +60,9 @@ pub struct RolloutConfig {
     pub backtracking: Backtracking,
     /// Most motion checks (candidate attempts) before giving up.
     pub max_attempts: u64,
+    /// Most self-loops (one-step waits) in a row: 1 is the paper's rule; more lets a rollout
+    /// wait out an obstacle that blocks every edge for longer than a step.
+    pub max_waits: usize,
 }
 
 impl Default for RolloutConfig {
@@ -66,6 +70,7 @@ impl Default for RolloutConfig {
         RolloutConfig {
             backtracking: Backtracking::None,
             max_attempts: 100_000,
+            max_waits: 1,
         }
     }
 }
@@ -74,6 +79,8 @@ struct Frame {
     at: Waypoint,
     /// Vertex before this one (ignoring waits).
     prev: Option<u32>,
+    /// Self-loops taken in a row to reach this frame.
+    waits: usize,
     candidates: Vec<Edge>,
     next: usize,
     /// Candidates this frame has descended along.
@@ -87,20 +94,19 @@ pub fn rollout(
     config: RolloutConfig,
 ) -> PlannerOutput {
     match config.backtracking {
-        Backtracking::Stack { push } => stack_rollout(problem, ranker, push, config.max_attempts),
-        Backtracking::None => depth_first(problem, ranker, None, config.max_attempts),
-        Backtracking::DepthFirst { top_k } => {
-            depth_first(problem, ranker, Some(top_k), config.max_attempts)
-        }
+        Backtracking::Stack { push } => stack_rollout(problem, ranker, push, config),
+        Backtracking::None => depth_first(problem, ranker, None, config),
+        Backtracking::DepthFirst { top_k } => depth_first(problem, ranker, Some(top_k), config),
     }
 }
 
-/// The candidates out of `at` allowed by the stepping rules.
+/// The candidates out of `at` allowed by the stepping rules, `waits` self-loops having been
+/// taken in a row of at most `max_waits`.
 fn allowed_edges(
     problem: &Problem,
     at: Waypoint,
     prev: Option<u32>,
-    waited: bool,
+    (waits, max_waits): (usize, usize),
     visited: &[bool],
 ) -> Vec<Edge> {
     problem
@@ -110,7 +116,7 @@ fn allowed_edges(
         .copied()
         .filter(|e| {
             if e.to == at.vertex {
-                !waited
+                waits < max_waits
             } else {
                 Some(e.to) != prev && !visited[e.to as usize]
             }
@@ -183,8 +189,9 @@ fn stack_rollout(
     problem: &Problem,
     ranker: &mut dyn EdgeRanker,
     push: usize,
-    max_attempts: u64,
+    config: RolloutConfig,
 ) -> PlannerOutput {
+    let (max_attempts, max_waits) = (config.max_attempts, config.max_waits);
     let (start, mut visited) = match begin(problem) {
         Ok(s) => s,
         Err(out) => return out,
@@ -192,7 +199,7 @@ fn stack_rollout(
     // the path, and the stack of (path length at the entry's vertex, that vertex and step)
     let mut path = vec![start];
     let mut stack: Vec<(usize, Waypoint)> = Vec::new();
-    let (mut prev, mut waited) = (None, false);
+    let (mut prev, mut waits) = (None, 0);
     let mut expanded = 0u64;
     let mut attempts = 0u64;
     loop {
@@ -207,7 +214,7 @@ fn stack_rollout(
             problem,
             ranker,
             at,
-            allowed_edges(problem, at, prev, waited, &visited),
+            allowed_edges(problem, at, prev, (waits, max_waits), &visited),
         );
         expanded += 1;
         let mut taken = None;
@@ -229,8 +236,10 @@ fn stack_rollout(
             Some((i, edge)) => {
                 let more = candidates.len().saturating_sub(i + 1).min(push);
                 stack.extend(std::iter::repeat_n((path.len(), at), more));
-                waited = edge.to == at.vertex;
-                if !waited {
+                if edge.to == at.vertex {
+                    waits += 1;
+                } else {
+                    waits = 0;
                     prev = Some(at.vertex);
                 }
                 visited[edge.to as usize] = true;
@@ -240,7 +249,7 @@ fn stack_rollout(
                 });
             }
             None => match stack.pop() {
-                // the wait flag and the previous vertex are not restored
+                // the wait count and the previous vertex are not restored
                 Some((len, _)) => path.truncate(len),
                 None => {
                     return fail(
@@ -261,25 +270,27 @@ fn depth_first(
     problem: &Problem,
     ranker: &mut dyn EdgeRanker,
     top_k: Option<usize>,
-    max_attempts: u64,
+    config: RolloutConfig,
 ) -> PlannerOutput {
+    let (max_attempts, max_waits) = (config.max_attempts, config.max_waits);
     let (start, mut visited) = match begin(problem) {
         Ok(s) => s,
         Err(out) => return out,
     };
-    let frame = |at: Waypoint, prev, waited, visited: &[bool], ranker: &mut dyn EdgeRanker| Frame {
+    let frame = |at: Waypoint, prev, waits, visited: &[bool], ranker: &mut dyn EdgeRanker| Frame {
         at,
         prev,
+        waits,
         candidates: ranked(
             problem,
             ranker,
             at,
-            allowed_edges(problem, at, prev, waited, visited),
+            allowed_edges(problem, at, prev, (waits, max_waits), visited),
         ),
         next: 0,
         taken: 0,
     };
-    let mut stack: Vec<Frame> = vec![frame(start, None, false, &visited, ranker)];
+    let mut stack: Vec<Frame> = vec![frame(start, None, 0, &visited, ranker)];
     let mut expanded = 1u64;
     let mut attempts = 0u64;
     loop {
@@ -319,13 +330,14 @@ fn depth_first(
             Ok(true) => {
                 let waited = edge.to == at.vertex;
                 let prev = if waited { top.prev } else { Some(at.vertex) };
+                let waits = if waited { top.waits + 1 } else { 0 };
                 top.taken += 1;
                 let next = Waypoint {
                     vertex: edge.to,
                     time: at.time + edge.steps as usize,
                 };
                 visited[edge.to as usize] = true;
-                let f = frame(next, prev, waited, &visited, ranker);
+                let f = frame(next, prev, waits, &visited, ranker);
                 stack.push(f);
                 expanded += 1;
             }

@@ -127,6 +127,7 @@ fn config(backtracking: Backtracking) -> RolloutConfig {
     RolloutConfig {
         backtracking,
         max_attempts: 1000,
+        max_waits: 1,
     }
 }
 

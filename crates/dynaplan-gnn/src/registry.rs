@@ -88,6 +88,7 @@ fn learned(
     if let Some(stretch) = settings.focus {
         planner = planner.with_focus(Focus::new(stretch)?);
     }
+    planner.rollout.max_waits = settings.max_waits;
     Ok(match name {
         "gnn-te-bt" => planner.with_backtracking(),
         "gnn-te-dfs" => planner.with_depth_first(5),

@@ -28,7 +28,7 @@ pub struct PyPlanner {
 #[pymethods]
 impl PyPlanner {
     #[new]
-    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, resample=true, loops=None, focus=None))]
+    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, resample=true, loops=None, focus=None, max_waits=1))]
     #[allow(clippy::too_many_arguments)] // the registry's settings, one keyword argument each
     fn new(
         py: Python<'_>,
@@ -40,6 +40,7 @@ impl PyPlanner {
         resample: bool,
         loops: Option<usize>,
         focus: Option<f64>,
+        max_waits: usize,
     ) -> PyResult<PyPlanner> {
         let settings = PlannerSettings {
             env,
@@ -49,6 +50,7 @@ impl PyPlanner {
             resample,
             loops,
             focus,
+            max_waits,
         };
         let planner = py
             .detach(|| dynaplan::planners().make(&name, &settings))

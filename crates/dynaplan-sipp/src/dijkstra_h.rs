@@ -29,6 +29,12 @@ impl DijkstraH {
         }
     }
 
+    /// The same search with at most `waits` one-step waits in a row (1: the paper's rule).
+    pub fn with_max_waits(mut self, waits: usize) -> DijkstraH {
+        self.rollout.max_waits = waits;
+        self
+    }
+
     /// Dijkstra-H that searches as `rollout` says.
     pub fn with_rollout(rollout: RolloutConfig) -> DijkstraH {
         DijkstraH { rollout }

@@ -81,17 +81,25 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
         .register(
             "dijkstra-h",
             "Dijkstra-H: greedy by static distance to the goal (the paper's baseline)",
-            |_, _| Ok(Box::new(DijkstraH::new())),
+            |_, s| Ok(Box::new(DijkstraH::new().with_max_waits(s.max_waits))),
         )
         .register(
             "dijkstra-h-bt",
             "Dijkstra-H with the reference's backtracking stack",
-            |_, _| Ok(Box::new(DijkstraH::with_backtracking())),
+            |_, s| {
+                Ok(Box::new(
+                    DijkstraH::with_backtracking().with_max_waits(s.max_waits),
+                ))
+            },
         )
         .register(
             "dijkstra-h-dfs",
             "Dijkstra-H with depth-first backtracking over the top 5 edges",
-            |_, _| Ok(Box::new(DijkstraH::depth_first())),
+            |_, s| {
+                Ok(Box::new(
+                    DijkstraH::depth_first().with_max_waits(s.max_waits),
+                ))
+            },
         )
         .register(
             "brute-force",

@@ -92,6 +92,10 @@ pub struct ModelArgs {
     /// many times the static shortest one, in steps (e.g. 1.5; default: the whole roadmap).
     #[arg(long, value_name = "STRETCH")]
     pub focus: Option<f64>,
+    /// Most one-step waits in a row the rollout planners (Dijkstra-H, GNN-TE) may take; 1 is
+    /// the paper's rule, 0 forbids waiting.
+    #[arg(long, default_value_t = 1)]
+    pub max_waits: usize,
 }
 
 impl Default for ModelArgs {
@@ -103,6 +107,7 @@ impl Default for ModelArgs {
             no_resample: false,
             loops: None,
             focus: None,
+            max_waits: 1,
         }
     }
 }
@@ -147,6 +152,7 @@ impl ModelArgs {
             resample: !self.no_resample,
             loops: self.loops,
             focus: self.focus,
+            max_waits: self.max_waits,
         }
     }
 }

@@ -85,6 +85,7 @@ class Planner:
         resample: bool = True,
         loops: Optional[int] = None,
         focus: Optional[float] = None,
+        max_waits: int = 1,
     ) -> None: ...
     @property
     def name(self) -> str: ...
