@@ -253,3 +253,41 @@ fn the_stack_pushes_at_most_push_candidates() {
     );
     assert!(out.result.is_err());
 }
+
+/// The only edge out of the start, 0 → 1, is blocked for its first three steps: the paper's rule
+/// (one wait in a row) dead-ends after one wait; three waits in a row reach the goal at step 4,
+/// by every kind of search; without waits the search ends at the start.
+#[test]
+fn max_waits_bounds_the_waits_in_a_row() {
+    let blocked = BTreeSet::from([(0, 1, Some(0)), (0, 1, Some(1)), (0, 1, Some(2))]);
+    let checker = || {
+        Arc::new(Scripted {
+            blocked: blocked.clone(),
+            ..Scripted::default()
+        })
+    };
+    let waits = |b, max_waits| RolloutConfig {
+        max_waits,
+        ..config(b)
+    };
+    for b in [Backtracking::None, STACK, DFS] {
+        let p = problem(2, &[(0, 1)], checker());
+        let one = rollout(&p, &mut Preference(vec![1]), waits(b, 1));
+        assert!(one.result.is_err(), "{b:?}: {:?}", one.result);
+        let three = rollout(&p, &mut Preference(vec![1]), waits(b, 3));
+        let plan = three.result.expect("three waits suffice");
+        let steps: Vec<(u32, usize)> = plan.waypoints.iter().map(|w| (w.vertex, w.time)).collect();
+        assert_eq!(steps, vec![(0, 0), (0, 1), (0, 2), (0, 3), (1, 4)], "{b:?}");
+        let two = rollout(&p, &mut Preference(vec![1]), waits(b, 2));
+        assert!(two.result.is_err(), "{b:?}: two waits are one too few");
+        let none = rollout(&p, &mut Preference(vec![1]), waits(b, 0));
+        assert!(
+            matches!(
+                none.result,
+                Err(PlanFailure::DeadEnd { vertex: 0, time: 0 } | PlanFailure::NoPath)
+            ),
+            "{b:?}: {:?}",
+            none.result
+        );
+    }
+}
