@@ -4,13 +4,11 @@
 #   benches/train_models.sh [ENV ...]        # default: all six environments
 #
 # The recipe (docs/training.md): small training graphs (200 samples, k = 20; the network does
-# not depend on the graph's size), 800 training problems (seed 100), 50 validation problems
-# (seed 200), a pool of 100 hard problems for mining (seed 300), up to 25 of which each DAgger
-# round mines (the pool problems the model fails on). The iiwa environments (short
-# demonstrations, ~2 decisions per training problem): 3 epochs of behaviour cloning, then 3
-# DAgger rounds, each followed by 1 epoch. The planar arms (2arms, 3arms) have the longer
-# recipe: 1200 training problems, a pool of 250, 40 mined per round, 10 epochs, then 5 rounds
-# of 3 epochs.
+# not depend on the graph's size), 1200 training problems (seed 100), 50 validation problems
+# (seed 200), a pool of 250 hard problems for mining (seed 300), up to 40 of which each DAgger
+# round mines (the pool problems the model fails on); 10 epochs of behaviour cloning, then 5
+# DAgger rounds, each followed by 3 epochs. The iiwa environments train late-edge-attention
+# networks (over 1-4 loops, encoding with one).
 # Everything is seeded and resumable: run the same command again after an interruption and it
 # continues where it stopped (problem sets resume, training resumes from its checkpoint).
 # Work files go to target/models/ (override with MODELS_WORK=DIR).
@@ -34,10 +32,13 @@ trap 'rm -f "$bin"' EXIT
 # the shipped models were trained in the paper's discrete time model
 small=(--vertices 200 --k 20 --time-model discrete --quiet)
 for env in "${envs[@]}"; do
-  train=800 pool=100 mine=25
+  train=1200 pool=250 mine=40 schedule=(--epochs 10 --dagger-rounds 5 --round-epochs 3)
+  network=()
   case $env in
-    2arms|3arms) train=1200 pool=250 mine=40 schedule=(--epochs 10 --dagger-rounds 5 --round-epochs 3) ;;
-    *) schedule=(--epochs 3 --dagger-rounds 3 --round-epochs 1) ;;
+    2arms|3arms) ;;
+    # the iiwa models: late edge attention (issue 18: the planar network's quality at a sixth of
+    # its encode and a third of its epoch), trained over 1-4 loops, encoding with one
+    *) network=(--variant late-edge-attention --loops 1 --max-loops 4) ;;
   esac
   $bin generate --env "$env" --count $train --seed 100 "${small[@]}" --out "$work/$env-train.dps"
   $bin generate --env "$env" --count 50 --seed 200 "${small[@]}" --out "$work/$env-val.dps"
@@ -46,7 +47,7 @@ for env in "${envs[@]}"; do
   [ -f "$work/$env.train.json" ] && resume=(--resume)
   $bin train --env "$env" --train "$work/$env-train.dps" --val "$work/$env-val.dps" \
     --mine "$work/$env-pool.dps" --mine-per-round $mine "${schedule[@]}" --seed 0 \
-    --labels "$labels" --out "$work/$env" "${extra[@]}" "${resume[@]}"
+    --labels "$labels" --out "$work/$env" "${network[@]}" "${extra[@]}" "${resume[@]}"
   [ "$ship" = 1 ] || continue
   for name in "$env" "$env-bc"; do
     cp "$work/$name.json" "$work/$name.bpk" fixtures/models/
