@@ -224,7 +224,7 @@ enum Scores<'a> {
     },
     Fused {
         model: &'a FusedGnnTe,
-        encoding: FusedEncoding,
+        encoding: Box<FusedEncoding>,
     },
 }
 
@@ -374,7 +374,7 @@ impl GnnTePlanner {
         let config = self.rollout;
         match &self.engine {
             Engine::Fused(model) => {
-                let encoding = model.encode(&input, self.config.loops);
+                let encoding = Box::new(model.encode(&input, self.config.loops));
                 let mut ranker = ScoreRanker {
                     scores: Scores::Fused { model, encoding },
                     input,

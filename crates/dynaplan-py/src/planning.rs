@@ -286,6 +286,7 @@ pub fn plan(
         true,
         None,
         None,
+        1,
     )?;
     Ok(p.plan(py, problem))
 }
