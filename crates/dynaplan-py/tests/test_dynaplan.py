@@ -81,6 +81,25 @@ def test_planners_plan_and_their_plans_validate(problems):
         assert stats["collision_checks"] > 0 and stats["wall_ms"] > 0
 
 
+def test_rollout_planners_wait_at_most_max_waits_steps_in_a_row():
+    hard = dynaplan.generate("2arms", count=4, seed=5, hard=True, **SMALL)
+    for waits in (1, 3):
+        planner = dynaplan.Planner("dijkstra-h", max_waits=waits)
+        for p in hard.problems():
+            plan = planner.plan(p)
+            if not plan.success:
+                continue
+            dynaplan.validate(p, plan.waypoints())
+            vertices = [int(v) for v, _ in plan.waypoints()]
+            run = longest = 0
+            for a, b in zip(vertices, vertices[1:]):
+                run = run + 1 if a == b else 0
+                longest = max(longest, run)
+            assert longest <= waits
+    with pytest.raises(OverflowError):
+        dynaplan.Planner("dijkstra-h", max_waits=-1)
+
+
 def test_plan_many_equals_plans_one_by_one_and_threads_are_checked(problems):
     lazy = dynaplan.Planner("lazy-sipp")
     many = lazy.plan_many(problems.problems())
