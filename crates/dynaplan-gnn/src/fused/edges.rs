@@ -71,8 +71,8 @@ pub(super) fn merge_edge_mlp<K: Kernels>(
                 d.stride
             }
             (Some(_), EdgeInput::Encoded { terms, fold }) => {
-                let hidden = c.div_ceil(TILE_MIN) * TILE_MIN;
-                add_vertex_terms::<false>(&mut s.a, hidden, terms, c, src, dst, true);
+                let hidden = fold.inp.div_ceil(TILE_MIN) * TILE_MIN;
+                add_vertex_terms::<false>(&mut s.a, hidden, terms, fold.inp, src, dst, true);
                 K::dense(&s.a, hidden, m, fold, &mut s.b);
                 add_vertex_terms::<true>(&mut s.b, fold.stride, pq, width, src, dst, relu_first);
                 fold.stride

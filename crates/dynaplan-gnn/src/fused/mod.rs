@@ -11,7 +11,11 @@
 //!   (`[W_q W_kᵀ | W_v | W_q K_𝒪ᵀ]`) yields the self score, the self value and all obstacle
 //!   scores of a row;
 //! * message passing on the real edges only (no padded slots), with the first layers split by
-//!   input block as in [`GnnTe::encode`].
+//!   input block as in [`GnnTe::encode`];
+//! * edge embeddings on demand: the last loop's edge update, which only Stage 2 reads, is done
+//!   for the `K` edges a step scores rather than for every edge, and with late edge attention
+//!   at one loop the edge encoder's output is never stored at all (its first layer split by
+//!   endpoint, its second multiplied into the node messages' edge block).
 //!
 //! The engine is compiled three times, for AVX-512, AVX2 + FMA and the baseline instruction set,
 //! and picks the best the CPU has at run time; on AVX-512 its dense layers run the intrinsic

@@ -167,12 +167,12 @@ impl FusedGnnTe {
             let base = rows.len();
             match (enc.encoder_terms.is_empty(), self.edge_encoder.as_slice()) {
                 (false, [_, second]) => {
-                    let hidden = c.div_ceil(TILE_MIN) * TILE_MIN;
+                    let hidden = second.inp.div_ceil(TILE_MIN) * TILE_MIN;
                     add_vertex_terms::<false>(
                         &mut s.a,
                         hidden,
                         &enc.encoder_terms,
-                        c,
+                        second.inp,
                         src,
                         dst,
                         true,
