@@ -73,14 +73,7 @@ impl FusedGnnTe {
             &self.scorer_window,
             &mut b.from_window,
         );
-        let slots = &enc.slot_edges[v * k..(v + 1) * k];
-        b.real.clear();
-        b.real.extend(
-            slots
-                .iter()
-                .enumerate()
-                .filter_map(|(s, e)| e.map(|e| (s, e))),
-        );
+        real_slots(enc, v, &mut b.real);
         let widest = self.widest(horizon);
         if b.scratch
             .as_ref()
@@ -126,11 +119,8 @@ impl FusedGnnTe {
     #[inline(always)]
     pub(super) fn slot_embeddings<K: Kernels>(&self, enc: &FusedEncoding, v: usize) -> Vec<f32> {
         let (c, k) = (self.config.width, enc.slots);
-        let real: Vec<(usize, usize)> = enc.slot_edges[v * k..(v + 1) * k]
-            .iter()
-            .enumerate()
-            .filter_map(|(s, e)| e.map(|e| (s, e)))
-            .collect();
+        let mut real = Vec::new();
+        real_slots(enc, v, &mut real);
         let mut rows = Vec::new();
         let mut s = Scratch::new(self.widest(enc.te.len() / c.max(1)));
         self.final_rows::<K>(enc, v, &real, &mut rows, &mut Default::default(), &mut s);
@@ -209,4 +199,16 @@ impl FusedGnnTe {
             }
         }
     }
+}
+
+/// The (slot, edge) pairs of vertex `v`'s real edges into `out`.
+fn real_slots(enc: &FusedEncoding, v: usize, out: &mut Vec<(usize, usize)>) {
+    let k = enc.slots;
+    out.clear();
+    out.extend(
+        enc.slot_edges[v * k..(v + 1) * k]
+            .iter()
+            .enumerate()
+            .filter_map(|(s, e)| e.map(|e| (s, e))),
+    );
 }
