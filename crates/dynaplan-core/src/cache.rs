@@ -14,33 +14,53 @@
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, MutexGuard};
 
+use rustc_hash::FxBuildHasher;
+
 use crate::checker::CollisionChecker;
 use dynaplan_robot::{CheckCounts, MotionCheck, RobotError, TimeModel};
 
-/// A configuration's bit pattern, the cache key of a pose.
-type Bits = Box<[u64]>;
+/// A configuration's number in the cache: each distinct bit pattern gets one when first queried.
+type Id = u32;
 
-fn bits(q: &[f64]) -> Bits {
-    q.iter().map(|x| x.to_bits()).collect()
-}
+/// A map with the fast non-cryptographic hasher (the keys come from the planner, not from an
+/// adversary).
+type FastMap<K, V> = HashMap<K, V, FxBuildHasher>;
 
-/// What the cache knows.
+/// What the cache knows, its configurations numbered (a query hashes its configuration once,
+/// without allocating when it was seen before, and every answer is keyed by small numbers).
 #[derive(Debug, Default)]
 struct Memory {
+    /// A configuration's bit pattern → its number.
+    ids: FastMap<Box<[u64]>, Id>,
+    /// The bit pattern of the configuration being looked up (reused between queries).
+    scratch: Vec<u64>,
     /// Pose `(q, t)` → free.
-    poses: HashMap<(Bits, usize), bool>,
+    poses: FastMap<(Id, usize), bool>,
     /// Motion `(from, to, t₀)` → its whole check.
-    motions: HashMap<(Bits, Bits, usize), MotionCheck>,
+    motions: FastMap<(Id, Id, usize), MotionCheck>,
     /// Motion `(from, to, t₀)` → the check of its interior poses.
-    interiors: HashMap<(Bits, Bits, usize), MotionCheck>,
+    interiors: FastMap<(Id, Id, usize), MotionCheck>,
     /// Step interval `(from, to, t)` → free between the steps (continuous-time model).
-    intervals: HashMap<(Bits, Bits, usize), bool>,
+    intervals: FastMap<(Id, Id, usize), bool>,
 }
 
 impl Memory {
+    /// The number of configuration `q` (compared bit for bit), given one if it is new.
+    fn id(&mut self, q: &[f64]) -> Id {
+        self.scratch.clear();
+        self.scratch.extend(q.iter().map(|x| x.to_bits()));
+        if let Some(&id) = self.ids.get(self.scratch.as_slice()) {
+            return id;
+        }
+        // more distinct configurations than u32 numbers cannot fit in memory anyway
+        let id = self.ids.len() as Id;
+        self.ids.insert(self.scratch.clone().into_boxed_slice(), id);
+        id
+    }
+
     /// Records a motion check's result and the poses it implies.
-    fn learn_motion(&mut self, from: &Bits, to: &Bits, t0: usize, m: MotionCheck) {
-        self.motions.insert((from.clone(), to.clone(), t0), m);
+    fn learn_motion(&mut self, from: Id, to: Id, t0: usize, m: MotionCheck) {
+        self.motions.insert((from, to, t0), m);
         // the interior is poses 1..steps (and, in the continuous model, every interval): a
         // collision at the last pose itself leaves it free
         let interior = match m.collision {
@@ -56,71 +76,60 @@ impl Memory {
             Some(_) => Some(m),
         };
         if let Some(i) = interior {
-            self.interiors.insert((from.clone(), to.clone(), t0), i);
+            self.interiors.insert((from, to, t0), i);
         }
         match m.collision {
             Some(0) => {
-                self.poses.insert((from.clone(), t0), false);
+                self.poses.insert((from, t0), false);
             }
             Some(k) => {
-                self.poses.insert((from.clone(), t0), true);
+                self.poses.insert((from, t0), true);
                 if k == m.steps && !m.in_interval {
-                    self.poses.insert((to.clone(), t0 + k), false);
+                    self.poses.insert((to, t0 + k), false);
                 }
             }
             None => {
-                self.poses.insert((from.clone(), t0), true);
-                self.poses.insert((to.clone(), t0 + m.steps), true);
+                self.poses.insert((from, t0), true);
+                self.poses.insert((to, t0 + m.steps), true);
             }
         }
     }
 
     /// Records a wait check's result (poses `from_t..` up to the first collision, and the
     /// intervals between them).
-    fn learn_wait(&mut self, q: &Bits, from_t: usize, m: MotionCheck) {
+    fn learn_wait(&mut self, q: Id, from_t: usize, m: MotionCheck) {
         let last = m.collision.unwrap_or(m.steps);
         for k in 0..=last {
             if k > 0 {
                 let free = !(m.in_interval && Some(k) == m.collision);
-                self.intervals
-                    .insert((q.clone(), q.clone(), from_t + k - 1), free);
+                self.intervals.insert((q, q, from_t + k - 1), free);
                 if !free {
                     break;
                 }
             }
             let free = Some(k) != m.collision;
-            self.poses.insert((q.clone(), from_t + k), free);
+            self.poses.insert((q, from_t + k), free);
         }
     }
 
     /// The wait `from_t..=to_t` at `q`, if every pose (and, with `continuous`, every interval)
     /// up to its first collision is known.
-    fn wait(&self, q: &Bits, from_t: usize, to_t: usize, continuous: bool) -> Option<MotionCheck> {
+    fn wait(&self, q: Id, from_t: usize, to_t: usize, continuous: bool) -> Option<MotionCheck> {
         let steps = to_t.saturating_sub(from_t);
-        // one key, its time moved along the wait (no copy of the configuration per step)
-        let mut key = (q.clone(), from_t);
-        let mut between = (q.clone(), q.clone(), from_t);
         for k in 0..=steps {
-            if continuous && k > 0 {
-                between.2 = from_t + k - 1;
-                if !*self.intervals.get(&between)? {
-                    return Some(MotionCheck {
-                        steps,
-                        collision: Some(k),
-                        in_interval: true,
-                    });
-                }
+            if continuous && k > 0 && !*self.intervals.get(&(q, q, from_t + k - 1))? {
+                return Some(MotionCheck {
+                    steps,
+                    collision: Some(k),
+                    in_interval: true,
+                });
             }
-            key.1 = from_t + k;
-            match self.poses.get(&key)? {
-                true => {}
-                false => {
-                    return Some(MotionCheck {
-                        steps,
-                        collision: Some(k),
-                        in_interval: false,
-                    });
-                }
+            if !*self.poses.get(&(q, from_t + k))? {
+                return Some(MotionCheck {
+                    steps,
+                    collision: Some(k),
+                    in_interval: false,
+                });
             }
         }
         Some(MotionCheck {
@@ -179,21 +188,29 @@ impl CollisionChecker for CheckCache {
         self.inner.validate(q)
     }
     fn is_free(&self, q: &[f64], t: usize) -> Result<bool, RobotError> {
-        let key = (bits(q), t);
-        if let Some(&free) = self.memory().poses.get(&key) {
-            return Ok(free);
-        }
+        let key = {
+            let mut memory = self.memory();
+            let key = (memory.id(q), t);
+            if let Some(&free) = memory.poses.get(&key) {
+                return Ok(free);
+            }
+            key
+        };
         let free = self.inner.is_free(q, t)?;
         self.memory().poses.insert(key, free);
         Ok(free)
     }
     fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck, RobotError> {
-        let (a, b) = (bits(from), bits(to));
-        if let Some(&m) = self.memory().motions.get(&(a.clone(), b.clone(), t0)) {
-            return Ok(m);
-        }
+        let (a, b) = {
+            let mut memory = self.memory();
+            let (a, b) = (memory.id(from), memory.id(to));
+            if let Some(&m) = memory.motions.get(&(a, b, t0)) {
+                return Ok(m);
+            }
+            (a, b)
+        };
         let m = self.inner.check_motion(from, to, t0)?;
-        self.memory().learn_motion(&a, &b, t0, m);
+        self.memory().learn_motion(a, b, t0, m);
         Ok(m)
     }
     fn check_motion_interior(
@@ -202,29 +219,41 @@ impl CollisionChecker for CheckCache {
         to: &[f64],
         t0: usize,
     ) -> Result<MotionCheck, RobotError> {
-        let key = (bits(from), bits(to), t0);
-        if let Some(&m) = self.memory().interiors.get(&key) {
-            return Ok(m);
-        }
+        let key = {
+            let mut memory = self.memory();
+            let key = (memory.id(from), memory.id(to), t0);
+            if let Some(&m) = memory.interiors.get(&key) {
+                return Ok(m);
+            }
+            key
+        };
         let m = self.inner.check_motion_interior(from, to, t0)?;
         self.memory().interiors.insert(key, m);
         Ok(m)
     }
     fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck, RobotError> {
-        let key = bits(q);
         let continuous = self.inner.time_model() == TimeModel::Continuous;
-        if let Some(m) = self.memory().wait(&key, from_t, to_t, continuous) {
-            return Ok(m);
-        }
+        let id = {
+            let mut memory = self.memory();
+            let id = memory.id(q);
+            if let Some(m) = memory.wait(id, from_t, to_t, continuous) {
+                return Ok(m);
+            }
+            id
+        };
         let m = self.inner.check_wait(q, from_t, to_t)?;
-        self.memory().learn_wait(&key, from_t, m);
+        self.memory().learn_wait(id, from_t, m);
         Ok(m)
     }
     fn is_free_between(&self, from: &[f64], to: &[f64], t: usize) -> Result<bool, RobotError> {
-        let key = (bits(from), bits(to), t);
-        if let Some(&free) = self.memory().intervals.get(&key) {
-            return Ok(free);
-        }
+        let key = {
+            let mut memory = self.memory();
+            let key = (memory.id(from), memory.id(to), t);
+            if let Some(&free) = memory.intervals.get(&key) {
+                return Ok(free);
+            }
+            key
+        };
         let free = self.inner.is_free_between(from, to, t)?;
         self.memory().intervals.insert(key, free);
         Ok(free)
