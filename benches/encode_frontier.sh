@@ -7,12 +7,15 @@
 #
 # Run: benches/encode_frontier.sh [SETS_DIR] [WORK_DIR]
 #   ROWS (one choice per line, "MODEL LOOPS STRETCH", STRETCH "-" for the whole roadmap)
-#   overrides the default grid over the shipped model, target/models-w16/2arms (trained by
-#   SHIP=0 MODELS_WORK=target/models-w16 TRAIN_ARGS="--width 16 --attention-blocks 1 --loops 2
-#   --max-loops 3" benches/train_models.sh 2arms) and target/models-late/2arms (the same with
-#   TRAIN_ARGS="--variant late-edge-attention --loops 2 --max-loops 4") and
-#   target/models-late16/2arms (TRAIN_ARGS="--variant late-edge-attention --width 16 --loops 1
-#   --max-loops 3"); rows of a missing model are skipped.
+#   overrides the default grid over: the shipped model (late edge attention, one loop); the full
+#   network shipped until 2026-12-20 (put in place by `mkdir -p target/models-full && for x in
+#   json bpk; do git show 7da39a3:crates/dynaplan-robot/fixtures/models/2arms.$x >
+#   target/models-full/2arms.$x; done`); target/models-late/2arms (SHIP=0
+#   MODELS_WORK=target/models-late LOOPS="--loops 2 --max-loops 4" benches/train_models.sh
+#   2arms: the shipped recipe, encoding with two loops by default); target/models-late24/2arms
+#   (MODELS_WORK=target/models-late24 TRAIN_ARGS="--width 24", the rest as the shipped model's);
+#   target/models-late0/2arms (no node messages: MODELS_WORK=target/models-late0 LOOPS="--loops 0
+#   --min-loops 0 --max-loops 0"). Rows of a missing model are skipped.
 set -euo pipefail
 sets=${1:-target/paper-tables}
 work=${2:-target/encode-frontier}
@@ -20,21 +23,16 @@ mkdir -p "$work"
 cargo build --release -p dynaplan-cli
 cargo build --release --features gnn --example encode_frontier
 bin=target/release/dynaplan
-default_rows="fixtures/models/2arms 5 -
-fixtures/models/2arms 5 1.5
-fixtures/models/2arms 5 1.25
+default_rows="fixtures/models/2arms 1 -
+fixtures/models/2arms 1 1.5
 fixtures/models/2arms 2 -
-target/models-w16/2arms 2 -
-target/models-w16/2arms 2 1.5
-target/models-w16/2arms 2 1.25
-target/models-w16/2arms 1 1.5
-target/models-late/2arms 2 -
-target/models-late/2arms 2 1.5
-target/models-late/2arms 2 1.25
+target/models-full/2arms 5 -
+target/models-full/2arms 5 1.5
+target/models-full/2arms 2 -
 target/models-late/2arms 1 -
-target/models-late16/2arms 1 -
-target/models-late16/2arms 1 1.5
-target/models-late16/2arms 2 -"
+target/models-late/2arms 2 -
+target/models-late24/2arms 1 -
+target/models-late0/2arms 0 -"
 rows=${ROWS:-$default_rows}
 for s in 2arms 2arms-hard; do
   [ -f "$sets/$s.dps" ] || { echo "missing $sets/$s.dps (benches/paper_tables.sh writes it)" >&2; exit 1; }

@@ -25,14 +25,15 @@ def rows_of(path):
     rows = []
     for line in open(path, encoding="utf-8"):
         cells = [c.strip().strip("*") for c in line.strip().strip("|").split("|")]
-        if len(cells) < 6 or not re.fullmatch(r"\d+, \d+", cells[1]):
+        net = re.fullmatch(r"(\d+), (\d+)(, late edge attention)?", cells[1]) if len(cells) >= 6 else None
+        if not net:
             continue
         m = re.fullmatch(r"([\d,]+), ([\d,]+)", cells[4])
         ms = re.fullmatch(r"([\d.]+) ms", cells[5])
         if not (m and ms and cells[2].isdigit()):
             continue
-        width, blocks = (int(x) for x in cells[1].split(", "))
-        late = cells[0].startswith("late edge attention")
+        width, blocks = int(net.group(1)), int(net.group(2))
+        late = bool(net.group(3)) or cells[0].startswith("late edge attention")
         vertices, edges = (int(x.replace(",", "")) for x in m.groups())
         rows.append((late, width, blocks, int(cells[2]), vertices, edges, float(ms.group(1))))
     return rows
@@ -43,7 +44,9 @@ def terms(late, c, blocks, loops, v, e):
     t = HORIZON
     block = c * (2 * c + t) + t * c + 2 * c * c
     row_blocks = (v if late else v + e) * blocks
-    macs = row_blocks * block + loops * (e * 3 * c * c + v * 2 * (c * 2 * c))
+    stored = 0 if late and loops <= 1 else 1
+    per_edge = (2 * loops + max(loops - 1, 0) + stored) * c * c
+    macs = row_blocks * block + e * per_edge + loops * v * 2 * (c * 2 * c)
     return [float(macs), float(row_blocks), float(e)]
 
 

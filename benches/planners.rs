@@ -2,7 +2,9 @@
 //! measured in collision checks (exact, see `support/check_count.rs`; the paper's discrete time
 //! model, where they are its unit), one in wall time in both time models (`wall/{env}/discrete`,
 //! `wall/{env}/continuous`). Each iteration plans the next of 16 problems SIPP solves in the
-//! continuous model.
+//! continuous model. `lazy-sipp-cached` is lazy SIPP seen through a fresh [`dynaplan::core::CheckCache`], as the
+//! second stage of `hybrid` and `auto` sees it: its difference from `lazy-sipp` is what the
+//! cache costs.
 //!
 //! `cargo bench --bench planners` (add `-- checks` or `-- wall` for one group).
 
@@ -13,7 +15,7 @@ use std::cell::Cell;
 use std::sync::Arc;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dynaplan::core::{Planner, Problem, run_planner};
+use dynaplan::core::{Planner, PlannerOutput, Problem, run_planner, through_one_cache};
 use dynaplan::robot::TimeModel;
 use dynaplan::sipp::{DijkstraH, LazySipp, Sipp};
 
@@ -30,10 +32,26 @@ fn problems(env: &str, model: TimeModel) -> Vec<Problem> {
         .collect()
 }
 
+/// Lazy SIPP through a fresh [`dynaplan::core::CheckCache`] on every plan.
+struct LazySippCached;
+
+impl Planner for LazySippCached {
+    fn name(&self) -> &str {
+        "lazy-sipp-cached"
+    }
+    fn plan(&self, problem: &Problem) -> PlannerOutput {
+        match through_one_cache(problem) {
+            Ok(cached) => LazySipp.plan(&cached),
+            Err(out) => out,
+        }
+    }
+}
+
 fn planners() -> Vec<Box<dyn Planner>> {
     vec![
         Box::new(Sipp),
         Box::new(LazySipp),
+        Box::new(LazySippCached),
         Box::new(DijkstraH::new()),
     ]
 }

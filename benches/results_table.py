@@ -227,7 +227,7 @@ def ablations(d):
                 found[(v, suffix)] = (r["planners"][name], r["planners"]["sipp"])
     if not found:
         return
-    print("### Ablations on 2arms (behaviour cloning, same data and epochs)\n")
+    print("### Ablations on 2arms (the shipped recipe, one part taken out; `full` is the shipped model)\n")
     print("| variant | success random | success hard | path time ratio random | path time ratio hard | "
           "edge checks random | collision checks random (SIPP's) |")
     print("|---|---|---|---|---|---|---|")
@@ -238,6 +238,15 @@ def ablations(d):
               f"{cell(r, lambda x: pct(x[0]['path_time_ratio']))} | {cell(h, lambda x: pct(x[0]['path_time_ratio']))} | "
               f"{cell(r, lambda x: num(x[0]['edge_checks']))} | "
               f"{cell(r, lambda x: num(x[0]['collision_checks']) + ' (' + num(x[1]['collision_checks'], 0) + ')')} |")
+    # the paper's claim: the full network above every ablation
+    for suffix, label in (("", "random"), ("-hard", "hard")):
+        full = found.get(("full", suffix))
+        rest = [(v, found.get((v, suffix))) for v in VARIANTS if v != "full"]
+        if full is None or any(x is None for _, x in rest):
+            continue
+        below = [v for v, x in rest if x[0]["success_rate"] >= full[0]["success_rate"]]
+        verdict = "yes" if not below else "no: " + ", ".join(below) + " at or above it"
+        print(f"\nThe full network above every ablation in success, {label} problems: {verdict}.")
     print()
 
 

@@ -7,8 +7,8 @@
 # not depend on the graph's size), 1200 training problems (seed 100), 50 validation problems
 # (seed 200), a pool of 250 hard problems for mining (seed 300), up to 40 of which each DAgger
 # round mines (the pool problems the model fails on); 10 epochs of behaviour cloning, then 5
-# DAgger rounds, each followed by 3 epochs. The iiwa environments train late-edge-attention
-# networks (over 1-4 loops, encoding with one).
+# DAgger rounds, each followed by 3 epochs. Every environment but 3arms trains a
+# late-edge-attention network (over 1-4 loops, encoding with one); 3arms the full network.
 # Everything is seeded and resumable: run the same command again after an interruption and it
 # continues where it stopped (problem sets resume, training resumes from its checkpoint).
 # Work files go to target/models/ (override with MODELS_WORK=DIR).
@@ -21,6 +21,9 @@ ship=${SHIP:-1}
 # TRAIN_ARGS="--width 16 --loops 2" passes more options to `dynaplan train` (issue 18's smaller
 # networks; with SHIP=0 and a MODELS_WORK of their own)
 read -r -a extra <<< "${TRAIN_ARGS:-}"
+# ABLATION=no-te (or no-global, no-local, basic) trains the paper's ablation of the network by
+# the same recipe as ENV-ABLATION, shipped without its -bc model (benches/train_ablations.sh)
+ablation=${ABLATION:-}
 envs=("$@")
 [ ${#envs[@]} -gt 0 ] || envs=(2arms 3arms kuka4 kuka5 kuka7 kuka3arms)
 mkdir -p "$work" fixtures/models
@@ -33,24 +36,31 @@ trap 'rm -f "$bin"' EXIT
 small=(--vertices 200 --k 20 --time-model discrete --quiet)
 for env in "${envs[@]}"; do
   train=1200 pool=250 mine=40 schedule=(--epochs 10 --dagger-rounds 5 --round-epochs 3)
-  network=()
-  case $env in
-    2arms|3arms) ;;
-    # the iiwa models: late edge attention (issue 18: the planar network's quality at a sixth of
-    # its encode and a third of its epoch), trained over 1-4 loops, encoding with one
-    *) network=(--variant late-edge-attention --loops 1 --max-loops 4) ;;
-  esac
+  # late edge attention (issue 18: the full network's quality at a tenth of its encode and a
+  # third of its epoch), trained over 1-4 loops, encoding with one; 3arms keeps the full
+  # network at five loops (late attention lost it 13.5 points of hard problems: docs/training.md)
+  variant=late-edge-attention
+  # LOOPS="--loops 0 --min-loops 0 --max-loops 0" replaces the loop options (issue 18's
+  # network without node messages)
+  read -r -a loops <<< "${LOOPS:---loops 1 --max-loops 4}"
+  # (LATE_3ARMS=1 trains 3arms's late-attention network too, the model measured and not shipped)
+  [ "$env" = 3arms ] && [ "${LATE_3ARMS:-0}" != 1 ] && variant=full loops=()
+  name=$env shipped=("$env" "$env-bc")
+  if [ -n "$ablation" ]; then
+    variant=$variant+$ablation name=$env-$ablation shipped=("$name")
+  fi
+  network=(--variant "$variant" "${loops[@]}")
   $bin generate --env "$env" --count $train --seed 100 "${small[@]}" --out "$work/$env-train.dps"
   $bin generate --env "$env" --count 50 --seed 200 "${small[@]}" --out "$work/$env-val.dps"
   $bin generate --env "$env" --count $pool --seed 300 --hard "${small[@]}" --out "$work/$env-pool.dps"
   resume=()
-  [ -f "$work/$env.train.json" ] && resume=(--resume)
+  [ -f "$work/$name.train.json" ] && resume=(--resume)
   $bin train --env "$env" --train "$work/$env-train.dps" --val "$work/$env-val.dps" \
     --mine "$work/$env-pool.dps" --mine-per-round $mine "${schedule[@]}" --seed 0 \
-    --labels "$labels" --out "$work/$env" "${network[@]}" "${extra[@]}" "${resume[@]}"
+    --labels "$labels" --out "$work/$name" "${network[@]}" "${extra[@]}" "${resume[@]}"
   [ "$ship" = 1 ] || continue
-  for name in "$env" "$env-bc"; do
-    cp "$work/$name.json" "$work/$name.bpk" fixtures/models/
+  for model in "${shipped[@]}"; do
+    cp "$work/$model.json" "$work/$model.bpk" fixtures/models/
+    echo "shipped fixtures/models/$model.{json,bpk}"
   done
-  echo "shipped fixtures/models/$env.{json,bpk} and $env-bc.{json,bpk}"
 done

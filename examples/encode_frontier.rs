@@ -42,12 +42,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (mut times, mut vertices, mut edges, mut all_edges) = (Vec::new(), 0, 0, 0);
     for instance in &instances {
         let p = &instance.problem;
-        // the input is built inside the timed span: the focus's distances are part of its cost
+        // the input is built inside the timed span, as the planner builds it (the focus's
+        // distances are part of its cost; edge features only where the encode reads them)
         let start = Instant::now();
-        let input = match focus {
-            None => GraphInput::from_problem(p)?,
-            Some(f) => GraphInput::from_problem_within(p, &f.keep(p))?,
-        };
+        let keep = focus.map(|f| f.keep(p));
+        let input = GraphInput::for_encode(p, keep.as_deref(), fused.reads_edge_features(loops))?;
         let enc = fused.encode(&input, loops);
         std::hint::black_box(&enc);
         times.push(start.elapsed().as_secs_f64() * 1e3);

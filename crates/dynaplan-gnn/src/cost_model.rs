@@ -24,9 +24,12 @@ use crate::planner::GnnTePlanner;
 /// Multiply-adds of the fused Stage 1 of `config` on `vertices` vertices and `edges` edges over
 /// a horizon of `horizon` steps with `loops` message-passing loops: per vertex and edge row and
 /// attention block, the folded `[C, 2C + T]` layer, the `[T, C]` value product and the two
-/// feed-forward layers; per edge and loop three `C × C` layers; per vertex and loop the two
-/// split first layers (`C × 2C` each). With late edge attention only the vertex rows attend
-/// in Stage 1. The obstacle, node and edge encoders are left out (≈ 10 % of the time).
+/// feed-forward layers; per edge two `C × C` layers a loop for the node messages and one for
+/// the edge update of every loop but the last (which Stage 2 makes for the edges it scores),
+/// plus the edge encoder's second layer where its output is stored (everywhere but late edge
+/// attention at one loop or none, where it is folded into the messages or left to Stage 2); per vertex and loop the two
+/// split first layers (`C × 2C` each). With late edge attention only the vertex rows attend in
+/// Stage 1. The obstacle and node encoders are left out (a few per cent of the time).
 pub fn encode_multiply_adds(
     config: &GnnTeConfig,
     vertices: usize,
@@ -42,7 +45,9 @@ pub fn encode_multiply_adds(
     };
     let block = c * (2 * c + t) + t * c + 2 * c * c;
     let rows = attending_rows(config, vertices, edges) * blocks * block;
-    let message = loops * (edges * 3 * c * c + vertices * 2 * (c * 2 * c));
+    let stored = usize::from(!(config.ablation.late_edge_attention && loops <= 1));
+    let per_edge = (2 * loops + loops.saturating_sub(1) + stored) * c * c;
+    let message = edges * per_edge + loops * vertices * 2 * (c * 2 * c);
     (rows + message) as f64
 }
 

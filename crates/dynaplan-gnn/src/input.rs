@@ -33,7 +33,9 @@ pub struct GraphInput {
     pub neighbors: Vec<i64>,
     /// `[N, K]` whether a slot is a real edge.
     pub valid: Vec<bool>,
-    /// `[E, 3d]` features of the real edges, in slot order.
+    /// `[E, 3d]` features of the real edges, in slot order; empty in an input built for an
+    /// encode that never reads them ([`GraphInput::for_encode`]; [`GraphInput::edge_feature_rows`]
+    /// gives them either way).
     pub edge_features: Vec<f32>,
     /// `[N·K]`: index of the real edge in each slot, `E` (one past the last) for padding.
     pub slot_edges: Vec<i64>,
@@ -89,7 +91,19 @@ pub enum GraphInputError {
 impl GraphInput {
     /// The input for `problem` (its goal vertex marks the goal features).
     pub fn from_problem(problem: &Problem) -> Result<GraphInput, GraphInputError> {
-        GraphInput::build(problem, None)
+        GraphInput::build(problem, None, true)
+    }
+
+    /// [`Self::from_problem`], or with `keep` [`Self::from_problem_within`], with the edge
+    /// features only when `edge_features` holds: an encode that never reads them (the fused
+    /// engine's, [`crate::FusedGnnTe::reads_edge_features`]) saves writing `[E, 3d]` values.
+    pub fn for_encode(
+        problem: &Problem,
+        keep: Option<&[bool]>,
+        edge_features: bool,
+    ) -> Result<GraphInput, GraphInputError> {
+        let subset = keep.map(|keep| subset_of(problem, keep)).transpose()?;
+        GraphInput::build(problem, subset, edge_features)
     }
 
     /// The input for the part of `problem`'s roadmap where `keep[v]` holds, with the edges
@@ -99,24 +113,31 @@ impl GraphInput {
         problem: &Problem,
         keep: &[bool],
     ) -> Result<GraphInput, GraphInputError> {
-        let n = problem.roadmap().len();
-        if keep.len() != n || !keep[problem.goal() as usize] {
-            return Err(GraphInputError::BadSubset {
-                entries: keep.len(),
-                vertices: n,
-            });
+        GraphInput::build(problem, Some(subset_of(problem, keep)?), true)
+    }
+
+    /// `[E, 3d]`: the edge features, stored or (in an input built without them) derived from
+    /// the vertices' configurations in the node features.
+    pub fn edge_feature_rows(&self) -> std::borrow::Cow<'_, [f32]> {
+        let d = self.dof;
+        if self.edge_features.len() == self.edges * 3 * d {
+            return std::borrow::Cow::Borrowed(&self.edge_features);
         }
-        let ids: Vec<u32> = (0..n as u32).filter(|&v| keep[v as usize]).collect();
-        let mut rows = vec![u32::MAX; n];
-        for (i, &v) in ids.iter().enumerate() {
-            rows[v as usize] = i as u32;
+        let q = |row: usize| &self.node_features[row * 4 * d..row * 4 * d + d];
+        let mut out = Vec::with_capacity(self.edges * 3 * d);
+        for (slot, _) in self.valid.iter().enumerate().filter(|(_, ok)| **ok) {
+            let (qi, qj) = (q(slot / self.slots), q(self.neighbors[slot] as usize));
+            out.extend(qj.iter().zip(qi).map(|(b, a)| b - a));
+            out.extend_from_slice(qj);
+            out.extend_from_slice(qi);
         }
-        GraphInput::build(problem, Some(VertexSubset { ids, rows }))
+        std::borrow::Cow::Owned(out)
     }
 
     fn build(
         problem: &Problem,
         subset: Option<VertexSubset>,
+        with_edge_features: bool,
     ) -> Result<GraphInput, GraphInputError> {
         let r = problem.roadmap();
         let observations = problem
@@ -149,7 +170,8 @@ impl GraphInput {
         }
         let mut neighbors = vec![0i64; n * k];
         let mut valid = vec![false; n * k];
-        let mut edge_features = Vec::with_capacity(n * k * 3 * d);
+        let mut edge_features =
+            Vec::with_capacity(if with_edge_features { n * k * 3 * d } else { 0 });
         let mut slot_edges = vec![0i64; n * k];
         let mut real = 0usize;
         for v in 0..n {
@@ -161,10 +183,12 @@ impl GraphInput {
                     Some((to_row, to)) => {
                         neighbors[slot] = to_row as i64;
                         valid[slot] = true;
-                        let qj = r.vertex(to);
-                        edge_features.extend(qj.iter().zip(qi).map(|(b, a)| (b - a) as f32));
-                        edge_features.extend(qj.iter().map(|&x| x as f32));
-                        edge_features.extend(qi.iter().map(|&x| x as f32));
+                        if with_edge_features {
+                            let qj = r.vertex(to);
+                            edge_features.extend(qj.iter().zip(qi).map(|(b, a)| (b - a) as f32));
+                            edge_features.extend(qj.iter().map(|&x| x as f32));
+                            edge_features.extend(qi.iter().map(|&x| x as f32));
+                        }
                         slot_edges[slot] = real as i64;
                         real += 1;
                     }
@@ -247,4 +271,21 @@ impl GraphInput {
             .zip(valid)
             .position(|(&u, &ok)| ok && u == to as i64)
     }
+}
+
+/// The subset of `problem`'s roadmap where `keep[v]` holds (it must hold for the goal).
+fn subset_of(problem: &Problem, keep: &[bool]) -> Result<VertexSubset, GraphInputError> {
+    let n = problem.roadmap().len();
+    if keep.len() != n || !keep[problem.goal() as usize] {
+        return Err(GraphInputError::BadSubset {
+            entries: keep.len(),
+            vertices: n,
+        });
+    }
+    let ids: Vec<u32> = (0..n as u32).filter(|&v| keep[v as usize]).collect();
+    let mut rows = vec![u32::MAX; n];
+    for (i, &v) in ids.iter().enumerate() {
+        rows[v as usize] = i as u32;
+    }
+    Ok(VertexSubset { ids, rows })
 }

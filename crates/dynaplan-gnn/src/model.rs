@@ -133,8 +133,8 @@ pub struct GnnTeConfig {
 }
 
 impl GnnTeConfig {
-    /// Refuses values no network is built with (a manifest edited by hand, say): zero sizes or
-    /// loops, sizes beyond generous limits (64 joints, width 4096, a horizon of
+    /// Refuses values no network is built with (a manifest edited by hand, say): zero sizes,
+    /// sizes beyond generous limits (64 joints, width 4096, a horizon of
     /// [`MAX_STEPS`](dynaplan_robot::limits::MAX_STEPS), …), a temporal-encoding base that is
     /// not a number above 1.
     pub fn check(&self) -> Result<(), String> {
@@ -144,7 +144,6 @@ impl GnnTeConfig {
             ("horizon", self.horizon),
             ("width", self.width),
             ("attention_blocks", self.attention_blocks),
-            ("loops", self.loops),
         ];
         if let Some((name, _)) = positive.iter().find(|(_, v)| *v == 0) {
             return Err(format!("`{name}` must be at least 1"));
@@ -222,10 +221,18 @@ impl GnnTeConfig {
     /// This configuration as one of the paper's variants, by name: `full` (unchanged), `no-te`
     /// (no temporal encoding), `no-global` (no global obstacle encoding), `no-local` (no local
     /// obstacle encoding) or `basic` (GNN-basic); see [`VARIANTS`]. Also `raw-local`, Stage 2 on
-    /// raw tokens ([`EXTRA_VARIANTS`]).
+    /// raw tokens, and `late-edge-attention` ([`EXTRA_VARIANTS`]). Names joined by `+` apply in
+    /// turn (`late-edge-attention+no-te`: the late-attention network without temporal
+    /// encoding); `basic` replaces every switch named before it.
     pub fn variant(self, name: &str) -> Result<GnnTeConfig, String> {
+        name.split('+')
+            .try_fold(self, |config, part| config.one_variant(part.trim()))
+    }
+
+    /// [`Self::variant`] for one name.
+    fn one_variant(self, name: &str) -> Result<GnnTeConfig, String> {
         let off = |f: fn(&mut Ablation)| {
-            let mut a = Ablation::default();
+            let mut a = self.ablation;
             f(&mut a);
             self.clone().with_ablation(a)
         };
@@ -242,7 +249,7 @@ impl GnnTeConfig {
             }
             other => {
                 return Err(format!(
-                    "unknown GNN-TE variant `{other}` (known: {}, {})",
+                    "unknown GNN-TE variant `{other}` (known: {}, {}; join them with `+`)",
                     VARIANTS.join(", "),
                     EXTRA_VARIANTS.join(", ")
                 ));
@@ -331,7 +338,7 @@ impl GraphTensors {
             .collect();
         GraphTensors {
             nodes: f(&input.node_features, [n, 4 * d]),
-            edges: f(&input.edge_features, [input.edges, 3 * d]),
+            edges: f(&input.edge_feature_rows(), [input.edges, 3 * d]),
             slot_edges: Tensor::<1, Int>::from_data(
                 TensorData::new(input.slot_edges.clone(), [n * k]),
                 device,
@@ -383,7 +390,58 @@ pub struct Encoding {
 }
 
 impl GnnTe {
-    /// Stage 1: encodes a problem with `loops` message-passing rounds.
+    /// One node update: `x_i = max(x_i, max_j f_x(x_j − x_i, x_j, x_i, y_ij))` over the slots,
+    /// the first layer fused (`x` is `[N, C]`, `y` `[N·K, C]`).
+    fn node_update(&self, g: &GraphTensors, x: &Tensor<2>, y: &Tensor<2>, k: usize) -> Tensor<2> {
+        let (n, c) = (g.vertices, x.dims()[1]);
+        let (w, b) = self.node_message.first_layer();
+        let (wa, wb, wc, wd) = (
+            w.clone().slice([0..c, 0..c]),
+            w.clone().slice([c..2 * c, 0..c]),
+            w.clone().slice([2 * c..3 * c, 0..c]),
+            w.slice([3 * c..4 * c, 0..c]),
+        );
+        let from_j = x
+            .clone()
+            .matmul(wa.clone() + wb)
+            .select(0, g.neighbors.clone());
+        let from_i = repeat_rows(x.clone().matmul(wc - wa), k);
+        let mut first = from_j + from_i + y.clone().matmul(wd);
+        if let Some(b) = b {
+            first = first + b.unsqueeze::<2>();
+        }
+        let messages = self.node_message.forward_after_first(first) + g.padding.clone();
+        let aggregated = messages
+            .reshape([n, k, c])
+            .swap_dims(1, 2)
+            .max_dim(2)
+            .reshape([n, c]);
+        x.clone().max_pair(aggregated)
+    }
+
+    /// One edge update: `y_ij = max(y_ij, f_y(x_j − x_i, x_j, x_i))`, the first layer fused.
+    fn edge_update_of(&self, g: &GraphTensors, x: &Tensor<2>, y: Tensor<2>, k: usize) -> Tensor<2> {
+        let c = x.dims()[1];
+        let (w, b) = self.edge_update.first_layer();
+        let (wa, wb, wc) = (
+            w.clone().slice([0..c, 0..c]),
+            w.clone().slice([c..2 * c, 0..c]),
+            w.slice([2 * c..3 * c, 0..c]),
+        );
+        let from_j = x
+            .clone()
+            .matmul(wa.clone() + wb)
+            .select(0, g.neighbors.clone());
+        let from_i = repeat_rows(x.clone().matmul(wc - wa), k);
+        let mut first = from_j + from_i;
+        if let Some(b) = b {
+            first = first + b.unsqueeze::<2>();
+        }
+        y.max_pair(self.edge_update.forward_after_first(first))
+    }
+
+    /// Stage 1: encodes a problem with `loops` message-passing rounds (each a node update then
+    /// an edge update; with none, the edge update alone).
     pub fn encode(&self, g: &GraphTensors, config: &GnnTeConfig, loops: usize) -> Encoding {
         let (n, k) = (g.vertices, g.slots);
         let mut obstacles = self.obstacle_encoder.forward(g.tokens.clone()); // [T, C]
@@ -404,48 +462,14 @@ impl GnnTe {
         // real edges into the padded table: padding slots take a zero row (masked below)
         let zero = Tensor::<2>::zeros([1, c], &y.device());
         let mut y = Tensor::cat(vec![y, zero], 0).select(0, g.slot_edges.clone()); // [N·K, C]
-        for _ in 0..loops {
-            // node messages: f_x(x_j − x_i, x_j, x_i, y_ij), fused first layer
-            let (w, b) = self.node_message.first_layer();
-            let (wa, wb, wc, wd) = (
-                w.clone().slice([0..c, 0..c]),
-                w.clone().slice([c..2 * c, 0..c]),
-                w.clone().slice([2 * c..3 * c, 0..c]),
-                w.slice([3 * c..4 * c, 0..c]),
-            );
-            let from_j = x
-                .clone()
-                .matmul(wa.clone() + wb)
-                .select(0, g.neighbors.clone());
-            let from_i = repeat_rows(x.clone().matmul(wc - wa), k);
-            let mut first = from_j + from_i + y.clone().matmul(wd);
-            if let Some(b) = b {
-                first = first + b.unsqueeze::<2>();
+        // every loop is a node update then an edge update; with no loops the edges still read
+        // their endpoints' encodings once (the edge update alone), so that the edge embeddings
+        // Stage 2 scores know where the goal is
+        for l in 0..loops.max(1) {
+            if l < loops {
+                x = self.node_update(g, &x, &y, k);
             }
-            let messages = self.node_message.forward_after_first(first) + g.padding.clone();
-            let aggregated = messages
-                .reshape([n, k, c])
-                .swap_dims(1, 2)
-                .max_dim(2)
-                .reshape([n, c]);
-            x = x.max_pair(aggregated);
-            // edge update: f_y(x_j − x_i, x_j, x_i), fused first layer
-            let (w, b) = self.edge_update.first_layer();
-            let (wa, wb, wc) = (
-                w.clone().slice([0..c, 0..c]),
-                w.clone().slice([c..2 * c, 0..c]),
-                w.slice([2 * c..3 * c, 0..c]),
-            );
-            let from_j = x
-                .clone()
-                .matmul(wa.clone() + wb)
-                .select(0, g.neighbors.clone());
-            let from_i = repeat_rows(x.clone().matmul(wc - wa), k);
-            let mut first = from_j + from_i;
-            if let Some(b) = b {
-                first = first + b.unsqueeze::<2>();
-            }
-            y = y.max_pair(self.edge_update.forward_after_first(first));
+            y = self.edge_update_of(g, &x, y, k);
         }
         let local = match (config.ablation.local_obstacles, config.ablation.local_input) {
             (false, _) => g.te.clone(),

@@ -349,10 +349,12 @@ impl GnnTePlanner {
 
     /// [`Planner::plan`], recording the ranked states into `trace` when given.
     fn plan_traced(&self, problem: &Problem, trace: Option<&mut Vec<Waypoint>>) -> PlannerOutput {
-        let input = match self.focus {
-            None => GraphInput::from_problem(problem),
-            Some(focus) => GraphInput::from_problem_within(problem, &focus.keep(problem)),
+        let keep = self.focus.map(|focus| focus.keep(problem));
+        let edge_features = match &self.engine {
+            Engine::Fused(model) => model.reads_edge_features(self.config.loops),
+            _ => true,
         };
+        let input = GraphInput::for_encode(problem, keep.as_deref(), edge_features);
         let input = match input {
             Ok(input) => input,
             Err(e) => {

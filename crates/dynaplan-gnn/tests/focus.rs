@@ -126,9 +126,16 @@ fn a_focused_planner_with_fewer_loops_makes_valid_plans_of_the_whole_problem() {
     }
     // all six on the day this was written; depth-first search inside the focus rarely fails
     assert!(planned >= 4, "{planned} plans of six problems");
+    // loops beyond the configuration's limit are refused (zero is a network without node
+    // messages)
+    assert!(
+        GnnTePlanner::fused(&model, config.clone())
+            .with_loops(1001)
+            .is_err()
+    );
     assert!(
         GnnTePlanner::fused(&model, config.clone())
             .with_loops(0)
-            .is_err()
+            .is_ok()
     );
 }

@@ -85,12 +85,13 @@ fn fused_engine_matches_burn_for_every_ablation() {
     for config in variants {
         compare(&config, &input, 3);
     }
-    // zero loops: Stage 1 without message passing
+    // zero loops: Stage 1 without node messages, the edges updated from their endpoints once
     compare(&base, &input, 0);
 }
 
-/// Late edge attention at one loop never stores the edge encoder's output (its second layer is
-/// folded into the node messages and Stage 2 encodes the edges it scores): the same network.
+/// Late edge attention at one loop (or none) never stores the edge encoder's output (its second
+/// layer is folded into the node messages and Stage 2 encodes the edges it scores): the same
+/// network.
 #[test]
 fn fused_engine_without_stored_edge_embeddings_matches_burn() {
     for (env, seed) in [("2arms", 13), ("kuka7", 14)] {
@@ -98,6 +99,19 @@ fn fused_engine_without_stored_edge_embeddings_matches_burn() {
         let late = config_for(&p).variant("late-edge-attention").unwrap();
         let input = GraphInput::from_problem(&p).unwrap();
         compare(&late, &input, 1);
+        compare(&late, &input, 0);
+        // an input built without edge features (what the planner builds for such an encode)
+        // derives the same ones where they are read
+        let lean = GraphInput::for_encode(&p, None, false).unwrap();
+        assert!(lean.edge_features.is_empty() && lean.edges == input.edges);
+        assert_close(
+            "derived edge features",
+            &lean.edge_feature_rows(),
+            &input.edge_features,
+            1e-5,
+        );
+        compare(&late, &lean, 1);
+        compare(&config_for(&p), &lean, 2);
         compare(&late, &input.clone().padded_to(input.slots + 3), 1);
         compare(&late.clone().with_width(24), &input, 1);
     }

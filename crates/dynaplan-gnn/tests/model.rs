@@ -357,6 +357,36 @@ fn every_ablation_builds_encodes_and_scores() {
 }
 
 #[test]
+fn variants_joined_by_plus_apply_in_turn() {
+    use dynaplan_gnn::Ablation;
+    let base = GnnTeConfig::new(2, 9);
+    let late = base.clone().variant("late-edge-attention").unwrap();
+    let both = base.clone().variant("late-edge-attention+no-te").unwrap();
+    assert!(both.ablation.late_edge_attention && !both.ablation.temporal_encoding);
+    assert!(both.ablation.global_obstacles && both.ablation.local_obstacles);
+    // one name alone is what it always was, from any starting point of the switches
+    assert_eq!(
+        base.clone().variant("no-te").unwrap().ablation,
+        Ablation {
+            temporal_encoding: false,
+            ..Ablation::default()
+        }
+    );
+    assert_eq!(late.clone().variant("full").unwrap(), late);
+    // basic replaces what was named before it
+    assert_eq!(
+        base.clone().variant("late-edge-attention+basic").unwrap(),
+        base.clone().variant("basic").unwrap()
+    );
+    let err = base
+        .clone()
+        .variant("late-edge-attention+no-such")
+        .unwrap_err();
+    assert!(err.contains("no-such") && err.contains('+'), "{err}");
+    assert!(base.variant("").is_err());
+}
+
+#[test]
 fn the_dead_end_retry_grows_the_roadmap_and_plans_again() {
     use dynaplan_core::PlanFailure;
     use dynaplan_gnn::{Resample, load_checkpoint};

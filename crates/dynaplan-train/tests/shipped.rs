@@ -14,8 +14,13 @@ use dynaplan_train::{TrainConfig, Trainer};
 #[test]
 fn every_2arms_variant_ships_with_its_own_network_switches() {
     let device = ComputeBackend::Flex.device();
+    // the ablations are the shipped network (late edge attention) with one part taken out, and
+    // `full` is the shipped model itself
     for variant in dynaplan_gnn::VARIANTS {
-        let name = format!("2arms-{variant}");
+        let name = match variant {
+            "full" => "2arms".to_string(),
+            _ => format!("2arms-{variant}"),
+        };
         let (_, manifest) = load_checkpoint(
             &fixture(&format!("models/{name}.json")),
             Some("2arms"),
@@ -24,7 +29,7 @@ fn every_2arms_variant_ships_with_its_own_network_switches() {
         .unwrap_or_else(|err| panic!("{name}: {err}"));
         let c = &manifest.config;
         let want = dynaplan_gnn::GnnTeConfig::new(c.dof, c.token_size)
-            .variant(variant)
+            .variant(&format!("late-edge-attention+{variant}"))
             .unwrap();
         assert_eq!(c.ablation, want.ablation, "{name}");
         assert_eq!(c.window, want.window, "{name}");

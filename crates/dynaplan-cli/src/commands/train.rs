@@ -54,7 +54,8 @@ pub struct TrainArgs {
     #[arg(long)]
     resume: bool,
     /// Network variant: full, one of the paper's ablations (no-te, no-global, no-local,
-    /// basic), or raw-local (Stage 2 on the raw obstacle tokens plus TE, as the authors' code).
+    /// basic), raw-local (Stage 2 on the raw obstacle tokens plus TE, as the authors' code) or
+    /// late-edge-attention; several joined by `+` (late-edge-attention+no-te).
     #[arg(long, default_value = "full")]
     variant: String,
     /// Embedding width `C` of the network (default: 32, the paper's); a smaller one encodes
@@ -64,7 +65,8 @@ pub struct TrainArgs {
     /// Attention blocks over the obstacles, for vertices and for edges each (default: 3).
     #[arg(long)]
     attention_blocks: Option<usize>,
-    /// Message-passing loops the trained model encodes with at inference (default: 5).
+    /// Message-passing loops the trained model encodes with at inference (default: 5; 0: no
+    /// node messages, the edges read their endpoints' encodings once).
     #[arg(long)]
     loops: Option<usize>,
     /// Which of SIPP's steps become labels: per-step (every step, an n-step wait as n waits,
@@ -81,9 +83,12 @@ pub struct TrainArgs {
     /// Problems per optimiser step.
     #[arg(long, default_value_t = 10)]
     accumulation: usize,
-    /// Most message-passing loops drawn per training problem (fewest: 1).
+    /// Most message-passing loops drawn per training problem.
     #[arg(long, default_value_t = 9)]
     max_loops: usize,
+    /// Fewest message-passing loops drawn per training problem.
+    #[arg(long, default_value_t = 1)]
+    min_loops: usize,
     /// Write the checkpoint every N epochs (and after the last, and after every round).
     #[arg(long, default_value_t = 1)]
     checkpoint_every: usize,
@@ -122,6 +127,11 @@ fn same_run(
             "--accumulation",
             config.accumulation.to_string(),
             saved.accumulation.to_string(),
+        ),
+        (
+            "--min-loops",
+            config.min_loops.to_string(),
+            saved.min_loops.to_string(),
         ),
         (
             "--max-loops",
@@ -276,7 +286,7 @@ pub fn run(a: TrainArgs) -> CmdResult {
     let train_config = TrainConfig {
         learning_rate: a.lr,
         accumulation: a.accumulation,
-        min_loops: 1,
+        min_loops: a.min_loops,
         max_loops: a.max_loops,
         seed: a.seed,
     };

@@ -113,16 +113,16 @@ impl FusedGnnTe {
             &mut s,
         );
         let late = cfg.ablation.late_edge_attention;
-        // One loop with late edge attention: the edge encoder's output is read only through the
-        // node messages' W_d, so it is never stored (`EdgeInput::Encoded`); Stage 2 computes the
-        // embeddings of the edges it scores.
-        let unstored = late && loops == 1 && self.edge_fold.is_some();
+        // At most one loop with late edge attention: the edge encoder's output is read in Stage 1
+        // only through the node messages' W_d (or not at all), so it is never stored
+        // (`EdgeInput::Encoded`); Stage 2 computes the embeddings of the edges it scores.
+        let unstored = !self.reads_edge_features(loops);
         let mut y = if unstored {
             Vec::new()
         } else {
             mlp_all::<K>(
                 &self.edge_encoder,
-                &input.edge_features,
+                &input.edge_feature_rows(),
                 3 * input.dof,
                 input.edges,
                 &mut s,
@@ -215,10 +215,9 @@ impl FusedGnnTe {
                 );
             }
         }
+        // the last edge update (with no loops the only one), left to Stage 2
         let mut last_update = Vec::new();
-        if loops > 0 {
-            self.vertex_terms::<K>(&self.edge_first, &x, n, &mut last_update, &mut s);
-        }
+        self.vertex_terms::<K>(&self.edge_first, &x, n, &mut last_update, &mut s);
         let local = match (cfg.ablation.local_obstacles, cfg.ablation.local_input) {
             (false, _) => te.clone(),
             (true, LocalInput::Encoded) => obstacles.clone(),

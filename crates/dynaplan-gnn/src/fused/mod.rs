@@ -58,7 +58,7 @@ pub struct FusedEncoding {
     y: Vec<f32>,
     /// `[N, 2C]` per-vertex terms of the edge encoder's first layer when `y` is not stored.
     encoder_terms: Vec<f32>,
-    /// `[N, 2C]` per-vertex terms of the last loop's edge update (empty without loops).
+    /// `[N, 2C]` per-vertex terms of the last edge update (with no loops the only one).
     last_update: Vec<f32>,
     /// `[T, C]` encoded obstacle tokens 𝒪 (with TE when it is on).
     pub obstacles: Vec<f32>,
@@ -149,6 +149,13 @@ impl FusedGnnTe {
     /// The network's configuration.
     pub fn config(&self) -> &GnnTeConfig {
         &self.config
+    }
+
+    /// Whether an encode with `loops` loops reads the input's edge features: not with late edge
+    /// attention at one loop or none, whose edge encodings Stage 2 makes from the vertices'
+    /// ([`GraphInput::for_encode`] can then leave them out).
+    pub fn reads_edge_features(&self, loops: usize) -> bool {
+        !(self.config.ablation.late_edge_attention && loops <= 1 && self.edge_fold.is_some())
     }
 
     /// Stage 1 with `loops` message-passing rounds (as [`GnnTe::encode`]).
