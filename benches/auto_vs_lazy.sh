@@ -9,6 +9,8 @@
 #
 # Run: benches/auto_vs_lazy.sh ENV MODEL [STRETCH] [SETS_DIR] [WORK_DIR]
 #   e.g. benches/auto_vs_lazy.sh 2arms target/models-w16/2arms 1.25
+#   MODEL "-" runs the shipped models: hybrid and auto on ENV-fast where it is shipped, GNN-TE
+#   depth-first on ENV.
 #   LOOPS=N encodes with N message-passing loops instead of the model's.
 set -euo pipefail
 env=${1:?ENV}
@@ -19,12 +21,13 @@ work=${5:-target/auto-vs-lazy}
 mkdir -p "$work"
 cargo build --release -p dynaplan-cli
 bin=${DYNAPLAN_BIN:-target/release/dynaplan}
-focus=()
-[ "$stretch" = - ] || focus=(--focus "$stretch")
-[ -z "${LOOPS:-}" ] || focus+=(--loops "$LOOPS")
+opts=()
+[ "$model" = - ] || opts=(--model "$model")
+[ "$stretch" = - ] || opts+=(--focus "$stretch")
+[ -z "${LOOPS:-}" ] || opts+=(--loops "$LOOPS")
 for s in $env $env-hard; do
   RAYON_NUM_THREADS=1 $bin eval --problems "$sets/$s.dps" --time-model discrete --quiet \
-    --planners lazy-sipp,hybrid,auto,gnn-te-dfs --model "$model" "${focus[@]}" \
+    --planners lazy-sipp,hybrid,auto,gnn-te-dfs "${opts[@]}" \
     --runs "$work/$s.runs.json" --json > "$work/$s.json"
 done
 python3 - "$work" "$env" "$model" "$stretch" <<'PY'

@@ -10,8 +10,8 @@ and its edges, and solves the least-squares line
 
     encode_us = multiply_adds / rate + row_blocks * row_block_us + edges * edge_us
 
-then prints the three figures and each row's prediction against its measurement. Plain Python:
-no NumPy needed.
+with no figure negative (a time per unit of work is not), then prints the three figures and
+each row's prediction against its measurement. Plain Python: no NumPy needed.
 """
 
 import re
@@ -64,6 +64,36 @@ def solve(a, b):
     return [m[i][n] / m[i][i] for i in range(n)]
 
 
+def least_squares(x, y, cols):
+    """Least-squares coefficients of the columns `cols` (the others zero)."""
+    # column scaling keeps the normal equations well conditioned
+    scale = [max(abs(row[j]) for row in x) or 1.0 for j in cols]
+    xs = [[row[j] / sc for j, sc in zip(cols, scale)] for row in x]
+    m = len(cols)
+    ata = [[sum(r[i] * r[j] for r in xs) for j in range(m)] for i in range(m)]
+    aty = [sum(r[i] * yi for r, yi in zip(xs, y)) for i in range(m)]
+    coef = [0.0] * len(x[0])
+    for j, c, sc in zip(cols, solve(ata, aty), scale):
+        coef[j] = c / sc
+    return coef
+
+
+def nonnegative_fit(x, y):
+    """The least-squares fit with no negative figure (a time per unit of work is not negative):
+    the best over every subset of the three columns whose own fit is non-negative."""
+    best, best_err = None, float("inf")
+    n = len(x[0])
+    for mask in range(1, 1 << n):
+        cols = [j for j in range(n) if mask >> j & 1]
+        coef = least_squares(x, y, cols)
+        if any(c < 0 for c in coef):
+            continue
+        err = sum((sum(c * v for c, v in zip(coef, xi)) - yi) ** 2 for xi, yi in zip(x, y))
+        if err < best_err:
+            best, best_err = coef, err
+    return best
+
+
 def main():
     path = sys.argv[1] if len(sys.argv) > 1 else "docs/benchmarks.md"
     rows = rows_of(path)
@@ -71,12 +101,7 @@ def main():
         sys.exit(f"{path}: found {len(rows)} frontier rows, need at least 3")
     x = [terms(*r[:6]) for r in rows]
     y = [r[6] * 1000.0 for r in rows]  # µs
-    # column scaling keeps the normal equations well conditioned
-    scale = [max(abs(row[j]) for row in x) for j in range(3)]
-    xs = [[row[j] / scale[j] for j in range(3)] for row in x]
-    ata = [[sum(r[i] * r[j] for r in xs) for j in range(3)] for i in range(3)]
-    aty = [sum(r[i] * yi for r, yi in zip(xs, y)) for i in range(3)]
-    coef = [c / s for c, s in zip(solve(ata, aty), scale)]
+    coef = nonnegative_fit(x, y)
     print(f"{len(rows)} rows of {path}")
     print(f"encode_multiply_adds_per_us = {1.0 / coef[0]:,.0f}")
     print(f"row_block_us = {coef[1]:.4f}")

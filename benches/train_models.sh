@@ -21,6 +21,7 @@ ship=${SHIP:-1}
 # TRAIN_ARGS="--width 16 --loops 2" passes more options to `dynaplan train` (issue 18's smaller
 # networks; with SHIP=0 and a MODELS_WORK of their own)
 read -r -a extra <<< "${TRAIN_ARGS:-}"
+# FAST=1 trains ENV-fast (no node messages) for the hybrid instead (below).
 # ABLATION=no-te (or no-global, no-local, basic) trains the paper's ablation of the network by
 # the same recipe as ENV-ABLATION, shipped without its -bc model (benches/train_ablations.sh)
 ablation=${ABLATION:-}
@@ -48,6 +49,11 @@ for env in "${envs[@]}"; do
   name=$env shipped=("$env" "$env-bc")
   if [ -n "$ablation" ]; then
     variant=$variant+$ablation name=$env-$ablation shipped=("$name")
+  fi
+  # FAST=1 trains ENV-fast, the network without node messages that `hybrid` and `auto` load
+  # where it is shipped (issue 18)
+  if [ "${FAST:-0}" = 1 ]; then
+    loops=(--loops 0 --min-loops 0 --max-loops 0) name=$env-fast shipped=("$env-fast")
   fi
   network=(--variant "$variant" "${loops[@]}")
   $bin generate --env "$env" --count $train --seed 100 "${small[@]}" --out "$work/$env-train.dps"

@@ -79,17 +79,19 @@ pub struct CostModel {
 
 impl Default for CostModel {
     /// The figures measured for the benchmarks (docs/benchmarks.md): the three encode figures
-    /// are the least-squares fit of `t = F / rate + R · row_block + E · edge` to the frontier
-    /// table's fifteen rows (`python3 benches/fit_cost_model.py`: F = [`encode_multiply_adds`],
-    /// R the attending rows times the attention blocks, E the encoded edges; every row within
-    /// 34 % of its measured encode); the state's cost is lazy SIPP's mean wall time per
-    /// expanded state on the hard 2arms set (7.44 ms over 1,239 states).
+    /// are the least-squares fit, with no figure negative, of `t = F / rate + R · row_block +
+    /// E · edge` to the frontier table's ten rows of 2026-12-20 (`python3
+    /// benches/fit_cost_model.py`: F = [`encode_multiply_adds`], R the attending rows times the
+    /// attention blocks, E the encoded edges; every row within 28 % of its measured encode; the
+    /// row term fits to zero: the softmax's cost is in the multiply-add rate); the state's cost
+    /// is lazy SIPP's mean wall time per expanded state on the hard 2arms set of
+    /// docs/results.md (8.44 ms over 1,239 states).
     fn default() -> Self {
         CostModel {
-            encode_multiply_adds_per_us: 50_100.0,
-            row_block_us: 0.0282,
-            edge_us: 0.0785,
-            expansion_us: 6.0,
+            encode_multiply_adds_per_us: 37_151.0,
+            row_block_us: 0.0,
+            edge_us: 0.0281,
+            expansion_us: 6.8,
         }
     }
 }

@@ -187,8 +187,8 @@ impl GnnTePlanner {
     }
 
     /// The same model encoding with `loops` message-passing loops instead of its
-    /// configuration's (fewer: a cheaper Stage 1); an error for 0 or more than the
-    /// configuration allows.
+    /// configuration's (fewer: a cheaper Stage 1; zero: no node messages); an error for more
+    /// than the configuration allows.
     pub fn with_loops(mut self, loops: usize) -> Result<GnnTePlanner, String> {
         let mut config = self.config.clone();
         config.loops = loops;

@@ -1,7 +1,8 @@
 //! The learned planners in a [`PlannerRegistry`]: `gnn-te`, `gnn-te-bt`, `gnn-te-dfs`,
 //! `gnn-te-bc`, `hybrid` (GNN-TE with depth-first backtracking under an edge budget, then the
 //! registry's `lazy-sipp` on the same problem through one check cache) and `auto` (lazy SIPP
-//! under a budget worth one encode, then the hybrid: [`crate::cost_model`]).
+//! under a budget worth one encode, then the hybrid: [`crate::cost_model`]). The hybrid's
+//! learned stage loads the environment's fast model where one is shipped ([`FAST_SUFFIX`]).
 
 use std::path::{Path, PathBuf};
 
@@ -60,13 +61,28 @@ fn learned(
     name: &str,
     settings: &PlannerSettings,
 ) -> Result<GnnTePlanner, Box<dyn std::error::Error + Send + Sync>> {
+    learned_from(name, settings, "")
+}
+
+/// [`learned`], loading the shipped model `ENV{shipped}` when one is shipped for the
+/// environment (and no checkpoint is named), else `ENV`.
+fn learned_from(
+    name: &str,
+    settings: &PlannerSettings,
+    shipped: &str,
+) -> Result<GnnTePlanner, Box<dyn std::error::Error + Send + Sync>> {
     let backend: ComputeBackend = settings.backend.parse()?;
     // gnn-te-bc: the same run's model at the end of behaviour cloning (`NAME-bc`)
     let suffix = if name == "gnn-te-bc" { "-bc" } else { "" };
     let path = match (&settings.model, &settings.env) {
         (Some(model), _) => with_suffix(model, suffix),
         (None, Some(env)) => {
-            let path = with_suffix(&shipped_model(env), suffix).with_extension("json");
+            let preferred = with_suffix(&shipped_model(env), shipped).with_extension("json");
+            let path = if preferred.is_file() {
+                preferred
+            } else {
+                with_suffix(&shipped_model(env), suffix).with_extension("json")
+            };
             if !path.is_file() {
                 return Err(Box::new(MissingModel::NotShipped {
                     env: env.clone(),
@@ -97,13 +113,19 @@ fn learned(
     })
 }
 
+/// The shipped model the first stage of `hybrid` and `auto` loads when an environment ships it
+/// (`ENV-fast`: a network without node messages, whose encode costs a third of the main model's;
+/// docs/benchmarks.md), else the environment's model.
+pub const FAST_SUFFIX: &str = "-fast";
+
 /// The two stages of `hybrid` and `auto`: GNN-TE with depth-first backtracking (no dead-end
-/// retry: the complete planner after it replaces it) and the registry's `lazy-sipp`.
+/// retry: the complete planner after it replaces it), on the environment's fast model when it
+/// ships one ([`FAST_SUFFIX`]), and the registry's `lazy-sipp`.
 fn learned_then_complete(
     registry: &PlannerRegistry,
     settings: &PlannerSettings,
 ) -> Result<(GnnTePlanner, Box<dyn Planner>), Box<dyn std::error::Error + Send + Sync>> {
-    let mut first = learned("gnn-te-dfs", settings)?;
+    let mut first = learned_from("gnn-te-dfs", settings, FAST_SUFFIX)?;
     first.resample = None;
     Ok((first, registry.make("lazy-sipp", settings)?))
 }

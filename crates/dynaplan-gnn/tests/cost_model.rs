@@ -90,8 +90,10 @@ fn the_break_even_grows_with_the_encode_and_falls_with_the_check_cost() {
 
 /// Regression: the two-term encode model (multiply-adds and row-blocks alone) predicted 2.9 ms
 /// for the late-attention network at one loop where 7.97 ms were measured, so `auto` gave up on
-/// lazy SIPP too early for it. With the per-edge term both kinds of network are predicted within
-/// the fit's error (docs/benchmarks.md's frontier rows, `benches/fit_cost_model.py`).
+/// lazy SIPP too early for it; and the fit to rows measured before the engine's edge embeddings
+/// on demand predicted 8.5 ms where 4.9 ms were measured after it. Refitted to the frontier
+/// rows of 2026-12-20 (docs/benchmarks.md, `benches/fit_cost_model.py`) every kind of network
+/// is predicted within the fit's error.
 #[test]
 fn the_encode_model_predicts_late_attention_and_full_networks_alike() {
     let p = problem("2arms", 60, 8, 7);
@@ -99,8 +101,14 @@ fn the_encode_model_predicts_late_attention_and_full_networks_alike() {
     let cost = CostModel::default();
     let (n, e, t) = (1002, 56_589, 40);
     let full = config.clone().with_loops(5);
-    let late = config.variant("late-edge-attention").unwrap().with_loops(1);
-    for (net, measured_ms) in [(full, 50.16), (late, 7.97)] {
+    let late = config.variant("late-edge-attention").unwrap();
+    // the frontier table of docs/benchmarks.md (2026-12-20): the full network at five loops,
+    // the shipped late-attention network at one and without node messages
+    for (net, measured_ms) in [
+        (full, 58.03),
+        (late.clone().with_loops(1), 4.66),
+        (late.with_loops(0), 1.68),
+    ] {
         let ratio = cost.encode_us(&net, n, e, t) / 1000.0 / measured_ms;
         assert!((0.75..1.35).contains(&ratio), "predicted/measured {ratio}");
     }

@@ -4,7 +4,7 @@
 
 mod common;
 
-use dynaplan_core::{Planner, run_planner, validate_plan};
+use dynaplan_core::{Planner, PlannerSettings, run_planner, validate_plan};
 use dynaplan_gnn::{ComputeBackend, GnnTePlanner, load_checkpoint};
 use dynaplan_robot::env::known_environments;
 use dynaplan_robot::fixtures::fixture;
@@ -80,4 +80,54 @@ fn the_shipped_2arms_model_beats_an_untrained_one() {
     eprintln!("shipped 2arms model: {t}/30 solved, untrained: {u}/30");
     assert!(t >= 24, "the shipped model solves {t}/30");
     assert!(t > u, "trained {t} vs untrained {u}");
+}
+
+/// `hybrid` and `auto` plan with the environment's fast model (no node messages) where one is
+/// shipped: the hybrid's plans are the fast model's depth-first plans wherever those succeed
+/// within its budget, on problems where the main model plans otherwise.
+#[test]
+fn the_hybrid_plans_with_the_fast_model_where_one_is_shipped() {
+    let device = ComputeBackend::Flex.device();
+    let load = |name: &str| {
+        load_checkpoint(
+            &fixture(&format!("models/{name}.json")),
+            Some("2arms"),
+            &device,
+        )
+        .unwrap_or_else(|err| panic!("{name}: {err}"))
+    };
+    let (fast, fast_manifest) = load("2arms-fast");
+    assert_eq!(fast_manifest.config.loops, 0);
+    assert!(fast_manifest.config.ablation.late_edge_attention);
+    let (main, main_manifest) = load("2arms");
+    let settings = PlannerSettings {
+        env: Some("2arms".into()),
+        ..PlannerSettings::default()
+    };
+    let mut registry = dynaplan_sipp::registry();
+    dynaplan_gnn::register(&mut registry);
+    let hybrid = registry.make("hybrid", &settings).unwrap();
+    let depth_first = |model, config| {
+        let mut p = GnnTePlanner::fused(model, config).with_depth_first(5);
+        p.rollout.max_attempts = settings.edge_budget;
+        p
+    };
+    let fast = depth_first(&fast, fast_manifest.config);
+    let main = depth_first(&main, main_manifest.config);
+    let (mut compared, mut told_apart) = (0, 0);
+    for p in common::problems_of_size(8, 40, 120, 12) {
+        let Ok(plan) = run_planner(&fast, &p).result else {
+            continue;
+        };
+        assert_eq!(run_planner(hybrid.as_ref(), &p).result, Ok(plan.clone()));
+        compared += 1;
+        if run_planner(&main, &p).result != Ok(plan) {
+            told_apart += 1;
+        }
+    }
+    assert!(compared >= 4, "{compared} problems the fast model solved");
+    assert!(
+        told_apart >= 1,
+        "the two models planned alike on every problem"
+    );
 }
