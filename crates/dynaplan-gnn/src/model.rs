@@ -390,23 +390,29 @@ pub struct Encoding {
 }
 
 impl GnnTe {
-    /// One node update: `x_i = max(x_i, max_j f_x(x_j − x_i, x_j, x_i, y_ij))` over the slots,
-    /// the first layer fused (`x` is `[N, C]`, `y` `[N·K, C]`).
-    fn node_update(&self, g: &GraphTensors, x: &Tensor<2>, y: &Tensor<2>, k: usize) -> Tensor<2> {
-        let (n, c) = (g.vertices, x.dims()[1]);
-        let (w, b) = self.node_message.first_layer();
-        let (wa, wb, wc, wd) = (
+    /// The first layer `w` (rows `[W_a; W_b; W_c; …]`) of a message MLP on `[x_j − x_i, x_j,
+    /// x_i, …]` for every slot, fused: `x_j·(W_a + W_b) + x_i·(W_c − W_a)`, `[N·K, C]`.
+    fn endpoint_terms(g: &GraphTensors, x: &Tensor<2>, w: &Tensor<2>, k: usize) -> Tensor<2> {
+        let c = x.dims()[1];
+        let (wa, wb, wc) = (
             w.clone().slice([0..c, 0..c]),
             w.clone().slice([c..2 * c, 0..c]),
             w.clone().slice([2 * c..3 * c, 0..c]),
-            w.slice([3 * c..4 * c, 0..c]),
         );
         let from_j = x
             .clone()
             .matmul(wa.clone() + wb)
             .select(0, g.neighbors.clone());
-        let from_i = repeat_rows(x.clone().matmul(wc - wa), k);
-        let mut first = from_j + from_i + y.clone().matmul(wd);
+        from_j + repeat_rows(x.clone().matmul(wc - wa), k)
+    }
+
+    /// One node update: `x_i = max(x_i, max_j f_x(x_j − x_i, x_j, x_i, y_ij))` over the slots,
+    /// the first layer fused (`x` is `[N, C]`, `y` `[N·K, C]`).
+    fn node_update(&self, g: &GraphTensors, x: &Tensor<2>, y: &Tensor<2>, k: usize) -> Tensor<2> {
+        let (n, c) = (g.vertices, x.dims()[1]);
+        let (w, b) = self.node_message.first_layer();
+        let wd = w.clone().slice([3 * c..4 * c, 0..c]);
+        let mut first = GnnTe::endpoint_terms(g, x, &w, k) + y.clone().matmul(wd);
         if let Some(b) = b {
             first = first + b.unsqueeze::<2>();
         }
@@ -421,19 +427,8 @@ impl GnnTe {
 
     /// One edge update: `y_ij = max(y_ij, f_y(x_j − x_i, x_j, x_i))`, the first layer fused.
     fn edge_update_of(&self, g: &GraphTensors, x: &Tensor<2>, y: Tensor<2>, k: usize) -> Tensor<2> {
-        let c = x.dims()[1];
         let (w, b) = self.edge_update.first_layer();
-        let (wa, wb, wc) = (
-            w.clone().slice([0..c, 0..c]),
-            w.clone().slice([c..2 * c, 0..c]),
-            w.slice([2 * c..3 * c, 0..c]),
-        );
-        let from_j = x
-            .clone()
-            .matmul(wa.clone() + wb)
-            .select(0, g.neighbors.clone());
-        let from_i = repeat_rows(x.clone().matmul(wc - wa), k);
-        let mut first = from_j + from_i;
+        let mut first = GnnTe::endpoint_terms(g, x, &w, k);
         if let Some(b) = b {
             first = first + b.unsqueeze::<2>();
         }
