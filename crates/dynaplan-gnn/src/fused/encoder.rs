@@ -244,6 +244,7 @@ impl FusedGnnTe {
             slot_edges,
             targets: input.neighbors.iter().map(|&j| j as usize).collect(),
             slots: k,
+            id: super::next_encoding_id(),
         }
     }
 

@@ -75,6 +75,17 @@ pub struct FusedEncoding {
     targets: Vec<usize>,
     /// K.
     slots: usize,
+    /// This encode's number, unique in the process (Stage 2's per-thread memory of the last
+    /// vertex it scored is keyed by it; a clone keeps it, as it holds the same numbers).
+    id: u64,
+}
+
+/// The number of the next encode ([`FusedEncoding::id`]).
+static NEXT_ENCODING: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// A number no earlier encode of this process has.
+fn next_encoding_id() -> u64 {
+    NEXT_ENCODING.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 /// GNN-TE with its weights copied out of burn, run by fused CPU kernels.

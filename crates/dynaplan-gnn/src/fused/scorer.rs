@@ -2,7 +2,10 @@
 //! embeddings and the obstacle window around the step.
 //!
 //! A plan scores tens of steps on one encoding, so a step allocates nothing but the scores it
-//! returns: its buffers live per thread between steps ([`StepBuffers`]).
+//! returns: its buffers live per thread between steps ([`StepBuffers`]). Only the obstacle
+//! window depends on the step: a vertex's edge rows through late attention and the scorer's
+//! first layer do not, so they are kept for the last vertex scored, and a wait (the same
+//! vertex at the next step) costs the window's layer and the scorer's last layers alone.
 
 use std::cell::RefCell;
 
@@ -24,6 +27,10 @@ struct StepBuffers {
     ends: (Vec<usize>, Vec<usize>),
     /// The scratch and the width it was made for.
     scratch: Option<(usize, Scratch)>,
+    /// `(encoding, vertex)` whose scorer first-layer edge terms `edge_terms` holds.
+    kept: Option<(u64, usize)>,
+    /// `[real, stride]`: the scorer's first layer on the kept vertex's final edge rows.
+    edge_terms: Vec<f32>,
 }
 
 thread_local! {
@@ -73,7 +80,6 @@ impl FusedGnnTe {
             &self.scorer_window,
             &mut b.from_window,
         );
-        real_slots(enc, v, &mut b.real);
         let widest = self.widest(horizon);
         if b.scratch
             .as_ref()
@@ -84,20 +90,33 @@ impl FusedGnnTe {
         let (_, s) = b
             .scratch
             .get_or_insert_with(|| (widest, Scratch::new(widest)));
-        self.final_rows::<K>(enc, v, &b.real, &mut b.rows, &mut b.ends, s);
-        attend_rows::<K>(
-            &self.edge_attention,
-            &enc.late_edge_folds,
-            &mut b.rows,
-            c,
-            s,
-            &mut b.xt,
-        );
+        let stride = self.scorer_edge.stride;
+        if b.kept != Some((enc.id, v)) {
+            real_slots(enc, v, &mut b.real);
+            self.final_rows::<K>(enc, v, &b.real, &mut b.rows, &mut b.ends, s);
+            attend_rows::<K>(
+                &self.edge_attention,
+                &enc.late_edge_folds,
+                &mut b.rows,
+                c,
+                s,
+                &mut b.xt,
+            );
+            b.edge_terms.clear();
+            // room for any vertex's slots, so that a warm step never grows it
+            b.edge_terms.reserve(k * stride);
+            for (i0, chunk) in b.real.chunks(CHUNK).enumerate() {
+                let m = chunk.len();
+                K::dense(&b.rows[i0 * CHUNK * c..], c, m, &self.scorer_edge, &mut s.b);
+                b.edge_terms.extend_from_slice(&s.b[..m * stride]);
+            }
+            b.kept = Some((enc.id, v));
+        }
         let mut out = vec![NEG; k];
         for (i0, chunk) in b.real.chunks(CHUNK).enumerate() {
             let m = chunk.len();
-            let stride = self.scorer_edge.stride;
-            K::dense(&b.rows[i0 * CHUNK * c..], c, m, &self.scorer_edge, &mut s.b);
+            let kept = &b.edge_terms[i0 * CHUNK * stride..(i0 * CHUNK + m) * stride];
+            s.b[..m * stride].copy_from_slice(kept);
             for r in 0..m {
                 for (a, w) in s.b[r * stride..(r + 1) * stride]
                     .iter_mut()
