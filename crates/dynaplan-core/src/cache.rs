@@ -168,6 +168,29 @@ impl CheckCache {
         self.memory().poses.len()
     }
 
+    /// One query: its key (`key`, numbering its configurations), the answer from memory if
+    /// `recall` knows it, else the wrapped checker's (`ask`, made without holding the lock),
+    /// which `learn` records.
+    fn remembered<K: Copy, V: Copy>(
+        &self,
+        key: impl FnOnce(&mut Memory) -> K,
+        recall: impl FnOnce(&Memory, K) -> Option<V>,
+        ask: impl FnOnce() -> Result<V, RobotError>,
+        learn: impl FnOnce(&mut Memory, K, V),
+    ) -> Result<V, RobotError> {
+        let key = {
+            let mut memory = self.memory();
+            let key = key(&mut memory);
+            if let Some(answer) = recall(&memory, key) {
+                return Ok(answer);
+            }
+            key
+        };
+        let answer = ask()?;
+        learn(&mut self.memory(), key, answer);
+        Ok(answer)
+    }
+
     fn memory(&self) -> MutexGuard<'_, Memory> {
         // the memory holds plain answers; a panic elsewhere cannot leave it inconsistent
         self.memory.lock().unwrap_or_else(|e| e.into_inner())
@@ -188,30 +211,22 @@ impl CollisionChecker for CheckCache {
         self.inner.validate(q)
     }
     fn is_free(&self, q: &[f64], t: usize) -> Result<bool, RobotError> {
-        let key = {
-            let mut memory = self.memory();
-            let key = (memory.id(q), t);
-            if let Some(&free) = memory.poses.get(&key) {
-                return Ok(free);
-            }
-            key
-        };
-        let free = self.inner.is_free(q, t)?;
-        self.memory().poses.insert(key, free);
-        Ok(free)
+        self.remembered(
+            |m| (m.id(q), t),
+            |m, key| m.poses.get(&key).copied(),
+            || self.inner.is_free(q, t),
+            |m, key, free| {
+                m.poses.insert(key, free);
+            },
+        )
     }
     fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck, RobotError> {
-        let (a, b) = {
-            let mut memory = self.memory();
-            let (a, b) = (memory.id(from), memory.id(to));
-            if let Some(&m) = memory.motions.get(&(a, b, t0)) {
-                return Ok(m);
-            }
-            (a, b)
-        };
-        let m = self.inner.check_motion(from, to, t0)?;
-        self.memory().learn_motion(a, b, t0, m);
-        Ok(m)
+        self.remembered(
+            |m| (m.id(from), m.id(to), t0),
+            |m, key| m.motions.get(&key).copied(),
+            || self.inner.check_motion(from, to, t0),
+            |m, (a, b, t0), check| m.learn_motion(a, b, t0, check),
+        )
     }
     fn check_motion_interior(
         &self,
@@ -219,44 +234,33 @@ impl CollisionChecker for CheckCache {
         to: &[f64],
         t0: usize,
     ) -> Result<MotionCheck, RobotError> {
-        let key = {
-            let mut memory = self.memory();
-            let key = (memory.id(from), memory.id(to), t0);
-            if let Some(&m) = memory.interiors.get(&key) {
-                return Ok(m);
-            }
-            key
-        };
-        let m = self.inner.check_motion_interior(from, to, t0)?;
-        self.memory().interiors.insert(key, m);
-        Ok(m)
+        self.remembered(
+            |m| (m.id(from), m.id(to), t0),
+            |m, key| m.interiors.get(&key).copied(),
+            || self.inner.check_motion_interior(from, to, t0),
+            |m, key, check| {
+                m.interiors.insert(key, check);
+            },
+        )
     }
     fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck, RobotError> {
         let continuous = self.inner.time_model() == TimeModel::Continuous;
-        let id = {
-            let mut memory = self.memory();
-            let id = memory.id(q);
-            if let Some(m) = memory.wait(id, from_t, to_t, continuous) {
-                return Ok(m);
-            }
-            id
-        };
-        let m = self.inner.check_wait(q, from_t, to_t)?;
-        self.memory().learn_wait(id, from_t, m);
-        Ok(m)
+        self.remembered(
+            |m| m.id(q),
+            |m, id| m.wait(id, from_t, to_t, continuous),
+            || self.inner.check_wait(q, from_t, to_t),
+            |m, id, check| m.learn_wait(id, from_t, check),
+        )
     }
     fn is_free_between(&self, from: &[f64], to: &[f64], t: usize) -> Result<bool, RobotError> {
-        let key = {
-            let mut memory = self.memory();
-            let key = (memory.id(from), memory.id(to), t);
-            if let Some(&free) = memory.intervals.get(&key) {
-                return Ok(free);
-            }
-            key
-        };
-        let free = self.inner.is_free_between(from, to, t)?;
-        self.memory().intervals.insert(key, free);
-        Ok(free)
+        self.remembered(
+            |m| (m.id(from), m.id(to), t),
+            |m, key| m.intervals.get(&key).copied(),
+            || self.inner.is_free_between(from, to, t),
+            |m, key, free| {
+                m.intervals.insert(key, free);
+            },
+        )
     }
     fn time_model(&self) -> TimeModel {
         self.inner.time_model()

@@ -91,7 +91,7 @@ pub enum GraphInputError {
 impl GraphInput {
     /// The input for `problem` (its goal vertex marks the goal features).
     pub fn from_problem(problem: &Problem) -> Result<GraphInput, GraphInputError> {
-        GraphInput::build(problem, None, true)
+        GraphInput::for_encode(problem, None, true)
     }
 
     /// [`Self::from_problem`], or with `keep` [`Self::from_problem_within`], with the edge
@@ -113,7 +113,7 @@ impl GraphInput {
         problem: &Problem,
         keep: &[bool],
     ) -> Result<GraphInput, GraphInputError> {
-        GraphInput::build(problem, Some(subset_of(problem, keep)?), true)
+        GraphInput::for_encode(problem, Some(keep), true)
     }
 
     /// `[E, 3d]`: the edge features, stored or (in an input built without them) derived from
