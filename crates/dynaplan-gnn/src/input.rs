@@ -139,10 +139,8 @@ impl GraphInput {
         subset: Option<VertexSubset>,
         with_edge_features: bool,
     ) -> Result<GraphInput, GraphInputError> {
+        let (tokens, token_size) = obstacle_tokens(problem)?;
         let r = problem.roadmap();
-        let observations = problem
-            .observations()
-            .ok_or(GraphInputError::NoObservations)?;
         let d = r.dof();
         let n = subset.as_ref().map_or(r.len(), |s| s.ids.len());
         // roadmap vertex of input row i, and input row of roadmap vertex v
@@ -162,11 +160,7 @@ impl GraphInput {
         let goal = r.vertex(problem.goal());
         let mut node_features = Vec::with_capacity(n * 4 * d);
         for v in 0..n {
-            let q = r.vertex(id(v));
-            node_features.extend(q.iter().map(|&x| x as f32));
-            node_features.extend(goal.iter().map(|&x| x as f32));
-            node_features.extend(q.iter().zip(goal).map(|(a, b)| (a - b) as f32));
-            node_features.extend(q.iter().zip(goal).map(|(a, b)| ((a - b) * (a - b)) as f32));
+            push_node_features(r.vertex(id(v)), goal, &mut node_features);
         }
         let mut neighbors = vec![0i64; n * k];
         let mut valid = vec![false; n * k];
@@ -204,11 +198,6 @@ impl GraphInput {
             *e = real as i64;
         }
         let horizon = problem.horizon();
-        let token_size = observations.token_size();
-        let mut tokens = Vec::with_capacity(horizon * token_size);
-        for t in 0..horizon {
-            tokens.extend_from_slice(observations.obstacle_tokens(t));
-        }
         Ok(GraphInput {
             vertices: n,
             slots: k,
@@ -271,6 +260,28 @@ impl GraphInput {
             .zip(valid)
             .position(|(&u, &ok)| ok && u == to as i64)
     }
+}
+
+/// Appends the node features of configuration `q` with goal `goal`: `[q, goal, q − goal,
+/// (q − goal)²]`, `4d` values.
+pub(crate) fn push_node_features(q: &[f64], goal: &[f64], out: &mut Vec<f32>) {
+    out.extend(q.iter().map(|&x| x as f32));
+    out.extend(goal.iter().map(|&x| x as f32));
+    out.extend(q.iter().zip(goal).map(|(a, b)| (a - b) as f32));
+    out.extend(q.iter().zip(goal).map(|(a, b)| ((a - b) * (a - b)) as f32));
+}
+
+/// `[T, o]`: `problem`'s obstacle tokens over its horizon, and the token size `o`.
+pub(crate) fn obstacle_tokens(problem: &Problem) -> Result<(Vec<f32>, usize), GraphInputError> {
+    let observations = problem
+        .observations()
+        .ok_or(GraphInputError::NoObservations)?;
+    let (horizon, token_size) = (problem.horizon(), observations.token_size());
+    let mut tokens = Vec::with_capacity(horizon * token_size);
+    for t in 0..horizon {
+        tokens.extend_from_slice(observations.obstacle_tokens(t));
+    }
+    Ok((tokens, token_size))
 }
 
 /// The subset of `problem`'s roadmap where `keep[v]` holds (it must hold for the goal).

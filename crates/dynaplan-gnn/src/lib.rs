@@ -63,7 +63,7 @@ pub use checkpoint::{
     CHECKPOINT_FORMAT, CheckpointError, Manifest, load_checkpoint, save_checkpoint,
 };
 pub use cost_model::{CostModel, CostModelPlanner, encode_multiply_adds};
-pub use fused::{FusedEncoding, FusedGnnTe};
+pub use fused::{FusedEncoding, FusedGnnTe, OnDemandEncoding, OnDemandError};
 pub use input::{GraphInput, GraphInputError, VertexSubset};
 pub use loss::{Decision, StepRules, decisions, followable_decisions, imitation_loss};
 pub use model::{

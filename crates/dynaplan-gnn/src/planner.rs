@@ -12,7 +12,7 @@ use dynaplan_core::{
 };
 
 use crate::backend::ComputeBackend;
-use crate::fused::{FusedEncoding, FusedGnnTe};
+use crate::fused::{FusedEncoding, FusedGnnTe, OnDemandEncoding};
 use crate::input::GraphInput;
 use crate::model::{Encoding, GnnTe, GnnTeConfig, GraphTensors};
 
@@ -120,6 +120,9 @@ pub struct GnnTePlanner {
     pub resample: Option<Resample>,
     /// The part of the roadmap Stage 1 encodes (the whole roadmap unless set).
     pub focus: Option<Focus>,
+    /// Whether the fused engine encodes vertices as Stage 2 reads them where the network allows
+    /// it ([`FusedGnnTe::encodes_per_vertex`]; on unless [`Self::with_whole_encode`]).
+    on_demand: bool,
     /// A name for tables instead of `gnn-te` / `gnn-te-bt`.
     label: Option<String>,
 }
@@ -136,6 +139,7 @@ impl GnnTePlanner {
             rollout: LEARNED_ROLLOUT,
             resample: None,
             focus: None,
+            on_demand: true,
             label: None,
         }
     }
@@ -148,6 +152,7 @@ impl GnnTePlanner {
             rollout: LEARNED_ROLLOUT,
             resample: None,
             focus: None,
+            on_demand: true,
             label: None,
         }
     }
@@ -203,6 +208,27 @@ impl GnnTePlanner {
         self
     }
 
+    /// The same model encoding the whole roadmap before the first step even where the network
+    /// could encode on demand (the same plans; for comparing the two).
+    pub fn with_whole_encode(mut self) -> GnnTePlanner {
+        self.on_demand = false;
+        self
+    }
+
+    /// Whether plans encode vertices as Stage 2 reads them ([`FusedGnnTe::encode_on_demand`]):
+    /// the fused engine, a network that is per vertex at the configured loops, no focus, and not
+    /// [`Self::with_whole_encode`].
+    pub fn encodes_on_demand(&self) -> bool {
+        match &self.engine {
+            Engine::Fused(model) => {
+                self.on_demand
+                    && self.focus.is_none()
+                    && model.encodes_per_vertex(self.config.loops)
+            }
+            Engine::Burn { .. } => false,
+        }
+    }
+
     /// The same planner reported as `name` (e.g. `gnn-te-bc` for a model without DAgger).
     pub fn named(mut self, name: impl Into<String>) -> GnnTePlanner {
         self.label = Some(name.into());
@@ -212,6 +238,26 @@ impl GnnTePlanner {
     /// The network's configuration.
     pub fn config(&self) -> &GnnTeConfig {
         &self.config
+    }
+}
+
+impl GnnTePlanner {
+    /// An error unless `problem` has the model's DoF and obstacle token size.
+    fn checked(&self, problem: &Problem) -> Result<(), PlanFailure> {
+        let dof = problem.roadmap().dof();
+        let tokens = problem.observations().map(|o| o.token_size());
+        match tokens {
+            Some(token_size) if dof == self.config.dof && token_size == self.config.token_size => {
+                Ok(())
+            }
+            Some(token_size) => Err(PlanFailure::Invalid(format!(
+                "the model was made for {} DoF and {}-value obstacle tokens, the problem has {} and {}",
+                self.config.dof, self.config.token_size, dof, token_size
+            ))),
+            None => Err(PlanFailure::Invalid(
+                crate::input::GraphInputError::NoObservations.to_string(),
+            )),
+        }
     }
 }
 
@@ -246,6 +292,7 @@ impl Scores<'_> {
     }
 }
 
+/// Ranks edges by the scores of a whole encode.
 struct ScoreRanker<'a> {
     scores: Scores<'a>,
     input: GraphInput,
@@ -262,17 +309,48 @@ impl EdgeRanker for ScoreRanker<'_> {
             return Vec::new(); // outside the encoded part: nothing ranked, a dead end
         };
         let scores = self.scores.at(row, at.time);
-        let mut order: Vec<(f32, usize)> = edges
-            .iter()
-            .enumerate()
-            .filter_map(|(i, e)| {
-                let slot = self.input.slot_of(at.vertex, e.to)?;
-                Some((*scores.get(slot)?, i))
-            })
-            .collect();
-        order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-        order.into_iter().map(|(_, i)| i).collect()
+        let input = &self.input;
+        best_first(edges, |e| {
+            scores.get(input.slot_of(at.vertex, e.to)?).copied()
+        })
     }
+}
+
+/// Ranks edges by the scores of an encoding made on demand.
+struct OnDemandRanker<'a> {
+    model: &'a FusedGnnTe,
+    encoding: OnDemandEncoding,
+    /// Every state the rollout ranked edges at, in order (when tracing).
+    trace: Option<&'a mut Vec<Waypoint>>,
+}
+
+impl EdgeRanker for OnDemandRanker<'_> {
+    fn rank(&mut self, problem: &Problem, at: Waypoint, edges: &[Edge]) -> Vec<usize> {
+        if let Some(trace) = self.trace.as_deref_mut() {
+            trace.push(at);
+        }
+        // the scores of every edge of the vertex, in the roadmap's order (sorted by target)
+        let scores = self
+            .model
+            .score_on_demand(&mut self.encoding, at.vertex, at.time);
+        let all = problem.roadmap().neighbors(at.vertex);
+        best_first(edges, |e| {
+            let i = all.binary_search_by_key(&e.to, |a| a.to).ok()?;
+            scores.get(i).copied()
+        })
+    }
+}
+
+/// Indices of `edges` by `score` (highest first, ties by index); edges without a score are
+/// left out.
+fn best_first(edges: &[Edge], score: impl Fn(&Edge) -> Option<f32>) -> Vec<usize> {
+    let mut order: Vec<(f32, usize)> = edges
+        .iter()
+        .enumerate()
+        .filter_map(|(i, e)| Some((score(e)?, i)))
+        .collect();
+    order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    order.into_iter().map(|(_, i)| i).collect()
 }
 
 impl Planner for GnnTePlanner {
@@ -349,6 +427,27 @@ impl GnnTePlanner {
 
     /// [`Planner::plan`], recording the ranked states into `trace` when given.
     fn plan_traced(&self, problem: &Problem, trace: Option<&mut Vec<Waypoint>>) -> PlannerOutput {
+        if let (Engine::Fused(model), true) = (&self.engine, self.encodes_on_demand()) {
+            let encoding = match self.checked(problem).and_then(|()| {
+                model
+                    .encode_on_demand(problem)
+                    .map_err(|e| PlanFailure::Invalid(e.to_string()))
+            }) {
+                Ok(encoding) => encoding,
+                Err(failure) => {
+                    return PlannerOutput {
+                        result: Err(failure),
+                        expanded_states: 0,
+                    };
+                }
+            };
+            let mut ranker = OnDemandRanker {
+                model,
+                encoding,
+                trace,
+            };
+            return rollout(problem, &mut ranker, self.rollout);
+        }
         let keep = self.focus.map(|focus| focus.keep(problem));
         let edge_features = match &self.engine {
             Engine::Fused(model) => model.reads_edge_features(self.config.loops),
@@ -364,12 +463,9 @@ impl GnnTePlanner {
                 };
             }
         };
-        if input.dof != self.config.dof || input.token_size != self.config.token_size {
+        if let Err(failure) = self.checked(problem) {
             return PlannerOutput {
-                result: Err(PlanFailure::Invalid(format!(
-                    "the model was made for {} DoF and {}-value obstacle tokens, the problem has {} and {}",
-                    self.config.dof, self.config.token_size, input.dof, input.token_size
-                ))),
+                result: Err(failure),
                 expanded_states: 0,
             };
         }

@@ -11,14 +11,19 @@ use crate::attention::ObstacleAttention;
 /// One attention block's weights (the obstacle-dependent parts are folded per problem).
 #[derive(Debug, Clone)]
 pub(super) struct AttentionWeights {
-    wq: Vec<f32>,
     bq: Vec<f32>,
-    wk: Vec<f32>,
-    bk: Vec<f32>,
     wv: Vec<f32>,
     bv: Vec<f32>,
     key: Dense,
     value: Dense,
+    /// `W_qᵀ` as a layer: the obstacle keys through it give `(W_q K_𝒪ᵀ)ᵀ`, `[T, C]`.
+    query_transposed: Dense,
+    /// `W_q W_kᵀ`, `[C, C]`: the self score's quadratic form (no obstacle in it).
+    query_key: Vec<f32>,
+    /// `W_q b_k + W_k b_q`, `[C]`: the self score's linear term.
+    query_key_bias: Vec<f32>,
+    /// `b_q · b_k`: the self score's constant.
+    bias_product: f32,
     norm_attention: Norm,
     pub(super) feed_forward: Vec<Dense>,
     /// The same feed-forward layers, transposed for feature-major blocks.
@@ -50,11 +55,17 @@ impl AttentionWeights {
                 }
             })
             .collect();
+        let (wq, bq) = (values(a.query.weight.val()), bias(&a.query, c));
+        let (wk, bk) = (values(a.key.weight.val()), bias(&a.key, c));
+        let dot = |m: &[f32], k: usize, v: &[f32]| (0..c).map(|j| m[k * c + j] * v[j]).sum::<f32>();
         AttentionWeights {
-            wq: values(a.query.weight.val()),
-            bq: bias(&a.query, c),
-            wk: values(a.key.weight.val()),
-            bk: bias(&a.key, c),
+            query_transposed: Dense::from_parts(&transpose(&wq, c, c), None, c, c),
+            query_key: matmul(&wq, &transpose(&wk, c, c), c, c, c),
+            query_key_bias: (0..c)
+                .map(|k| dot(&wq, k, &bk) + dot(&wk, k, &bq))
+                .collect(),
+            bias_product: (0..c).map(|k| bq[k] * bk[k]).sum(),
+            bq,
             wv: values(a.value.weight.val()),
             bv: bias(&a.value, c),
             key: Dense::from_linear(&a.key),
@@ -103,8 +114,11 @@ impl AttentionWeights {
             compact(&vals, self.value.stride),
         );
         // W_q W_kᵀ: [C, C]; W_q K_𝒪ᵀ: [C, T]
-        let qk = matmul(&self.wq, &transpose(&self.wk, c, c), c, c, c);
-        let qo = matmul(&self.wq, &transpose(&keys, t, c), c, c, t);
+        let qk = &self.query_key;
+        // (W_q K_𝒪ᵀ)ᵀ: [T, stride]
+        let mut qo = vec![0.0; t * self.query_transposed.stride];
+        K::dense(&keys, c, t, &self.query_transposed, &mut qo);
+        let qo_stride = self.query_transposed.stride;
         let width = 2 * c + t;
         let mut w = vec![0.0; c * width];
         for k in 0..c {
@@ -113,14 +127,13 @@ impl AttentionWeights {
                 w[k * width + c + j] = self.wv[k * c + j];
             }
             for j in 0..t {
-                w[k * width + 2 * c + j] = qo[k * t + j] * scale;
+                w[k * width + 2 * c + j] = qo[j * qo_stride + k] * scale;
             }
         }
         let mut b = vec![0.0; width];
         // r = W_q b_k + W_k b_q, scaled
         for k in 0..c {
-            let dot = |m: &[f32], v: &[f32]| (0..c).map(|j| m[k * c + j] * v[j]).sum::<f32>();
-            b[k] = (dot(&self.wq, &self.bk) + dot(&self.wk, &self.bq)) * scale;
+            b[k] = self.query_key_bias[k] * scale;
             b[c + k] = self.bv[k];
         }
         for j in 0..t {
@@ -133,7 +146,7 @@ impl AttentionWeights {
                 wt: transpose(&w, c, width),
                 bias: Some(b),
             },
-            self_constant: (0..c).map(|k| self.bq[k] * self.bk[k]).sum::<f32>() * scale,
+            self_constant: self.bias_product * scale,
             values: DenseFm {
                 outs: c,
                 inp: t,

@@ -11,6 +11,21 @@ use crate::input::GraphInput;
 use crate::model::LocalInput;
 use crate::temporal::temporal_encoding;
 
+/// What Stage 1 computes once per problem whatever part of the roadmap it encodes: the encoded
+/// obstacle tokens, the attention blocks folded with them, and what Stage 2 reads per step.
+pub(super) struct ObstacleContext {
+    /// `[T, C]` encoded obstacle tokens 𝒪 (with TE when it is on).
+    pub(super) obstacles: Vec<f32>,
+    /// `[T, C]` temporal encoding.
+    pub(super) te: Vec<f32>,
+    /// The vertex attention blocks folded with 𝒪.
+    pub(super) vertex_folds: Vec<FoldedAttention>,
+    /// The edge attention blocks folded with 𝒪.
+    pub(super) edge_folds: Vec<FoldedAttention>,
+    /// `[T, L]` what Stage 2 reads for each step of its window.
+    pub(super) local: Vec<f32>,
+}
+
 /// Split first layer of a message MLP: `[x·(W_a + W_b) | x·(W_c − W_a) + b]` and `W_d` (if any).
 #[derive(Debug, Clone)]
 pub(super) struct SplitFirst {
@@ -82,6 +97,55 @@ impl EdgeFold {
 }
 
 impl FusedGnnTe {
+    /// The problem-wide part of Stage 1 from the `[T, o]` obstacle tokens.
+    #[inline(always)]
+    pub(super) fn obstacle_context<K: Kernels>(
+        &self,
+        tokens: &[f32],
+        token_size: usize,
+        t: usize,
+        s: &mut Scratch,
+    ) -> ObstacleContext {
+        let cfg = &self.config;
+        let c = cfg.width;
+        let te = temporal_encoding(t, c, cfg.te_base);
+        let mut obstacles = mlp_all::<K>(&self.obstacle_encoder, tokens, token_size, t, s);
+        if cfg.ablation.temporal_encoding {
+            for (o, e) in obstacles.iter_mut().zip(&te) {
+                *o += e;
+            }
+        }
+        let fold = |blocks: &[AttentionWeights]| -> Vec<FoldedAttention> {
+            blocks
+                .iter()
+                .map(|b| b.fold::<K>(&obstacles, t, c))
+                .collect()
+        };
+        let vertex_folds = fold(&self.vertex_attention);
+        let edge_folds = fold(&self.edge_attention);
+        let local = match (cfg.ablation.local_obstacles, cfg.ablation.local_input) {
+            (false, _) => te.clone(),
+            (true, LocalInput::Encoded) => obstacles.clone(),
+            (true, LocalInput::Raw) => {
+                let mut raw = tokens.to_vec();
+                if cfg.ablation.temporal_encoding {
+                    let token_te = temporal_encoding(t, token_size, cfg.te_base);
+                    for (o, e) in raw.iter_mut().zip(&token_te) {
+                        *o += e;
+                    }
+                }
+                raw
+            }
+        };
+        ObstacleContext {
+            obstacles,
+            te,
+            vertex_folds,
+            edge_folds,
+            local,
+        }
+    }
+
     #[inline(always)]
     pub(super) fn encode_with<K: Kernels>(
         &self,
@@ -92,19 +156,13 @@ impl FusedGnnTe {
         let (c, n, t, k) = (cfg.width, input.vertices, input.horizon, input.slots);
         let widest = self.widest(t);
         let mut s = Scratch::new(widest);
-        let te = temporal_encoding(t, c, cfg.te_base);
-        let mut obstacles = mlp_all::<K>(
-            &self.obstacle_encoder,
-            &input.tokens,
-            input.token_size,
-            t,
-            &mut s,
-        );
-        if cfg.ablation.temporal_encoding {
-            for (o, e) in obstacles.iter_mut().zip(&te) {
-                *o += e;
-            }
-        }
+        let ObstacleContext {
+            obstacles,
+            te,
+            vertex_folds,
+            edge_folds,
+            local,
+        } = self.obstacle_context::<K>(&input.tokens, input.token_size, t, &mut s);
         let mut x = mlp_all::<K>(
             &self.node_encoder,
             &input.node_features,
@@ -128,14 +186,6 @@ impl FusedGnnTe {
                 &mut s,
             )
         };
-        let fold = |blocks: &[AttentionWeights]| -> Vec<FoldedAttention> {
-            blocks
-                .iter()
-                .map(|b| b.fold::<K>(&obstacles, t, c))
-                .collect()
-        };
-        let vertex_folds = fold(&self.vertex_attention);
-        let edge_folds = fold(&self.edge_attention);
         let mut xt = Vec::new();
         attend_rows::<K>(
             &self.vertex_attention,
@@ -218,20 +268,6 @@ impl FusedGnnTe {
         // the last edge update (with no loops the only one), left to Stage 2
         let mut last_update = Vec::new();
         self.vertex_terms::<K>(&self.edge_first, &x, n, &mut last_update, &mut s);
-        let local = match (cfg.ablation.local_obstacles, cfg.ablation.local_input) {
-            (false, _) => te.clone(),
-            (true, LocalInput::Encoded) => obstacles.clone(),
-            (true, LocalInput::Raw) => {
-                let mut raw = input.tokens.clone();
-                if cfg.ablation.temporal_encoding {
-                    let token_te = temporal_encoding(t, input.token_size, cfg.te_base);
-                    for (o, e) in raw.iter_mut().zip(&token_te) {
-                        *o += e;
-                    }
-                }
-                raw
-            }
-        };
         FusedEncoding {
             x,
             y,
@@ -272,15 +308,29 @@ impl FusedGnnTe {
         pq: &mut Vec<f32>,
         s: &mut Scratch,
     ) {
-        let d = &split.from_vertices;
-        pq.resize(n * d.out, 0.0);
-        for r0 in (0..n).step_by(CHUNK) {
-            let m = CHUNK.min(n - r0);
-            K::dense(&x[r0 * ldx..], ldx, m, d, &mut s.a);
-            for r in 0..m {
-                pq[(r0 + r) * d.out..(r0 + r + 1) * d.out]
-                    .copy_from_slice(&s.a[r * d.stride..r * d.stride + d.out]);
-            }
+        pq.clear();
+        append_terms::<K>(split, x, ldx, n, pq, s);
+    }
+}
+
+/// Appends to `pq` the split first layer's `[P | Q]` terms of `n` rows `ldx` apart of `x`
+/// (their first `split`-input values read), compact.
+#[inline(always)]
+pub(super) fn append_terms<K: Kernels>(
+    split: &SplitFirst,
+    x: &[f32],
+    ldx: usize,
+    n: usize,
+    pq: &mut Vec<f32>,
+    s: &mut Scratch,
+) {
+    let d = &split.from_vertices;
+    pq.reserve(n * d.out);
+    for r0 in (0..n).step_by(CHUNK) {
+        let m = CHUNK.min(n - r0);
+        K::dense(&x[r0 * ldx..], ldx, m, d, &mut s.a);
+        for r in 0..m {
+            pq.extend_from_slice(&s.a[r * d.stride..r * d.stride + d.out]);
         }
     }
 }

@@ -30,6 +30,7 @@ mod edges;
 mod encoder;
 mod kernels;
 mod layers;
+mod on_demand;
 mod scorer;
 mod weights;
 
@@ -38,6 +39,8 @@ use dispatch::{WithKernels, dispatch};
 use encoder::{EdgeFold, SplitFirst};
 use kernels::Kernels;
 use weights::{Dense, dense_layers};
+
+pub use on_demand::{OnDemandEncoding, OnDemandError};
 
 use crate::input::GraphInput;
 use crate::model::{GnnTe, GnnTeConfig};
