@@ -6,16 +6,18 @@
 # path time ratio and mean wall time per plan on both sets (`dynaplan eval`, one thread).
 #
 # Run: benches/encode_frontier.sh [SETS_DIR] [WORK_DIR]
-#   ROWS (one choice per line, "MODEL LOOPS STRETCH", STRETCH "-" for the whole roadmap)
-#   overrides the default grid over: the shipped model (late edge attention, one loop); the full
+#   ROWS (one choice per line, "MODEL LOOPS STRETCH [whole]", STRETCH "-" for the whole roadmap;
+#   "whole" encodes the whole roadmap up front even where the network could encode each vertex
+#   when first read) overrides the default grid over: the shipped model (late edge attention,
+#   one loop); the fast model the hybrid loads (no node messages: on demand and whole); the full
 #   network shipped until 2026-12-20 (put in place by `mkdir -p target/models-full && for x in
 #   json bpk; do git show 7da39a3:crates/dynaplan-robot/fixtures/models/2arms.$x >
 #   target/models-full/2arms.$x; done`); target/models-late/2arms (SHIP=0
 #   MODELS_WORK=target/models-late LOOPS="--loops 2 --max-loops 4" benches/train_models.sh
 #   2arms: the shipped recipe, encoding with two loops by default); target/models-late24/2arms
 #   (MODELS_WORK=target/models-late24 TRAIN_ARGS="--width 24", the rest as the shipped model's);
-#   target/models-late0/2arms (no node messages: MODELS_WORK=target/models-late0 LOOPS="--loops 0
-#   --min-loops 0 --max-loops 0"). Rows of a missing model are skipped.
+#   fixtures/models/2arms-fast (no node messages: FAST=1 benches/train_models.sh 2arms). Rows of
+#   a missing model are skipped.
 set -euo pipefail
 sets=${1:-target/paper-tables}
 work=${2:-target/encode-frontier}
@@ -32,23 +34,26 @@ target/models-full/2arms 2 -
 target/models-late/2arms 1 -
 target/models-late/2arms 2 -
 target/models-late24/2arms 1 -
-target/models-late0/2arms 0 -"
+fixtures/models/2arms-fast 0 - whole
+fixtures/models/2arms-fast 0 -"
 rows=${ROWS:-$default_rows}
 for s in 2arms 2arms-hard; do
   [ -f "$sets/$s.dps" ] || { echo "missing $sets/$s.dps (benches/paper_tables.sh writes it)" >&2; exit 1; }
 done
 i=0
-while read -r model loops stretch; do
+while read -r model loops stretch mode; do
   [ -n "$model" ] || continue
   [ -f "$model.json" ] || { echo "skipping $model: no $model.json" >&2; continue; }
   i=$((i + 1))
-  focus=() stretch_arg=()
+  focus=() stretch_arg=() whole=()
   if [ "$stretch" != - ]; then focus=(--focus "$stretch"); stretch_arg=("$stretch"); fi
-  target/release/examples/encode_frontier "$sets/2arms.dps" "$model.json" "$loops" "${stretch_arg[@]}" \
+  if [ "${mode:-}" = whole ]; then whole=(--whole-encode); fi
+  WHOLE=$([ "${mode:-}" = whole ] && echo 1 || echo 0) \
+    target/release/examples/encode_frontier "$sets/2arms.dps" "$model.json" "$loops" "${stretch_arg[@]}" \
     > "$work/row$i.encode.json"
   for s in 2arms 2arms-hard; do
     RAYON_NUM_THREADS=1 $bin eval --problems "$sets/$s.dps" --planners gnn-te --model "$model" \
-      --loops "$loops" "${focus[@]}" --quiet --json > "$work/row$i.$s.json"
+      --loops "$loops" "${focus[@]}" "${whole[@]}" --quiet --json > "$work/row$i.$s.json"
   done
   echo "$model $loops $stretch" > "$work/row$i.choice"
 done <<< "$rows"
@@ -63,7 +68,8 @@ for i in range(1, n + 1):
     r = json.load(open(f"{work}/row{i}.2arms.json"))["planners"]["gnn-te"]
     h = json.load(open(f"{work}/row{i}.2arms-hard.json"))["planners"]["gnn-te"]
     late = ", late edge attention" if e.get("late_edge_attention") else ""
-    print(f"| {model} | {e['width']}, {e['attention_blocks']}{late} | {loops} | {'whole' if stretch == '-' else stretch} | "
+    part = ("on demand" if e.get("on_demand") else "whole") if stretch == "-" else stretch
+    print(f"| {model} | {e['width']}, {e['attention_blocks']}{late} | {loops} | {part} | "
           f"{e['vertices_mean']:.0f}, {e['edges_mean']:,.0f} | {e['encode_ms_mean']:.2f} ms | "
           f"{100 * r['success_rate']:.1f}% | {100 * h['success_rate']:.1f}% | {100 * r['path_time_ratio']:.1f}% | "
           f"{r['wall_ms']:.2f} ms | {h['wall_ms']:.2f} ms |")

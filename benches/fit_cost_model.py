@@ -30,8 +30,8 @@ def rows_of(path):
             continue
         m = re.fullmatch(r"([\d,]+), ([\d,]+)", cells[4])
         ms = re.fullmatch(r"([\d.]+) ms", cells[5])
-        if not (m and ms and cells[2].isdigit()):
-            continue
+        if not (m and ms and cells[2].isdigit()) or cells[3] == "on demand":
+            continue  # an encode on demand has its own figure (`on_demand_encode_us`)
         width, blocks = int(net.group(1)), int(net.group(2))
         late = bool(net.group(3)) or cells[0].startswith("late edge attention")
         vertices, edges = (int(x.replace(",", "")) for x in m.groups())

@@ -7,25 +7,33 @@
 //! `cargo bench --bench trained`
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dynaplan::core::{Planner, Problem, run_planner, validate_plan};
+use dynaplan::core::{Planner, PlannerSettings, Problem, run_planner, validate_plan};
 use dynaplan::gnn::{ComputeBackend, GnnTePlanner, load_checkpoint};
 use dynaplan::sipp::{LazySipp, Sipp};
 use std::cell::Cell;
 
 mod common;
 
-/// SIPP, lazy SIPP, GNN-TE and hybrid (GNN-TE w. BT under 200 edge attempts, then lazy SIPP)
-/// with the shipped model of `env`.
+/// SIPP, lazy SIPP, GNN-TE with the shipped model of `env`, and `hybrid` and `auto` as the
+/// registry makes them (their learned stage on the environment's fast model where one is
+/// shipped).
 fn planners(env: &str) -> Vec<Box<dyn Planner>> {
     let path = dynaplan::robot::fixtures::fixture(&format!("models/{env}.json"));
     let (model, manifest) = load_checkpoint(&path, Some(env), &ComputeBackend::Flex.device())
         .expect("the shipped model loads");
-    let learned = GnnTePlanner::fused(&model, manifest.config.clone()).with_depth_first(5);
+    let registry = dynaplan::planners();
+    let settings = PlannerSettings::for_env(env);
+    let made = |name: &str| {
+        registry
+            .make(name, &settings)
+            .expect("a registered planner")
+    };
     vec![
         Box::new(Sipp),
         Box::new(LazySipp),
         Box::new(GnnTePlanner::fused(&model, manifest.config)),
-        Box::new(learned.hybrid(200, Box::new(LazySipp))),
+        made("hybrid"),
+        made("auto"),
     ]
 }
 

@@ -31,9 +31,14 @@ pub struct PlannerSettings {
     /// A learned planner encodes only the vertices on some path from start to goal at most this
     /// many times the static shortest one (in steps); default: the whole roadmap.
     pub focus: Option<f64>,
+    /// A learned planner encodes the whole roadmap before its first step even where its
+    /// network could encode each vertex when first read (the same plans; for comparisons).
+    pub whole_encode: bool,
     /// Most one-step waits in a row a rollout planner (Dijkstra-H, the learned planners) may
-    /// take: 1 is the paper's rule.
-    pub max_waits: usize,
+    /// take; `None`: each planner's own ([`PlannerSettings::waits_or`]): the paper's rule of 1
+    /// ([`crate::PAPER_MAX_WAITS`]) for Dijkstra-H and GNN-TE, more for the hybrid planners,
+    /// whose complete last stage keeps them complete whatever the first one does.
+    pub max_waits: Option<usize>,
 }
 
 impl Default for PlannerSettings {
@@ -46,12 +51,18 @@ impl Default for PlannerSettings {
             resample: true,
             loops: None,
             focus: None,
-            max_waits: 1,
+            whole_encode: false,
+            max_waits: None,
         }
     }
 }
 
 impl PlannerSettings {
+    /// The waits in a row a rollout planner whose own default is `default` may take.
+    pub fn waits_or(&self, default: usize) -> usize {
+        self.max_waits.unwrap_or(default)
+    }
+
     /// Default settings for problems of environment `env`.
     pub fn for_env(env: impl Into<String>) -> Self {
         PlannerSettings {

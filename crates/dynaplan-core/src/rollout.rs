@@ -53,6 +53,9 @@ pub enum Backtracking {
     },
 }
 
+/// The paper's rule: at most one wait (self-loop) in a row.
+pub const PAPER_MAX_WAITS: usize = 1;
+
 /// How a rollout searches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RolloutConfig {
@@ -70,7 +73,7 @@ impl Default for RolloutConfig {
         RolloutConfig {
             backtracking: Backtracking::None,
             max_attempts: 100_000,
-            max_waits: 1,
+            max_waits: PAPER_MAX_WAITS,
         }
     }
 }

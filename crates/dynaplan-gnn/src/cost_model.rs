@@ -75,23 +75,31 @@ pub struct CostModel {
     pub edge_us: f64,
     /// Microseconds lazy SIPP spends per expanded state in the world at hand.
     pub expansion_us: f64,
+    /// Microseconds a plan's encode costs when the network encodes on demand
+    /// ([`GnnTePlanner::encodes_on_demand`]): the problem-wide part and the vertices the plan
+    /// reads, which depend on the plan rather than on the roadmap's size.
+    pub on_demand_encode_us: f64,
 }
 
 impl Default for CostModel {
     /// The figures measured for the benchmarks (docs/benchmarks.md): the three encode figures
     /// are the least-squares fit, with no figure negative, of `t = F / rate + R · row_block +
-    /// E · edge` to the frontier table's ten rows of 2026-12-20 (`python3
+    /// E · edge` to the ten whole-encode rows of the frontier table of 2026-12-20 (`python3
     /// benches/fit_cost_model.py`: F = [`encode_multiply_adds`], R the attending rows times the
-    /// attention blocks, E the encoded edges; every row within 28 % of its measured encode; the
-    /// row term fits to zero: the softmax's cost is in the multiply-add rate); the state's cost
+    /// attention blocks, E the encoded edges; every row within 18 % of its measured encode; the
+    /// row term fits to almost zero: the softmax's cost is in the multiply-add rate); the state's cost
     /// is lazy SIPP's mean wall time per expanded state on the hard 2arms set of
-    /// docs/results.md (8.44 ms over 1,239 states).
+    /// docs/results.md (8.44 ms over 1,239 states); the encode on demand is the largest mean of
+    /// the fast models' on the four held-out sets of 2arms and kuka7 with the hybrid's rules
+    /// (`RULES=hybrid examples/encode_frontier.rs`, 2026-12-20: 0.26–0.46 ms, 100–224 vertices
+    /// read of 1,002).
     fn default() -> Self {
         CostModel {
-            encode_multiply_adds_per_us: 37_151.0,
-            row_block_us: 0.0,
-            edge_us: 0.0281,
+            encode_multiply_adds_per_us: 38_911.0,
+            row_block_us: 0.0015,
+            edge_us: 0.0239,
             expansion_us: 6.8,
+            on_demand_encode_us: 460.0,
         }
     }
 }
@@ -159,8 +167,11 @@ impl CostModelPlanner {
     }
 
     /// The expansions the first try may spend on `problem`: the break-even of an encode of the
-    /// part of its roadmap the learned planner would encode.
+    /// part of its roadmap the learned planner would encode (or of an encode on demand).
     pub fn budget(&self, problem: &Problem) -> u64 {
+        if self.learned.encodes_on_demand() {
+            return (self.cost.on_demand_encode_us / self.cost.expansion_us).max(1.0) as u64;
+        }
         let r = problem.roadmap();
         let (vertices, edges) = match self.learned.focus {
             None => (r.len(), r.edge_count()),

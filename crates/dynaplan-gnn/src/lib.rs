@@ -70,4 +70,6 @@ pub use model::{
     Ablation, EXTRA_VARIANTS, Encoding, GnnTe, GnnTeConfig, GraphTensors, LocalInput, VARIANTS,
 };
 pub use planner::{Focus, FocusError, GnnTePlanner, LEARNED_ROLLOUT, Resample};
-pub use registry::{FAST_SUFFIX, LEARNED_PLANNERS, MissingModel, register, shipped_model};
+pub use registry::{
+    FAST_SUFFIX, HYBRID_MAX_WAITS, LEARNED_PLANNERS, MissingModel, register, shipped_model,
+};

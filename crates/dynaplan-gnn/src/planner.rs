@@ -105,7 +105,7 @@ pub struct FocusError(pub f64);
 pub const LEARNED_ROLLOUT: RolloutConfig = RolloutConfig {
     backtracking: Backtracking::None,
     max_attempts: 10_000,
-    max_waits: 1,
+    max_waits: dynaplan_core::PAPER_MAX_WAITS,
 };
 
 /// The learned planner.

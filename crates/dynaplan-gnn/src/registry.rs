@@ -101,10 +101,13 @@ fn learned_from(
     if let Some(loops) = settings.loops {
         planner = planner.with_loops(loops)?;
     }
+    if settings.whole_encode {
+        planner = planner.with_whole_encode();
+    }
     if let Some(stretch) = settings.focus {
         planner = planner.with_focus(Focus::new(stretch)?);
     }
-    planner.rollout.max_waits = settings.max_waits;
+    planner.rollout.max_waits = settings.waits_or(dynaplan_core::PAPER_MAX_WAITS);
     Ok(match name {
         "gnn-te-bt" => planner.with_backtracking(),
         "gnn-te-dfs" => planner.with_depth_first(5),
@@ -118,6 +121,13 @@ fn learned_from(
 /// docs/benchmarks.md), else the environment's model.
 pub const FAST_SUFFIX: &str = "-fast";
 
+/// Most waits in a row the learned stage of `hybrid` and `auto` takes unless told otherwise: the
+/// paper's horizon (T = 40 steps, after which its obstacles rest), so that it may wait out an
+/// obstacle as long as the obstacle moves. The hard iiwa problems need many waits at the start
+/// (docs/results.md), and lazy SIPP after the learned stage keeps the planner complete whatever
+/// it waits.
+pub const HYBRID_MAX_WAITS: usize = 40;
+
 /// The two stages of `hybrid` and `auto`: GNN-TE with depth-first backtracking (no dead-end
 /// retry: the complete planner after it replaces it), on the environment's fast model when it
 /// ships one ([`FAST_SUFFIX`]), and the registry's `lazy-sipp`.
@@ -127,6 +137,7 @@ fn learned_then_complete(
 ) -> Result<(GnnTePlanner, Box<dyn Planner>), Box<dyn std::error::Error + Send + Sync>> {
     let mut first = learned_from("gnn-te-dfs", settings, FAST_SUFFIX)?;
     first.resample = None;
+    first.rollout.max_waits = settings.waits_or(HYBRID_MAX_WAITS);
     Ok((first, registry.make("lazy-sipp", settings)?))
 }
 

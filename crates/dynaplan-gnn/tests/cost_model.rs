@@ -37,12 +37,14 @@ fn a_budget_that_suffices_gives_lazy_sipps_plan_and_one_that_does_not_stays_comp
         row_block_us: 0.0,
         edge_us: 0.0,
         expansion_us: 1.0,
+        on_demand_encode_us: 0.0,
     };
     let tight = CostModel {
         encode_multiply_adds_per_us: 1e12,
         row_block_us: 0.0,
         edge_us: 0.0,
         expansion_us: 1.0,
+        on_demand_encode_us: 0.0,
     };
     for seed in 0..4 {
         for p in [
@@ -103,13 +105,33 @@ fn the_encode_model_predicts_late_attention_and_full_networks_alike() {
     let full = config.clone().with_loops(5);
     let late = config.variant("late-edge-attention").unwrap();
     // the frontier table of docs/benchmarks.md (2026-12-20): the full network at five loops,
-    // the shipped late-attention network at one and without node messages
+    // the shipped late-attention network at one and without node messages (whole encodes)
     for (net, measured_ms) in [
-        (full, 58.03),
-        (late.clone().with_loops(1), 4.66),
-        (late.with_loops(0), 1.68),
+        (full, 54.30),
+        (late.clone().with_loops(1), 4.19),
+        (late.with_loops(0), 1.78),
     ] {
         let ratio = cost.encode_us(&net, n, e, t) / 1000.0 / measured_ms;
         assert!((0.75..1.35).contains(&ratio), "predicted/measured {ratio}");
     }
+}
+
+/// A network that encodes on demand pays for the vertices a plan reads, not for the roadmap:
+/// its budget is the on-demand figure's, whatever the roadmap's size.
+#[test]
+fn an_encode_on_demand_has_its_own_break_even() {
+    let p = problem("2arms", 60, 8, 7);
+    let mut config = config_for(&p).variant("late-edge-attention").unwrap();
+    config.loops = 0;
+    let model = config.init(&ComputeBackend::Flex.device());
+    let cost = CostModel::default();
+    let planner = |learned: GnnTePlanner| CostModelPlanner::new(learned, Box::new(LazySipp), cost);
+    let on_demand = planner(GnnTePlanner::fused(&model, config.clone()));
+    let want = (cost.on_demand_encode_us / cost.expansion_us) as u64;
+    assert_eq!(on_demand.budget(&p), want);
+    let r = p.roadmap();
+    let whole_encode = cost.break_even(&config, r.len(), r.edge_count(), p.horizon());
+    let whole = planner(GnnTePlanner::fused(&model, config).with_whole_encode());
+    assert_eq!(whole.budget(&p), whole_encode);
+    assert_ne!(whole_encode, want);
 }

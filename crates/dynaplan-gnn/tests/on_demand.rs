@@ -97,6 +97,10 @@ fn a_step_encodes_the_vertex_and_its_targets_once() {
     let unread = (0..r.len() as u32).find(|u| read.binary_search(u).is_err());
     if let Some(u) = unread {
         assert!(enc.vertex_embedding(u).is_none());
+        // encoded ahead of any step: once, whatever else the list names
+        fused.encode_vertices(&mut enc, &[u, u, v, r.len() as u32 + 7]);
+        assert_eq!(enc.vertices_encoded(), read.len() + 1);
+        assert!(enc.vertex_embedding(u).is_some());
     }
 }
 

@@ -28,7 +28,7 @@ pub struct PyPlanner {
 #[pymethods]
 impl PyPlanner {
     #[new]
-    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, resample=true, loops=None, focus=None, max_waits=1))]
+    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, resample=true, loops=None, focus=None, max_waits=None))]
     #[allow(clippy::too_many_arguments)] // the registry's settings, one keyword argument each
     fn new(
         py: Python<'_>,
@@ -40,7 +40,7 @@ impl PyPlanner {
         resample: bool,
         loops: Option<usize>,
         focus: Option<f64>,
-        max_waits: usize,
+        max_waits: Option<usize>,
     ) -> PyResult<PyPlanner> {
         let settings = PlannerSettings {
             env,
@@ -50,6 +50,7 @@ impl PyPlanner {
             resample,
             loops,
             focus,
+            whole_encode: false,
             max_waits,
         };
         let planner = py
@@ -286,7 +287,7 @@ pub fn plan(
         true,
         None,
         None,
-        1,
+        None,
     )?;
     Ok(p.plan(py, problem))
 }

@@ -81,24 +81,28 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
         .register(
             "dijkstra-h",
             "Dijkstra-H: greedy by static distance to the goal (the paper's baseline)",
-            |_, s| Ok(Box::new(DijkstraH::new().with_max_waits(s.max_waits))),
+            |_, s| {
+                Ok(Box::new(DijkstraH::new().with_max_waits(
+                    s.waits_or(dynaplan_core::PAPER_MAX_WAITS),
+                )))
+            },
         )
         .register(
             "dijkstra-h-bt",
             "Dijkstra-H with the reference's backtracking stack",
             |_, s| {
-                Ok(Box::new(
-                    DijkstraH::with_backtracking().with_max_waits(s.max_waits),
-                ))
+                Ok(Box::new(DijkstraH::with_backtracking().with_max_waits(
+                    s.waits_or(dynaplan_core::PAPER_MAX_WAITS),
+                )))
             },
         )
         .register(
             "dijkstra-h-dfs",
             "Dijkstra-H with depth-first backtracking over the top 5 edges",
             |_, s| {
-                Ok(Box::new(
-                    DijkstraH::depth_first().with_max_waits(s.max_waits),
-                ))
+                Ok(Box::new(DijkstraH::depth_first().with_max_waits(
+                    s.waits_or(dynaplan_core::PAPER_MAX_WAITS),
+                )))
             },
         )
         .register(

@@ -83,8 +83,9 @@ fn the_shipped_2arms_model_beats_an_untrained_one() {
 }
 
 /// `hybrid` and `auto` plan with the environment's fast model (no node messages) where one is
-/// shipped: the hybrid's plans are the fast model's depth-first plans wherever those succeed
-/// within its budget, on problems where the main model plans otherwise.
+/// shipped: the hybrid's plans are the fast model's depth-first plans (with the hybrid's
+/// `HYBRID_MAX_WAITS` waits in a row, or the paper's one when the settings ask for it) wherever
+/// those succeed within its budget, on problems where the main model plans otherwise.
 #[test]
 fn the_hybrid_plans_with_the_fast_model_where_one_is_shipped() {
     let device = ComputeBackend::Flex.device();
@@ -107,15 +108,27 @@ fn the_hybrid_plans_with_the_fast_model_where_one_is_shipped() {
     let mut registry = dynaplan_sipp::registry();
     dynaplan_gnn::register(&mut registry);
     let hybrid = registry.make("hybrid", &settings).unwrap();
-    let depth_first = |model, config| {
+    // the paper's wait rule when asked for
+    let one_wait = PlannerSettings {
+        max_waits: Some(1),
+        ..settings.clone()
+    };
+    let hybrid_one_wait = registry.make("hybrid", &one_wait).unwrap();
+    let depth_first = |model, config, waits| {
         let mut p = GnnTePlanner::fused(model, config).with_depth_first(5);
         p.rollout.max_attempts = settings.edge_budget;
+        p.rollout.max_waits = waits;
         p
     };
-    let fast = depth_first(&fast, fast_manifest.config);
-    let main = depth_first(&main, main_manifest.config);
+    let fast_one_wait = depth_first(&fast, fast_manifest.config.clone(), 1);
+    let waits = dynaplan_gnn::HYBRID_MAX_WAITS;
+    let fast = depth_first(&fast, fast_manifest.config, waits);
+    let main = depth_first(&main, main_manifest.config, waits);
     let (mut compared, mut told_apart) = (0, 0);
     for p in common::problems_of_size(8, 40, 120, 12) {
+        if let Ok(plan) = run_planner(&fast_one_wait, &p).result {
+            assert_eq!(run_planner(hybrid_one_wait.as_ref(), &p).result, Ok(plan));
+        }
         let Ok(plan) = run_planner(&fast, &p).result else {
             continue;
         };

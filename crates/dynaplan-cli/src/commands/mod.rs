@@ -92,10 +92,16 @@ pub struct ModelArgs {
     /// many times the static shortest one, in steps (e.g. 1.5; default: the whole roadmap).
     #[arg(long, value_name = "STRETCH")]
     pub focus: Option<f64>,
-    /// Most one-step waits in a row the rollout planners (Dijkstra-H, GNN-TE) may take; 1 is
-    /// the paper's rule, 0 forbids waiting.
-    #[arg(long, default_value_t = 1)]
-    pub max_waits: usize,
+    /// Learned planners encode the whole roadmap before the first step even where the model
+    /// (one without node messages, as the fast models) could encode each vertex when a step
+    /// first reads it: the same plans, slower; for comparisons.
+    #[arg(long)]
+    pub whole_encode: bool,
+    /// Most one-step waits in a row the rollout planners (Dijkstra-H, GNN-TE, the learned stage
+    /// of hybrid and auto) may take; 0 forbids waiting. Default: 1, the paper's rule, for
+    /// Dijkstra-H and GNN-TE; 40 for hybrid and auto.
+    #[arg(long)]
+    pub max_waits: Option<usize>,
 }
 
 impl Default for ModelArgs {
@@ -107,7 +113,8 @@ impl Default for ModelArgs {
             no_resample: false,
             loops: None,
             focus: None,
-            max_waits: 1,
+            whole_encode: false,
+            max_waits: None,
         }
     }
 }
@@ -152,6 +159,7 @@ impl ModelArgs {
             resample: !self.no_resample,
             loops: self.loops,
             focus: self.focus,
+            whole_encode: self.whole_encode,
             max_waits: self.max_waits,
         }
     }

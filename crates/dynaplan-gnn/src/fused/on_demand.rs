@@ -108,9 +108,21 @@ impl FusedGnnTe {
         }))
     }
 
+    /// Encodes `vertices` now where not encoded yet (to do the work before the first step, or
+    /// to measure it); vertices the roadmap does not have are skipped.
+    pub fn encode_vertices(&self, enc: &mut OnDemandEncoding, vertices: &[u32]) {
+        dispatch(EncodeVertices {
+            net: self,
+            encoding: enc,
+            vertices,
+        })
+    }
+
     /// Stage 2 at roadmap vertex `v`, step `t`: the scores of `v`'s roadmap edges in the
     /// roadmap's order ([`Roadmap::neighbors`]), encoding first the vertices they read that are
-    /// not encoded yet. Empty for a vertex the roadmap does not have.
+    /// not encoded yet. Empty for a vertex the roadmap does not have. `enc` must have been made
+    /// by this network ([`Self::encode_on_demand`]), as a [`super::FusedEncoding`] for
+    /// [`Self::score`].
     pub fn score_on_demand(&self, enc: &mut OnDemandEncoding, v: u32, t: usize) -> Vec<f32> {
         if v as usize >= enc.rows.len() {
             return Vec::new();
@@ -189,14 +201,27 @@ impl FusedGnnTe {
         scores
     }
 
-    /// Encodes `v` and the targets of its edges where not encoded yet, [`CHUNK`] rows at a
-    /// time: node features, node encoder, vertex attention, and the per-vertex terms Stage 2
-    /// reads.
+    /// Encodes `v` and the targets of its edges where not encoded yet.
     #[inline(always)]
     fn encode_neighbourhood<K: Kernels>(
         &self,
         enc: &mut OnDemandEncoding,
         v: u32,
+        s: &mut Scratch,
+        xt: &mut Vec<f32>,
+    ) {
+        let roadmap = enc.roadmap.clone();
+        let read = std::iter::once(v).chain(roadmap.neighbors(v).iter().map(|e| e.to));
+        self.encode_pending::<K>(enc, read, s, xt);
+    }
+
+    /// Encodes the vertices of `read` not encoded yet, [`CHUNK`] rows at a time: node features,
+    /// node encoder, vertex attention, and the per-vertex terms Stage 2 reads.
+    #[inline(always)]
+    fn encode_pending<K: Kernels>(
+        &self,
+        enc: &mut OnDemandEncoding,
+        read: impl Iterator<Item = u32>,
         s: &mut Scratch,
         xt: &mut Vec<f32>,
     ) {
@@ -207,14 +232,16 @@ impl FusedGnnTe {
         let d = enc.roadmap.dof();
         let next = enc.x.len() / c;
         enc.pending.clear();
-        let roadmap = enc.roadmap.clone();
-        for u in std::iter::once(v).chain(roadmap.neighbors(v).iter().map(|e| e.to)) {
-            let row = &mut enc.rows[u as usize];
+        for u in read {
+            let Some(row) = enc.rows.get_mut(u as usize) else {
+                continue;
+            };
             if *row == u32::MAX {
                 *row = (next + enc.pending.len()) as u32;
                 enc.pending.push(u);
             }
         }
+        let roadmap = enc.roadmap.clone();
         for chunk in enc.pending.chunks(CHUNK) {
             let m = chunk.len();
             enc.features.clear();
@@ -263,6 +290,25 @@ impl WithKernels for EncodeOnDemand<'_> {
     fn run<K: Kernels>(self) -> OnDemandEncoding {
         self.net
             .encode_on_demand_with::<K>(self.problem, self.tokens, self.token_size)
+    }
+}
+
+/// [`FusedGnnTe::encode_vertices`] as work for [`dispatch`].
+struct EncodeVertices<'a> {
+    net: &'a FusedGnnTe,
+    encoding: &'a mut OnDemandEncoding,
+    vertices: &'a [u32],
+}
+
+impl WithKernels for EncodeVertices<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<K: Kernels>(self) {
+        let horizon = self.encoding.local.len() / self.net.config.local_width().max(1);
+        let mut s = Scratch::new(self.net.widest(horizon));
+        let read = self.vertices.iter().copied();
+        self.net
+            .encode_pending::<K>(self.encoding, read, &mut s, &mut Vec::new());
     }
 }
 

@@ -85,7 +85,7 @@ class Planner:
         resample: bool = True,
         loops: Optional[int] = None,
         focus: Optional[float] = None,
-        max_waits: int = 1,
+        max_waits: Optional[int] = None,
     ) -> None: ...
     @property
     def name(self) -> str: ...
