@@ -51,8 +51,10 @@ for env in "${envs[@]}"; do
     variant=$variant+$ablation name=$env-$ablation shipped=("$name")
   fi
   # FAST=1 trains ENV-fast, the network without node messages that `hybrid` and `auto` load
-  # where it is shipped (issue 18)
+  # where it is shipped (issue 18); late edge attention on every environment, 3arms too, so
+  # that it encodes on demand
   if [ "${FAST:-0}" = 1 ]; then
+    variant=late-edge-attention
     loops=(--loops 0 --min-loops 0 --max-loops 0) name=$env-fast shipped=("$env-fast")
   fi
   network=(--variant "$variant" "${loops[@]}")

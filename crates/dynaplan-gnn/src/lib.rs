@@ -11,7 +11,9 @@
 //! * [`planner`]: [`GnnTePlanner`]: encode once, then greedy stepping on the scores with the
 //!   learned planner's rules, optionally with backtracking (the reference's or ours) and the
 //!   reference's dead-end retry ([`Resample`]).
-//! * [`fused`]: [`FusedGnnTe`], the same network run by hand-fused CPU kernels (inference).
+//! * [`fused`]: [`FusedGnnTe`], the same network run by hand-fused CPU kernels (inference);
+//!   a network without node messages encodes each vertex when Stage 2 first reads it
+//!   ([`OnDemandEncoding`]).
 //! * [`loss`]: the imitation loss on an expert's path.
 //! * [`checkpoint`]: weights (burnpack) with a manifest of configuration and environment.
 //! * [`backend`]: the fused engine (inference default), or burn's flex or ndarray; burn picks its

@@ -1,9 +1,16 @@
-//! Exhaustive breadth-first search over (vertex, time), for tests.
+//! Exhaustive breadth-first search over (vertex, time), for tests, and the same search under a
+//! limit on waits in a row.
 //!
 //! Every state reachable at step `t` is expanded before any at `t + 1`, every motion checked
 //! eagerly; the first step at which the goal is reached is the optimal arrival. Past `T − 1` the
 //! world is static, so a vertex reached at or after `T − 1` is not expanded again, and the search
 //! ends when no layer is left. Slow by design and independent of the safe-interval machinery.
+//!
+//! [`WaitLimitedBruteForce`] adds to each state the waits taken in a row to reach it and allows
+//! at most `max_waits` (a state reached with fewer waits in a row dominates the same vertex and
+//! step reached with more). It is complete and optimal under that rule with revisits allowed, so
+//! what it cannot solve no planner under the rule can — the learned planner and Dijkstra-H,
+//! which also forbid revisits and immediate returns, included: an upper bound on their success.
 
 use std::collections::BTreeMap;
 
@@ -21,11 +28,30 @@ impl Planner for BruteForce {
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
-        into_output(search(problem))
+        into_output(search(problem, usize::MAX))
     }
 }
 
-fn search(problem: &Problem) -> SearchResult {
+/// Brute-force time-expanded search with at most `max_waits` one-step waits in a row: the
+/// earliest arrival under that rule (revisits allowed), or none if no plan under the rule
+/// exists.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WaitLimitedBruteForce {
+    /// Most one-step waits in a row (the paper's learned planner: 1).
+    pub max_waits: usize,
+}
+
+impl Planner for WaitLimitedBruteForce {
+    fn name(&self) -> &str {
+        "brute-force-waits"
+    }
+
+    fn plan(&self, problem: &Problem) -> PlannerOutput {
+        into_output(search(problem, self.max_waits))
+    }
+}
+
+fn search(problem: &Problem, max_waits: usize) -> SearchResult {
     let roadmap = problem.roadmap();
     let checker = problem.checker();
     let last = problem.horizon().saturating_sub(1);
@@ -34,16 +60,16 @@ fn search(problem: &Problem) -> SearchResult {
     if !checker.is_free(roadmap.vertex(problem.start()), t0)? {
         return Ok((Err(PlanFailure::StartInCollision), 0));
     }
-    // arrivals[t] = vertex → parent waypoint
-    let mut pending: BTreeMap<usize, BTreeMap<u32, Waypoint>> = BTreeMap::new();
+    // pending[t] = vertex → (waits in a row on arrival, parent waypoint)
+    let mut pending: BTreeMap<usize, BTreeMap<u32, (usize, Waypoint)>> = BTreeMap::new();
     let mut parent_of: BTreeMap<(u32, usize), Waypoint> = BTreeMap::new();
     pending.entry(t0).or_default();
     let mut reached_static = vec![false; n];
-    let mut frontier: Vec<u32> = vec![problem.start()];
+    let mut frontier: Vec<(u32, usize)> = vec![(problem.start(), 0)];
     let mut t = t0;
     let mut expanded = 0u64;
     loop {
-        if frontier.contains(&problem.goal()) {
+        if frontier.iter().any(|&(v, _)| v == problem.goal()) {
             let mut rev = vec![Waypoint {
                 vertex: problem.goal(),
                 time: t,
@@ -56,28 +82,40 @@ fn search(problem: &Problem) -> SearchResult {
             rev.reverse();
             return Ok((Ok(Plan::new(rev).compact()), expanded));
         }
-        for &v in &frontier {
+        for &(v, waits) in &frontier {
             expanded += 1;
             if t >= last {
                 reached_static[v as usize] = true;
             }
             let here = Waypoint { vertex: v, time: t };
             let qv = roadmap.vertex(v);
+            // whether `u` is in layer `l` with at most `w` waits in a row (any, without a limit)
+            let known = |l: &BTreeMap<u32, (usize, Waypoint)>, u: u32, w: usize| {
+                l.get(&u)
+                    .is_some_and(|&(had, _)| had <= w || max_waits == usize::MAX)
+            };
             // wait one step (pointless once static: the state is already known)
-            if t < last && checker.is_free(qv, t + 1)? && checker.is_free_between(qv, qv, t)? {
+            if t < last
+                && waits < max_waits
+                && !pending
+                    .get(&(t + 1))
+                    .is_some_and(|l| known(l, v, waits + 1))
+                && checker.is_free(qv, t + 1)?
+                && checker.is_free_between(qv, qv, t)?
+            {
                 let layer = pending.entry(t + 1).or_default();
-                layer.entry(v).or_insert(here);
+                layer.insert(v, (waits + 1, here));
             }
             for e in roadmap.neighbors(v) {
                 if e.to == v {
                     continue;
                 }
                 let arrival = t + e.steps as usize;
-                if pending.get(&arrival).is_some_and(|l| l.contains_key(&e.to)) {
+                if pending.get(&arrival).is_some_and(|l| known(l, e.to, 0)) {
                     continue;
                 }
                 if checker.check_motion(qv, roadmap.vertex(e.to), t)?.is_free() {
-                    pending.entry(arrival).or_default().insert(e.to, here);
+                    pending.entry(arrival).or_default().insert(e.to, (0, here));
                 }
             }
         }
@@ -90,9 +128,9 @@ fn search(problem: &Problem) -> SearchResult {
         frontier = layer
             .iter()
             .filter(|(v, _)| !(next_t >= last && reached_static[**v as usize]))
-            .map(|(v, _)| *v)
+            .map(|(v, &(waits, _))| (*v, waits))
             .collect();
-        for (v, p) in layer {
+        for (v, (_, p)) in layer {
             parent_of.entry((v, next_t)).or_insert(p);
         }
         t = next_t;

@@ -7,7 +7,9 @@
 //! * [`Sipp`]: Safe Interval Path Planning, optimal and complete on the roadmap.
 //! * [`LazySipp`]: the same optimum with checks deferred until a state is popped.
 //! * [`DijkstraH`]: the paper's greedy baseline, with the reference's backtracking or ours.
-//! * [`BruteForce`]: exhaustive time-expanded search, the reference in tests.
+//! * [`BruteForce`]: exhaustive time-expanded search, the reference in tests;
+//!   [`WaitLimitedBruteForce`] the same under a limit on waits in a row (an upper bound on what
+//!   the rollout planners can solve under it).
 //! * [`register`]: the planners above in a [`PlannerRegistry`] under their command-line names.
 //!
 //! The seams they plan through ([`Problem`], [`Roadmap`], [`run_planner`], [`validate_plan`], …)
@@ -53,7 +55,7 @@ mod queue;
 pub mod safe_intervals;
 pub mod sipp;
 
-pub use brute_force::BruteForce;
+pub use brute_force::{BruteForce, WaitLimitedBruteForce};
 pub use dijkstra_h::{DijkstraH, StaticDistanceRanker};
 pub use lazy_sipp::LazySipp;
 pub use safe_intervals::{FOREVER, Interval, SafeIntervals};
@@ -109,6 +111,16 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
             "brute-force",
             "breadth-first search over (vertex, step): the reference in tests",
             |_, _| Ok(Box::new(BruteForce)),
+        )
+        .register(
+            "brute-force-waits",
+            "breadth-first search over (vertex, step) with the rollouts' limit on waits in a row: \
+             the most any planner under that rule can solve",
+            |_, s| {
+                Ok(Box::new(WaitLimitedBruteForce {
+                    max_waits: s.waits_or(dynaplan_core::PAPER_MAX_WAITS),
+                }))
+            },
         )
 }
 

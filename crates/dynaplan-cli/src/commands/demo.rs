@@ -79,7 +79,7 @@ pub fn run(args: DemoArgs) -> CmdResult {
         let names = registry
             .names()
             .into_iter()
-            .filter(|n| !["brute-force", "gnn-te-bc"].contains(n));
+            .filter(|n| !["brute-force", "brute-force-waits", "gnn-te-bc"].contains(n));
         // the plan drawn: the learned planner's when it has one, else SIPP's
         let mut drawn: Option<(String, dynaplan_core::Plan, u64)> = None;
         for name in names {

@@ -15,7 +15,10 @@
 //! * edge embeddings on demand: the last loop's edge update, which only Stage 2 reads, is done
 //!   for the `K` edges a step scores rather than for every edge, and with late edge attention
 //!   at one loop the edge encoder's output is never stored at all (its first layer split by
-//!   endpoint, its second multiplied into the node messages' edge block).
+//!   endpoint, its second multiplied into the node messages' edge block);
+//! * Stage 1 on demand (`on_demand.rs`): with late edge attention and no node messages each
+//!   vertex's encoding depends on it and the obstacles alone, so only the problem-wide part is
+//!   computed up front and each vertex when a Stage 2 step first reads it.
 //!
 //! The engine is compiled three times, for AVX-512, AVX2 + FMA and the baseline instruction set,
 //! and picks the best the CPU has at run time; on AVX-512 its dense layers run the intrinsic
