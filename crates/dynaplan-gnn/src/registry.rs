@@ -77,12 +77,12 @@ fn learned_from(
     let path = match (&settings.model, &settings.env) {
         (Some(model), _) => with_suffix(model, suffix),
         (None, Some(env)) => {
-            let preferred = with_suffix(&shipped_model(env), shipped).with_extension("json");
-            let path = if preferred.is_file() {
-                preferred
-            } else {
-                with_suffix(&shipped_model(env), suffix).with_extension("json")
-            };
+            // `ENV{shipped}` where one is shipped (the hybrid's fast model), else `ENV{suffix}`
+            let preferred = (!shipped.is_empty())
+                .then(|| with_suffix(&shipped_model(env), shipped).with_extension("json"))
+                .filter(|p| p.is_file());
+            let path = preferred
+                .unwrap_or_else(|| with_suffix(&shipped_model(env), suffix).with_extension("json"));
             if !path.is_file() {
                 return Err(Box::new(MissingModel::NotShipped {
                     env: env.clone(),

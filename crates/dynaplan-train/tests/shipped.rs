@@ -1,6 +1,6 @@
-//! The shipped models: one per environment (and its behaviour-cloning model), each loads for
-//! its environment only, fits the environment's robot and obstacles, and plans better than an
-//! untrained network of the same shape.
+//! The shipped models: one per environment (and its behaviour-cloning and fast models), each
+//! loads for its environment only, fits the environment's robot and obstacles, and plans better
+//! than an untrained network of the same shape.
 
 mod common;
 
@@ -44,15 +44,19 @@ fn every_environment_ships_a_model_that_fits_it() {
     assert_eq!(envs.len(), 6);
     for env in &envs {
         let e = Environment::load(env, &library).unwrap();
-        for name in [env.clone(), format!("{env}-bc")] {
+        let fast = format!("{env}{}", dynaplan_gnn::FAST_SUFFIX);
+        for name in [env.clone(), format!("{env}-bc"), fast.clone()] {
             let path = fixture(&format!("models/{name}.json"));
-            let (_, manifest) = load_checkpoint(&path, Some(env), &device)
+            let (model, manifest) = load_checkpoint(&path, Some(env), &device)
                 .unwrap_or_else(|err| panic!("{name}: {err}"));
             assert_eq!(manifest.env, *env);
             assert_eq!(manifest.config.dof, e.dof(), "{name}");
             assert_eq!(manifest.config.token_size, e.token_size(), "{name}");
             let other = envs.iter().find(|o| *o != env).unwrap();
             assert!(load_checkpoint(&path, Some(other), &device).is_err());
+            // the fast model (the hybrid's) encodes each vertex when first read
+            let planner = GnnTePlanner::fused(&model, manifest.config);
+            assert_eq!(planner.encodes_on_demand(), name == fast, "{name}");
         }
     }
 }
@@ -142,5 +146,43 @@ fn the_hybrid_plans_with_the_fast_model_where_one_is_shipped() {
     assert!(
         told_apart >= 1,
         "the two models planned alike on every problem"
+    );
+}
+
+/// Regression: once the hybrid looked for `ENV-fast`, `gnn-te-bc` with no checkpoint named
+/// loaded `ENV` (the model after DAgger) instead of `ENV-bc`, so the tables' "GNN-TE w/o DAgger"
+/// rows repeated GNN-TE's. The registry's `gnn-te-bc` plans as the `-bc` model does.
+#[test]
+fn gnn_te_bc_loads_the_behaviour_cloning_model() {
+    let device = ComputeBackend::Flex.device();
+    let settings = PlannerSettings {
+        env: Some("2arms".into()),
+        resample: false,
+        ..PlannerSettings::default()
+    };
+    let mut registry = dynaplan_sipp::registry();
+    dynaplan_gnn::register(&mut registry);
+    let bc = registry.make("gnn-te-bc", &settings).unwrap();
+    let load = |name: &str| {
+        let (model, manifest) = load_checkpoint(
+            &fixture(&format!("models/{name}.json")),
+            Some("2arms"),
+            &device,
+        )
+        .unwrap();
+        GnnTePlanner::fused(&model, manifest.config)
+    };
+    let (bc_model, main_model) = (load("2arms-bc"), load("2arms"));
+    let mut told_apart = 0;
+    for p in common::problems_of_size(12, 77, 120, 12) {
+        let plan = run_planner(bc.as_ref(), &p).result;
+        assert_eq!(plan, run_planner(&bc_model, &p).result);
+        if plan != run_planner(&main_model, &p).result {
+            told_apart += 1;
+        }
+    }
+    assert!(
+        told_apart >= 1,
+        "the -bc and main models planned alike everywhere"
     );
 }
