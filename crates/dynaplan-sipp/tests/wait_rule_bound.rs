@@ -86,7 +86,7 @@ fn check(env: &str, samples: usize, k: usize, seeds: std::ops::Range<u64>, hard:
 #[test]
 fn the_wait_limited_search_is_optimal_under_its_rule_on_2arms() {
     check("2arms", 60, 8, 0..12, false);
-    // hard problems (Dijkstra-H fails them): some need more than one wait in a row
+    // hard problems (Dijkstra-H fails them)
     let out = check("2arms", 60, 8, 100..110, true);
     eprintln!("2arms hard: {out} of 10 need more than one wait in a row");
 }
@@ -94,5 +94,8 @@ fn the_wait_limited_search_is_optimal_under_its_rule_on_2arms() {
 #[test]
 fn the_wait_limited_search_is_optimal_under_its_rule_on_kuka4() {
     check("kuka4", 40, 6, 0..6, false);
-    check("kuka4", 40, 6, 100..104, true);
+    // the iiwa's hard problems mostly need waits in a row at the start: the limit binds
+    let out = check("kuka4", 40, 6, 100..106, true);
+    eprintln!("kuka4 hard: {out} of 6 need more than one wait in a row");
+    assert!(out >= 1, "no hard kuka4 problem needed two waits in a row");
 }
