@@ -36,7 +36,8 @@ trap 'rm -f "$bin"' EXIT
 # the shipped models were trained in the paper's discrete time model
 small=(--vertices 200 --k 20 --time-model discrete --quiet)
 for env in "${envs[@]}"; do
-  train=1200 pool=250 mine=40 schedule=(--epochs 10 --dagger-rounds 5 --round-epochs 3)
+  # POOL=N MINE=M change the hard pool and the problems mined per round (experiments)
+  train=1200 pool=${POOL:-250} mine=${MINE:-40} schedule=(--epochs 10 --dagger-rounds 5 --round-epochs 3)
   # late edge attention (issue 18: the full network's quality at a tenth of its encode and a
   # third of its epoch), trained over 1-4 loops, encoding with one; 3arms keeps the full
   # network at five loops (late attention lost it 13.5 points of hard problems: docs/training.md)
