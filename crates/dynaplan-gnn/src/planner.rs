@@ -302,9 +302,7 @@ struct ScoreRanker<'a> {
 
 impl EdgeRanker for ScoreRanker<'_> {
     fn rank(&mut self, _problem: &Problem, at: Waypoint, edges: &[Edge]) -> Vec<usize> {
-        if let Some(trace) = self.trace.as_deref_mut() {
-            trace.push(at);
-        }
+        record(&mut self.trace, at);
         let Some(row) = self.input.row_of(at.vertex) else {
             return Vec::new(); // outside the encoded part: nothing ranked, a dead end
         };
@@ -326,9 +324,7 @@ struct OnDemandRanker<'a> {
 
 impl EdgeRanker for OnDemandRanker<'_> {
     fn rank(&mut self, problem: &Problem, at: Waypoint, edges: &[Edge]) -> Vec<usize> {
-        if let Some(trace) = self.trace.as_deref_mut() {
-            trace.push(at);
-        }
+        record(&mut self.trace, at);
         // the scores of every edge of the vertex, in the roadmap's order (sorted by target)
         let scores = self
             .model
@@ -338,6 +334,13 @@ impl EdgeRanker for OnDemandRanker<'_> {
             let i = all.binary_search_by_key(&e.to, |a| a.to).ok()?;
             scores.get(i).copied()
         })
+    }
+}
+
+/// Appends `at` to the trace, when tracing.
+fn record(trace: &mut Option<&mut Vec<Waypoint>>, at: Waypoint) {
+    if let Some(trace) = trace.as_deref_mut() {
+        trace.push(at);
     }
 }
 

@@ -5,18 +5,7 @@ mod common;
 
 use dynaplan_gnn::{ComputeBackend, FusedGnnTe, GnnTeConfig, GraphInput, GraphTensors};
 
-use common::{config_for, problem};
-
-/// `|got − want| ≤ tol · (1 + |want|)` for every element.
-fn assert_close(what: &str, got: &[f32], want: &[f32], tol: f32) {
-    assert_eq!(got.len(), want.len(), "{what}: lengths");
-    for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!(
-            (g - w).abs() <= tol * (1.0 + w.abs()),
-            "{what}[{i}]: fused {g} vs burn {w}"
-        );
-    }
-}
+use common::{assert_close, config_for, problem};
 
 fn compare(config: &GnnTeConfig, input: &GraphInput, loops: usize) {
     let device = ComputeBackend::Flex.device();

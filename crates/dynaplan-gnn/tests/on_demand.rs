@@ -8,18 +8,7 @@ use dynaplan_gnn::{
     ComputeBackend, FusedGnnTe, GnnTeConfig, GnnTePlanner, GraphInput, OnDemandError,
 };
 
-use common::{config_for, problem};
-
-/// `|got − want| ≤ tol · (1 + |want|)` for every element.
-fn assert_close(what: &str, got: &[f32], want: &[f32], tol: f32) {
-    assert_eq!(got.len(), want.len(), "{what}: lengths");
-    for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!(
-            (g - w).abs() <= tol * (1.0 + w.abs()),
-            "{what}[{i}]: on demand {g} vs whole {w}"
-        );
-    }
-}
+use common::{assert_close, config_for, problem};
 
 /// `base` with late edge attention and no node messages (what the fast models are).
 fn per_vertex(base: &GnnTeConfig, extra: &str) -> GnnTeConfig {

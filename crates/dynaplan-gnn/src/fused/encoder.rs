@@ -219,7 +219,7 @@ impl FusedGnnTe {
             (Some(f), true) => {
                 let mut terms = Vec::new();
                 let q = &input.node_features;
-                self.rows_terms::<K>(&f.split, q, 4 * input.dof, n, &mut terms, &mut s);
+                append_terms::<K>(&f.split, q, 4 * input.dof, n, &mut terms, &mut s);
                 terms
             }
             _ => Vec::new(),
@@ -294,22 +294,8 @@ impl FusedGnnTe {
         pq: &mut Vec<f32>,
         s: &mut Scratch,
     ) {
-        self.rows_terms::<K>(split, x, self.config.width, n, pq, s);
-    }
-
-    /// [`Self::vertex_terms`] of rows `ldx` apart whose first `split`-input values are read.
-    #[inline(always)]
-    fn rows_terms<K: Kernels>(
-        &self,
-        split: &SplitFirst,
-        x: &[f32],
-        ldx: usize,
-        n: usize,
-        pq: &mut Vec<f32>,
-        s: &mut Scratch,
-    ) {
         pq.clear();
-        append_terms::<K>(split, x, ldx, n, pq, s);
+        append_terms::<K>(split, x, self.config.width, n, pq, s);
     }
 }
 

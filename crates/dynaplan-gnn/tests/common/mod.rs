@@ -30,3 +30,15 @@ pub fn ablations(base: &GnnTeConfig) -> Vec<GnnTeConfig> {
         .map(|v| base.clone().variant(v).unwrap())
         .collect()
 }
+
+/// `|got − want| ≤ tol · (1 + |want|)` for every element (`want`: the reference computation).
+#[allow(dead_code)] // each test binary uses its own subset of these helpers
+pub fn assert_close(what: &str, got: &[f32], want: &[f32], tol: f32) {
+    assert_eq!(got.len(), want.len(), "{what}: lengths");
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        assert!(
+            (g - w).abs() <= tol * (1.0 + w.abs()),
+            "{what}[{i}]: {g} against the reference's {w}"
+        );
+    }
+}
