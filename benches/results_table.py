@@ -250,11 +250,60 @@ def ablations(d):
     print()
 
 
+HORIZONS = [1000, 400, 200]
+
+
+def load_runs(d, name):
+    path = os.path.join(d, f"{name}.runs.json")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+def horizons(d):
+    """GNN-TE's success and path time ratio on random problems if plans longer than a time
+    horizon failed (files ENV.runs.json): the paper counts a success "given a limited time
+    horizon" and does not say which."""
+    rows = []
+    for e in ENVS:
+        r = load_runs(d, e)
+        if r is None or "gnn-te" not in r["planners"]:
+            continue
+        runs = r["runs"][r["planners"].index("gnn-te")]
+        plans = [(run["duration"], best) for run, best in zip(runs, r["optimal"])
+                 if run["success"] and best]
+        cells = []
+        for h in [None] + HORIZONS:
+            ratios = [a / b for a, b in plans if h is None or a <= h]
+            mean = sum(ratios) / len(ratios) if ratios else None
+            cells.append(f"{pct(len(ratios) / len(runs))} / {pct(mean)}")
+        ratios = sorted(a / b for a, b in plans)
+        median = ratios[len(ratios) // 2] if len(ratios) % 2 else \
+            (ratios[len(ratios) // 2 - 1] + ratios[len(ratios) // 2]) / 2 if ratios else None
+        longest = max((a for a, _ in plans), default=None)
+        rows.append((e, cells, median, longest))
+    if not rows:
+        return
+    print("### GNN-TE's path time ratio under a time horizon (random problems)\n")
+    print("Success / mean path time ratio if plans longer than H steps counted as failures "
+          "(the paper's \"limited time horizon\", whose length it does not give); the median "
+          "ratio and the longest plan without a horizon.\n")
+    print("| env | no horizon | " + " | ".join(f"H = {h}" for h in HORIZONS) +
+          " | median ratio | longest plan (steps) |")
+    print("|---|---|" + "---|" * len(HORIZONS) + "---|---|")
+    for e, cells, median, longest in rows:
+        ref = f" (paper {PAPER_SUCCESS[('gnn-te', '')][e]}% / {PAPER_RATIO[('gnn-te', '')][e]}%)"
+        print(f"| {e}{ref} | " + " | ".join(cells) + f" | {pct(median)} | {num(longest, 0)} |")
+    print()
+
+
 def main():
     d = sys.argv[1] if len(sys.argv) > 1 else "target/paper-tables"
     targets(d)
     side_by_side(d)
     pairs(d)
+    horizons(d)
     ablations(d)
     table(d, "", "Random problems")
     table(d, "-hard", "Hard problems (Dijkstra-H fails, SIPP solves)")

@@ -36,8 +36,10 @@ trap 'rm -f "$bin"' EXIT
 # the shipped models were trained in the paper's discrete time model
 small=(--vertices 200 --k 20 --time-model discrete --quiet)
 for env in "${envs[@]}"; do
-  # POOL=N MINE=M change the hard pool and the problems mined per round (experiments)
-  train=1200 pool=${POOL:-250} mine=${MINE:-40} schedule=(--epochs 10 --dagger-rounds 5 --round-epochs 3)
+  # POOL=N MINE=M change the hard pool and the problems mined per round, TRAIN=N the training
+  # problems, EPOCHS=E ROUNDS=R ROUND_EPOCHS=F the schedule (experiments: longer recipes)
+  train=${TRAIN:-1200} pool=${POOL:-250} mine=${MINE:-40}
+  schedule=(--epochs "${EPOCHS:-10}" --dagger-rounds "${ROUNDS:-5}" --round-epochs "${ROUND_EPOCHS:-3}")
   # late edge attention (issue 18: the full network's quality at a tenth of its encode and a
   # third of its epoch), trained over 1-4 loops, encoding with one; 3arms keeps the full
   # network at five loops (late attention lost it 13.5 points of hard problems: docs/training.md)
