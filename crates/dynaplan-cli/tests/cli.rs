@@ -803,6 +803,58 @@ fn train_writes_a_checkpoint_resumes_and_plans_with_it() {
         ],
         "not `kuka7`",
     );
+    // several sets train together, in the order given: here roadmaps of two sizes
+    let larger = dir.join("larger.dps");
+    let l = larger.to_str().unwrap();
+    let r = dynaplan(&[
+        "generate",
+        "--env",
+        "2arms",
+        "--count",
+        "3",
+        "--seed",
+        "8",
+        "--vertices",
+        "250",
+        "--k",
+        "25",
+        "--quiet",
+        "--out",
+        l,
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let mixed = dir.join("mixed");
+    let both = format!("{s},{l}");
+    let train_on = |sets: &str| {
+        dynaplan(&[
+            "train",
+            "--env",
+            "2arms",
+            "--train",
+            sets,
+            "--epochs",
+            "1",
+            "--max-loops",
+            "2",
+            "--quiet",
+            "--out",
+            mixed.to_str().unwrap(),
+        ])
+    };
+    let r = train_on(&both);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let said = String::from_utf8_lossy(&r.stdout);
+    assert!(said.contains("demonstrations of 7 problems"), "{said}");
+    std::fs::remove_file(mixed.with_extension("json")).unwrap();
+    std::fs::remove_file(mixed.with_extension("train.json")).unwrap();
+    let gone = dir.join("gone.dps");
+    let r = train_on(&format!("{s},{}", gone.display()));
+    assert!(!r.status.success());
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        err.contains("gone.dps") && err.trim().lines().count() == 1,
+        "{err}"
+    );
     // a trained model is not replaced without --resume
     let before = std::fs::read(dir.join("model.bpk")).unwrap();
     let mut again = base.to_vec();

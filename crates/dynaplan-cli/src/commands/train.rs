@@ -21,9 +21,10 @@ pub struct TrainArgs {
     /// Environment the model is for (must match the problem sets).
     #[arg(long)]
     env: String,
-    /// Training problem set.
-    #[arg(long)]
-    train: PathBuf,
+    /// Training problem sets: one, or several joined by commas whose problems train together
+    /// in the order given (roadmaps of mixed sizes, say).
+    #[arg(long, required = true, value_delimiter = ',')]
+    train: Vec<PathBuf>,
     /// Validation problem set (success rate of GNN-TE after each epoch).
     #[arg(long)]
     val: Option<PathBuf>,
@@ -243,20 +244,26 @@ pub fn run(a: TrainArgs) -> CmdResult {
             }
         }
     }
-    let inputs: Vec<&Path> = [Some(&a.train), a.val.as_ref(), a.mine.as_ref()]
-        .into_iter()
-        .flatten()
+    let inputs: Vec<&Path> = a
+        .train
+        .iter()
+        .chain(a.val.as_ref())
+        .chain(a.mine.as_ref())
         .map(|p| p.as_path())
         .collect();
     super::output::check_output(&a.out.with_extension("bpk"), &inputs)?;
     let library = ArmLibrary::new();
-    let train = load(&a.train, &a.env, &library)?;
+    let mut train = Vec::new();
+    for path in &a.train {
+        train.extend(load(path, &a.env, &library)?);
+    }
     let val = match &a.val {
         Some(p) => load(p, &a.env, &library)?,
         None => Vec::new(),
     };
     let Some(first) = train.first() else {
-        return Err(format!("{} holds no problem", a.train.display()).into());
+        let names: Vec<String> = a.train.iter().map(|p| p.display().to_string()).collect();
+        return Err(format!("{} holds no problem", names.join(", ")).into());
     };
     let pool = match &a.mine {
         Some(p) => load(p, &a.env, &library)?,
