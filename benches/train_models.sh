@@ -62,11 +62,20 @@ for env in "${envs[@]}"; do
   fi
   network=(--variant "$variant" "${loops[@]}")
   $bin generate --env "$env" --count $train --seed 100 "${small[@]}" --out "$work/$env-train.dps"
+  # EXTRA_TRAIN="VERTICES K COUNT" adds COUNT training problems on roadmaps of that size
+  # (seed 101) to the small ones (issue 17's mixed-size training)
+  sets=$work/$env-train.dps
+  if [ -n "${EXTRA_TRAIN:-}" ]; then
+    read -r ev ek ec <<< "$EXTRA_TRAIN"
+    $bin generate --env "$env" --count "$ec" --seed 101 --vertices "$ev" --k "$ek" \
+      --time-model discrete --quiet --out "$work/$env-train-$ev.dps"
+    sets=$sets,$work/$env-train-$ev.dps
+  fi
   $bin generate --env "$env" --count 50 --seed 200 "${small[@]}" --out "$work/$env-val.dps"
   $bin generate --env "$env" --count $pool --seed 300 --hard "${small[@]}" --out "$work/$env-pool.dps"
   resume=()
   [ -f "$work/$name.train.json" ] && resume=(--resume)
-  $bin train --env "$env" --train "$work/$env-train.dps" --val "$work/$env-val.dps" \
+  $bin train --env "$env" --train "$sets" --val "$work/$env-val.dps" \
     --mine "$work/$env-pool.dps" --mine-per-round $mine "${schedule[@]}" --seed 0 \
     --labels "$labels" --out "$work/$name" "${network[@]}" "${extra[@]}" "${resume[@]}"
   [ "$ship" = 1 ] || continue
