@@ -271,29 +271,32 @@ def horizons(d):
         if r is None or "gnn-te" not in r["planners"]:
             continue
         runs = r["runs"][r["planners"].index("gnn-te")]
-        plans = [(run["duration"], best) for run, best in zip(runs, r["optimal"])
-                 if run["success"] and best]
+        plans = [(run["duration"], best, run["stats"]["paper_checks"])
+                 for run, best in zip(runs, r["optimal"]) if run["success"] and best]
         cells = []
         for h in [None] + HORIZONS:
-            ratios = [a / b for a, b in plans if h is None or a <= h]
-            mean = sum(ratios) / len(ratios) if ratios else None
-            cells.append(f"{pct(len(ratios) / len(runs))} / {pct(mean)}")
-        ratios = sorted(a / b for a, b in plans)
+            kept = [(a / b, c) for a, b, c in plans if h is None or a <= h]
+            mean = sum(x for x, _ in kept) / len(kept) if kept else None
+            unit = sum(c for _, c in kept) / len(kept) if kept else None
+            cells.append(f"{pct(len(kept) / len(runs))} / {pct(mean)} / {num(unit)}")
+        ratios = sorted(a / b for a, b, _ in plans)
         median = ratios[len(ratios) // 2] if len(ratios) % 2 else \
             (ratios[len(ratios) // 2 - 1] + ratios[len(ratios) // 2]) / 2 if ratios else None
-        longest = max((a for a, _ in plans), default=None)
+        longest = max((a for a, _, _ in plans), default=None)
         rows.append((e, cells, median, longest))
     if not rows:
         return
     print("### GNN-TE's path time ratio under a time horizon (random problems)\n")
-    print("Success / mean path time ratio if plans longer than H steps counted as failures "
-          "(the paper's \"limited time horizon\", whose length it does not give); the median "
-          "ratio and the longest plan without a horizon.\n")
+    print("Success / mean path time ratio / mean edge attempts in the paper's unit (over GNN-TE's "
+          "own successes) if plans longer than H steps counted as failures (the paper's \"limited "
+          "time horizon\", whose length it does not give); the median ratio and the longest plan "
+          "without a horizon.\n")
     print("| env | no horizon | " + " | ".join(f"H = {h}" for h in HORIZONS) +
           " | median ratio | longest plan (steps) |")
     print("|---|---|" + "---|" * len(HORIZONS) + "---|---|")
     for e, cells, median, longest in rows:
-        ref = f" (paper {PAPER_SUCCESS[('gnn-te', '')][e]}% / {PAPER_RATIO[('gnn-te', '')][e]}%)"
+        ref = (f" (paper {PAPER_SUCCESS[('gnn-te', '')][e]}% / {PAPER_RATIO[('gnn-te', '')][e]}% / "
+               f"{PAPER_CHECKS[('gnn-te', '')][e]})")
         print(f"| {e}{ref} | " + " | ".join(cells) + f" | {pct(median)} | {num(longest, 0)} |")
     print()
 
