@@ -8,8 +8,9 @@
 # Run: benches/encode_frontier.sh [SETS_DIR] [WORK_DIR]
 #   ROWS (one choice per line, "MODEL LOOPS STRETCH [whole]", STRETCH "-" for the whole roadmap;
 #   "whole" encodes the whole roadmap up front even where the network could encode each vertex
-#   when first read) overrides the default grid over: the shipped model (late edge attention,
-#   one loop); the fast model the hybrid loads (no node messages: on demand and whole); the full
+#   when first read) overrides the default grid over: the shipped network (late edge attention,
+#   one loop) by the short recipe, fixtures/models/2arms-full (the shipped 2arms model of
+#   2026-12-20, the one the frontier was measured with); the fast model the hybrid loads (no node messages: on demand and whole); the full
 #   network shipped until 2026-12-20 (put in place by `mkdir -p target/models-full && for x in
 #   json bpk; do git show 7da39a3:crates/dynaplan-robot/fixtures/models/2arms.$x >
 #   target/models-full/2arms.$x; done`); target/models-late/2arms (SHIP=0
@@ -25,9 +26,9 @@ mkdir -p "$work"
 cargo build --release -p dynaplan-cli
 cargo build --release --features gnn --example encode_frontier
 bin=target/release/dynaplan
-default_rows="fixtures/models/2arms 1 -
-fixtures/models/2arms 1 1.5
-fixtures/models/2arms 2 -
+default_rows="fixtures/models/2arms-full 1 -
+fixtures/models/2arms-full 1 1.5
+fixtures/models/2arms-full 2 -
 target/models-full/2arms 5 -
 target/models-full/2arms 5 1.5
 target/models-full/2arms 2 -

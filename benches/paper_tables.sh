@@ -16,8 +16,8 @@
 # when fixtures/models/ENV.json exists) with its runs in ENV[-hard].runs.json,
 # ENV[-hard]-pair.json (SIPP and GNN-TE alone, from those runs, so that their common successes
 # do not depend on Dijkstra-H) and, for 2arms, one 2arms[-hard]-ablation-VARIANT.json per
-# shipped ablation model (fixtures/models/2arms-VARIANT, trained by the shipped recipe; `full`
-# is the shipped 2arms model, which they compare with). ENVS="2arms kuka7" limits the environments
+# shipped ablation model (fixtures/models/2arms-VARIANT, all five trained by one recipe; `full`
+# is the network they compare with, the shipped 2arms network trained by that recipe). ENVS="2arms kuka7" limits the environments
 # (two such runs side by side use both cores and keep each evaluation single-threaded).
 # Finally it draws the overall-performance figures random.svg and hard.svg from the reports.
 set -euo pipefail
@@ -48,9 +48,9 @@ for env in ${ENVS:-2arms 3arms kuka4 kuka5 kuka7 kuka3arms}; do
       $bin merge "$out/$env$suffix.runs.json" --planners sipp,gnn-te --json > "$out/$env$suffix-pair.json"
       if [ "$env" = 2arms ]; then
         for variant in full no-te no-global no-local basic; do
-          # the ablations are trained by the shipped model's recipe: `full` is that model
+          # the ablations and the `full` network they compare with (2arms-full), trained by
+          # one recipe (the short one: docs/training.md)
           model="fixtures/models/2arms-$variant"
-          [ "$variant" = full ] && model=fixtures/models/2arms
           [ -f "$model.json" ] || continue
           eval_set --planners sipp,gnn-te --model "$model" --json \
             > "$out/2arms$suffix-ablation-$variant.json"

@@ -227,7 +227,7 @@ def ablations(d):
                 found[(v, suffix)] = (r["planners"][name], r["planners"]["sipp"])
     if not found:
         return
-    print("### Ablations on 2arms (the shipped recipe, one part taken out; `full` is the shipped model)\n")
+    print("### Ablations on 2arms (the shipped network, one part taken out, all by the short recipe; `full` is 2arms-full)\n")
     print("| variant | success random | success hard | path time ratio random | path time ratio hard | "
           "edge checks random | collision checks random (SIPP's) |")
     print("|---|---|---|---|---|---|---|")

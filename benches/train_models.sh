@@ -7,7 +7,8 @@
 # not depend on the graph's size), 1200 training problems (seed 100), 50 validation problems
 # (seed 200), a pool of 250 hard problems for mining (seed 300), up to 40 of which each DAgger
 # round mines (the pool problems the model fails on); 10 epochs of behaviour cloning, then 5
-# DAgger rounds, each followed by 3 epochs. Every environment but 3arms trains a
+# DAgger rounds, each followed by 3 epochs; 2arms: 2000 problems, 20 epochs, then 5 rounds of
+# 4 (≈ 50 minutes on one core). Every environment but 3arms trains a
 # late-edge-attention network (over 1-4 loops, encoding with one); 3arms the full network.
 # Everything is seeded and resumable: run the same command again after an interruption and it
 # continues where it stopped (problem sets resume, training resumes from its checkpoint).
@@ -36,10 +37,20 @@ trap 'rm -f "$bin"' EXIT
 # the shipped models were trained in the paper's discrete time model
 small=(--vertices 200 --k 20 --time-model discrete --quiet)
 for env in "${envs[@]}"; do
+  # training problems, behaviour-cloning epochs, epochs after each DAgger round: 1200, 10, 3;
+  # the shipped 2arms model has the long recipe, 2000, 20, 4 (issue 17: hard 2arms 53.0 ->
+  # 65.0%, docs/results.md); its ablations, the 2arms-full they compare with and 2arms-fast
+  # keep the short one
+  recipe=(1200 10 3)
+  [ "$env" = 2arms ] && [ -z "$ablation" ] && [ "${FAST:-0}" != 1 ] && recipe=(2000 20 4)
   # POOL=N MINE=M change the hard pool and the problems mined per round, TRAIN=N the training
-  # problems, EPOCHS=E ROUNDS=R ROUND_EPOCHS=F the schedule (experiments: longer recipes)
-  train=${TRAIN:-1200} pool=${POOL:-250} mine=${MINE:-40}
-  schedule=(--epochs "${EPOCHS:-10}" --dagger-rounds "${ROUNDS:-5}" --round-epochs "${ROUND_EPOCHS:-3}")
+  # problems, EPOCHS=E ROUNDS=R ROUND_EPOCHS=F the schedule (experiments)
+  train=${TRAIN:-${recipe[0]}} pool=${POOL:-250} mine=${MINE:-40}
+  schedule=(--epochs "${EPOCHS:-${recipe[1]}}" --dagger-rounds "${ROUNDS:-5}"
+    --round-epochs "${ROUND_EPOCHS:-${recipe[2]}}")
+  # a set of another size has a file of its own (a set is extended, never cut short)
+  sets=$work/$env-train.dps
+  [ "$train" = 1200 ] || sets=$work/$env-train-$train.dps
   # late edge attention (issue 18: the full network's quality at a tenth of its encode and a
   # third of its epoch), trained over 1-4 loops, encoding with one; 3arms keeps the full
   # network at five loops (late attention lost it 13.5 points of hard problems: docs/training.md)
@@ -61,10 +72,9 @@ for env in "${envs[@]}"; do
     loops=(--loops 0 --min-loops 0 --max-loops 0) name=$env-fast shipped=("$env-fast")
   fi
   network=(--variant "$variant" "${loops[@]}")
-  $bin generate --env "$env" --count $train --seed 100 "${small[@]}" --out "$work/$env-train.dps"
+  $bin generate --env "$env" --count $train --seed 100 "${small[@]}" --out "$sets"
   # EXTRA_TRAIN="VERTICES K COUNT" adds COUNT training problems on roadmaps of that size
   # (seed 101) to the small ones (issue 17's mixed-size training)
-  sets=$work/$env-train.dps
   if [ -n "${EXTRA_TRAIN:-}" ]; then
     read -r ev ek ec <<< "$EXTRA_TRAIN"
     $bin generate --env "$env" --count "$ec" --seed 101 --vertices "$ev" --k "$ek" \

@@ -15,12 +15,9 @@ use dynaplan_train::{TrainConfig, Trainer};
 fn every_2arms_variant_ships_with_its_own_network_switches() {
     let device = ComputeBackend::Flex.device();
     // the ablations are the shipped network (late edge attention) with one part taken out, and
-    // `full` is the shipped model itself
+    // `full` the network itself, all five trained by one recipe
     for variant in dynaplan_gnn::VARIANTS {
-        let name = match variant {
-            "full" => "2arms".to_string(),
-            _ => format!("2arms-{variant}"),
-        };
+        let name = format!("2arms-{variant}");
         let (_, manifest) = load_checkpoint(
             &fixture(&format!("models/{name}.json")),
             Some("2arms"),
