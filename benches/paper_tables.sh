@@ -17,8 +17,9 @@
 # ENV[-hard]-pair.json (SIPP and GNN-TE alone, from those runs, so that their common successes
 # do not depend on Dijkstra-H) and, for 2arms, one 2arms[-hard]-ablation-VARIANT.json per
 # shipped ablation model (fixtures/models/2arms-VARIANT, all five trained by one recipe; `full`
-# is the network they compare with, the shipped 2arms network trained by that recipe). ENVS="2arms kuka7" limits the environments
-# (two such runs side by side use both cores and keep each evaluation single-threaded).
+# is the network they compare with, the shipped 2arms network trained by that recipe).
+# ENVS="2arms kuka7" limits the environments (two such runs side by side use both cores and
+# keep each evaluation single-threaded).
 # Finally it draws the overall-performance figures random.svg and hard.svg from the reports.
 set -euo pipefail
 out=${1:-target/paper-tables}

@@ -78,8 +78,8 @@ for env in "${envs[@]}"; do
   if [ -n "${EXTRA_TRAIN:-}" ]; then
     read -r ev ek ec <<< "$EXTRA_TRAIN"
     $bin generate --env "$env" --count "$ec" --seed 101 --vertices "$ev" --k "$ek" \
-      --time-model discrete --quiet --out "$work/$env-train-$ev.dps"
-    sets=$sets,$work/$env-train-$ev.dps
+      --time-model discrete --quiet --out "$work/$env-train-$ev-vertices.dps"
+    sets=$sets,$work/$env-train-$ev-vertices.dps
   fi
   $bin generate --env "$env" --count 50 --seed 200 "${small[@]}" --out "$work/$env-val.dps"
   $bin generate --env "$env" --count $pool --seed 300 --hard "${small[@]}" --out "$work/$env-pool.dps"
