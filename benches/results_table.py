@@ -5,6 +5,7 @@
 """
 import json
 import os
+import statistics
 import sys
 
 ENVS = ["2arms", "3arms", "kuka4", "kuka5", "kuka7", "kuka3arms"]
@@ -279,9 +280,7 @@ def horizons(d):
             mean = sum(x for x, _ in kept) / len(kept) if kept else None
             unit = sum(c for _, c in kept) / len(kept) if kept else None
             cells.append(f"{pct(len(kept) / len(runs))} / {pct(mean)} / {num(unit)}")
-        ratios = sorted(a / b for a, b, _ in plans)
-        median = ratios[len(ratios) // 2] if len(ratios) % 2 else \
-            (ratios[len(ratios) // 2 - 1] + ratios[len(ratios) // 2]) / 2 if ratios else None
+        median = statistics.median(a / b for a, b, _ in plans) if plans else None
         longest = max((a for a, _, _ in plans), default=None)
         rows.append((e, cells, median, longest))
     if not rows:
