@@ -254,21 +254,13 @@ def ablations(d):
 HORIZONS = [1000, 400, 200]
 
 
-def load_runs(d, name):
-    path = os.path.join(d, f"{name}.runs.json")
-    if not os.path.exists(path):
-        return None
-    with open(path) as f:
-        return json.load(f)
-
-
 def horizons(d):
     """GNN-TE's success and path time ratio on random problems if plans longer than a time
     horizon failed (files ENV.runs.json): the paper counts a success "given a limited time
     horizon" and does not say which."""
     rows = []
     for e in ENVS:
-        r = load_runs(d, e)
+        r = load(d, f"{e}.runs")
         if r is None or "gnn-te" not in r["planners"]:
             continue
         runs = r["runs"][r["planners"].index("gnn-te")]
