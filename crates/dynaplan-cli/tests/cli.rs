@@ -364,18 +364,23 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn generate_small(out: &std::path::Path, extra: &[&str]) {
+    generate_sized(out, ["4", "7", "150", "15"], extra);
+}
+
+/// `dynaplan generate` of 2arms problems: `[count, seed, vertices, k]`, then `extra`.
+fn generate_sized(out: &std::path::Path, [count, seed, vertices, k]: [&str; 4], extra: &[&str]) {
     let mut args = vec![
         "generate",
         "--env",
         "2arms",
         "--count",
-        "4",
+        count,
         "--seed",
-        "7",
+        seed,
         "--vertices",
-        "150",
+        vertices,
         "--k",
-        "15",
+        k,
         "--quiet",
         "--out",
     ];
@@ -806,23 +811,7 @@ fn train_writes_a_checkpoint_resumes_and_plans_with_it() {
     // several sets train together, in the order given: here roadmaps of two sizes
     let larger = dir.join("larger.dps");
     let l = larger.to_str().unwrap();
-    let r = dynaplan(&[
-        "generate",
-        "--env",
-        "2arms",
-        "--count",
-        "3",
-        "--seed",
-        "8",
-        "--vertices",
-        "250",
-        "--k",
-        "25",
-        "--quiet",
-        "--out",
-        l,
-    ]);
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    generate_sized(&larger, ["3", "8", "250", "25"], &[]);
     let mixed = dir.join("mixed");
     let both = format!("{s},{l}");
     let train_on = |sets: &str| {
