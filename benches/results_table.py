@@ -292,9 +292,46 @@ def horizons(d):
     print()
 
 
+def learned_targets(d):
+    """Issue 17's targets for GNN-TE in every environment, each marked met or not: success on
+    random and hard sets at least the paper's; on random sets a path time ratio (own successes)
+    and edge attempts in the paper's unit (every planner's common successes) at most the
+    paper's."""
+    rows = []
+    for e in ENVS:
+        r, h = load(d, e), load(d, f"{e}-hard")
+        if r is None or h is None or "gnn-te" not in r["planners"]:
+            continue
+        g, gh = r["planners"]["gnn-te"], h["planners"]["gnn-te"]
+        cells = [
+            (100 * g["success_rate"], PAPER_SUCCESS[("gnn-te", "")][e], True, "%"),
+            (100 * gh["success_rate"], PAPER_SUCCESS[("gnn-te", "-hard")][e], True, "%"),
+            (None if g["path_time_ratio"] is None else 100 * g["path_time_ratio"],
+             PAPER_RATIO[("gnn-te", "")][e], False, "%"),
+            (g.get("paper_checks"), PAPER_CHECKS[("gnn-te", "")][e], False, ""),
+        ]
+        rows.append((e, cells))
+    if not rows:
+        return
+    print("### The learned planner's targets (GNN-TE against the paper's GNN-TE)\n")
+    print("| env | success, random | success, hard | path time ratio, random | "
+          "paper's unit, random (common successes) | targets met |")
+    print("|---|---|---|---|---|---|")
+    for e, cells in rows:
+        out, met = [], 0
+        for ours, ref, higher, unit in cells:
+            ok = ours is not None and (ours >= ref if higher else ours <= ref)
+            met += ok
+            mark = "met" if ok else f"**missed by {abs(ref - ours):.1f}**" if ours is not None else "–"
+            out.append(f"{num(ours)}{unit} / {ref}{unit}: {mark}")
+        print(f"| {e} | " + " | ".join(out) + f" | {met} of {len(cells)} |")
+    print()
+
+
 def main():
     d = sys.argv[1] if len(sys.argv) > 1 else "target/paper-tables"
     targets(d)
+    learned_targets(d)
     side_by_side(d)
     pairs(d)
     horizons(d)
