@@ -139,16 +139,21 @@ def problem_json(index, seed, drawn):
     return {
         "env": "kuka7", "seed": seed, "attempt": index,
         "world": {
-            "ego": {"urdf": URDF_FIXTURE},
+            # the reference passes no joint limits to its IK and samples [0, pi]^7: its
+            # configurations may leave the iiwa's limits, so the arms here ignore them (as the
+            # kuka presets do)
+            "ego": {"urdf": URDF_FIXTURE, "ignore_limits": True},
             "ego_base": {"xyz": [0, 0, 0], "rpy": [0, 0, 0]},
             "obstacles": [{
-                "arm": {"urdf": URDF_FIXTURE},
+                "arm": {"urdf": URDF_FIXTURE, "ignore_limits": True},
                 "base": {"xyz": [bx, by, 0.0], "rpy": [0, 0, yaw]},
                 "trajectory": trajectory.tolist(),
             }],
             "cuboids": [{"center": c.tolist(), "half_extents": h.tolist(), "rpy": [0, 0, 0]}
                         for c, h in cuboids],
             "horizon": 40, "speed": 1 / 19, "self_collision": False,
+            # the paper's time model: collisions checked at the integer steps
+            "time_model": "discrete",
         },
         "roadmap": {"vertices": [start.tolist(), goal.tolist()] + [s.tolist() for s in samples],
                     "connection": {"kind": "knn", "k": 50}},
