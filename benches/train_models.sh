@@ -7,8 +7,8 @@
 # not depend on the graph's size), 1200 training problems (seed 100), 50 validation problems
 # (seed 200), a pool of 250 hard problems for mining (seed 300), up to 40 of which each DAgger
 # round mines (the pool problems the model fails on); 10 epochs of behaviour cloning, then 5
-# DAgger rounds, each followed by 3 epochs; 2arms, kuka4 and kuka7: 2000 problems, 20 epochs,
-# then 5 rounds of 4 (50-75 minutes on one core). Every environment but 3arms trains a
+# DAgger rounds, each followed by 3 epochs; kuka4, kuka7 and kuka3arms: 2000 problems, 20
+# epochs, then 5 rounds of 4 (60-105 minutes on one core); 2arms the same with 12 rounds. Every environment but 3arms trains a
 # late-edge-attention network (over 1-4 loops, encoding with one); 3arms the full network.
 # Everything is seeded and resumable: run the same command again after an interruption and it
 # continues where it stopped (problem sets resume, training resumes from its checkpoint).
@@ -37,20 +37,24 @@ trap 'rm -f "$bin"' EXIT
 # the shipped models were trained in the paper's discrete time model
 small=(--vertices 200 --k 20 --time-model discrete --quiet)
 for env in "${envs[@]}"; do
-  # training problems, behaviour-cloning epochs, epochs after each DAgger round: 1200, 10, 3;
-  # the shipped 2arms, kuka4 and kuka7 models have the long recipe, 2000, 20, 4 (issue 17:
-  # hard 2arms 53.0 -> 65.0%, random kuka7's path time ratio 253.5 -> 169.5%,
-  # docs/results.md); the ablations, the 2arms-full they compare with and the -fast models
-  # keep the short one
-  recipe=(1200 10 3)
-  case "$env" in
-    2arms | kuka4 | kuka7)
-      [ -z "$ablation" ] && [ "${FAST:-0}" != 1 ] && recipe=(2000 20 4) ;;
-  esac
+  # training problems, behaviour-cloning epochs, epochs after each DAgger round, DAgger
+  # rounds: 1200, 10, 3, 5; the shipped kuka4, kuka7 and kuka3arms models have the long
+  # recipe, 2000, 20, 4, 5 (issue 17: random kuka7's path time ratio 253.5 -> 169.5%, hard
+  # kuka3arms 15.0 -> 25.0%, docs/results.md), 2arms
+  # the long recipe with 12 rounds (hard 2arms 53.0 -> 70.0%, random path time ratio 125.0 ->
+  # 107.6%); the ablations, the 2arms-full they compare with and the -fast models keep the
+  # short one
+  recipe=(1200 10 3 5)
+  if [ -z "$ablation" ] && [ "${FAST:-0}" != 1 ]; then
+    case "$env" in
+      2arms) recipe=(2000 20 4 12) ;;
+      kuka4 | kuka7 | kuka3arms) recipe=(2000 20 4 5) ;;
+    esac
+  fi
   # POOL=N MINE=M change the hard pool and the problems mined per round, TRAIN=N the training
   # problems, EPOCHS=E ROUNDS=R ROUND_EPOCHS=F the schedule (experiments)
   train=${TRAIN:-${recipe[0]}} pool=${POOL:-250} mine=${MINE:-40}
-  schedule=(--epochs "${EPOCHS:-${recipe[1]}}" --dagger-rounds "${ROUNDS:-5}"
+  schedule=(--epochs "${EPOCHS:-${recipe[1]}}" --dagger-rounds "${ROUNDS:-${recipe[3]}}"
     --round-epochs "${ROUND_EPOCHS:-${recipe[2]}}")
   # a set of another size has a file of its own (a set is extended, never cut short)
   sets=$work/$env-train.dps
