@@ -322,8 +322,13 @@ def learned_targets(d):
         for ours, ref, higher, unit in cells:
             ok = ours is not None and (ours >= ref if higher else ours <= ref)
             met += ok
-            gap = 0 if ours is None else abs(ref - ours)
-            mark = "met" if ok else f"**missed by {gap:.{1 if gap >= 0.1 else 2}f}**" if ours is not None else "–"
+            if ours is None:
+                mark = "–"
+            elif ok:
+                mark = "met"
+            else:
+                gap = abs(ref - ours)
+                mark = f"**missed by {gap:.{1 if gap >= 0.1 else 2}f}**"
             out.append(f"{num(ours)}{unit} / {ref}{unit}: {mark}")
         print(f"| {e} | " + " | ".join(out) + f" | {met} of {len(cells)} |")
     print()
