@@ -1,7 +1,11 @@
 #!/usr/bin/env python3
 """Markdown tables of docs/results.md from the JSON that benches/paper_tables.sh writes.
 
-    python3 benches/results_table.py [DIR]      (default DIR: target/paper-tables)
+    python3 benches/results_table.py [DIR [BOUNDS]]   (default DIR: target/paper-tables)
+
+BOUNDS, the folder benches/wait_rule_bound.sh writes (target/wait-rule-bound), adds to the
+learned planner's targets the most any planner can solve there under the paper's wait rule, so
+that a missed success target reads as reachable or not.
 """
 import json
 import os
@@ -292,11 +296,12 @@ def horizons(d):
     print()
 
 
-def learned_targets(d):
+def learned_targets(d, bounds=None):
     """Issue 17's targets for GNN-TE in every environment, each marked met or not: success on
     random and hard sets at least the paper's; on random sets a path time ratio (own successes)
     and edge attempts in the paper's unit (every planner's common successes) at most the
-    paper's."""
+    paper's. With `bounds` (benches/wait_rule_bound.sh's folder) a missed success target shows
+    the one-wait ceiling, the most `brute-force-waits` solves on the set's roadmaps."""
     rows = []
     for e in ENVS:
         r, h = load(d, e), load(d, f"{e}-hard")
@@ -304,11 +309,13 @@ def learned_targets(d):
             continue
         g, gh = r["planners"]["gnn-te"], h["planners"]["gnn-te"]
         cells = [
-            (100 * g["success_rate"], PAPER_SUCCESS[("gnn-te", "")][e], True, "%"),
-            (100 * gh["success_rate"], PAPER_SUCCESS[("gnn-te", "-hard")][e], True, "%"),
+            (100 * g["success_rate"], PAPER_SUCCESS[("gnn-te", "")][e], True, "%",
+             ceiling(bounds, e)),
+            (100 * gh["success_rate"], PAPER_SUCCESS[("gnn-te", "-hard")][e], True, "%",
+             ceiling(bounds, f"{e}-hard")),
             (None if g["path_time_ratio"] is None else 100 * g["path_time_ratio"],
-             PAPER_RATIO[("gnn-te", "")][e], False, "%"),
-            (g.get("paper_checks"), PAPER_CHECKS[("gnn-te", "")][e], False, ""),
+             PAPER_RATIO[("gnn-te", "")][e], False, "%", None),
+            (g.get("paper_checks"), PAPER_CHECKS[("gnn-te", "")][e], False, "", None),
         ]
         rows.append((e, cells))
     if not rows:
@@ -317,9 +324,10 @@ def learned_targets(d):
     print("| env | success, random | success, hard | path time ratio, random | "
           "paper's unit, random (common successes) | targets met |")
     print("|---|---|---|---|---|---|")
+    total = met_all = beyond = 0
     for e, cells in rows:
         out, met = [], 0
-        for ours, ref, higher, unit in cells:
+        for ours, ref, higher, unit, cap in cells:
             ok = ours is not None and (ours >= ref if higher else ours <= ref)
             met += ok
             if ours is None:
@@ -329,15 +337,35 @@ def learned_targets(d):
             else:
                 gap = abs(ref - ours)
                 mark = f"**missed by {gap:.{1 if gap >= 0.1 else 2}f}**"
+                if cap is not None and cap < ref:
+                    beyond += 1
+                    mark += f" (one-wait ceiling {cap:.1f}%)"
             out.append(f"{num(ours)}{unit} / {ref}{unit}: {mark}")
+        total, met_all = total + len(cells), met_all + met
         print(f"| {e} | " + " | ".join(out) + f" | {met} of {len(cells)} |")
     print()
+    if bounds is not None:
+        print(f"{met_all} of {total} met; of the {total - met_all} missed, {beyond} lie above "
+              "the one-wait ceiling (what `brute-force-waits` solves with at most one wait in a "
+              "row on the set's roadmaps: no planner under the paper's rule reaches them without "
+              f"growing the roadmap), {total - met_all - beyond} below it.\n")
+
+
+def ceiling(bounds, name):
+    """Percent of set `name` that `brute-force-waits` solves in `bounds`, or None."""
+    if bounds is None:
+        return None
+    b = load(bounds, name)
+    if b is None or "brute-force-waits" not in b["planners"]:
+        return None
+    return 100 * b["planners"]["brute-force-waits"]["success_rate"]
 
 
 def main():
     d = sys.argv[1] if len(sys.argv) > 1 else "target/paper-tables"
+    bounds = sys.argv[2] if len(sys.argv) > 2 else None
     targets(d)
-    learned_targets(d)
+    learned_targets(d, bounds)
     side_by_side(d)
     pairs(d)
     horizons(d)

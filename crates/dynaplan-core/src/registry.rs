@@ -26,6 +26,10 @@ pub struct PlannerSettings {
     pub edge_budget: u64,
     /// Whether a learned planner retries on a grown roadmap at a dead end (the reference's rule).
     pub resample: bool,
+    /// Plans in all, the first included, that a learned planner with `resample` makes while
+    /// each ends at a dead end, the roadmap grown again before each (0 and 1: no retry); default:
+    /// the reference's 2.
+    pub plan_attempts: Option<usize>,
     /// Message-passing loops a learned planner encodes with; default: its model's.
     pub loops: Option<usize>,
     /// A learned planner encodes only the vertices on some path from start to goal at most this
@@ -49,6 +53,7 @@ impl Default for PlannerSettings {
             backend: "fused".into(),
             edge_budget: 200,
             resample: true,
+            plan_attempts: None,
             loops: None,
             focus: None,
             whole_encode: false,

@@ -96,7 +96,11 @@ fn learned_from(
     let (model, manifest) = load_checkpoint(&path, settings.env.as_deref(), &backend.device())?;
     let mut planner = GnnTePlanner::on_backend(model, manifest.config, backend);
     if settings.resample {
-        planner = planner.with_resampling(Resample::default());
+        let reference = Resample::default();
+        planner = planner.with_resampling(Resample {
+            attempts: settings.plan_attempts.unwrap_or(reference.attempts),
+            ..reference
+        });
     }
     if let Some(loops) = settings.loops {
         planner = planner.with_loops(loops)?;

@@ -429,3 +429,57 @@ fn the_dead_end_retry_grows_the_roadmap_and_plans_again() {
     }
     assert!(rescued > 0, "none of {dead_ends} dead ends was rescued");
 }
+
+#[test]
+fn more_plan_attempts_grow_the_roadmap_again_at_each_dead_end() {
+    use dynaplan_core::{PlanFailure, PlannerRegistry, PlannerSettings};
+    let mut registry = PlannerRegistry::new();
+    dynaplan_gnn::register(&mut registry);
+    let make = |attempts: Option<usize>, resample: bool| {
+        let settings = PlannerSettings {
+            resample,
+            plan_attempts: attempts,
+            ..PlannerSettings::for_env("2arms")
+        };
+        registry.make("gnn-te", &settings).unwrap()
+    };
+    let (reference, four, one, off) = (
+        make(None, true),
+        make(Some(4), true),
+        make(Some(1), true),
+        make(None, false),
+    );
+    let mut rescued_later = 0;
+    for seed in 0..16 {
+        let p = common::hard_problem("2arms", 60, 8, 40 + seed);
+        let (two, more) = (
+            run_planner(reference.as_ref(), &p),
+            run_planner(four.as_ref(), &p),
+        );
+        // one plan in all is no retry
+        assert_eq!(
+            run_planner(one.as_ref(), &p).result,
+            run_planner(off.as_ref(), &p).result
+        );
+        match &two.result {
+            // the reference's second plan dead-ended: a third and fourth may follow
+            Err(PlanFailure::DeadEnd { .. }) => {
+                assert!(more.stats.edge_checks >= two.stats.edge_checks);
+                if let Ok(plan) = &more.result {
+                    let grown = plan.roadmap.as_ref().expect("planned on a grown roadmap");
+                    // 200 samples a retry, at least two retries
+                    assert!(grown.len() >= p.roadmap().len() + 400, "{}", grown.len());
+                    assert!(grown.len() <= p.roadmap().len() + 600, "{}", grown.len());
+                    assert_eq!(validate_plan(&p, plan), Ok(()));
+                    rescued_later += 1;
+                }
+            }
+            // the first two plans are the reference's
+            other => assert_eq!(&more.result, other),
+        }
+    }
+    assert!(
+        rescued_later > 0,
+        "no problem was solved by a third or fourth plan"
+    );
+}

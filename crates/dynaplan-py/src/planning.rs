@@ -28,7 +28,7 @@ pub struct PyPlanner {
 #[pymethods]
 impl PyPlanner {
     #[new]
-    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, resample=true, loops=None, focus=None, max_waits=None))]
+    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, resample=true, loops=None, focus=None, max_waits=None, plan_attempts=None))]
     #[allow(clippy::too_many_arguments)] // the registry's settings, one keyword argument each
     fn new(
         py: Python<'_>,
@@ -41,6 +41,7 @@ impl PyPlanner {
         loops: Option<usize>,
         focus: Option<f64>,
         max_waits: Option<usize>,
+        plan_attempts: Option<usize>,
     ) -> PyResult<PyPlanner> {
         let settings = PlannerSettings {
             env,
@@ -48,6 +49,7 @@ impl PyPlanner {
             backend,
             edge_budget: budget,
             resample,
+            plan_attempts,
             loops,
             focus,
             whole_encode: false,

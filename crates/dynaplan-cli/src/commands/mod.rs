@@ -85,6 +85,10 @@ pub struct ModelArgs {
     /// `gnn-te-bc` (200 more samples, a new graph, a new encoding, one more try).
     #[arg(long)]
     pub no_resample: bool,
+    /// Plans in all, the first included, the dead-end retry of those learned planners makes,
+    /// each on the roadmap grown by 200 more samples (the reference: 2; ours, past it: more).
+    #[arg(long, value_name = "N", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    pub plan_attempts: Option<usize>,
     /// Message-passing loops the learned planners encode with (default: the model's).
     #[arg(long)]
     pub loops: Option<usize>,
@@ -111,6 +115,7 @@ impl Default for ModelArgs {
             backend: "fused".into(),
             budget: 200,
             no_resample: false,
+            plan_attempts: None,
             loops: None,
             focus: None,
             whole_encode: false,
@@ -157,6 +162,7 @@ impl ModelArgs {
             backend: self.backend.clone(),
             edge_budget: self.budget,
             resample: !self.no_resample,
+            plan_attempts: self.plan_attempts,
             loops: self.loops,
             focus: self.focus,
             whole_encode: self.whole_encode,

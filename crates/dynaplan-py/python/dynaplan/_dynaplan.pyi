@@ -86,6 +86,7 @@ class Planner:
         loops: Optional[int] = None,
         focus: Optional[float] = None,
         max_waits: Optional[int] = None,
+        plan_attempts: Optional[int] = None,
     ) -> None: ...
     @property
     def name(self) -> str: ...
