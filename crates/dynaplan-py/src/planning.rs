@@ -290,6 +290,7 @@ pub fn plan(
         None,
         None,
         None,
+        None,
     )?;
     Ok(p.plan(py, problem))
 }

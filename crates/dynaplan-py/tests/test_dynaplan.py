@@ -100,6 +100,24 @@ def test_rollout_planners_wait_at_most_max_waits_steps_in_a_row():
         dynaplan.Planner("dijkstra-h", max_waits=-1)
 
 
+def test_plan_attempts_bound_the_learned_planners_dead_end_retries():
+    hard = dynaplan.generate("2arms", count=6, seed=5, hard=True, vertices=60, k=8)
+    make = lambda **kw: dynaplan.Planner("gnn-te", env="2arms", **kw)
+    one, off, reference, four = (
+        make(plan_attempts=1), make(resample=False), make(), make(plan_attempts=4))
+    for p in hard.problems():
+        # one plan in all is no retry
+        a, b = one.plan(p), off.plan(p)
+        assert a.success == b.success
+        assert (a.waypoints() == b.waypoints()).all()
+        r, f = reference.plan(p), four.plan(p)
+        if r.success:
+            # the first two plans are the reference's
+            assert f.success and (r.waypoints() == f.waypoints()).all()
+        else:
+            assert f.stats()["edge_checks"] >= r.stats()["edge_checks"]
+
+
 def test_plan_many_equals_plans_one_by_one_and_threads_are_checked(problems):
     lazy = dynaplan.Planner("lazy-sipp")
     many = lazy.plan_many(problems.problems())
