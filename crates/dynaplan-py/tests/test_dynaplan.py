@@ -105,17 +105,21 @@ def test_plan_attempts_bound_the_learned_planners_dead_end_retries():
     make = lambda **kw: dynaplan.Planner("gnn-te", env="2arms", **kw)
     one, off, reference, four = (
         make(plan_attempts=1), make(resample=False), make(), make(plan_attempts=4))
+    retried = 0
     for p in hard.problems():
         # one plan in all is no retry
         a, b = one.plan(p), off.plan(p)
         assert a.success == b.success
-        assert (a.waypoints() == b.waypoints()).all()
+        assert np.array_equal(a.waypoints(), b.waypoints())
         r, f = reference.plan(p), four.plan(p)
         if r.success:
             # the first two plans are the reference's
-            assert f.success and (r.waypoints() == f.waypoints()).all()
+            assert f.success and np.array_equal(r.waypoints(), f.waypoints())
         else:
+            retried += 1
             assert f.stats()["edge_checks"] >= r.stats()["edge_checks"]
+    # the set has problems the reference's two plans fail, where more plans are made
+    assert retried > 0
 
 
 def test_plan_many_equals_plans_one_by_one_and_threads_are_checked(problems):
