@@ -46,13 +46,43 @@ def ik(body, target):
     return np.array(p.calculateInverseKinematics(body, 6, [float(v) for v in target]))
 
 
-def touching(a, b):
-    p.performCollisionDetection()
-    return len(p.getContactPoints(a, b)) > 0
+# How two bodies are judged touching. The authors' rule is "hull-contact": pybullet's contact
+# points between the convex hulls of its kuka_iiwa meshes after performCollisionDetection,
+# which also reports pairs a few millimetres apart. The others isolate its two parts: the
+# shapes (hulls or dynaplan's fitted capsules, model_capsules.urdf read by pybullet) and the
+# rule (contact points, or an exact closest-point distance below zero).
+COLLISION_RULES = ("hull-contact", "hull-exact", "capsule-contact", "capsule-exact")
 
 
-def draw(rng, urdf, ego):
-    """One draw: (obstacle base, trajectory, start, goal, cuboids, samples) or None."""
+def arm_urdf(rule):
+    """The iiwa file pybullet loads for `rule`."""
+    if rule.startswith("capsule"):
+        return os.path.join(ROOT, "fixtures/robots/kuka_iiwa/model_capsules.urdf")
+    return os.path.join(pybullet_data.getDataPath(), "kuka_iiwa/model.urdf")
+
+
+class Touching:
+    """`touching(a, b)` under one collision rule, counting the checks it answers."""
+
+    def __init__(self, rule):
+        self.contact = rule.endswith("contact")
+        self.checks = 0
+
+    def __call__(self, a, b):
+        self.checks += 1
+        if self.contact:
+            p.performCollisionDetection()
+            return len(p.getContactPoints(a, b)) > 0
+        return any(pt[8] < 0.0 for pt in p.getClosestPoints(a, b, 0.0))
+
+
+def draw(rng, urdf, ego, touching, stages=None):
+    """One draw: (obstacle base, trajectory, start, goal, cuboids, samples) or None.
+
+    `stages`, a dict, receives what each stage decided (the stage-by-stage comparison of
+    benches/generator_stages.py reads it): "failed" names the stage a failed draw stopped at.
+    """
+    stages = {} if stages is None else stages
     while True:
         r = rng.uniform(0.5, 0.55)
         a = rng.uniform(-math.pi / 2, math.pi / 2)
@@ -60,6 +90,7 @@ def draw(rng, urdf, ego):
         if by > 0.01:
             break
     yaw = a - 3 * math.pi / 2
+    stages["base"] = [bx, by, yaw]
     quat = p.getQuaternionFromEuler([0, 0, yaw])
     obs = p.loadURDF(urdf, [bx, by, 0], quat, useFixedBase=True)
     bodies = [obs]
@@ -69,25 +100,31 @@ def draw(rng, urdf, ego):
         yo = (bx / by) * (xo - bx / 2) + by / 2
         zo = rng.choice([1.0, -1.0, 0.5, -0.5])
         source = ik(obs, [xo, yo, zo])
+        stages["source"] = source.tolist()
         set_q(obs, source)
         start = None
-        for _ in range(100):
+        for attempt in range(100):
             q = ik(ego, np.array([xo, yo, zo]) + rng.uniform(-0.1, 0.1, 3))
             set_q(ego, q)
             if not touching(ego, obs):
                 start = q
+                stages["start_try"] = attempt
                 break
         if start is None:
+            stages["failed"] = "start"
             return None
+        stages["start"] = start.tolist()
+        stages["ee_gap"] = float(np.linalg.norm(link7(ego) - link7(obs)))
         e = link7(obs)
         qs = ik(obs, [e[0], e[1], 1.0 if e[2] < 0.3 else -1.0]) + rng.uniform(-0.01, 0.01, 7)
         end = source + L * (qs - source) / np.linalg.norm(qs - source)
+        stages["obstacle_end"] = end.tolist()
         trajectory = np.linspace(source, end, 40)
         set_q(obs, end)
         e = link7(ego)
         dest = np.array([e[0], e[1], 1.0 if e[2] < 0.4 else -1.0])
         goal = None
-        for _ in range(100):
+        for attempt in range(100):
             dest = dest + rng.uniform(-0.2, 0.2, 3)
             set_q(ego, start)
             qs = ik(ego, dest)
@@ -95,12 +132,16 @@ def draw(rng, urdf, ego):
             set_q(ego, g)
             if not touching(ego, obs):
                 goal = g
+                stages["goal_try"] = attempt
                 break
         if goal is None:
+            stages["failed"] = "goal"
             return None
+        stages["goal"] = goal.tolist()
         cuboids = []
+        tries = []
         for _ in range(rng.integers(2, 5)):
-            for _ in range(100):
+            for attempt in range(100):
                 half = rng.uniform(0.1, 0.2, 3)
                 centre = rng.uniform(-0.5, 0.6, 3)
                 shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half.tolist())
@@ -119,15 +160,23 @@ def draw(rng, urdf, ego):
                 if clear:
                     bodies.append(box)
                     cuboids.append((centre, half))
+                    tries.append(attempt)
                     break
                 p.removeBody(box)
+            else:
+                tries.append(None)
+        stages["cuboid_tries"] = tries
         set_q(obs, trajectory[-1])
         samples = []
+        rejected = 0
         while len(samples) < 1000:
             q = rng.uniform(0, math.pi, 7)
             set_q(ego, q)
             if not any(touching(ego, b) for b in bodies):
                 samples.append(q)
+            else:
+                rejected += 1
+        stages["samples_rejected"] = rejected
         return (bx, by, yaw), trajectory, start, goal, cuboids, samples
     finally:
         for b in bodies:
@@ -167,11 +216,14 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", required=True)
     ap.add_argument("--hard", action="store_true", help="keep only problems Dijkstra-H fails")
+    ap.add_argument("--collision", choices=COLLISION_RULES, default="hull-contact",
+                    help="how the draw judges contact (the authors': hull-contact)")
     ap.add_argument("--bin", default=os.path.join(ROOT, "target/release/dynaplan"))
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
     p.connect(p.DIRECT)
-    urdf = os.path.join(pybullet_data.getDataPath(), "kuka_iiwa/model.urdf")
+    urdf = arm_urdf(args.collision)
+    touching = Touching(args.collision)
     ego = p.loadURDF(urdf, [0, 0, 0], useFixedBase=True)
     with tempfile.TemporaryDirectory() as tmp:
         kept, drawn = [], 0
@@ -179,7 +231,7 @@ def main():
             batch = []
             # the reference keeps about two draws in three (and one in thirty for hard sets)
             while len(batch) < (30 if args.hard else 2) * (args.count - len(kept)):
-                problem = draw(rng, urdf, ego)
+                problem = draw(rng, urdf, ego, touching)
                 if problem is None:
                     continue
                 path = os.path.join(tmp, f"{drawn:05}.json")

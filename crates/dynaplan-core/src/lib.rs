@@ -79,6 +79,8 @@ pub use planner::{PlanOutcome, Planner, PlannerOutput, run_planner};
 pub use problem::{Problem, ProblemError};
 pub use registry::{PlannerFactory, PlannerRegistry, PlannerSettings, RegistryError};
 pub use roadmap::{Edge, EdgeMetric, Roadmap, RoadmapError};
-pub use rollout::{Backtracking, EdgeRanker, PAPER_MAX_WAITS, RolloutConfig, rollout};
+pub use rollout::{
+    Backtracking, EdgeRanker, PAPER_MAX_WAITS, PAPER_PLAN_ATTEMPTS, RolloutConfig, rollout,
+};
 pub use trajectory::{JointTrajectory, TrajectoryError, TrajectorySample, min_step_seconds};
 pub use validate::{PlanViolation, validate_plan};

@@ -24,12 +24,11 @@ pub struct PlannerSettings {
     /// Edge attempts a learned planner may make inside a fallback before the complete planner
     /// takes over.
     pub edge_budget: u64,
-    /// Whether a learned planner retries on a grown roadmap at a dead end (the reference's rule).
-    pub resample: bool,
-    /// Plans in all, the first included, that a learned planner with `resample` makes while
-    /// each ends at a dead end, the roadmap grown again before each (0 and 1: no retry); default:
-    /// the reference's 2.
-    pub plan_attempts: Option<usize>,
+    /// Plans in all, the first included, that a learned planner makes while each ends at a dead
+    /// end, the roadmap grown by more samples before each retry (ours). The default, 1
+    /// ([`crate::PAPER_PLAN_ATTEMPTS`]), is the paper's protocol: one try on the problem's
+    /// roadmap (0 is read as 1).
+    pub plan_attempts: usize,
     /// Message-passing loops a learned planner encodes with; default: its model's.
     pub loops: Option<usize>,
     /// A learned planner encodes only the vertices on some path from start to goal at most this
@@ -52,8 +51,7 @@ impl Default for PlannerSettings {
             model: None,
             backend: "fused".into(),
             edge_budget: 200,
-            resample: true,
-            plan_attempts: None,
+            plan_attempts: crate::PAPER_PLAN_ATTEMPTS,
             loops: None,
             focus: None,
             whole_encode: false,

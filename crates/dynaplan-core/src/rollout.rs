@@ -1,26 +1,24 @@
 //! Greedy rollouts on a roadmap with the learned planner's stepping rules, optionally with
 //! backtracking. Dijkstra-H and GNN-TE differ only in how they rank the edges.
 //!
-//! Rules (paper, §4 and Algorithm 3): from the current vertex at step `t` the candidates are its
-//! edges, self-loop included; a self-loop (waiting one step) is allowed at most once in a row
-//! ([`RolloutConfig::max_waits`] raises that: ours, not the paper's);
-//! no step goes straight back to the previous vertex; no vertex is visited twice. Candidates are
-//! tried best first, each checked as a motion starting at `t`; the first free one is taken.
-//! Without backtracking, a vertex with no free candidate is a dead end. Two ways to backtrack
-//! ([`Backtracking`]), both of which begin with exactly the rollout without backtracking, so
-//! backtracking only adds successes:
+//! Rules (the authors' `eval.py`; the paper's Algorithms 3–4 state none of them): from the
+//! current vertex at step `t` the candidates are its edges, self-loop included; a self-loop
+//! (waiting one step) is allowed at most once in a row ([`RolloutConfig::max_waits`] raises
+//! that: ours, not the paper's); no step goes straight back to the previous vertex; a vertex
+//! once left is never entered again. Candidates are tried best first, each checked as a motion
+//! starting at `t`; the first free one is taken. Without backtracking, a vertex with no free
+//! candidate is a dead end. Two ways to backtrack ([`Backtracking`]), both of which begin with
+//! exactly the rollout without backtracking, so backtracking only adds successes:
 //!
-//! * **the reference's** ([`Backtracking::Stack`], the paper's "w. BT"): at every vertex, when
-//!   the first free candidate is taken, the next `push` candidates are pushed onto one global
-//!   stack, unchecked. At a dead end one entry is popped and the rollout resumes from that
-//!   entry's vertex and step, ranking its candidates afresh (so the popped candidate itself is
-//!   not tried first); the path is cut back to that vertex, but the visited vertices, the
-//!   previous vertex and the wait flag stay as they were at the dead end, as in the authors'
-//!   `eval.py`. An empty stack at a dead end is a failure.
+//! * **the reference's** ([`Backtracking::Stack`], the paper's "w. BT"; [`mod@history`]): one
+//!   global history of untried single edges, the top one discarded at a dead end, then the
+//!   others tried one by one, no vertex ranked twice, the previous vertex never restored;
 //! * **depth-first** ([`Backtracking::DepthFirst`], ours): a rollout that gets stuck returns to
 //!   the previous vertex, with the state it had there, and continues with its next free
 //!   candidate; each vertex is left along at most `k` of its candidates (collisions do not
 //!   count). It searches every candidate it keeps, so it solves more than the reference's.
+
+pub mod history;
 
 use crate::plan::{Plan, PlanFailure, Waypoint};
 use crate::planner::PlannerOutput;
@@ -40,8 +38,8 @@ pub enum Backtracking {
     /// It does not: a dead end is a failure.
     #[default]
     None,
-    /// The reference's global stack: `push` unchecked candidates after each one taken (the
-    /// paper's top-5 is `push = 4`).
+    /// The reference's global history of untried edges ([`mod@history`]): `push` unchecked
+    /// candidates after each one taken (the paper's top-5 is `push = 4`).
     Stack {
         /// Candidates pushed after the one taken.
         push: usize,
@@ -55,6 +53,10 @@ pub enum Backtracking {
 
 /// The paper's rule: at most one wait (self-loop) in a row.
 pub const PAPER_MAX_WAITS: usize = 1;
+
+/// The paper's protocol: a learned planner plans once, on the problem's roadmap (the authors'
+/// evaluation never reaches its dead-end retry: `shared/reference/reference-facts.md`).
+pub const PAPER_PLAN_ATTEMPTS: usize = 1;
 
 /// How a rollout searches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -97,7 +99,7 @@ pub fn rollout(
     config: RolloutConfig,
 ) -> PlannerOutput {
     match config.backtracking {
-        Backtracking::Stack { push } => stack_rollout(problem, ranker, push, config),
+        Backtracking::Stack { push } => history::history_rollout(problem, ranker, push, config),
         Backtracking::None => depth_first(problem, ranker, None, config),
         Backtracking::DepthFirst { top_k } => depth_first(problem, ranker, Some(top_k), config),
     }
@@ -185,87 +187,6 @@ fn begin(problem: &Problem) -> Result<(Waypoint, Vec<bool>), PlannerOutput> {
     let mut visited = vec![false; problem.roadmap().len()];
     visited[start.vertex as usize] = true;
     Ok((start, visited))
-}
-
-/// The reference's backtracking: one global stack of unchecked candidates.
-fn stack_rollout(
-    problem: &Problem,
-    ranker: &mut dyn EdgeRanker,
-    push: usize,
-    config: RolloutConfig,
-) -> PlannerOutput {
-    let (max_attempts, max_waits) = (config.max_attempts, config.max_waits);
-    let (start, mut visited) = match begin(problem) {
-        Ok(s) => s,
-        Err(out) => return out,
-    };
-    // the path, and the stack of (path length at the entry's vertex, that vertex and step)
-    let mut path = vec![start];
-    let mut stack: Vec<(usize, Waypoint)> = Vec::new();
-    let (mut prev, mut waits) = (None, 0);
-    let mut expanded = 0u64;
-    let mut attempts = 0u64;
-    loop {
-        let at = *path.last().expect("the path holds the start");
-        if at.vertex == problem.goal() {
-            return PlannerOutput {
-                result: Ok(Plan::new(path)),
-                expanded_states: expanded,
-            };
-        }
-        let candidates = ranked(
-            problem,
-            ranker,
-            at,
-            allowed_edges(problem, at, prev, (waits, max_waits), &visited),
-        );
-        expanded += 1;
-        let mut taken = None;
-        for (i, &edge) in candidates.iter().enumerate() {
-            if attempts >= max_attempts {
-                return fail(PlanFailure::Budget(attempts), expanded);
-            }
-            attempts += 1;
-            match try_edge(problem, at, edge) {
-                Ok(true) => {
-                    taken = Some((i, edge));
-                    break;
-                }
-                Ok(false) => {}
-                Err(e) => return fail(PlanFailure::Invalid(e.to_string()), expanded),
-            }
-        }
-        match taken {
-            Some((i, edge)) => {
-                let more = candidates.len().saturating_sub(i + 1).min(push);
-                stack.extend(std::iter::repeat_n((path.len(), at), more));
-                if edge.to == at.vertex {
-                    waits += 1;
-                } else {
-                    waits = 0;
-                    prev = Some(at.vertex);
-                }
-                visited[edge.to as usize] = true;
-                path.push(Waypoint {
-                    vertex: edge.to,
-                    time: at.time + edge.steps as usize,
-                });
-            }
-            None => match stack.pop() {
-                // the wait count and the previous vertex are not restored
-                Some((len, _)) => path.truncate(len),
-                None => {
-                    return fail(
-                        PlanFailure::DeadEnd {
-                            vertex: at.vertex,
-                            time: at.time,
-                        },
-                        expanded,
-                    );
-                }
-            },
-        }
-    }
 }
 
 /// No backtracking (`top_k = None`), or depth-first backtracking.

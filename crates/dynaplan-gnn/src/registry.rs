@@ -95,11 +95,10 @@ fn learned_from(
     };
     let (model, manifest) = load_checkpoint(&path, settings.env.as_deref(), &backend.device())?;
     let mut planner = GnnTePlanner::on_backend(model, manifest.config, backend);
-    if settings.resample {
-        let reference = Resample::default();
+    if settings.plan_attempts > 1 {
         planner = planner.with_resampling(Resample {
-            attempts: settings.plan_attempts.unwrap_or(reference.attempts),
-            ..reference
+            attempts: settings.plan_attempts,
+            ..Resample::default()
         });
     }
     if let Some(loops) = settings.loops {

@@ -435,20 +435,17 @@ fn more_plan_attempts_grow_the_roadmap_again_at_each_dead_end() {
     use dynaplan_core::{PlanFailure, PlannerRegistry, PlannerSettings};
     let mut registry = PlannerRegistry::new();
     dynaplan_gnn::register(&mut registry);
-    let make = |attempts: Option<usize>, resample: bool| {
+    let make = |plan_attempts: usize| {
         let settings = PlannerSettings {
-            resample,
-            plan_attempts: attempts,
+            plan_attempts,
             ..PlannerSettings::for_env("2arms")
         };
         registry.make("gnn-te", &settings).unwrap()
     };
-    let (reference, four, one, off) = (
-        make(None, true),
-        make(Some(4), true),
-        make(Some(1), true),
-        make(None, false),
-    );
+    let (reference, four, one) = (make(2), make(4), make(1));
+    let default = registry
+        .make("gnn-te", &PlannerSettings::for_env("2arms"))
+        .unwrap();
     let mut rescued_later = 0;
     for seed in 0..16 {
         let p = common::hard_problem("2arms", 60, 8, 40 + seed);
@@ -456,13 +453,14 @@ fn more_plan_attempts_grow_the_roadmap_again_at_each_dead_end() {
             run_planner(reference.as_ref(), &p),
             run_planner(four.as_ref(), &p),
         );
-        // one plan in all is no retry
-        assert_eq!(
-            run_planner(one.as_ref(), &p).result,
-            run_planner(off.as_ref(), &p).result
-        );
+        // the default is the paper's protocol: one plan in all, on the problem's roadmap
+        let once = run_planner(default.as_ref(), &p);
+        assert_eq!(run_planner(one.as_ref(), &p).result, once.result);
+        if let Ok(plan) = &once.result {
+            assert!(plan.roadmap.is_none(), "the default grew the roadmap");
+        }
         match &two.result {
-            // the reference's second plan dead-ended: a third and fourth may follow
+            // the second plan dead-ended: a third and fourth may follow
             Err(PlanFailure::DeadEnd { .. }) => {
                 assert!(more.stats.edge_checks >= two.stats.edge_checks);
                 if let Ok(plan) = &more.result {
@@ -474,7 +472,7 @@ fn more_plan_attempts_grow_the_roadmap_again_at_each_dead_end() {
                     rescued_later += 1;
                 }
             }
-            // the first two plans are the reference's
+            // the first two plans are the two-plan retry's
             other => assert_eq!(&more.result, other),
         }
     }

@@ -28,7 +28,7 @@ pub struct PyPlanner {
 #[pymethods]
 impl PyPlanner {
     #[new]
-    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, resample=true, loops=None, focus=None, max_waits=None, plan_attempts=None))]
+    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, loops=None, focus=None, max_waits=None, plan_attempts=1))]
     #[allow(clippy::too_many_arguments)] // the registry's settings, one keyword argument each
     fn new(
         py: Python<'_>,
@@ -37,18 +37,16 @@ impl PyPlanner {
         model: Option<PathBuf>,
         backend: String,
         budget: u64,
-        resample: bool,
         loops: Option<usize>,
         focus: Option<f64>,
         max_waits: Option<usize>,
-        plan_attempts: Option<usize>,
+        plan_attempts: usize,
     ) -> PyResult<PyPlanner> {
         let settings = PlannerSettings {
             env,
             model,
             backend,
             edge_budget: budget,
-            resample,
             plan_attempts,
             loops,
             focus,

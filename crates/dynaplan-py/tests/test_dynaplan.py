@@ -103,17 +103,17 @@ def test_rollout_planners_wait_at_most_max_waits_steps_in_a_row():
 def test_plan_attempts_bound_the_learned_planners_dead_end_retries():
     hard = dynaplan.generate("2arms", count=6, seed=5, hard=True, vertices=60, k=8)
     make = lambda **kw: dynaplan.Planner("gnn-te", env="2arms", **kw)
-    one, off, reference, four = (
-        make(plan_attempts=1), make(resample=False), make(), make(plan_attempts=4))
+    default, one, reference, four = (
+        make(), make(plan_attempts=1), make(plan_attempts=2), make(plan_attempts=4))
     retried = 0
     for p in hard.problems():
-        # one plan in all is no retry
-        a, b = one.plan(p), off.plan(p)
+        # the default is the paper's protocol: one plan in all, no retry
+        a, b = default.plan(p), one.plan(p)
         assert a.success == b.success
         assert np.array_equal(a.waypoints(), b.waypoints())
         r, f = reference.plan(p), four.plan(p)
         if r.success:
-            # the first two plans are the reference's
+            # the first two plans are the two-plan retry's
             assert f.success and np.array_equal(r.waypoints(), f.waypoints())
         else:
             retried += 1

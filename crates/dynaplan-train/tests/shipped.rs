@@ -154,7 +154,6 @@ fn gnn_te_bc_loads_the_behaviour_cloning_model() {
     let device = ComputeBackend::Flex.device();
     let settings = PlannerSettings {
         env: Some("2arms".into()),
-        resample: false,
         ..PlannerSettings::default()
     };
     let mut registry = dynaplan_sipp::registry();

@@ -81,14 +81,13 @@ pub struct ModelArgs {
     /// takes over.
     #[arg(long, default_value_t = 200)]
     pub budget: u64,
-    /// Turn off the reference's dead-end retry of `gnn-te`, `gnn-te-bt`, `gnn-te-dfs` and
-    /// `gnn-te-bc` (200 more samples, a new graph, a new encoding, one more try).
-    #[arg(long)]
-    pub no_resample: bool,
-    /// Plans in all, the first included, the dead-end retry of those learned planners makes,
-    /// each on the roadmap grown by 200 more samples (the reference: 2; ours, past it: more).
-    #[arg(long, value_name = "N", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
-    pub plan_attempts: Option<usize>,
+    /// Plans in all, the first included, that `gnn-te`, `gnn-te-bt`, `gnn-te-dfs` and
+    /// `gnn-te-bc` make while each ends at a dead end, the roadmap grown by 200 samples, encoded
+    /// again and planned from the start before each retry (ours). 1, the default, is the
+    /// paper's protocol: one try on the problem's roadmap.
+    #[arg(long, value_name = "N", default_value_t = dynaplan_core::PAPER_PLAN_ATTEMPTS,
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    pub plan_attempts: usize,
     /// Message-passing loops the learned planners encode with (default: the model's).
     #[arg(long)]
     pub loops: Option<usize>,
@@ -114,8 +113,7 @@ impl Default for ModelArgs {
             model: None,
             backend: "fused".into(),
             budget: 200,
-            no_resample: false,
-            plan_attempts: None,
+            plan_attempts: dynaplan_core::PAPER_PLAN_ATTEMPTS,
             loops: None,
             focus: None,
             whole_encode: false,
@@ -161,7 +159,6 @@ impl ModelArgs {
             model: self.model.clone(),
             backend: self.backend.clone(),
             edge_budget: self.budget,
-            resample: !self.no_resample,
             plan_attempts: self.plan_attempts,
             loops: self.loops,
             focus: self.focus,

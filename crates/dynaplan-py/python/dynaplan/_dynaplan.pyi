@@ -82,11 +82,10 @@ class Planner:
         model: Optional[_Path] = None,
         backend: str = "fused",
         budget: int = 200,
-        resample: bool = True,
         loops: Optional[int] = None,
         focus: Optional[float] = None,
         max_waits: Optional[int] = None,
-        plan_attempts: Optional[int] = None,
+        plan_attempts: int = 1,
     ) -> None: ...
     @property
     def name(self) -> str: ...
