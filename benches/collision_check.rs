@@ -154,7 +154,8 @@ fn collision_checks(c: &mut Criterion) {
         .collect();
     bench_worlds(c, "2arms", &worlds);
 
-    let kuka = Environment::load("kuka7", &lib).unwrap();
+    // the capsule variant: the preset the figures of docs/benchmarks.md were measured on
+    let kuka = Environment::load("kuka7-capsules", &lib).unwrap();
     let setups: Vec<Setup> = (0..WORLDS)
         .map(|seed| setup(&kuka, 4, 1000 + seed))
         .collect();

@@ -3,7 +3,7 @@
 by stage under several collision rules, with the same random numbers, next to our generator.
 
     python3 benches/generator_stages.py [--count 200] [--seed 5] [--rules hull-contact,capsule-exact]
-        [--ours] [--out target/generator-stages] [--bin target/release/dynaplan]
+        [--ours N] [--out target/generator-stages] [--bin target/release/dynaplan]
 
 Needs pybullet and numpy (`pip install pybullet numpy`). Every draw i of a rule uses the numpy
 generator seeded with (seed, i), so two rules draw the same numbers until one of their verdicts
@@ -12,12 +12,15 @@ differs: the first stage at which the two draws part is that draw's first differ
 between the convex hulls of its iiwa meshes) and the parts it is made of: `hull-exact` (the same
 hulls, a closest-point distance below zero), `capsule-contact` and `capsule-exact`
 (dynaplan's fitted capsules, model_capsules.urdf, which the kuka7 preset collides). Each drawn
-problem is then judged by dynaplan as every table judges it (the preset's capsules, the paper's
-discrete time model): SIPP-solvable, and Dijkstra-H's verdict on the SIPP-solvable ones.
+problem is then judged by dynaplan in the world that decides contact as its draw did
+(reference_problems.world_rule: hull-contact is the kuka7 preset's rule), in the paper's
+discrete time model: SIPP-solvable, and Dijkstra-H's verdict on the SIPP-solvable ones.
 
-`--ours` adds our own generator (`dynaplan generate --env kuka7`, COUNT problems, seed SEED):
-its random numbers are not numpy's, so it is compared by the distributions of the same stages,
-read off its problems in pybullet under `capsule-exact` (the rule our checker computes).
+`--ours N` adds our own generator (`dynaplan generate --env kuka7`, N problems, seed SEED;
+`--ours-env kuka7-capsules` its fast variant): its random numbers are not numpy's, so it is
+compared by the distributions of the same stages, read off its first 200 problems in pybullet
+under `--ours-rule` (default hull-contact, the rule the kuka7 preset computes), and by
+dynaplan's verdicts on all of them.
 
 Prints one markdown table of the stages (docs/environments.md quotes it) and, for every pair of
 rules, where their coupled draws first part; writes each set (`RULE.dps`) and its runs under
@@ -38,6 +41,8 @@ import pybullet as p
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import reference_problems as ref  # noqa: E402
 
+# how many of our generator's problems are read back into stage records (all are judged)
+STATS = 200
 STAGES = ["base", "source", "start", "obstacle_end", "goal", "cuboid_tries", "samples_rejected"]
 
 
@@ -57,7 +62,7 @@ def draw_rule(rule, count, seed):
         rng = np.random.default_rng([seed, i])
         stages = {}
         drawn = ref.draw(rng, urdf, ego, touching, stages)
-        stages["problem"] = None if drawn is None else ref.problem_json(i, seed, drawn)
+        stages["problem"] = None if drawn is None else ref.problem_json(i, seed, drawn, rule)
         records.append(stages)
         print(f"\r{rule}: {i + 1}/{count} drawn", end="", file=sys.stderr)
     print(file=sys.stderr)
@@ -65,7 +70,7 @@ def draw_rule(rule, count, seed):
 
 
 def judge(records, out, name, binary):
-    """SIPP and Dijkstra-H (dynaplan's capsules, discrete time) on the completed draws."""
+    """SIPP and Dijkstra-H (discrete time, the world each problem names) on the completed draws."""
     done = [r for r in records if r["problem"] is not None]
     with tempfile.TemporaryDirectory() as tmp:
         paths = []
@@ -86,23 +91,26 @@ def judge(records, out, name, binary):
         r["dijkstra_h"] = d["success"]
 
 
-def ours(count, seed, out, binary):
-    """Our generator's problems, read back into stage records in pybullet (capsule-exact)."""
-    set_file = os.path.join(out, "ours.dps")
-    run([binary, "generate", "--env", "kuka7", "--count", str(count), "--seed", str(seed),
+def ours(env, rule, count, seed, out, binary):
+    """Our generator's problems of preset `env`, the first STATS of them read back into stage
+    records in pybullet under `rule` (the one the preset computes), all judged by dynaplan."""
+    set_file = os.path.join(out, f"ours-{env}.dps")
+    run([binary, "generate", "--env", env, "--count", str(count), "--seed", str(seed),
          "--time-model", "discrete", "--out", set_file, "--quiet"])
     p.resetSimulation()
-    urdf = ref.arm_urdf("capsule-exact")
+    urdf = ref.arm_urdf(rule)
     ego = p.loadURDF(urdf, [0, 0, 0], useFixedBase=True)
-    touching = ref.Touching("capsule-exact")
+    touching = ref.Touching(rule)
     records = []
-    for i in range(count):
+    for i in range(min(count, STATS)):
         problem = json.loads(run([binary, "export", "--problems", set_file, "--index", str(i),
                                   "--json"]))
         world = problem["world"]
         (obstacle,) = world["obstacles"]
-        xyz, rpy = obstacle["base"]["xyz"], obstacle["base"]["rpy"]
-        obs = p.loadURDF(urdf, xyz, p.getQuaternionFromEuler(rpy), useFixedBase=True)
+        base = obstacle["base"]
+        xyz = base["xyz"]
+        quat = base.get("quat_xyzw") or p.getQuaternionFromEuler(base["rpy"])
+        obs = p.loadURDF(urdf, xyz, quat, useFixedBase=True)
         bodies = [obs]
         try:
             trajectory = np.array(obstacle["trajectory"])
@@ -110,7 +118,8 @@ def ours(count, seed, out, binary):
             start, goal = np.array(vertices[problem["start"]]), np.array(vertices[problem["goal"]])
             ref.set_q(ego, start)
             ref.set_q(obs, trajectory[0])
-            record = {"base": [xyz[0], xyz[1], rpy[2]], "start": start.tolist(),
+            yaw = p.getEulerFromQuaternion(quat)[2]
+            record = {"base": [xyz[0], xyz[1], yaw], "start": start.tolist(),
                       "ee_gap": float(np.linalg.norm(ref.link7(ego) - ref.link7(obs))),
                       "goal": goal.tolist(), "source": trajectory[0].tolist(),
                       "obstacle_end": trajectory[-1].tolist()}
@@ -134,9 +143,10 @@ def ours(count, seed, out, binary):
             for b in bodies:
                 p.removeBody(b)
         records.append(record)
-        print(f"\rours: {i + 1}/{count} read", end="", file=sys.stderr)
+        print(f"\rours: {i + 1}/{min(count, STATS)} read", end="", file=sys.stderr)
     print(file=sys.stderr)
-    runs_file = os.path.join(out, "ours.runs.json")
+    records += [{} for _ in range(count - len(records))]
+    runs_file = os.path.join(out, f"ours-{env}.runs.json")
     run([binary, "eval", "--problems", set_file, "--planners", "sipp,dijkstra-h",
          "--time-model", "discrete", "--quiet", "--runs", runs_file])
     with open(runs_file) as f:
@@ -163,6 +173,7 @@ def summary(records, coupled):
     """The stage rows of one set of records."""
     n = len(records)
     done = [r for r in records if "samples_rejected" in r]
+    judged_all = [r for r in records if "sipp" in r]
     rows = {}
     if coupled:
         failed = {s: sum(r.get("failed") == s for r in records) for s in ("start", "goal")}
@@ -178,10 +189,10 @@ def summary(records, coupled):
         [sum(t is not None for t in r["cuboid_tries"]) for r in done])
     rows["roadmap samples rejected per 1000 kept"] = mean_sd(
         [r["samples_rejected"] for r in done])
-    judged = [r for r in done if "sipp" in r]
+    judged = judged_all
     solvable = [r for r in judged if r["sipp"]]
     if coupled:
-        rows["SIPP-solvable (dynaplan's capsules)"] = percent(len(solvable), len(judged))
+        rows["SIPP-solvable (dynaplan, the draw's rule)"] = percent(len(solvable), len(judged))
     rows["Dijkstra-H on the SIPP-solvable ones"] = percent(
         sum(r["dijkstra_h"] for r in solvable), len(solvable))
     return rows
@@ -215,7 +226,12 @@ def main():
     ap.add_argument("--count", type=int, default=200)
     ap.add_argument("--seed", type=int, default=5)
     ap.add_argument("--rules", default="hull-contact,capsule-exact")
-    ap.add_argument("--ours", action="store_true", help="add our generator's problems")
+    ap.add_argument("--ours", type=int, default=0, metavar="N",
+                    help="add N problems of our generator (same seed)")
+    ap.add_argument("--ours-env", default="kuka7",
+                    help="our preset (default kuka7; kuka7-capsules: the fast variant)")
+    ap.add_argument("--ours-rule", choices=ref.COLLISION_RULES, default="hull-contact",
+                    help="the pybullet rule that preset computes, for its stage records")
     ap.add_argument("--out", default=os.path.join(ref.ROOT, "target/generator-stages"))
     ap.add_argument("--bin", default=os.path.join(ref.ROOT, "target/release/dynaplan"))
     args = ap.parse_args()
@@ -233,8 +249,9 @@ def main():
             json.dump([{k: v for k, v in r.items() if k != "problem"} for r in records], f)
         sets[rule] = summary(records, coupled=True), records
     if args.ours:
-        records = ours(args.count, args.seed, args.out, args.bin)
-        sets["ours (dynaplan generate)"] = summary(records, coupled=False), records
+        records = ours(args.ours_env, args.ours_rule, args.ours, args.seed, args.out, args.bin)
+        sets[f"ours (dynaplan generate --env {args.ours_env})"] = (
+            summary(records, coupled=False), records)
 
     names = list(sets)
     rows = list(dict.fromkeys(k for s, _ in sets.values() for k in s))

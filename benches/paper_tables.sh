@@ -6,14 +6,15 @@
 # Random sets: COUNT problems per environment (default 200), seed 1, the paper's settings
 # (1000 samples, k = 50, T = 40, each preset's generator: workspace-ik for the iiwa presets,
 # the paper's discrete time model: collisions checked at the steps only).
-# The learned planners run with the reference's dead-end retry (the CLI's default); "-bt" is the
-# reference's backtracking, "-dfs" ours. Hard sets (Dijkstra-H fails, SIPP solves): HARD_COUNT per
+# Every planner runs under the paper's protocol (the CLI's default): one plan on the problem's
+# roadmap, no dead-end retry; "-bt" is the reference's backtracking, "-dfs" ours. Hard sets (Dijkstra-H fails, SIPP solves): HARD_COUNT per
 # environment (default 200), seed 2. A count of 0 skips that half. Existing sets are extended,
 # not redrawn. Evaluation runs on one thread (RAYON_NUM_THREADS=1) so the wall times are
 # single-core; generation uses every core.
 #
 # Per set it writes ENV[-hard].json (every planner; the learned ones with the shipped models
-# when fixtures/models/ENV.json exists) with its runs in ENV[-hard].runs.json,
+# when fixtures/models/ENV.json exists) with its runs in ENV[-hard].runs.json, ENV[-hard]-retry.json
+# (GNN-TE and GNN-TE w. BT with the dead-end retry, ours),
 # ENV[-hard]-pair.json (SIPP and GNN-TE alone, from those runs, so that their common successes
 # do not depend on Dijkstra-H) and, for 2arms, one 2arms[-hard]-ablation-VARIANT.json per
 # shipped ablation model (fixtures/models/2arms-VARIANT, all five trained by one recipe; `full`
@@ -45,6 +46,9 @@ for env in ${ENVS:-2arms 3arms kuka4 kuka5 kuka7 kuka3arms}; do
     eval_set --planners "$planners" --runs "$out/$env$suffix.runs.json" --json > "$out/$env$suffix.json"
     echo "evaluated $set_file"
     if [ $learned = 1 ]; then
+      # what the dead-end retry (ours: two plans, the second on a roadmap grown by 200 samples)
+      # adds to the paper's protocol; results_table.py shows these rows as "+ retry (ours)"
+      eval_set --planners gnn-te,gnn-te-bt --plan-attempts 2 --json > "$out/$env$suffix-retry.json"
       # SIPP and GNN-TE alone: the same runs, their common successes among themselves
       $bin merge "$out/$env$suffix.runs.json" --planners sipp,gnn-te --json > "$out/$env$suffix-pair.json"
       if [ "$env" = 2arms ]; then

@@ -18,6 +18,11 @@ depends on it. Three checks:
    answers with getClosestPoints at distance 0 between the two arms (convex hulls of the STL
    meshes, as its URDF importer makes them); dynaplan with `dynaplan robot distance --pairs`
    for each collision model. Prints the agreement of every model with pybullet.
+4. pybullet's contact test, the one the GNN-TE authors' code uses (getContactPoints after
+   performCollisionDetection), on the same placements: how often it reports contact at each
+   distance (dynaplan's hull distance), which is where the kuka presets' contact distance
+   (dynaplan_robot::PYBULLET_CONTACT_DISTANCE, 4 mm) comes from, and the agreement of the
+   presets' rule (hulls, contact under 4 mm) and of the fast variant's (capsules, exact) with it.
 """
 import argparse
 import json
@@ -124,7 +129,7 @@ def main():
           f"{worst_ik:.2e} rad (dynaplan robot ik --pybullet against calculateInverseKinematics)")
 
     # 3. collision answers
-    pairs, answers = [], []
+    pairs, answers, contacts = [], [], []
     for _ in range(args.pairs):
         base = sample_base(rng)
         qa, qb = rng.uniform(lo, hi), rng.uniform(lo, hi)
@@ -133,6 +138,8 @@ def main():
         set_q(obs, qb)
         pts = p.getClosestPoints(ego, obs, 0.0)
         answers.append(any(pt[8] <= 0.0 for pt in pts))
+        p.performCollisionDetection()
+        contacts.append(len(p.getContactPoints(ego, obs)) > 0)
         pairs.append({"base_a": [0, 0, 0, 0, 0, 0, 1], "q_a": qa.tolist(),
                       "base_b": base, "q_b": qb.tolist()})
     colliding = sum(answers)
@@ -141,16 +148,33 @@ def main():
         json.dump(pairs, f)
         pairs_file = f.name
     try:
+        distances = {}
         for name, path in MODELS.items():
             out = subprocess.run(
                 [args.bin, "robot", "distance", os.path.join(ROOT, path), "--pairs", pairs_file,
                  "--json"], check=True, capture_output=True, text=True).stdout
-            ours = [r["in_collision"] for r in json.loads(out)]
+            rows = json.loads(out)
+            distances[path] = [0.0 if r["in_collision"] else r["distance"] for r in rows]
+            ours = [r["in_collision"] for r in rows]
             agree = sum(a == b for a, b in zip(ours, answers))
             false_pos = sum(a and not b for a, b in zip(ours, answers))
             false_neg = sum(b and not a for a, b in zip(ours, answers))
             print(f"  {name}: agreement {100.0 * agree / len(answers):.2f}% "
                   f"(collides only here: {false_pos}, only in pybullet: {false_neg})")
+        hull = distances["fixtures/robots/kuka_iiwa/model.urdf"]
+        print(f"pybullet's contact test (getContactPoints), the same {args.pairs} placements "
+              f"({sum(contacts)} in contact), by dynaplan's hull distance:")
+        for lo, hi in [(0.0, 1e-9), (1e-9, 0.002), (0.002, 0.004), (0.004, 0.006),
+                       (0.006, 0.01), (0.01, 0.05)]:
+            inside = [c for d, c in zip(hull, contacts) if lo <= d < hi]
+            label = "touching" if hi <= 1e-9 else f"{lo * 1000:.0f}-{hi * 1000:.0f} mm apart"
+            print(f"  {label}: {len(inside)} placements, {sum(inside)} reported in contact")
+        rules = [("hulls, contact under 4 mm (the kuka presets)", hull, 0.004),
+                 ("fitted capsules, exact (the -capsules variants)",
+                  distances["fixtures/robots/kuka_iiwa/model_capsules.urdf"], 1e-12)]
+        for name, ds, limit in rules:
+            agree = sum((d < limit) == c for d, c in zip(ds, contacts))
+            print(f"  {name}: agreement with it {100.0 * agree / len(contacts):.2f}%")
     finally:
         os.unlink(pairs_file)
     return 0

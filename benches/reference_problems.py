@@ -30,7 +30,6 @@ import pybullet_data
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 L = 39 / 19
-URDF_FIXTURE = "@fixtures/robots/kuka_iiwa/model_capsules.urdf"
 
 
 def set_q(body, q):
@@ -183,18 +182,32 @@ def draw(rng, urdf, ego, touching, stages=None):
             p.removeBody(b)
 
 
-def problem_json(index, seed, drawn):
+def world_rule(rule):
+    """The arm file and collision settings of the dynaplan world that judges a problem drawn
+    under `rule` the way the draw did: the kuka7 preset's (pybullet's hulls, contact within
+    4 mm, static pairs untested) for hull-contact, its capsule variant's for capsule-contact,
+    exact contact between every pair for the -exact rules."""
+    urdf = ("@fixtures/robots/kuka_iiwa/model_capsules.urdf" if rule.startswith("capsule")
+            else "@fixtures/robots/kuka_iiwa/model.urdf")
+    contact = rule.endswith("contact")
+    settings = {"contact_distance": 0.004 if rule == "hull-contact" else 0.0,
+                "ignore_static_pairs": contact}
+    return urdf, settings
+
+
+def problem_json(index, seed, drawn, rule="hull-contact"):
     (bx, by, yaw), trajectory, start, goal, cuboids, samples = drawn
+    urdf, settings = world_rule(rule)
     return {
         "env": "kuka7", "seed": seed, "attempt": index,
         "world": {
             # the reference passes no joint limits to its IK and samples [0, pi]^7: its
             # configurations may leave the iiwa's limits, so the arms here ignore them (as the
             # kuka presets do)
-            "ego": {"urdf": URDF_FIXTURE, "ignore_limits": True},
+            "ego": {"urdf": urdf, "ignore_limits": True},
             "ego_base": {"xyz": [0, 0, 0], "rpy": [0, 0, 0]},
             "obstacles": [{
-                "arm": {"urdf": URDF_FIXTURE, "ignore_limits": True},
+                "arm": {"urdf": urdf, "ignore_limits": True},
                 "base": {"xyz": [bx, by, 0.0], "rpy": [0, 0, yaw]},
                 "trajectory": trajectory.tolist(),
             }],
@@ -203,6 +216,7 @@ def problem_json(index, seed, drawn):
             "horizon": 40, "speed": 1 / 19, "self_collision": False,
             # the paper's time model: collisions checked at the integer steps
             "time_model": "discrete",
+            **settings,
         },
         "roadmap": {"vertices": [start.tolist(), goal.tolist()] + [s.tolist() for s in samples],
                     "connection": {"kind": "knn", "k": 50}},
@@ -236,7 +250,7 @@ def main():
                     continue
                 path = os.path.join(tmp, f"{drawn:05}.json")
                 with open(path, "w") as f:
-                    json.dump(problem_json(drawn, args.seed, problem), f)
+                    json.dump(problem_json(drawn, args.seed, problem, args.collision), f)
                 batch.append(path)
                 drawn += 1
             # keep what SIPP solves

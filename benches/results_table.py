@@ -3,6 +3,11 @@
 
     python3 benches/results_table.py [DIR [BOUNDS]]   (default DIR: target/paper-tables)
 
+Every planner row says how it was run: "paper's protocol" (a planner of the paper, one plan on
+the problem's roadmap, the authors' stepping and backtracking rules) or "ours" (a planner or a
+rule the paper does not have: lazy SIPP, depth-first backtracking, the hybrid, the dead-end
+retry of ENV[-hard]-retry.json, whose rows are named "+ retry").
+
 BOUNDS, the folder benches/wait_rule_bound.sh writes (target/wait-rule-bound), adds to the
 learned planner's targets the most any planner can solve there under the paper's wait rule, so
 that a missed success target reads as reachable or not.
@@ -20,6 +25,49 @@ NAMES = {"sipp": "SIPP", "lazy-sipp": "lazy SIPP", "dijkstra-h": "Dijkstra-H",
          "gnn-te-bc": "GNN-TE w/o DAgger", "gnn-te": "GNN-TE", "gnn-te-bt": "GNN-TE w. BT",
          "gnn-te-dfs": "GNN-TE w. DFS (ours)", "hybrid": "hybrid (ours)"}
 VARIANTS = ["full", "no-te", "no-global", "no-local", "basic"]
+# the paper's planners, run as its evaluation runs them (one try on the provided graphs)
+PAPER_PROTOCOL = {"sipp", "dijkstra-h", "dijkstra-h-bt", "gnn-te-bc", "gnn-te", "gnn-te-bt"}
+# the learned planners with the dead-end retry (ours), from ENV[-hard]-retry.json
+RETRY = ["gnn-te", "gnn-te-bt"]
+
+
+def protocol(planner):
+    """How a row's planner was run: the paper's protocol, or ours."""
+    return "paper's protocol" if planner in PAPER_PROTOCOL else "ours"
+
+
+def with_retries(d, name):
+    """Report `name` with the retry file's planners added as "NAME+retry" (ours). Their
+    figures over "common successes" are over that file's planners only, so the tables leave
+    them out (`comparable`)."""
+    r = load(d, name)
+    extra = load(d, f"{name}-retry")
+    if r is not None and extra is not None:
+        r = dict(r, planners=dict(r["planners"]))
+        for p, s in extra["planners"].items():
+            r["planners"][f"{p}+retry"] = s
+    return r
+
+
+def comparable(p, label):
+    """Whether row `p` has a figure for a metric called `label` (a retry row's common
+    successes are another set's)."""
+    return "+" not in p or "common successes" not in label
+
+
+def row_planners():
+    """The planners of the tables, each retried one after its plain row."""
+    out = []
+    for p in PLANNERS:
+        out.append(p)
+        if p in RETRY:
+            out.append(f"{p}+retry")
+    return out
+
+
+def row_name(p):
+    base, _, retry = p.partition("+")
+    return NAMES[base] + (" + retry (ours)" if retry else "")
 
 
 def paper(a2, k4, k5, k7, a3, k3):
@@ -77,7 +125,7 @@ def load(d, name):
 
 
 def table(d, suffix, title):
-    reports = {e: r for e in ENVS if (r := load(d, f"{e}{suffix}")) is not None}
+    reports = {e: r for e in ENVS if (r := with_retries(d, f"{e}{suffix}")) is not None}
     if not reports:
         return
     envs = [e for e in ENVS if e in reports]
@@ -101,16 +149,17 @@ def table(d, suffix, title):
         ("wall ms (median, all problems)", lambda s: num(s["wall_ms_median"], 2)),
     ]
     for label, f in rows:
-        cells = {(p, e): (f(reports[e]["planners"][p]) if p in reports[e]["planners"] else "–")
-                 for p in PLANNERS for e in envs}
+        cells = {(p, e): (f(reports[e]["planners"][p])
+                          if p in reports[e]["planners"] and comparable(p, label) else "–")
+                 for p in row_planners() for e in envs}
         if all(c == "–" for c in cells.values()):
             continue  # e.g. rows over common successes on hard sets, where Dijkstra-H solves none
         print(f"**{label}**\n")
-        print("| planner | " + " | ".join(envs) + " |")
-        print("|---|" + "---|" * len(envs))
-        for p in PLANNERS:
+        print("| planner | run as | " + " | ".join(envs) + " |")
+        print("|---|---|" + "---|" * len(envs))
+        for p in row_planners():
             if any(p in reports[e]["planners"] for e in envs):
-                print(f"| {p} | " + " | ".join(cells[(p, e)] for e in envs) + " |")
+                print(f"| {p} | {protocol(p)} | " + " | ".join(cells[(p, e)] for e in envs) + " |")
         print()
 
 
@@ -129,22 +178,23 @@ def side_by_side(d):
          PAPER_CHECKS, lambda p, s: s["collision_checks"] if p == "sipp" else s.get("paper_checks")),
     ]
     for suffix, label, ref, f in metrics:
-        reports = {e: r for e in ENVS if (r := load(d, f"{e}{suffix}")) is not None}
+        reports = {e: r for e in ENVS if (r := with_retries(d, f"{e}{suffix}")) is not None}
         envs = [e for e in ENVS if e in reports]
         if not envs:
             continue
         print(f"**{label}**\n")
-        print("| planner | " + " | ".join(envs) + " |")
-        print("|---|" + "---|" * len(envs))
-        for p in PLANNERS:
+        print("| planner | run as | " + " | ".join(envs) + " |")
+        print("|---|---|" + "---|" * len(envs))
+        for p in row_planners():
             if not any(p in reports[e]["planners"] for e in envs):
                 continue
             cells = []
             for e in envs:
                 s = reports[e]["planners"].get(p)
-                ours = None if s is None else f(p, s)
-                cells.append(f"{num(ours)} / {num(ref.get((p, suffix), {}).get(e))}")
-            print(f"| {NAMES[p]} | " + " | ".join(cells) + " |")
+                ours = None if s is None or not comparable(p, label) else f(p.partition("+")[0], s)
+                paper_value = None if "+" in p else ref.get((p, suffix), {}).get(e)
+                cells.append(f"{num(ours)} / {num(paper_value)}")
+            print(f"| {row_name(p)} | {protocol(p)} | " + " | ".join(cells) + " |")
         print()
 
 
@@ -179,15 +229,32 @@ def pairs(d):
     print()
 
 
-def targets(d):
-    """The issue's targets (the paper's problems, faithfully), each marked met or not."""
+def targets(d, bounds=None):
+    """The issues' targets (the paper's problems and protocol, faithfully), each marked met or
+    not: issue 31's (the authors' backtracking and problems) first."""
     rand, hard = load(d, "kuka7"), load(d, "kuka7-hard")
     if rand is None or hard is None:
         return
     dh = rand["planners"]["dijkstra-h"]
     bt = hard["planners"]["dijkstra-h-bt"]
     sipp = rand["planners"]["sipp"]
-    checks = [
+    checks = []
+    hard2 = load(d, "2arms-hard")
+    if hard2 is not None and "dijkstra-h-bt" in hard2["planners"]:
+        bt2 = hard2["planners"]["dijkstra-h-bt"]["success_rate"]
+        checks.append(("2arms hard: Dijkstra-H w. BT within 12 points of the paper's 50.7% (#31)",
+                       pct(bt2), abs(100 * bt2 - 50.7) <= 12))
+    checks += [
+        ("kuka7 hard: Dijkstra-H w. BT ≤ 8% (#31)", pct(bt["success_rate"]),
+         bt["success_rate"] <= 0.08),
+        ("kuka7 random: Dijkstra-H within 2.5 points of the pybullet-drawn 97.7% (#31)",
+         pct(dh["success_rate"]), abs(100 * dh["success_rate"] - 97.7) <= 2.5),
+    ]
+    cap = ceiling(bounds, "kuka7-hard")
+    if cap is not None:
+        checks.append(("kuka7 hard: one-wait ceiling within 6 points of the pybullet-drawn 30.0% "
+                       "(#31)", f"{cap:.1f}%", abs(cap - 30.0) <= 6))
+    checks += [
         ("kuka7 random: Dijkstra-H success within 5 points of the paper's 97.7%",
          pct(dh["success_rate"]), abs(100 * dh["success_rate"] - 97.7) <= 5),
         ("kuka7 random: Dijkstra-H path time ratio within 30 points of the paper's 199.2%",
@@ -199,10 +266,10 @@ def targets(d):
          (sipp.get("decisions") or 0) >= 5),
     ]
     print("### The issue's targets\n")
-    print("| target | measured | met |")
-    print("|---|---|---|")
+    print("| target | measured | run as | met |")
+    print("|---|---|---|---|")
     for label, value, ok in checks:
-        print(f"| {label} | {value} | {'yes' if ok else '**no**'} |")
+        print(f"| {label} | {value} | paper's protocol | {'yes' if ok else '**no**'} |")
     print()
     print("The same figures for every iiwa environment (ours / paper):\n")
     print("| env | Dijkstra-H success, random | Dijkstra-H path time ratio, random | "
@@ -321,6 +388,8 @@ def learned_targets(d, bounds=None):
     if not rows:
         return
     print("### The learned planner's targets (GNN-TE against the paper's GNN-TE)\n")
+    print("Every figure is GNN-TE under the paper's protocol (one plan on the problem's roadmap, "
+          "the paper's wait rule).\n")
     print("| env | success, random | success, hard | path time ratio, random | "
           "paper's unit, random (common successes) | targets met |")
     print("|---|---|---|---|---|---|")
@@ -364,7 +433,7 @@ def ceiling(bounds, name):
 def main():
     d = sys.argv[1] if len(sys.argv) > 1 else "target/paper-tables"
     bounds = sys.argv[2] if len(sys.argv) > 2 else None
-    targets(d)
+    targets(d, bounds)
     learned_targets(d, bounds)
     side_by_side(d)
     pairs(d)

@@ -35,7 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("each model against the convex hulls of pybullet's meshes:");
     for (name, path) in [
         (
-            "fitted capsules (the presets' model)",
+            "fitted capsules (the -capsules variants)",
             "robots/kuka_iiwa/model_capsules.urdf",
         ),
         (

@@ -23,10 +23,22 @@ pub fn with_hulls(p: &Problem, spec: &ProblemSpec) -> Problem {
     Problem::in_world(p.roadmap_arc().clone(), world, p.start(), p.goal(), 0).expect("same roadmap")
 }
 
-/// `n` accepted full-size problems of `env` (1000 samples, k = 50), seed 2026.
+/// The preset the benchmarks draw `env`'s problems from: the iiwa environments' capsule
+/// variants (`kuka7-capsules`: the preset as it was when docs/benchmarks.md was measured, which
+/// draws the same problems), the others themselves; `with_hulls` gives the hull worlds.
+pub fn bench_preset(env: &str) -> String {
+    if env.starts_with("kuka") {
+        format!("{env}-capsules")
+    } else {
+        env.to_string()
+    }
+}
+
+/// `n` accepted full-size problems of `env` (1000 samples, k = 50), seed 2026, drawn from
+/// [`bench_preset`]`(env)`.
 pub fn problems(env: &str, n: usize) -> Vec<(ProblemSpec, Problem)> {
     let library = Arc::new(ArmLibrary::new());
-    let env = Environment::load(env, &library).expect("shipped preset");
+    let env = Environment::load(&bench_preset(env), &library).expect("shipped preset");
     let generator =
         ProblemGenerator::new(env, GeneratorConfig::default(), library).expect("generator");
     let accept = dynaplan::eval::acceptance(false);

@@ -13,7 +13,7 @@
 //!   one with fresh counters and a clock.
 //! * [`PlannerRegistry`]: planners by name, extensible; what the command line offers.
 //! * [`mod@rollout`]: greedy stepping with the learned planner's rules and optional top-k
-//!   backtracking (the reference's stack or our depth-first search), shared by Dijkstra-H and
+//!   backtracking (the reference's history stack or our depth-first search), shared by Dijkstra-H and
 //!   GNN-TE; an [`EdgeRanker`] orders the edges.
 //! * [`validate_plan`]: re-simulates a plan independently of the planner that made it.
 //! * [`JointTrajectory`]: a plan as a trajectory in seconds, positions and velocities per step,

@@ -224,7 +224,16 @@ fn the_stack_tries_single_edges_and_never_ranks_a_vertex_again() {
     let checker = blocking(&[(0, 3, Some(0)), (0, 0, None), (7, 7, None), (5, 5, None)]);
     let p = problem(
         8,
-        &[(0, 2), (0, 3), (0, 4), (0, 5), (0, 6), (2, 7), (4, 1), (3, 1)],
+        &[
+            (0, 2),
+            (0, 3),
+            (0, 4),
+            (0, 5),
+            (0, 6),
+            (2, 7),
+            (4, 1),
+            (3, 1),
+        ],
         checker.clone(),
     );
     let mut order = PerVertex(vec![
@@ -280,7 +289,14 @@ fn the_stack_keeps_the_stale_previous_vertex() {
     assert_eq!(steps_of(&out), vec![(0, 0), (4, 1), (1, 2)]);
     assert_eq!(
         tried(&checker),
-        vec![(0, 2, 0), (2, 1, 1), (2, 5, 1), (5, 5, 2), (0, 4, 0), (4, 1, 1)]
+        vec![
+            (0, 2, 0),
+            (2, 1, 1),
+            (2, 5, 1),
+            (5, 5, 2),
+            (0, 4, 0),
+            (4, 1, 1)
+        ]
     );
 }
 
@@ -324,7 +340,16 @@ fn the_stack_reverses_its_top_entries_after_an_entry_is_taken() {
     let checker = blocking(&[]);
     let p = problem(
         8,
-        &[(0, 2), (0, 3), (0, 4), (0, 5), (0, 6), (0, 7), (3, 1), (4, 1)],
+        &[
+            (0, 2),
+            (0, 3),
+            (0, 4),
+            (0, 5),
+            (0, 6),
+            (0, 7),
+            (3, 1),
+            (4, 1),
+        ],
         checker.clone(),
     );
     let mut orders = vec![vec![]; 8];
@@ -489,7 +514,10 @@ fn backtracking_only_adds_successes() {
             more += 1;
         }
     }
-    assert!(same > 50 && more > 5, "{same} plain successes, {more} by the stack alone");
+    assert!(
+        same > 50 && more > 5,
+        "{same} plain successes, {more} by the stack alone"
+    );
 }
 
 /// The only edge out of the start, 0 → 1, is blocked for its first three steps: the paper's rule

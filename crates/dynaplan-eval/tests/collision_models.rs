@@ -1,5 +1,6 @@
-//! The iiwa presets' fitted capsules against the convex hulls of pybullet's kuka_iiwa meshes
-//! (the authors' collision model): the bar is 97% agreement on arm–arm placements.
+//! The fitted capsules of the iiwa presets' fast variants against the convex hulls of
+//! pybullet's kuka_iiwa meshes (the authors' collision model, which the presets collide): the
+//! bar is 97% agreement on arm–arm placements.
 
 use dynaplan_eval::agreement::model_agreement;
 use dynaplan_robot::fixtures::fixture;
@@ -16,10 +17,19 @@ fn as_in_the_presets() -> UrdfOptions {
 
 #[test]
 fn fitted_capsules_agree_with_pybullet_hulls() {
-    let env = Environment::load("kuka7", &ArmLibrary::new()).unwrap();
+    let lib = ArmLibrary::new();
+    let env = Environment::load("kuka7-capsules", &lib).unwrap();
     let hulls = load_arm(fixture("robots/kuka_iiwa/model.urdf"), &as_in_the_presets()).unwrap();
-    // the presets' arm is the fitted-capsule model
+    // the fast variant's arm is the fitted-capsule model, the preset's pybullet's meshes
     assert!(env.ego().source().unwrap().ends_with("model_capsules.urdf"));
+    let faithful = Environment::load("kuka7", &lib).unwrap();
+    assert!(
+        faithful
+            .ego()
+            .source()
+            .unwrap()
+            .ends_with("kuka_iiwa/model.urdf")
+    );
     let a = model_agreement(&env, env.ego(), &hulls, 3000, 11).unwrap();
     assert_eq!(a.placements, 3000);
     // both kinds of answer occur, so the rate means something

@@ -9,8 +9,8 @@
 //! * [`model`]: the network — Stage 1 global encoder ([`GnnTe::encode`]), Stage 2 local edge
 //!   scorer ([`GnnTe::score`]), the ablation switches.
 //! * [`planner`]: [`GnnTePlanner`]: encode once, then greedy stepping on the scores with the
-//!   learned planner's rules, optionally with backtracking (the reference's or ours) and the
-//!   reference's dead-end retry ([`Resample`]).
+//!   learned planner's rules, optionally with backtracking (the reference's or ours) and a
+//!   dead-end retry on a grown roadmap ([`Resample`]: ours; the paper plans once).
 //! * [`fused`]: [`FusedGnnTe`], the same network run by hand-fused CPU kernels (inference);
 //!   a network without node messages encodes each vertex when Stage 2 first reads it
 //!   ([`OnDemandEncoding`]).

@@ -1,7 +1,8 @@
 //! GNN-TE as a planner: encode once, then step greedily on the Stage 2 scores with the learned
 //! planner's rules (`dynaplan_core::rollout`), optionally with backtracking (the reference's
-//! stack, `gnn-te-bt`, or our depth-first search, `gnn-te-dfs`) and with the reference's
-//! dead-end retry ([`Resample`]: more samples, a new graph, a new encoding, a fresh start).
+//! history stack, `gnn-te-bt`, or our depth-first search, `gnn-te-dfs`) and with a dead-end
+//! retry ([`Resample`]: more samples, a new graph, a new encoding, a fresh start; ours — the
+//! authors' code has the loop, but their evaluation never reaches it).
 
 use std::sync::{Arc, Mutex};
 
@@ -28,14 +29,15 @@ enum Engine {
     Fused(Arc<FusedGnnTe>),
 }
 
-/// The reference's dead-end retry: when a plan ends at a dead end, grow the roadmap by
+/// The dead-end retry (ours; the authors' code has it but their evaluation never runs it, so
+/// the paper's protocol is one plan): when a plan ends at a dead end, grow the roadmap by
 /// `samples` uniform samples (through the problem's [`dynaplan_core::RoadmapGrowth`]), encode
 /// again and plan from the start, up to `attempts` plans in all.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Resample {
     /// Samples added per retry (the reference: 200).
     pub samples: usize,
-    /// Plans in all, the first included (the reference: 2).
+    /// Plans in all, the first included (the authors' loop, were it reached: 2).
     pub attempts: usize,
     /// Seed of the added samples (mixed with the problem's start and goal).
     pub seed: u64,
@@ -165,7 +167,7 @@ impl GnnTePlanner {
         }
     }
 
-    /// The same model with the reference's backtracking, a global stack, top-5 (`gnn-te-bt`).
+    /// The same model with the reference's backtracking, a global history, top-5 (`gnn-te-bt`).
     pub fn with_backtracking(mut self) -> GnnTePlanner {
         self.rollout.backtracking = Backtracking::Stack { push: 4 };
         self
@@ -178,7 +180,7 @@ impl GnnTePlanner {
         self
     }
 
-    /// The same model with the reference's dead-end retry.
+    /// The same model with a dead-end retry (ours).
     pub fn with_resampling(mut self, resample: Resample) -> GnnTePlanner {
         self.resample = Some(resample);
         self

@@ -74,7 +74,12 @@ fn learned_from(
     let backend: ComputeBackend = settings.backend.parse()?;
     // gnn-te-bc: the same run's model at the end of behaviour cloning (`NAME-bc`)
     let suffix = if name == "gnn-te-bc" { "-bc" } else { "" };
-    let path = match (&settings.model, &settings.env) {
+    // a preset's variant (kuka7-capsules) is served by the models of the preset it varies
+    let env = settings
+        .env
+        .as_deref()
+        .map(dynaplan_robot::env::model_environment);
+    let path = match (&settings.model, &env) {
         (Some(model), _) => with_suffix(model, suffix),
         (None, Some(env)) => {
             // `ENV{shipped}` where one is shipped (the hybrid's fast model), else `ENV{suffix}`
@@ -93,7 +98,7 @@ fn learned_from(
         }
         (None, None) => return Err(Box::new(MissingModel::NoEnvironment)),
     };
-    let (model, manifest) = load_checkpoint(&path, settings.env.as_deref(), &backend.device())?;
+    let (model, manifest) = load_checkpoint(&path, env.as_deref(), &backend.device())?;
     let mut planner = GnnTePlanner::on_backend(model, manifest.config, backend);
     if settings.plan_attempts > 1 {
         planner = planner.with_resampling(Resample {

@@ -284,11 +284,10 @@ pub fn plan(
         model,
         "fused".into(),
         200,
-        true,
         None,
         None,
         None,
-        None,
+        dynaplan_core::PAPER_PLAN_ATTEMPTS,
     )?;
     Ok(p.plan(py, problem))
 }

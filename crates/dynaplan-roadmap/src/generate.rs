@@ -24,7 +24,6 @@ use dynaplan_robot::limits::{MAX_STEPS, MAX_VERTICES};
 use dynaplan_robot::spec::straight_line;
 use dynaplan_robot::{
     ArmLibrary, Cuboid, Environment, ObstacleArm, ProblemDistribution, TimeModel, World,
-    WorldBuilder,
 };
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
@@ -407,8 +406,9 @@ impl ProblemGenerator {
         if !with_cuboids && !with_obstacles {
             return Ok(None);
         }
-        let mut b = WorldBuilder::new(self.env.ego().clone())
-            .ego_base(*self.env.ego_base())
+        let mut b = self
+            .env
+            .builder(self.env.ego().clone(), *self.env.ego_base())
             .horizon(1);
         if with_cuboids {
             for c in cuboids {
@@ -494,8 +494,9 @@ impl ProblemGenerator {
         bases: &[nalgebra::Isometry3<f64>],
         trajectories: &[Vec<Vec<f64>>],
     ) -> Result<bool> {
-        let ego = WorldBuilder::new(self.env.ego().clone())
-            .ego_base(*self.env.ego_base())
+        let ego = self
+            .env
+            .builder(self.env.ego().clone(), *self.env.ego_base())
             .horizon(1)
             .cuboid(cuboid.clone())
             .build()?;
@@ -503,8 +504,9 @@ impl ProblemGenerator {
             return Ok(false);
         }
         for ((arm, base), traj) in self.env.obstacle_arms().iter().zip(bases).zip(trajectories) {
-            let w = WorldBuilder::new(arm.clone())
-                .ego_base(*base)
+            let w = self
+                .env
+                .builder(arm.clone(), *base)
                 .horizon(1)
                 .cuboid(cuboid.clone())
                 .build()?;

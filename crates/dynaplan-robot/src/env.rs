@@ -257,6 +257,18 @@ pub struct EnvPreset {
     /// Which roadmap samples are rejected (default: none).
     #[serde(default)]
     pub roadmap: RoadmapRejection,
+    /// How its worlds decide contact, in generation and in every problem (default: contact
+    /// only, every pair tested).
+    #[serde(default, skip_serializing_if = "is_default_rule")]
+    pub collision: crate::collision_rule::CollisionRule,
+    /// The environment whose trained models serve this preset, when it is a variant of one
+    /// (`kuka7-capsules` is served by `kuka7`'s); default: its own name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub models: Option<String>,
+}
+
+fn is_default_rule(rule: &crate::collision_rule::CollisionRule) -> bool {
+    *rule == crate::collision_rule::CollisionRule::default()
 }
 
 #[derive(Deserialize)]
@@ -291,6 +303,7 @@ impl EnvPreset {
 
     fn validate(&self, ctx: &str) -> Result<()> {
         let err = |r: String| Err(RobotError::spec(ctx.to_string(), r));
+        self.collision.validate(ctx)?;
         if self.horizon == 0 {
             return err("horizon must be at least 1".into());
         }
@@ -379,22 +392,56 @@ pub fn known_environments() -> Vec<String> {
     names
 }
 
-/// The preset file for `name_or_path`: an existing file path, or a shipped preset name.
+/// The shipped variants of the paper's presets (`fixtures/envs/variants/`: the iiwa
+/// environments on fitted capsules, `kuka7-capsules`, …), sorted.
+pub fn known_variants() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(fixtures_dir().join("envs").join("variants"))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| {
+            let p = e.path();
+            (p.extension()? == "toml").then(|| p.file_stem()?.to_str().map(str::to_string))?
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+/// The preset file for `name_or_path`: an existing file path, or a shipped preset or variant
+/// name.
 pub fn preset_path(name_or_path: &str) -> Result<PathBuf> {
     let as_path = Path::new(name_or_path);
     if as_path.is_file() {
         return Ok(as_path.to_path_buf());
     }
-    let shipped = fixtures_dir()
-        .join("envs")
-        .join(format!("{name_or_path}.toml"));
-    if shipped.is_file() {
-        return Ok(shipped);
+    let envs = fixtures_dir().join("envs");
+    for dir in [envs.clone(), envs.join("variants")] {
+        let shipped = dir.join(format!("{name_or_path}.toml"));
+        if shipped.is_file() {
+            return Ok(shipped);
+        }
     }
     Err(RobotError::UnknownEnvironment {
         name: name_or_path.to_string(),
-        known: known_environments().join(", "),
+        known: known_environments()
+            .into_iter()
+            .chain(known_variants())
+            .collect::<Vec<_>>()
+            .join(", "),
     })
+}
+
+/// The environment whose trained models serve problems of environment `name`: the preset's
+/// [`EnvPreset::models`] when `name` is a shipped preset or variant that names one, else
+/// `name` itself.
+pub fn model_environment(name: &str) -> String {
+    preset_path(name)
+        .ok()
+        .filter(|p| p.starts_with(fixtures_dir()))
+        .and_then(|p| EnvPreset::load(&p).ok())
+        .and_then(|p| p.models)
+        .unwrap_or_else(|| name.to_string())
 }
 
 /// A preset with its arms loaded.
@@ -422,6 +469,11 @@ impl Environment {
             .iter()
             .map(|o| library.get(&o.arm))
             .collect::<Result<Vec<_>>>()?;
+        let rule = &preset.collision;
+        rule.check_arm(&ego, &format!("preset `{}`, ego", preset.name))?;
+        for (i, arm) in obstacle_arms.iter().enumerate() {
+            rule.check_arm(arm, &format!("preset `{}`, obstacle {i}", preset.name))?;
+        }
         Ok(Environment {
             preset,
             ego,
@@ -506,7 +558,20 @@ impl Environment {
             allowed_collisions: None,
             time_model: Default::default(),
             clearance: 0.0,
+            contact_distance: self.preset.collision.contact_distance,
+            ignore_static_pairs: self.preset.collision.ignore_static_pairs,
         })
+    }
+
+    /// A world builder around `arm` at `base` (the ego, or an obstacle arm placed as one),
+    /// deciding contact by the preset's rule ([`EnvPreset::collision`]), with the preset's
+    /// horizon and speed.
+    pub fn builder(&self, arm: Arc<Arm>, base: Isometry3<f64>) -> WorldBuilder {
+        let b = WorldBuilder::new(arm)
+            .ego_base(base)
+            .horizon(self.preset.horizon)
+            .speed(self.preset.speed);
+        self.preset.collision.apply(b, 0.0)
     }
 
     /// Builds the world for given obstacle bases, trajectories and cuboids.
@@ -527,10 +592,7 @@ impl Environment {
                 ),
             ));
         }
-        let mut b = WorldBuilder::new(Arc::clone(&self.ego))
-            .ego_base(self.ego_base)
-            .horizon(self.preset.horizon)
-            .speed(self.preset.speed);
+        let mut b = self.builder(Arc::clone(&self.ego), self.ego_base);
         for ((arm, base), traj) in self
             .obstacle_arms
             .iter()

@@ -75,6 +75,7 @@
 
 pub mod arm;
 pub mod chain;
+pub mod collision_rule;
 pub mod env;
 pub mod error;
 pub mod fixtures;
@@ -95,6 +96,7 @@ pub use nalgebra;
 
 pub use arm::Arm;
 pub use chain::{Dof, JointType, KinematicChain};
+pub use collision_rule::{CollisionRule, PYBULLET_CONTACT_DISTANCE, RequiredGeometry};
 pub use env::{
     EnvPreset, Environment, GeneratorIk, ProblemDistribution, RoadmapRejection, WorkspaceIk,
 };

@@ -248,6 +248,15 @@ pub struct WorldSpec {
     /// Distance (metres) the ego must keep from every obstacle (default 0).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub clearance: f64,
+    /// Distance (metres) under which two shapes count as touching, part of the collision rule
+    /// the world was drawn under (default 0; the paper's iiwa presets: pybullet's, see
+    /// [`crate::CollisionRule`]). It adds to `clearance`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub contact_distance: f64,
+    /// Whether pairs of shapes that never move go untested
+    /// ([`WorldBuilder::ignore_static_pairs`]; default false).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub ignore_static_pairs: bool,
 }
 
 fn is_zero(x: &f64) -> bool {
@@ -291,6 +300,15 @@ impl WorldSpec {
 
     /// Builds the world, loading arms through `library`.
     pub fn build(&self, library: &ArmLibrary) -> Result<World> {
+        if !(self.contact_distance.is_finite() && self.contact_distance >= 0.0) {
+            return Err(RobotError::spec(
+                "world",
+                format!(
+                    "contact_distance {} must be a non-negative number of metres",
+                    self.contact_distance
+                ),
+            ));
+        }
         let ego = library.get(&self.ego)?;
         let mut b = WorldBuilder::new(ego.clone())
             .ego_base(self.ego_base.to_isometry()?)
@@ -298,7 +316,8 @@ impl WorldSpec {
             .speed(self.speed)
             .self_collision(self.self_collision)
             .time_model(self.time_model)
-            .clearance(self.clearance);
+            .clearance(self.clearance + self.contact_distance)
+            .ignore_static_pairs(self.ignore_static_pairs);
         if let Some(allowed) = &self.allowed_collisions {
             b = b.allowed_collisions(allowed.build(&ego)?);
         }

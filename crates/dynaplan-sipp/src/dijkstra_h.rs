@@ -3,8 +3,9 @@
 //!
 //! It steps with the learned planner's rules (see [`mod@dynaplan_core::rollout`]), so it terminates:
 //! at most one wait in a row, no step straight back, no revisits. **Dijkstra-H w. BT**
-//! (`dijkstra-h-bt`) backtracks as the reference does: the four candidates after each one taken
-//! go onto one global stack, and a dead end resumes from the last of them (the paper's "top-5").
+//! (`dijkstra-h-bt`) backtracks as the reference does (`dynaplan_core::rollout::history`): the
+//! four candidates after each one taken go onto one global history of single edges, and a dead
+//! end discards its top entry and tries the others one by one (the paper's "top-5").
 //! `dijkstra-h-dfs` is our depth-first backtracking over the five best free edges of each
 //! vertex, which solves more.
 
@@ -40,7 +41,7 @@ impl DijkstraH {
         DijkstraH { rollout }
     }
 
-    /// Dijkstra-H w. BT as the paper's reference backtracks (a global stack, top-5).
+    /// Dijkstra-H w. BT as the paper's reference backtracks (a global history, top-5).
     pub fn with_backtracking() -> DijkstraH {
         DijkstraH::with_rollout(RolloutConfig {
             backtracking: Backtracking::Stack { push: 4 },

@@ -61,14 +61,25 @@ fn check(env: &str, samples: usize, k: usize, seeds: std::ops::Range<u64>, hard:
                 limited_out += 1;
             }
             later = bound.arrival_time();
-            // every rollout planner under the same limit: solved ⇒ the bound solves it, no later
+            // every rollout planner under the same limit: solved ⇒ the bound solves it, no
+            // later. The reference's backtracking can take a second wait in a row through a
+            // stale history entry (it has no wait counter): its plans that do leave the rule.
             for rollout in [
                 DijkstraH::new(),
                 DijkstraH::with_backtracking(),
                 DijkstraH::depth_first(),
             ] {
                 let rollout = rollout.with_max_waits(waits);
-                if let Some(arrival) = run_planner(&rollout, &problem).arrival_time() {
+                let out = run_planner(&rollout, &problem);
+                let keeps_rule = out.result.as_ref().is_ok_and(|p| longest_wait(p) <= waits);
+                if out.result.is_ok() && rollout.name() != "dijkstra-h-bt" {
+                    assert!(
+                        keeps_rule,
+                        "{env} seed {seed}: {} broke the rule",
+                        rollout.name()
+                    );
+                }
+                if let (Some(arrival), true) = (out.arrival_time(), keeps_rule) {
                     let best = bound.arrival_time();
                     assert!(
                         best.is_some_and(|b| b <= arrival),

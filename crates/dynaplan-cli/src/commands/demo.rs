@@ -28,7 +28,7 @@ pub struct DemoArgs {
 pub fn run(args: DemoArgs) -> CmdResult {
     for urdf in [
         "robots/planar_2dof/planar_2dof.urdf",
-        "robots/kuka_iiwa/model_capsules.urdf",
+        "robots/kuka_iiwa/model.urdf",
     ] {
         let path = fixture(urdf);
         let arm = load_arm(&path, &UrdfOptions::default())?;

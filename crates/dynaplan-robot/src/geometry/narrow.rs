@@ -276,8 +276,11 @@ pub fn refined_lower_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 }
 
 /// Whether two placed shapes come within `clearance` of each other (touching counts; with a
-/// zero clearance exactly [`intersects`]). Beyond zero the test is [`lower_distance`]'s, so it
-/// is conservative for exact shapes.
+/// zero clearance exactly [`intersects`]). Beyond zero: [`lower_distance`] first, exact for
+/// round shapes and round–box pairs; where it bounds loosely (an exact shape, two boxes) and
+/// does not settle the pair, parry's distance less [`PARRY_DISTANCE_SLACK`] decides, so that a
+/// contact distance of a few millimetres between convex hulls means that distance, not the
+/// gap between their bounding shapes.
 #[inline]
 pub fn within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
@@ -285,10 +288,16 @@ pub fn within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     clearance: f32,
 ) -> bool {
     if clearance <= 0.0 {
-        intersects(x, y)
-    } else {
-        intersects(x, y) || lower_distance(x, y) <= clearance
+        return intersects(x, y);
     }
+    // a lower bound above the clearance: apart (touching would make it zero)
+    if lower_distance(x, y) > clearance {
+        return false;
+    }
+    if !bound_is_loose(x, y) {
+        return true;
+    }
+    parry_distance(x, y) - PARRY_DISTANCE_SLACK <= clearance
 }
 
 #[cfg(test)]
@@ -395,6 +404,47 @@ mod tests {
         }
         // the refinement says more than the closed form somewhere
         assert!(tighter > 100, "{tighter}");
+    }
+
+    /// Regression: `within` with a positive clearance once answered from the bounding shapes of
+    /// exact shapes alone, so that two convex hulls centimetres apart counted as within a 4 mm
+    /// contact distance (every start of a hull-drawn kuka7 problem beside a cuboid "collided").
+    /// It must agree with the true distance (closed form, or parry's for exact shapes) wherever
+    /// that is not within 0.2 mm of the clearance.
+    #[test]
+    fn regression_within_a_clearance_is_the_shapes_distance_not_their_bounds() {
+        let mut d = Draw(0x51_7cc1_b727_220a);
+        let (mut near, mut far) = (0, 0);
+        for i in 0..20_000 {
+            let (ka, kb) = ((i % 5) as u8, ((i / 5) % 5) as u8);
+            let (a, b) = (shape(ka, &mut d), shape(kb, &mut d));
+            let (x, y) = (a.place(&pose(&mut d)), b.place(&pose(&mut d)));
+            // the closed form is exact (parry's GJK is not, on capsules); parry's otherwise
+            let truth = if bound_is_loose(&x, &y) {
+                parry_distance(&x, &y)
+            } else {
+                lower_distance(&x, &y)
+            };
+            for clearance in [0.004f32, 0.05] {
+                if (truth - clearance).abs() < 2e-4 {
+                    continue;
+                }
+                let within_truth = truth <= clearance;
+                assert_eq!(
+                    within(&x, &y, clearance),
+                    within_truth,
+                    "{ka}/{kb} {truth} {clearance}"
+                );
+                if !within_truth && lower_distance(&x, &y) <= clearance {
+                    far += 1; // the bounds alone would have said "within"
+                }
+                near += within_truth as usize;
+            }
+        }
+        assert!(
+            near > 100 && far > 100,
+            "{near} within, {far} settled past the bounds"
+        );
     }
 
     #[test]

@@ -300,7 +300,9 @@ fn certify(
                 continue;
             }
             for (m, &l) in links.iter().enumerate() {
-                if swept.overlaps(&boxes.shape_box[start + m]) {
+                if swept.overlaps(&boxes.shape_box[start + m])
+                    && scene.pair_tested(link, Some((k, l)))
+                {
                     let pair = Pair {
                         ego: i,
                         arm: Some(k),
@@ -312,7 +314,10 @@ fn certify(
                 }
             }
         }
-        if ego_moves && statics_box.is_some_and(|b| swept.overlaps(&b)) {
+        if ego_moves
+            && statics_box.is_some_and(|b| swept.overlaps(&b))
+            && scene.pair_tested(link, None)
+        {
             for (c, cuboid) in statics.shapes.iter().enumerate() {
                 if swept.overlaps(&cuboid.aabb) {
                     let pair = Pair {
@@ -541,16 +546,17 @@ impl World {
         let (mut c, mut theirs) = (Vec::new(), Vec::new());
         for k in 0..movers.len() {
             movers.place_into(k, t, frac, &mut c, &mut theirs);
-            if ego
-                .iter()
-                .any(|(_, a)| theirs.iter().any(|(_, b)| hit(a, b)))
-            {
+            if ego.iter().any(|(la, a)| {
+                theirs
+                    .iter()
+                    .any(|(lb, b)| s.pair_tested(*la, Some((k, *lb))) && hit(a, b))
+            }) {
                 return Ok(false);
             }
         }
         let statics = &s.statics.shapes;
-        Ok(!ego
-            .iter()
-            .any(|(_, a)| statics.iter().any(|b| narrow::within(a, b, clearance))))
+        Ok(!ego.iter().any(|(la, a)| {
+            s.pair_tested(*la, None) && statics.iter().any(|b| narrow::within(a, b, clearance))
+        }))
     }
 }

@@ -181,6 +181,11 @@ struct Scene {
     time_model: TimeModel,
     /// Distance (metres) the ego must keep from every obstacle.
     clearance: f64,
+    /// Whether the pairs of shapes that never move are left untested
+    /// ([`WorldBuilder::ignore_static_pairs`]).
+    ignore_static_pairs: bool,
+    /// Each obstacle arm's first link that moves with its configuration.
+    obstacle_moving_from: Vec<usize>,
     statics: ShapeGroups,
     /// The ego's first link that moves with the configuration.
     moving_from: usize,
@@ -343,6 +348,7 @@ pub struct WorldBuilder {
     self_collision: Option<AllowedCollisions>,
     time_model: TimeModel,
     clearance: f64,
+    ignore_static_pairs: bool,
 }
 
 impl WorldBuilder {
@@ -379,6 +385,7 @@ impl WorldBuilder {
             self_collision: None,
             time_model: TimeModel::default(),
             clearance: 0.0,
+            ignore_static_pairs: false,
         }
     }
 
@@ -445,6 +452,18 @@ impl WorldBuilder {
     /// (zero by default: touching is a collision).
     pub fn clearance(mut self, metres: f64) -> Self {
         self.clearance = metres;
+        self
+    }
+
+    /// Leaves untested the pairs of shapes neither of which ever moves: the ego's fixed links
+    /// (its root and the links fixed to it) against the static obstacles and against the
+    /// obstacle arms' fixed links. pybullet's contact test, which the GNN-TE authors' code
+    /// collides with, never pairs two static bodies, so a cuboid through an arm's base is no
+    /// collision there; the paper's presets ask for it (`ignore_static_pairs = true`). Off by
+    /// default: in a robot cell a box through the robot's base is a collision (unless it is the
+    /// table the robot stands on, which this also allows).
+    pub fn ignore_static_pairs(mut self, on: bool) -> Self {
+        self.ignore_static_pairs = on;
         self
     }
 
@@ -625,15 +644,31 @@ impl WorldBuilder {
             .filter(|(link, _)| *link < moving_from)
             .map(|(_, s)| s)
             .collect();
-        let fixed_links_hit = slices
+        let obstacle_moving_from: Vec<usize> = self
+            .obstacles
             .iter()
-            .map(|slice| {
-                let c = self.clearance as f32;
-                fixed_shapes
-                    .iter()
-                    .any(|s| statics.hits_within(s, c) || slice.hits_within(s, c))
-            })
+            .map(|o| o.arm.first_moving_link())
             .collect();
+        let c = self.clearance as f32;
+        let fixed_links_hit = if self.ignore_static_pairs {
+            // only the obstacles' moving links (and moving shapes) can touch the fixed links
+            (0..slices.len())
+                .map(|t| {
+                    let movers =
+                        moving_links_at(&slices[t], &obstacle_shapes, &obstacle_moving_from);
+                    fixed_shapes.iter().any(|s| movers.hits_within(s, c))
+                })
+                .collect()
+        } else {
+            slices
+                .iter()
+                .map(|slice| {
+                    fixed_shapes
+                        .iter()
+                        .any(|s| statics.hits_within(s, c) || slice.hits_within(s, c))
+                })
+                .collect()
+        };
         let mut scene = Scene {
             ego_frame,
             moving_from,
@@ -650,6 +685,8 @@ impl WorldBuilder {
             allowed: self.self_collision,
             time_model: self.time_model,
             clearance: self.clearance,
+            ignore_static_pairs: self.ignore_static_pairs,
+            obstacle_moving_from,
             statics,
             slices,
             obstacle_shapes,
@@ -678,6 +715,56 @@ impl Scene {
             shapes: &self.shapes,
         }
     }
+
+    /// Whether the ego's link `ego_link` is tested against link `link` of mover `k`
+    /// (`None`: against a static shape): every pair but the static ones of a world that ignores
+    /// them ([`WorldBuilder::ignore_static_pairs`]).
+    pub(crate) fn pair_tested(&self, ego_link: usize, other: Option<(usize, usize)>) -> bool {
+        if !self.ignore_static_pairs || ego_link >= self.moving_from {
+            return true;
+        }
+        match other {
+            None => false,
+            Some((k, link)) => link >= self.obstacle_moving_from.get(k).copied().unwrap_or(0),
+        }
+    }
+
+    /// The obstacle shapes of one slice with the mover and link each belongs to.
+    fn slice_shapes<'s>(
+        &'s self,
+        slice: &'s ShapeGroups,
+    ) -> impl Iterator<Item = (usize, usize, &'s PlacedShape<Arc<ExactShape>>)> + 's {
+        self.obstacle_shapes
+            .iter()
+            .enumerate()
+            .flat_map(move |(k, (start, links))| {
+                links
+                    .iter()
+                    .enumerate()
+                    .map(move |(m, &l)| (k, l, &slice.shapes[start + m]))
+            })
+    }
+}
+
+/// The shapes of `slice` that can move: the obstacle arms' links from their first moving one on,
+/// and every moving rigid shape (movers past the arms), one group per mover.
+fn moving_links_at(
+    slice: &ShapeGroups,
+    obstacle_shapes: &[(usize, Vec<usize>)],
+    moving_from: &[usize],
+) -> ShapeGroups {
+    let mut out = ShapeGroups::default();
+    for (k, (start, links)) in obstacle_shapes.iter().enumerate() {
+        let first = moving_from.get(k).copied().unwrap_or(0);
+        out.push_group(
+            links
+                .iter()
+                .enumerate()
+                .filter(|&(_, &l)| l >= first)
+                .map(|(m, _)| slice.shapes[start + m].clone()),
+        );
+    }
+    out
 }
 
 /// Whether the pose's translation is within [`MAX_EXTENT`] of the origin on every axis.
@@ -882,11 +969,11 @@ impl World {
         let s = &*self.scene;
         let slice = &s.slices[t.min(s.slices.len() - 1)];
         let ego = s.ego.placed_shapes(q, &s.ego_frame);
-        let hit = ego.iter().any(|(_, a)| {
-            slice
-                .shapes
-                .iter()
-                .chain(&s.statics.shapes)
+        let hit = ego.iter().any(|(la, a)| {
+            s.slice_shapes(slice)
+                .filter(|&(k, l, _)| s.pair_tested(*la, Some((k, l))))
+                .map(|(_, _, b)| b)
+                .chain(s.statics.shapes.iter().filter(|_| s.pair_tested(*la, None)))
                 .any(|b| narrow::parry_intersects(a, b))
         });
         Ok(!hit)
@@ -900,12 +987,23 @@ impl World {
         let s = &*self.scene;
         let slice = &s.slices[t.min(s.slices.len() - 1)];
         let mut best = f32::INFINITY;
-        let _ = s.ego.for_each_placed_shape(q, &s.ego_frame, 0, |_, shape| {
-            best = best
-                .min(s.statics.distance(&shape))
-                .min(slice.distance(&shape));
-            ControlFlow::Continue(())
-        });
+        let _ = s
+            .ego
+            .for_each_placed_shape(q, &s.ego_frame, 0, |link, shape| {
+                if s.pair_tested(link, None) {
+                    best = best
+                        .min(s.statics.distance(&shape))
+                        .min(slice.distance(&shape));
+                } else {
+                    for (_, _, b) in s
+                        .slice_shapes(slice)
+                        .filter(|&(k, l, _)| s.pair_tested(link, Some((k, l))))
+                    {
+                        best = best.min(narrow::distance(&shape, b));
+                    }
+                }
+                ControlFlow::Continue(())
+            });
         Ok(best as f64)
     }
 
