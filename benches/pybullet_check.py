@@ -23,6 +23,9 @@ depends on it. Three checks:
    distance (dynaplan's hull distance), which is where the kuka presets' contact distance
    (dynaplan_robot::PYBULLET_CONTACT_DISTANCE, 4 mm) comes from, and the agreement of the
    presets' rule (hulls, contact under 4 mm) and of the fast variant's (capsules, exact) with it.
+5. Static pairs: a cuboid (a static body) through the iiwa's fixed base link, and one through
+   its first moving link: which of them pybullet's contact test reports (it never pairs two
+   static bodies, so the kuka presets leave such pairs untested, `ignore_static_pairs`).
 """
 import argparse
 import json
@@ -169,14 +172,28 @@ def main():
             inside = [c for d, c in zip(hull, contacts) if lo <= d < hi]
             label = "touching" if hi <= 1e-9 else f"{lo * 1000:.0f}-{hi * 1000:.0f} mm apart"
             print(f"  {label}: {len(inside)} placements, {sum(inside)} reported in contact")
-        rules = [("hulls, contact under 4 mm (the kuka presets)", hull, 0.004),
-                 ("fitted capsules, exact (the -capsules variants)",
-                  distances["fixtures/robots/kuka_iiwa/model_capsules.urdf"], 1e-12)]
+        rules = [(f"hulls, contact under {mm} mm{' (the kuka presets)' if mm == 4 else ''}",
+                  hull, mm / 1000) for mm in (0, 2, 3, 4, 5, 6, 8)]
+        rules.append(("fitted capsules, exact (the -capsules variants)",
+                      distances["fixtures/robots/kuka_iiwa/model_capsules.urdf"], 1e-12))
         for name, ds, limit in rules:
-            agree = sum((d < limit) == c for d, c in zip(ds, contacts))
+            agree = sum((d < max(limit, 1e-12)) == c for d, c in zip(ds, contacts))
             print(f"  {name}: agreement with it {100.0 * agree / len(contacts):.2f}%")
     finally:
         os.unlink(pairs_file)
+
+    # 5. static pairs
+    set_q(ego, np.zeros(n))
+    print("static pairs: a cuboid through the ego's fixed base, and one through its link 1:")
+    for name, centre, half in [("base (link 0, fixed)", [0, 0, 0.05], [0.2, 0.2, 0.04]),
+                               ("link 1 (moves with joint 1)", [0, 0, 0.25], [0.2, 0.2, 0.04])]:
+        shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half)
+        box = p.createMultiBody(0, shape, basePosition=centre)
+        p.performCollisionDetection()
+        contact = len(p.getContactPoints(ego, box)) > 0
+        penetrating = any(pt[8] < 0 for pt in p.getClosestPoints(ego, box, 0.0))
+        print(f"  {name}: closest points penetrate {penetrating}, contact reported {contact}")
+        p.removeBody(box)
     return 0
 
 

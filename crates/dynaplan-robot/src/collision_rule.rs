@@ -3,7 +3,7 @@
 //!
 //! The GNN-TE authors collide with pybullet: convex hulls of the iiwa's meshes, "any contact
 //! point" after `performCollisionDetection`. That test reports pairs a few millimetres apart
-//! (always under 2 mm, mostly under 4 mm, rarely beyond) and never pairs two static bodies (an
+//! (always under 4 mm, often under 6 mm, rarely beyond) and never pairs two static bodies (an
 //! arm's fixed base link and a cuboid, or two bases). The paper's iiwa presets ask for the same
 //! ([`CollisionRule::pybullet`]); docs/environments.md gives the measurements.
 
@@ -131,8 +131,10 @@ impl CollisionRule {
     }
 }
 
-/// The distance under which pybullet's contact test between convex hulls reports contact, to
-/// the nearest millimetre (metres). Measured on 6,000 random iiwa–iiwa placements: every pair
-/// under 2 mm apart reported contact, 25 of 30 between 2 and 4 mm, 1 of 18 between 4 and 6 mm,
-/// none beyond (docs/environments.md).
+/// The distance under which the kuka presets count two shapes as touching, as pybullet's
+/// contact test between convex hulls does (metres). `python3 benches/pybullet_check.py --pairs
+/// 4000` (kuka7's arm–arm placements): every pair under 4 mm apart is reported in contact,
+/// about two in three between 4 and 6 mm, a few between 6 and 10 mm, none beyond; hulls with
+/// contact under 4 mm agree with pybullet's test on 99.70% of the placements, under 5 mm on
+/// 99.85% (a difference the problem statistics do not resolve: docs/environments.md).
 pub const PYBULLET_CONTACT_DISTANCE: f64 = 0.004;
