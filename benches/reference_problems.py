@@ -219,7 +219,9 @@ def problem_json(index, seed, drawn, rule="hull-contact"):
             **settings,
         },
         "roadmap": {"vertices": [start.tolist(), goal.tolist()] + [s.tolist() for s in samples],
-                    "connection": {"kind": "knn", "k": 50}},
+                    "connection": {"kind": "knn", "k": 50},
+                    # where the samples were drawn (and where a dead-end retry draws more)
+                    "sample_box": [[0.0, math.pi]] * 7},
         "start": 0, "goal": 1, "start_time": 0,
     }
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Markdown tables of docs/results.md from the JSON that benches/paper_tables.sh writes.
 
-    python3 benches/results_table.py [DIR [BOUNDS]]   (default DIR: target/paper-tables)
+    python3 benches/results_table.py [DIR [BOUNDS [REFERENCE]]]   (default DIR: target/paper-tables)
 
 Every planner row says how it was run: "paper's protocol" (a planner of the paper, one plan on
 the problem's roadmap, the authors' stepping and backtracking rules) or "ours" (a planner or a
@@ -10,7 +10,10 @@ retry of ENV[-hard]-retry.json, whose rows are named "+ retry").
 
 BOUNDS, the folder benches/wait_rule_bound.sh writes (target/wait-rule-bound), adds to the
 learned planner's targets the most any planner can solve there under the paper's wait rule, so
-that a missed success target reads as reachable or not.
+that a missed success target reads as reachable or not. REFERENCE, the `dynaplan eval --json`
+report of hard kuka7 problems drawn in pybullet (`benches/reference_problems.py --hard`, with
+`brute-force-waits --max-waits 1` among its planners), adds their one-wait ceiling to the
+issue's targets.
 """
 import json
 import os
@@ -229,7 +232,7 @@ def pairs(d):
     print()
 
 
-def targets(d, bounds=None):
+def targets(d, bounds=None, reference=None):
     """The issues' targets (the paper's problems and protocol, faithfully), each marked met or
     not: issue 31's (the authors' backtracking and problems) first."""
     rand, hard = load(d, "kuka7"), load(d, "kuka7-hard")
@@ -253,7 +256,18 @@ def targets(d, bounds=None):
     cap = ceiling(bounds, "kuka7-hard")
     if cap is not None:
         checks.append(("kuka7 hard: one-wait ceiling within 6 points of the pybullet-drawn 30.0% "
-                       "(#31)", f"{cap:.1f}%", abs(cap - 30.0) <= 6))
+                       "(#31; 40 problems, judged on the capsules)", f"{cap:.1f}%",
+                       abs(cap - 30.0) <= 6))
+        ref = None
+        if reference is not None and os.path.exists(reference):
+            with open(reference) as f:
+                planners = json.load(f)["planners"]
+            if "brute-force-waits" in planners:
+                ref = 100 * planners["brute-force-waits"]["success_rate"]
+        if ref is not None:
+            checks.append((f"kuka7 hard: one-wait ceiling within 6 points of the pybullet-drawn "
+                           f"{ref:.1f}% (#31; {os.path.basename(reference)}, judged by the "
+                           "authors' rule)", f"{cap:.1f}%", abs(cap - ref) <= 6))
     checks += [
         ("kuka7 random: Dijkstra-H success within 5 points of the paper's 97.7%",
          pct(dh["success_rate"]), abs(100 * dh["success_rate"] - 97.7) <= 5),
@@ -433,7 +447,8 @@ def ceiling(bounds, name):
 def main():
     d = sys.argv[1] if len(sys.argv) > 1 else "target/paper-tables"
     bounds = sys.argv[2] if len(sys.argv) > 2 else None
-    targets(d, bounds)
+    reference = sys.argv[3] if len(sys.argv) > 3 else None
+    targets(d, bounds, reference)
     learned_targets(d, bounds)
     side_by_side(d)
     pairs(d)

@@ -355,6 +355,29 @@ fn bad_input_is_one_line_and_nonzero() {
     let scene = dir.join("scene.toml");
     std::fs::write(&scene, "[world]\nhorizon = 'x'\n").unwrap();
     fails_with_one_line(&["scene", "check", scene.to_str().unwrap()], "scene.toml");
+    // a preset asking for a geometry its robot files do not have: kuka7's rule (convex hulls)
+    // on the fitted capsules
+    let kuka7 = std::fs::read_to_string(fixtures().join("envs/kuka7.toml")).unwrap();
+    let capsules = fixtures().join("robots/kuka_iiwa/model_capsules.urdf");
+    let preset = dir.join("kuka7-wrong.toml");
+    std::fs::write(
+        &preset,
+        kuka7.replace("../robots/kuka_iiwa/model.urdf", capsules.to_str().unwrap()),
+    )
+    .unwrap();
+    let out = dir.join("never.dps");
+    let args = [
+        "generate",
+        "--env",
+        preset.to_str().unwrap(),
+        "--count",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    fails_with_one_line(&args, "lbr_iiwa_link_0");
+    fails_with_one_line(&args, "convex-hulls");
+    assert!(!out.exists());
 }
 
 fn scratch(name: &str) -> PathBuf {
