@@ -81,14 +81,17 @@ def judge(records, out, name, binary):
             paths.append(path)
         set_file = os.path.join(out, f"{name}.dps")
         run([binary, "import", *paths, "--out", set_file])
-    runs_file = os.path.join(out, f"{name}.runs.json")
+    verdicts(done, set_file, os.path.join(out, f"{name}.runs.json"), binary)
+
+
+def verdicts(records, set_file, runs_file, binary):
+    """SIPP's and Dijkstra-H's verdicts on the problems of `set_file`, one per record."""
     run([binary, "eval", "--problems", set_file, "--planners", "sipp,dijkstra-h",
          "--time-model", "discrete", "--quiet", "--runs", runs_file])
     with open(runs_file) as f:
         sipp, dijkstra = json.load(f)["runs"]
-    for r, s, d in zip(done, sipp, dijkstra):
-        r["sipp"] = s["success"]
-        r["dijkstra_h"] = d["success"]
+    for r, s, d in zip(records, sipp, dijkstra):
+        r["sipp"], r["dijkstra_h"] = s["success"], d["success"]
 
 
 def ours(env, rule, count, seed, out, binary):
@@ -146,13 +149,7 @@ def ours(env, rule, count, seed, out, binary):
         print(f"\rours: {i + 1}/{min(count, STATS)} read", end="", file=sys.stderr)
     print(file=sys.stderr)
     records += [{} for _ in range(count - len(records))]
-    runs_file = os.path.join(out, f"ours-{env}.runs.json")
-    run([binary, "eval", "--problems", set_file, "--planners", "sipp,dijkstra-h",
-         "--time-model", "discrete", "--quiet", "--runs", runs_file])
-    with open(runs_file) as f:
-        sipp, dijkstra = json.load(f)["runs"]
-    for r, s, d in zip(records, sipp, dijkstra):
-        r["sipp"], r["dijkstra_h"] = s["success"], d["success"]
+    verdicts(records, set_file, os.path.join(out, f"ours-{env}.runs.json"), binary)
     return records
 
 

@@ -379,23 +379,18 @@ impl EnvPreset {
 
 /// The names of the presets shipped in `fixtures/envs/`, sorted.
 pub fn known_environments() -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(fixtures_dir().join("envs"))
-        .into_iter()
-        .flatten()
-        .flatten()
-        .filter_map(|e| {
-            let p = e.path();
-            (p.extension()? == "toml").then(|| p.file_stem()?.to_str().map(str::to_string))?
-        })
-        .collect();
-    names.sort();
-    names
+    presets_in(&fixtures_dir().join("envs"))
 }
 
 /// The shipped variants of the paper's presets (`fixtures/envs/variants/`: the iiwa
 /// environments on fitted capsules, `kuka7-capsules`, …), sorted.
 pub fn known_variants() -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(fixtures_dir().join("envs").join("variants"))
+    presets_in(&fixtures_dir().join("envs").join("variants"))
+}
+
+/// The stems of the `.toml` files in `dir`, sorted (none if it cannot be read).
+fn presets_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
         .into_iter()
         .flatten()
         .flatten()
