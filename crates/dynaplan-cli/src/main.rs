@@ -72,7 +72,10 @@ fn main() {
         }
         let line = one_line(&e.to_string());
         eprintln!("dynaplan: error: {line}");
-        std::process::exit(1);
+        let code = e
+            .downcast_ref::<commands::plan::PlanFailed>()
+            .map_or(1, |f| f.code);
+        std::process::exit(code);
     }
 }
 

@@ -8,6 +8,9 @@
 //! * [`ObstacleObservations`]: what a learned planner reads of the obstacles (tokens per step),
 //!   apart from the counted checks.
 //! * [`Problem`]: a world, a roadmap, a start vertex, a goal vertex and a start time.
+//! * [`GoalTest`]: when the goal counts as reached — held from the arrival until the obstacles
+//!   rest (the default), or the paper's arrival only; [`goal_window`] what is known of it before
+//!   a search (and the typed failures of a goal blocked for good or a deadline out of reach).
 //! * [`Plan`]: vertices with arrival times, waits explicit; [`PlanStats`] its cost.
 //! * [`Planner`]: plans a problem, or fails with a typed [`PlanFailure`]; [`run_planner`] runs
 //!   one with fresh counters and a clock.
@@ -57,6 +60,7 @@
 pub mod cache;
 pub mod checker;
 pub mod fallback;
+pub mod goal;
 pub mod growth;
 pub mod observations;
 pub mod plan;
@@ -70,8 +74,9 @@ pub mod validate;
 
 pub use cache::CheckCache;
 pub use checker::CollisionChecker;
-pub use dynaplan_robot::{CheckCounts, MotionCheck, RobotError, TimeModel};
+pub use dynaplan_robot::{CheckCounts, GoalTest, MotionCheck, RobotError, TimeModel};
 pub use fallback::{Fallback, through_one_cache};
+pub use goal::{GoalWindow, goal_window, rest_step};
 pub use growth::RoadmapGrowth;
 pub use observations::ObstacleObservations;
 pub use plan::{Plan, PlanFailure, PlanStats, Waypoint};

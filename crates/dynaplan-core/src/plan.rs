@@ -168,4 +168,55 @@ pub enum PlanFailure {
     /// The problem could not be planned at all (such as a configuration the world rejects).
     #[error("invalid problem: {0}")]
     Invalid(String),
+    /// The goal pose is occupied from step `from` until the obstacles come to rest, so no
+    /// plan can stay at the goal ([`crate::GoalTest::HoldUntilRest`]).
+    #[error(
+        "the goal is never free from step {from} on: an obstacle occupies the goal pose until \
+         the obstacles come to rest, so no plan can stay there"
+    )]
+    GoalBlockedForGood {
+        /// The first step of the occupation that lasts.
+        from: usize,
+    },
+    /// The goal pose is free for good only from a step after the problem's deadline.
+    #[error(
+        "the goal pose is free for good only from step {free_from} on; the deadline is step \
+         {deadline}"
+    )]
+    GoalFreeAfterDeadline {
+        /// The earliest arrival that may stay at the goal.
+        free_from: usize,
+        /// The latest arrival allowed.
+        deadline: usize,
+    },
+    /// Even at full speed along the roadmap's shortest path the goal is reached after the
+    /// deadline.
+    #[error(
+        "the goal is {steps} steps away at full speed from step {start_time}; the deadline is \
+         step {deadline}"
+    )]
+    DeadlineUnreachable {
+        /// The start step.
+        start_time: usize,
+        /// The roadmap's shortest path to the goal in steps, obstacles ignored.
+        steps: usize,
+        /// The latest arrival allowed.
+        deadline: usize,
+    },
+}
+
+impl PlanFailure {
+    /// A short name of the cause, for JSON and tables (`no_path`, `goal_blocked_for_good`, …).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            PlanFailure::NoPath => "no_path",
+            PlanFailure::DeadEnd { .. } => "dead_end",
+            PlanFailure::Budget(_) => "budget",
+            PlanFailure::StartInCollision => "start_in_collision",
+            PlanFailure::Invalid(_) => "invalid",
+            PlanFailure::GoalBlockedForGood { .. } => "goal_blocked_for_good",
+            PlanFailure::GoalFreeAfterDeadline { .. } => "goal_free_after_deadline",
+            PlanFailure::DeadlineUnreachable { .. } => "deadline_unreachable",
+        }
+    }
 }

@@ -1,10 +1,12 @@
-//! A planning problem: a roadmap in a world, a start vertex at a start time, a goal vertex.
+//! A planning problem: a roadmap in a world, a start vertex at a start time, a goal vertex, and
+//! what reaching it means ([`GoalTest`], an optional deadline).
 
 use std::sync::Arc;
 
 use dynaplan_robot::World;
 
 use crate::checker::CollisionChecker;
+use crate::goal::GoalTest;
 use crate::growth::RoadmapGrowth;
 use crate::observations::ObstacleObservations;
 use crate::roadmap::{Roadmap, RoadmapError};
@@ -62,6 +64,8 @@ pub struct Problem {
     start_time: usize,
     growth: Option<Arc<dyn RoadmapGrowth>>,
     observations: Option<Arc<dyn ObstacleObservations>>,
+    goal_test: GoalTest,
+    deadline: Option<usize>,
 }
 
 impl std::fmt::Debug for Problem {
@@ -71,6 +75,8 @@ impl std::fmt::Debug for Problem {
             .field("start", &self.start)
             .field("goal", &self.goal)
             .field("start_time", &self.start_time)
+            .field("goal_test", &self.goal_test)
+            .field("deadline", &self.deadline)
             .finish()
     }
 }
@@ -114,6 +120,8 @@ impl Problem {
             start_time,
             growth: None,
             observations: None,
+            goal_test: GoalTest::default(),
+            deadline: None,
         })
     }
 
@@ -133,6 +141,28 @@ impl Problem {
     pub fn with_observations(mut self, observations: Arc<dyn ObstacleObservations>) -> Problem {
         self.observations = Some(observations);
         self
+    }
+
+    /// The same problem under another goal test (default: [`GoalTest::HoldUntilRest`]).
+    pub fn with_goal_test(mut self, goal_test: GoalTest) -> Problem {
+        self.goal_test = goal_test;
+        self
+    }
+
+    /// When the goal counts as reached.
+    pub fn goal_test(&self) -> GoalTest {
+        self.goal_test
+    }
+
+    /// The same problem with a latest arrival step (`None`: any arrival).
+    pub fn with_deadline(mut self, deadline: Option<usize>) -> Problem {
+        self.deadline = deadline;
+        self
+    }
+
+    /// The latest step a plan may arrive at the goal, if the problem has one.
+    pub fn deadline(&self) -> Option<usize> {
+        self.deadline
     }
 
     /// What a learned planner reads of the obstacles, if the problem's maker gave it.
@@ -246,6 +276,8 @@ impl Problem {
         )?;
         p.growth.clone_from(&self.growth);
         p.observations.clone_from(&self.observations);
+        p.goal_test = self.goal_test;
+        p.deadline = self.deadline;
         Ok(p)
     }
 
@@ -260,6 +292,8 @@ impl Problem {
         )?;
         p.growth.clone_from(&self.growth);
         p.observations.clone_from(&self.observations);
+        p.goal_test = self.goal_test;
+        p.deadline = self.deadline;
         Ok(p)
     }
 }

@@ -5,7 +5,9 @@
 //! current vertex at step `t` the candidates are its edges, self-loop included; a self-loop
 //! (waiting one step) is allowed at most once in a row ([`RolloutConfig::max_waits`] raises
 //! that: ours, not the paper's); no step goes straight back to the previous vertex; a vertex
-//! once left is never entered again. Candidates are tried best first, each checked as a motion
+//! once left is never entered again, but for the goal: an arrival there that the goal test
+//! refuses (the goal pose is hit before the obstacles rest) is not the end, and the rollout goes
+//! on from it (and may come back). Candidates are tried best first, each checked as a motion
 //! starting at `t`; the first free one is taken. Without backtracking, a vertex with no free
 //! candidate is a dead end. Two ways to backtrack ([`Backtracking`]), both of which begin with
 //! exactly the rollout without backtracking, so backtracking only adds successes:
@@ -98,10 +100,18 @@ pub fn rollout(
     ranker: &mut dyn EdgeRanker,
     config: RolloutConfig,
 ) -> PlannerOutput {
+    let goal = match crate::goal_window(problem) {
+        Ok(w) => w,
+        Err(failure) => return fail(failure, 0),
+    };
     match config.backtracking {
-        Backtracking::Stack { push } => history::history_rollout(problem, ranker, push, config),
-        Backtracking::None => depth_first(problem, ranker, None, config),
-        Backtracking::DepthFirst { top_k } => depth_first(problem, ranker, Some(top_k), config),
+        Backtracking::Stack { push } => {
+            history::history_rollout(problem, ranker, push, config, goal)
+        }
+        Backtracking::None => depth_first(problem, ranker, None, config, goal),
+        Backtracking::DepthFirst { top_k } => {
+            depth_first(problem, ranker, Some(top_k), config, goal)
+        }
     }
 }
 
@@ -123,7 +133,7 @@ fn allowed_edges(
             if e.to == at.vertex {
                 waits < max_waits
             } else {
-                Some(e.to) != prev && !visited[e.to as usize]
+                Some(e.to) != prev && (!visited[e.to as usize] || e.to == problem.goal())
             }
         })
         .collect()
@@ -143,12 +153,19 @@ fn ranked(
         .collect()
 }
 
-/// Checks moving along `edge` from `at` (a wait for a self-loop).
+/// Checks moving along `edge` from `at` (a wait for a self-loop); a step arriving after the
+/// deadline is refused unchecked.
 fn try_edge(
     problem: &Problem,
     at: Waypoint,
     edge: Edge,
 ) -> Result<bool, dynaplan_robot::RobotError> {
+    if problem
+        .deadline()
+        .is_some_and(|d| at.time + edge.steps as usize > d)
+    {
+        return Ok(false);
+    }
     let roadmap = problem.roadmap();
     let checker = problem.checker();
     let q = roadmap.vertex(at.vertex);
@@ -195,6 +212,7 @@ fn depth_first(
     ranker: &mut dyn EdgeRanker,
     top_k: Option<usize>,
     config: RolloutConfig,
+    goal: crate::GoalWindow,
 ) -> PlannerOutput {
     let (max_attempts, max_waits) = (config.max_attempts, config.max_waits);
     let (start, mut visited) = match begin(problem) {
@@ -221,7 +239,7 @@ fn depth_first(
         let Some(top) = stack.last_mut() else {
             return fail(PlanFailure::NoPath, expanded);
         };
-        if top.at.vertex == problem.goal() {
+        if top.at.vertex == problem.goal() && goal.accepts(top.at.time) {
             let waypoints = stack.iter().map(|f| f.at).collect();
             return PlannerOutput {
                 result: Ok(Plan::new(waypoints)),

@@ -71,6 +71,26 @@ pub enum PlanViolation {
     /// The world rejected a configuration.
     #[error("the world rejected a configuration: {0}")]
     Checker(String),
+    /// The goal pose collides after the plan's arrival, before the obstacles come to rest
+    /// ([`crate::GoalTest::HoldUntilRest`]: the robot stays at its goal).
+    #[error(
+        "the goal pose collides at step {time}, after the plan's arrival at step {arrival}: the \
+         robot would be hit where it stays"
+    )]
+    GoalHitAfterArrival {
+        /// The arrival step.
+        arrival: usize,
+        /// The step of the collision.
+        time: usize,
+    },
+    /// The plan arrives after the problem's deadline.
+    #[error("the plan arrives at step {arrival}, after the deadline at step {deadline}")]
+    LateArrival {
+        /// The arrival step.
+        arrival: usize,
+        /// The deadline.
+        deadline: usize,
+    },
     /// The plan's own roadmap does not start with the problem's vertices.
     #[error("the plan's roadmap does not extend the problem's (vertex {0} differs)")]
     ForeignRoadmap(u32),
@@ -78,8 +98,11 @@ pub enum PlanViolation {
 
 /// Re-simulates `plan` on `problem`: every edge exists with the stated duration, waits go
 /// forward in time, and every interpolated pose is free at its time (and, in the continuous
-/// time model, the ego is certified free between consecutive steps). The checks are made on a
-/// fork of the problem's checker, so they are not added to any planner's counts.
+/// time model, the ego is certified free between consecutive steps). Under
+/// [`GoalTest::HoldUntilRest`](crate::GoalTest::HoldUntilRest) the goal pose is then held, step
+/// by step, from the arrival until the world's rest step; a deadline bounds the arrival. The
+/// checks are made on a fork of the problem's checker, so they are not added to any planner's
+/// counts.
 pub fn validate_plan(problem: &Problem, plan: &Plan) -> Result<(), PlanViolation> {
     let roadmap = plan.roadmap_in(problem);
     if let Some(grown) = &plan.roadmap {
@@ -172,6 +195,34 @@ pub fn validate_plan(problem: &Problem, plan: &Plan) -> Result<(), PlanViolation
             between(&prev, &q, a.time + k - 1, index)?;
             free(&q, a.time + k, index)?;
             prev.copy_from_slice(&q);
+        }
+    }
+    if let Some(deadline) = problem.deadline()
+        && last.time > deadline
+    {
+        return Err(PlanViolation::LateArrival {
+            arrival: last.time,
+            deadline,
+        });
+    }
+    if problem.goal_test() == crate::GoalTest::HoldUntilRest {
+        // the robot stays at the goal: hold it there until nothing moves any more
+        let qg = roadmap.vertex(last.vertex);
+        let hit = |time| PlanViolation::GoalHitAfterArrival {
+            arrival: last.time,
+            time,
+        };
+        for t in last.time + 1..=crate::rest_step(problem) {
+            match checker.is_free_between(qg, qg, t - 1) {
+                Ok(true) => {}
+                Ok(false) => return Err(hit(t - 1)),
+                Err(e) => return Err(PlanViolation::Checker(e.to_string())),
+            }
+            match checker.is_free(qg, t) {
+                Ok(true) => {}
+                Ok(false) => return Err(hit(t)),
+                Err(e) => return Err(PlanViolation::Checker(e.to_string())),
+            }
         }
     }
     Ok(())

@@ -25,12 +25,14 @@ use crate::spec::ProblemSpec;
 
 /// The bytes every problem-set file starts with.
 pub const MAGIC: &[u8; 18] = b"DYNAPLAN-PROBLEMS\n";
-/// The format version this build writes (it reads this one and version 1).
+/// The format version this build writes (it reads this one and versions 1 and 2).
 ///
-/// Version 2 changed no byte of the layout, only a default: a world whose record does not say
-/// `time_model` is in the continuous model (the library's default) in version 2, and in the
-/// discrete one in version 1, whose files were all drawn in it.
-pub const FORMAT_VERSION: u32 = 2;
+/// Versions 2 and 3 changed no byte of the layout, only defaults: a world whose record does not
+/// say `time_model` is in the continuous model (the library's default) from version 2 on, and in
+/// the discrete one in version 1, whose files were all drawn in it; a record that does not say
+/// `goal_test` holds the goal until rest from version 3 on, and tests the arrival only (the
+/// paper's test, under which they were all drawn) in versions 1 and 2.
+pub const FORMAT_VERSION: u32 = 3;
 
 /// The oldest format version this build reads.
 pub const OLDEST_READABLE_VERSION: u32 = 1;
@@ -215,8 +217,8 @@ impl ProblemSet {
                     if crc32fast::hash(body) != crc {
                         return Err(corrupt("checksum does not match".into()));
                     }
-                    let spec = if version == 1 {
-                        legacy_spec(body)
+                    let spec = if version < FORMAT_VERSION {
+                        legacy_spec(body, version)
                     } else {
                         serde_json::from_slice(body)
                     }
@@ -261,13 +263,21 @@ pub struct ProblemSetWriter {
     written: usize,
 }
 
-/// A version-1 record: its world in the discrete time model unless it says otherwise.
-fn legacy_spec(body: &[u8]) -> serde_json::Result<ProblemSpec> {
+/// A record of an older version: its goal tested at the arrival only, and (version 1) its world
+/// in the discrete time model, unless it says otherwise.
+fn legacy_spec(body: &[u8], version: u32) -> serde_json::Result<ProblemSpec> {
     let mut value: serde_json::Value = serde_json::from_slice(body)?;
-    if let Some(world) = value.get_mut("world").and_then(|w| w.as_object_mut()) {
+    if version == 1
+        && let Some(world) = value.get_mut("world").and_then(|w| w.as_object_mut())
+    {
         world
             .entry("time_model")
             .or_insert_with(|| serde_json::Value::from("discrete"));
+    }
+    if let Some(record) = value.as_object_mut() {
+        record
+            .entry("goal_test")
+            .or_insert_with(|| serde_json::Value::from("arrival"));
     }
     serde_json::from_value(value)
 }

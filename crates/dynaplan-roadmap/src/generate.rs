@@ -338,6 +338,7 @@ impl ProblemGenerator {
             goal: 1,
             start_time: 0,
             sipp_arrival: None,
+            goal_test: preset.goal_test,
         };
         spec.make_portable();
         Ok(Some(spec))

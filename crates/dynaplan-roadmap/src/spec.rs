@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use dynaplan_core::{Problem, Roadmap};
 use dynaplan_robot::fixtures::{from_portable, to_portable};
-use dynaplan_robot::{ArmLibrary, World, WorldSpec};
+use dynaplan_robot::{ArmLibrary, GoalTest, World, WorldSpec};
 use serde::{Deserialize, Serialize};
 
 use crate::connect::{Connection, connect};
@@ -140,6 +140,10 @@ pub struct ProblemSpec {
     /// SIPP's optimal arrival time, when known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sipp_arrival: Option<usize>,
+    /// When the goal counts as reached (default: held until the obstacles rest; the paper's
+    /// presets draw their problems under the arrival test).
+    #[serde(default)]
+    pub goal_test: GoalTest,
 }
 
 /// A problem made concrete: the world, the roadmap, and the problem over them.
@@ -182,7 +186,8 @@ impl ProblemSpec {
             self.goal,
             self.start_time,
         )?
-        .with_growth(Arc::new(growth));
+        .with_growth(Arc::new(growth))
+        .with_goal_test(self.goal_test);
         problem.validate_vertices()?;
         Ok(Instance { world, problem })
     }

@@ -265,6 +265,14 @@ pub struct EnvPreset {
     /// (`kuka7-capsules` is served by `kuka7`'s); default: its own name.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub models: Option<String>,
+    /// When its problems' goals count as reached (default: held until the obstacles rest; the
+    /// paper's six presets: `arrival`, the paper's test).
+    #[serde(default, skip_serializing_if = "is_default_goal_test")]
+    pub goal_test: crate::GoalTest,
+}
+
+fn is_default_goal_test(test: &crate::GoalTest) -> bool {
+    *test == crate::GoalTest::default()
 }
 
 fn is_default_rule(rule: &crate::collision_rule::CollisionRule) -> bool {

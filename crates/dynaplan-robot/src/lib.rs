@@ -80,6 +80,7 @@ pub mod env;
 pub mod error;
 pub mod fixtures;
 pub mod geometry;
+pub mod goal_test;
 pub mod ik;
 pub mod limits;
 pub mod motion_bound;
@@ -102,6 +103,7 @@ pub use env::{
 };
 pub use error::{Result, RobotError};
 pub use geometry::{LinkShape, MeshMode, ShapeGeometry};
+pub use goal_test::GoalTest;
 pub use ik::{IkConfig, IkMethod, IkSolution, inverse_kinematics, solve_position};
 pub use scene_plan::{RoadmapSettings, ScenePlan};
 pub use self_collision::{AllowListConfig, AllowedCollisions, DisableReason};

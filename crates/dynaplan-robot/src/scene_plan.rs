@@ -6,6 +6,8 @@
 //! start = [0.0, -0.6, 0.0, -2.2, 0.0, 1.6, 0.8]
 //! goal = [1.8, 0.2, 0.0, -1.4, 0.0, 1.7, 0.8]
 //! roadmap = { samples = 600, k = 20, seed = 1 }
+//! deadline = 300          # optional: arrive by step 300
+//! goal_test = "hold-until-rest"   # the default: the goal stays free until the obstacles rest
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -69,4 +71,11 @@ pub struct ScenePlan {
     /// allow).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub step_seconds: Option<f64>,
+    /// When the goal counts as reached (default: the goal pose held free from the arrival until
+    /// the obstacles rest; `"arrival"` is the paper's test).
+    #[serde(default)]
+    pub goal_test: crate::GoalTest,
+    /// The latest step the robot may arrive at the goal (default: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deadline: Option<usize>,
 }

@@ -4,7 +4,9 @@
 //! Every state reachable at step `t` is expanded before any at `t + 1`, every motion checked
 //! eagerly; the first step at which the goal is reached is the optimal arrival. Past `T − 1` the
 //! world is static, so a vertex reached at or after `T − 1` is not expanded again, and the search
-//! ends when no layer is left. Slow by design and independent of the safe-interval machinery.
+//! ends when no layer is left. Slow by design and independent of the safe-interval machinery:
+//! the goal test (the goal pose held until the obstacles rest, by default) is checked pose by
+//! pose at each arrival.
 //!
 //! [`WaitLimitedBruteForce`] adds to each state the waits taken in a row to reach it and allows
 //! at most `max_waits` (a state reached with fewer waits in a row dominates the same vertex and
@@ -68,8 +70,27 @@ fn search(problem: &Problem, max_waits: usize) -> SearchResult {
     let mut frontier: Vec<(u32, usize)> = vec![(problem.start(), 0)];
     let mut t = t0;
     let mut expanded = 0u64;
+    // whether the goal test accepts arriving at the goal at step `t`: checked here pose by
+    // pose, independently of `goal_window`
+    let qg = roadmap.vertex(problem.goal());
+    let accepts = |t: usize| -> Result<bool, dynaplan_core::RobotError> {
+        if problem.deadline().is_some_and(|d| t > d) {
+            return Ok(false);
+        }
+        if problem.goal_test() == dynaplan_core::GoalTest::HoldUntilRest {
+            for s in t + 1..=dynaplan_core::rest_step(problem) {
+                if !checker.is_free_between(qg, qg, s - 1)? || !checker.is_free(qg, s)? {
+                    return Ok(false);
+                }
+            }
+        }
+        Ok(true)
+    };
     loop {
-        if frontier.iter().any(|&(v, _)| v == problem.goal()) {
+        if problem.deadline().is_some_and(|d| t > d) {
+            return Ok((Err(PlanFailure::NoPath), expanded));
+        }
+        if frontier.iter().any(|&(v, _)| v == problem.goal()) && accepts(t)? {
             let mut rev = vec![Waypoint {
                 vertex: problem.goal(),
                 time: t,

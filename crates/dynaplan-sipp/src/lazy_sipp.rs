@@ -24,6 +24,11 @@
 //! states than SIPP expands (each a motion check of its own), and in the worst case (a goal
 //! behind a long blockade) it can check more than SIPP does. From `T − 1` on the world is
 //! static, so arrivals at a vertex at or after `T − 1` are one state, and nobody waits there.
+//!
+//! The goal is reached when it is popped at a step its goal test accepts
+//! ([`dynaplan_core::goal_window`], computed first): under the default hold-until-rest test an
+//! earlier arrival there is a state like any other, and the heuristic is raised to the first
+//! accepted step.
 
 use dynaplan_core::{Plan, PlanFailure, Planner, PlannerOutput, Problem, Waypoint};
 
@@ -59,6 +64,10 @@ fn search(problem: &Problem, budget: u64) -> SearchResult {
     let checker = problem.checker();
     let last = problem.horizon().saturating_sub(1);
     let t0 = problem.start_time();
+    let goal = match dynaplan_core::goal_window(problem) {
+        Ok(w) => w,
+        Err(failure) => return Ok((Err(failure), 0)),
+    };
     let h = step_heuristic(roadmap, problem.goal());
     let Some(h0) = h[problem.start() as usize] else {
         return Ok((Err(PlanFailure::NoPath), 0));
@@ -100,7 +109,7 @@ fn search(problem: &Problem, budget: u64) -> SearchResult {
         parent: None,
     }];
     let mut open = OpenList::default();
-    open.push(t0, h0, 0);
+    open.push(t0, goal.heuristic(t0, h0), 0);
     let mut expanded = 0u64;
     while let Some(id) = open.pop() {
         let (v, t) = (nodes[id].vertex, nodes[id].time);
@@ -133,7 +142,7 @@ fn search(problem: &Problem, budget: u64) -> SearchResult {
             continue;
         }
         is_closed(v, t, true);
-        if v == problem.goal() {
+        if v == problem.goal() && goal.accepts(t) {
             return Ok((Ok(reconstruct(&nodes, id)), expanded));
         }
         if expanded >= budget {
@@ -146,7 +155,7 @@ fn search(problem: &Problem, budget: u64) -> SearchResult {
             }
             let Some(hu) = h[e.to as usize] else { continue };
             let arrival = t + e.steps as usize;
-            if is_closed(e.to, arrival, false) {
+            if is_closed(e.to, arrival, false) || goal.too_late(arrival + hu) {
                 continue;
             }
             nodes.push(Node {
@@ -154,16 +163,16 @@ fn search(problem: &Problem, budget: u64) -> SearchResult {
                 time: arrival,
                 parent: Some(id),
             });
-            open.push(arrival, hu, nodes.len() - 1);
+            open.push(arrival, goal.heuristic(arrival, hu), nodes.len() - 1);
         }
-        if t < last && !is_closed(v, t + 1, false) {
-            let hv = h[v as usize].unwrap_or(0);
+        let hv = h[v as usize].unwrap_or(0);
+        if t < last && !is_closed(v, t + 1, false) && !goal.too_late(t + 1 + hv) {
             nodes.push(Node {
                 vertex: v,
                 time: t + 1,
                 parent: Some(id),
             });
-            open.push(t + 1, hv, nodes.len() - 1);
+            open.push(t + 1, goal.heuristic(t + 1, hv), nodes.len() - 1);
         }
     }
     Ok((Err(PlanFailure::NoPath), expanded))

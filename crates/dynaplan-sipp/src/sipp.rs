@@ -6,7 +6,11 @@
 //! departure's motion is free; the first gives the earliest arrival in that target interval.
 //! The search is A* with the static graph distance to the goal in steps as heuristic
 //! (admissible and consistent, as every edge takes at least its own number of steps), and ends
-//! when the goal is popped, so the arrival time is optimal on the roadmap.
+//! when the goal is popped in a state its goal test accepts, so the arrival time is optimal on
+//! the roadmap. Under [`GoalTest::HoldUntilRest`](dynaplan_core::GoalTest::HoldUntilRest) that
+//! is the goal's last safe interval (the one reaching the obstacles' rest), and the heuristic is
+//! raised to the step that interval begins at ([`dynaplan_core::GoalWindow::heuristic`], still
+//! consistent); a goal occupied at rest fails before any safe interval is computed.
 //!
 //! Both end poses of a motion lie in safe intervals already, so only its interior poses are
 //! checked. Departures later than `max(g, T − 1)` are never tried: from `T − 1` on the world is static,
@@ -46,6 +50,10 @@ fn search(problem: &Problem) -> SearchResult {
     let horizon = problem.horizon();
     let last = horizon.saturating_sub(1);
     let t0 = problem.start_time();
+    let goal = match dynaplan_core::goal_window(problem) {
+        Ok(w) => w,
+        Err(failure) => return Ok((Err(failure), 0)),
+    };
     let safe = SafeIntervals::compute(roadmap, checker, t0)?;
     let Some(start_interval) = safe.find(problem.start(), t0) else {
         return Ok((Err(PlanFailure::StartInCollision), 0));
@@ -71,7 +79,7 @@ fn search(problem: &Problem) -> SearchResult {
     }];
     best[base[problem.start() as usize] + start_interval] = t0;
     let mut open = OpenList::default();
-    open.push(t0, h0, 0);
+    open.push(t0, goal.heuristic(t0, h0), 0);
     let mut expanded = 0u64;
     while let Some(id) = open.pop() {
         let (v, iv, g) = (nodes[id].vertex, nodes[id].interval, nodes[id].arrival);
@@ -80,7 +88,10 @@ fn search(problem: &Problem) -> SearchResult {
             continue;
         }
         closed[key] = true;
-        if v == problem.goal() {
+        if goal.too_late(g.saturating_add(h[v as usize].unwrap_or(0))) {
+            break; // every state left arrives after the deadline
+        }
+        if v == problem.goal() && goal.accepts(g) {
             return Ok((Ok(reconstruct(&nodes, id)), expanded));
         }
         expanded += 1;
@@ -112,7 +123,7 @@ fn search(problem: &Problem) -> SearchResult {
                 let mut dep = lo;
                 while dep <= hi {
                     let arrival = dep + d;
-                    if arrival >= best[ukey] {
+                    if arrival >= best[ukey] || goal.too_late(arrival) {
                         break;
                     }
                     // both end poses lie in safe intervals: only the interior is unknown
@@ -126,7 +137,7 @@ fn search(problem: &Problem) -> SearchResult {
                             parent: Some(id),
                             departure: dep,
                         });
-                        open.push(arrival, hu, nodes.len() - 1);
+                        open.push(arrival, goal.heuristic(arrival, hu), nodes.len() - 1);
                         break;
                     }
                     dep += 1;

@@ -132,20 +132,28 @@ pub struct WorldArgs {
     /// A distance (metres) the ego must keep from every obstacle; default: each world's own.
     #[arg(long, value_name = "METRES")]
     pub clearance: Option<f64>,
+    /// When the goal counts as reached: `hold-until-rest` (the goal pose stays free from the
+    /// arrival until the obstacles rest) or `arrival` (the paper's); default: what each problem
+    /// says (the paper's presets: `arrival`; scenes: `hold-until-rest`).
+    #[arg(long, value_name = "TEST")]
+    pub goal_test: Option<dynaplan_core::GoalTest>,
 }
 
 impl WorldArgs {
-    /// Applies the overrides to one problem's world. A world they change loses the optimum
-    /// stored with the problem (SIPP's arrival in the world it was drawn in).
+    /// Applies the overrides to one problem (its world, its goal test). A problem they change
+    /// loses the optimum stored with it (SIPP's arrival in the world it was drawn in).
     pub fn apply(&self, spec: &mut dynaplan_roadmap::ProblemSpec) {
-        let before = (spec.world.time_model, spec.world.clearance);
+        let before = (spec.world.time_model, spec.world.clearance, spec.goal_test);
         if let Some(m) = self.time_model {
             spec.world.time_model = m;
         }
         if let Some(c) = self.clearance {
             spec.world.clearance = c;
         }
-        if (spec.world.time_model, spec.world.clearance) != before {
+        if let Some(g) = self.goal_test {
+            spec.goal_test = g;
+        }
+        if (spec.world.time_model, spec.world.clearance, spec.goal_test) != before {
             spec.sipp_arrival = None;
         }
     }

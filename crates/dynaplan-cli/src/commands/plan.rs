@@ -1,5 +1,10 @@
 //! `dynaplan plan`: plan one problem of a set, or a scene, with one planner; optionally write
 //! the plan as a joint trajectory in seconds.
+//!
+//! Exit status: 0 with a valid plan, [`EXIT_NO_PLAN`] (2) when the planner found none,
+//! [`EXIT_INVALID_PLAN`] (3) when its plan failed the validator, 1 for any other error. The
+//! report (text or `--json`) is printed on stdout either way, and the failure's one line on
+//! stderr.
 
 use std::path::PathBuf;
 
@@ -34,11 +39,19 @@ pub struct PlanArgs {
     /// velocity limits allow at the world's speed).
     #[arg(long, value_name = "SECONDS")]
     step_seconds: Option<f64>,
+    /// The latest step the robot may arrive at the goal (default: the scene's, or none).
+    #[arg(long, value_name = "STEP")]
+    deadline: Option<usize>,
     #[command(flatten)]
     models: super::ModelArgs,
     #[command(flatten)]
     world: super::WorldArgs,
 }
+
+/// The exit status of `dynaplan plan` when the planner found no plan.
+pub const EXIT_NO_PLAN: i32 = 2;
+/// The exit status of `dynaplan plan` when the planner's plan failed the validator.
+pub const EXIT_INVALID_PLAN: i32 = 3;
 
 #[derive(Serialize)]
 struct PlanReport {
@@ -46,18 +59,83 @@ struct PlanReport {
     #[serde(skip_serializing_if = "Option::is_none")]
     env: Option<String>,
     planner: String,
+    goal_test: dynaplan_core::GoalTest,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    deadline: Option<usize>,
     success: bool,
     #[serde(skip_serializing_if = "Option::is_none")]
-    failure: Option<String>,
+    failure: Option<FailureReport>,
     arrival_time: Option<usize>,
     sipp_arrival: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    plan: Option<Plan>,
+    plan: Option<PlanOut>,
     stats: PlanStats,
-    valid: bool,
+    /// Present only when a plan was made: whether the validator accepted it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    valid: Option<bool>,
     #[serde(skip_serializing_if = "Option::is_none")]
     collides_between: Option<bool>,
 }
+
+/// Why there is no (valid) plan: a short name of the cause, its sentence, and its fields.
+#[derive(Serialize)]
+struct FailureReport {
+    kind: String,
+    message: String,
+    cause: serde_json::Value,
+}
+
+/// A plan as printed: each waypoint with its configuration, so that it is usable without the
+/// roadmap (the learned planner's retry plans on a grown copy the output does not carry).
+#[derive(Serialize)]
+struct PlanOut {
+    /// Vertices of `grown_roadmap` when the planner grew the problem's roadmap.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    grown_roadmap: bool,
+    waypoints: Vec<WaypointOut>,
+}
+
+#[derive(Serialize)]
+struct WaypointOut {
+    vertex: u32,
+    time: usize,
+    configuration: Vec<f64>,
+}
+
+impl PlanOut {
+    fn of(plan: &Plan, problem: &dynaplan_core::Problem) -> PlanOut {
+        let roadmap = plan.roadmap_in(problem);
+        PlanOut {
+            grown_roadmap: plan.roadmap.is_some(),
+            waypoints: plan
+                .waypoints
+                .iter()
+                .map(|w| WaypointOut {
+                    vertex: w.vertex,
+                    time: w.time,
+                    configuration: roadmap.vertex(w.vertex).to_vec(),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// A planning run that ended without a valid plan: the exit status and the line for stderr.
+#[derive(Debug)]
+pub struct PlanFailed {
+    /// [`EXIT_NO_PLAN`] or [`EXIT_INVALID_PLAN`].
+    pub code: i32,
+    /// What went wrong, one line.
+    pub message: String,
+}
+
+impl std::fmt::Display for PlanFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for PlanFailed {}
 
 /// Runs `dynaplan plan`.
 pub fn run(a: PlanArgs) -> CmdResult {
@@ -66,27 +144,40 @@ pub fn run(a: PlanArgs) -> CmdResult {
     }
     let loaded = a.source.load(&a.world)?;
     let planner = planner_for(&a.planner, &loaded, &a.models)?;
-    let problem = &loaded.problem;
+    let problem = &loaded
+        .problem
+        .clone()
+        .with_deadline(a.deadline.or(loaded.problem.deadline()));
     let out = run_planner(planner.as_ref(), problem);
     let valid = match &out.result {
-        Ok(plan) => validate_plan(problem, plan).map_err(|v| v.to_string()),
+        Ok(plan) => validate_plan(problem, plan),
         Err(_) => Ok(()),
     };
     let report = PlanReport {
         problem: loaded.label.clone(),
         env: loaded.env.clone(),
         planner: planner.name().to_string(),
+        goal_test: problem.goal_test(),
+        deadline: problem.deadline(),
         success: out.result.is_ok() && valid.is_ok(),
         failure: match (&out.result, &valid) {
-            (Err(f), _) => Some(f.to_string()),
-            (Ok(_), Err(v)) => Some(format!("invalid plan: {v}")),
+            (Err(f), _) => Some(FailureReport {
+                kind: f.kind().to_string(),
+                message: f.to_string(),
+                cause: serde_json::to_value(f)?,
+            }),
+            (Ok(_), Err(v)) => Some(FailureReport {
+                kind: "invalid_plan".to_string(),
+                message: format!("invalid plan: {v}"),
+                cause: serde_json::to_value(v)?,
+            }),
             _ => None,
         },
         arrival_time: out.arrival_time(),
         sipp_arrival: loaded.sipp_arrival,
-        plan: out.result.as_ref().ok().cloned(),
+        plan: out.result.as_ref().ok().map(|p| PlanOut::of(p, problem)),
         stats: out.stats,
-        valid: valid.is_ok(),
+        valid: out.result.is_ok().then_some(valid.is_ok()),
         collides_between: match (&out.result, a.substeps) {
             (Ok(plan), Some(n)) if valid.is_ok() => Some(
                 dynaplan_eval::first_collision_between(&loaded.world, problem, plan, n)?.is_some(),
@@ -119,8 +210,20 @@ pub fn run(a: PlanArgs) -> CmdResult {
             );
         }
     }
+    let failed = report.failure.as_ref().map(|f| PlanFailed {
+        code: if out.result.is_ok() {
+            EXIT_INVALID_PLAN
+        } else {
+            EXIT_NO_PLAN
+        },
+        message: format!(
+            "{}, planner {}: {}",
+            report.problem, report.planner, f.message
+        ),
+    });
     if a.json {
-        return print_json(&report);
+        print_json(&report)?;
+        return failed.map_or(Ok(()), |f| Err(f.into()));
     }
     outln!(
         "{}, planner {}: {}",
@@ -128,13 +231,13 @@ pub fn run(a: PlanArgs) -> CmdResult {
         report.planner,
         match &report.failure {
             None => "solved".to_string(),
-            Some(f) => format!("failed: {f}"),
+            Some(f) => format!("failed: {}", f.message),
         }
     );
     if let Some(plan) = &report.plan {
         outln!(
             "  arrival at step {} (SIPP's optimum: {}), {} waypoints",
-            plan.arrival_time().unwrap_or(0),
+            report.arrival_time.unwrap_or(0),
             report
                 .sipp_arrival
                 .map_or("unknown".into(), |t| t.to_string()),
@@ -154,5 +257,5 @@ pub fn run(a: PlanArgs) -> CmdResult {
         report.stats.expanded_states,
         report.stats.wall_ms
     );
-    Ok(())
+    failed.map_or(Ok(()), |f| Err(f.into()))
 }

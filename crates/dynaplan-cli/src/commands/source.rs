@@ -96,12 +96,10 @@ fn load_scene(
         spec.clearance = c;
     }
     let world = Arc::new(spec.build(&ArmLibrary::new())?);
-    let problem = RoadmapBuilder::from_settings(&plan.roadmap)?.problem(
-        world.clone(),
-        &plan.start,
-        &plan.goal,
-        plan.start_time,
-    )?;
+    let problem = RoadmapBuilder::from_settings(&plan.roadmap)?
+        .problem(world.clone(), &plan.start, &plan.goal, plan.start_time)?
+        .with_goal_test(world_args.goal_test.unwrap_or(plan.goal_test))
+        .with_deadline(plan.deadline);
     Ok(Loaded {
         env: None,
         label: format!("scene {}", path.display()),

@@ -17,6 +17,10 @@
 //!   right after a wait (there is no wait counter);
 //! * the plan is read back from the last predecessor recorded for each (vertex, step).
 //!
+//! Ours, outside the paper's goal test: an arrival at the goal that
+//! [`GoalTest::HoldUntilRest`](crate::GoalTest::HoldUntilRest) refuses is a vertex like any
+//! other, and edges back into the goal stay candidates after it is left.
+//!
 //! [`RolloutConfig::max_waits`] other than the paper's 1 is ours: after a wait the previous
 //! vertex becomes the one waited at only once `max_waits` waits in a row have been taken (0: no
 //! wait is ever taken); with 1 that is the reference's rule exactly.
@@ -130,6 +134,7 @@ pub(super) fn history_rollout(
     ranker: &mut dyn EdgeRanker,
     push: usize,
     config: RolloutConfig,
+    goal: crate::GoalWindow,
 ) -> PlannerOutput {
     let start = match begin(problem) {
         Ok((start, _)) => start,
@@ -140,7 +145,7 @@ pub(super) fn history_rollout(
         max_attempts: config.max_attempts,
         expanded: 0,
     };
-    if start.vertex == problem.goal() {
+    if start.vertex == problem.goal() && goal.accepts(start.time) {
         return PlannerOutput {
             result: Ok(Plan::new(vec![start])),
             expanded_states: 0,
@@ -168,7 +173,7 @@ pub(super) fn history_rollout(
                 .neighbors(at.vertex)
                 .iter()
                 .copied()
-                .filter(|e| !left[e.to as usize])
+                .filter(|e| !left[e.to as usize] || e.to == problem.goal())
                 .collect();
             spent.expanded += 1;
             // best last, so that popping tries the best first
@@ -226,7 +231,7 @@ pub(super) fn history_rollout(
         };
         parent.insert(next, entry.at());
         at = next;
-        if next.vertex == problem.goal() {
+        if next.vertex == problem.goal() && goal.accepts(next.time) {
             return PlannerOutput {
                 result: Ok(read_back(&parent, start, next)),
                 expanded_states: spent.expanded,

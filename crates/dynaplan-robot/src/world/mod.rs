@@ -533,6 +533,22 @@ impl WorldBuilder {
                     RobotError::spec(format!("{ctx}, trajectory step {t}"), e.to_string())
                 })?;
             }
+            // planners take the world to be at rest from the horizon's last step on
+            let last = self.horizon - 1;
+            if let Some(t) =
+                (last + 1..o.trajectory.len()).find(|&t| o.trajectory[t] != o.trajectory[last])
+            {
+                return Err(RobotError::spec(
+                    ctx,
+                    format!(
+                        "the trajectory still moves at step {t}, beyond the horizon of {} steps \
+                         (steps 0..{last}): planners take the obstacles to be at rest from step \
+                         {last} on; raise `horizon` to at least {}",
+                        self.horizon,
+                        o.trajectory.len()
+                    ),
+                ));
+            }
         }
         for (i, c) in self.cuboids.iter().enumerate() {
             let ok = c.center.iter().chain(&c.rpy).all(|v| v.is_finite())
@@ -556,7 +572,26 @@ impl WorldBuilder {
             }
         }
         for (i, shape) in self.shapes.iter().enumerate() {
-            shape.validate(&format!("shape {i} (`{}`)", shape.name))?;
+            let ctx = format!("shape {i} (`{}`)", shape.name);
+            shape.validate(&ctx)?;
+            let last = self.horizon - 1;
+            if let Some(k) = shape
+                .keyframes
+                .iter()
+                .find(|k| k.step > last && k.pose != shape.pose_at(last as f64))
+            {
+                return Err(RobotError::spec(
+                    ctx,
+                    format!(
+                        "keyframe at step {} lies beyond the horizon of {} steps (steps \
+                         0..{last}): planners take the obstacles to be at rest from step {last} \
+                         on; raise `horizon` to at least {}",
+                        k.step,
+                        self.horizon,
+                        shape.last_step() + 1
+                    ),
+                ));
+            }
         }
         // the static shapes join the cuboids; the moving ones follow the arms
         let mut statics = ShapeGroups::default();
