@@ -271,4 +271,11 @@ impl CollisionChecker for CheckCache {
     fn fork(&self) -> Arc<dyn CollisionChecker> {
         Arc::new(CheckCache::new(self.inner.fork()))
     }
+    fn contacts(
+        &self,
+        q: &[f64],
+        t: usize,
+    ) -> Result<Vec<dynaplan_robot::Contact>, dynaplan_robot::RobotError> {
+        self.inner.contacts(q, t)
+    }
 }

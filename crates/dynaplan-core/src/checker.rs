@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use dynaplan_robot::{CheckCounts, MotionCheck, RobotError, TimeModel, World};
+use dynaplan_robot::{CheckCounts, Contact, MotionCheck, RobotError, TimeModel, World};
 
 /// State validity and motion validation over discrete time, counted.
 ///
@@ -45,6 +45,12 @@ pub trait CollisionChecker: Send + Sync {
     fn counts(&self) -> CheckCounts;
     /// The same checker with fresh counters.
     fn fork(&self) -> Arc<dyn CollisionChecker>;
+    /// Where the ego at `q` touches at step `t` (each link and what it touches), to explain a
+    /// collision; not counted. Default: nothing known.
+    fn contacts(&self, q: &[f64], t: usize) -> Result<Vec<Contact>, RobotError> {
+        let _ = (q, t);
+        Ok(Vec::new())
+    }
 }
 
 impl CollisionChecker for World {
@@ -88,5 +94,8 @@ impl CollisionChecker for World {
     }
     fn fork(&self) -> Arc<dyn CollisionChecker> {
         Arc::new(World::fork(self))
+    }
+    fn contacts(&self, q: &[f64], t: usize) -> Result<Vec<Contact>, RobotError> {
+        World::contacts(self, q, t)
     }
 }

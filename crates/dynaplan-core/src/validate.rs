@@ -2,6 +2,7 @@
 //! problem's roadmap or on the grown copy the plan carries.
 
 use dynaplan_robot::world::interpolate_into;
+use dynaplan_robot::{Contact, describe_contacts};
 
 use crate::plan::{Plan, Waypoint};
 use crate::problem::Problem;
@@ -53,12 +54,18 @@ pub enum PlanViolation {
         given: i64,
     },
     /// A pose of the plan collides.
-    #[error("collision at step {time} on the way to waypoint {index}")]
+    #[error(
+        "collision at step {time} on the way to waypoint {index}{}",
+        contacts_suffix(contacts)
+    )]
     Collision {
         /// Index of the waypoint being approached (0: the start pose).
         index: usize,
         /// The step at which the ego collides.
         time: usize,
+        /// Where: each ego link and what it touches (empty when the checker cannot say).
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        contacts: Vec<Contact>,
     },
     /// The plan is not certified free between two steps (continuous-time model).
     #[error("collision between steps {time} and {} on the way to waypoint {index}", .time + 1)]
@@ -75,13 +82,17 @@ pub enum PlanViolation {
     /// ([`crate::GoalTest::HoldUntilRest`]: the robot stays at its goal).
     #[error(
         "the goal pose collides at step {time}, after the plan's arrival at step {arrival}: the \
-         robot would be hit where it stays"
+         robot would be hit where it stays{}",
+        contacts_suffix(contacts)
     )]
     GoalHitAfterArrival {
         /// The arrival step.
         arrival: usize,
         /// The step of the collision.
         time: usize,
+        /// Where (empty when the checker cannot say, or the hit is between two steps).
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        contacts: Vec<Contact>,
     },
     /// The plan arrives after the problem's deadline.
     #[error("the plan arrives at step {arrival}, after the deadline at step {deadline}")]
@@ -94,6 +105,15 @@ pub enum PlanViolation {
     /// The plan's own roadmap does not start with the problem's vertices.
     #[error("the plan's roadmap does not extend the problem's (vertex {0} differs)")]
     ForeignRoadmap(u32),
+}
+
+/// `": <contacts>"`, or nothing without any.
+fn contacts_suffix(contacts: &[Contact]) -> String {
+    if contacts.is_empty() {
+        String::new()
+    } else {
+        format!(": {}", describe_contacts(contacts))
+    }
 }
 
 /// Re-simulates `plan` on `problem`: every edge exists with the stated duration, waits go
@@ -135,7 +155,11 @@ pub fn validate_plan(problem: &Problem, plan: &Plan) -> Result<(), PlanViolation
     let free = |q: &[f64], time: usize, index: usize| -> Result<(), PlanViolation> {
         match checker.is_free(q, time) {
             Ok(true) => Ok(()),
-            Ok(false) => Err(PlanViolation::Collision { index, time }),
+            Ok(false) => Err(PlanViolation::Collision {
+                index,
+                time,
+                contacts: checker.contacts(q, time).unwrap_or_default(),
+            }),
             Err(e) => Err(PlanViolation::Checker(e.to_string())),
         }
     };
@@ -208,19 +232,20 @@ pub fn validate_plan(problem: &Problem, plan: &Plan) -> Result<(), PlanViolation
     if problem.goal_test() == crate::GoalTest::HoldUntilRest {
         // the robot stays at the goal: hold it there until nothing moves any more
         let qg = roadmap.vertex(last.vertex);
-        let hit = |time| PlanViolation::GoalHitAfterArrival {
+        let hit = |time, contacts| PlanViolation::GoalHitAfterArrival {
             arrival: last.time,
             time,
+            contacts,
         };
         for t in last.time + 1..=crate::rest_step(problem) {
             match checker.is_free_between(qg, qg, t - 1) {
                 Ok(true) => {}
-                Ok(false) => return Err(hit(t - 1)),
+                Ok(false) => return Err(hit(t - 1, Vec::new())),
                 Err(e) => return Err(PlanViolation::Checker(e.to_string())),
             }
             match checker.is_free(qg, t) {
                 Ok(true) => {}
-                Ok(false) => return Err(hit(t)),
+                Ok(false) => return Err(hit(t, checker.contacts(qg, t).unwrap_or_default())),
                 Err(e) => return Err(PlanViolation::Checker(e.to_string())),
             }
         }

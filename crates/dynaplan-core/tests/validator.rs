@@ -135,9 +135,11 @@ fn collisions_at_the_start_and_during_a_wait_are_caught() {
         )
         .unwrap()
     };
-    assert_eq!(
-        validate_plan(&at(v, t), &Plan::new(vec![Waypoint { vertex: v, time: t }])),
-        Err(PlanViolation::Collision { index: 0, time: t })
+    let found = validate_plan(&at(v, t), &Plan::new(vec![Waypoint { vertex: v, time: t }]));
+    assert!(
+        matches!(&found, Err(PlanViolation::Collision { index: 0, time, contacts })
+            if *time == t && !contacts.is_empty()),
+        "{found:?}"
     );
     let wait = Plan::new(vec![
         Waypoint {
@@ -152,11 +154,7 @@ fn collisions_at_the_start_and_during_a_wait_are_caught() {
     // in continuous time the obstacle may already be caught on its way in, between wt and wt + 1
     let found = validate_plan(&at(wv, wt), &wait);
     assert!(
-        found
-            == Err(PlanViolation::Collision {
-                index: 1,
-                time: wt + 1
-            })
+        matches!(&found, Err(PlanViolation::Collision { index: 1, time, .. }) if *time == wt + 1)
             || found == Err(PlanViolation::CollisionBetween { index: 1, time: wt }),
         "{found:?}"
     );

@@ -25,7 +25,11 @@ fn all_kinds() -> Vec<Run> {
         ),
         Run::failed(PlanFailure::Budget(200), stats()),
         Run {
-            result: RunResult::Rejected(PlanViolation::Collision { index: 2, time: 5 }),
+            result: RunResult::Rejected(PlanViolation::Collision {
+                index: 2,
+                time: 5,
+                contacts: Vec::new(),
+            }),
             stats: stats(),
         },
     ]

@@ -51,10 +51,13 @@ pub enum RoadmapBuildError {
         source: RobotError,
     },
     /// The start or the goal touches the static geometry or the robot itself.
-    #[error("the {which} configuration touches the static obstacles or the robot itself")]
+    #[error("the {which} configuration collides with the static geometry: {contacts}")]
     Blocked {
         /// `start` or `goal`.
         which: &'static str,
+        /// Where: the links and what each touches (``link `base_link` touches shape 0
+        /// (`table`)``, …).
+        contacts: String,
     },
     /// The connection rule cannot be used.
     #[error("connection: {0}")]
@@ -158,7 +161,8 @@ impl RoadmapBuilder {
         if let Some(f) = &filter {
             for (which, q) in [("start", start), ("goal", goal)] {
                 if !f.is_free(q, 0)? {
-                    return Err(RoadmapBuildError::Blocked { which });
+                    let contacts = dynaplan_robot::describe_contacts(&f.contacts(q, 0)?);
+                    return Err(RoadmapBuildError::Blocked { which, contacts });
                 }
             }
         }

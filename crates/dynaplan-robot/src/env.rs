@@ -551,18 +551,20 @@ impl Environment {
                     arm: o.arm.clone(),
                     base: PoseSpec::from_isometry(base),
                     trajectory: TrajectorySpec::Poses(traj.clone()),
+                    clearance: 0.0,
                 })
                 .collect(),
             cuboids: cuboids.to_vec(),
             shapes: Vec::new(),
             horizon: self.preset.horizon,
             speed: self.preset.speed,
-            self_collision: false,
+            self_collision: Some(false),
             allowed_collisions: None,
             time_model: Default::default(),
             clearance: 0.0,
             contact_distance: self.preset.collision.contact_distance,
             ignore_static_pairs: self.preset.collision.ignore_static_pairs,
+            allowed_contacts: Vec::new(),
         })
     }
 

@@ -108,9 +108,9 @@ pub use ik::{IkConfig, IkMethod, IkSolution, inverse_kinematics, solve_position}
 pub use scene_plan::{RoadmapSettings, ScenePlan};
 pub use self_collision::{AllowListConfig, AllowedCollisions, DisableReason};
 pub use shape_spec::{AllowedCollisionsSpec, GeometrySpec, ShapeSpec};
-pub use spec::{ArmLibrary, ArmSpec, SceneFile, WorldSpec};
+pub use spec::{AllowedContactSpec, ArmLibrary, ArmSpec, SceneFile, WorldSpec};
 pub use urdf::{PackageMap, UrdfOptions, load_arm, load_arm_from_str};
 pub use world::{
-    CheckCounters, CheckCounts, Cuboid, MotionCheck, MovingShape, ObstacleArm, PoseKeyframe,
-    TimeModel, World, WorldBuilder,
+    CheckCounters, CheckCounts, Contact, Cuboid, MotionCheck, MovingShape, ObstacleArm, ObstacleId,
+    PoseKeyframe, TimeModel, Touched, World, WorldBuilder, describe_contacts,
 };

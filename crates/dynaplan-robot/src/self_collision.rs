@@ -355,6 +355,25 @@ pub struct SelfCollisionCheck {
 }
 
 impl SelfCollisionCheck {
+    /// The pairs of `arm`'s links (link indices, each once) whose checked shapes touch at `q`
+    /// (valid, root at `base`): what a report of a self-collision names.
+    pub(crate) fn touching_links(&self, arm: &Arm, q: &[f64], base: &Frame) -> Vec<(usize, usize)> {
+        let placed = arm.placed_shapes(q, base);
+        let mut out: Vec<(usize, usize)> = self
+            .pairs
+            .iter()
+            .filter(|&&(a, b)| narrow::intersects(&placed[a as usize].1, &placed[b as usize].1))
+            .map(|&(a, b)| {
+                (
+                    self.shape_link[a as usize] as usize,
+                    self.shape_link[b as usize] as usize,
+                )
+            })
+            .collect();
+        out.dedup();
+        out
+    }
+
     /// The pairs of `arm`'s links (both with shapes, not allowed by `allowed`) to check.
     pub fn new(arm: &Arm, allowed: &AllowedCollisions) -> Result<Self> {
         allowed.check_links(arm)?;
@@ -397,7 +416,8 @@ impl SelfCollisionCheck {
     }
 
     /// Whether `arm` at `q` (valid, root at `base`) touches an obstacle or itself: every shape
-    /// is placed once, those of links `from_link..` are handed to `hits_obstacle` (the first hit
+    /// is placed once, those of links `from_link..` are handed to `hits_obstacle` with their link
+    /// (the first hit
     /// ends the query), and the checked pairs reuse the placements' boxes and link frames.
     pub(crate) fn collides<'a>(
         &self,
@@ -405,7 +425,7 @@ impl SelfCollisionCheck {
         q: &[f64],
         base: &Frame,
         from_link: usize,
-        mut hits_obstacle: impl FnMut(&PlacedShape<&'a ExactShape>) -> bool,
+        mut hits_obstacle: impl FnMut(usize, &PlacedShape<&'a ExactShape>) -> bool,
     ) -> bool {
         let local = arm.local_shapes();
         let mut run = |frames: &mut Vec<Frame>, boxes: &mut Vec<Aabb>| {
@@ -415,7 +435,7 @@ impl SelfCollisionCheck {
                 frames.push(*frame);
                 for shape in &local[arm.link_shape_range(link)] {
                     let placed = shape.place(frame);
-                    if link >= from_link && hits_obstacle(&placed) {
+                    if link >= from_link && hits_obstacle(link, &placed) {
                         return ControlFlow::Break(());
                     }
                     boxes.push(placed.aabb);

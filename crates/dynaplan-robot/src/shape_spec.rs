@@ -142,6 +142,13 @@ pub struct ShapeSpec {
     /// The poses it moves through (linear position, slerp rotation between them).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub keyframes: Vec<KeyframeSpec>,
+    /// A distance (metres) the ego must keep from this shape on top of the world's clearance.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub clearance: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl ShapeSpec {

@@ -18,7 +18,7 @@ use crate::pose::{PoseSpec, de_scalar};
 use crate::scene_plan::ScenePlan;
 use crate::shape_spec::{AllowedCollisionsSpec, ShapeSpec};
 use crate::urdf::{PackageMap, UrdfOptions, load_arm};
-use crate::world::{Cuboid, ObstacleArm, TimeModel, World, WorldBuilder};
+use crate::world::{Cuboid, ObstacleArm, ObstacleId, TimeModel, World, WorldBuilder};
 
 /// Which URDF, and how to make an arm of it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -210,6 +210,20 @@ pub struct ObstacleSpec {
     pub base: PoseSpec,
     /// Its joint trajectory.
     pub trajectory: TrajectorySpec,
+    /// A distance (metres) the ego must keep from this arm on top of the world's clearance.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub clearance: f64,
+}
+
+/// A contact the world allows: an ego link against a static obstacle (a shape by its name, or
+/// `cuboid N`), never tested — the robot's base on its table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AllowedContactSpec {
+    /// The ego's link.
+    pub link: String,
+    /// The static obstacle: a shape's `name`, or `cuboid N` (N counted from 0).
+    pub obstacle: String,
 }
 
 /// A concrete world as plain data.
@@ -236,9 +250,11 @@ pub struct WorldSpec {
     #[serde(deserialize_with = "de_scalar")]
     pub speed: f64,
     /// Whether ego self-collision is checked (with adjacent links and links touching at the
-    /// default configuration allowed, unless `allowed_collisions` says otherwise).
-    #[serde(default)]
-    pub self_collision: bool,
+    /// default configuration allowed, unless `allowed_collisions` says otherwise). Default: on
+    /// with the robot's own allow list when an SRDF lies beside its URDF (`panda.srdf` beside
+    /// `panda.urdf`), off otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub self_collision: Option<bool>,
     /// The self-collision allow list; giving one turns self-collision on.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub allowed_collisions: Option<AllowedCollisionsSpec>,
@@ -257,6 +273,9 @@ pub struct WorldSpec {
     /// ([`WorldBuilder::ignore_static_pairs`]; default false).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub ignore_static_pairs: bool,
+    /// Ego links allowed to touch named static obstacles ([`WorldBuilder::allow_contact`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub allowed_contacts: Vec<AllowedContactSpec>,
 }
 
 fn is_zero(x: &f64) -> bool {
@@ -298,6 +317,37 @@ impl WorldSpec {
         }
     }
 
+    /// The obstacle a rule names: a shape by its `name`, or `cuboid N`.
+    fn obstacle_named(&self, name: &str) -> Result<ObstacleId> {
+        if let Some(i) = self.shapes.iter().position(|s| s.name == name) {
+            return Ok(ObstacleId::Shape(i));
+        }
+        if let Some(i) = name
+            .strip_prefix("cuboid ")
+            .and_then(|n| n.trim().parse::<usize>().ok())
+            .filter(|&i| i < self.cuboids.len())
+        {
+            return Ok(ObstacleId::Cuboid(i));
+        }
+        let known: Vec<String> = self
+            .shapes
+            .iter()
+            .map(|s| format!("`{}`", s.name))
+            .chain((0..self.cuboids.len()).map(|i| format!("`cuboid {i}`")))
+            .collect();
+        Err(RobotError::spec(
+            "allowed_contacts",
+            format!(
+                "no obstacle is called `{name}` (known: {})",
+                if known.is_empty() {
+                    "none".to_string()
+                } else {
+                    known.join(", ")
+                }
+            ),
+        ))
+    }
+
     /// Builds the world, loading arms through `library`.
     pub fn build(&self, library: &ArmLibrary) -> Result<World> {
         if !(self.contact_distance.is_finite() && self.contact_distance >= 0.0) {
@@ -314,15 +364,26 @@ impl WorldSpec {
             .ego_base(self.ego_base.to_isometry()?)
             .horizon(self.horizon)
             .speed(self.speed)
-            .self_collision(self.self_collision)
             .time_model(self.time_model)
             .clearance(self.clearance + self.contact_distance)
             .ignore_static_pairs(self.ignore_static_pairs);
-        if let Some(allowed) = &self.allowed_collisions {
-            b = b.allowed_collisions(allowed.build(&ego)?);
-        }
-        for s in &self.shapes {
+        let beside = self.ego.urdf.with_extension("srdf");
+        b = match (&self.allowed_collisions, self.self_collision) {
+            (Some(allowed), _) => b.allowed_collisions(allowed.build(&ego)?),
+            (None, Some(on)) => b.self_collision(on),
+            (None, None) if beside.is_file() => {
+                b.allowed_collisions(crate::AllowedCollisions::load_srdf(&beside)?)
+            }
+            (None, None) => b,
+        };
+        for (i, s) in self.shapes.iter().enumerate() {
             b = b.shape(s.build()?);
+            if s.clearance != 0.0 {
+                b = b.obstacle_clearance(ObstacleId::Shape(i), s.clearance);
+            }
+        }
+        for c in &self.allowed_contacts {
+            b = b.allow_contact(c.link.clone(), self.obstacle_named(&c.obstacle)?);
         }
         for (i, o) in self.obstacles.iter().enumerate() {
             let ctx = |e: RobotError| RobotError::spec(format!("obstacle {i}"), e.to_string());
@@ -331,6 +392,9 @@ impl WorldSpec {
                 base: o.base.to_isometry().map_err(ctx)?,
                 trajectory: o.trajectory.poses().map_err(ctx)?,
             });
+            if o.clearance != 0.0 {
+                b = b.obstacle_clearance(ObstacleId::Arm(i), o.clearance);
+            }
         }
         for c in &self.cuboids {
             b = b.cuboid(c.clone());

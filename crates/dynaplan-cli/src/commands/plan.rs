@@ -163,7 +163,15 @@ pub fn run(a: PlanArgs) -> CmdResult {
         failure: match (&out.result, &valid) {
             (Err(f), _) => Some(FailureReport {
                 kind: f.kind().to_string(),
-                message: f.to_string(),
+                message: match f {
+                    // say where
+                    dynaplan_core::PlanFailure::StartInCollision => {
+                        let q = problem.roadmap().vertex(problem.start());
+                        let contacts = loaded.world.contacts(q, problem.start_time())?;
+                        format!("{f}: {}", dynaplan_robot::describe_contacts(&contacts))
+                    }
+                    _ => f.to_string(),
+                },
                 cause: serde_json::to_value(f)?,
             }),
             (Ok(_), Err(v)) => Some(FailureReport {

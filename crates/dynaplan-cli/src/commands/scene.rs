@@ -51,6 +51,9 @@ pub struct CheckReport {
     /// For a motion: its duration in steps.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub steps: Option<usize>,
+    /// At the first collision: each ego link in contact and what it touches.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub contacts: Vec<dynaplan_robot::Contact>,
 }
 
 /// The result of running a scene file's checks.
@@ -90,10 +93,15 @@ pub fn run_checks(scene: &SceneFile, world: &World) -> Result<SceneReport, Robot
                     free.push(world.is_free(&c.q, t).map_err(ctx)?);
                     min_clearance = min_clearance.min(world.clearance(&c.q, t).map_err(ctx)?);
                 }
+                let first_collision_time = free.iter().position(|f| !f);
                 CheckReport {
                     name: c.name.clone(),
                     kind: "pose".into(),
-                    first_collision_time: free.iter().position(|f| !f),
+                    contacts: match first_collision_time {
+                        Some(t) => world.contacts(&c.q, t).map_err(ctx)?,
+                        None => Vec::new(),
+                    },
+                    first_collision_time,
                     free,
                     min_clearance,
                     steps: None,
@@ -113,9 +121,15 @@ pub fn run_checks(scene: &SceneFile, world: &World) -> Result<SceneReport, Robot
                     min_clearance =
                         min_clearance.min(world.clearance(&q, c.start_time + k).map_err(ctx)?);
                 }
+                // q is the last pose checked: the collision's, if any
+                let contacts = match m.collision {
+                    Some(k) => world.contacts(&q, c.start_time + k).map_err(ctx)?,
+                    None => Vec::new(),
+                };
                 CheckReport {
                     name: c.name.clone(),
                     kind: "motion".into(),
+                    contacts,
                     free,
                     first_collision_time: m.collision.map(|k| c.start_time + k),
                     min_clearance,
@@ -164,6 +178,13 @@ pub fn print_report(report: &SceneReport) -> CmdResult {
             c.min_clearance,
             timeline
         );
+        if !c.contacts.is_empty() {
+            outln!(
+                "  {:<24} where: {}",
+                "",
+                dynaplan_robot::describe_contacts(&c.contacts)
+            );
+        }
     }
     outln!(
         "{} collision checks, {} edge checks",

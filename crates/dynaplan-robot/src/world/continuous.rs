@@ -111,6 +111,8 @@ struct Pair {
     speed: f32,
     /// Whether the closed-form bound is loose for this pair (an exact shape or two boxes).
     loose: bool,
+    /// The distance the pair must keep (the world's clearance and the obstacle's own).
+    clearance: f32,
 }
 
 impl World {
@@ -249,7 +251,7 @@ fn certify(
     links: std::ops::Range<usize>,
     query: &dyn Fn(),
 ) -> bool {
-    let clearance = scene.clearance as f32;
+    let widest = scene.rules.widest;
     let ego = &scene.ego;
     // the joint motion, on the stack for arms of up to 16 joints (no allocation per query)
     let mut dq_stack = [0.0f64; 16];
@@ -292,7 +294,7 @@ fn certify(
         };
         // every point of the shape stays within `bound` of where it is at the start (the end
         // pose is placed only if some pair needs it)
-        let swept = grow(&a.aabb, bound + clearance);
+        let swept = grow(&a.aabb, bound + widest);
         for (k, (start, links)) in scene.obstacle_shapes.iter().enumerate() {
             if !(ego_moves || boxes.moving[k])
                 || !boxes.arm_box[k].is_some_and(|b| swept.overlaps(&b))
@@ -309,6 +311,7 @@ fn certify(
                         shape: m,
                         speed: bound + boxes.link_bound[k][l],
                         loose: narrow::bound_is_loose(a, &sa.shapes[start + m]),
+                        clearance: scene.rules.slice_clearance[start + m],
                     };
                     pairs.push((pair, 0.0, 0.0));
                 }
@@ -319,6 +322,9 @@ fn certify(
             && scene.pair_tested(link, None)
         {
             for (c, cuboid) in statics.shapes.iter().enumerate() {
+                let Some(clearance) = scene.rules.static_rule(link, c) else {
+                    continue; // an allowed contact
+                };
                 if swept.overlaps(&cuboid.aabb) {
                     let pair = Pair {
                         ego: i,
@@ -326,6 +332,7 @@ fn certify(
                         shape: c,
                         speed: bound,
                         loose: narrow::bound_is_loose(a, cuboid),
+                        clearance,
                     };
                     pairs.push((pair, 0.0, 0.0));
                 }
@@ -368,13 +375,13 @@ fn certify(
     // lower bounds on a pair's distance at one instant: from the bounding round shapes first,
     // then (for exact shapes, where that settles nothing) the bounding boxes, and the exact
     // shapes where the bounding shapes alone would reject the pair
-    let coarse = |snap: &Snapshot, p: &Pair| snap.distance(p, statics, Bound::Coarse) - clearance;
+    let coarse = |snap: &Snapshot, p: &Pair| snap.distance(p, statics, Bound::Coarse) - p.clearance;
     let tight = |snap: &Snapshot, p: &Pair| {
-        let boxed = snap.distance(p, statics, Bound::Boxes) - clearance;
+        let boxed = snap.distance(p, statics, Bound::Boxes) - p.clearance;
         if boxed > TOLERANCE {
             boxed
         } else {
-            snap.distance(p, statics, Bound::Exact) - clearance
+            snap.distance(p, statics, Bound::Exact) - p.clearance
         }
     };
     // d(s) ≥ max(da − v (s − a), db − v (b − s)) ≥ (da + db − v (b − a)) / 2
@@ -537,26 +544,35 @@ impl World {
         let s = &*self.scene;
         let t = time.floor() as usize;
         let frac = time - t as f64;
-        let clearance = s.clearance as f32;
         let ego = s.ego.placed_shapes(q, &s.ego_frame);
-        let hit = |shape: &PlacedShape<&ExactShape>, other: &PlacedShape<&ExactShape>| {
-            narrow::within(shape, other, clearance)
-        };
         let movers = s.movers();
         let (mut c, mut theirs) = (Vec::new(), Vec::new());
         for k in 0..movers.len() {
             movers.place_into(k, t, frac, &mut c, &mut theirs);
+            // the mover's clearance: that of its shapes in a slice
+            let start = s.obstacle_shapes[k].0;
+            let clearance = s
+                .rules
+                .slice_clearance
+                .get(start)
+                .copied()
+                .unwrap_or(s.clearance as f32);
             if ego.iter().any(|(la, a)| {
-                theirs
-                    .iter()
-                    .any(|(lb, b)| s.pair_tested(*la, Some((k, *lb))) && hit(a, b))
+                theirs.iter().any(|(lb, b)| {
+                    s.pair_tested(*la, Some((k, *lb))) && narrow::within(a, b, clearance)
+                })
             }) {
                 return Ok(false);
             }
         }
         let statics = &s.statics.shapes;
         Ok(!ego.iter().any(|(la, a)| {
-            s.pair_tested(*la, None) && statics.iter().any(|b| narrow::within(a, b, clearance))
+            s.pair_tested(*la, None)
+                && statics.iter().enumerate().any(|(i, b)| {
+                    s.rules
+                        .static_rule(*la, i)
+                        .is_some_and(|clearance| narrow::within(a, b, clearance))
+                })
         }))
     }
 }

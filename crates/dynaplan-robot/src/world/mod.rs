@@ -7,20 +7,25 @@
 //! places the ego's shapes and walks a two-level bounding-box hierarchy (per obstacle arm, then
 //! per shape) before any narrow-phase test.
 
+mod contacts;
 mod continuous;
 mod counters;
 mod motion;
 mod moving;
+mod rules;
 
 use std::ops::ControlFlow;
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
+pub use contacts::{Contact, Touched, describe_contacts};
 pub use continuous::{TOLERANCE, TimeModel};
 pub use counters::{CheckCounters, CheckCounts, paper_check_units};
 pub use motion::{MotionCheck, distance, interpolate_into, steps_for_distance};
 pub use moving::{MovingShape, PoseKeyframe};
+pub use rules::ObstacleId;
+use rules::PairRules;
 
 use crate::arm::Arm;
 use crate::error::{Result, RobotError};
@@ -78,6 +83,13 @@ pub struct Cuboid {
     /// Roll, pitch, yaw of the box axes (zero: axis-aligned).
     #[serde(default)]
     pub rpy: [f64; 3],
+    /// A distance (metres) the ego must keep from this cuboid on top of the world's clearance.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub clearance: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl Cuboid {
@@ -87,6 +99,7 @@ impl Cuboid {
             center,
             half_extents,
             rpy: [0.0; 3],
+            clearance: 0.0,
         }
     }
 
@@ -151,11 +164,48 @@ impl ShapeGroups {
         })
     }
 
+    /// Whether `shape` hits some shape `i` of the groups within the clearance `rule(i)` (`None`:
+    /// the pair is not tested); `widest` bounds every clearance.
+    #[inline]
+    fn hits_by(
+        &self,
+        shape: &PlacedShape<&ExactShape>,
+        widest: f32,
+        rule: impl Fn(usize) -> Option<f32>,
+    ) -> bool {
+        let grown = grow_box(&shape.aabb, widest);
+        self.groups.iter().any(|&(aabb, start, end)| {
+            grown.overlaps(&aabb)
+                && (start..end).any(|i| {
+                    let o = &self.shapes[i];
+                    match rule(i) {
+                        None => false,
+                        Some(c) if c <= 0.0 => {
+                            shape.aabb.overlaps(&o.aabb) && narrow::intersects(shape, o)
+                        }
+                        Some(c) => {
+                            grow_box(&shape.aabb, c).overlaps(&o.aabb)
+                                && narrow::within(shape, o, c)
+                        }
+                    }
+                })
+        })
+    }
+
     fn distance(&self, shape: &PlacedShape<&ExactShape>) -> f32 {
         self.shapes
             .iter()
             .map(|o| narrow::distance(shape, o))
             .fold(f32::INFINITY, f32::min)
+    }
+}
+
+/// `b` grown by `by` on every side.
+fn grow_box(b: &Aabb, by: f32) -> Aabb {
+    let g = nalgebra::Vector3::repeat(by.max(0.0));
+    Aabb {
+        min: b.min - g,
+        max: b.max + g,
     }
 }
 
@@ -184,6 +234,11 @@ struct Scene {
     /// Whether the pairs of shapes that never move are left untested
     /// ([`WorldBuilder::ignore_static_pairs`]).
     ignore_static_pairs: bool,
+    /// Per-obstacle clearances and allowed contacts.
+    rules: PairRules,
+    /// The rules as given to the builder (for the one-step worlds made of this one).
+    margins: Vec<(ObstacleId, f64)>,
+    allowed_contacts: Vec<(String, ObstacleId)>,
     /// Each obstacle arm's first link that moves with its configuration.
     obstacle_moving_from: Vec<usize>,
     statics: ShapeGroups,
@@ -349,6 +404,8 @@ pub struct WorldBuilder {
     time_model: TimeModel,
     clearance: f64,
     ignore_static_pairs: bool,
+    margins: Vec<(ObstacleId, f64)>,
+    allowed_contacts: Vec<(String, ObstacleId)>,
 }
 
 impl WorldBuilder {
@@ -386,6 +443,8 @@ impl WorldBuilder {
             time_model: TimeModel::default(),
             clearance: 0.0,
             ignore_static_pairs: false,
+            margins: Vec::new(),
+            allowed_contacts: Vec::new(),
         }
     }
 
@@ -465,6 +524,129 @@ impl WorldBuilder {
     pub fn ignore_static_pairs(mut self, on: bool) -> Self {
         self.ignore_static_pairs = on;
         self
+    }
+
+    /// Adds a distance (metres) the ego must keep from one obstacle, on top of the world's
+    /// clearance (a margin around a person's arm, say, that the table does not get). A cuboid's
+    /// own is its [`Cuboid::clearance`]; this adds to it.
+    pub fn obstacle_clearance(mut self, obstacle: ObstacleId, metres: f64) -> Self {
+        self.margins.push((obstacle, metres));
+        self
+    }
+
+    /// Allows the ego's link `link` to touch the static obstacle `obstacle` (a cuboid or a shape
+    /// that does not move): the pair is never tested, as a robot's base against the table it is
+    /// mounted on (SRDF's `disable_collisions`, for the world).
+    pub fn allow_contact(mut self, link: impl Into<String>, obstacle: ObstacleId) -> Self {
+        self.allowed_contacts.push((link.into(), obstacle));
+        self
+    }
+
+    /// The per-obstacle rules, checked against the obstacles and the ego's links.
+    fn pair_rules(&self, obstacle_shapes: &[(usize, Vec<usize>)]) -> Result<PairRules> {
+        let world = self.clearance;
+        let mut own = std::collections::HashMap::<ObstacleId, f64>::new();
+        for (i, c) in self.cuboids.iter().enumerate() {
+            own.insert(ObstacleId::Cuboid(i), c.clearance);
+        }
+        let exists = |id: ObstacleId| match id {
+            ObstacleId::Arm(i) => i < self.obstacles.len(),
+            ObstacleId::Cuboid(i) => i < self.cuboids.len(),
+            ObstacleId::Shape(i) => i < self.shapes.len(),
+        };
+        let describe = |id: ObstacleId| match id {
+            ObstacleId::Arm(i) => format!("obstacle arm {i}"),
+            ObstacleId::Cuboid(i) => format!("cuboid {i}"),
+            ObstacleId::Shape(i) => match self.shapes.get(i) {
+                Some(m) => format!("shape {i} (`{}`)", m.name),
+                None => format!("shape {i}"),
+            },
+        };
+        for &(id, m) in &self.margins {
+            if !exists(id) {
+                return Err(RobotError::spec(
+                    "world",
+                    format!(
+                        "a clearance is given for {}, which the world does not have",
+                        describe(id)
+                    ),
+                ));
+            }
+            *own.entry(id).or_insert(0.0) += m;
+        }
+        for (&id, &m) in &own {
+            if !(m.is_finite() && m >= 0.0 && world + m >= 0.0) || !within_extent(m) {
+                return Err(RobotError::spec(
+                    describe(id),
+                    format!("clearance {m} must be a non-negative number of metres"),
+                ));
+            }
+        }
+        let clear = |id: ObstacleId| (world + own.get(&id).copied().unwrap_or(0.0)) as f32;
+        let static_ids: Vec<ObstacleId> = (0..self.cuboids.len())
+            .map(ObstacleId::Cuboid)
+            .chain(
+                self.shapes
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, m)| !m.moves())
+                    .map(|(i, _)| ObstacleId::Shape(i)),
+            )
+            .collect();
+        let mut static_allowed = vec![Vec::new(); static_ids.len()];
+        for (link, id) in &self.allowed_contacts {
+            let Some(l) = self.ego.chain().link_names().iter().position(|k| k == link) else {
+                return Err(RobotError::spec(
+                    format!("allowed contact of `{link}` with {}", describe(*id)),
+                    format!("`{link}` is not a link of `{}`", self.ego.name()),
+                ));
+            };
+            let Some(i) = static_ids.iter().position(|s| s == id) else {
+                let why = if exists(*id) {
+                    "it moves: contacts can be allowed with static obstacles only"
+                } else {
+                    "the world has no such obstacle"
+                };
+                return Err(RobotError::spec(
+                    format!("allowed contact of `{link}` with {}", describe(*id)),
+                    why,
+                ));
+            };
+            static_allowed[i].push(l);
+        }
+        let mover_ids: Vec<ObstacleId> = (0..self.obstacles.len())
+            .map(ObstacleId::Arm)
+            .chain(
+                self.shapes
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, m)| m.moves())
+                    .map(|(i, _)| ObstacleId::Shape(i)),
+            )
+            .collect();
+        let mut slice_clearance = Vec::new();
+        let mut slice_owner = Vec::new();
+        for (k, (_, links)) in obstacle_shapes.iter().enumerate() {
+            for &l in links {
+                slice_clearance.push(clear(mover_ids[k]));
+                slice_owner.push((k, l));
+            }
+        }
+        let static_clearance: Vec<f32> = static_ids.iter().map(|&id| clear(id)).collect();
+        let widest = static_clearance
+            .iter()
+            .chain(&slice_clearance)
+            .fold(world as f32, |a, &b| a.max(b));
+        Ok(PairRules {
+            active: own.values().any(|&m| m != 0.0) || !self.allowed_contacts.is_empty(),
+            static_ids,
+            static_clearance,
+            static_allowed,
+            mover_ids,
+            slice_clearance,
+            slice_owner,
+            widest,
+        })
     }
 
     /// Validates the description and precomputes every time step.
@@ -655,6 +837,7 @@ impl WorldBuilder {
                 (start, links)
             })
             .collect();
+        let rules = self.pair_rules(&obstacle_shapes)?;
         let movers = Movers {
             arms: &self.obstacles,
             bodies: &bodies,
@@ -672,12 +855,11 @@ impl WorldBuilder {
         let ego_frame = Frame::from_isometry(&self.ego_base);
         let moving_from = self.ego.first_moving_link();
         let any_q = vec![0.0; self.ego.dof()];
-        let fixed_shapes: Vec<_> = self
-            .ego
+        let ego = self.ego.clone();
+        let fixed_shapes: Vec<_> = ego
             .placed_shapes(&any_q, &ego_frame)
             .into_iter()
             .filter(|(link, _)| *link < moving_from)
-            .map(|(_, s)| s)
             .collect();
         let obstacle_moving_from: Vec<usize> = self
             .obstacles
@@ -691,7 +873,7 @@ impl WorldBuilder {
                 .map(|t| {
                     let movers =
                         moving_links_at(&slices[t], &obstacle_shapes, &obstacle_moving_from);
-                    fixed_shapes.iter().any(|s| movers.hits_within(s, c))
+                    fixed_shapes.iter().any(|(_, s)| movers.hits_within(s, c))
                 })
                 .collect()
         } else {
@@ -700,7 +882,7 @@ impl WorldBuilder {
                 .map(|slice| {
                     fixed_shapes
                         .iter()
-                        .any(|s| statics.hits_within(s, c) || slice.hits_within(s, c))
+                        .any(|(_, s)| statics.hits_within(s, c) || slice.hits_within(s, c))
                 })
                 .collect()
         };
@@ -721,6 +903,9 @@ impl WorldBuilder {
             time_model: self.time_model,
             clearance: self.clearance,
             ignore_static_pairs: self.ignore_static_pairs,
+            rules,
+            margins: self.margins,
+            allowed_contacts: self.allowed_contacts,
             obstacle_moving_from,
             statics,
             slices,
@@ -729,6 +914,16 @@ impl WorldBuilder {
             token_size,
             tokens,
         };
+        if scene.rules.active {
+            // the fixed links under the per-obstacle rules
+            scene.fixed_links_hit = (0..scene.slices.len())
+                .map(|t| {
+                    fixed_shapes
+                        .iter()
+                        .any(|(link, shape)| scene.shape_hits(*link, shape, &scene.slices[t]))
+                })
+                .collect();
+        }
         if scene.time_model == TimeModel::Continuous {
             for t in 0..scene.intervals.len() {
                 scene.intervals[t].fixed_links_clear = continuous::fixed_links_clear(&scene, t);
@@ -742,6 +937,26 @@ impl WorldBuilder {
 }
 
 impl Scene {
+    /// Whether the ego's shape `shape` of link `link` hits a static obstacle or an obstacle of
+    /// `slice`, pair by pair under the per-obstacle rules (and [`Scene::pair_tested`]).
+    fn shape_hits(
+        &self,
+        link: usize,
+        shape: &PlacedShape<&ExactShape>,
+        slice: &ShapeGroups,
+    ) -> bool {
+        let r = &self.rules;
+        (self.pair_tested(link, None)
+            && self
+                .statics
+                .hits_by(shape, r.widest, |i| r.static_rule(link, i)))
+            || slice.hits_by(shape, r.widest, |j| {
+                let (k, l) = r.slice_owner[j];
+                self.pair_tested(link, Some((k, l)))
+                    .then(|| r.slice_clearance[j])
+            })
+    }
+
     /// The obstacles that move, numbered as the slices group them.
     pub(crate) fn movers(&self) -> Movers<'_> {
         Movers {
@@ -901,16 +1116,19 @@ impl World {
             .horizon(1)
             .speed(s.speed)
             .clearance(s.clearance)
-            .time_model(s.time_model);
+            .time_model(s.time_model)
+            .ignore_static_pairs(s.ignore_static_pairs);
         if let Some(allowed) = &s.allowed {
             b = b.allowed_collisions(allowed.clone());
         }
         for c in &s.cuboids {
             b = b.cuboid(c.clone());
         }
-        for m in &s.shapes {
+        // the shapes kept, renumbered
+        let mut kept = vec![None; s.shapes.len()];
+        for (i, m) in s.shapes.iter().enumerate() {
             match time {
-                None if m.moves() => {}
+                None if m.moves() => continue,
                 None => b = b.shape(m.clone()),
                 Some(t) => {
                     b = b.shape(MovingShape::fixed(
@@ -919,6 +1137,22 @@ impl World {
                         m.pose_at(t),
                     ))
                 }
+            }
+            kept[i] = Some(kept.iter().flatten().count());
+        }
+        let renumber = |id: ObstacleId| match id {
+            ObstacleId::Shape(i) => kept[i].map(ObstacleId::Shape),
+            ObstacleId::Arm(_) if time.is_none() => None,
+            other => Some(other),
+        };
+        for &(id, m) in &s.margins {
+            if let Some(id) = renumber(id) {
+                b = b.obstacle_clearance(id, m);
+            }
+        }
+        for (link, id) in &s.allowed_contacts {
+            if let Some(id) = renumber(*id) {
+                b = b.allow_contact(link.clone(), id);
             }
         }
         if let Some(t) = time {
@@ -978,15 +1212,19 @@ impl World {
         }
         let slice = &s.slices[step];
         let c = s.clearance as f32;
-        let hits = |shape: &PlacedShape<&ExactShape>| {
-            s.statics.hits_within(shape, c) || slice.hits_within(shape, c)
+        let hits = |link: usize, shape: &PlacedShape<&ExactShape>| {
+            if s.rules.active {
+                s.shape_hits(link, shape, slice)
+            } else {
+                s.statics.hits_within(shape, c) || slice.hits_within(shape, c)
+            }
         };
         if let Some(check) = &s.self_check {
             return check.collides(&s.ego, q, &s.ego_frame, s.moving_from, hits);
         }
         s.ego
-            .for_each_placed_shape(q, &s.ego_frame, s.moving_from, |_, shape| {
-                if hits(&shape) {
+            .for_each_placed_shape(q, &s.ego_frame, s.moving_from, |link, shape| {
+                if hits(link, &shape) {
                     ControlFlow::Break(())
                 } else {
                     ControlFlow::Continue(())
@@ -1008,7 +1246,16 @@ impl World {
             s.slice_shapes(slice)
                 .filter(|&(k, l, _)| s.pair_tested(*la, Some((k, l))))
                 .map(|(_, _, b)| b)
-                .chain(s.statics.shapes.iter().filter(|_| s.pair_tested(*la, None)))
+                .chain(
+                    s.statics
+                        .shapes
+                        .iter()
+                        .enumerate()
+                        .filter(|&(i, _)| {
+                            s.pair_tested(*la, None) && s.rules.static_rule(*la, i).is_some()
+                        })
+                        .map(|(_, b)| b),
+                )
                 .any(|b| narrow::parry_intersects(a, b))
         });
         Ok(!hit)
@@ -1026,9 +1273,12 @@ impl World {
             .ego
             .for_each_placed_shape(q, &s.ego_frame, 0, |link, shape| {
                 if s.pair_tested(link, None) {
-                    best = best
-                        .min(s.statics.distance(&shape))
-                        .min(slice.distance(&shape));
+                    for (i, b) in s.statics.shapes.iter().enumerate() {
+                        if s.rules.static_rule(link, i).is_some() {
+                            best = best.min(narrow::distance(&shape, b));
+                        }
+                    }
+                    best = best.min(slice.distance(&shape));
                 } else {
                     for (_, _, b) in s
                         .slice_shapes(slice)
