@@ -59,6 +59,11 @@ fn search(problem: &Problem, max_waits: usize) -> SearchResult {
     let last = problem.horizon().saturating_sub(1);
     let t0 = problem.start_time();
     let n = roadmap.len();
+    // what can be known before the search, as every planner reports it (the search below
+    // still tests the goal on its own)
+    if let Err(failure) = dynaplan_core::goal_window(problem) {
+        return Ok((Err(failure), 0));
+    }
     if !checker.is_free(roadmap.vertex(problem.start()), t0)? {
         return Ok((Err(PlanFailure::StartInCollision), 0));
     }
