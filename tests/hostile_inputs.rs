@@ -186,7 +186,20 @@ fn mutated_problem_sets_are_refused_or_read_as_written() {
                     // the strict reader gives the whole set; the lenient one whole records
                     // before a cut, never a record that was not written
                     if strict {
-                        assert_eq!(set.problems, specs, "{case}: a different set read silently");
+                        // a cut exactly between two records (or after the header) leaves a
+                        // shorter set that is whole: appended sets have no count to miss
+                        if set.problems.len() < specs.len() && bytes.starts_with(&mutated) {
+                            assert_eq!(
+                                set.problems[..],
+                                specs[..set.problems.len()],
+                                "{case}: a different record read silently"
+                            );
+                        } else {
+                            assert_eq!(
+                                set.problems, specs,
+                                "{case}: a different set read silently"
+                            );
+                        }
                     } else {
                         assert_eq!(
                             set.problems[..],

@@ -187,6 +187,32 @@ impl PyPlan {
             .into_pyarray(py)
     }
 
+    /// A short name of why no plan was found (`no_path`, `dead_end`, `goal_blocked_for_good`,
+    /// `deadline_unreachable`, …; `None` on success).
+    #[getter]
+    fn failure_kind(&self) -> Option<&'static str> {
+        self.outcome.result.as_ref().err().map(PlanFailure::kind)
+    }
+
+    /// `[n, dof]` float64: the configuration at each waypoint (rows of `waypoints()`), taken
+    /// from the roadmap the plan was made on, grown or not: the plan without its roadmap.
+    fn configurations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let dof = self.problem.problem.roadmap().dof();
+        let flat: Vec<f64> = match &self.outcome.result {
+            Ok(plan) => {
+                let roadmap = plan.roadmap_in(&self.problem.problem);
+                plan.waypoints
+                    .iter()
+                    .flat_map(|w| roadmap.vertex(w.vertex).iter().copied())
+                    .collect()
+            }
+            Err(_) => Vec::new(),
+        };
+        Array2::from_shape_vec((flat.len() / dof.max(1), dof), flat)
+            .expect("dof values per waypoint")
+            .into_pyarray(py)
+    }
+
     /// What planning cost: collision checks (three ways), expanded states and wall time.
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);

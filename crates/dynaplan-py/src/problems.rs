@@ -85,7 +85,9 @@ impl PyProblem {
             let problem = RoadmapBuilder::from_settings(&plan.roadmap)
                 .map_err(|e| e.to_string())?
                 .problem(world.clone(), &plan.start, &plan.goal, plan.start_time)
-                .map_err(|e| e.to_string())?;
+                .map_err(|e| e.to_string())?
+                .with_goal_test(plan.goal_test)
+                .with_deadline(plan.deadline);
             Ok(Loaded {
                 env: None,
                 world,
@@ -131,6 +133,13 @@ impl PyProblem {
     #[getter]
     fn start_time(&self) -> usize {
         self.inner.problem.start_time()
+    }
+
+    /// When the goal counts as reached: `"hold-until-rest"` (the goal pose stays free until
+    /// the obstacles rest) or `"arrival"` (the paper's test, the paper's presets').
+    #[getter]
+    fn goal_test(&self) -> &'static str {
+        self.inner.problem.goal_test().name()
     }
 
     /// SIPP's optimal arrival step, when the problem set stores it.

@@ -112,6 +112,13 @@ def test_plan_attempts_bound_the_learned_planners_dead_end_retries():
         assert a.success == b.success
         assert np.array_equal(a.waypoints(), b.waypoints())
         r, f = reference.plan(p), four.plan(p)
+        for plan in (a, r, f):
+            # each waypoint's configuration, from the roadmap the plan was made on (grown or not)
+            c = plan.configurations()
+            assert c.shape == (len(plan.waypoints()), 2)
+            assert plan.success or (plan.failure_kind is not None and len(c) == 0)
+        if f.success:
+            assert np.array_equal(f.configurations()[0], p.vertices()[p.start])
         if r.success:
             # the first two plans are the two-plan retry's
             assert f.success and np.array_equal(r.waypoints(), f.waypoints())

@@ -99,8 +99,10 @@ fn bad_starts_and_goals_are_refused() {
     // straight up with the elbow folded into the box
     let into_box = [0.0, 1.2, 0.0, -0.3, 0.0, 1.6, 0.8];
     let err = builder.build(&world, &START, &into_box).unwrap_err();
+    // the error says where: which links touch which obstacle
     assert!(
-        matches!(err, RoadmapBuildError::Blocked { which: "goal" }),
+        matches!(&err, RoadmapBuildError::Blocked { which: "goal", contacts }
+            if contacts.contains("touches")),
         "{err}"
     );
     let zero_k = RoadmapBuilder {

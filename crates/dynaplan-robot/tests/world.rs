@@ -55,6 +55,7 @@ fn kuka_world(urdf: &str) -> World {
             center: [0.0, -0.5, 0.5],
             half_extents: [0.1, 0.15, 0.1],
             rpy: [0.3, 0.0, 0.5],
+            clearance: 0.0,
         })
         .cuboid(Cuboid::axis_aligned([0.3, 0.3, 1.0], [0.1, 0.1, 0.1]))
         .cuboid(Cuboid::axis_aligned([-0.2, -0.3, 1.1], [0.2, 0.1, 0.1]))
