@@ -189,16 +189,16 @@ fn corrupt_and_foreign_files_are_clear_errors() {
     assert!(e.to_string().contains("checksum"), "{e}");
 
     // another version
-    let mut v3 = good.clone();
-    v3[18] = 3;
-    std::fs::write(&path, &v3).unwrap();
+    let mut v4 = good.clone();
+    v4[18] = 4;
+    std::fs::write(&path, &v4).unwrap();
     let e = ProblemSet::read(&path).unwrap_err();
     assert!(
         matches!(
             e,
             ProblemSetError::Version {
-                found: 3,
-                supported: 2,
+                found: 4,
+                supported: 3,
                 ..
             }
         ),
@@ -295,6 +295,32 @@ fn a_version_1_world_without_a_time_model_stays_discrete() {
         std::fs::write(&path, raw_set(version, std::slice::from_ref(body))).unwrap();
         let set = ProblemSet::read(&path).unwrap();
         assert_eq!(set.problems[0].world.time_model, model, "version {version}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_record_before_version_3_without_a_goal_test_tests_the_arrival_only() {
+    use dynaplan_robot::GoalTest;
+    let dir = std::env::temp_dir().join(format!("dynaplan-v2-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("set.dps");
+    let mut value = serde_json::to_value(specs(1).remove(0)).unwrap();
+    value.as_object_mut().unwrap().remove("goal_test");
+    let silent = serde_json::to_vec(&value).unwrap();
+    value["goal_test"] = "hold-until-rest".into();
+    let explicit = serde_json::to_vec(&value).unwrap();
+    for (version, body, test) in [
+        (1, &silent, GoalTest::Arrival),
+        (2, &silent, GoalTest::Arrival),
+        (2, &explicit, GoalTest::HoldUntilRest),
+        (3, &silent, GoalTest::HoldUntilRest),
+    ] {
+        std::fs::write(&path, raw_set(version, std::slice::from_ref(body))).unwrap();
+        let set = ProblemSet::read(&path).unwrap();
+        assert_eq!(set.problems[0].goal_test, test, "version {version}");
+        let instance = set.problems[0].instantiate(&ArmLibrary::new()).unwrap();
+        assert_eq!(instance.problem.goal_test(), test, "version {version}");
     }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -42,7 +42,7 @@ fn checks_of_a_branching_robot_with_self_collision_allocate_nothing() {
             },
             [
                 (0, Isometry3::translation(0.5, -0.8, 0.4)),
-                (20, Isometry3::translation(0.5, 0.8, 0.4)),
+                (19, Isometry3::translation(0.5, 0.8, 0.4)),
             ],
         ))
         .horizon(20)

@@ -575,7 +575,7 @@ impl WorldBuilder {
             *own.entry(id).or_insert(0.0) += m;
         }
         for (&id, &m) in &own {
-            if !(m.is_finite() && m >= 0.0 && world + m >= 0.0) || !within_extent(m) {
+            if !(m.is_finite() && m >= 0.0 && within_extent(m)) {
                 return Err(RobotError::spec(
                     describe(id),
                     format!("clearance {m} must be a non-negative number of metres"),
@@ -1058,7 +1058,8 @@ impl World {
         &self.scene.shapes
     }
 
-    /// The planning horizon `T`: plans live in steps `0..T`.
+    /// The horizon `T`: the obstacles move during steps `0..T` and rest from step `T − 1` on
+    /// (plans may arrive later).
     pub fn horizon(&self) -> usize {
         self.scene.horizon
     }
