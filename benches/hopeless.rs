@@ -29,9 +29,15 @@ fn scene_problem(name: &str) -> Problem {
 
 fn bench(c: &mut Criterion) {
     let cases = [
-        ("goal_blocked_for_good", scene_problem("goal_blocked_for_good")),
+        (
+            "goal_blocked_for_good",
+            scene_problem("goal_blocked_for_good"),
+        ),
         ("horizon_too_short", scene_problem("horizon_too_short")),
-        ("goal_hit_after_arrival", scene_problem("goal_hit_after_arrival")),
+        (
+            "goal_hit_after_arrival",
+            scene_problem("goal_hit_after_arrival"),
+        ),
         (
             "goal_hit_after_arrival/arrival-test",
             scene_problem("goal_hit_after_arrival").with_goal_test(GoalTest::Arrival),

@@ -148,3 +148,43 @@ fn the_continuous_certificate_keeps_each_obstacles_margin_between_the_steps() {
         );
     }
 }
+
+#[test]
+fn self_collision_is_on_by_default_where_the_robot_has_an_allow_list() {
+    use dynaplan_robot::{ArmSpec, WorldSpec};
+    let spec = |urdf: &str, self_collision: Option<bool>| WorldSpec {
+        ego: ArmSpec::new(fixture(urdf)),
+        ego_base: Default::default(),
+        obstacles: Vec::new(),
+        cuboids: Vec::new(),
+        shapes: Vec::new(),
+        horizon: 2,
+        speed: 0.1,
+        self_collision,
+        allowed_collisions: None,
+        time_model: TimeModel::Discrete,
+        clearance: 0.0,
+        contact_distance: 0.0,
+        ignore_static_pairs: false,
+        allowed_contacts: Vec::new(),
+    };
+    let lib = ArmLibrary::new();
+    // the Panda has panda.srdf beside its URDF: its allow list, self-collision on
+    let panda = "robots/franka_panda/panda.urdf";
+    assert!(spec(panda, None).build(&lib).unwrap().self_collision());
+    assert!(
+        !spec(panda, Some(false))
+            .build(&lib)
+            .unwrap()
+            .self_collision()
+    );
+    // the planar arm has none: off unless asked for
+    let planar = "robots/planar_2dof/planar_2dof.urdf";
+    assert!(!spec(planar, None).build(&lib).unwrap().self_collision());
+    assert!(
+        spec(planar, Some(true))
+            .build(&lib)
+            .unwrap()
+            .self_collision()
+    );
+}
