@@ -202,7 +202,7 @@ fn record_sipp(env: &str) -> Recorded {
 fn sampled_free(world: &World, a: &[f64], b: &[f64], t: usize, n: usize) -> bool {
     let mut q = vec![0.0; a.len()];
     (1..n).all(|i| {
-        dynaplan::robot::world::interpolate_into(a, b, i, n, &mut q);
+        dynaplan::core::cspace::interpolate_into(a, b, i, n, &mut q);
         world
             .is_free_at_time(&q, t as f64 + i as f64 / n as f64)
             .unwrap()

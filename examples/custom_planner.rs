@@ -13,7 +13,7 @@ use dynaplan::core::{
     RolloutConfig, Waypoint, rollout,
 };
 use dynaplan::roadmap::{Connection, GeneratorConfig, ProblemGenerator, problem_seed};
-use dynaplan::robot::world::distance;
+use dynaplan::core::cspace::distance;
 use dynaplan::robot::{ArmLibrary, Environment};
 
 /// Orders a vertex's edges by the straight-line distance of their ends to the goal.

@@ -5,7 +5,7 @@
 use std::sync::{Arc, Mutex};
 
 use dynaplan::core::CollisionChecker;
-use dynaplan::robot::world::interpolate_into;
+use dynaplan::core::cspace::interpolate_into;
 use dynaplan::robot::{CheckCounts, MotionCheck, RobotError, TimeModel, World};
 
 /// One configuration checked at one step.

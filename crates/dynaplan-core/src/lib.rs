@@ -72,6 +72,8 @@ pub mod rollout;
 pub mod trajectory;
 pub mod validate;
 
+pub use dynaplan_robot::cspace;
+
 pub use cache::CheckCache;
 pub use checker::CollisionChecker;
 pub use dynaplan_robot::{CheckCounts, GoalTest, MotionCheck, RobotError, TimeModel};

@@ -6,7 +6,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use dynaplan_robot::world::{distance, steps_for_distance};
+use crate::cspace::{distance, steps_for_distance};
 
 /// An edge out of a vertex.
 #[derive(Debug, Clone, Copy, PartialEq)]

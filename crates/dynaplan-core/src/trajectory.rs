@@ -172,7 +172,7 @@ impl JointTrajectory {
             }
             let mut q = vec![0.0; dof];
             for k in 1..=steps {
-                dynaplan_robot::world::interpolate_into(qa, qb, k, steps, &mut q);
+                crate::cspace::interpolate_into(qa, qb, k, steps, &mut q);
                 positions.push(q.clone());
             }
         }

@@ -1,7 +1,7 @@
 //! The plan validator: re-simulates a plan pose by pose, independently of the planner, on the
 //! problem's roadmap or on the grown copy the plan carries.
 
-use dynaplan_robot::world::interpolate_into;
+use crate::cspace::interpolate_into;
 use dynaplan_robot::{Contact, describe_contacts};
 
 use crate::plan::{Plan, Waypoint};

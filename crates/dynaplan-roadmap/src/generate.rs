@@ -526,7 +526,7 @@ impl ProblemGenerator {
 fn resample_polyline(points: &[Vec<f64>], n: usize) -> Vec<Vec<f64>> {
     let seg: Vec<f64> = points
         .windows(2)
-        .map(|w| dynaplan_robot::world::distance(&w[0], &w[1]))
+        .map(|w| dynaplan_core::cspace::distance(&w[0], &w[1]))
         .collect();
     let total: f64 = seg.iter().sum();
     (0..n)

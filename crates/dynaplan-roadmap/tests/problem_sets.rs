@@ -65,7 +65,7 @@ fn problems_match_the_presets_model() {
     let r = instance.problem.roadmap();
     assert_eq!(r.len(), 62);
     // start and goal 39/19 apart, free at t = 0 and T − 1
-    let d = dynaplan_robot::world::distance(r.vertex(0), r.vertex(1));
+    let d = dynaplan_core::cspace::distance(r.vertex(0), r.vertex(1));
     assert!((d - 39.0 / 19.0).abs() < 1e-9);
     assert!(world.is_free(r.vertex(0), 0).unwrap());
     assert!(world.is_free(r.vertex(1), 39).unwrap());
@@ -73,7 +73,7 @@ fn problems_match_the_presets_model() {
     let o = &world.obstacles()[0].trajectory;
     assert_eq!(o.len(), 40);
     for w in o.windows(2) {
-        let step = dynaplan_robot::world::distance(&w[0], &w[1]);
+        let step = dynaplan_core::cspace::distance(&w[0], &w[1]);
         assert!((step - 1.0 / 19.0).abs() < 1e-9);
     }
     // the preset draws 2–4; a cuboid that finds no free place is left out
@@ -106,11 +106,11 @@ fn waypoint_trajectories_keep_speed() {
     let o = &instance.world.obstacles()[0].trajectory;
     let total: f64 = o
         .windows(2)
-        .map(|w| dynaplan_robot::world::distance(&w[0], &w[1]))
+        .map(|w| dynaplan_core::cspace::distance(&w[0], &w[1]))
         .sum();
     // a polyline resampled by arc length: no step longer than the speed
     for w in o.windows(2) {
-        assert!(dynaplan_robot::world::distance(&w[0], &w[1]) <= 1.0 / 19.0 + 1e-9);
+        assert!(dynaplan_core::cspace::distance(&w[0], &w[1]) <= 1.0 / 19.0 + 1e-9);
     }
     assert!(total <= 39.0 / 19.0 + 1e-9);
 }

@@ -10,7 +10,7 @@ use dynaplan_roadmap::{
     Connection, GeneratorConfig, Instance, ProblemGenerator, ProblemSetError, ProblemSpec,
     TrajectoryShape, UniformGrowth, Verdict,
 };
-use dynaplan_robot::world::distance;
+use dynaplan_core::cspace::distance;
 use dynaplan_robot::{
     ArmLibrary, EnvPreset, Environment, ObstacleArm, ProblemDistribution, WorldBuilder,
 };

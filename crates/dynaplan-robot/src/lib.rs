@@ -76,6 +76,7 @@
 pub mod arm;
 pub mod chain;
 pub mod collision_rule;
+pub mod cspace;
 pub mod env;
 pub mod error;
 pub mod fixtures;

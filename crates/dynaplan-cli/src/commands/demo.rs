@@ -69,7 +69,7 @@ pub fn run(args: DemoArgs) -> CmdResult {
              apart (seed {})",
             instance.problem.checker().time_model().name(),
             instance.problem.roadmap().len(),
-            dynaplan_robot::world::distance(
+            dynaplan_core::cspace::distance(
                 instance.problem.roadmap().vertex(spec.start),
                 instance.problem.roadmap().vertex(spec.goal)
             ),

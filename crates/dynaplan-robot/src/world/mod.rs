@@ -22,7 +22,7 @@ use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 pub use contacts::{Contact, Touched, describe_contacts};
 pub use continuous::{TOLERANCE, TimeModel};
 pub use counters::{CheckCounters, CheckCounts, paper_check_units};
-pub use motion::{MotionCheck, distance, interpolate_into, steps_for_distance};
+pub use motion::MotionCheck;
 pub use moving::{MovingShape, PoseKeyframe};
 pub use rules::ObstacleId;
 use rules::PairRules;

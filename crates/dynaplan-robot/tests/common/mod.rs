@@ -4,7 +4,7 @@
 #![allow(dead_code)]
 
 use dynaplan_robot::World;
-use dynaplan_robot::world::interpolate_into;
+use dynaplan_robot::cspace::interpolate_into;
 use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 
