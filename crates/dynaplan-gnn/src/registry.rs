@@ -43,10 +43,10 @@ pub enum MissingModel {
     },
 }
 
-/// The manifest path of the model shipped for `env` (`fixtures/models/ENV.json`), whether or not
-/// it exists.
+/// The manifest path of the model shipped for `env` (`ENV.json` in `dynaplan-models`, which
+/// `fixtures/models/` links to in the workspace), whether or not it exists.
 pub fn shipped_model(env: &str) -> PathBuf {
-    dynaplan_robot::fixtures::fixture(&format!("models/{env}.json"))
+    dynaplan_models::shipped(env)
 }
 
 /// `path` with `suffix` added to its stem (`m.json` + `-bc` → `m-bc`).

@@ -1,4 +1,5 @@
-//! Where the shipped data lives: robots, environment presets, scenes and models.
+//! Where the shipped data lives: robots, environment presets and scenes (the trained models are
+//! `dynaplan-models`'; `fixtures/models` links to them in the workspace).
 
 use std::path::PathBuf;
 
@@ -74,7 +75,8 @@ mod tests {
                 package.display()
             );
         }
-        for needed in ["envs", "robots", "models", "scenes"] {
+        // (`models/` is a link into dynaplan-models in the workspace, not part of this package)
+        for needed in ["envs", "robots", "scenes"] {
             assert!(dir.join(needed).is_dir(), "{needed}");
         }
     }
