@@ -8,12 +8,12 @@
 
 use std::sync::Arc;
 
+use dynaplan::core::cspace::distance;
 use dynaplan::core::{
     Backtracking, Edge, EdgeRanker, Planner, PlannerOutput, PlannerSettings, Problem,
     RolloutConfig, Waypoint, rollout,
 };
 use dynaplan::roadmap::{Connection, GeneratorConfig, ProblemGenerator, problem_seed};
-use dynaplan::core::cspace::distance;
 use dynaplan::robot::{ArmLibrary, Environment};
 
 /// Orders a vertex's edges by the straight-line distance of their ends to the goal.

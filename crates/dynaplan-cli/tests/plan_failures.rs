@@ -257,3 +257,18 @@ fn a_plan_on_a_grown_roadmap_is_usable_from_its_printed_configurations() {
     assert!(grown > 0, "no plan of the 16 was made on a grown roadmap");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn every_registered_planner_is_in_the_help_of_every_command_that_takes_one() {
+    let registry = dynaplan::planners();
+    for command in ["plan", "eval", "render"] {
+        let out = dynaplan(&[command, "--help"]);
+        let help = String::from_utf8_lossy(&out.stdout);
+        for name in registry.names() {
+            assert!(
+                help.contains(&format!("  {name}: ")),
+                "`dynaplan {command} --help` does not list `{name}`"
+            );
+        }
+    }
+}

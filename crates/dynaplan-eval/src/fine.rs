@@ -3,8 +3,8 @@
 //! (straight joint-space lines for both, obstacles held after their trajectories), each instant
 //! a direct collision test ([`World::is_free_at_time`]).
 
-use dynaplan_core::{Plan, Problem};
 use dynaplan_core::cspace::interpolate_into;
+use dynaplan_core::{Plan, Problem};
 use dynaplan_robot::{RobotError, World};
 
 /// The first sampled instant (in steps, fractional) at which the ego collides while following

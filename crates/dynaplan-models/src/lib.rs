@@ -48,7 +48,11 @@ mod tests {
             for suffix in ["", "-bc", "-fast"] {
                 let manifest = shipped(&format!("{env}{suffix}"));
                 assert!(manifest.is_file(), "{}", manifest.display());
-                assert!(manifest.with_extension("bpk").is_file(), "{}", manifest.display());
+                assert!(
+                    manifest.with_extension("bpk").is_file(),
+                    "{}",
+                    manifest.display()
+                );
             }
         }
     }

@@ -6,11 +6,11 @@
 use std::sync::Arc;
 
 use dynaplan_core::RoadmapGrowth;
+use dynaplan_core::cspace::distance;
 use dynaplan_roadmap::{
     Connection, GeneratorConfig, Instance, ProblemGenerator, ProblemSetError, ProblemSpec,
     TrajectoryShape, UniformGrowth, Verdict,
 };
-use dynaplan_core::cspace::distance;
 use dynaplan_robot::{
     ArmLibrary, EnvPreset, Environment, ObstacleArm, ProblemDistribution, WorldBuilder,
 };

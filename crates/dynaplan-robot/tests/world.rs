@@ -3,9 +3,9 @@
 
 use std::sync::Arc;
 
+use dynaplan_robot::cspace::distance;
 use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::spec::straight_line;
-use dynaplan_robot::cspace::distance;
 use dynaplan_robot::{
     Arm, Cuboid, ObstacleArm, RobotError, UrdfOptions, World, WorldBuilder, load_arm,
 };

@@ -1,7 +1,7 @@
 //! Where the ego and the obstacles are at each step of a plan.
 
-use dynaplan_core::{Plan, Roadmap};
 use dynaplan_core::cspace::interpolate_into;
+use dynaplan_core::{Plan, Roadmap};
 use dynaplan_robot::{RobotError, World};
 use nalgebra::Point3;
 

@@ -14,11 +14,12 @@ pub struct EvalArgs {
     /// Problem-set file.
     #[arg(long)]
     problems: PathBuf,
-    /// Comma-separated planners.
+    /// Comma-separated planners (`--help` lists them).
     #[arg(
         long,
         default_value = "sipp,lazy-sipp,dijkstra-h,dijkstra-h-bt",
-        value_delimiter = ','
+        value_delimiter = ',',
+        long_help = super::planner_help()
     )]
     planners: Vec<String>,
     /// Random groups the success-rate deviation is computed over.

@@ -27,6 +27,20 @@ macro_rules! outln {
 }
 pub(crate) use outln;
 
+/// The `--planner` help: every planner the registry holds, with its one-line summary (derived
+/// from the registry, so that `--help` cannot fall behind it).
+pub fn planner_help() -> String {
+    let registry = dynaplan::planners();
+    let mut lines = vec!["The planner, by name:".to_string()];
+    for name in registry.names() {
+        lines.push(format!(
+            "  {name}: {}",
+            registry.summary(name).unwrap_or_default()
+        ));
+    }
+    lines.join("\n")
+}
+
 /// Any error a command reports: printed as one line.
 pub type CmdResult = Result<(), Box<dyn std::error::Error>>;
 

@@ -20,9 +20,8 @@ use super::{CmdResult, outln, print_json};
 pub struct PlanArgs {
     #[command(flatten)]
     source: SourceArgs,
-    /// Planner: sipp, lazy-sipp, dijkstra-h, dijkstra-h-bt, brute-force, gnn-te, gnn-te-bt,
-    /// gnn-te-bc (the model before DAgger), hybrid (GNN-TE w. BT, then lazy SIPP).
-    #[arg(long, default_value = "sipp")]
+    /// The planner (`--help` lists them all).
+    #[arg(long, default_value = "sipp", long_help = super::planner_help())]
     planner: String,
     /// Print JSON.
     #[arg(long)]

@@ -15,8 +15,8 @@ use super::{CmdResult, outln};
 pub struct RenderArgs {
     #[command(flatten)]
     source: SourceArgs,
-    /// Planner whose plan is drawn (any name `dynaplan plan` takes).
-    #[arg(long, default_value = "sipp")]
+    /// Planner whose plan is drawn (any name `dynaplan plan` takes; `--help` lists them).
+    #[arg(long, default_value = "sipp", long_help = super::planner_help())]
     planner: String,
     /// Snapshots at evenly spaced steps from the start to the arrival.
     #[arg(long, default_value_t = 6)]

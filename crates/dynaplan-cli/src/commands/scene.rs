@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
-use dynaplan_robot::spec::SceneFile;
 use dynaplan_core::cspace::interpolate_into;
+use dynaplan_robot::spec::SceneFile;
 use dynaplan_robot::{ArmLibrary, CheckCounts, RobotError, World};
 use serde::{Deserialize, Serialize};
 
