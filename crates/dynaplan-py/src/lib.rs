@@ -16,6 +16,7 @@ mod evaluate;
 mod expert;
 mod planning;
 mod problems;
+mod training;
 
 use pyo3::prelude::*;
 
@@ -39,5 +40,6 @@ fn _dynaplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(planning::validate, m)?)?;
     m.add_function(wrap_pyfunction!(expert::expert_decisions, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate::evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(training::train, m)?)?;
     Ok(())
 }

@@ -257,3 +257,25 @@ def test_vertices_are_a_read_only_view_that_outlives_its_problem():
 
     gc.collect()
     assert np.array_equal(a[0], first)  # the array keeps the roadmap alive
+
+
+def test_train_runs_the_cli_schedule_and_resumes(tmp_path):
+    small = dict(count=4, vertices=60, k=8)
+    train = dynaplan.generate("2arms", seed=11, **small)
+    out = tmp_path / "m"
+    first = dynaplan.train(train, out, epochs=1, dagger_rounds=1, round_epochs=1, seed=3)
+    assert [e["epoch"] for e in first["epochs"]] == [1, 2]
+    assert first["rounds"] == 1
+    for f in ["m.json", "m.bpk", "m.train.json", "m.log.csv", "m-bc.json"]:
+        assert (tmp_path / f).exists(), f
+    # the trained model plans
+    p = dynaplan.Planner("gnn-te", env="2arms", model=str(tmp_path / "m.json"))
+    assert p.plan(train[0]).stats()["edge_checks"] > 0
+    # a resumed run keeps its options, and may add rounds
+    with pytest.raises(dynaplan.DynaplanError, match="--seed"):
+        dynaplan.train(train, out, epochs=1, dagger_rounds=1, round_epochs=1, seed=4, resume=True)
+    more = dynaplan.train(train, out, epochs=1, dagger_rounds=2, round_epochs=1, seed=3, resume=True)
+    assert more["rounds"] == 2 and len(more["epochs"]) == 3
+    # a trained model is not replaced without resume
+    with pytest.raises(dynaplan.DynaplanError, match="already"):
+        dynaplan.train(train, out, epochs=1, seed=3)

@@ -10,6 +10,9 @@
 //!   (weights, optimiser state, the epoch log and the DAgger rounds).
 //! * [`mod@dagger`]: the training data ([`TrainingData`]) grows by DAgger rounds (SIPP labels the
 //!   states the current model reaches) and hard-problem mining (pool problems it fails on).
+//! * [`mod@run`]: the whole schedule as `dynaplan train` runs it ([`TrainingRun`]: behaviour
+//!   cloning, then DAgger rounds, validation, the `-bc` model, the CSV log, checkpoints and
+//!   resume), reporting through a [`RunObserver`] so that any front door shows its progress.
 //!
 //! ## Example
 //!
@@ -40,11 +43,16 @@
 
 pub mod dagger;
 pub mod demonstration;
+pub mod run;
 pub mod trainer;
 
 pub use dagger::{DaggerConfig, Relabel, RoundLog, Step, TrainingData};
 pub use demonstration::{
     Demonstration, LabelScheme, demonstration, demonstration_labelled, demonstrations,
     demonstrations_labelled,
+};
+pub use run::{
+    Quiet, RunObserver, RunProblems, RunStart, TrainingRun, refuse_overwrite, same_run,
+    success_rate,
 };
 pub use trainer::{EpochLog, Schedule, TrainConfig, TrainError, Trainer};

@@ -111,6 +111,9 @@ pub enum TrainError {
     /// The configuration cannot train.
     #[error("invalid training configuration: {0}")]
     Config(String),
+    /// The run cannot go on as asked (a resumed run's options differ, no demonstration, …).
+    #[error("{0}")]
+    Run(String),
 }
 
 /// What `NAME.train.json` holds.

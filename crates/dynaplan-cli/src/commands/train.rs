@@ -1,17 +1,20 @@
 //! `dynaplan train`: behaviour cloning of SIPP on a problem set, then DAgger rounds with
 //! hard-problem mining, with a validation success rate per epoch, a CSV log, checkpoints and
-//! `--resume`.
+//! `--resume`. The schedule is `dynaplan_train::TrainingRun`'s; this parses the options, loads
+//! the problem sets and prints the progress.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use dynaplan_core::{Problem, run_planner, validate_plan};
-use dynaplan_gnn::{ComputeBackend, GnnTeConfig, GnnTePlanner};
+use dynaplan_core::Problem;
+use dynaplan_gnn::{ComputeBackend, GnnTeConfig};
 use dynaplan_roadmap::ProblemSet;
 use dynaplan_robot::ArmLibrary;
-use dynaplan_train::{DaggerConfig, Schedule, Step, TrainConfig, Trainer, TrainingData};
-use rayon::prelude::*;
+use dynaplan_train::{
+    DaggerConfig, EpochLog, RoundLog, RunObserver, RunProblems, RunStart, Schedule, TrainConfig,
+    TrainingData, TrainingRun,
+};
 
 use super::{CmdResult, outln, progress};
 
@@ -102,95 +105,6 @@ pub struct TrainArgs {
     quiet: bool,
 }
 
-/// Refuses to resume `trainer` under options that describe another run than the one it saved:
-/// another network, training configuration or schedule. A schedule may be extended (more
-/// behaviour-cloning epochs before the first DAgger round, more rounds).
-fn same_run(
-    trainer: &Trainer,
-    model: &GnnTeConfig,
-    config: &TrainConfig,
-    schedule: &Schedule,
-) -> Result<(), String> {
-    let differs = |what: &str, asked: String, saved: String| {
-        Err(format!(
-            "the run was started with {what} {saved}, not {asked}; a resumed run keeps the \
-             options it began with"
-        ))
-    };
-    let saved = trainer.config();
-    for (what, asked, saved) in [
-        (
-            "--lr",
-            config.learning_rate.to_string(),
-            saved.learning_rate.to_string(),
-        ),
-        (
-            "--accumulation",
-            config.accumulation.to_string(),
-            saved.accumulation.to_string(),
-        ),
-        (
-            "--min-loops",
-            config.min_loops.to_string(),
-            saved.min_loops.to_string(),
-        ),
-        (
-            "--max-loops",
-            config.max_loops.to_string(),
-            saved.max_loops.to_string(),
-        ),
-        ("--seed", config.seed.to_string(), saved.seed.to_string()),
-    ] {
-        if asked != saved {
-            return differs(what, asked, saved);
-        }
-    }
-    if model != trainer.model_config() {
-        return Err(
-            "the run's network differs from the one these options and problem sets make \
-             (--variant, or problem sets of another dimension or horizon)"
-                .into(),
-        );
-    }
-    // a schedule may be extended: more behaviour-cloning epochs before the first DAgger round,
-    // more rounds at any time (the run then equals a fresh one with the extended schedule)
-    if let Some(saved) = trainer.schedule() {
-        let (a, b) = (&schedule.dagger, &saved.dagger);
-        for (what, asked, saved) in [
-            (
-                "--dagger-problems",
-                a.problems_per_round,
-                b.problems_per_round,
-            ),
-            ("--round-epochs", a.epochs_per_round, b.epochs_per_round),
-            (
-                "--mine-per-round (with --mine)",
-                a.mine_per_round,
-                b.mine_per_round,
-            ),
-        ] {
-            if asked != saved {
-                return differs(what, asked.to_string(), saved.to_string());
-            }
-        }
-        let (epochs, rounds) = (trainer.log().len(), trainer.rounds().len());
-        if schedule.bc_epochs != saved.bc_epochs && (rounds > 0 || schedule.bc_epochs < epochs) {
-            return Err(format!(
-                "the run was started with --epochs {}; --epochs may only grow, and only before \
-                 the first DAgger round ({epochs} epochs and {rounds} rounds are done)",
-                saved.bc_epochs
-            ));
-        }
-        if a.rounds < rounds {
-            return Err(format!(
-                "--dagger-rounds {} is fewer than the {rounds} rounds the run has done",
-                a.rounds
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// The problems of a set file, checked to be of `env`.
 fn load(path: &Path, env: &str, library: &ArmLibrary) -> Result<Vec<Problem>, String> {
     let set = ProblemSet::read(path).map_err(|e| e.to_string())?;
@@ -205,45 +119,14 @@ fn load(path: &Path, env: &str, library: &ArmLibrary) -> Result<Vec<Problem>, St
     Ok(instances.into_iter().map(|i| i.problem).collect())
 }
 
-/// Fraction of `problems` GNN-TE (no backtracking) solves with valid plans.
-fn success_rate(trainer: &Trainer, problems: &[Problem]) -> f64 {
-    let planner = GnnTePlanner::fused(&trainer.model(), trainer.model_config().clone());
-    let solved = problems
-        .par_iter()
-        .filter(|p| {
-            let out = run_planner(&planner, p);
-            out.result.is_ok_and(|plan| validate_plan(p, &plan).is_ok())
-        })
-        .count();
-    solved as f64 / problems.len().max(1) as f64
-}
-
-/// Where the model at the end of behaviour cloning is kept (`OUT-bc`, "GNN-TE w/o DAgger").
-fn behaviour_cloning_path(out: &Path) -> PathBuf {
-    let mut name = out.as_os_str().to_owned();
-    name.push("-bc");
-    PathBuf::from(name)
-}
-
 /// Runs `dynaplan train`.
 pub fn run(a: TrainArgs) -> CmdResult {
     if a.epochs == 0 {
         return Err("--epochs must be at least 1".into());
     }
-    if !a.resume {
-        // a trained model (or a run to resume) is not silently replaced
-        for ext in ["json", "train.json"] {
-            let existing = a.out.with_extension(ext);
-            if existing.exists() {
-                return Err(format!(
-                    "{}: a model is there already; pass --resume to continue its run, or \
-                     choose another --out",
-                    existing.display()
-                )
-                .into());
-            }
-        }
-    }
+    // a trained model (or a run to resume) is not silently replaced: refused before the sets
+    // are read
+    dynaplan_train::refuse_overwrite(&a.out, a.resume)?;
     let inputs: Vec<&Path> = a
         .train
         .iter()
@@ -297,118 +180,140 @@ pub fn run(a: TrainArgs) -> CmdResult {
         max_loops: a.max_loops,
         seed: a.seed,
     };
-    let schedule = Schedule {
-        bc_epochs: a.epochs,
-        dagger: dagger.clone(),
+    let run = TrainingRun {
+        env: a.env.clone(),
+        out: a.out.clone(),
+        model: model_config,
+        config: train_config,
+        schedule: Schedule {
+            bc_epochs: a.epochs,
+            dagger,
+        },
+        checkpoint_every: a.checkpoint_every,
+        backend,
+        resume: a.resume,
     };
-    let mut trainer = if a.resume {
-        let trainer = Trainer::resume_on(&a.out, &a.env, backend)?;
-        same_run(&trainer, &model_config, &train_config, &schedule)
-            .map_err(|e| format!("{}: {e}", a.out.display()))?;
-        trainer
-    } else {
-        Trainer::on_backend(model_config, train_config, backend)?
+    let mut printer = Printer {
+        quiet: a.quiet,
+        bar: None,
+        failed: None,
     };
-    trainer.set_schedule(schedule);
-    // the SIPP demonstrations, once the options are known to describe this run
-    let pb = progress::bar(train.len(), "demonstrating (SIPP)", a.quiet);
-    let mut data = TrainingData::labelled(&train, a.labels);
-    pb.finish_and_clear();
-    if data.demos().is_empty() {
-        return Err("SIPP solved none of the training problems".into());
+    let problems = RunProblems {
+        train: &train,
+        val: &val,
+        pool: &pool,
+    };
+    let result = run.run(problems, &mut printer);
+    if let Some(bar) = printer.bar.take() {
+        bar.finish_and_clear();
     }
-    for round in trainer.rounds() {
-        data.apply(round, &pool)?;
+    if let Some(e) = printer.failed {
+        return Err(e.into());
     }
-    let csv = a.out.with_extension("log.csv");
-    if !a.resume {
-        std::fs::write(&csv, "epoch,mean_loss,decisions,steps,wall_s,val_success\n")?;
-    }
-    let total = dagger.total_epochs(a.epochs);
-    outln!(
-        "{} demonstrations of {} problems ({} decisions); epochs {}..={total}, DAgger rounds {}..={}",
-        data.demos().len(),
-        train.len(),
-        data.decisions(),
-        trainer.log().len() + 1,
-        trainer.rounds().len() + 1,
-        dagger.rounds
-    );
-    loop {
-        let epoch = trainer.log().len() + 1;
-        match dagger.next_step(a.epochs, trainer.log().len(), trainer.rounds().len()) {
-            Step::Done => break,
-            Step::Round(round) => {
-                if round == 1 {
-                    let bc = behaviour_cloning_path(&a.out);
-                    trainer.save_model(&bc, &a.env)?;
-                    outln!(
-                        "behaviour-cloning model: {}",
-                        bc.with_extension("json").display()
-                    );
-                }
-                let pb =
-                    progress::spinner(&format!("DAgger round {round}/{}", dagger.rounds), a.quiet);
-                let log = data.round(
-                    &trainer.model(),
-                    trainer.model_config(),
-                    &dagger,
-                    &pool,
-                    round,
-                    a.seed,
-                );
-                pb.finish_and_clear();
-                data.apply(&log, &pool)?;
-                outln!(
-                    "DAgger round {round}: the model solved {}/{} training problems; {} labels on {} problems, {} mined; now {} demonstrations, {} decisions ({:.1} s)",
-                    log.policy_solved,
-                    log.rolled_out,
-                    log.labels_added(),
-                    log.relabels.len(),
-                    log.mined.len(),
-                    data.demos().len(),
-                    data.decisions(),
-                    log.wall_s
-                );
-                trainer.push_round(log);
-                trainer.save(&a.out, &a.env)?;
-            }
-            Step::Epoch => {
-                let demos = data.demos();
-                let pb = progress::bar(demos.len(), &format!("epoch {epoch}/{total}"), a.quiet);
-                let entry = trainer.epoch(demos, |done, _, loss| {
-                    pb.set_position(done as u64);
-                    pb.set_message(format!("epoch {epoch}/{total} loss {loss:.3}"));
-                });
-                pb.finish_and_clear();
-                let success = (!val.is_empty()).then(|| success_rate(&trainer, &val));
-                let mut log = std::fs::OpenOptions::new().append(true).open(&csv)?;
-                writeln!(
-                    log,
-                    "{},{},{},{},{:.3},{}",
-                    entry.epoch,
-                    entry.mean_loss,
-                    entry.decisions,
-                    entry.steps,
-                    entry.wall_s,
-                    success.map_or(String::new(), |s| format!("{s:.4}"))
-                )?;
-                let next = dagger.next_step(a.epochs, epoch, trainer.rounds().len());
-                if epoch % a.checkpoint_every.max(1) == 0 || next != Step::Epoch {
-                    trainer.save(&a.out, &a.env)?;
-                }
-                outln!(
-                    "epoch {epoch}: loss {:.4}{} ({:.1} s)",
-                    entry.mean_loss,
-                    success.map_or(String::new(), |s| format!(
-                        ", validation success {:.1}%",
-                        100.0 * s
-                    )),
-                    entry.wall_s
-                );
-            }
-        }
-    }
+    result?;
     outln!("wrote {}", a.out.with_extension("json").display());
     Ok(())
+}
+
+/// `dynaplan train`'s progress: bars while work is under way, one line per epoch and round.
+struct Printer {
+    quiet: bool,
+    bar: Option<indicatif::ProgressBar>,
+    /// The first line that could not be printed (a closed pipe), ending the command.
+    failed: Option<std::io::Error>,
+}
+
+impl Printer {
+    fn line(&mut self, text: String) {
+        if self.failed.is_some() {
+            return;
+        }
+        if let Some(bar) = self.bar.take() {
+            bar.finish_and_clear();
+        }
+        let mut out = std::io::stdout();
+        if let Err(e) = writeln!(out, "{text}") {
+            self.failed = Some(e);
+        }
+    }
+}
+
+impl RunObserver for Printer {
+    fn demonstrating(&mut self, done: usize, total: usize) {
+        if done == 0 {
+            self.bar = Some(progress::bar(total, "demonstrating (SIPP)", self.quiet));
+        } else if let Some(bar) = self.bar.take() {
+            bar.finish_and_clear();
+        }
+    }
+
+    fn started(&mut self, s: &RunStart) {
+        self.line(format!(
+            "{} demonstrations of {} problems ({} decisions); epochs {}..={}, DAgger rounds {}..={}",
+            s.demonstrations,
+            s.problems,
+            s.decisions,
+            s.first_epoch,
+            s.total_epochs,
+            s.first_round,
+            s.rounds
+        ));
+    }
+
+    fn epoch_progress(
+        &mut self,
+        epoch: usize,
+        total_epochs: usize,
+        done: usize,
+        total: usize,
+        loss: f64,
+    ) {
+        let quiet = self.quiet;
+        let bar = self.bar.get_or_insert_with(|| {
+            progress::bar(total, &format!("epoch {epoch}/{total_epochs}"), quiet)
+        });
+        bar.set_position(done as u64);
+        bar.set_message(format!("epoch {epoch}/{total_epochs} loss {loss:.3}"));
+    }
+
+    fn epoch_done(&mut self, entry: &EpochLog, success: Option<f64>) {
+        self.line(format!(
+            "epoch {}: loss {:.4}{} ({:.1} s)",
+            entry.epoch,
+            entry.mean_loss,
+            success.map_or(String::new(), |s| format!(
+                ", validation success {:.1}%",
+                100.0 * s
+            )),
+            entry.wall_s
+        ));
+    }
+
+    fn behaviour_cloning_saved(&mut self, path: &Path) {
+        self.line(format!(
+            "behaviour-cloning model: {}",
+            path.with_extension("json").display()
+        ));
+    }
+
+    fn round_started(&mut self, round: usize, rounds: usize) {
+        self.bar = Some(progress::spinner(
+            &format!("DAgger round {round}/{rounds}"),
+            self.quiet,
+        ));
+    }
+
+    fn round_done(&mut self, round: usize, log: &RoundLog, data: &TrainingData) {
+        self.line(format!(
+            "DAgger round {round}: the model solved {}/{} training problems; {} labels on {} problems, {} mined; now {} demonstrations, {} decisions ({:.1} s)",
+            log.policy_solved,
+            log.rolled_out,
+            log.labels_added(),
+            log.relabels.len(),
+            log.mined.len(),
+            data.demos().len(),
+            data.decisions(),
+            log.wall_s
+        ));
+    }
 }

@@ -24,6 +24,7 @@ from ._dynaplan import (
     generate,
     plan,
     planners,
+    train,
     validate,
 )
 
@@ -41,5 +42,6 @@ __all__ = [
     "generate",
     "plan",
     "planners",
+    "train",
     "validate",
 ]

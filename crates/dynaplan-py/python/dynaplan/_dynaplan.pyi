@@ -122,3 +122,25 @@ def evaluate(
     model: Optional[_Path] = None,
     threads: Optional[int] = None,
 ) -> list[dict[str, Any]]: ...
+
+def train(
+    train: ProblemSet,
+    out: _Path,
+    epochs: int,
+    val: Optional[ProblemSet] = None,
+    mine: Optional[ProblemSet] = None,
+    dagger_rounds: int = 0,
+    dagger_problems: int = 0,
+    round_epochs: int = 2,
+    mine_per_round: int = 50,
+    variant: str = "full",
+    labels: str = "per-step",
+    seed: int = 0,
+    lr: float = 1e-3,
+    accumulation: int = 10,
+    min_loops: int = 1,
+    max_loops: int = 9,
+    checkpoint_every: int = 1,
+    backend: str = "flex",
+    resume: bool = False,
+) -> dict[str, Any]: ...
