@@ -259,7 +259,8 @@ fn a_plan_on_a_grown_roadmap_is_usable_from_its_printed_configurations() {
 }
 
 #[test]
-fn every_registered_planner_is_in_the_help_of_every_command_that_takes_one() {
+fn every_registered_planner_and_its_declared_options_are_in_the_help_of_every_command_that_takes_one()
+ {
     let registry = dynaplan::planners();
     for command in ["plan", "eval", "render"] {
         let out = dynaplan(&[command, "--help"]);
@@ -269,6 +270,15 @@ fn every_registered_planner_is_in_the_help_of_every_command_that_takes_one() {
                 help.contains(&format!("  {name}: ")),
                 "`dynaplan {command} --help` does not list `{name}`"
             );
+            // every option the planner declares is a flag of the command
+            for param in registry.params(name) {
+                assert!(
+                    help.contains(&format!("{} ", param.flag()))
+                        || help.contains(&format!("{}\n", param.flag())),
+                    "`dynaplan {command} --help` lacks {} (declared by `{name}`)",
+                    param.flag()
+                );
+            }
         }
     }
 }

@@ -84,7 +84,9 @@ pub use observations::ObstacleObservations;
 pub use plan::{Plan, PlanFailure, PlanStats, Waypoint};
 pub use planner::{PlanOutcome, Planner, PlannerOutput, run_planner};
 pub use problem::{Problem, ProblemError};
-pub use registry::{PlannerFactory, PlannerRegistry, PlannerSettings, RegistryError};
+pub use registry::{
+    PlannerFactory, PlannerParam, PlannerRegistry, PlannerSettings, RegistryError, params,
+};
 pub use roadmap::{Edge, EdgeMetric, Roadmap, RoadmapError};
 pub use rollout::{
     Backtracking, EdgeRanker, PAPER_MAX_WAITS, PAPER_PLAN_ATTEMPTS, RolloutConfig, rollout,

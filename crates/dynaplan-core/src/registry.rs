@@ -75,6 +75,71 @@ impl PlannerSettings {
     }
 }
 
+/// One option a planner reads from [`PlannerSettings`], declared with it in the registry (as
+/// OMPL's planners declare theirs with `declareParam`): the name users give it — the Python
+/// keyword argument (`plan_attempts`), and with dashes the command line's flag
+/// (`--plan-attempts`) — and what it does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlannerParam {
+    /// The keyword (snake case).
+    pub name: &'static str,
+    /// One line on what it does.
+    pub doc: &'static str,
+}
+
+impl PlannerParam {
+    /// The command line's flag for it: `--` and the name with dashes.
+    pub fn flag(&self) -> String {
+        format!("--{}", self.name.replace('_', "-"))
+    }
+}
+
+/// The options of [`PlannerSettings`] a planner may declare, one constant each.
+pub mod params {
+    use super::PlannerParam;
+
+    /// [`PlannerSettings::model`](super::PlannerSettings::model).
+    pub const MODEL: PlannerParam = PlannerParam {
+        name: "model",
+        doc: "a GNN-TE checkpoint; default: the environment's shipped model",
+    };
+    /// [`PlannerSettings::backend`](super::PlannerSettings::backend).
+    pub const BACKEND: PlannerParam = PlannerParam {
+        name: "backend",
+        doc: "what runs the network: fused (the fused CPU engine), flex, ndarray or auto",
+    };
+    /// [`PlannerSettings::edge_budget`](super::PlannerSettings::edge_budget).
+    pub const BUDGET: PlannerParam = PlannerParam {
+        name: "budget",
+        doc: "edge attempts the learned stage may make before the complete planner takes over",
+    };
+    /// [`PlannerSettings::plan_attempts`](super::PlannerSettings::plan_attempts).
+    pub const PLAN_ATTEMPTS: PlannerParam = PlannerParam {
+        name: "plan_attempts",
+        doc: "plans in all while each ends at a dead end, the roadmap grown before each retry",
+    };
+    /// [`PlannerSettings::loops`](super::PlannerSettings::loops).
+    pub const LOOPS: PlannerParam = PlannerParam {
+        name: "loops",
+        doc: "message-passing loops the network encodes with; default: the model's",
+    };
+    /// [`PlannerSettings::focus`](super::PlannerSettings::focus).
+    pub const FOCUS: PlannerParam = PlannerParam {
+        name: "focus",
+        doc: "encode only vertices on paths at most this many times the shortest one",
+    };
+    /// [`PlannerSettings::whole_encode`](super::PlannerSettings::whole_encode).
+    pub const WHOLE_ENCODE: PlannerParam = PlannerParam {
+        name: "whole_encode",
+        doc: "encode the whole roadmap before the first step (the same plans, slower)",
+    };
+    /// [`PlannerSettings::max_waits`](super::PlannerSettings::max_waits).
+    pub const MAX_WAITS: PlannerParam = PlannerParam {
+        name: "max_waits",
+        doc: "most one-step waits in a row a rollout may take",
+    };
+}
+
 /// Why a planner cannot be made.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -112,6 +177,7 @@ struct Entry {
     name: String,
     summary: String,
     factory: Arc<PlannerFactory>,
+    params: Vec<PlannerParam>,
 }
 
 /// Planners by name, in registration order.
@@ -169,12 +235,31 @@ impl PlannerRegistry {
             name: name.to_string(),
             summary: summary.to_string(),
             factory: Arc::new(factory),
+            params: Vec::new(),
         };
         match self.entries.iter_mut().find(|e| e.name == name) {
             Some(old) => *old = entry,
             None => self.entries.push(entry),
         }
         self
+    }
+
+    /// Declares the options planner `name` reads from [`PlannerSettings`] (replacing any it
+    /// declared before); the command line and the Python package offer each of them, and their
+    /// tests fail when one is missing. Unknown names are ignored.
+    pub fn declare_params(&mut self, name: &str, params: &[PlannerParam]) -> &mut Self {
+        if let Some(e) = self.entries.iter_mut().find(|e| e.name == name) {
+            e.params = params.to_vec();
+        }
+        self
+    }
+
+    /// The options planner `name` declared (none for an unknown name).
+    pub fn params(&self, name: &str) -> &[PlannerParam] {
+        self.entries
+            .iter()
+            .find(|e| e.name == name)
+            .map_or(&[], |e| e.params.as_slice())
     }
 
     /// The registered names, in registration order.

@@ -158,11 +158,37 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
         "GNN-TE with depth-first backtracking over the top 5 edges",
         "GNN-TE with the model at the end of behaviour cloning (NAME-bc)",
     ];
+    use dynaplan_core::params::{
+        BACKEND, BUDGET, FOCUS, LOOPS, MAX_WAITS, MODEL, PLAN_ATTEMPTS, WHOLE_ENCODE,
+    };
     for (&name, summary) in LEARNED_PLANNERS.iter().zip(summaries) {
-        registry.register(name, summary, move |_, settings| {
-            Ok(Box::new(learned(name, settings)?) as Box<dyn Planner>)
-        });
+        registry
+            .register(name, summary, move |_, settings| {
+                Ok(Box::new(learned(name, settings)?) as Box<dyn Planner>)
+            })
+            .declare_params(
+                name,
+                &[
+                    MODEL,
+                    BACKEND,
+                    PLAN_ATTEMPTS,
+                    LOOPS,
+                    FOCUS,
+                    WHOLE_ENCODE,
+                    MAX_WAITS,
+                ],
+            );
     }
+    // the two-stage planners: no dead-end retry (the complete stage replaces it), a budget
+    let staged = [
+        MODEL,
+        BACKEND,
+        BUDGET,
+        LOOPS,
+        FOCUS,
+        WHOLE_ENCODE,
+        MAX_WAITS,
+    ];
     registry.register(
         "hybrid",
         "GNN-TE (depth-first) under an edge budget, then lazy SIPP through the same cache",
@@ -183,5 +209,8 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
                 CostModel::default(),
             )))
         },
-    )
+    );
+    registry
+        .declare_params("hybrid", &staged)
+        .declare_params("auto", &staged)
 }

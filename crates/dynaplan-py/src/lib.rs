@@ -36,6 +36,7 @@ fn _dynaplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(problems::environments, m)?)?;
     m.add_function(wrap_pyfunction!(problems::generate, m)?)?;
     m.add_function(wrap_pyfunction!(planning::planners, m)?)?;
+    m.add_function(wrap_pyfunction!(planning::planner_params, m)?)?;
     m.add_function(wrap_pyfunction!(planning::plan, m)?)?;
     m.add_function(wrap_pyfunction!(planning::validate, m)?)?;
     m.add_function(wrap_pyfunction!(expert::expert_decisions, m)?)?;

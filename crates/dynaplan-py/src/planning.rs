@@ -25,10 +25,26 @@ pub struct PyPlanner {
     planner: Arc<dyn Planner>,
 }
 
+impl PyPlanner {
+    /// The registry's planner `name` with `settings`.
+    fn from_settings(
+        py: Python<'_>,
+        name: &str,
+        settings: &PlannerSettings,
+    ) -> PyResult<PyPlanner> {
+        let planner = py
+            .detach(|| dynaplan::planners().make(name, settings))
+            .map_err(library)?;
+        Ok(PyPlanner {
+            planner: Arc::from(planner),
+        })
+    }
+}
+
 #[pymethods]
 impl PyPlanner {
     #[new]
-    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, loops=None, focus=None, max_waits=None, plan_attempts=1))]
+    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, loops=None, focus=None, max_waits=None, plan_attempts=1, whole_encode=false))]
     #[allow(clippy::too_many_arguments)] // the registry's settings, one keyword argument each
     fn new(
         py: Python<'_>,
@@ -41,6 +57,7 @@ impl PyPlanner {
         focus: Option<f64>,
         max_waits: Option<usize>,
         plan_attempts: usize,
+        whole_encode: bool,
     ) -> PyResult<PyPlanner> {
         let settings = PlannerSettings {
             env,
@@ -50,15 +67,10 @@ impl PyPlanner {
             plan_attempts,
             loops,
             focus,
-            whole_encode: false,
+            whole_encode,
             max_waits,
         };
-        let planner = py
-            .detach(|| dynaplan::planners().make(&name, &settings))
-            .map_err(library)?;
-        Ok(PyPlanner {
-            planner: Arc::from(planner),
-        })
+        PyPlanner::from_settings(py, &name, &settings)
     }
 
     /// The planner's name as tables print it.
@@ -281,6 +293,24 @@ impl PyPlan {
     }
 }
 
+/// The options planner `name` declares (the registry's `PlannerParam`s: `(keyword, what it
+/// does)` pairs), each a keyword argument of `Planner(...)`; an unknown name raises.
+#[pyfunction]
+pub fn planner_params(name: &str) -> PyResult<Vec<(String, String)>> {
+    let registry = dynaplan::planners();
+    if !registry.contains(name) {
+        return Err(library(format!(
+            "unknown planner `{name}` (known: {})",
+            registry.names().join(", ")
+        )));
+    }
+    Ok(registry
+        .params(name)
+        .iter()
+        .map(|p| (p.name.to_string(), p.doc.to_string()))
+        .collect())
+}
+
 /// The names and one-line summaries of every planner (`(name, summary)` pairs).
 #[pyfunction]
 pub fn planners() -> Vec<(String, String)> {
@@ -303,18 +333,12 @@ pub fn plan(
     planner: String,
     model: Option<PathBuf>,
 ) -> PyResult<PyPlan> {
-    let p = PyPlanner::new(
-        py,
-        planner,
-        problem.inner.env.clone(),
+    let settings = PlannerSettings {
+        env: problem.inner.env.clone(),
         model,
-        "fused".into(),
-        200,
-        None,
-        None,
-        None,
-        dynaplan_core::PAPER_PLAN_ATTEMPTS,
-    )?;
+        ..PlannerSettings::default()
+    };
+    let p = PyPlanner::from_settings(py, &planner, &settings)?;
     Ok(p.plan(py, problem))
 }
 

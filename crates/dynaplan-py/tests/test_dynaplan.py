@@ -279,3 +279,18 @@ def test_train_runs_the_cli_schedule_and_resumes(tmp_path):
     # a trained model is not replaced without resume
     with pytest.raises(dynaplan.DynaplanError, match="already"):
         dynaplan.train(train, out, epochs=1, seed=3)
+
+
+def test_every_declared_planner_option_is_a_keyword_of_planner():
+    import inspect
+    keywords = inspect.signature(dynaplan.Planner).parameters
+    declared = 0
+    for name, _ in dynaplan.planners():
+        for option, doc in dynaplan.planner_params(name):
+            assert option in keywords, f"{name} declares {option}, which Planner() lacks"
+            assert doc
+            declared += 1
+    assert declared > 0
+    assert dynaplan.planner_params("sipp") == []
+    with pytest.raises(dynaplan.DynaplanError, match="unknown planner"):
+        dynaplan.planner_params("nope")

@@ -67,7 +67,8 @@ pub use dynaplan_core::{
 };
 
 /// Registers the planners of this crate under their command-line names: `sipp`, `lazy-sipp`,
-/// `dijkstra-h`, `dijkstra-h-bt`, `dijkstra-h-dfs`, `brute-force`.
+/// `dijkstra-h`, `dijkstra-h-bt`, `dijkstra-h-dfs`, `brute-force`, `brute-force-waits`, with the
+/// options they read declared.
 pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
     registry
         .register(
@@ -121,7 +122,22 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
                     max_waits: s.waits_or(dynaplan_core::PAPER_MAX_WAITS),
                 }))
             },
-        )
+        );
+    declare(registry)
+}
+
+/// The rollout planners' one option ([`dynaplan_core::params::MAX_WAITS`]), declared.
+fn declare(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
+    let waits = [dynaplan_core::params::MAX_WAITS];
+    for name in [
+        "dijkstra-h",
+        "dijkstra-h-bt",
+        "dijkstra-h-dfs",
+        "brute-force-waits",
+    ] {
+        registry.declare_params(name, &waits);
+    }
+    registry
 }
 
 /// A registry holding this crate's planners ([`register`]).
