@@ -651,6 +651,14 @@ impl WorldBuilder {
 
     /// Validates the description and precomputes every time step.
     pub fn build(self) -> Result<World> {
+        self.validate()?;
+        self.compile()
+    }
+
+    /// Checks the description: speed, horizon, clearance and poses finite and within the
+    /// limits, every obstacle trajectory and keyframe valid and at rest from the horizon's last
+    /// step on, every cuboid and shape well formed.
+    fn validate(&self) -> Result<()> {
         if !(self.speed.is_finite() && self.speed > 0.0) {
             return Err(RobotError::spec(
                 "world",
@@ -775,6 +783,13 @@ impl WorldBuilder {
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// Compiles a validated description: the static shapes, the obstacles placed at every
+    /// step, the swept boxes of every step interval, the per-obstacle rules, the self-collision
+    /// pairs and the fixed links' collisions per step.
+    fn compile(self) -> Result<World> {
         // the static shapes join the cuboids; the moving ones follow the arms
         let mut statics = ShapeGroups::default();
         statics.push_group(self.cuboids.iter().map(Cuboid::placed).chain(
