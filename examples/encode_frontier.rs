@@ -56,7 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if std::env::var("RULES").is_ok_and(|r| r == "hybrid") {
         planner = planner.with_depth_first(5);
         planner.rollout.max_waits = HYBRID_MAX_WAITS;
-        planner.rollout.max_attempts = 200;
+        planner.rollout.until = dynaplan::core::Termination::after_attempts(200);
     }
     let (mut times, mut vertices, mut edges, mut all_edges) = (Vec::new(), 0, 0, 0);
     for instance in &instances {

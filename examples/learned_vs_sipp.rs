@@ -6,7 +6,7 @@
 
 use std::sync::Arc;
 
-use dynaplan::core::{Planner, run_planner, validate_plan};
+use dynaplan::core::{Planner, Termination, run_planner, validate_plan};
 use dynaplan::gnn::{ComputeBackend, GnnTePlanner, load_checkpoint};
 use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator};
 use dynaplan::robot::fixtures::fixture;
@@ -39,7 +39,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // hybrid: GNN-TE with depth-first backtracking under 200 edge attempts, then lazy SIPP through a shared cache
     let hybrid = GnnTePlanner::fused(&model, manifest.config)
         .with_depth_first(5)
-        .hybrid(200, Box::new(LazySipp));
+        .hybrid(Termination::after_attempts(200), Box::new(LazySipp));
 
     let planners: [&dyn Planner; 4] = [&Sipp, &LazySipp, &gnn, &hybrid];
     for planner in planners {

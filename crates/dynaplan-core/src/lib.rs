@@ -13,7 +13,8 @@
 //!   a search (and the typed failures of a goal blocked for good or a deadline out of reach).
 //! * [`Plan`]: vertices with arrival times, waits explicit; [`PlanStats`] its cost.
 //! * [`Planner`]: plans a problem, or fails with a typed [`PlanFailure`]; [`run_planner`] runs
-//!   one with fresh counters and a clock.
+//!   one with fresh counters and a clock; [`Termination`]: when a planner gives up (attempts,
+//!   expansions, wall time, whichever first).
 //! * [`PlannerRegistry`]: planners by name, extensible; what the command line offers.
 //! * [`mod@rollout`]: greedy stepping with the learned planner's rules and optional top-k
 //!   backtracking (the reference's history stack or our depth-first search), shared by Dijkstra-H and
@@ -69,6 +70,7 @@ pub mod problem;
 pub mod registry;
 pub mod roadmap;
 pub mod rollout;
+pub mod termination;
 pub mod trajectory;
 pub mod validate;
 
@@ -91,5 +93,6 @@ pub use roadmap::{Edge, EdgeMetric, Roadmap, RoadmapError};
 pub use rollout::{
     Backtracking, EdgeRanker, PAPER_MAX_WAITS, PAPER_PLAN_ATTEMPTS, RolloutConfig, rollout,
 };
+pub use termination::{Termination, TerminationClock};
 pub use trajectory::{JointTrajectory, TrajectoryError, TrajectorySample, min_step_seconds};
 pub use validate::{PlanViolation, validate_plan};

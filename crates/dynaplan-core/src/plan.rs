@@ -162,6 +162,12 @@ pub enum PlanFailure {
     /// The planner's step or expansion budget ran out.
     #[error("gave up after {0} steps")]
     Budget(u64),
+    /// The planner's wall-time limit ran out.
+    #[error("gave up after its time limit of {ms} ms")]
+    OutOfTime {
+        /// The limit.
+        ms: u64,
+    },
     /// The start itself collides at the start time.
     #[error("the start vertex collides at the start time")]
     StartInCollision,
@@ -212,6 +218,7 @@ impl PlanFailure {
             PlanFailure::NoPath => "no_path",
             PlanFailure::DeadEnd { .. } => "dead_end",
             PlanFailure::Budget(_) => "budget",
+            PlanFailure::OutOfTime { .. } => "out_of_time",
             PlanFailure::StartInCollision => "start_in_collision",
             PlanFailure::Invalid(_) => "invalid",
             PlanFailure::GoalBlockedForGood { .. } => "goal_blocked_for_good",

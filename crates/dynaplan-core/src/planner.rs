@@ -23,12 +23,12 @@ pub trait Planner: Send + Sync {
     fn name(&self) -> &str;
     /// Plans `problem`.
     fn plan(&self, problem: &Problem) -> PlannerOutput;
-    /// Plans `problem` as [`plan`](Self::plan) does, but gives up
-    /// ([`crate::PlanFailure::Budget`]) after expanding `expansions` states
-    /// without a plan: a cheap first try before something costlier. `None`: this planner has no
-    /// such budget (the default).
-    fn plan_within(&self, problem: &Problem, expansions: u64) -> Option<PlannerOutput> {
-        let _ = (problem, expansions);
+    /// Plans `problem` as [`plan`](Self::plan) does, but gives up when `until` is reached
+    /// ([`crate::PlanFailure::Budget`] for attempts or expansions,
+    /// [`crate::PlanFailure::OutOfTime`] for wall time): a cheap first try before something
+    /// costlier. `None`: this planner takes no such limit (the default).
+    fn plan_until(&self, problem: &Problem, until: &crate::Termination) -> Option<PlannerOutput> {
+        let _ = (problem, until);
         None
     }
 }

@@ -21,9 +21,9 @@ pub struct PlannerSettings {
     pub model: Option<PathBuf>,
     /// What runs a learned planner: `fused` (the fused CPU engine) or a burn backend name.
     pub backend: String,
-    /// Edge attempts a learned planner may make inside a fallback before the complete planner
-    /// takes over.
-    pub edge_budget: u64,
+    /// When the learned stage of a two-stage planner (hybrid, auto) gives up and the complete
+    /// planner takes over: edge attempts (200 by default), or wall time too.
+    pub budget: crate::Termination,
     /// Plans in all, the first included, that a learned planner makes while each ends at a dead
     /// end, the roadmap grown by more samples before each retry (ours). The default, 1
     /// ([`crate::PAPER_PLAN_ATTEMPTS`]), is the paper's protocol: one try on the problem's
@@ -50,7 +50,7 @@ impl Default for PlannerSettings {
             env: None,
             model: None,
             backend: "fused".into(),
-            edge_budget: 200,
+            budget: crate::Termination::after_attempts(200),
             plan_attempts: crate::PAPER_PLAN_ATTEMPTS,
             loops: None,
             focus: None,
@@ -108,7 +108,7 @@ pub mod params {
         name: "backend",
         doc: "what runs the network: fused (the fused CPU engine), flex, ndarray or auto",
     };
-    /// [`PlannerSettings::edge_budget`](super::PlannerSettings::edge_budget).
+    /// [`PlannerSettings::budget`](super::PlannerSettings::budget).
     pub const BUDGET: PlannerParam = PlannerParam {
         name: "budget",
         doc: "edge attempts the learned stage may make before the complete planner takes over",

@@ -65,8 +65,8 @@ pub const PAPER_PLAN_ATTEMPTS: usize = 1;
 pub struct RolloutConfig {
     /// How a dead end is recovered from.
     pub backtracking: Backtracking,
-    /// Most motion checks (candidate attempts) before giving up.
-    pub max_attempts: u64,
+    /// When to give up: most motion checks (candidate attempts), most steps taken, wall time.
+    pub until: crate::Termination,
     /// Most self-loops (one-step waits) in a row: 1 is the paper's rule; more lets a rollout
     /// wait out an obstacle that blocks every edge for longer than a step.
     pub max_waits: usize,
@@ -76,7 +76,7 @@ impl Default for RolloutConfig {
     fn default() -> Self {
         RolloutConfig {
             backtracking: Backtracking::None,
-            max_attempts: 100_000,
+            until: crate::Termination::after_attempts(100_000),
             max_waits: PAPER_MAX_WAITS,
         }
     }
@@ -214,7 +214,7 @@ fn depth_first(
     config: RolloutConfig,
     goal: crate::GoalWindow,
 ) -> PlannerOutput {
-    let (max_attempts, max_waits) = (config.max_attempts, config.max_waits);
+    let (clock, max_waits) = (config.until.start(), config.max_waits);
     let (start, mut visited) = match begin(problem) {
         Ok(s) => s,
         Err(out) => return out,
@@ -261,8 +261,8 @@ fn depth_first(
             stack.pop();
             continue;
         }
-        if attempts >= max_attempts {
-            return fail(PlanFailure::Budget(attempts), expanded);
+        if let Some(stop) = clock.reached(attempts, expanded) {
+            return fail(stop, expanded);
         }
         let edge = top.candidates[top.next];
         top.next += 1;

@@ -128,7 +128,7 @@ fn problem(n: u32, edges: &[(u32, u32)], checker: Arc<Scripted>) -> Problem {
 fn config(backtracking: Backtracking) -> RolloutConfig {
     RolloutConfig {
         backtracking,
-        max_attempts: 1000,
+        until: dynaplan_core::Termination::after_attempts(1000),
         max_waits: 1,
     }
 }

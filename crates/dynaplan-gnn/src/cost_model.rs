@@ -156,7 +156,7 @@ impl std::fmt::Debug for CostModelPlanner {
 
 impl CostModelPlanner {
     /// `learned` (under its own edge budget) between a first try and the last stage of
-    /// `complete`, which must support [`Planner::plan_within`] (lazy SIPP does) for the first
+    /// `complete`, which must support [`Planner::plan_until`] (lazy SIPP does) for the first
     /// try to happen at all.
     pub fn new(learned: GnnTePlanner, complete: Box<dyn Planner>, cost: CostModel) -> Self {
         CostModelPlanner {
@@ -202,7 +202,8 @@ impl Planner for CostModelPlanner {
             Err(out) => return out,
         };
         let mut expanded = 0;
-        if let Some(first) = self.complete.plan_within(&cached, self.budget(&cached)) {
+        let first_try = dynaplan_core::Termination::after_expansions(self.budget(&cached));
+        if let Some(first) = self.complete.plan_until(&cached, &first_try) {
             if !matches!(first.result, Err(PlanFailure::Budget(_))) {
                 return first;
             }

@@ -106,7 +106,7 @@ pub struct FocusError(pub f64);
 /// score, and a model that has not reached the goal in 10,000 attempts rarely will).
 pub const LEARNED_ROLLOUT: RolloutConfig = RolloutConfig {
     backtracking: Backtracking::None,
-    max_attempts: 10_000,
+    until: dynaplan_core::Termination::after_attempts(10_000),
     max_waits: dynaplan_core::PAPER_MAX_WAITS,
 };
 
@@ -186,10 +186,14 @@ impl GnnTePlanner {
         self
     }
 
-    /// The hybrid planner: this one under a budget of `budget` edge attempts, then `complete`
+    /// The hybrid planner: this one until `budget` (edge attempts, wall time), then `complete`
     /// from the start through the same check cache (complete when `complete` is).
-    pub fn hybrid(mut self, budget: u64, complete: Box<dyn Planner>) -> Fallback {
-        self.rollout.max_attempts = budget;
+    pub fn hybrid(
+        mut self,
+        budget: dynaplan_core::Termination,
+        complete: Box<dyn Planner>,
+    ) -> Fallback {
+        self.rollout.until = budget;
         Fallback::new("hybrid", Box::new(self), complete)
     }
 

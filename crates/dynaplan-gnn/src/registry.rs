@@ -194,7 +194,7 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
         "GNN-TE (depth-first) under an edge budget, then lazy SIPP through the same cache",
         |registry, settings| {
             let (first, complete) = learned_then_complete(registry, settings)?;
-            Ok(Box::new(first.hybrid(settings.edge_budget, complete)))
+            Ok(Box::new(first.hybrid(settings.budget, complete)))
         },
     );
     registry.register(
@@ -202,7 +202,7 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
         "lazy SIPP under a budget worth one encode, then the hybrid (a cost model picks)",
         |registry, settings| {
             let (mut learned, complete) = learned_then_complete(registry, settings)?;
-            learned.rollout.max_attempts = settings.edge_budget;
+            learned.rollout.until = settings.budget;
             Ok(Box::new(CostModelPlanner::new(
                 learned,
                 complete,

@@ -4,7 +4,7 @@
 mod common;
 
 use common::{config_for, hard_problem, problem};
-use dynaplan_core::{PlanFailure, Planner, run_planner, validate_plan};
+use dynaplan_core::{PlanFailure, Planner, Termination, run_planner, validate_plan};
 use dynaplan_gnn::{
     ComputeBackend, CostModel, CostModelPlanner, GnnTePlanner, encode_multiply_adds,
 };
@@ -14,7 +14,7 @@ fn auto(cost: CostModel, p: &dynaplan_core::Problem) -> CostModelPlanner {
     let config = config_for(p);
     let model = config.init(&ComputeBackend::Flex.device());
     let mut learned = GnnTePlanner::fused(&model, config).with_depth_first(5);
-    learned.rollout.max_attempts = 50;
+    learned.rollout.until = Termination::after_attempts(50);
     CostModelPlanner::new(learned, Box::new(LazySipp), cost)
 }
 
@@ -22,12 +22,21 @@ fn auto(cost: CostModel, p: &dynaplan_core::Problem) -> CostModelPlanner {
 fn lazy_sipp_within_a_budget_is_lazy_sipp_or_gives_up() {
     let p = hard_problem("2arms", 80, 10, 31);
     let whole = LazySipp.plan(&p);
-    let roomy = LazySipp.plan_within(&p, u64::MAX).unwrap();
+    let roomy = LazySipp.plan_until(&p, &Termination::NEVER).unwrap();
     assert_eq!(whole.result, roomy.result);
-    let tight = LazySipp.plan_within(&p, 1).unwrap();
+    let tight = LazySipp
+        .plan_until(&p, &Termination::after_expansions(1))
+        .unwrap();
     assert_eq!(tight.result, Err(PlanFailure::Budget(1)));
+    let late = LazySipp
+        .plan_until(&p, &Termination::NEVER.with_wall(std::time::Duration::ZERO))
+        .unwrap();
+    assert_eq!(late.result, Err(PlanFailure::OutOfTime { ms: 0 }));
     // planners without a budget say so
-    assert!(Sipp.plan_within(&p, 10).is_none());
+    assert!(
+        Sipp.plan_until(&p, &Termination::after_expansions(10))
+            .is_none()
+    );
 }
 
 #[test]

@@ -63,7 +63,7 @@ impl PyPlanner {
             env,
             model,
             backend,
-            edge_budget: budget,
+            budget: dynaplan_core::Termination::after_attempts(budget),
             plan_attempts,
             loops,
             focus,

@@ -30,7 +30,7 @@
 //! earlier arrival there is a state like any other, and the heuristic is raised to the first
 //! accepted step.
 
-use dynaplan_core::{Plan, PlanFailure, Planner, PlannerOutput, Problem, Waypoint};
+use dynaplan_core::{Plan, PlanFailure, Planner, PlannerOutput, Problem, Termination, Waypoint};
 
 use crate::queue::{OpenList, SearchResult, into_output, step_heuristic};
 
@@ -50,16 +50,17 @@ impl Planner for LazySipp {
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
-        into_output(search(problem, u64::MAX))
+        into_output(search(problem, &Termination::NEVER))
     }
 
-    fn plan_within(&self, problem: &Problem, expansions: u64) -> Option<PlannerOutput> {
-        Some(into_output(search(problem, expansions)))
+    fn plan_until(&self, problem: &Problem, until: &Termination) -> Option<PlannerOutput> {
+        Some(into_output(search(problem, until)))
     }
 }
 
-/// The search, giving up after `budget` expansions.
-fn search(problem: &Problem, budget: u64) -> SearchResult {
+/// The search, giving up when `until` is reached (its expansions and wall time).
+fn search(problem: &Problem, until: &Termination) -> SearchResult {
+    let clock = until.start();
     let roadmap = problem.roadmap();
     let checker = problem.checker();
     let last = problem.horizon().saturating_sub(1);
@@ -145,8 +146,8 @@ fn search(problem: &Problem, budget: u64) -> SearchResult {
         if v == problem.goal() && goal.accepts(t) {
             return Ok((Ok(reconstruct(&nodes, id)), expanded));
         }
-        if expanded >= budget {
-            return Ok((Err(PlanFailure::Budget(expanded)), expanded));
+        if let Some(stop) = clock.reached(0, expanded) {
+            return Ok((Err(stop), expanded));
         }
         expanded += 1;
         for e in roadmap.neighbors(v) {

@@ -117,7 +117,7 @@ fn the_hybrid_plans_with_the_fast_model_where_one_is_shipped() {
     let hybrid_one_wait = registry.make("hybrid", &one_wait).unwrap();
     let depth_first = |model, config, waits| {
         let mut p = GnnTePlanner::fused(model, config).with_depth_first(5);
-        p.rollout.max_attempts = settings.edge_budget;
+        p.rollout.until = settings.budget;
         p.rollout.max_waits = waits;
         p
     };

@@ -180,7 +180,7 @@ impl ModelArgs {
             env: Some(env.to_string()),
             model: self.model.clone(),
             backend: self.backend.clone(),
-            edge_budget: self.budget,
+            budget: dynaplan_core::Termination::after_attempts(self.budget),
             plan_attempts: self.plan_attempts,
             loops: self.loops,
             focus: self.focus,

@@ -83,7 +83,7 @@ impl Rules {
 /// Counts and limits of one rollout.
 struct Spent {
     attempts: u64,
-    max_attempts: u64,
+    clock: crate::TerminationClock,
     expanded: u64,
 }
 
@@ -101,8 +101,8 @@ fn first_free(
         if rules.skips(&entry) {
             continue;
         }
-        if spent.attempts >= spent.max_attempts {
-            return Err(fail(PlanFailure::Budget(spent.attempts), spent.expanded));
+        if let Some(stop) = spent.clock.reached(spent.attempts, spent.expanded) {
+            return Err(fail(stop, spent.expanded));
         }
         spent.attempts += 1;
         match try_edge(problem, *at, entry.edge) {
@@ -142,7 +142,7 @@ pub(super) fn history_rollout(
     };
     let mut spent = Spent {
         attempts: 0,
-        max_attempts: config.max_attempts,
+        clock: config.until.start(),
         expanded: 0,
     };
     if start.vertex == problem.goal() && goal.accepts(start.time) {
