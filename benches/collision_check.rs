@@ -21,12 +21,11 @@ use std::sync::{Arc, Mutex};
 use common::random_q;
 use criterion::{Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use dynaplan::core::run_planner;
-use dynaplan::robot::fixtures::fixture;
-use dynaplan::robot::spec::straight_line;
+use dynaplan::robot::cspace::straight_line;
 use dynaplan::robot::{
-    Arm, ArmLibrary, Cuboid, Environment, ObstacleArm, TimeModel, UrdfOptions, World, WorldBuilder,
-    load_arm,
+    Arm, Cuboid, ObstacleArm, TimeModel, UrdfOptions, World, WorldBuilder, load_arm,
 };
+use dynaplan::scenario::{ArmLibrary, Environment, fixtures::fixture};
 use dynaplan::sipp::Sipp;
 use nalgebra::Isometry3;
 use rand::rngs::StdRng;
@@ -58,7 +57,7 @@ struct Setup {
 fn setup(env: &Environment, cuboids: usize, seed: u64) -> Setup {
     let mut rng = StdRng::seed_from_u64(seed);
     let bases = (0..env.obstacle_arms().len())
-        .map(|i| dynaplan::roadmap::env_sampling::obstacle_base(env, i, &mut rng).unwrap())
+        .map(|i| dynaplan::scenario::env_sampling::obstacle_base(env, i, &mut rng).unwrap())
         .collect();
     let p = env.preset();
     let trajectories = env
@@ -67,7 +66,7 @@ fn setup(env: &Environment, cuboids: usize, seed: u64) -> Setup {
         .map(|a| trajectory(a, p.trajectory_length, p.horizon, &mut rng))
         .collect();
     let cuboids = (0..cuboids)
-        .map(|_| dynaplan::roadmap::env_sampling::cuboid(env, &mut rng))
+        .map(|_| dynaplan::scenario::env_sampling::cuboid(env, &mut rng))
         .collect();
     Setup {
         bases,

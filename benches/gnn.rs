@@ -10,7 +10,7 @@ use dynaplan::core::{Planner, Problem, run_planner};
 use dynaplan::gnn::{
     ComputeBackend, FusedGnnTe, GnnTeConfig, GnnTePlanner, GraphInput, GraphTensors,
 };
-use dynaplan::roadmap::ProblemSpec;
+use dynaplan::scenario::ProblemSpec;
 use dynaplan::sipp::{LazySipp, Sipp};
 
 mod common;

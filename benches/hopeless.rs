@@ -9,9 +9,7 @@ use std::sync::Arc;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dynaplan::core::{GoalTest, Planner, Problem, run_planner};
-use dynaplan::roadmap::RoadmapBuilder;
-use dynaplan::robot::fixtures::fixture;
-use dynaplan::robot::{ArmLibrary, SceneFile};
+use dynaplan::scenario::{ArmLibrary, SceneFile, fixtures::fixture};
 use dynaplan::sipp::{LazySipp, Sipp};
 
 /// The problem of safety scene `name` (continuous time, the scene's goal test and deadline).
@@ -19,7 +17,8 @@ fn scene_problem(name: &str) -> Problem {
     let scene = SceneFile::load(&fixture(&format!("scenes/safety/{name}.toml"))).unwrap();
     let plan = scene.plan.as_ref().unwrap();
     let world = Arc::new(scene.world.build(&ArmLibrary::new()).unwrap());
-    RoadmapBuilder::from_settings(&plan.roadmap)
+    plan.roadmap
+        .builder()
         .unwrap()
         .problem(world, &plan.start, &plan.goal, plan.start_time)
         .unwrap()

@@ -16,11 +16,11 @@ use std::sync::Arc;
 
 use common::random_q;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use dynaplan::robot::fixtures::fixture;
-use dynaplan::robot::spec::straight_line;
+use dynaplan::robot::cspace::straight_line;
 use dynaplan::robot::{
     AllowedCollisions, Cuboid, ObstacleArm, UrdfOptions, World, WorldBuilder, load_arm,
 };
+use dynaplan::scenario::fixtures::fixture;
 use nalgebra::{Isometry3, Vector3};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};

@@ -18,7 +18,7 @@ mod common;
 /// registry makes them (their learned stage on the environment's fast model where one is
 /// shipped).
 fn planners(env: &str) -> Vec<Box<dyn Planner>> {
-    let path = dynaplan::robot::fixtures::fixture(&format!("models/{env}.json"));
+    let path = dynaplan::scenario::fixtures::fixture(&format!("models/{env}.json"));
     let (model, manifest) = load_checkpoint(&path, Some(env), &ComputeBackend::Flex.device())
         .expect("the shipped model loads");
     let registry = dynaplan::planners();

@@ -9,8 +9,8 @@
 //! `benches/pybullet_check.py` compares the same models with pybullet itself.
 
 use dynaplan::eval::agreement::model_agreement;
-use dynaplan::robot::fixtures::fixture;
-use dynaplan::robot::{ArmLibrary, Environment, UrdfOptions, load_arm};
+use dynaplan::robot::{UrdfOptions, load_arm};
+use dynaplan::scenario::{ArmLibrary, Environment, fixtures::fixture};
 
 /// The loader options of the iiwa presets: revolute joints over [−2π, 2π] (pybullet does not
 /// enforce the URDF's limits, and the presets' configurations leave them).

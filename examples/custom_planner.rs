@@ -13,8 +13,10 @@ use dynaplan::core::{
     Backtracking, Edge, EdgeRanker, Planner, PlannerOutput, PlannerSettings, Problem,
     RolloutConfig, Waypoint, rollout,
 };
-use dynaplan::roadmap::{Connection, GeneratorConfig, ProblemGenerator, problem_seed};
-use dynaplan::robot::{ArmLibrary, Environment};
+use dynaplan::roadmap::Connection;
+use dynaplan::scenario::{
+    ArmLibrary, Environment, GeneratorConfig, ProblemGenerator, problem_seed,
+};
 
 /// Orders a vertex's edges by the straight-line distance of their ends to the goal.
 struct StraightLineToGoal;

@@ -20,8 +20,7 @@ use std::time::Instant;
 use dynaplan::gnn::{
     ComputeBackend, Focus, FusedGnnTe, GnnTePlanner, GraphInput, HYBRID_MAX_WAITS, load_checkpoint,
 };
-use dynaplan::roadmap::ProblemSet;
-use dynaplan::robot::ArmLibrary;
+use dynaplan::scenario::{ArmLibrary, ProblemSet};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();

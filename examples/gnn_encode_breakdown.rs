@@ -10,8 +10,9 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use dynaplan::gnn::{ComputeBackend, FusedGnnTe, GnnTeConfig, GraphInput, GraphTensors};
-use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, problem_seed};
-use dynaplan::robot::{ArmLibrary, Environment};
+use dynaplan::scenario::{
+    ArmLibrary, Environment, GeneratorConfig, ProblemGenerator, problem_seed,
+};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let env_name = std::env::args().nth(1).unwrap_or_else(|| "2arms".into());

@@ -8,9 +8,9 @@ use std::sync::Arc;
 
 use dynaplan::core::{Planner, Termination, run_planner, validate_plan};
 use dynaplan::gnn::{ComputeBackend, GnnTePlanner, load_checkpoint};
-use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator};
-use dynaplan::robot::fixtures::fixture;
-use dynaplan::robot::{ArmLibrary, Environment};
+use dynaplan::scenario::{
+    ArmLibrary, Environment, GeneratorConfig, ProblemGenerator, fixtures::fixture,
+};
 use dynaplan::sipp::{LazySipp, Sipp};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

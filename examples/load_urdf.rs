@@ -3,8 +3,8 @@
 //!
 //! Run: `cargo run --release --example load_urdf [-- path/to/robot.urdf]`
 
-use dynaplan::robot::fixtures::fixture;
 use dynaplan::robot::{UrdfOptions, load_arm};
+use dynaplan::scenario::fixtures::fixture;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -8,9 +8,9 @@ use std::sync::Arc;
 
 use dynaplan::core::{Planner, Problem, Roadmap, run_planner, validate_plan};
 use dynaplan::roadmap::{Connection, connect};
-use dynaplan::robot::fixtures::fixture;
-use dynaplan::robot::spec::straight_line;
+use dynaplan::robot::cspace::straight_line;
 use dynaplan::robot::{ObstacleArm, UrdfOptions, WorldBuilder, load_arm};
+use dynaplan::scenario::fixtures::fixture;
 use dynaplan::sipp::Sipp;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 

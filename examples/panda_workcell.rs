@@ -13,12 +13,12 @@ use std::sync::Arc;
 
 use dynaplan::core::{JointTrajectory, run_planner, validate_plan};
 use dynaplan::roadmap::{Connection, RoadmapBuilder};
-use dynaplan::robot::fixtures::fixture;
-use dynaplan::robot::spec::straight_line;
+use dynaplan::robot::cspace::straight_line;
 use dynaplan::robot::{
     AllowedCollisions, MeshMode, MovingShape, ObstacleArm, ShapeGeometry, UrdfOptions,
     WorldBuilder, load_arm,
 };
+use dynaplan::scenario::fixtures::fixture;
 use dynaplan::sipp::{LazySipp, Sipp};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 

@@ -6,8 +6,7 @@
 use std::sync::Arc;
 
 use dynaplan::core::{Planner, run_planner, validate_plan};
-use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, Verdict};
-use dynaplan::robot::{ArmLibrary, Environment};
+use dynaplan::scenario::{ArmLibrary, Environment, GeneratorConfig, ProblemGenerator, Verdict};
 use dynaplan::sipp::{DijkstraH, LazySipp, Sipp};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

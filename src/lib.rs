@@ -22,6 +22,7 @@ pub use dynaplan_eval as eval;
 pub use dynaplan_gnn as gnn;
 pub use dynaplan_roadmap as roadmap;
 pub use dynaplan_robot as robot;
+pub use dynaplan_scenario as scenario;
 pub use dynaplan_sipp as sipp;
 #[cfg(feature = "train")]
 pub use dynaplan_train as train;

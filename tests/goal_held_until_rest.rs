@@ -8,9 +8,7 @@ use dynaplan::core::{
     GoalTest, PlanFailure, PlanViolation, Planner, PlannerSettings, Problem, TimeModel,
     run_planner, validate_plan,
 };
-use dynaplan::roadmap::RoadmapBuilder;
-use dynaplan::robot::fixtures::fixture;
-use dynaplan::robot::{ArmLibrary, SceneFile};
+use dynaplan::scenario::{ArmLibrary, SceneFile, fixtures::fixture};
 
 /// The problem of the safety scene `name`, in time model `model`.
 fn scene_problem(name: &str, model: TimeModel) -> Problem {
@@ -19,7 +17,8 @@ fn scene_problem(name: &str, model: TimeModel) -> Problem {
     let mut spec = scene.world.clone();
     spec.time_model = model;
     let world = Arc::new(spec.build(&ArmLibrary::new()).unwrap());
-    RoadmapBuilder::from_settings(&plan.roadmap)
+    plan.roadmap
+        .builder()
         .unwrap()
         .problem(world, &plan.start, &plan.goal, plan.start_time)
         .unwrap()
@@ -182,9 +181,9 @@ fn a_deadline_out_of_reach_is_refused_with_the_distance_and_a_reachable_one_is_k
 /// over the goal pose by step 32 and is back by the horizon, so that the robot could arrive
 /// before it and would be hit if it stayed. `None` if no such goal or reach is found.
 #[cfg(feature = "gnn")]
-fn crossing_the_goal(instance: &dynaplan::roadmap::Instance) -> Option<Problem> {
+fn crossing_the_goal(instance: &dynaplan::scenario::Instance) -> Option<Problem> {
     use dynaplan::core::EdgeMetric;
-    use dynaplan::robot::spec::straight_line;
+    use dynaplan::robot::cspace::straight_line;
     use dynaplan::robot::{ObstacleArm, WorldBuilder};
     let w = &instance.world;
     let p = &instance.problem;

@@ -11,13 +11,14 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use dynaplan::gnn::load_checkpoint;
-use dynaplan::roadmap::{
-    Connection, GeneratorConfig, Instance, ProblemGenerator, ProblemSet, ProblemSetWriter,
-    ProblemSpec, SetHeader, Verdict,
+use dynaplan::roadmap::Connection;
+use dynaplan::robot::{UrdfOptions, load_arm_from_str};
+use dynaplan::scenario::{
+    ArmLibrary, Environment, GeneratorConfig, Instance, ProblemGenerator, ProblemSet,
+    ProblemSetWriter, ProblemSpec, SetHeader, Verdict,
+    fixtures::{fixture, fixtures_dir},
+    scene::SceneFile,
 };
-use dynaplan::robot::fixtures::{fixture, fixtures_dir};
-use dynaplan::robot::spec::SceneFile;
-use dynaplan::robot::{ArmLibrary, Environment, UrdfOptions, load_arm_from_str};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 

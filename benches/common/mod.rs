@@ -5,16 +5,18 @@
 use std::sync::Arc;
 
 use dynaplan::core::Problem;
-use dynaplan::roadmap::{GeneratorConfig, ProblemGenerator, ProblemSpec, problem_seed};
-use dynaplan::robot::{Arm, ArmLibrary, Environment};
+use dynaplan::robot::Arm;
+use dynaplan::scenario::{
+    ArmLibrary, Environment, GeneratorConfig, ProblemGenerator, ProblemSpec, problem_seed,
+};
 use rand::RngExt;
 
 /// The same problem with the convex hulls of pybullet's iiwa meshes (the authors' collision
 /// model) for the ego and the obstacle instead of the fitted capsules.
 pub fn with_hulls(p: &Problem, spec: &ProblemSpec) -> Problem {
     let mut world = spec.world.clone();
-    world.map_paths(&|p| dynaplan::robot::fixtures::from_portable(p));
-    let mesh = dynaplan::robot::fixtures::fixture("robots/kuka_iiwa/model.urdf");
+    world.map_paths(&|p| dynaplan::scenario::fixtures::from_portable(p));
+    let mesh = dynaplan::scenario::fixtures::fixture("robots/kuka_iiwa/model.urdf");
     world.ego.urdf = mesh.clone();
     for o in &mut world.obstacles {
         o.arm.urdf = mesh.clone();
@@ -55,7 +57,7 @@ pub fn problems(env: &str, n: usize) -> Vec<(ProblemSpec, Problem)> {
 /// The world of `spec` (its paths made local) in time model `model`.
 pub fn world_in(spec: &ProblemSpec, model: dynaplan::robot::TimeModel) -> dynaplan::robot::World {
     let mut world = spec.world.clone();
-    world.map_paths(&|p| dynaplan::robot::fixtures::from_portable(p));
+    world.map_paths(&|p| dynaplan::scenario::fixtures::from_portable(p));
     world.time_model = model;
     world.build(&ArmLibrary::new()).expect("shipped world")
 }

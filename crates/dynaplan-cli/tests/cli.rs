@@ -1366,7 +1366,7 @@ fn careless_options_are_refused_and_empty_shards_merge() {
         &[
             "robot",
             "inspect",
-            dynaplan_robot::fixtures::fixture("robots/kuka_iiwa/model.urdf")
+            dynaplan_scenario::fixtures::fixture("robots/kuka_iiwa/model.urdf")
                 .to_str()
                 .unwrap(),
             "--freeze",

@@ -153,10 +153,10 @@ fn a_start_in_collision_names_the_link_and_the_obstacle() {
 /// waypoints in the world of problem `index` of `set`.
 fn validate_printed(set: &Path, index: usize, report: &Value) -> Result<(), String> {
     use dynaplan_core::{Plan, Problem, Roadmap, Waypoint, validate_plan};
-    let problems = dynaplan_roadmap::ProblemSet::read(set).unwrap();
+    let problems = dynaplan_scenario::ProblemSet::read(set).unwrap();
     let spec = problems.get(index).unwrap();
     let instance = spec
-        .instantiate(&dynaplan_robot::ArmLibrary::new())
+        .instantiate(&dynaplan_scenario::ArmLibrary::new())
         .unwrap();
     let world = instance.world;
     let printed = report["plan"]["waypoints"].as_array().unwrap();

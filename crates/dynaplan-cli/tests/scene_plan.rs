@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use dynaplan_robot::{ArmLibrary, SceneFile};
+use dynaplan_scenario::{ArmLibrary, SceneFile};
 use serde_json::Value;
 
 fn root() -> PathBuf {

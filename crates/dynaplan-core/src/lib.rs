@@ -35,7 +35,9 @@
 //! ```
 //! use std::sync::Arc;
 //! use dynaplan_core::{Plan, Problem, Roadmap, Waypoint, validate_plan};
-//! use dynaplan_robot::{nalgebra::Isometry3, spec::straight_line, fixtures::fixture};
+//! use dynaplan_robot::nalgebra::Isometry3;
+//! use dynaplan_scenario::{fixtures::fixture};
+//! use dynaplan_robot::cspace::straight_line;
 //! use dynaplan_robot::{ObstacleArm, UrdfOptions, WorldBuilder, load_arm};
 //!
 //! let urdf = fixture("robots/planar_2dof/planar_2dof.urdf");

@@ -5,8 +5,8 @@ use std::sync::Arc;
 use dynaplan_core::{
     Plan, PlanViolation, Problem, Roadmap, RoadmapError, RoadmapGrowth, Waypoint, validate_plan,
 };
-use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::{UrdfOptions, WorldBuilder, load_arm};
+use dynaplan_scenario::fixtures::fixture;
 
 /// Appends `extra` vertices on the line from the goal onwards and connects every pair.
 #[derive(Debug)]

@@ -7,8 +7,8 @@ use dynaplan_core::{
     JointTrajectory, Plan, Problem, Roadmap, TrajectoryError, Waypoint, min_step_seconds,
 };
 use dynaplan_robot::chain::Dof;
-use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::{UrdfOptions, WorldBuilder, load_arm};
+use dynaplan_scenario::fixtures::fixture;
 
 /// A problem of the planar arm in an empty world, and the arm's joints.
 fn problem() -> (Problem, Vec<Dof>) {

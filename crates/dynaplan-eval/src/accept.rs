@@ -2,7 +2,7 @@
 //! those SIPP solves and Dijkstra-H fails (the paper's hard sets).
 
 use dynaplan_core::{Planner, run_planner};
-use dynaplan_roadmap::{Instance, Verdict};
+use dynaplan_scenario::{Instance, Verdict};
 use dynaplan_sipp::{DijkstraH, Sipp};
 
 /// The acceptance test of a problem set: keeps SIPP-solvable problems, and with `hard` only

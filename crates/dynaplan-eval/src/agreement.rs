@@ -12,8 +12,8 @@ use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use serde::Serialize;
 
-use dynaplan_roadmap::env_sampling;
-use dynaplan_robot::{Arm, Environment, Result, RobotError};
+use dynaplan_robot::{Arm, Result, RobotError};
+use dynaplan_scenario::{Environment, env_sampling};
 
 /// Counts of the answers of model A and model B on the same placements.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]

@@ -18,8 +18,7 @@
 //!
 //! ```
 //! use std::sync::Arc;
-//! use dynaplan_roadmap::{GeneratorConfig, ProblemGenerator};
-//! use dynaplan_robot::{ArmLibrary, Environment};
+//! use dynaplan_scenario::{GeneratorConfig, ProblemGenerator, ArmLibrary, Environment};
 //!
 //! let library = Arc::new(ArmLibrary::new());
 //! let env = Environment::load("2arms", &library)?;
@@ -29,7 +28,7 @@
 //! let problems: Vec<_> = specs
 //!     .iter()
 //!     .map(|s| Ok(s.instantiate(&library)?.problem))
-//!     .collect::<Result<_, dynaplan_roadmap::ProblemSetError>>()?;
+//!     .collect::<Result<_, dynaplan_scenario::ProblemSetError>>()?;
 //! let names = ["sipp", "dijkstra-h"].map(String::from);
 //! let registry = dynaplan_sipp::registry();
 //! let settings = dynaplan_core::PlannerSettings::for_env("2arms");
@@ -59,15 +58,14 @@ pub use ompl::{OmplExperiment, write_ompl_log};
 pub use run::{Run, RunResult, run_all, run_all_checked};
 pub use runlog::RunLog;
 
-use dynaplan_roadmap::{Instance, ProblemSet};
-use dynaplan_robot::ArmLibrary;
+use dynaplan_scenario::{ArmLibrary, Instance, ProblemSet};
 use rayon::prelude::*;
 
 /// Builds every problem of `set` (in parallel), loading arms once through `library`.
 pub fn load_instances(
     set: &ProblemSet,
     library: &ArmLibrary,
-) -> dynaplan_roadmap::Result<Vec<Instance>> {
+) -> dynaplan_scenario::Result<Vec<Instance>> {
     set.problems
         .par_iter()
         .map(|p| p.instantiate(library))

@@ -117,7 +117,7 @@ fn std_dev(xs: &[f64]) -> Option<f64> {
 /// arrival stored with the problem, else that of a planner called `sipp` among `names` that was
 /// run on it (`runs[p][i]`), else unknown. What [`summarise`] takes as `optimal`.
 pub fn optimal_durations(
-    problems: &[dynaplan_roadmap::ProblemSpec],
+    problems: &[dynaplan_scenario::ProblemSpec],
     names: &[String],
     runs: &[Vec<Run>],
 ) -> Vec<Option<usize>> {

@@ -6,8 +6,8 @@ use dynaplan_core::{
     PlanFailure, PlanOutcome, PlanStats, PlanViolation, Planner, Problem, run_planner,
     validate_plan,
 };
-use dynaplan_roadmap::Instance;
 use dynaplan_robot::World;
+use dynaplan_scenario::Instance;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 

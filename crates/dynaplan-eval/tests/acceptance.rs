@@ -3,7 +3,7 @@
 //! solves and Dijkstra-H fails, with SIPP's arrival.
 
 use dynaplan_core::{Planner, run_planner};
-use dynaplan_roadmap::Verdict;
+use dynaplan_scenario::Verdict;
 use dynaplan_sipp::{DijkstraH, Sipp};
 
 #[test]

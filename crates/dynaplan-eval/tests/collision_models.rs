@@ -3,8 +3,8 @@
 //! bar is 97% agreement on arm–arm placements.
 
 use dynaplan_eval::agreement::model_agreement;
-use dynaplan_robot::fixtures::fixture;
-use dynaplan_robot::{ArmLibrary, Environment, UrdfOptions, load_arm};
+use dynaplan_robot::{UrdfOptions, load_arm};
+use dynaplan_scenario::{ArmLibrary, Environment, fixtures::fixture};
 
 /// The loader options of the iiwa presets: revolute joints over [−2π, 2π] (pybullet does not
 /// enforce the URDF's limits, and the presets' configurations leave them).

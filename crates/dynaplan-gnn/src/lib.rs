@@ -28,8 +28,7 @@
 //! use std::sync::Arc;
 //! use dynaplan_core::{run_planner, validate_plan};
 //! use dynaplan_gnn::{ComputeBackend, GnnTePlanner, load_checkpoint, shipped_model};
-//! use dynaplan_roadmap::{GeneratorConfig, ProblemGenerator};
-//! use dynaplan_robot::{ArmLibrary, Environment};
+//! use dynaplan_scenario::{GeneratorConfig, ProblemGenerator, ArmLibrary, Environment};
 //!
 //! let device = ComputeBackend::Flex.device();
 //! let (model, manifest) = load_checkpoint(&shipped_model("2arms"), Some("2arms"), &device)?;

@@ -78,7 +78,7 @@ fn learned_from(
     let env = settings
         .env
         .as_deref()
-        .map(dynaplan_robot::env::model_environment);
+        .map(dynaplan_scenario::preset::model_environment);
     let path = match (&settings.model, &env) {
         (Some(model), _) => with_suffix(model, suffix),
         (None, Some(env)) => {

@@ -104,7 +104,7 @@ fn the_focus_keeps_the_static_shortest_paths_and_shrinks_with_the_stretch() {
 fn a_focused_planner_with_fewer_loops_makes_valid_plans_of_the_whole_problem() {
     // the shipped model: fixed weights (an untrained one is drawn anew each run)
     let (model, manifest) = dynaplan_gnn::load_checkpoint(
-        &dynaplan_robot::fixtures::fixture("models/2arms.json"),
+        &dynaplan_scenario::fixtures::fixture("models/2arms.json"),
         Some("2arms"),
         &ComputeBackend::Flex.device(),
     )

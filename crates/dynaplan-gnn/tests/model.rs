@@ -392,7 +392,7 @@ fn the_dead_end_retry_grows_the_roadmap_and_plans_again() {
     use dynaplan_gnn::{Resample, load_checkpoint};
     // the shipped 2arms model on sparse roadmaps, where it meets dead ends
     let (model, manifest) = load_checkpoint(
-        &dynaplan_robot::fixtures::fixture("models/2arms.json"),
+        &dynaplan_scenario::fixtures::fixture("models/2arms.json"),
         Some("2arms"),
         &ComputeBackend::Flex.device(),
     )

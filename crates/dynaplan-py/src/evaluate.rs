@@ -73,7 +73,7 @@ fn run_all(
                     problem: i,
                     planner: planner.name().to_string(),
                     run: Run::judge(&l.problem, run_planner(planner.as_ref(), &l.problem)),
-                    optimal: l.optimal_arrival,
+                    optimal: l.sipp_arrival,
                     start_time: l.problem.start_time(),
                 })
             })

@@ -334,7 +334,7 @@ pub fn plan(
     model: Option<PathBuf>,
 ) -> PyResult<PyPlan> {
     let settings = PlannerSettings {
-        env: problem.inner.env.clone(),
+        env: problem.inner.env().map(str::to_string),
         model,
         ..PlannerSettings::default()
     };

@@ -4,12 +4,12 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use dynaplan_core::Problem;
-use dynaplan_roadmap::{
-    Connection, GeneratorConfig, ProblemGenerator, ProblemSet, ProblemSetWriter, ProblemSpec,
-    RoadmapBuilder, SetHeader, Shard,
+use dynaplan_roadmap::Connection;
+use dynaplan_robot::TimeModel;
+use dynaplan_scenario::{
+    ArmLibrary, Case, Environment, GeneratorConfig, ProblemGenerator, ProblemSet, ProblemSetWriter,
+    ProblemSpec, SetHeader, Shard, WorldOverrides,
 };
-use dynaplan_robot::{ArmLibrary, Environment, SceneFile, TimeModel, World};
 use numpy::ndarray::{Array2, ArrayView2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
@@ -17,19 +17,8 @@ use rayon::prelude::*;
 
 use crate::errors::library;
 
-/// A problem made concrete, with what the bindings report about it.
-pub(crate) struct Loaded {
-    /// The preset it was drawn for (`None` for a scene).
-    pub env: Option<String>,
-    /// The world (for obstacle trajectories and joint limits).
-    pub world: Arc<World>,
-    /// The problem.
-    pub problem: Problem,
-    /// SIPP's optimal arrival, when the set stores it.
-    pub optimal_arrival: Option<usize>,
-    /// Seconds per step a scene asks of its trajectory.
-    pub step_seconds: Option<f64>,
-}
+/// A problem made concrete, with what the bindings report about it (the scenario layer's).
+pub(crate) type Loaded = Case;
 
 /// One planning problem: a roadmap in the ego's configuration space, a world of moving
 /// obstacles over a horizon of steps, a start and a goal vertex.
@@ -48,14 +37,7 @@ impl PyProblem {
 
 /// Loads the problem of a spec (a set's record).
 fn load_spec(spec: &ProblemSpec, library: &ArmLibrary) -> PyResult<Loaded> {
-    let instance = spec.instantiate(library).map_err(library_err)?;
-    Ok(Loaded {
-        env: Some(spec.env.clone()),
-        world: instance.world,
-        problem: instance.problem,
-        optimal_arrival: spec.sipp_arrival,
-        step_seconds: None,
-    })
+    Case::from_spec(spec, library).map_err(library_err)
 }
 
 fn library_err(e: impl std::fmt::Display) -> PyErr {
@@ -68,33 +50,9 @@ impl PyProblem {
     /// start and goal configurations and roadmap settings.
     #[staticmethod]
     fn from_scene(py: Python<'_>, path: PathBuf) -> PyResult<PyProblem> {
-        let loaded = py.detach(|| -> Result<Loaded, String> {
-            let scene = SceneFile::load(&path).map_err(|e| e.to_string())?;
-            let plan = scene.plan.as_ref().ok_or_else(|| {
-                format!(
-                    "scene {} has no [plan] section: give the start and goal configurations there",
-                    path.display()
-                )
-            })?;
-            let world = Arc::new(
-                scene
-                    .world
-                    .build(&ArmLibrary::new())
-                    .map_err(|e| e.to_string())?,
-            );
-            let problem = RoadmapBuilder::from_settings(&plan.roadmap)
-                .map_err(|e| e.to_string())?
-                .problem(world.clone(), &plan.start, &plan.goal, plan.start_time)
-                .map_err(|e| e.to_string())?
-                .with_goal_test(plan.goal_test)
-                .with_deadline(plan.deadline);
-            Ok(Loaded {
-                env: None,
-                world,
-                problem,
-                optimal_arrival: None,
-                step_seconds: plan.step_seconds,
-            })
+        let loaded = py.detach(|| {
+            Case::from_scene(&path, &WorldOverrides::default(), &ArmLibrary::new())
+                .map_err(|e| e.to_string())
         });
         Ok(PyProblem::new(loaded.map_err(library)?))
     }
@@ -102,7 +60,7 @@ impl PyProblem {
     /// The environment preset the problem was drawn for (`None` for a scene).
     #[getter]
     fn env(&self) -> Option<String> {
-        self.inner.env.clone()
+        self.inner.env().map(str::to_string)
     }
 
     /// Degrees of freedom of the ego (columns of `vertices`).
@@ -145,7 +103,7 @@ impl PyProblem {
     /// SIPP's optimal arrival step, when the problem set stores it.
     #[getter]
     fn optimal_arrival(&self) -> Option<usize> {
-        self.inner.optimal_arrival
+        self.inner.sipp_arrival
     }
 
     /// The names of the ego's planning joints, in configuration order.
@@ -238,7 +196,7 @@ impl PyProblem {
         let p = &self.inner.problem;
         format!(
             "Problem(env={}, vertices={}, edges={}, dof={}, horizon={}, start={}, goal={})",
-            self.inner.env.as_deref().unwrap_or("scene"),
+            self.inner.env().unwrap_or("scene"),
             p.roadmap().len(),
             p.roadmap().edge_count(),
             p.roadmap().dof(),
@@ -345,7 +303,7 @@ impl PyProblemSet {
 /// The names of the environment presets (`2arms`, `kuka7`, …).
 #[pyfunction]
 pub fn environments() -> Vec<String> {
-    dynaplan_robot::env::known_environments()
+    dynaplan_scenario::preset::known_environments()
 }
 
 /// Draws `count` problems of the preset `env` as `dynaplan generate` does, seeded: the same
@@ -391,7 +349,7 @@ pub fn generate(
                 generator: Some(config.clone()),
                 preset: Some({
                     let mut p = environment.preset().clone();
-                    p.map_paths(&|p| dynaplan_robot::fixtures::to_portable(p));
+                    p.map_paths(&|p| dynaplan_scenario::fixtures::to_portable(p));
                     p
                 }),
                 created_by: format!("dynaplan (Python) {}", env!("CARGO_PKG_VERSION")),

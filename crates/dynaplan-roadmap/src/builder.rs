@@ -5,7 +5,8 @@
 //!
 //! ```
 //! use std::sync::Arc;
-//! use dynaplan_robot::{Cuboid, UrdfOptions, WorldBuilder, fixtures::fixture, load_arm};
+//! use dynaplan_robot::{Cuboid, UrdfOptions, WorldBuilder, load_arm};
+//! use dynaplan_scenario::fixtures::fixture;
 //! use dynaplan_roadmap::{Connection, RoadmapBuilder};
 //!
 //! let arm = Arc::new(load_arm(fixture("robots/planar_2dof/planar_2dof.urdf"), &UrdfOptions::default())?);
@@ -97,29 +98,6 @@ pub struct RoadmapBuilder {
     pub reject_static: bool,
     /// Seed of the samples.
     pub seed: u64,
-}
-
-impl RoadmapBuilder {
-    /// The builder a scene file's `[plan.roadmap]` settings describe (`k` or `radius`, not
-    /// both; neither: the default connection).
-    pub fn from_settings(s: &dynaplan_robot::RoadmapSettings) -> Result<Self, RoadmapBuildError> {
-        let connection = match (s.k, s.radius) {
-            (Some(_), Some(_)) => {
-                return Err(RoadmapBuildError::Connection(
-                    "a scene's roadmap takes `k` or `radius`, not both".into(),
-                ));
-            }
-            (_, Some(radius)) => Connection::RDisc { radius },
-            (Some(k), None) => Connection::Knn { k },
-            (None, None) => Connection::default(),
-        };
-        Ok(RoadmapBuilder {
-            samples: s.samples,
-            connection,
-            reject_static: s.reject_static,
-            seed: s.seed,
-        })
-    }
 }
 
 impl Default for RoadmapBuilder {

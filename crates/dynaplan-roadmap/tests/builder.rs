@@ -4,11 +4,11 @@
 use std::sync::Arc;
 
 use dynaplan_roadmap::{Connection, RoadmapBuildError, RoadmapBuilder};
-use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::nalgebra::Isometry3;
 use dynaplan_robot::{
     Cuboid, MovingShape, ShapeGeometry, UrdfOptions, World, WorldBuilder, load_arm,
 };
+use dynaplan_scenario::fixtures::fixture;
 
 fn panda_world(self_collision: bool) -> World {
     let arm = Arc::new(

@@ -39,3 +39,17 @@ pub fn distance(a: &[f64], b: &[f64]) -> f64 {
         .sum::<f64>()
         .sqrt()
 }
+
+/// `steps` configurations evenly spaced from `from` to `to`, both included.
+pub fn straight_line(from: &[f64], to: &[f64], steps: usize) -> Vec<Vec<f64>> {
+    (0..steps)
+        .map(|k| {
+            let s = if steps <= 1 {
+                0.0
+            } else {
+                k as f64 / (steps - 1) as f64
+            };
+            from.iter().zip(to).map(|(a, b)| a + s * (b - a)).collect()
+        })
+        .collect()
+}

@@ -38,8 +38,9 @@
 //! ```
 //! use std::sync::Arc;
 //! use dynaplan_robot::nalgebra::Isometry3;
-//! use dynaplan_robot::spec::straight_line;
-//! use dynaplan_robot::{ObstacleArm, UrdfOptions, WorldBuilder, fixtures::fixture, load_arm};
+//! use dynaplan_robot::cspace::straight_line;
+//! use dynaplan_robot::{ObstacleArm, UrdfOptions, WorldBuilder, load_arm};
+//! use dynaplan_scenario::fixtures::fixture; // the shipped robots
 //!
 //! let urdf = fixture("robots/planar_2dof/planar_2dof.urdf");
 //! let arm = Arc::new(load_arm(urdf, &UrdfOptions::default())?);
@@ -67,29 +68,23 @@
 //! parry3d, which is also the reference the specialised routines are property-tested against.
 //! Configurations are `f64`; the collision model works in `f32`.
 //!
-//! ## Environments
+//! ## What is not here
 //!
-//! [`EnvPreset`]s describe the paper's six environments (`2arms`, `3arms`, `kuka4`, `kuka5`,
-//! `kuka7`, `kuka3arms`) as TOML data under `fixtures/envs/`, and [`WorldSpec`] is the plain-data
-//! description of one concrete world (scene files, problem exports).
+//! Environment presets, scene files, problem generation and the shipped robot descriptions are
+//! `dynaplan-scenario`'s: this crate knows robots, geometry and worlds, and nothing of where a
+//! particular world comes from.
 
 pub mod arm;
 pub mod chain;
 pub mod collision_rule;
 pub mod cspace;
-pub mod env;
 pub mod error;
-pub mod fixtures;
 pub mod geometry;
 pub mod goal_test;
 pub mod ik;
 pub mod limits;
 pub mod motion_bound;
-pub mod pose;
-pub mod scene_plan;
 pub mod self_collision;
-pub mod shape_spec;
-pub mod spec;
 pub mod urdf;
 pub mod world;
 
@@ -99,17 +94,11 @@ pub use nalgebra;
 pub use arm::Arm;
 pub use chain::{Dof, JointType, KinematicChain};
 pub use collision_rule::{CollisionRule, PYBULLET_CONTACT_DISTANCE, RequiredGeometry};
-pub use env::{
-    EnvPreset, Environment, GeneratorIk, ProblemDistribution, RoadmapRejection, WorkspaceIk,
-};
 pub use error::{Result, RobotError};
 pub use geometry::{LinkShape, MeshMode, ShapeGeometry};
 pub use goal_test::GoalTest;
 pub use ik::{IkConfig, IkMethod, IkSolution, inverse_kinematics, solve_position};
-pub use scene_plan::{RoadmapSettings, ScenePlan};
 pub use self_collision::{AllowListConfig, AllowedCollisions, DisableReason};
-pub use shape_spec::{AllowedCollisionsSpec, GeometrySpec, ShapeSpec};
-pub use spec::{AllowedContactSpec, ArmLibrary, ArmSpec, SceneFile, WorldSpec};
 pub use urdf::{PackageMap, UrdfOptions, load_arm, load_arm_from_str};
 pub use world::{
     CheckCounters, CheckCounts, Contact, Cuboid, MotionCheck, MovingShape, ObstacleArm, ObstacleId,

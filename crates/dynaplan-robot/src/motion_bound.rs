@@ -134,7 +134,8 @@ mod tests {
     fn the_bound_holds_on_random_motions() {
         use rand::rngs::ChaCha8Rng;
         use rand::{RngExt, SeedableRng};
-        let path = crate::fixtures::fixture("robots/kuka_iiwa/model_capsules.urdf");
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../dynaplan-scenario/fixtures/robots/kuka_iiwa/model_capsules.urdf");
         let arm = load_arm(path, &UrdfOptions::default()).unwrap();
         let bounds = MotionBounds::new(arm.chain(), arm.link_shapes());
         let base = nalgebra::Isometry3::identity();

@@ -4,12 +4,12 @@
 
 use std::sync::Arc;
 
-use dynaplan_robot::fixtures::fixture;
-use dynaplan_robot::spec::straight_line;
+use dynaplan_robot::cspace::straight_line;
 use dynaplan_robot::{
-    Arm, ArmLibrary, CollisionRule, Cuboid, EnvPreset, Environment, ObstacleArm, RequiredGeometry,
-    TimeModel, UrdfOptions, WorldBuilder, load_arm,
+    Arm, CollisionRule, Cuboid, ObstacleArm, RequiredGeometry, TimeModel, UrdfOptions,
+    WorldBuilder, load_arm,
 };
+use dynaplan_scenario::{ArmLibrary, EnvPreset, Environment, fixtures::fixture};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 fn arm(rel: &str) -> Arc<Arm> {

@@ -5,11 +5,11 @@ mod common;
 
 use std::sync::Arc;
 
-use dynaplan_robot::fixtures::fixture;
-use dynaplan_robot::spec::straight_line;
+use dynaplan_robot::cspace::straight_line;
 use dynaplan_robot::{
     Arm, Cuboid, ObstacleArm, TimeModel, UrdfOptions, World, WorldBuilder, load_arm,
 };
+use dynaplan_scenario::fixtures::fixture;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};

@@ -3,10 +3,10 @@
 
 use std::collections::BTreeMap;
 
-use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::{
     Arm, IkConfig, RobotError, UrdfOptions, inverse_kinematics, load_arm, solve_position,
 };
+use dynaplan_scenario::fixtures::fixture;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};

@@ -2,8 +2,8 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::{Arm, UrdfOptions, load_arm};
+use dynaplan_scenario::fixtures::fixture;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 

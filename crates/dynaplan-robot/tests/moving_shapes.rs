@@ -6,12 +6,12 @@ mod common;
 
 use std::sync::Arc;
 
-use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use dynaplan_robot::{
     Arm, MeshMode, MovingShape, RobotError, ShapeGeometry, TimeModel, UrdfOptions, World,
     WorldBuilder, load_arm,
 };
+use dynaplan_scenario::fixtures::fixture;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 

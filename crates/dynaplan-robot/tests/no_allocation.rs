@@ -6,12 +6,12 @@ use std::sync::Arc;
 
 use dynaplan_testkit::{CountingAllocator, allocations_of};
 
-use dynaplan_robot::fixtures::fixture;
+use dynaplan_robot::cspace::straight_line;
 use dynaplan_robot::nalgebra::{Isometry3, Vector3};
-use dynaplan_robot::spec::straight_line;
 use dynaplan_robot::{
     AllowedCollisions, MovingShape, ObstacleArm, ShapeGeometry, UrdfOptions, WorldBuilder, load_arm,
 };
+use dynaplan_scenario::fixtures::fixture;
 
 #[global_allocator]
 static ALLOCATOR: CountingAllocator = CountingAllocator;

@@ -3,12 +3,12 @@
 
 use std::sync::Arc;
 
-use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::nalgebra::Isometry3;
 use dynaplan_robot::{
-    ArmLibrary, Contact, MovingShape, ObstacleId, SceneFile, ShapeGeometry, TimeModel, Touched,
-    UrdfOptions, WorldBuilder, load_arm,
+    Contact, MovingShape, ObstacleId, ShapeGeometry, TimeModel, Touched, UrdfOptions, WorldBuilder,
+    load_arm,
 };
+use dynaplan_scenario::{ArmLibrary, SceneFile, fixtures::fixture};
 
 fn scene(name: &str) -> SceneFile {
     SceneFile::load(&fixture(&format!("scenes/safety/{name}.toml"))).unwrap()
@@ -63,7 +63,7 @@ fn an_allowed_contact_names_a_real_link_and_a_static_obstacle() {
     let s = scene("goal_hit_after_arrival");
     let mut spec = s.world.clone();
     spec.allowed_contacts
-        .push(dynaplan_robot::AllowedContactSpec {
+        .push(dynaplan_scenario::AllowedContactSpec {
             link: "tip".into(),
             obstacle: "ball".into(),
         });
@@ -151,7 +151,7 @@ fn the_continuous_certificate_keeps_each_obstacles_margin_between_the_steps() {
 
 #[test]
 fn self_collision_is_on_by_default_where_the_robot_has_an_allow_list() {
-    use dynaplan_robot::{ArmSpec, WorldSpec};
+    use dynaplan_scenario::{ArmSpec, WorldSpec};
     let spec = |urdf: &str, self_collision: Option<bool>| WorldSpec {
         ego: ArmSpec::new(fixture(urdf)),
         ego_base: Default::default(),

@@ -2,9 +2,9 @@
 //! limits exactly as the URDF gives them, configurations outside them are refused, and the pose
 //! of every link matches pybullet's at random configurations.
 
-use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use dynaplan_robot::{RobotError, UrdfOptions, WorldBuilder, load_arm};
+use dynaplan_scenario::fixtures::fixture;
 use std::sync::Arc;
 
 fn panda(options: &UrdfOptions) -> dynaplan_robot::Arm {

@@ -3,11 +3,11 @@
 
 use std::sync::Arc;
 
-use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::{
     AllowListConfig, AllowedCollisions, DisableReason, RobotError, UrdfOptions, WorldBuilder,
     load_arm,
 };
+use dynaplan_scenario::fixtures::fixture;
 
 fn panda() -> Arc<dynaplan_robot::Arm> {
     Arc::new(

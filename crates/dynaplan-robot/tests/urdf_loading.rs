@@ -3,10 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
-use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::{
     JointType, MeshMode, RobotError, ShapeGeometry, UrdfOptions, load_arm, load_arm_from_str,
 };
+use dynaplan_scenario::fixtures::fixture;
 use nalgebra::Isometry3;
 
 fn scratch_dir(name: &str) -> PathBuf {

@@ -4,11 +4,11 @@
 use std::sync::Arc;
 
 use dynaplan_robot::cspace::distance;
-use dynaplan_robot::fixtures::fixture;
-use dynaplan_robot::spec::straight_line;
+use dynaplan_robot::cspace::straight_line;
 use dynaplan_robot::{
     Arm, Cuboid, ObstacleArm, RobotError, UrdfOptions, World, WorldBuilder, load_arm,
 };
+use dynaplan_scenario::fixtures::fixture;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use proptest::prelude::*;
 

@@ -23,7 +23,9 @@
 //!
 //! ```
 //! use std::sync::Arc;
-//! use dynaplan_robot::{nalgebra::Isometry3, spec::straight_line, fixtures::fixture};
+//! use dynaplan_robot::nalgebra::Isometry3;
+//! use dynaplan_scenario::{fixtures::fixture};
+//! use dynaplan_robot::cspace::straight_line;
 //! use dynaplan_robot::{ObstacleArm, UrdfOptions, WorldBuilder, load_arm};
 //! use dynaplan_sipp::{EdgeMetric, Problem, Roadmap, Sipp, run_planner, validate_plan};
 //!

@@ -16,10 +16,11 @@ pub use allocations::{CountingAllocator, allocations_of};
 use std::sync::{Arc, OnceLock};
 
 use dynaplan_core::{Plan, Problem, run_planner};
-use dynaplan_roadmap::{
-    Connection, GeneratorConfig, Instance, ProblemGenerator, Verdict, problem_seed,
+use dynaplan_roadmap::Connection;
+use dynaplan_robot::TimeModel;
+use dynaplan_scenario::{
+    ArmLibrary, Environment, GeneratorConfig, Instance, ProblemGenerator, Verdict, problem_seed,
 };
-use dynaplan_robot::{ArmLibrary, Environment, TimeModel};
 
 /// The arm library every helper loads arms through (each arm once per test binary).
 pub fn library() -> Arc<ArmLibrary> {

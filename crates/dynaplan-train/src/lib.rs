@@ -21,8 +21,8 @@
 //! ```
 //! use std::sync::Arc;
 //! use dynaplan_gnn::GnnTeConfig;
-//! use dynaplan_roadmap::{Connection, GeneratorConfig, ProblemGenerator};
-//! use dynaplan_robot::{ArmLibrary, Environment};
+//! use dynaplan_roadmap::Connection;
+//! use dynaplan_scenario::{GeneratorConfig, ProblemGenerator, ArmLibrary, Environment};
 //! use dynaplan_train::{TrainConfig, Trainer, demonstrations};
 //!
 //! let library = Arc::new(ArmLibrary::new());
@@ -31,7 +31,7 @@
 //! let generator = ProblemGenerator::new(env, config, library.clone())?;
 //! let specs = generator.generate(1, 0..4, &dynaplan_eval::acceptance(false), &|_| {})?;
 //! let problems = specs.iter().map(|s| Ok(s.instantiate(&library)?.problem));
-//! let problems = problems.collect::<Result<Vec<_>, dynaplan_roadmap::ProblemSetError>>()?;
+//! let problems = problems.collect::<Result<Vec<_>, dynaplan_scenario::ProblemSetError>>()?;
 //! let demos: Vec<_> = demonstrations(&problems).into_iter().flatten().collect();
 //! let network = GnnTeConfig::for_problem(&problems[0])?.with_width(16).with_attention_blocks(1);
 //! let mut trainer = Trainer::new(network, TrainConfig::default())?;

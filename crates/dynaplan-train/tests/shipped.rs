@@ -6,9 +6,7 @@ mod common;
 
 use dynaplan_core::{Planner, PlannerSettings, run_planner, validate_plan};
 use dynaplan_gnn::{ComputeBackend, GnnTePlanner, load_checkpoint};
-use dynaplan_robot::env::known_environments;
-use dynaplan_robot::fixtures::fixture;
-use dynaplan_robot::{ArmLibrary, Environment};
+use dynaplan_scenario::{ArmLibrary, Environment, fixtures::fixture, preset::known_environments};
 use dynaplan_train::{TrainConfig, Trainer};
 
 #[test]

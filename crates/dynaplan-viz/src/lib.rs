@@ -18,8 +18,7 @@
 //! ```
 //! use std::sync::Arc;
 //! use dynaplan_core::run_planner;
-//! use dynaplan_roadmap::{GeneratorConfig, ProblemGenerator};
-//! use dynaplan_robot::{ArmLibrary, Environment};
+//! use dynaplan_scenario::{GeneratorConfig, ProblemGenerator, ArmLibrary, Environment};
 //! use dynaplan_viz::{RenderOptions, render_svg};
 //!
 //! let library = Arc::new(ArmLibrary::new());

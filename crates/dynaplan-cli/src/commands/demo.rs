@@ -5,10 +5,10 @@ use std::sync::Arc;
 
 use clap::Args;
 use dynaplan_core::{run_planner, validate_plan};
-use dynaplan_roadmap::{GeneratorConfig, ProblemGenerator, problem_seed};
-use dynaplan_robot::fixtures::fixture;
-use dynaplan_robot::{ArmLibrary, Environment};
 use dynaplan_robot::{UrdfOptions, load_arm};
+use dynaplan_scenario::{
+    ArmLibrary, Environment, GeneratorConfig, ProblemGenerator, fixtures::fixture, problem_seed,
+};
 use nalgebra::Isometry3;
 
 use super::scene::{check_scene, print_report};

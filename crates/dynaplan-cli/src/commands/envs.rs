@@ -1,8 +1,7 @@
 //! `dynaplan envs`: the environment presets and their sizes.
 
 use clap::Args;
-use dynaplan_robot::env::known_environments;
-use dynaplan_robot::{ArmLibrary, Environment};
+use dynaplan_scenario::{ArmLibrary, Environment, preset::known_environments};
 use serde::Serialize;
 
 use super::{CmdResult, outln, print_json};

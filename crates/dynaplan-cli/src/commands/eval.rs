@@ -3,8 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use dynaplan_roadmap::ProblemSet;
-use dynaplan_robot::ArmLibrary;
+use dynaplan_scenario::{ArmLibrary, ProblemSet};
 
 use super::{CmdResult, outln, planner_named, print_json, progress};
 
@@ -104,7 +103,7 @@ pub fn run(a: EvalArgs) -> CmdResult {
         if set.header.shard.is_some() {
             return Err(format!("{} is a shard already", a.problems.display()).into());
         }
-        let range = dynaplan_roadmap::Shard::parse(spec, set.len())?.range();
+        let range = dynaplan_scenario::Shard::parse(spec, set.len())?.range();
         (first, total) = (range.start, set.len());
         set.problems = set.problems[range].to_vec();
     }

@@ -4,10 +4,11 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use clap::Args;
-use dynaplan_roadmap::{
-    Connection, GeneratorConfig, ProblemGenerator, ProblemSetWriter, SetHeader, TrajectoryShape,
+use dynaplan_roadmap::Connection;
+use dynaplan_scenario::{
+    ArmLibrary, Environment, GeneratorConfig, ProblemDistribution, ProblemGenerator,
+    ProblemSetWriter, SetHeader, TrajectoryShape, WorkspaceIk,
 };
-use dynaplan_robot::{ArmLibrary, Environment, ProblemDistribution, WorkspaceIk};
 
 use super::{CmdResult, outln, progress};
 
@@ -122,14 +123,14 @@ pub fn run(a: GenerateArgs) -> CmdResult {
         generator: Some(config.clone()),
         preset: Some({
             let mut p = env.preset().clone();
-            p.map_paths(&|p| dynaplan_robot::fixtures::to_portable(p));
+            p.map_paths(&|p| dynaplan_scenario::fixtures::to_portable(p));
             p
         }),
         created_by: format!("dynaplan {}", env!("CARGO_PKG_VERSION")),
         shard: a
             .shard
             .as_deref()
-            .map(|s| dynaplan_roadmap::Shard::parse(s, a.count))
+            .map(|s| dynaplan_scenario::Shard::parse(s, a.count))
             .transpose()?,
     };
     let range = header.shard.map_or(0..a.count, |s| s.range());

@@ -3,8 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use dynaplan_roadmap::{ProblemSet, ProblemSetWriter, ProblemSpec, SetHeader};
-use dynaplan_robot::ArmLibrary;
+use dynaplan_scenario::{ArmLibrary, ProblemSet, ProblemSetWriter, ProblemSpec, SetHeader};
 
 use super::{CmdResult, outln};
 
@@ -68,7 +67,7 @@ pub fn import(a: ImportArgs) -> CmdResult {
             .map(std::path::Path::to_path_buf)
             .unwrap_or_default();
         spec.world.map_paths(&|p| {
-            if p.is_absolute() || p.starts_with(dynaplan_robot::fixtures::FIXTURES_PREFIX) {
+            if p.is_absolute() || p.starts_with(dynaplan_scenario::fixtures::FIXTURES_PREFIX) {
                 p.to_path_buf()
             } else {
                 dir.join(p)

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use dynaplan_eval::RunLog;
-use dynaplan_roadmap::{ProblemSet, ProblemSetWriter, merge_shards};
+use dynaplan_scenario::{ProblemSet, ProblemSetWriter, merge_shards};
 
 use super::{CmdResult, outln, print_json, read_json};
 
@@ -40,7 +40,7 @@ fn is_problem_set(path: &std::path::Path) -> std::io::Result<bool> {
     let mut magic = [0u8; 18];
     let mut file = std::fs::File::open(path)?;
     let n = file.read(&mut magic)?;
-    Ok(n == magic.len() && &magic == dynaplan_roadmap::file::MAGIC)
+    Ok(n == magic.len() && &magic == dynaplan_scenario::file::MAGIC)
 }
 
 /// Runs `dynaplan merge`.

@@ -70,7 +70,10 @@ pub fn parse_frozen(
             .split_once('=')
             .ok_or_else(|| format!("--freeze `{s}` is not of the form JOINT=VALUE"))?;
         if out
-            .insert(name.to_string(), dynaplan_robot::pose::parse_scalar(value)?)
+            .insert(
+                name.to_string(),
+                dynaplan_scenario::pose::parse_scalar(value)?,
+            )
             .is_some()
         {
             return Err(format!("--freeze names joint `{name}` more than once").into());
@@ -154,22 +157,19 @@ pub struct WorldArgs {
 }
 
 impl WorldArgs {
+    /// The overrides as the scenario layer takes them.
+    pub fn overrides(&self) -> dynaplan_scenario::WorldOverrides {
+        dynaplan_scenario::WorldOverrides {
+            time_model: self.time_model,
+            clearance: self.clearance,
+            goal_test: self.goal_test,
+        }
+    }
+
     /// Applies the overrides to one problem (its world, its goal test). A problem they change
     /// loses the optimum stored with it (SIPP's arrival in the world it was drawn in).
-    pub fn apply(&self, spec: &mut dynaplan_roadmap::ProblemSpec) {
-        let before = (spec.world.time_model, spec.world.clearance, spec.goal_test);
-        if let Some(m) = self.time_model {
-            spec.world.time_model = m;
-        }
-        if let Some(c) = self.clearance {
-            spec.world.clearance = c;
-        }
-        if let Some(g) = self.goal_test {
-            spec.goal_test = g;
-        }
-        if (spec.world.time_model, spec.world.clearance, spec.goal_test) != before {
-            spec.sipp_arrival = None;
-        }
+    pub fn apply(&self, spec: &mut dynaplan_scenario::ProblemSpec) {
+        self.overrides().apply(spec);
     }
 }
 

@@ -3,7 +3,7 @@
 
 use dynaplan_robot::RobotError;
 use dynaplan_robot::nalgebra::Isometry3;
-use dynaplan_robot::pose::{PoseSpec, parse_scalar};
+use dynaplan_scenario::pose::{PoseSpec, parse_scalar};
 
 /// Parses `"x y z qx qy qz qw"` (spaces or commas), the command-line pose form.
 pub fn parse_pose_xyz_quat(text: &str) -> Result<Isometry3<f64>, RobotError> {

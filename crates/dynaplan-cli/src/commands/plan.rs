@@ -153,8 +153,8 @@ pub fn run(a: PlanArgs) -> CmdResult {
         Err(_) => Ok(()),
     };
     let report = PlanReport {
-        problem: loaded.label.clone(),
-        env: loaded.env.clone(),
+        problem: loaded.label(),
+        env: loaded.env().map(str::to_string),
         planner: planner.name().to_string(),
         goal_test: problem.goal_test(),
         deadline: problem.deadline(),

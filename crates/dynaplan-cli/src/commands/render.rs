@@ -48,14 +48,14 @@ pub fn run(a: RenderArgs) -> CmdResult {
         format!(
             "{} finds no plan for {} ({f}); nothing to draw",
             planner.name(),
-            instance.label
+            instance.label()
         )
     })?;
     let options = RenderOptions {
         snapshots: a.snapshots,
         title: format!(
             "{} — {}: arrival at step {}, {} collision checks",
-            instance.label,
+            instance.label(),
             planner.name(),
             plan.arrival_time().unwrap_or(0),
             out.stats.collision_checks

@@ -292,7 +292,7 @@ struct PlacedPair {
 
 fn pose7(p: &[f64; 7]) -> Result<Isometry3<f64>, Box<dyn std::error::Error>> {
     let [x, y, z, qx, qy, qz, qw] = *p;
-    Ok(dynaplan_robot::pose::PoseSpec {
+    Ok(dynaplan_scenario::pose::PoseSpec {
         xyz: [x, y, z],
         rpy: [0.0; 3],
         quat_xyzw: Some([qx, qy, qz, qw]),

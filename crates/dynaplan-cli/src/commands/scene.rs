@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 use dynaplan_core::cspace::interpolate_into;
-use dynaplan_robot::spec::SceneFile;
-use dynaplan_robot::{ArmLibrary, CheckCounts, RobotError, World};
+use dynaplan_robot::{CheckCounts, RobotError, World};
+use dynaplan_scenario::{ArmLibrary, scene::SceneFile};
 use serde::{Deserialize, Serialize};
 
 use super::{CmdResult, outln, print_json};
@@ -210,7 +210,7 @@ pub fn run(cmd: SceneCommand) -> CmdResult {
 
 #[cfg(test)]
 mod tests {
-    use dynaplan_robot::fixtures::fixture;
+    use dynaplan_scenario::fixtures::fixture;
 
     use super::*;
 

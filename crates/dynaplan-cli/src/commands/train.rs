@@ -9,8 +9,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use dynaplan_core::Problem;
 use dynaplan_gnn::{ComputeBackend, GnnTeConfig};
-use dynaplan_roadmap::ProblemSet;
-use dynaplan_robot::ArmLibrary;
+use dynaplan_scenario::{ArmLibrary, ProblemSet};
 use dynaplan_train::{
     DaggerConfig, EpochLog, RoundLog, RunObserver, RunProblems, RunStart, Schedule, TrainConfig,
     TrainingData, TrainingRun,

@@ -284,8 +284,8 @@ impl WithKernels for Score<'_> {
 mod tests {
     use std::sync::Arc;
 
-    use dynaplan_roadmap::{Connection, GeneratorConfig, ProblemGenerator};
-    use dynaplan_robot::{ArmLibrary, Environment};
+    use dynaplan_roadmap::Connection;
+    use dynaplan_scenario::{ArmLibrary, Environment, GeneratorConfig, ProblemGenerator};
 
     use super::kernels::Portable;
     use super::*;

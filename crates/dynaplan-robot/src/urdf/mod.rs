@@ -48,7 +48,8 @@ pub struct UrdfOptions {
 /// # Examples
 ///
 /// ```
-/// use dynaplan_robot::{UrdfOptions, fixtures::fixture, load_arm};
+/// use dynaplan_robot::{UrdfOptions, load_arm};
+/// use dynaplan_scenario::fixtures::fixture;
 ///
 /// let urdf = fixture("robots/kuka_iiwa/model_capsules.urdf");
 /// let iiwa = load_arm(&urdf, &UrdfOptions::default())?;

@@ -416,7 +416,8 @@ impl WorldBuilder {
     ///
     /// ```
     /// use std::sync::Arc;
-    /// use dynaplan_robot::{Cuboid, UrdfOptions, WorldBuilder, fixtures::fixture, load_arm};
+    /// use dynaplan_robot::{Cuboid, UrdfOptions, WorldBuilder, load_arm};
+    /// use dynaplan_scenario::fixtures::fixture;
     ///
     /// let urdf = fixture("robots/planar_2dof/planar_2dof.urdf");
     /// let arm = Arc::new(load_arm(urdf, &UrdfOptions::default())?);

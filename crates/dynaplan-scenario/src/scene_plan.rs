@@ -10,6 +10,7 @@
 //! goal_test = "hold-until-rest"   # the default: the goal stays free until the obstacles rest
 //! ```
 
+use dynaplan_roadmap::{Connection, RoadmapBuildError, RoadmapBuilder};
 use serde::{Deserialize, Serialize};
 
 /// How a scene's roadmap is built (plain data for `dynaplan_roadmap::RoadmapBuilder`).
@@ -53,6 +54,29 @@ impl Default for RoadmapSettings {
     }
 }
 
+impl RoadmapSettings {
+    /// The builder these settings describe (`k` or `radius`, not both; neither: the default
+    /// connection).
+    pub fn builder(&self) -> Result<RoadmapBuilder, RoadmapBuildError> {
+        let connection = match (self.k, self.radius) {
+            (Some(_), Some(_)) => {
+                return Err(RoadmapBuildError::Connection(
+                    "a scene's roadmap takes `k` or `radius`, not both".into(),
+                ));
+            }
+            (_, Some(radius)) => Connection::RDisc { radius },
+            (Some(k), None) => Connection::Knn { k },
+            (None, None) => Connection::default(),
+        };
+        Ok(RoadmapBuilder {
+            samples: self.samples,
+            connection,
+            reject_static: self.reject_static,
+            seed: self.seed,
+        })
+    }
+}
+
 /// What to plan in a scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -74,7 +98,7 @@ pub struct ScenePlan {
     /// When the goal counts as reached (default: the goal pose held free from the arrival until
     /// the obstacles rest; `"arrival"` is the paper's test).
     #[serde(default)]
-    pub goal_test: crate::GoalTest,
+    pub goal_test: dynaplan_robot::GoalTest,
     /// The latest step the robot may arrive at the goal (default: none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub deadline: Option<usize>,

@@ -3,11 +3,11 @@
 
 use std::sync::Arc;
 
-use dynaplan_roadmap::{
-    Connection, GeneratorConfig, ProblemGenerator, ProblemSet, ProblemSetError, ProblemSetWriter,
-    ProblemSpec, SetHeader, TrajectoryShape, Verdict, problem_seed,
+use dynaplan_roadmap::Connection;
+use dynaplan_scenario::{
+    ArmLibrary, Environment, GeneratorConfig, ProblemGenerator, ProblemSet, ProblemSetError,
+    ProblemSetWriter, ProblemSpec, SetHeader, TrajectoryShape, Verdict, problem_seed,
 };
-use dynaplan_robot::{ArmLibrary, Environment};
 
 fn generator(env: &str, config: GeneratorConfig) -> ProblemGenerator {
     let lib = Arc::new(ArmLibrary::new());
@@ -23,7 +23,7 @@ fn small() -> GeneratorConfig {
     }
 }
 
-fn keep_all(_: &dynaplan_roadmap::Instance) -> Verdict {
+fn keep_all(_: &dynaplan_scenario::Instance) -> Verdict {
     Verdict::Keep { sipp_arrival: None }
 }
 

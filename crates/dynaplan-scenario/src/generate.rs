@@ -20,21 +20,21 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use crate::preset::{Environment, ProblemDistribution};
+use crate::scene::ArmLibrary;
+use crate::scene::straight_line;
 use dynaplan_robot::limits::{MAX_STEPS, MAX_VERTICES};
-use dynaplan_robot::spec::straight_line;
-use dynaplan_robot::{
-    ArmLibrary, Cuboid, Environment, ObstacleArm, ProblemDistribution, TimeModel, World,
-};
+use dynaplan_robot::{Cuboid, ObstacleArm, TimeModel, World};
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::connect::{Connection, connect};
 use crate::error::{ProblemSetError, Result};
-use crate::sampling::JointBox;
-use crate::spec::{Instance, ProblemSpec, RoadmapSpec};
+use crate::problem_spec::{Instance, ProblemSpec, RoadmapSpec};
 use crate::workspace_ik;
+use dynaplan_roadmap::connect::{Connection, connect};
+use dynaplan_roadmap::sampling::JointBox;
 
 /// The shape of obstacle trajectories.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -140,8 +140,7 @@ impl ProblemGenerator {
     ///
     /// ```
     /// use std::sync::Arc;
-    /// use dynaplan_roadmap::{GeneratorConfig, ProblemGenerator};
-    /// use dynaplan_robot::{ArmLibrary, Environment};
+    /// use dynaplan_scenario::{ArmLibrary, Environment, GeneratorConfig, ProblemGenerator};
     ///
     /// let library = Arc::new(ArmLibrary::new());
     /// let env = Environment::load("kuka7", &library)?;

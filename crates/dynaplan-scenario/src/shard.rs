@@ -11,7 +11,7 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 
 use crate::file::{ProblemSet, SetHeader};
-use crate::spec::ProblemSpec;
+use crate::problem_spec::ProblemSpec;
 
 /// Slice `index` of `count` of a set of `total` problems.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -11,14 +11,15 @@ use std::sync::{Arc, Mutex};
 
 use serde::{Deserialize, Serialize};
 
-use crate::arm::Arm;
-use crate::error::{Result, RobotError};
-use crate::geometry::MeshMode;
 use crate::pose::{PoseSpec, de_scalar};
 use crate::scene_plan::ScenePlan;
 use crate::shape_spec::{AllowedCollisionsSpec, ShapeSpec};
-use crate::urdf::{PackageMap, UrdfOptions, load_arm};
-use crate::world::{Cuboid, ObstacleArm, ObstacleId, TimeModel, World, WorldBuilder};
+use dynaplan_robot::Arm;
+pub use dynaplan_robot::cspace::straight_line;
+use dynaplan_robot::geometry::MeshMode;
+use dynaplan_robot::urdf::{PackageMap, UrdfOptions, load_arm};
+use dynaplan_robot::world::{Cuboid, ObstacleArm, ObstacleId, TimeModel, World, WorldBuilder};
+use dynaplan_robot::{Result, RobotError};
 
 /// Which URDF, and how to make an arm of it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -170,12 +171,12 @@ impl TrajectorySpec {
                         format!("`from` has {} values, `to` {}", from.len(), to.len()),
                     ));
                 }
-                if *steps > crate::limits::MAX_STEPS {
+                if *steps > dynaplan_robot::limits::MAX_STEPS {
                     return Err(RobotError::spec(
                         "trajectory",
                         format!(
                             "{steps} steps is more than the limit of {}",
-                            crate::limits::MAX_STEPS
+                            dynaplan_robot::limits::MAX_STEPS
                         ),
                     ));
                 }
@@ -183,20 +184,6 @@ impl TrajectorySpec {
             }
         }
     }
-}
-
-/// `steps` configurations evenly spaced from `from` to `to`, both included.
-pub fn straight_line(from: &[f64], to: &[f64], steps: usize) -> Vec<Vec<f64>> {
-    (0..steps)
-        .map(|k| {
-            let s = if steps <= 1 {
-                0.0
-            } else {
-                k as f64 / (steps - 1) as f64
-            };
-            from.iter().zip(to).map(|(a, b)| a + s * (b - a)).collect()
-        })
-        .collect()
 }
 
 /// One obstacle arm of a [`WorldSpec`].
@@ -266,7 +253,7 @@ pub struct WorldSpec {
     pub clearance: f64,
     /// Distance (metres) under which two shapes count as touching, part of the collision rule
     /// the world was drawn under (default 0; the paper's iiwa presets: pybullet's, see
-    /// [`crate::CollisionRule`]). It adds to `clearance`.
+    /// [`dynaplan_robot::CollisionRule`]). It adds to `clearance`.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub contact_distance: f64,
     /// Whether pairs of shapes that never move go untested
@@ -372,7 +359,7 @@ impl WorldSpec {
             (Some(allowed), _) => b.allowed_collisions(allowed.build(&ego)?),
             (None, Some(on)) => b.self_collision(on),
             (None, None) if beside.is_file() => {
-                b.allowed_collisions(crate::AllowedCollisions::load_srdf(&beside)?)
+                b.allowed_collisions(dynaplan_robot::AllowedCollisions::load_srdf(&beside)?)
             }
             (None, None) => b,
         };
@@ -405,7 +392,7 @@ impl WorldSpec {
 
 /// Reads a TOML (`.toml`) or JSON (anything else) file into `T`, naming the file in errors.
 pub fn read_data_file<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
-    let text = crate::limits::read_text(path, crate::limits::MAX_TEXT_BYTES)
+    let text = dynaplan_robot::limits::read_text(path, dynaplan_robot::limits::MAX_TEXT_BYTES)
         .map_err(|e| RobotError::io(path, e))?;
     let ctx = path.display().to_string();
     if path.extension().is_some_and(|e| e == "toml") {

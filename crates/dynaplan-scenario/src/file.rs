@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{ProblemSetError, Result};
 use crate::generate::GeneratorConfig;
-use crate::spec::ProblemSpec;
+use crate::problem_spec::ProblemSpec;
 
 /// The bytes every problem-set file starts with.
 pub const MAGIC: &[u8; 18] = b"DYNAPLAN-PROBLEMS\n";
@@ -56,7 +56,7 @@ pub struct SetHeader {
     pub generator: Option<GeneratorConfig>,
     /// The environment preset the problems were drawn from (paths portable), if generated.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub preset: Option<dynaplan_robot::EnvPreset>,
+    pub preset: Option<crate::EnvPreset>,
     /// Program and version that wrote the file.
     pub created_by: String,
     /// Which slice of a larger set this file holds (`dynaplan generate --shard`), if any.

@@ -12,12 +12,12 @@ use std::sync::Arc;
 use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
-use crate::arm::Arm;
-use crate::error::{Result, RobotError};
 use crate::fixtures::fixtures_dir;
 use crate::pose::{PoseSpec, de_scalar, de_scalar_array};
-use crate::spec::{ArmLibrary, ArmSpec, ObstacleSpec, TrajectorySpec, WorldSpec, read_data_file};
-use crate::world::{Cuboid, ObstacleArm, World, WorldBuilder};
+use crate::scene::{ArmLibrary, ArmSpec, ObstacleSpec, TrajectorySpec, WorldSpec, read_data_file};
+use dynaplan_robot::Arm;
+use dynaplan_robot::world::{Cuboid, ObstacleArm, World, WorldBuilder};
+use dynaplan_robot::{Result, RobotError};
 
 /// How an obstacle arm's base pose is drawn.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -155,11 +155,11 @@ pub struct WorkspaceIk {
 #[serde(rename_all = "kebab-case")]
 pub enum GeneratorIk {
     /// pybullet's `calculateInverseKinematics` as the reference calls it
-    /// ([`crate::IkMethod::pybullet`]): 20 fixed-damping steps, no joint limits, not always
+    /// ([`dynaplan_robot::IkMethod::pybullet`]): 20 fixed-damping steps, no joint limits, not always
     /// converged; trajectories and goals may leave the limits.
     #[default]
     Pybullet,
-    /// Converged solutions inside the joint limits ([`crate::IkMethod::LevenbergMarquardt`]);
+    /// Converged solutions inside the joint limits ([`dynaplan_robot::IkMethod::LevenbergMarquardt`]);
     /// a trajectory or goal that would leave the limits fails the draw.
     WithinLimits,
 }
@@ -260,7 +260,7 @@ pub struct EnvPreset {
     /// How its worlds decide contact, in generation and in every problem (default: contact
     /// only, every pair tested).
     #[serde(default, skip_serializing_if = "is_default_rule")]
-    pub collision: crate::collision_rule::CollisionRule,
+    pub collision: dynaplan_robot::collision_rule::CollisionRule,
     /// The environment whose trained models serve this preset, when it is a variant of one
     /// (`kuka7-capsules` is served by `kuka7`'s); default: its own name.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -268,15 +268,15 @@ pub struct EnvPreset {
     /// When its problems' goals count as reached (default: held until the obstacles rest; the
     /// paper's six presets: `arrival`, the paper's test).
     #[serde(default, skip_serializing_if = "is_default_goal_test")]
-    pub goal_test: crate::GoalTest,
+    pub goal_test: dynaplan_robot::GoalTest,
 }
 
-fn is_default_goal_test(test: &crate::GoalTest) -> bool {
-    *test == crate::GoalTest::default()
+fn is_default_goal_test(test: &dynaplan_robot::GoalTest) -> bool {
+    *test == dynaplan_robot::GoalTest::default()
 }
 
-fn is_default_rule(rule: &crate::collision_rule::CollisionRule) -> bool {
-    *rule == crate::collision_rule::CollisionRule::default()
+fn is_default_rule(rule: &dynaplan_robot::collision_rule::CollisionRule) -> bool {
+    *rule == dynaplan_robot::collision_rule::CollisionRule::default()
 }
 
 #[derive(Deserialize)]

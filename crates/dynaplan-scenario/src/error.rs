@@ -1,4 +1,4 @@
-//! Errors of roadmap building, problem generation and problem files.
+//! Errors of problem generation, problem files and scenes.
 
 use std::path::PathBuf;
 
@@ -15,6 +15,9 @@ pub enum ProblemSetError {
     /// The roadmap's vertices or edges.
     #[error(transparent)]
     Roadmap(#[from] RoadmapError),
+    /// A scene's roadmap (its settings, its start or goal, its samples).
+    #[error(transparent)]
+    RoadmapBuild(#[from] dynaplan_roadmap::RoadmapBuildError),
     /// The problem's start, goal or dimension.
     #[error(transparent)]
     Problem(#[from] ProblemError),

@@ -3,15 +3,16 @@
 
 use std::sync::Arc;
 
+use crate::fixtures::{from_portable, to_portable};
+use crate::scene::{ArmLibrary, WorldSpec};
 use dynaplan_core::{Problem, Roadmap};
-use dynaplan_robot::fixtures::{from_portable, to_portable};
-use dynaplan_robot::{ArmLibrary, GoalTest, World, WorldSpec};
+use dynaplan_robot::{GoalTest, World};
 use serde::{Deserialize, Serialize};
 
-use crate::connect::{Connection, connect};
 use crate::error::{ProblemSetError, Result};
-use crate::growth::UniformGrowth;
-use crate::sampling::JointBox;
+use dynaplan_roadmap::connect::{Connection, connect};
+use dynaplan_roadmap::growth::UniformGrowth;
+use dynaplan_roadmap::sampling::JointBox;
 
 /// A roadmap as plain data: vertices, and either explicit edges or the rule that rebuilds them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -7,12 +7,11 @@ use std::sync::Arc;
 
 use dynaplan_core::RoadmapGrowth;
 use dynaplan_core::cspace::distance;
-use dynaplan_roadmap::{
-    Connection, GeneratorConfig, Instance, ProblemGenerator, ProblemSetError, ProblemSpec,
-    TrajectoryShape, UniformGrowth, Verdict,
-};
-use dynaplan_robot::{
-    ArmLibrary, EnvPreset, Environment, ObstacleArm, ProblemDistribution, WorldBuilder,
+use dynaplan_roadmap::{Connection, UniformGrowth};
+use dynaplan_robot::{ObstacleArm, WorldBuilder};
+use dynaplan_scenario::{
+    ArmLibrary, EnvPreset, Environment, GeneratorConfig, Instance, ProblemDistribution,
+    ProblemGenerator, ProblemSetError, ProblemSpec, TrajectoryShape, Verdict,
 };
 
 fn library() -> Arc<ArmLibrary> {
@@ -174,7 +173,7 @@ fn unusable_settings_are_errors() {
     assert!(matches!(err, ProblemSetError::Generation(_)), "{err}");
     // a link the arm does not have
     let mut preset: EnvPreset =
-        EnvPreset::load(&dynaplan_robot::env::preset_path("kuka7").unwrap()).unwrap();
+        EnvPreset::load(&dynaplan_scenario::preset::preset_path("kuka7").unwrap()).unwrap();
     let ProblemDistribution::WorkspaceIk(params) = &mut preset.problems else {
         panic!("kuka7 draws by workspace-ik");
     };

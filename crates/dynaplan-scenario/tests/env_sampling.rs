@@ -1,11 +1,10 @@
 //! An environment preset's draws: obstacle bases and cuboids follow the reference's laws and the
 //! seed, and a preset file of one's own needs no Rust.
 
-use dynaplan_roadmap::env_sampling;
-use dynaplan_robot::env::preset_path;
-use dynaplan_robot::fixtures::fixture;
 use dynaplan_robot::nalgebra;
-use dynaplan_robot::{ArmLibrary, Environment};
+use dynaplan_scenario::{
+    ArmLibrary, Environment, env_sampling, fixtures::fixture, preset::preset_path,
+};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 

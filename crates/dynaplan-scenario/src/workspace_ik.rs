@@ -22,16 +22,15 @@
 //! with `ignore_limits` (revolute joints over `[−2π, 2π]`), since the reference's problems leave
 //! the iiwa's limits.
 
-use dynaplan_robot::spec::straight_line;
-use dynaplan_robot::{
-    Arm, Environment, GeneratorIk, IkConfig, IkMethod, WorkspaceIk, World, solve_position,
-};
+use crate::preset::{Environment, GeneratorIk, WorkspaceIk};
+use crate::scene::straight_line;
+use dynaplan_robot::{Arm, IkConfig, IkMethod, World, solve_position};
 use nalgebra::{Isometry3, Point3};
 use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 
 use crate::error::{ProblemSetError, Result};
-use crate::sampling::JointBox;
+use dynaplan_roadmap::sampling::JointBox;
 
 /// What one draw placed: obstacle bases and trajectories, the ego's start and goal.
 pub(crate) struct CoupledDraw {

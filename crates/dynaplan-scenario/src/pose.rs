@@ -4,7 +4,7 @@
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use serde::{Deserialize, Deserializer, Serialize};
 
-use crate::error::{Result, RobotError};
+use dynaplan_robot::{Result, RobotError};
 
 /// A rigid pose: a translation and a rotation given as roll–pitch–yaw (URDF convention:
 /// `R = Rz(yaw) · Ry(pitch) · Rx(roll)`) or as a unit quaternion `[x, y, z, w]`.

@@ -1,9 +1,12 @@
 //! The six environment presets and scene files.
 
-use dynaplan_robot::env::known_environments;
-use dynaplan_robot::fixtures::fixture;
-use dynaplan_robot::spec::{SceneFile, WorldSpec, read_data_file};
-use dynaplan_robot::{ArmLibrary, EnvPreset, Environment, RobotError};
+use dynaplan_robot::RobotError;
+use dynaplan_scenario::{
+    ArmLibrary, EnvPreset, Environment,
+    fixtures::fixture,
+    preset::known_environments,
+    scene::{SceneFile, WorldSpec, read_data_file},
+};
 
 #[test]
 fn the_six_paper_environments_ship() {

@@ -25,13 +25,13 @@ use std::path::{Path, PathBuf};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::arm::Arm;
-use crate::error::{Result, RobotError};
-use crate::geometry::{MeshMode, ShapeGeometry};
-use crate::limits::MAX_EXTENT;
 use crate::pose::PoseSpec;
-use crate::self_collision::{AllowListConfig, AllowedCollisions, DisableReason};
-use crate::world::MovingShape;
+use dynaplan_robot::Arm;
+use dynaplan_robot::geometry::{MeshMode, ShapeGeometry};
+use dynaplan_robot::limits::MAX_EXTENT;
+use dynaplan_robot::self_collision::{AllowListConfig, AllowedCollisions, DisableReason};
+use dynaplan_robot::world::MovingShape;
+use dynaplan_robot::{Result, RobotError};
 
 /// The geometry of a rigid obstacle (capsules and cylinders along their frame's z axis).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

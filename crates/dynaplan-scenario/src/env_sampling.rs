@@ -5,8 +5,9 @@
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use rand::{Rng, RngExt};
 
-use dynaplan_robot::env::BaseDistribution;
-use dynaplan_robot::{Cuboid, Environment, Result, RobotError};
+use crate::preset::BaseDistribution;
+use crate::preset::Environment;
+use dynaplan_robot::{Cuboid, Result, RobotError};
 
 /// A value uniform in `[range[0], range[1])`.
 fn uniform(rng: &mut impl Rng, range: [f64; 2]) -> f64 {
