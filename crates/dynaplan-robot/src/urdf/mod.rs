@@ -4,18 +4,19 @@
 //! Tags urdf-rs does not model (`<gazebo>`, `<transmission>`, `<safety_controller>`,
 //! `<self_collision_checking>`, ...) are ignored.
 
+mod joints;
 mod mesh;
 mod resolve;
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 pub use resolve::PackageMap;
 
 use crate::arm::Arm;
-use crate::chain::{ChainJoint, JointMotion, JointType, JointValue, KinematicChain};
+use crate::chain::KinematicChain;
 use crate::error::{Result, RobotError};
 use crate::geometry::{LinkShape, MeshMode, ShapeGeometry};
 
@@ -136,7 +137,7 @@ fn build(text: &str, source: Option<&Path>, dir: &Path, options: &UrdfOptions) -
         source: Box::new(e),
     })?;
     let chain = select_chain(&robot, options)?;
-    let joints = resolve_joints(&robot, &chain, options)?;
+    let joints = joints::resolve_joints(&robot, &chain.joints, options)?;
     let mut mesh_cache: HashMap<(PathBuf, [u64; 3]), ShapeGeometry> = HashMap::new();
     let mut link_shapes = Vec::with_capacity(chain.links.len());
     for &li in &chain.links {
@@ -325,7 +326,7 @@ fn names(robot: &urdf_rs::Robot, links: &[usize]) -> String {
 
 /// The pose as an isometry, `None` when a value is not finite or an offset exceeds
 /// [`crate::limits::MAX_EXTENT`].
-fn pose_to_isometry(pose: &urdf_rs::Pose) -> Option<Isometry3<f64>> {
+pub(super) fn pose_to_isometry(pose: &urdf_rs::Pose) -> Option<Isometry3<f64>> {
     let [x, y, z] = pose.xyz.0;
     let [r, p, yaw] = pose.rpy.0;
     if [x, y, z, r, p, yaw].iter().any(|v| !v.is_finite())
@@ -340,272 +341,8 @@ fn pose_to_isometry(pose: &urdf_rs::Pose) -> Option<Isometry3<f64>> {
 }
 
 /// Why an origin was refused by [`pose_to_isometry`].
-const ORIGIN_REFUSED: &str = "origin holds a value that is not finite or an offset beyond 100 m";
-
-fn resolve_joints(
-    robot: &urdf_rs::Robot,
-    chain: &ChainIndices,
-    options: &UrdfOptions,
-) -> Result<Vec<ChainJoint>> {
-    let invalid = |joint: &str, reason: String| RobotError::InvalidJoint {
-        joint: joint.to_string(),
-        reason,
-    };
-    let joint_named = |name: &str| {
-        chain
-            .joints
-            .iter()
-            .map(|&ji| &robot.joints[ji])
-            .find(|j| j.name == name)
-    };
-    // the frozen names must all be movable joints of the chain
-    for (name, value) in &options.frozen {
-        let Some(j) = joint_named(name) else {
-            return Err(RobotError::FreezeJoint {
-                joint: name.clone(),
-                reason: "no joint of that name in the chain".into(),
-            });
-        };
-        if j.joint_type == urdf_rs::JointType::Fixed {
-            return Err(RobotError::FreezeJoint {
-                joint: name.clone(),
-                reason: "it is a fixed joint".into(),
-            });
-        }
-        if j.mimic.is_some() {
-            return Err(RobotError::FreezeJoint {
-                joint: name.clone(),
-                reason: "it is a mimic joint; freeze the joint it follows".into(),
-            });
-        }
-        if !value.is_finite() {
-            return Err(RobotError::FreezeJoint {
-                joint: name.clone(),
-                reason: format!("value {value} is not finite"),
-            });
-        }
-    }
-    if let Some(names) = &options.planning_joints {
-        for name in names {
-            let Some(j) = joint_named(name) else {
-                return Err(RobotError::spec(
-                    "planning joints",
-                    format!("no joint `{name}` in the robot"),
-                ));
-            };
-            let reason = if j.joint_type == urdf_rs::JointType::Fixed {
-                Some("it is a fixed joint")
-            } else if j.mimic.is_some() {
-                Some("it is a mimic joint, which follows its leader")
-            } else if options.frozen.contains_key(name) {
-                Some("it is also frozen")
-            } else {
-                None
-            };
-            if let Some(reason) = reason {
-                return Err(RobotError::spec(
-                    "planning joints",
-                    format!("`{name}` cannot be planned: {reason}"),
-                ));
-            }
-        }
-    }
-    let mut out: Vec<ChainJoint> = Vec::with_capacity(chain.joints.len());
-    let mut dof = 0usize;
-    for &ji in &chain.joints {
-        let j = &robot.joints[ji];
-        let origin =
-            pose_to_isometry(&j.origin).ok_or_else(|| invalid(&j.name, ORIGIN_REFUSED.into()))?;
-        let axis = || -> Result<Unit<Vector3<f64>>> {
-            let v = Vector3::from(j.axis.xyz.0);
-            if !v.iter().all(|c| c.is_finite()) || v.norm() < 1e-12 {
-                return Err(invalid(
-                    &j.name,
-                    format!("axis {:?} is zero or not finite", j.axis.xyz.0),
-                ));
-            }
-            Ok(Unit::new_normalize(v))
-        };
-        let (joint_type, motion) = match j.joint_type {
-            urdf_rs::JointType::Revolute => {
-                (JointType::Revolute, JointMotion::Revolute { axis: axis()? })
-            }
-            urdf_rs::JointType::Continuous => (
-                JointType::Continuous,
-                JointMotion::Revolute { axis: axis()? },
-            ),
-            urdf_rs::JointType::Prismatic => (
-                JointType::Prismatic,
-                JointMotion::Prismatic { axis: axis()? },
-            ),
-            urdf_rs::JointType::Fixed => (JointType::Fixed, JointMotion::Fixed),
-            ref other => {
-                return Err(RobotError::UnsupportedJoint {
-                    joint: j.name.clone(),
-                    kind: format!("{other:?}").to_lowercase(),
-                });
-            }
-        };
-        let limits = match joint_type {
-            JointType::Fixed => (0.0, 0.0),
-            JointType::Continuous => (-std::f64::consts::PI, std::f64::consts::PI),
-            JointType::Revolute | JointType::Prismatic => {
-                let (lo, hi) = (j.limit.lower, j.limit.upper);
-                if lo.is_nan() || hi.is_nan() {
-                    return Err(invalid(&j.name, "limit is NaN".into()));
-                }
-                if lo > hi {
-                    return Err(invalid(
-                        &j.name,
-                        format!("lower limit {lo} is above upper limit {hi}"),
-                    ));
-                }
-                // urdf-rs reads a missing `<limit>` as [0, 0]
-                if lo == 0.0
-                    && hi == 0.0
-                    && j.mimic.is_none()
-                    && !options.frozen.contains_key(&j.name)
-                {
-                    return Err(invalid(
-                        &j.name,
-                        format!(
-                            "a {} joint needs a <limit> with lower < upper (read as [0, 0]); \
-                             make it fixed or freeze it",
-                            if joint_type == JointType::Revolute {
-                                "revolute"
-                            } else {
-                                "prismatic"
-                            }
-                        ),
-                    ));
-                }
-                if joint_type == JointType::Revolute && options.ignore_limits {
-                    let turn = 2.0 * std::f64::consts::PI;
-                    (-turn, turn)
-                } else if joint_type == JointType::Revolute {
-                    // exactly as the URDF gives them; an infinite limit (URDF 1.2: omitted)
-                    // becomes a half turn
-                    let pi = std::f64::consts::PI;
-                    (
-                        if lo.is_finite() { lo } else { -pi },
-                        if hi.is_finite() { hi } else { pi },
-                    )
-                } else if !lo.is_finite() || !hi.is_finite() {
-                    return Err(invalid(
-                        &j.name,
-                        "a prismatic joint needs finite limits".into(),
-                    ));
-                } else if !(crate::limits::within_extent(lo) && crate::limits::within_extent(hi)) {
-                    return Err(invalid(
-                        &j.name,
-                        format!(
-                            "limits [{lo}, {hi}] m reach beyond the limit of {} m",
-                            crate::limits::MAX_EXTENT
-                        ),
-                    ));
-                } else {
-                    (lo, hi)
-                }
-            }
-        };
-        let held = options
-            .planning_joints
-            .as_ref()
-            .is_some_and(|names| !names.contains(&j.name));
-        let value = if joint_type == JointType::Fixed {
-            JointValue::None
-        } else if j.mimic.is_some() {
-            // resolved below, once every leader's value is known
-            JointValue::None
-        } else if held && !options.frozen.contains_key(&j.name) {
-            JointValue::Constant(0.0f64.clamp(limits.0, limits.1))
-        } else if let Some(&v) = options.frozen.get(&j.name) {
-            if v < limits.0 - 1e-9 || v > limits.1 + 1e-9 {
-                return Err(RobotError::FreezeJoint {
-                    joint: j.name.clone(),
-                    reason: format!(
-                        "value {v} is outside the limits [{}, {}]",
-                        limits.0, limits.1
-                    ),
-                });
-            }
-            JointValue::Constant(v)
-        } else {
-            dof += 1;
-            JointValue::Dof(dof - 1)
-        };
-        let velocity = j.limit.velocity;
-        out.push(ChainJoint {
-            name: j.name.clone(),
-            joint_type,
-            origin,
-            motion,
-            value,
-            limits,
-            max_velocity: (velocity.is_finite() && velocity > 0.0).then_some(velocity),
-        });
-    }
-    // mimic joints follow a leader in the chain (possibly through other mimic joints)
-    for (pos, &ji) in chain.joints.iter().enumerate() {
-        let j = &robot.joints[ji];
-        let Some(_) = &j.mimic else { continue };
-        if out[pos].joint_type == JointType::Fixed {
-            continue;
-        }
-        let (mut multiplier, mut offset) = (1.0f64, 0.0f64);
-        let mut cur = j;
-        let mut hops = 0;
-        let value = loop {
-            let m = cur.mimic.as_ref().expect("checked above");
-            let mul = m.multiplier.unwrap_or(1.0);
-            let off = m.offset.unwrap_or(0.0);
-            if !mul.is_finite() || !off.is_finite() {
-                return Err(invalid(
-                    &j.name,
-                    "mimic multiplier or offset is not finite".into(),
-                ));
-            }
-            // value = mul * leader + off, composed with what we have so far
-            offset += multiplier * off;
-            multiplier *= mul;
-            let Some(lpos) = chain
-                .joints
-                .iter()
-                .position(|&k| robot.joints[k].name == m.joint)
-            else {
-                return Err(invalid(
-                    &j.name,
-                    format!("mimics joint `{}`, which is not in the chain", m.joint),
-                ));
-            };
-            let leader = &robot.joints[chain.joints[lpos]];
-            if leader.mimic.is_some() {
-                hops += 1;
-                if hops > chain.joints.len() {
-                    return Err(invalid(&j.name, "mimic joints form a cycle".into()));
-                }
-                cur = leader;
-                continue;
-            }
-            break match out[lpos].value {
-                JointValue::Dof(dof) => JointValue::Mimic {
-                    dof,
-                    multiplier,
-                    offset,
-                },
-                JointValue::Constant(v) => JointValue::Constant(multiplier * v + offset),
-                _ => {
-                    return Err(invalid(
-                        &j.name,
-                        format!("mimics joint `{}`, which does not move", m.joint),
-                    ));
-                }
-            };
-        };
-        out[pos].value = value;
-    }
-    Ok(out)
-}
+pub(super) const ORIGIN_REFUSED: &str =
+    "origin holds a value that is not finite or an offset beyond 100 m";
 
 type MeshCache = HashMap<(PathBuf, [u64; 3]), ShapeGeometry>;
 

@@ -241,43 +241,22 @@ fn place_ego<'a>(
         });
 }
 
-/// The conservative-advancement certificate of one step interval (see the module docs) for the
-/// ego's shapes on the links in `links`.
-fn certify(
+/// The broad phase of [`certify`]: each pair of an ego shape (on `links`, numbered in placement
+/// order) and an obstacle shape whose boxes meet once the ego shape's box is grown by how far it
+/// can move (`dq`: the joint motion) — against each obstacle arm's box first, then each of its
+/// shapes' (the slice `sa` holds every obstacle shape placed at the step), and against the
+/// static shapes when the ego moves. The shapes are placed on the fly and not kept.
+fn swept_pairs(
     scene: &Scene,
     qa: &[f64],
-    qb: &[f64],
-    t: usize,
+    dq: &[f64],
+    ego_moves: bool,
+    boxes: &IntervalBoxes,
+    sa: &super::ShapeGroups,
     links: std::ops::Range<usize>,
-    query: &dyn Fn(),
-) -> bool {
+) -> Vec<(Pair, f32, f32)> {
     let widest = scene.rules.widest;
     let ego = &scene.ego;
-    // the joint motion, on the stack for arms of up to 16 joints (no allocation per query)
-    let mut dq_stack = [0.0f64; 16];
-    let dq_heap;
-    let dq: &[f64] = if qa.len() <= dq_stack.len() {
-        for ((d, a), b) in dq_stack.iter_mut().zip(qa).zip(qb) {
-            *d = (b - a).abs();
-        }
-        &dq_stack[..qa.len()]
-    } else {
-        dq_heap = abs_diff(qa, qb);
-        &dq_heap
-    };
-    let ego_moves = dq.iter().any(|d| *d > 0.0);
-    let last_slice = scene.slices.len() - 1;
-    let boxes = &scene.intervals[t.min(last_slice)];
-    if !ego_moves && !boxes.any_moving() {
-        return true; // nothing moves: the end poses decide
-    }
-    let (sa, sb) = (
-        &scene.slices[t.min(last_slice)],
-        &scene.slices[(t + 1).min(last_slice)],
-    );
-    // broad phase: the box each ego shape sweeps against each obstacle arm's, then against
-    // each of its shapes' (the slices hold every obstacle shape placed at the integer steps)
-    // (the shapes are placed on the fly, kept only once some pair needs them)
     let statics = &scene.statics;
     let statics_box = scene.statics.groups.first().map(|g| g.0);
     let mut pairs: Vec<(Pair, f32, f32)> = Vec::new();
@@ -341,6 +320,43 @@ fn certify(
         i += 1;
         std::ops::ControlFlow::Continue(())
     });
+    pairs
+}
+
+/// The conservative-advancement certificate of one step interval (see the module docs) for the
+/// ego's shapes on the links in `links`.
+fn certify(
+    scene: &Scene,
+    qa: &[f64],
+    qb: &[f64],
+    t: usize,
+    links: std::ops::Range<usize>,
+    query: &dyn Fn(),
+) -> bool {
+    // the joint motion, on the stack for arms of up to 16 joints (no allocation per query)
+    let mut dq_stack = [0.0f64; 16];
+    let dq_heap;
+    let dq: &[f64] = if qa.len() <= dq_stack.len() {
+        for ((d, a), b) in dq_stack.iter_mut().zip(qa).zip(qb) {
+            *d = (b - a).abs();
+        }
+        &dq_stack[..qa.len()]
+    } else {
+        dq_heap = abs_diff(qa, qb);
+        &dq_heap
+    };
+    let ego_moves = dq.iter().any(|d| *d > 0.0);
+    let last_slice = scene.slices.len() - 1;
+    let boxes = &scene.intervals[t.min(last_slice)];
+    if !ego_moves && !boxes.any_moving() {
+        return true; // nothing moves: the end poses decide
+    }
+    let (sa, sb) = (
+        &scene.slices[t.min(last_slice)],
+        &scene.slices[(t + 1).min(last_slice)],
+    );
+    let mut pairs = swept_pairs(scene, qa, dq, ego_moves, boxes, sa, links.clone());
+    let statics = &scene.statics;
     if pairs.is_empty() {
         return true;
     }
