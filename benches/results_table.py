@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""Markdown tables of docs/results.md from the JSON that benches/paper_tables.sh writes.
+"""docs/results-tables.md, the tables of docs/results.md, from the JSON that benches/paper_tables.sh
+writes.
 
-    python3 benches/results_table.py [DIR [BOUNDS [REFERENCE]]]   (default DIR: target/paper-tables)
+    python3 benches/results_table.py [DIR [BOUNDS [REFERENCE]]] > docs/results-tables.md
+    (default DIR: target/paper-tables)
 
 Every planner row says how it was run: "paper's protocol" (a planner of the paper, one plan on
 the problem's roadmap, the authors' stepping and backtracking rules) or "ours" (a planner or a
@@ -444,10 +446,20 @@ def ceiling(bounds, name):
     return 100 * b["planners"]["brute-force-waits"]["success_rate"]
 
 
+HEADER = """# The paper's tables, measured (generated)
+
+Written by `python3 benches/results_table.py target/paper-tables target/wait-rule-bound >
+docs/results-tables.md` from what `benches/paper_tables.sh` and `benches/wait_rule_bound.sh`
+measure; how the sets were drawn and run, and what the tables say, is
+[results.md](results.md). Do not edit by hand.
+"""
+
+
 def main():
     d = sys.argv[1] if len(sys.argv) > 1 else "target/paper-tables"
     bounds = sys.argv[2] if len(sys.argv) > 2 else None
     reference = sys.argv[3] if len(sys.argv) > 3 else None
+    print(HEADER)
     targets(d, bounds, reference)
     learned_targets(d, bounds)
     side_by_side(d)
