@@ -8,7 +8,9 @@ use std::path::Path;
 fn pictured() -> Vec<String> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(root.join("docs/architecture.md")).unwrap();
-    let start = text.find("```\ncrates/\n").expect("the picture's code block");
+    let start = text
+        .find("```\ncrates/\n")
+        .expect("the picture's code block");
     let block = &text[start + 4..];
     let block = &block[..block.find("```").unwrap()];
     block
@@ -64,7 +66,10 @@ fn every_crate_folder_is_pictured_and_nothing_else() {
     folders.sort();
     let mut listed: Vec<String> = pictured().into_iter().filter(|n| n != "dynaplan").collect();
     listed.sort();
-    assert_eq!(folders, listed, "docs/architecture.md's list against crates/");
+    assert_eq!(
+        folders, listed,
+        "docs/architecture.md's list against crates/"
+    );
 }
 
 #[test]

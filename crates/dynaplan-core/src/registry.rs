@@ -42,6 +42,14 @@ pub struct PlannerSettings {
     /// ([`crate::PAPER_MAX_WAITS`]) for Dijkstra-H and GNN-TE, more for the hybrid planners,
     /// whose complete last stage keeps them complete whatever the first one does.
     pub max_waits: Option<usize>,
+    /// How a rollout planner recovers from a dead end; `None`: what its name says (`-bt`: the
+    /// reference's stack, `-dfs`: depth-first, else none).
+    pub backtracking: Option<crate::Backtracking>,
+    /// Which of the environment's shipped models a learned planner loads: `main`, `bc` (the
+    /// same run at the end of behaviour cloning, before DAgger) or `fast` (the network without
+    /// node messages); `None`: what its name says (`gnn-te-bc`: `bc`; the hybrid: `fast` where
+    /// shipped; else `main`). Ignored when a checkpoint is named.
+    pub model_variant: Option<String>,
 }
 
 impl Default for PlannerSettings {
@@ -56,6 +64,8 @@ impl Default for PlannerSettings {
             focus: None,
             whole_encode: false,
             max_waits: None,
+            backtracking: None,
+            model_variant: None,
         }
     }
 }
@@ -132,6 +142,16 @@ pub mod params {
     pub const WHOLE_ENCODE: PlannerParam = PlannerParam {
         name: "whole_encode",
         doc: "encode the whole roadmap before the first step (the same plans, slower)",
+    };
+    /// [`PlannerSettings::backtracking`](super::PlannerSettings::backtracking).
+    pub const BACKTRACKING: PlannerParam = PlannerParam {
+        name: "backtracking",
+        doc: "dead-end recovery: none, history (the reference's stack) or dfs; default: the name's",
+    };
+    /// [`PlannerSettings::model_variant`](super::PlannerSettings::model_variant).
+    pub const MODEL_VARIANT: PlannerParam = PlannerParam {
+        name: "model_variant",
+        doc: "which shipped model: main, bc (before DAgger) or fast; default: the name's",
     };
     /// [`PlannerSettings::max_waits`](super::PlannerSettings::max_waits).
     pub const MAX_WAITS: PlannerParam = PlannerParam {

@@ -53,6 +53,58 @@ pub enum Backtracking {
     },
 }
 
+impl Backtracking {
+    /// The reference's backtracking as the paper runs it ("w. BT": 4 candidates pushed after
+    /// each one taken, the top 5).
+    pub const PAPER: Backtracking = Backtracking::Stack { push: 4 };
+    /// Our depth-first search over each vertex's top 5 free edges.
+    pub const DEPTH_FIRST: Backtracking = Backtracking::DepthFirst { top_k: 5 };
+}
+
+impl std::fmt::Display for Backtracking {
+    /// `none`, `history` (with `:N` unless N is the paper's 4) or `dfs` (`:K` unless 5).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Backtracking::None => write!(f, "none"),
+            Backtracking::Stack { push: 4 } => write!(f, "history"),
+            Backtracking::Stack { push } => write!(f, "history:{push}"),
+            Backtracking::DepthFirst { top_k: 5 } => write!(f, "dfs"),
+            Backtracking::DepthFirst { top_k } => write!(f, "dfs:{top_k}"),
+        }
+    }
+}
+
+impl std::str::FromStr for Backtracking {
+    type Err = String;
+
+    /// `none`; `history` (the reference's stack, 4 pushed: the paper's "w. BT") or `history:N`;
+    /// `dfs` (depth-first over the top 5) or `dfs:K`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let (kind, count) = match s.split_once(':') {
+            Some((k, n)) => {
+                let n: usize =
+                    n.parse().ok().filter(|&n| n > 0).ok_or_else(|| {
+                        format!("backtracking `{s}`: `{n}` is not a positive count")
+                    })?;
+                (k, Some(n))
+            }
+            None => (s, None),
+        };
+        match (kind, count) {
+            ("none", None) => Ok(Backtracking::None),
+            ("history", n) => Ok(Backtracking::Stack {
+                push: n.unwrap_or(4),
+            }),
+            ("dfs", k) => Ok(Backtracking::DepthFirst {
+                top_k: k.unwrap_or(5),
+            }),
+            _ => Err(format!(
+                "unknown backtracking `{s}` (known: none, history, history:N, dfs, dfs:K)"
+            )),
+        }
+    }
+}
+
 /// The paper's rule: at most one wait (self-loop) in a row.
 pub const PAPER_MAX_WAITS: usize = 1;
 

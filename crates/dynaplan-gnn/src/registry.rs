@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use dynaplan_core::{Planner, PlannerRegistry, PlannerSettings};
+use dynaplan_core::{Backtracking, Planner, PlannerRegistry, PlannerSettings};
 
 use crate::backend::ComputeBackend;
 use crate::checkpoint::load_checkpoint;
@@ -56,38 +56,92 @@ fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
     PathBuf::from(name)
 }
 
+/// Which of an environment's shipped models a learned planner loads
+/// ([`PlannerSettings::model_variant`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ModelVariant {
+    /// `ENV`: the shipped model (after DAgger).
+    Main,
+    /// `ENV-bc`: the same run at the end of behaviour cloning.
+    Bc,
+    /// `ENV-fast`: the network without node messages.
+    Fast,
+    /// `ENV-fast` where shipped, else `ENV` (the first stage of `hybrid` and `auto`).
+    FastIfShipped,
+}
+
+impl ModelVariant {
+    /// The variant `settings` asks for, else `default`.
+    fn from_settings(
+        settings: &PlannerSettings,
+        default: ModelVariant,
+    ) -> Result<ModelVariant, String> {
+        match settings.model_variant.as_deref() {
+            None => Ok(default),
+            Some("main") => Ok(ModelVariant::Main),
+            Some("bc") => Ok(ModelVariant::Bc),
+            Some("fast") => Ok(ModelVariant::Fast),
+            Some(other) => Err(format!(
+                "unknown model variant `{other}` (known: main, bc, fast)"
+            )),
+        }
+    }
+
+    /// What the variant adds to a checkpoint's stem.
+    fn suffix(self) -> &'static str {
+        match self {
+            ModelVariant::Main | ModelVariant::FastIfShipped => "",
+            ModelVariant::Bc => "-bc",
+            ModelVariant::Fast => FAST_SUFFIX,
+        }
+    }
+}
+
+/// What a learned planner's name says when the settings do not: its backtracking and model.
+fn name_defaults(name: &str) -> (Backtracking, ModelVariant) {
+    match name {
+        "gnn-te-bt" => (Backtracking::PAPER, ModelVariant::Main),
+        "gnn-te-dfs" => (Backtracking::DEPTH_FIRST, ModelVariant::Main),
+        "gnn-te-bc" => (Backtracking::None, ModelVariant::Bc),
+        _ => (Backtracking::None, ModelVariant::Main),
+    }
+}
+
 /// The learned planner `name` (one of the first four of [`LEARNED_PLANNERS`]) with `settings`.
 fn learned(
     name: &str,
     settings: &PlannerSettings,
 ) -> Result<GnnTePlanner, Box<dyn std::error::Error + Send + Sync>> {
-    learned_from(name, settings, "")
+    let (backtracking, variant) = name_defaults(name);
+    learned_with(settings, backtracking, variant)
 }
 
-/// [`learned`], loading the shipped model `ENV{shipped}` when one is shipped for the
-/// environment (and no checkpoint is named), else `ENV`.
-fn learned_from(
-    name: &str,
+/// A learned planner with `settings`, its backtracking and model variant defaulting to
+/// `backtracking` and `variant`: the checkpoint named (with the variant's suffix), else the
+/// environment's shipped model of that variant.
+fn learned_with(
     settings: &PlannerSettings,
-    shipped: &str,
+    backtracking: Backtracking,
+    variant: ModelVariant,
 ) -> Result<GnnTePlanner, Box<dyn std::error::Error + Send + Sync>> {
     let backend: ComputeBackend = settings.backend.parse()?;
-    // gnn-te-bc: the same run's model at the end of behaviour cloning (`NAME-bc`)
-    let suffix = if name == "gnn-te-bc" { "-bc" } else { "" };
+    let variant = ModelVariant::from_settings(settings, variant)?;
+    let backtracking = settings.backtracking.unwrap_or(backtracking);
     // a preset's variant (kuka7-capsules) is served by the models of the preset it varies
     let env = settings
         .env
         .as_deref()
         .map(dynaplan_scenario::preset::model_environment);
     let path = match (&settings.model, &env) {
-        (Some(model), _) => with_suffix(model, suffix),
+        (Some(model), _) => with_suffix(model, variant.suffix()),
         (None, Some(env)) => {
-            // `ENV{shipped}` where one is shipped (the hybrid's fast model), else `ENV{suffix}`
-            let preferred = (!shipped.is_empty())
-                .then(|| with_suffix(&shipped_model(env), shipped).with_extension("json"))
+            // the fast model where one is shipped (the hybrid's), else the variant's
+            let preferred = (variant == ModelVariant::FastIfShipped)
+                .then(|| with_suffix(&shipped_model(env), FAST_SUFFIX).with_extension("json"))
                 .filter(|p| p.is_file());
-            let path = preferred
-                .unwrap_or_else(|| with_suffix(&shipped_model(env), suffix).with_extension("json"));
+            let path = preferred.unwrap_or_else(|| {
+                with_suffix(&shipped_model(env), variant.suffix()).with_extension("json")
+            });
             if !path.is_file() {
                 return Err(Box::new(MissingModel::NotShipped {
                     env: env.clone(),
@@ -116,12 +170,13 @@ fn learned_from(
         planner = planner.with_focus(Focus::new(stretch)?);
     }
     planner.rollout.max_waits = settings.waits_or(dynaplan_core::PAPER_MAX_WAITS);
-    Ok(match name {
-        "gnn-te-bt" => planner.with_backtracking(),
-        "gnn-te-dfs" => planner.with_depth_first(5),
-        "gnn-te-bc" => planner.named("gnn-te-bc"),
-        _ => planner,
-    })
+    planner.rollout.backtracking = backtracking;
+    if variant == ModelVariant::Bc {
+        // the paper's "without DAgger" rows
+        let name = format!("{}-bc", planner.name());
+        planner = planner.named(name);
+    }
+    Ok(planner)
 }
 
 /// The shipped model the first stage of `hybrid` and `auto` loads when an environment ships it
@@ -143,7 +198,11 @@ fn learned_then_complete(
     registry: &PlannerRegistry,
     settings: &PlannerSettings,
 ) -> Result<(GnnTePlanner, Box<dyn Planner>), Box<dyn std::error::Error + Send + Sync>> {
-    let mut first = learned_from("gnn-te-dfs", settings, FAST_SUFFIX)?;
+    let mut first = learned_with(
+        settings,
+        Backtracking::DEPTH_FIRST,
+        ModelVariant::FastIfShipped,
+    )?;
     first.resample = None;
     first.rollout.max_waits = settings.waits_or(HYBRID_MAX_WAITS);
     Ok((first, registry.make("lazy-sipp", settings)?))
@@ -154,12 +213,13 @@ fn learned_then_complete(
 pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
     let summaries = [
         "GNN-TE: the learned planner, greedy on its edge scores",
-        "GNN-TE with the reference's backtracking stack",
-        "GNN-TE with depth-first backtracking over the top 5 edges",
-        "GNN-TE with the model at the end of behaviour cloning (NAME-bc)",
+        "GNN-TE with the reference's backtracking stack (gnn-te, backtracking history)",
+        "GNN-TE with depth-first backtracking over the top 5 edges (backtracking dfs)",
+        "GNN-TE with the model at the end of behaviour cloning (model variant bc)",
     ];
     use dynaplan_core::params::{
-        BACKEND, BUDGET, FOCUS, LOOPS, MAX_WAITS, MODEL, PLAN_ATTEMPTS, WHOLE_ENCODE,
+        BACKEND, BACKTRACKING, BUDGET, FOCUS, LOOPS, MAX_WAITS, MODEL, MODEL_VARIANT,
+        PLAN_ATTEMPTS, WHOLE_ENCODE,
     };
     for (&name, summary) in LEARNED_PLANNERS.iter().zip(summaries) {
         registry
@@ -170,24 +230,28 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
                 name,
                 &[
                     MODEL,
+                    MODEL_VARIANT,
                     BACKEND,
                     PLAN_ATTEMPTS,
                     LOOPS,
                     FOCUS,
                     WHOLE_ENCODE,
                     MAX_WAITS,
+                    BACKTRACKING,
                 ],
             );
     }
     // the two-stage planners: no dead-end retry (the complete stage replaces it), a budget
     let staged = [
         MODEL,
+        MODEL_VARIANT,
         BACKEND,
         BUDGET,
         LOOPS,
         FOCUS,
         WHOLE_ENCODE,
         MAX_WAITS,
+        BACKTRACKING,
     ];
     registry.register(
         "hybrid",

@@ -44,7 +44,7 @@ impl PyPlanner {
 #[pymethods]
 impl PyPlanner {
     #[new]
-    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, loops=None, focus=None, max_waits=None, plan_attempts=1, whole_encode=false))]
+    #[pyo3(signature = (name, env=None, model=None, backend="fused".to_string(), budget=200, loops=None, focus=None, max_waits=None, plan_attempts=1, whole_encode=false, backtracking=None, model_variant=None))]
     #[allow(clippy::too_many_arguments)] // the registry's settings, one keyword argument each
     fn new(
         py: Python<'_>,
@@ -58,7 +58,13 @@ impl PyPlanner {
         max_waits: Option<usize>,
         plan_attempts: usize,
         whole_encode: bool,
+        backtracking: Option<String>,
+        model_variant: Option<String>,
     ) -> PyResult<PyPlanner> {
+        let backtracking = backtracking
+            .map(|b| b.parse::<dynaplan_core::Backtracking>())
+            .transpose()
+            .map_err(library)?;
         let settings = PlannerSettings {
             env,
             model,
@@ -69,6 +75,8 @@ impl PyPlanner {
             focus,
             whole_encode,
             max_waits,
+            backtracking,
+            model_variant,
         };
         PyPlanner::from_settings(py, &name, &settings)
     }

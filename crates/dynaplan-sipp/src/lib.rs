@@ -64,7 +64,7 @@ pub use safe_intervals::{FOREVER, Interval, SafeIntervals};
 pub use sipp::Sipp;
 
 pub use dynaplan_core::{
-    CollisionChecker, EdgeMetric, Plan, PlanFailure, PlanOutcome, PlanStats, Planner,
+    Backtracking, CollisionChecker, EdgeMetric, Plan, PlanFailure, PlanOutcome, PlanStats, Planner,
     PlannerRegistry, PlannerSettings, Problem, Roadmap, Waypoint, run_planner, validate_plan,
 };
 
@@ -86,29 +86,17 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
         .register(
             "dijkstra-h",
             "Dijkstra-H: greedy by static distance to the goal (the paper's baseline)",
-            |_, s| {
-                Ok(Box::new(DijkstraH::new().with_max_waits(
-                    s.waits_or(dynaplan_core::PAPER_MAX_WAITS),
-                )))
-            },
+            |_, s| dijkstra_h(s, Backtracking::None),
         )
         .register(
             "dijkstra-h-bt",
-            "Dijkstra-H with the reference's backtracking stack",
-            |_, s| {
-                Ok(Box::new(DijkstraH::with_backtracking().with_max_waits(
-                    s.waits_or(dynaplan_core::PAPER_MAX_WAITS),
-                )))
-            },
+            "Dijkstra-H with the reference's backtracking stack (dijkstra-h, backtracking history)",
+            |_, s| dijkstra_h(s, Backtracking::PAPER),
         )
         .register(
             "dijkstra-h-dfs",
-            "Dijkstra-H with depth-first backtracking over the top 5 edges",
-            |_, s| {
-                Ok(Box::new(DijkstraH::depth_first().with_max_waits(
-                    s.waits_or(dynaplan_core::PAPER_MAX_WAITS),
-                )))
-            },
+            "Dijkstra-H with depth-first backtracking over the top 5 edges (backtracking dfs)",
+            |_, s| dijkstra_h(s, Backtracking::DEPTH_FIRST),
         )
         .register(
             "brute-force",
@@ -128,18 +116,28 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
     declare(registry)
 }
 
-/// The rollout planners' one option ([`dynaplan_core::params::MAX_WAITS`]), declared.
+/// Dijkstra-H with the settings' waits and backtracking (`default`: the name's).
+fn dijkstra_h(
+    s: &dynaplan_core::PlannerSettings,
+    default: Backtracking,
+) -> Result<Box<dyn dynaplan_core::Planner>, Box<dyn std::error::Error + Send + Sync>> {
+    Ok(Box::new(
+        DijkstraH::with_rollout(dynaplan_core::RolloutConfig {
+            backtracking: s.backtracking.unwrap_or(default),
+            ..dynaplan_core::RolloutConfig::default()
+        })
+        .with_max_waits(s.waits_or(dynaplan_core::PAPER_MAX_WAITS)),
+    ))
+}
+
+/// The rollout planners' options ([`dynaplan_core::params::MAX_WAITS`], and Dijkstra-H's
+/// [`dynaplan_core::params::BACKTRACKING`]), declared.
 fn declare(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
-    let waits = [dynaplan_core::params::MAX_WAITS];
-    for name in [
-        "dijkstra-h",
-        "dijkstra-h-bt",
-        "dijkstra-h-dfs",
-        "brute-force-waits",
-    ] {
-        registry.declare_params(name, &waits);
+    use dynaplan_core::params::{BACKTRACKING, MAX_WAITS};
+    for name in ["dijkstra-h", "dijkstra-h-bt", "dijkstra-h-dfs"] {
+        registry.declare_params(name, &[MAX_WAITS, BACKTRACKING]);
     }
-    registry
+    registry.declare_params("brute-force-waits", &[MAX_WAITS])
 }
 
 /// A registry holding this crate's planners ([`register`]).

@@ -122,6 +122,17 @@ pub struct ModelArgs {
     /// Dijkstra-H and GNN-TE; 40 for hybrid and auto.
     #[arg(long)]
     pub max_waits: Option<usize>,
+    /// How Dijkstra-H and the learned planners recover from a dead end: `none`, `history`
+    /// (the reference's stack; `history:N` pushes N) or `dfs` (depth-first over the top 5;
+    /// `dfs:K`). Default: what the planner's name says (`-bt`: history, `-dfs` and the learned
+    /// stage of hybrid and auto: dfs, else none).
+    #[arg(long, value_name = "RULE")]
+    pub backtracking: Option<dynaplan_core::Backtracking>,
+    /// Which of the environment's shipped models the learned planners load: `main`, `bc` (the
+    /// same run at the end of behaviour cloning) or `fast` (no node messages). Default: what
+    /// the planner's name says (`gnn-te-bc`: bc; hybrid and auto: fast where shipped).
+    #[arg(long, value_name = "VARIANT")]
+    pub model_variant: Option<String>,
 }
 
 impl Default for ModelArgs {
@@ -135,6 +146,8 @@ impl Default for ModelArgs {
             focus: None,
             whole_encode: false,
             max_waits: None,
+            backtracking: None,
+            model_variant: None,
         }
     }
 }
@@ -186,6 +199,8 @@ impl ModelArgs {
             focus: self.focus,
             whole_encode: self.whole_encode,
             max_waits: self.max_waits,
+            backtracking: self.backtracking,
+            model_variant: self.model_variant.clone(),
         }
     }
 }

@@ -92,6 +92,8 @@ class Planner:
         max_waits: Optional[int] = None,
         plan_attempts: int = 1,
         whole_encode: bool = False,
+        backtracking: Optional[str] = None,
+        model_variant: Optional[str] = None,
     ) -> None: ...
     @property
     def name(self) -> str: ...
