@@ -22,6 +22,22 @@ pub trait CollisionChecker: Send + Sync {
     fn validate(&self, q: &[f64]) -> Result<(), RobotError>;
     /// Is the ego at `q` free at step `t`? One collision check.
     fn is_free(&self, q: &[f64], t: usize) -> Result<bool, RobotError>;
+    /// Is the ego at `q` free at each step of `steps`? Written to `out` (cleared first, one
+    /// entry a step): the answers and counts of [`is_free`](Self::is_free) at each step, which
+    /// an implementation may compute as a batch (the world places the ego once). Default: one
+    /// `is_free` a step.
+    fn free_steps(
+        &self,
+        q: &[f64],
+        steps: std::ops::Range<usize>,
+        out: &mut Vec<bool>,
+    ) -> Result<(), RobotError> {
+        out.clear();
+        for t in steps {
+            out.push(self.is_free(q, t)?);
+        }
+        Ok(())
+    }
     /// Checks the motion `from → to` starting at `t0`: one edge check plus its poses.
     fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck, RobotError>;
     /// Checks only the interior poses `1..Δ` of the motion `from → to` starting at `t0`, for a
@@ -85,6 +101,14 @@ impl CollisionChecker for World {
     }
     fn is_free_between(&self, from: &[f64], to: &[f64], t: usize) -> Result<bool, RobotError> {
         World::is_free_between(self, from, to, t)
+    }
+    fn free_steps(
+        &self,
+        q: &[f64],
+        steps: std::ops::Range<usize>,
+        out: &mut Vec<bool>,
+    ) -> Result<(), RobotError> {
+        World::free_steps(self, q, steps, out)
     }
     fn time_model(&self) -> TimeModel {
         World::time_model(self)

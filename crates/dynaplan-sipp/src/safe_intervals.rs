@@ -47,11 +47,13 @@ impl SafeIntervals {
         let mut offsets = Vec::with_capacity(roadmap.len() + 1);
         let mut intervals = Vec::new();
         offsets.push(0);
+        let mut free_at = Vec::with_capacity(horizon - first);
         for v in 0..roadmap.len() as u32 {
             let q = roadmap.vertex(v);
             let mut open: Option<usize> = None;
-            for t in first..horizon {
-                let free = checker.is_free(q, t)?;
+            // the vertex at every step at once (the world places the ego once for them all)
+            checker.free_steps(q, first..horizon, &mut free_at)?;
+            for (t, &free) in (first..horizon).zip(&free_at) {
                 // staying from t − 1 to t must be free between the steps too (continuous model):
                 // where it is not, the run ends at t − 1 and a new one may start at t
                 if let Some(s) = open

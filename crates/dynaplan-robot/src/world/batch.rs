@@ -1,0 +1,108 @@
+//! Batched checks: one configuration against the obstacles at a run of steps, the question
+//! SIPP's safe-interval table asks once per vertex. The ego is placed once for the whole run
+//! (forward kinematics, the shapes' boxes), what does not move with time — the static geometry,
+//! the ego's own links — is tested once, and each step then tests only the moving obstacles
+//! placed at it, behind a cull of the ego's whole box against each obstacle's. The answers and
+//! the counts are those of [`World::is_free`] at each step.
+
+use std::ops::{ControlFlow, Range};
+
+use super::{ShapeGroups, World, grow_box};
+use crate::error::Result;
+use crate::geometry::placed::{ExactShape, PlacedShape};
+use crate::geometry::primitives::Aabb;
+
+impl World {
+    /// Whether the ego at `q` is free at each step of `steps`, written to `out` (cleared
+    /// first, one entry per step): the same answers and the same count, one collision check a
+    /// step, as [`World::is_free`] at each of them, with the ego placed once.
+    pub fn free_steps(&self, q: &[f64], steps: Range<usize>, out: &mut Vec<bool>) -> Result<()> {
+        self.validate(q)?;
+        out.clear();
+        if steps.is_empty() {
+            return Ok(());
+        }
+        self.counters.add_collision_checks(steps.len() as u64);
+        let s = &*self.scene;
+        let mut placed: Vec<(usize, PlacedShape<&ExactShape>)> = Vec::new();
+        let _ = s
+            .ego
+            .for_each_placed_shape(q, &s.ego_frame, s.moving_from, |link, shape| {
+                placed.push((link, shape));
+                ControlFlow::Continue(())
+            });
+        if self.hits_what_never_moves(q, &placed) {
+            out.extend(steps.map(|_| false));
+            return Ok(());
+        }
+        // the ego's whole box, grown by the widest clearance: a step where every obstacle's box
+        // misses it is decided without a pair test
+        let reach = if s.rules.active {
+            s.rules.widest
+        } else {
+            (s.clearance as f32).max(0.0)
+        };
+        let whole = grow_box(
+            &placed
+                .iter()
+                .fold(Aabb::EMPTY, |acc, (_, p)| acc.merge(&p.aabb)),
+            reach,
+        );
+        let last = s.slices.len() - 1;
+        for t in steps {
+            let step = t.min(last);
+            let free = !s.fixed_links_hit[step]
+                && !(s.slices[step].groups.iter().any(|g| g.0.overlaps(&whole))
+                    && self.hits_slice(&placed, &s.slices[step]));
+            out.push(free);
+        }
+        Ok(())
+    }
+
+    /// Whether the placed ego touches the static geometry or itself (what is the same at every
+    /// step).
+    fn hits_what_never_moves(
+        &self,
+        q: &[f64],
+        placed: &[(usize, PlacedShape<&ExactShape>)],
+    ) -> bool {
+        let s = &*self.scene;
+        let c = s.clearance as f32;
+        let r = &s.rules;
+        let statics = placed.iter().any(|(link, shape)| {
+            if r.active {
+                s.pair_tested(*link, None)
+                    && s.statics
+                        .hits_by(shape, r.widest, |i| r.static_rule(*link, i))
+            } else {
+                s.statics.hits_within(shape, c)
+            }
+        });
+        statics
+            || s.self_check.as_ref().is_some_and(|check| {
+                check.collides(&s.ego, q, &s.ego_frame, s.moving_from, |_, _| false)
+            })
+    }
+
+    /// Whether the placed ego touches a moving obstacle of `slice` (one step's).
+    fn hits_slice(
+        &self,
+        placed: &[(usize, PlacedShape<&ExactShape>)],
+        slice: &ShapeGroups,
+    ) -> bool {
+        let s = &*self.scene;
+        let c = s.clearance as f32;
+        let r = &s.rules;
+        placed.iter().any(|(link, shape)| {
+            if r.active {
+                slice.hits_by(shape, r.widest, |j| {
+                    let (k, l) = r.slice_owner[j];
+                    s.pair_tested(*link, Some((k, l)))
+                        .then(|| r.slice_clearance[j])
+                })
+            } else {
+                slice.hits_within(shape, c)
+            }
+        })
+    }
+}

@@ -1,0 +1,95 @@
+//! The batched check (`World::free_steps`: one configuration at a run of steps, the ego placed
+//! once) against the scalar path (`World::is_free` at each step) on random configurations of
+//! every kind of world: the paper's presets (capsules and hulls, cuboids, contact distance and
+//! static pairs left untested), a Panda with SRDF self-collision among a second Panda and
+//! cuboids, per-obstacle margins and allowed contacts, and a clearance for every obstacle.
+
+use dynaplan_robot::World;
+use dynaplan_scenario::{ArmLibrary, SceneFile, fixtures::fixture};
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
+
+fn scene_world(path: &str, clearance: Option<f64>) -> World {
+    let mut scene = SceneFile::load(&fixture(path)).unwrap();
+    if let Some(c) = clearance {
+        scene.world.clearance = c;
+    }
+    scene.world.build(&ArmLibrary::new()).unwrap()
+}
+
+fn preset_world(env: &str, seed: u64) -> World {
+    let generator = dynaplan_testkit::generator(env, 20, 5);
+    let instance = dynaplan_testkit::any_problem(&generator, seed);
+    (*instance.world).clone()
+}
+
+/// Random configurations inside the limits, each at a random run of steps, both ways.
+fn agree(name: &str, world: &World, seed: u64) -> (usize, usize) {
+    let chain = world.ego().chain();
+    let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let horizon = world.horizon();
+    let (mut free, mut hit) = (0, 0);
+    let mut out = Vec::new();
+    for _ in 0..60 {
+        let q: Vec<f64> = lo
+            .iter()
+            .zip(&hi)
+            .map(|(a, b)| a + (b - a) * rng.random::<f64>())
+            .collect();
+        let a = rng.random_range(0..horizon + 3);
+        let b = rng.random_range(a..horizon + 5);
+        let (batched, scalar) = (world.fork(), world.fork());
+        batched.free_steps(&q, a..b, &mut out).unwrap();
+        let one_by_one: Vec<bool> = (a..b).map(|t| scalar.is_free(&q, t).unwrap()).collect();
+        assert_eq!(out, one_by_one, "{name}: q = {q:?}, steps {a}..{b}");
+        assert_eq!(batched.counts(), scalar.counts(), "{name}: counts");
+        free += out.iter().filter(|f| **f).count();
+        hit += out.iter().filter(|f| !**f).count();
+    }
+    (free, hit)
+}
+
+#[test]
+fn batched_steps_answer_and_count_as_the_scalar_check_in_every_kind_of_world() {
+    let mut worlds: Vec<(String, World)> = Vec::new();
+    for env in ["2arms", "3arms", "kuka7", "kuka3arms"] {
+        for seed in 0..2 {
+            worlds.push((format!("{env} {seed}"), preset_world(env, seed)));
+        }
+    }
+    for (path, clearance) in [
+        ("scenes/panda_workcell.toml", None),
+        ("scenes/panda_workcell.toml", Some(0.05)),
+        ("scenes/2arms_crossing.toml", Some(0.1)),
+        ("scenes/kuka7_cuboids.toml", None),
+        ("scenes/safety/obstacle_margin.toml", None),
+        ("scenes/safety/flush_mounted.toml", None),
+    ] {
+        worlds.push((format!("{path} {clearance:?}"), scene_world(path, clearance)));
+    }
+    let (mut free, mut hit) = (0, 0);
+    for (i, (name, world)) in worlds.iter().enumerate() {
+        let (f, h) = agree(name, world, 17 + i as u64);
+        free += f;
+        hit += h;
+    }
+    // both answers occur often enough for the comparison to mean something
+    assert!(free > 1000 && hit > 1000, "free {free}, hit {hit}");
+}
+
+#[test]
+fn a_bad_configuration_is_refused_before_anything_is_counted() {
+    let world = scene_world("scenes/panda_workcell.toml", None);
+    let mut out = vec![true];
+    let short = vec![0.0; world.dof() - 1];
+    assert!(world.free_steps(&short, 0..5, &mut out).is_err());
+    let mut nan = vec![0.0; world.dof()];
+    nan[2] = f64::NAN;
+    assert!(world.free_steps(&nan, 0..5, &mut out).is_err());
+    assert_eq!(world.counts().collision_checks, 0);
+    // an empty run counts nothing and answers nothing
+    world.free_steps(&vec![0.0; world.dof()], 3..3, &mut out).unwrap();
+    assert!(out.is_empty());
+    assert_eq!(world.counts().collision_checks, 0);
+}
