@@ -55,6 +55,22 @@ pub trait CollisionChecker: Send + Sync {
     /// true, and uncounted, in the discrete time model; one interval check in the continuous
     /// one.
     fn is_free_between(&self, from: &[f64], to: &[f64], t: usize) -> Result<bool, RobotError>;
+    /// Is the ego waiting at `q` free between steps `t` and `t + 1` for each `t` of `steps`?
+    /// Written to `out` (cleared first, one entry a step): the answers and counts of
+    /// [`is_free_between`](Self::is_free_between)`(q, q, t)` at each, which an implementation
+    /// may compute as a batch. Default: one `is_free_between` a step.
+    fn free_waiting(
+        &self,
+        q: &[f64],
+        steps: &[usize],
+        out: &mut Vec<bool>,
+    ) -> Result<(), RobotError> {
+        out.clear();
+        for &t in steps {
+            out.push(self.is_free_between(q, q, t)?);
+        }
+        Ok(())
+    }
     /// How the checker treats the time between steps.
     fn time_model(&self) -> TimeModel;
     /// Checks counted so far.
@@ -109,6 +125,14 @@ impl CollisionChecker for World {
         out: &mut Vec<bool>,
     ) -> Result<(), RobotError> {
         World::free_steps(self, q, steps, out)
+    }
+    fn free_waiting(
+        &self,
+        q: &[f64],
+        steps: &[usize],
+        out: &mut Vec<bool>,
+    ) -> Result<(), RobotError> {
+        World::free_waiting(self, q, steps, out)
     }
     fn time_model(&self) -> TimeModel {
         World::time_model(self)

@@ -1,10 +1,12 @@
 //! The batched check (`World::free_steps`: one configuration at a run of steps, the ego placed
-//! once) against the scalar path (`World::is_free` at each step) on random configurations of
+//! once) and the batched wait (`World::free_waiting`: the continuous certificate of a waiting
+//! ego over many intervals) against the scalar paths (`World::is_free`, `World::is_free_between`)
+//! on random configurations of
 //! every kind of world: the paper's presets (capsules and hulls, cuboids, contact distance and
 //! static pairs left untested), a Panda with SRDF self-collision among a second Panda and
 //! cuboids, per-obstacle margins and allowed contacts, and a clearance for every obstacle.
 
-use dynaplan_robot::World;
+use dynaplan_robot::{TimeModel, World};
 use dynaplan_scenario::{ArmLibrary, SceneFile, fixtures::fixture};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -18,18 +20,20 @@ fn scene_world(path: &str, clearance: Option<f64>) -> World {
 }
 
 fn preset_world(env: &str, seed: u64) -> World {
-    let generator = dynaplan_testkit::generator(env, 20, 5);
+    let generator = dynaplan_testkit::generator_in(env, 20, 5, TimeModel::Continuous);
     let instance = dynaplan_testkit::any_problem(&generator, seed);
     (*instance.world).clone()
 }
 
-/// Random configurations inside the limits, each at a random run of steps, both ways.
-fn agree(name: &str, world: &World, seed: u64) -> (usize, usize) {
+/// Random configurations inside the limits, each at a random run of steps, both ways: the
+/// steps free and occupied, and the waits found blocked between steps.
+fn agree(name: &str, world: &World, seed: u64) -> (usize, usize, usize) {
     let chain = world.ego().chain();
     let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let horizon = world.horizon();
     let (mut free, mut hit) = (0, 0);
+    let mut blocked = 0;
     let mut out = Vec::new();
     for _ in 0..60 {
         let q: Vec<f64> = lo
@@ -46,8 +50,22 @@ fn agree(name: &str, world: &World, seed: u64) -> (usize, usize) {
         assert_eq!(batched.counts(), scalar.counts(), "{name}: counts");
         free += out.iter().filter(|f| **f).count();
         hit += out.iter().filter(|f| !**f).count();
+        // waiting at q between the steps of a few of them (the continuous certificate)
+        let waits: Vec<usize> = (a..b).filter(|_| rng.random::<f64>() < 0.5).collect();
+        batched.free_waiting(&q, &waits, &mut out).unwrap();
+        let one_by_one: Vec<bool> = waits
+            .iter()
+            .map(|&t| scalar.is_free_between(&q, &q, t).unwrap())
+            .collect();
+        assert_eq!(out, one_by_one, "{name}: waiting at {q:?} over {waits:?}");
+        assert_eq!(
+            batched.counts(),
+            scalar.counts(),
+            "{name}: counts of the waits"
+        );
+        blocked += out.iter().filter(|f| !**f).count();
     }
-    (free, hit)
+    (free, hit, blocked)
 }
 
 #[test]
@@ -66,16 +84,22 @@ fn batched_steps_answer_and_count_as_the_scalar_check_in_every_kind_of_world() {
         ("scenes/safety/obstacle_margin.toml", None),
         ("scenes/safety/flush_mounted.toml", None),
     ] {
-        worlds.push((format!("{path} {clearance:?}"), scene_world(path, clearance)));
+        worlds.push((
+            format!("{path} {clearance:?}"),
+            scene_world(path, clearance),
+        ));
     }
-    let (mut free, mut hit) = (0, 0);
+    let (mut free, mut hit, mut blocked) = (0, 0, 0);
     for (i, (name, world)) in worlds.iter().enumerate() {
-        let (f, h) = agree(name, world, 17 + i as u64);
+        assert_eq!(world.time_model(), TimeModel::Continuous, "{name}");
+        let (f, h, b) = agree(name, world, 17 + i as u64);
         free += f;
         hit += h;
+        blocked += b;
     }
     // both answers occur often enough for the comparison to mean something
     assert!(free > 1000 && hit > 1000, "free {free}, hit {hit}");
+    assert!(blocked > 20, "only {blocked} waits blocked between steps");
 }
 
 #[test]
@@ -89,7 +113,9 @@ fn a_bad_configuration_is_refused_before_anything_is_counted() {
     assert!(world.free_steps(&nan, 0..5, &mut out).is_err());
     assert_eq!(world.counts().collision_checks, 0);
     // an empty run counts nothing and answers nothing
-    world.free_steps(&vec![0.0; world.dof()], 3..3, &mut out).unwrap();
+    world
+        .free_steps(&vec![0.0; world.dof()], 3..3, &mut out)
+        .unwrap();
     assert!(out.is_empty());
     assert_eq!(world.counts().collision_checks, 0);
 }

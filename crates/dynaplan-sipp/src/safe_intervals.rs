@@ -48,16 +48,26 @@ impl SafeIntervals {
         let mut intervals = Vec::new();
         offsets.push(0);
         let mut free_at = Vec::with_capacity(horizon - first);
+        let (mut waits, mut wait_free) = (Vec::new(), Vec::new());
         for v in 0..roadmap.len() as u32 {
             let q = roadmap.vertex(v);
-            let mut open: Option<usize> = None;
             // the vertex at every step at once (the world places the ego once for them all)
             checker.free_steps(q, first..horizon, &mut free_at)?;
+            // staying from t − 1 to t must be free between the steps too (continuous model),
+            // asked where a run is open at t − 1 and the vertex is free at t
+            waits.clear();
+            waits.extend(
+                (first + 1..horizon).filter(|&t| free_at[t - 1 - first] && free_at[t - first]),
+            );
+            waits.iter_mut().for_each(|t| *t -= 1);
+            checker.free_waiting(q, &waits, &mut wait_free)?;
+            let mut between = waits.iter().zip(&wait_free);
+            let mut open: Option<usize> = None;
             for (t, &free) in (first..horizon).zip(&free_at) {
-                // staying from t − 1 to t must be free between the steps too (continuous model):
-                // where it is not, the run ends at t − 1 and a new one may start at t
+                // where staying is not free between the steps, the run ends at t − 1 and a new
+                // one may start at t
                 if let Some(s) = open
-                    && (!free || !checker.is_free_between(q, q, t - 1)?)
+                    && (!free || !between.next().is_some_and(|(_, ok)| *ok))
                 {
                     intervals.push(Interval {
                         start: s,

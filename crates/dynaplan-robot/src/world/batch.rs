@@ -51,9 +51,9 @@ impl World {
         let last = s.slices.len() - 1;
         for t in steps {
             let step = t.min(last);
-            let free = !s.fixed_links_hit[step]
-                && !(s.slices[step].groups.iter().any(|g| g.0.overlaps(&whole))
-                    && self.hits_slice(&placed, &s.slices[step]));
+            let slice = &s.slices[step];
+            let near = slice.groups.iter().any(|g| g.0.overlaps(&whole));
+            let free = !(s.fixed_links_hit[step] || near && self.hits_slice(&placed, slice));
             out.push(free);
         }
         Ok(())

@@ -141,9 +141,52 @@ impl World {
         } else {
             0
         };
-        certify(scene, from, to, t, first..usize::MAX, &|| {
+        certify(scene, from, to, t, first..usize::MAX, None, &|| {
             self.counters.add_distance_query()
         })
+    }
+}
+
+impl World {
+    /// Whether the ego waiting at `q` is free between steps `t` and `t + 1` for each `t` of
+    /// `steps`, written to `out` (cleared first, one entry a step): the answers and counts of
+    /// [`World::is_free_between`]`(q, q, t)` at each, with the ego placed once for them all.
+    pub fn free_waiting(&self, q: &[f64], steps: &[usize], out: &mut Vec<bool>) -> Result<()> {
+        self.validate(q)?;
+        out.clear();
+        if self.scene.time_model == TimeModel::Discrete {
+            out.extend(steps.iter().map(|_| true));
+            return Ok(());
+        }
+        let scene = &*self.scene;
+        let mut placed: Placed<'_> = Vec::new();
+        let _ = scene
+            .ego
+            .for_each_placed_shape(q, &scene.ego_frame, 0, |link, a| {
+                placed.push((link, a));
+                std::ops::ControlFlow::Continue(())
+            });
+        let moving_at = placed.partition_point(|(link, _)| *link < scene.moving_from);
+        let last_slice = scene.slices.len() - 1;
+        for &t in steps {
+            self.counters.add_interval_check();
+            // the fixed links are settled once per interval when the world is built
+            let (first, shapes) = if scene.intervals[t.min(last_slice)].fixed_links_clear {
+                (scene.moving_from, &placed[moving_at..])
+            } else {
+                (0, &placed[..])
+            };
+            out.push(certify(
+                scene,
+                q,
+                q,
+                t,
+                first..usize::MAX,
+                Some(shapes),
+                &|| self.counters.add_distance_query(),
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -208,7 +251,7 @@ impl IntervalBoxes {
 /// every configuration shares.
 pub(crate) fn fixed_links_clear(scene: &Scene, t: usize) -> bool {
     let any_q = vec![0.0; scene.ego.dof()];
-    certify(scene, &any_q, &any_q, t, 0..scene.moving_from, &|| {})
+    certify(scene, &any_q, &any_q, t, 0..scene.moving_from, None, &|| {})
 }
 
 /// The ego's shapes numbered in `needed` (ascending; shapes counted from the first of link
@@ -243,34 +286,31 @@ fn place_ego<'a>(
 
 /// The broad phase of [`certify`]: each pair of an ego shape (on `links`, numbered in placement
 /// order) and an obstacle shape whose boxes meet once the ego shape's box is grown by how far it
-/// can move (`dq`: the joint motion) — against each obstacle arm's box first, then each of its
+/// can move (`motion`: the joint motion, `None` for a waiting ego) — against each obstacle arm's box first, then each of its
 /// shapes' (the slice `sa` holds every obstacle shape placed at the step), and against the
-/// static shapes when the ego moves. The shapes are placed on the fly and not kept.
+/// static shapes when the ego moves. The shapes are placed on the fly and not kept, or taken
+/// from `still` (a waiting ego's shapes on `links.start..`, placed once for many intervals).
 fn swept_pairs(
     scene: &Scene,
     qa: &[f64],
-    dq: &[f64],
-    ego_moves: bool,
+    motion: Option<&[f64]>,
     boxes: &IntervalBoxes,
     sa: &super::ShapeGroups,
     links: std::ops::Range<usize>,
+    still: Option<&[(usize, PlacedShape<&ExactShape>)]>,
 ) -> Vec<(Pair, f32, f32)> {
     let widest = scene.rules.widest;
+    let ego_moves = motion.is_some();
     let ego = &scene.ego;
     let statics = &scene.statics;
     let statics_box = scene.statics.groups.first().map(|g| g.0);
     let mut pairs: Vec<(Pair, f32, f32)> = Vec::new();
     let mut i = 0;
-    let _ = ego.for_each_placed_shape(qa, &scene.ego_frame, links.start, |link, a| {
+    let mut visit = |link: usize, a: &PlacedShape<&ExactShape>| {
         if link >= links.end {
             return std::ops::ControlFlow::Break(());
         }
-        let a = &a;
-        let bound = if ego_moves {
-            ego.motion_bounds().link_motion(link, dq) as f32
-        } else {
-            0.0
-        };
+        let bound = motion.map_or(0.0, |dq| ego.motion_bounds().link_motion(link, dq) as f32);
         // every point of the shape stays within `bound` of where it is at the start (the end
         // pose is placed only if some pair needs it)
         let swept = grow(&a.aabb, bound + widest);
@@ -319,7 +359,22 @@ fn swept_pairs(
         }
         i += 1;
         std::ops::ControlFlow::Continue(())
-    });
+    };
+    match still {
+        // a waiting ego placed once for a batch of intervals
+        Some(placed) => {
+            for (link, a) in placed {
+                if visit(*link, a).is_break() {
+                    break;
+                }
+            }
+        }
+        None => {
+            let _ = ego.for_each_placed_shape(qa, &scene.ego_frame, links.start, |link, a| {
+                visit(link, &a)
+            });
+        }
+    }
     pairs
 }
 
@@ -331,6 +386,7 @@ fn certify(
     qb: &[f64],
     t: usize,
     links: std::ops::Range<usize>,
+    still: Option<&[(usize, PlacedShape<&ExactShape>)]>,
     query: &dyn Fn(),
 ) -> bool {
     // the joint motion, on the stack for arms of up to 16 joints (no allocation per query)
@@ -355,20 +411,30 @@ fn certify(
         &scene.slices[t.min(last_slice)],
         &scene.slices[(t + 1).min(last_slice)],
     );
-    let mut pairs = swept_pairs(scene, qa, dq, ego_moves, boxes, sa, links.clone());
+    let motion = ego_moves.then_some(dq);
+    let mut pairs = swept_pairs(scene, qa, motion, boxes, sa, links.clone(), still);
     let statics = &scene.statics;
     if pairs.is_empty() {
         return true;
     }
-    // only the ego shapes in some pair are placed again, numbered anew in their order
-    let mut needed: Vec<usize> = pairs.iter().map(|(p, _, _)| p.ego).collect();
-    needed.sort_unstable();
-    needed.dedup();
-    for (p, _, _) in &mut pairs {
-        p.ego = needed.partition_point(|&n| n < p.ego);
-    }
-    let mut ego_a = Vec::with_capacity(needed.len());
-    place_ego(scene, qa, links.start, &needed, &mut ego_a);
+    // only the ego shapes in some pair are placed again, numbered anew in their order (a
+    // still ego placed for the batch is used as it is, numbered as placed)
+    let mut needed: Vec<usize> = Vec::new();
+    let mut placed_a = Vec::new();
+    let ego_a: &[(usize, PlacedShape<&ExactShape>)] = match still {
+        Some(placed) => placed,
+        None => {
+            needed = pairs.iter().map(|(p, _, _)| p.ego).collect();
+            needed.sort_unstable();
+            needed.dedup();
+            for (p, _, _) in &mut pairs {
+                p.ego = needed.partition_point(|&n| n < p.ego);
+            }
+            placed_a.reserve(needed.len());
+            place_ego(scene, qa, links.start, &needed, &mut placed_a);
+            &placed_a
+        }
+    };
     // narrow phase: bounds from both ends of a span, the span split where they do not suffice.
     // The ends of the whole interval are placed already: the ego above, the obstacles in the
     // slices of steps t and t + 1.
@@ -380,11 +446,11 @@ fn certify(
     }
     let ends = [
         Snapshot {
-            ego: &ego_a,
+            ego: ego_a,
             arms: Obstacles::Step(sa, &scene.obstacle_shapes),
         },
         Snapshot {
-            ego: if ego_moves { &ego_b } else { &ego_a },
+            ego: if ego_moves { &ego_b } else { ego_a },
             arms: Obstacles::Step(sb, &scene.obstacle_shapes),
         },
     ];
@@ -449,7 +515,7 @@ fn certify(
             }
         }
         let mid = Snapshot {
-            ego: if ego_moves { &ego_mid } else { &ego_a },
+            ego: if ego_moves { &ego_mid } else { ego_a },
             arms: if first_split {
                 Obstacles::Step(&boxes.middle, &scene.obstacle_shapes)
             } else {
