@@ -172,11 +172,7 @@ pub fn summarise(
                     r.iter().filter(|x| x.success()).count() as f64 / n as f64
                 },
                 success_rate_std: std_dev(&group_rates),
-                path_time_ratio: mean((0..n).filter_map(|i| match (r[i].duration(), optimal[i]) {
-                    (Some(d), Some(o)) if o > 0 => Some(d as f64 / o as f64),
-                    (Some(d), Some(0)) => Some(if d == 0 { 1.0 } else { f64::INFINITY }),
-                    _ => None,
-                })),
+                path_time_ratio: mean((0..n).filter_map(|i| r[i].path_time_ratio(optimal[i]))),
                 collision_checks: on_common(&|x| x.stats.collision_checks as f64),
                 edge_checks: on_common(&|x| x.stats.edge_checks as f64),
                 paper_checks: on_common(&|x| x.stats.paper_checks as f64),

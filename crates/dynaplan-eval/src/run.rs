@@ -77,7 +77,17 @@ impl Run {
         }
     }
 
-    /// The plan's decisions (for a success).
+    /// The paper's path time ratio of a success: its duration over the optimal one (steps from
+    /// the start time; an optimum of 0 gives 1 for a plan of 0 steps, else infinity). `None`
+    /// for a failure or an unknown optimum.
+    pub fn path_time_ratio(&self, optimal: Option<usize>) -> Option<f64> {
+        match (self.duration()?, optimal?) {
+            (d, 0) => Some(if d == 0 { 1.0 } else { f64::INFINITY }),
+            (d, o) => Some(d as f64 / o as f64),
+        }
+    }
+
+    /// The plan's decisions (for a success): moves plus waited steps.
     pub fn decisions(&self) -> Option<usize> {
         match self.result {
             RunResult::Solved { decisions, .. } => Some(decisions),

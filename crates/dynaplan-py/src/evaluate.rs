@@ -3,11 +3,10 @@
 
 use std::path::PathBuf;
 
-use dynaplan_core::{PlannerSettings, run_planner};
+use dynaplan_core::PlannerSettings;
 use dynaplan_eval::run::Run;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rayon::prelude::*;
 
 use crate::errors::library;
 use crate::planning::{in_pool, put_stats};
@@ -18,6 +17,7 @@ struct Judged {
     problem: usize,
     planner: String,
     run: Run,
+    /// SIPP's optimal duration (steps from the start time), when the set stores it.
     optimal: Option<usize>,
     start_time: usize,
 }
@@ -51,7 +51,8 @@ pub fn evaluate<'py>(
         .collect()
 }
 
-/// Every planner on every problem.
+/// Every planner on every problem, by eval's own loop ([`dynaplan_eval::run::run_all`]),
+/// problem by problem.
 fn run_all(
     problems: &PyProblemSet,
     planners: &[String],
@@ -64,21 +65,24 @@ fn run_all(
         .map(|n| registry.make(n, settings).map_err(|e| e.to_string()))
         .collect::<Result<Vec<_>, _>>()?;
     let loaded = problems.load_all()?;
-    in_pool(threads, || {
-        loaded
-            .par_iter()
-            .enumerate()
-            .flat_map_iter(|(i, l)| {
-                made.iter().map(move |planner| Judged {
-                    problem: i,
-                    planner: planner.name().to_string(),
-                    run: Run::judge(&l.problem, run_planner(planner.as_ref(), &l.problem)),
-                    optimal: l.sipp_arrival,
-                    start_time: l.problem.start_time(),
-                })
-            })
-            .collect()
-    })
+    let instances: Vec<_> = loaded.iter().map(|l| l.problem.clone()).collect();
+    let runs = in_pool(threads, || {
+        dynaplan_eval::run::run_all(&instances, &made, &|_| {})
+    })?;
+    let mut judged = Vec::with_capacity(loaded.len() * made.len());
+    for (i, l) in loaded.iter().enumerate() {
+        let start = l.problem.start_time();
+        for (p, planner) in made.iter().enumerate() {
+            judged.push(Judged {
+                problem: i,
+                planner: planner.name().to_string(),
+                run: runs[p][i].clone(),
+                optimal: l.sipp_arrival.map(|o| o.saturating_sub(start)),
+                start_time: start,
+            });
+        }
+    }
+    Ok(judged)
 }
 
 /// The record of one run.
@@ -95,12 +99,8 @@ fn record<'py>(
     d.set_item("success", j.run.success())?;
     d.set_item("duration", duration)?;
     d.set_item("arrival", duration.map(|n| n + j.start_time))?;
-    d.set_item("optimal", j.optimal)?;
-    let ratio = match (duration, j.optimal) {
-        (Some(n), Some(o)) if o > j.start_time => Some(n as f64 / (o - j.start_time) as f64),
-        _ => None,
-    };
-    d.set_item("path_time_ratio", ratio)?;
+    d.set_item("optimal", j.optimal.map(|o| o + j.start_time))?;
+    d.set_item("path_time_ratio", j.run.path_time_ratio(j.optimal))?;
     d.set_item("failure", j.run.failure())?;
     put_stats(&d, &j.run.stats)?;
     Ok(d)
