@@ -10,6 +10,8 @@
 //!   scenes from the front and from above.
 //! * [`svg`]: the drawing; [`html`]: the same scene as a self-contained animated page.
 //! * [`plot`]: the paper's overall-performance figure from evaluation reports.
+//! * [`curves`]: cost curves, a cost against the size of the work on log–log axes, with the
+//!   fitted growth exponent of each line.
 //!
 //! ## Example
 //!
@@ -34,6 +36,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod curves;
 pub mod html;
 pub mod outline;
 pub mod plot;
@@ -41,6 +44,7 @@ pub mod projection;
 pub mod svg;
 pub mod timeline;
 
+pub use curves::{CurvePanel, fitted_exponent, plot_curves};
 pub use html::render_html;
 pub use plot::{PlotError, plot_reports};
 pub use projection::View;
