@@ -145,7 +145,11 @@ fn main() {
     } else {
         &[1000, 3000, 10_000, 30_000, 100_000]
     };
-    let horizons: &[usize] = if quick { &[40, 80] } else { &[40, 100, 200, 400] };
+    let horizons: &[usize] = if quick {
+        &[40, 80]
+    } else {
+        &[40, 100, 200, 400]
+    };
     let obstacles: &[usize] = if quick { &[1, 2] } else { &[1, 2, 4, 8] };
     let dofs: &[(&str, f64)] = if quick {
         &[("2arms", 2.0), ("kuka4-capsules", 4.0)]

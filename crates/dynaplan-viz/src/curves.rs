@@ -48,7 +48,10 @@ pub fn fitted_exponent(points: &[(f64, f64)]) -> Option<f64> {
 
 /// The panels as an SVG document, two a row, each line labelled with its fitted exponent.
 pub fn plot_curves(panels: &[CurvePanel], title: &str) -> Result<String, PlotError> {
-    if panels.iter().all(|p| p.series.iter().all(|(_, s)| s.is_empty())) {
+    if panels
+        .iter()
+        .all(|p| p.series.iter().all(|(_, s)| s.is_empty()))
+    {
         return Err(PlotError::Empty);
     }
     let rows = panels.len().div_ceil(2);
@@ -94,7 +97,10 @@ pub fn plot_curves(panels: &[CurvePanel], title: &str) -> Result<String, PlotErr
                     None => name.clone(),
                 };
                 chart
-                    .draw_series(LineSeries::new(series.iter().copied(), colour.stroke_width(2)))
+                    .draw_series(LineSeries::new(
+                        series.iter().copied(),
+                        colour.stroke_width(2),
+                    ))
                     .map_err(|e| err(&e))?
                     .label(label)
                     .legend(move |(x, y)| {
