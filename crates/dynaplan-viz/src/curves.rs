@@ -4,17 +4,7 @@
 
 use plotters::prelude::*;
 
-use crate::plot::PlotError;
-
-/// Line colours, one per series (cycled).
-const COLOURS: [RGBColor; 6] = [
-    RGBColor(34, 34, 34),
-    RGBColor(31, 95, 191),
-    RGBColor(211, 51, 51),
-    RGBColor(60, 160, 80),
-    RGBColor(230, 150, 40),
-    RGBColor(120, 120, 120),
-];
+use crate::plot::{COLOURS, PlotError};
 
 /// One panel: a cost against one size, one series per planner.
 #[derive(Debug, Clone, PartialEq)]

@@ -18,8 +18,8 @@ pub enum PlotError {
     Drawing(String),
 }
 
-/// Bar colours, one per planner (cycled).
-const COLOURS: [RGBColor; 8] = [
+/// Bar and line colours, one per planner (cycled).
+pub(crate) const COLOURS: [RGBColor; 8] = [
     RGBColor(34, 34, 34),
     RGBColor(120, 120, 120),
     RGBColor(31, 95, 191),
