@@ -28,7 +28,9 @@
 //!   Motions ([`World::check_motion`], [`World::check_wait`]) check one interpolated pose per
 //!   step. **Every** configuration-time query counts one collision check and every motion one
 //!   edge check, in atomic [`CheckCounters`] that stay exact when planners share a world across
-//!   threads; [`World::fork`] gives the same geometry fresh counters.
+//!   threads; [`World::fork`] gives the same geometry fresh counters. [`World::free_steps`] and
+//!   [`World::free_waiting`] ask one configuration at many steps at once (the ego placed once),
+//!   with the same answers and counts.
 //!
 //! ## Example
 //!
