@@ -130,7 +130,6 @@ fn measure(s: &Setting, count: usize, library: &Arc<ArmLibrary>) -> Measured {
 
 fn main() {
     let quick = std::env::var("COST_CURVES").is_ok_and(|v| v == "quick");
-    // `cargo bench` passes `--bench`; a filter argument is not used
     let count = if quick { 2 } else { 3 };
     let library = Arc::new(ArmLibrary::new());
     let at = |env, samples, horizon, obstacles, size| Setting {

@@ -48,7 +48,8 @@ pub struct PlannerSettings {
     /// Which of the environment's shipped models a learned planner loads: `main`, `bc` (the
     /// same run at the end of behaviour cloning, before DAgger) or `fast` (the network without
     /// node messages); `None`: what its name says (`gnn-te-bc`: `bc`; the hybrid: `fast` where
-    /// shipped; else `main`). Ignored when a checkpoint is named.
+    /// shipped; else `main`). With a checkpoint named, `bc` and `fast` add their suffix to its
+    /// stem (`m.json` → `m-bc`).
     pub model_variant: Option<String>,
 }
 

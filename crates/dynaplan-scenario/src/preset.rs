@@ -520,14 +520,13 @@ impl Environment {
         self.obstacle_arms.iter().map(|a| a.token_size()).sum()
     }
 
-    /// The plain-data world for given obstacle bases, trajectories and cuboids.
-    pub fn world_spec(
+    /// One base and one trajectory per obstacle arm of the preset, or an error saying how many.
+    fn check_obstacles(
         &self,
         obstacle_bases: &[Isometry3<f64>],
         trajectories: &[Vec<Vec<f64>>],
-        cuboids: &[Cuboid],
-    ) -> Result<WorldSpec> {
-        let n = self.preset.obstacles.len();
+    ) -> Result<()> {
+        let n = self.obstacle_arms.len();
         if obstacle_bases.len() != n || trajectories.len() != n {
             return Err(RobotError::spec(
                 self.name(),
@@ -538,6 +537,17 @@ impl Environment {
                 ),
             ));
         }
+        Ok(())
+    }
+
+    /// The plain-data world for given obstacle bases, trajectories and cuboids.
+    pub fn world_spec(
+        &self,
+        obstacle_bases: &[Isometry3<f64>],
+        trajectories: &[Vec<Vec<f64>>],
+        cuboids: &[Cuboid],
+    ) -> Result<WorldSpec> {
+        self.check_obstacles(obstacle_bases, trajectories)?;
         Ok(WorldSpec {
             ego: self.preset.ego.arm.clone(),
             ego_base: self.preset.ego.base,
@@ -586,17 +596,7 @@ impl Environment {
         trajectories: &[Vec<Vec<f64>>],
         cuboids: &[Cuboid],
     ) -> Result<World> {
-        let n = self.obstacle_arms.len();
-        if obstacle_bases.len() != n || trajectories.len() != n {
-            return Err(RobotError::spec(
-                self.name(),
-                format!(
-                    "{n} obstacle arms, but {} bases and {} trajectories given",
-                    obstacle_bases.len(),
-                    trajectories.len()
-                ),
-            ));
-        }
+        self.check_obstacles(obstacle_bases, trajectories)?;
         let mut b = self.builder(Arc::clone(&self.ego), self.ego_base);
         for ((arm, base), traj) in self
             .obstacle_arms

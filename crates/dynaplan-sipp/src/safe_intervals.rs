@@ -57,9 +57,9 @@ impl SafeIntervals {
             // asked where a run is open at t − 1 and the vertex is free at t
             waits.clear();
             waits.extend(
-                (first + 1..horizon).filter(|&t| free_at[t - 1 - first] && free_at[t - first]),
+                (first..horizon.saturating_sub(1))
+                    .filter(|&t| free_at[t - first] && free_at[t + 1 - first]),
             );
-            waits.iter_mut().for_each(|t| *t -= 1);
             checker.free_waiting(q, &waits, &mut wait_free)?;
             let mut between = waits.iter().zip(&wait_free);
             let mut open: Option<usize> = None;

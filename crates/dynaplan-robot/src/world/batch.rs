@@ -67,18 +67,9 @@ impl World {
         placed: &[(usize, PlacedShape<&ExactShape>)],
     ) -> bool {
         let s = &*self.scene;
-        let c = s.clearance as f32;
-        let r = &s.rules;
-        let statics = placed.iter().any(|(link, shape)| {
-            if r.active {
-                s.pair_tested(*link, None)
-                    && s.statics
-                        .hits_by(shape, r.widest, |i| r.static_rule(*link, i))
-            } else {
-                s.statics.hits_within(shape, c)
-            }
-        });
-        statics
+        placed
+            .iter()
+            .any(|(link, shape)| s.static_hits(*link, shape))
             || s.self_check.as_ref().is_some_and(|check| {
                 check.collides(&s.ego, q, &s.ego_frame, s.moving_from, |_, _| false)
             })
@@ -91,18 +82,8 @@ impl World {
         slice: &ShapeGroups,
     ) -> bool {
         let s = &*self.scene;
-        let c = s.clearance as f32;
-        let r = &s.rules;
-        placed.iter().any(|(link, shape)| {
-            if r.active {
-                slice.hits_by(shape, r.widest, |j| {
-                    let (k, l) = r.slice_owner[j];
-                    s.pair_tested(*link, Some((k, l)))
-                        .then(|| r.slice_clearance[j])
-                })
-            } else {
-                slice.hits_within(shape, c)
-            }
-        })
+        placed
+            .iter()
+            .any(|(link, shape)| s.slice_hits(*link, shape, slice))
     }
 }

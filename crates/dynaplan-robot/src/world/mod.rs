@@ -955,23 +955,49 @@ impl WorldBuilder {
 
 impl Scene {
     /// Whether the ego's shape `shape` of link `link` hits a static obstacle or an obstacle of
-    /// `slice`, pair by pair under the per-obstacle rules (and [`Scene::pair_tested`]).
+    /// `slice` ([`Scene::static_hits`] or [`Scene::slice_hits`]).
     fn shape_hits(
         &self,
         link: usize,
         shape: &PlacedShape<&ExactShape>,
         slice: &ShapeGroups,
     ) -> bool {
+        self.static_hits(link, shape) || self.slice_hits(link, shape, slice)
+    }
+
+    /// Whether the ego's shape `shape` of link `link` hits a static obstacle: pair by pair under
+    /// the per-obstacle rules (and [`Scene::pair_tested`]) where the world has any, else within
+    /// the world's clearance.
+    fn static_hits(&self, link: usize, shape: &PlacedShape<&ExactShape>) -> bool {
         let r = &self.rules;
-        (self.pair_tested(link, None)
-            && self
-                .statics
-                .hits_by(shape, r.widest, |i| r.static_rule(link, i)))
-            || slice.hits_by(shape, r.widest, |j| {
+        if r.active {
+            self.pair_tested(link, None)
+                && self
+                    .statics
+                    .hits_by(shape, r.widest, |i| r.static_rule(link, i))
+        } else {
+            self.statics.hits_within(shape, self.clearance as f32)
+        }
+    }
+
+    /// Whether the ego's shape `shape` of link `link` hits an obstacle of `slice` (one step's
+    /// moving obstacles), under the same rules as [`Scene::static_hits`].
+    fn slice_hits(
+        &self,
+        link: usize,
+        shape: &PlacedShape<&ExactShape>,
+        slice: &ShapeGroups,
+    ) -> bool {
+        let r = &self.rules;
+        if r.active {
+            slice.hits_by(shape, r.widest, |j| {
                 let (k, l) = r.slice_owner[j];
                 self.pair_tested(link, Some((k, l)))
                     .then(|| r.slice_clearance[j])
             })
+        } else {
+            slice.hits_within(shape, self.clearance as f32)
+        }
     }
 
     /// The obstacles that move, numbered as the slices group them.
@@ -1229,14 +1255,7 @@ impl World {
             return true;
         }
         let slice = &s.slices[step];
-        let c = s.clearance as f32;
-        let hits = |link: usize, shape: &PlacedShape<&ExactShape>| {
-            if s.rules.active {
-                s.shape_hits(link, shape, slice)
-            } else {
-                s.statics.hits_within(shape, c) || slice.hits_within(shape, c)
-            }
-        };
+        let hits = |link: usize, shape: &PlacedShape<&ExactShape>| s.shape_hits(link, shape, slice);
         if let Some(check) = &s.self_check {
             return check.collides(&s.ego, q, &s.ego_frame, s.moving_from, hits);
         }
