@@ -5,7 +5,9 @@ use std::borrow::Borrow;
 
 use parry3d::math::Pose;
 use parry3d::query;
-use parry3d::shape::{Ball, Capsule, Cuboid, Shape};
+use parry3d::shape::{Ball, Capsule, Cuboid, Shape, SupportMap};
+
+use super::hull::ClimbingHull;
 
 use super::placed::{Exact, ExactShape, Frame, PlacedShape, ShapeKind, to_parry, translation_pose};
 use super::primitives::{
@@ -70,6 +72,36 @@ fn with_parry<S: Borrow<ExactShape>, R>(
     }
 }
 
+/// The climbing form of a placed convex hull ([`ClimbingHull`]).
+fn climbing<S: Borrow<ExactShape>>(p: &PlacedShape<S>) -> Option<&ClimbingHull> {
+    match &p.kind {
+        ShapeKind::Exact(e) => e.part.borrow().climbing.as_ref(),
+        _ => None,
+    }
+}
+
+/// The pair as the support maps parry's dispatcher would hand to GJK, a hull through its
+/// climbing form: `None` unless one of them climbs and both are support maps that the
+/// dispatcher sends to GJK (no ball), so that the answer is parry's, with the same support
+/// points found faster.
+fn climbing_pair<'a>(
+    (cx, sx): (Option<&'a ClimbingHull>, &'a dyn Shape),
+    (cy, sy): (Option<&'a ClimbingHull>, &'a dyn Shape),
+) -> Option<(&'a dyn SupportMap, &'a dyn SupportMap)> {
+    if cx.is_none() && cy.is_none() || sx.as_ball().is_some() || sy.as_ball().is_some() {
+        return None;
+    }
+    let gx: &dyn SupportMap = match cx {
+        Some(c) => c,
+        None => sx.as_support_map()?,
+    };
+    let gy: &dyn SupportMap = match cy {
+        Some(c) => c,
+        None => sy.as_support_map()?,
+    };
+    Some((gx, gy))
+}
+
 /// parry's answer for a pair. A pair parry cannot handle counts as colliding (the safe answer).
 /// A pair with a cylinder is decided by parry's distance: parry 0.31's `intersection_test`
 /// reports some cylinder pairs millimetres apart as intersecting (see the regression test
@@ -91,8 +123,17 @@ fn parry_test<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 ) -> bool {
     with_parry(x, |px, sx| {
         with_parry(y, |py, sy| {
+            let climbs = climbing_pair((climbing(x), sx), (climbing(y), sy));
             if cylinders_by_distance && (sx.as_cylinder().is_some() || sy.as_cylinder().is_some()) {
+                if let Some((gx, gy)) = climbs {
+                    let pos12 = px.inv_mul(py);
+                    return query::details::distance_support_map_support_map(&pos12, gx, gy) <= 0.0;
+                }
                 return query::distance(px, sx, py, sy).map_or(true, |d| d.distance <= 0.0);
+            }
+            if let Some((gx, gy)) = climbs {
+                let pos12 = px.inv_mul(py);
+                return query::details::intersection_test_support_map_support_map(&pos12, gx, gy);
             }
             query::intersection_test(px, sx, py, sy)
                 .map(|i| i.intersecting)
@@ -108,6 +149,10 @@ pub fn parry_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 ) -> f32 {
     with_parry(x, |px, sx| {
         with_parry(y, |py, sy| {
+            if let Some((gx, gy)) = climbing_pair((climbing(x), sx), (climbing(y), sy)) {
+                let pos12 = px.inv_mul(py);
+                return query::details::distance_support_map_support_map(&pos12, gx, gy).max(0.0);
+            }
             query::distance(px, sx, py, sy)
                 .map(|d| d.distance.max(0.0))
                 .unwrap_or(0.0)
@@ -317,6 +362,13 @@ fn parry_within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 ) -> bool {
     with_parry(x, |px, sx| {
         with_parry(y, |py, sy| {
+            if let Some((gx, gy)) = climbing_pair((climbing(x), sx), (climbing(y), sy)) {
+                let pos12 = px.inv_mul(py);
+                return !matches!(
+                    query::details::closest_points_support_map_support_map(&pos12, gx, gy, margin),
+                    query::ClosestPoints::Disjoint
+                );
+            }
             !matches!(
                 query::closest_points(px, sx, py, sy, margin),
                 Ok(query::ClosestPoints::Disjoint)

@@ -13,6 +13,7 @@ use nalgebra::{Isometry3, Vector3};
 use parry3d::math::{Matrix, Pose, Rotation, Vector};
 use parry3d::shape::SharedShape;
 
+use super::hull::ClimbingHull;
 use super::primitives::{Aabb, M3, Obb, Round, V3};
 use super::shape::{LinkShape, ShapeGeometry};
 
@@ -82,6 +83,9 @@ pub struct ExactShape {
     /// A box containing the exact shape (parry's local AABB), in the link frame: with the
     /// bounding round shape, what closed-form distance bounds use.
     pub outer_box: Obb,
+    /// A convex hull's vertices in climbing form, for GJK's support queries (`None` for other
+    /// shapes and small hulls).
+    pub climbing: Option<ClimbingHull>,
 }
 
 impl ExactShape {
@@ -96,11 +100,13 @@ impl ExactShape {
             rot: local.rot,
             half,
         };
+        let climbing = shape.as_convex_polyhedron().and_then(ClimbingHull::new);
         ExactShape {
             shape,
             local,
             inner,
             outer_box,
+            climbing,
         }
     }
 }

@@ -1,0 +1,233 @@
+//! Support points of convex hulls by hill climbing over their vertex graph.
+//!
+//! parry's `ConvexPolyhedron` answers GJK's support queries by scanning every vertex; the
+//! iiwa's and the Panda's link hulls have hundreds, and on the kuka presets that scan was more
+//! than half of all planning time. On a convex polytope a linear function has no local maximum
+//! on the vertex graph that is not global, so walking from a good seed to the best neighbour
+//! until none is better finds the same maximum after a few dozen dot products. Ties are broken
+//! toward the lowest vertex index, as parry's scan breaks them, so that GJK sees the very same
+//! support points and returns the very same answers.
+
+use parry3d::math::Vector;
+use parry3d::shape::{ConvexPolyhedron, SupportMap};
+
+/// Directions whose extreme vertices seed the climb: the axes and the cube's diagonals.
+const SEED_DIRECTIONS: [[f32; 3]; 14] = [
+    [1.0, 0.0, 0.0],
+    [-1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [0.0, -1.0, 0.0],
+    [0.0, 0.0, 1.0],
+    [0.0, 0.0, -1.0],
+    [1.0, 1.0, 1.0],
+    [1.0, 1.0, -1.0],
+    [1.0, -1.0, 1.0],
+    [1.0, -1.0, -1.0],
+    [-1.0, 1.0, 1.0],
+    [-1.0, 1.0, -1.0],
+    [-1.0, -1.0, 1.0],
+    [-1.0, -1.0, -1.0],
+];
+
+/// Below this many vertices a scan is as fast as a climb.
+const SCAN_BELOW: usize = 24;
+
+/// A convex hull's vertices with their adjacency, answering support queries by hill climbing.
+#[derive(Debug, Clone)]
+pub struct ClimbingHull {
+    points: Vec<Vector>,
+    /// Neighbours of vertex `i`: `neighbours[starts[i]..starts[i + 1]]`.
+    starts: Vec<u32>,
+    neighbours: Vec<u32>,
+    /// The extreme vertex along each of [`SEED_DIRECTIONS`].
+    seeds: [u32; 14],
+}
+
+impl ClimbingHull {
+    /// The climbing form of `hull`'s vertices, `None` for a hull too small to gain from it.
+    pub fn new(hull: &ConvexPolyhedron) -> Option<ClimbingHull> {
+        let points = hull.points().to_vec();
+        if points.len() < SCAN_BELOW {
+            return None;
+        }
+        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); points.len()];
+        for e in hull.edges() {
+            let [a, b] = e.vertices;
+            if a == b || a as usize >= points.len() || b as usize >= points.len() {
+                continue;
+            }
+            lists[a as usize].push(b);
+            lists[b as usize].push(a);
+        }
+        let mut starts = Vec::with_capacity(points.len() + 1);
+        let mut neighbours = Vec::new();
+        starts.push(0u32);
+        for l in &mut lists {
+            l.sort_unstable();
+            l.dedup();
+            neighbours.extend_from_slice(l);
+            starts.push(neighbours.len() as u32);
+        }
+        // a vertex without neighbours would stop every climb that reaches it: scan instead
+        if starts.windows(2).any(|w| w[0] == w[1]) {
+            return None;
+        }
+        let mut seeds = [0u32; 14];
+        for (s, d) in seeds.iter_mut().zip(SEED_DIRECTIONS) {
+            *s = scan(Vector::new(d[0], d[1], d[2]), &points) as u32;
+        }
+        Some(ClimbingHull {
+            points,
+            starts,
+            neighbours,
+            seeds,
+        })
+    }
+
+    /// The index of the vertex farthest along `dir`, the lowest such index where several tie:
+    /// what a scan of every vertex returns.
+    pub fn support_id(&self, dir: Vector) -> usize {
+        let p = &self.points;
+        // the best seed
+        let (mut at, mut best) = (self.seeds[0] as usize, p[self.seeds[0] as usize].dot(dir));
+        for &s in &self.seeds[1..] {
+            let d = p[s as usize].dot(dir);
+            if d > best || (d == best && (s as usize) < at) {
+                (at, best) = (s as usize, d);
+            }
+        }
+        // steepest ascent
+        loop {
+            let (mut next, mut next_dot) = (at, best);
+            let mut tie = false;
+            for &n in self.around(at) {
+                let d = p[n as usize].dot(dir);
+                if d > next_dot {
+                    (next, next_dot) = (n as usize, d);
+                }
+                tie |= d == best;
+            }
+            if next == at {
+                return if tie {
+                    self.lowest_tied(at, best, dir)
+                } else {
+                    at
+                };
+            }
+            (at, best) = (next, next_dot);
+        }
+    }
+
+    /// The lowest index among the vertices reached from `at` through vertices as far along
+    /// `dir` as it (`best`): the maximum's face or edge, where a scan takes the first vertex.
+    #[cold]
+    fn lowest_tied(&self, at: usize, best: f32, dir: Vector) -> usize {
+        let mut seen = vec![at as u32];
+        let mut todo = vec![at as u32];
+        while let Some(v) = todo.pop() {
+            for &n in self.around(v as usize) {
+                if self.points[n as usize].dot(dir) == best && !seen.contains(&n) {
+                    seen.push(n);
+                    todo.push(n);
+                }
+            }
+        }
+        seen.into_iter().min().map_or(at, |i| i as usize)
+    }
+
+    /// The neighbours of vertex `i`.
+    fn around(&self, i: usize) -> &[u32] {
+        &self.neighbours[self.starts[i] as usize..self.starts[i + 1] as usize]
+    }
+}
+
+impl SupportMap for ClimbingHull {
+    #[inline]
+    fn local_support_point(&self, dir: Vector) -> Vector {
+        self.points[self.support_id(dir)]
+    }
+}
+
+/// The first vertex farthest along `dir` (parry's scan).
+fn scan(dir: Vector, points: &[Vector]) -> usize {
+    let mut best = 0;
+    let mut best_dot = points[0].dot(dir);
+    for (i, p) in points.iter().enumerate().skip(1) {
+        let d = p.dot(dir);
+        if d > best_dot {
+            best_dot = d;
+            best = i;
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Points on a lumpy sphere: a hull of a few hundred vertices with near-flat regions.
+    fn lumpy(n: usize, seed: u64) -> ConvexPolyhedron {
+        let mut s = seed;
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 33) as f64 / (1u64 << 31) as f64) as f32
+        };
+        let pts: Vec<Vector> = (0..n)
+            .map(|_| {
+                let v = Vector::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize();
+                v * Vector::new(0.05, 0.08, 0.2) * (1.0 + 0.01 * next())
+            })
+            .collect();
+        ConvexPolyhedron::from_convex_hull(&pts).expect("a hull")
+    }
+
+    #[test]
+    fn climbing_finds_the_scans_vertex_in_every_direction() {
+        for seed in 1..6 {
+            let hull = lumpy(400, seed);
+            let climb = ClimbingHull::new(&hull).expect("large enough to climb");
+            let mut s = seed * 7919;
+            for _ in 0..5000 {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let a = (s >> 40) as f32 / (1u64 << 24) as f32 * std::f32::consts::TAU;
+                let z = ((s >> 16) & 0xffff) as f32 / 65536.0 * 2.0 - 1.0;
+                let r = (1.0 - z * z).sqrt();
+                let dir = Vector::new(r * a.cos(), r * a.sin(), z);
+                assert_eq!(climb.support_id(dir), scan(dir, hull.points()));
+            }
+        }
+    }
+
+    #[test]
+    fn ties_go_to_the_lowest_index_as_in_the_scan() {
+        // a prism over a 32-gon: along ±z 32 vertices tie, along a side's normal four
+        let ring = |z: f32| {
+            (0..32).map(move |i| {
+                let a = i as f32 / 32.0 * std::f32::consts::TAU;
+                Vector::new(a.cos(), a.sin(), z)
+            })
+        };
+        let pts: Vec<Vector> = ring(1.0).chain(ring(-1.0)).collect();
+        let hull = ConvexPolyhedron::from_convex_hull(&pts).expect("a hull");
+        let climb = ClimbingHull::new(&hull).expect("large enough to climb");
+        let side = |i: f32| {
+            let a = (i + 0.5) / 32.0 * std::f32::consts::TAU;
+            Vector::new(a.cos(), a.sin(), 0.0)
+        };
+        for dir in [
+            Vector::Z,
+            -Vector::Z,
+            side(0.0),
+            side(7.0),
+            side(20.0),
+            Vector::X,
+        ] {
+            assert_eq!(climb.support_id(dir), scan(dir, hull.points()), "{dir:?}");
+        }
+    }
+}
