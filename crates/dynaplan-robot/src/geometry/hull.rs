@@ -8,8 +8,11 @@
 //! toward the lowest vertex index, as parry's scan breaks them, so that GJK sees the very same
 //! support points and returns the very same answers.
 
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use parry3d::math::Vector;
 use parry3d::shape::{ConvexPolyhedron, SupportMap};
+
+use super::primitives::{Round, V3};
 
 /// Directions whose extreme vertices seed the climb: the axes and the cube's diagonals.
 const SEED_DIRECTIONS: [[f32; 3]; 14] = [
@@ -160,6 +163,123 @@ fn scan(dir: Vector, points: &[Vector]) -> usize {
         }
     }
     best
+}
+
+/// Round shapes fitted to a hull along its principal axis, in the hull's frame: a capsule that
+/// contains every vertex (so the hull), and a capsule inside every face's plane (so inside the
+/// hull), `None` when no such capsule has a positive radius. Much tighter than a bounding
+/// sphere for the elongated links of an arm: most pairs are then decided without GJK.
+pub(crate) fn fitted_capsules(hull: &ConvexPolyhedron) -> (Round, Option<Round>) {
+    let pts: Vec<Vector3<f64>> = hull
+        .points()
+        .iter()
+        .map(|p| Vector3::new(p.x as f64, p.y as f64, p.z as f64))
+        .collect();
+    let c = pts.iter().sum::<Vector3<f64>>() / pts.len() as f64;
+    let cov = pts
+        .iter()
+        .fold(Matrix3::zeros(), |m, p| m + (p - c) * (p - c).transpose());
+    let eig = SymmetricEigen::new(cov);
+    let u = eig.eigenvectors.column(eig.eigenvalues.imax()).normalize();
+    let along: Vec<f64> = pts.iter().map(|p| (p - c).dot(&u)).collect();
+    let (lo, hi) = along
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| (a.min(t), b.max(t)));
+    let radial = pts
+        .iter()
+        .zip(&along)
+        .map(|(p, t)| (p - c - u * *t).norm())
+        .fold(0.0, f64::max);
+    // the outer core: the axis less the radius at both ends
+    let (a, b) = if hi - lo > 2.0 * radial {
+        (lo + radial, hi - radial)
+    } else {
+        ((lo + hi) / 2.0, (lo + hi) / 2.0)
+    };
+    let (oa, ob) = (c + u * a, c + u * b);
+    let reach = pts
+        .iter()
+        .map(|p| segment_point_distance(&oa, &ob, p))
+        .fold(0.0, f64::max);
+    let outer = Round {
+        a: v3(&oa),
+        b: v3(&ob),
+        // grown against rounding, as the bounding boxes are
+        r: (reach * (1.0 + 1e-6) + 1e-6) as f32,
+    };
+    (outer, inner_capsule(hull, &c, &u, (lo, hi)))
+}
+
+/// The largest of a few capsules on the axis `c + t u` (`t` in a shrinking part of `lo..hi`)
+/// that keep inside every face's plane.
+fn inner_capsule(
+    hull: &ConvexPolyhedron,
+    c: &Vector3<f64>,
+    u: &Vector3<f64>,
+    (lo, hi): (f64, f64),
+) -> Option<Round> {
+    let pts = hull.points();
+    let around = hull.vertices_adj_to_face();
+    let mut planes = Vec::with_capacity(hull.faces().len());
+    for f in hull.faces() {
+        let n = Vector3::new(f.normal.x as f64, f.normal.y as f64, f.normal.z as f64);
+        if (n.norm() - 1.0).abs() > 1e-3 {
+            return None; // a degenerate face: no plane to keep inside
+        }
+        let first = f.first_vertex_or_edge as usize;
+        let face = &around[first..first + f.num_vertices_or_edges as usize];
+        // the face's innermost vertex: a plane at or inside the face (faces merged from
+        // nearly coplanar triangles are not exactly flat)
+        let offset = face
+            .iter()
+            .map(|&i| {
+                let p = pts[i as usize];
+                n.dot(&Vector3::new(p.x as f64, p.y as f64, p.z as f64))
+            })
+            .fold(f64::INFINITY, f64::min);
+        planes.push((n, offset));
+    }
+    let depth = |p: &Vector3<f64>| {
+        planes
+            .iter()
+            .map(|(n, o)| o - n.dot(p))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut best: Option<(f64, Round)> = None;
+    for s in [0.0, 0.2, 0.4, 0.6, 0.8] {
+        let (a, b) = (c + u * (lo * s), c + u * (hi * s));
+        // the distance to a plane is linear along the core: its least is at an end
+        let r = depth(&a).min(depth(&b)) - 1e-5;
+        if r <= 0.0 {
+            continue;
+        }
+        let volume = r * r * ((b - a).norm() + 4.0 / 3.0 * r);
+        if best.as_ref().is_none_or(|(v, _)| volume > *v) {
+            let round = Round {
+                a: v3(&a),
+                b: v3(&b),
+                r: (r * (1.0 - 1e-6)) as f32,
+            };
+            best = Some((volume, round));
+        }
+    }
+    best.map(|(_, r)| r)
+}
+
+/// Distance from `p` to the segment `a b`.
+fn segment_point_distance(a: &Vector3<f64>, b: &Vector3<f64>, p: &Vector3<f64>) -> f64 {
+    let d = b - a;
+    let l = d.norm_squared();
+    let t = if l > 0.0 {
+        ((p - a).dot(&d) / l).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + d * t - p).norm()
+}
+
+fn v3(p: &Vector3<f64>) -> V3 {
+    V3::new(p.x as f32, p.y as f32, p.z as f32)
 }
 
 #[cfg(test)]

@@ -262,6 +262,33 @@ pub fn lower_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     }
 }
 
+/// Whether [`lower_distance`] exceeds `clearance`, its bounds tried from the cheapest and the
+/// first one above the clearance deciding.
+#[inline]
+fn lower_distance_exceeds<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    clearance: f32,
+) -> bool {
+    match (&x.kind, &y.kind) {
+        (ShapeKind::Exact(e), ShapeKind::Round(r)) => exact_round_exceeds(e, r, clearance),
+        (ShapeKind::Round(r), ShapeKind::Exact(e)) => exact_round_exceeds(e, r, clearance),
+        (ShapeKind::Exact(a), ShapeKind::Exact(b)) => {
+            round_round_distance(&a.outer, &b.outer) > clearance
+                || round_box_distance(&a.outer, &b.outer_box()) > clearance
+                || round_box_distance(&b.outer, &a.outer_box()) > clearance
+        }
+        _ => lower_distance(x, y) > clearance,
+    }
+}
+
+/// Whether [`exact_round_lower`] exceeds `clearance`, the round container tried first.
+#[inline]
+fn exact_round_exceeds<S: Borrow<ExactShape>>(e: &Exact<S>, r: &Round, clearance: f32) -> bool {
+    round_round_distance(&e.outer, r) > clearance
+        || round_box_distance(r, &e.outer_box()) > clearance
+}
+
 /// The cheapest lower bound on the distance between two placed shapes: [`lower_distance`]
 /// with exact shapes through their bounding round shapes alone (no bounding boxes).
 #[inline]
@@ -336,7 +363,7 @@ pub fn within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
         return intersects(x, y);
     }
     // a lower bound above the clearance: apart (touching would make it zero)
-    if lower_distance(x, y) > clearance {
+    if lower_distance_exceeds(x, y, clearance) {
         return false;
     }
     if !bound_is_loose(x, y) {

@@ -13,7 +13,7 @@ use nalgebra::{Isometry3, Vector3};
 use parry3d::math::{Matrix, Pose, Rotation, Vector};
 use parry3d::shape::SharedShape;
 
-use super::hull::ClimbingHull;
+use super::hull::{ClimbingHull, fitted_capsules};
 use super::primitives::{Aabb, M3, Obb, Round, V3};
 use super::shape::{LinkShape, ShapeGeometry};
 
@@ -223,6 +223,12 @@ fn round_along_z(frame: &Frame, half: f32, r: f32) -> Round {
     }
 }
 
+/// The volume of a round shape (to pick the tighter of two containers).
+fn volume(r: &Round) -> f32 {
+    let rr = r.r * r.r;
+    std::f32::consts::PI * rr * ((r.b - r.a).norm() + 4.0 / 3.0 * r.r)
+}
+
 #[inline]
 fn place_round(link: &Frame, r: &Round) -> Round {
     Round {
@@ -287,13 +293,24 @@ impl LocalShape {
             } => {
                 let c: Vector3<f32> = bounding_center.cast::<f32>();
                 let centre = frame.point(&c);
+                let sphere = Round {
+                    a: centre,
+                    b: centre,
+                    r: *bounding_radius as f32,
+                };
+                // a hull: the capsules fitted along its axis, the outer one where it is
+                // smaller than the bounding sphere
+                let (outer, inner) = match shape.as_convex_polyhedron().map(fitted_capsules) {
+                    Some((outer, inner)) => {
+                        let outer = place_round(&frame, &outer);
+                        let inner = inner.map(|i| place_round(&frame, &i));
+                        (if volume(&outer) < volume(&sphere) { outer } else { sphere }, inner)
+                    }
+                    None => (sphere, None),
+                };
                 LocalKind::Exact {
-                    part: Arc::new(ExactShape::new(shape.clone(), frame, None)),
-                    outer: Round {
-                        a: centre,
-                        b: centre,
-                        r: *bounding_radius as f32,
-                    },
+                    part: Arc::new(ExactShape::new(shape.clone(), frame, inner)),
+                    outer,
                 }
             }
         };
