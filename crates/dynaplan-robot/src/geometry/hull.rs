@@ -184,7 +184,9 @@ pub(crate) fn fitted_capsules(hull: &ConvexPolyhedron) -> (Round, Option<Round>)
     let along: Vec<f64> = pts.iter().map(|p| (p - c).dot(&u)).collect();
     let (lo, hi) = along
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| (a.min(t), b.max(t)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| {
+            (a.min(t), b.max(t))
+        });
     let radial = pts
         .iter()
         .zip(&along)
@@ -320,6 +322,54 @@ mod tests {
                 let dir = Vector::new(r * a.cos(), r * a.sin(), z);
                 assert_eq!(climb.support_id(dir), scan(dir, hull.points()));
             }
+        }
+    }
+
+    /// Points of a round shape's surface and core, spread over it.
+    fn round_points(r: &Round) -> Vec<V3> {
+        let mut out = Vec::new();
+        for i in 0..=8 {
+            let c = r.a + (r.b - r.a) * (i as f32 / 8.0);
+            out.push(c);
+            for k in 0..40 {
+                let z = (k as f32 + 0.5) / 40.0 * 2.0 - 1.0;
+                let a = k as f32 * 2.399_963;
+                let rr = (1.0 - z * z).sqrt();
+                out.push(c + V3::new(rr * a.cos(), rr * a.sin(), z) * r.r);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn the_fitted_capsules_contain_the_hull_and_lie_inside_it() {
+        use parry3d::query::PointQuery;
+        for seed in 1..6 {
+            let hull = lumpy(300, seed);
+            let (outer, inner) = fitted_capsules(&hull);
+            for p in hull.points() {
+                let q = Vector3::new(p.x as f64, p.y as f64, p.z as f64);
+                let d = segment_point_distance(&outer.a.cast::<f64>(), &outer.b.cast::<f64>(), &q);
+                assert!(
+                    d <= outer.r as f64,
+                    "vertex {q:?} outside the outer capsule"
+                );
+            }
+            let inner = inner.expect("a lumpy ellipsoid has room inside");
+            assert!(inner.r > 0.02, "inner radius {}", inner.r);
+            for p in round_points(&inner) {
+                assert!(
+                    hull.contains_local_point(Vector::new(p.x, p.y, p.z)),
+                    "{p:?} of the inner capsule outside the hull"
+                );
+            }
+            // tighter than the bounding sphere for an elongated hull
+            let sphere = hull
+                .points()
+                .iter()
+                .map(|p| p.length())
+                .fold(0.0f32, f32::max);
+            assert!(outer.r < 0.7 * sphere, "outer {} sphere {sphere}", outer.r);
         }
     }
 

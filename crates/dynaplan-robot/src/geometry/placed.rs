@@ -304,7 +304,14 @@ impl LocalShape {
                     Some((outer, inner)) => {
                         let outer = place_round(&frame, &outer);
                         let inner = inner.map(|i| place_round(&frame, &i));
-                        (if volume(&outer) < volume(&sphere) { outer } else { sphere }, inner)
+                        (
+                            if volume(&outer) < volume(&sphere) {
+                                outer
+                            } else {
+                                sphere
+                            },
+                            inner,
+                        )
                     }
                     None => (sphere, None),
                 };
