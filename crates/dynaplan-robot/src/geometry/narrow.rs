@@ -166,20 +166,30 @@ pub fn intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> bool {
+    settle_intersects(x, y).unwrap_or_else(|| parry_intersects(x, y))
+}
+
+/// [`intersects`] where closed forms and the bounding and inner shapes decide it, `None` where
+/// it takes parry ([`exact`]).
+#[inline]
+fn settle_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+) -> Option<bool> {
     match (&x.kind, &y.kind) {
-        (ShapeKind::Round(a), ShapeKind::Round(b)) => round_round_intersect(a, b),
+        (ShapeKind::Round(a), ShapeKind::Round(b)) => Some(round_round_intersect(a, b)),
         (ShapeKind::Round(a), ShapeKind::Box(b)) | (ShapeKind::Box(b), ShapeKind::Round(a)) => {
-            round_box_intersect(a, b)
+            Some(round_box_intersect(a, b))
         }
-        _ => exact_intersects(x, y),
+        _ => settle_exact_intersects(x, y),
     }
 }
 
-/// The slow path: at least one exact shape, or two boxes.
-fn exact_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+/// The bounds of the slow path (at least one exact shape, or two boxes).
+fn settle_exact_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
-) -> bool {
+) -> Option<bool> {
     // Outer shapes separated: the shapes are separated.
     let separated = match (x.outer(), y.outer(), &x.kind, &y.kind) {
         (Some(a), Some(b), _, _) => !round_round_intersect(a, b),
@@ -189,13 +199,13 @@ fn exact_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
         _ => false,
     };
     if separated {
-        return false;
+        return Some(false);
     }
     // Containing boxes separated (exact shapes and boxes): the shapes are separated.
     if let (Some(a), Some(b)) = (outer_box(&x.kind), outer_box(&y.kind))
         && a.separated_from(&b)
     {
-        return false;
+        return Some(false);
     }
     // Inner shapes overlapping: the shapes overlap.
     let overlapping = match (x.inner(), y.inner(), &x.kind, &y.kind) {
@@ -205,10 +215,7 @@ fn exact_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
         }
         _ => false,
     };
-    if overlapping {
-        return true;
-    }
-    parry_intersects(x, y)
+    overlapping.then_some(true)
 }
 
 /// A box containing the shape, for exact shapes and boxes.
@@ -359,15 +366,27 @@ pub fn within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     y: &PlacedShape<B>,
     clearance: f32,
 ) -> bool {
+    settle(x, y, clearance).unwrap_or_else(|| exact(x, y, clearance))
+}
+
+/// [`within`] where closed forms and the bounding and inner shapes decide it, `None` where it
+/// takes parry: `within(x, y, c) == settle(x, y, c).unwrap_or_else(|| exact(x, y, c))`, so that
+/// a caller with many pairs can look for a pair settled as touching before paying for parry.
+#[inline]
+pub fn settle<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    clearance: f32,
+) -> Option<bool> {
     if clearance <= 0.0 {
-        return intersects(x, y);
+        return settle_intersects(x, y);
     }
     // a lower bound above the clearance: apart (touching would make it zero)
     if lower_distance_exceeds(x, y, clearance) {
-        return false;
+        return Some(false);
     }
     if !bound_is_loose(x, y) {
-        return true;
+        return Some(true);
     }
     // the round shapes inside the exact ones within the clearance: so are the shapes
     let inner = match (x.inner(), y.inner(), &x.kind, &y.kind) {
@@ -377,7 +396,20 @@ pub fn within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
         }
         _ => false,
     };
-    inner || parry_within(x, y, clearance + PARRY_DISTANCE_SLACK)
+    inner.then_some(true)
+}
+
+/// parry's answer to [`within`] for a pair [`settle`] leaves open.
+pub fn exact<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    clearance: f32,
+) -> bool {
+    if clearance <= 0.0 {
+        parry_intersects(x, y)
+    } else {
+        parry_within(x, y, clearance + PARRY_DISTANCE_SLACK)
+    }
 }
 
 /// Whether parry finds the two shapes at most `margin` apart (its closest-points query, which

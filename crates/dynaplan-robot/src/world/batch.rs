@@ -9,6 +9,7 @@ use std::ops::{ControlFlow, Range};
 
 use super::{ShapeGroups, World, grow_box};
 use crate::error::Result;
+use crate::geometry::narrow;
 use crate::geometry::placed::{ExactShape, PlacedShape};
 use crate::geometry::primitives::Aabb;
 
@@ -49,11 +50,13 @@ impl World {
             reach,
         );
         let last = s.slices.len() - 1;
+        let mut open = Vec::new();
         for t in steps {
             let step = t.min(last);
             let slice = &s.slices[step];
             let near = slice.groups.iter().any(|g| g.0.overlaps(&whole));
-            let free = !(s.fixed_links_hit[step] || near && self.hits_slice(&placed, slice));
+            let free =
+                !(s.fixed_links_hit[step] || near && self.hits_slice(&placed, slice, &mut open));
             out.push(free);
         }
         Ok(())
@@ -75,15 +78,23 @@ impl World {
             })
     }
 
-    /// Whether the placed ego touches a moving obstacle of `slice` (one step's).
+    /// Whether the placed ego touches a moving obstacle of `slice` (one step's): every pair the
+    /// bounding and inner shapes settle first, then parry on the pairs they leave open, so that
+    /// a collision any cheap test finds costs no parry query (`open`: scratch space).
     fn hits_slice(
         &self,
         placed: &[(usize, PlacedShape<&ExactShape>)],
         slice: &ShapeGroups,
+        open: &mut Vec<(usize, usize, f32)>,
     ) -> bool {
         let s = &*self.scene;
-        placed
-            .iter()
-            .any(|(link, shape)| s.slice_hits(*link, shape, slice))
+        open.clear();
+        let settled = placed.iter().enumerate().any(|(k, (link, shape))| {
+            s.slice_settles_hit(*link, shape, slice, &mut |j, c| open.push((k, j, c)))
+        });
+        settled
+            || open
+                .iter()
+                .any(|&(k, j, c)| narrow::exact(&placed[k].1, &slice.shapes[j], c))
     }
 }

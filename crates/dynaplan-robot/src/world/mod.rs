@@ -193,6 +193,37 @@ impl ShapeGroups {
         })
     }
 
+    /// [`ShapeGroups::hits_by`] without parry: whether some pair is settled as touching
+    /// ([`narrow::settle`]), the pairs it leaves open handed to `open` (shape index,
+    /// clearance) for [`narrow::exact`].
+    #[inline]
+    fn settles_hit_by(
+        &self,
+        shape: &PlacedShape<&ExactShape>,
+        widest: f32,
+        rule: impl Fn(usize) -> Option<f32>,
+        open: &mut impl FnMut(usize, f32),
+    ) -> bool {
+        let grown = grow_box(&shape.aabb, widest);
+        self.groups.iter().any(|&(aabb, start, end)| {
+            grown.overlaps(&aabb)
+                && (start..end).any(|i| {
+                    let o = &self.shapes[i];
+                    let Some(c) = rule(i) else { return false };
+                    if !grow_box(&shape.aabb, c).overlaps(&o.aabb) {
+                        return false;
+                    }
+                    match narrow::settle(shape, o, c) {
+                        Some(hit) => hit,
+                        None => {
+                            open(i, c);
+                            false
+                        }
+                    }
+                })
+        })
+    }
+
     fn distance(&self, shape: &PlacedShape<&ExactShape>) -> f32 {
         self.shapes
             .iter()
@@ -997,6 +1028,33 @@ impl Scene {
             })
         } else {
             slice.hits_within(shape, self.clearance as f32)
+        }
+    }
+
+    /// [`Scene::slice_hits`] without parry: whether some pair is settled as touching, the pairs
+    /// left open handed to `open` (shape index in `slice`, clearance) for [`narrow::exact`].
+    fn slice_settles_hit(
+        &self,
+        link: usize,
+        shape: &PlacedShape<&ExactShape>,
+        slice: &ShapeGroups,
+        open: &mut impl FnMut(usize, f32),
+    ) -> bool {
+        let r = &self.rules;
+        if r.active {
+            slice.settles_hit_by(
+                shape,
+                r.widest,
+                |j| {
+                    let (k, l) = r.slice_owner[j];
+                    self.pair_tested(link, Some((k, l)))
+                        .then(|| r.slice_clearance[j])
+                },
+                open,
+            )
+        } else {
+            let c = self.clearance as f32;
+            slice.settles_hit_by(shape, c.max(0.0), |_| Some(c), open)
         }
     }
 
