@@ -13,6 +13,16 @@ use crate::geometry::narrow;
 use crate::geometry::placed::{ExactShape, PlacedShape};
 use crate::geometry::primitives::Aabb;
 
+/// The ego placed at one configuration, with what does not move with time (the static
+/// geometry, the ego's own links) tested: the part of a check that is the same at every step.
+pub(crate) struct PlacedEgo<'w> {
+    placed: Vec<(usize, PlacedShape<&'w ExactShape>)>,
+    /// The ego's whole box grown by the widest clearance.
+    whole: Aabb,
+    /// Whether the ego hits what never moves (then it collides at every step).
+    never_free: bool,
+}
+
 impl World {
     /// Whether the ego at `q` is free at each step of `steps`, written to `out` (cleared
     /// first, one entry per step): the same answers and the same count, one collision check a
@@ -24,6 +34,14 @@ impl World {
             return Ok(());
         }
         self.counters.add_collision_checks(steps.len() as u64);
+        let ego = self.place_ego(q);
+        let mut open = Vec::new();
+        out.extend(steps.map(|t| !self.placed_collides(&ego, t, &mut open)));
+        Ok(())
+    }
+
+    /// The ego at `q` (validated) placed, and tested against what never moves.
+    pub(crate) fn place_ego(&self, q: &[f64]) -> PlacedEgo<'_> {
         let s = &*self.scene;
         let mut placed: Vec<(usize, PlacedShape<&ExactShape>)> = Vec::new();
         let _ = s
@@ -32,10 +50,7 @@ impl World {
                 placed.push((link, shape));
                 ControlFlow::Continue(())
             });
-        if self.hits_what_never_moves(q, &placed) {
-            out.extend(steps.map(|_| false));
-            return Ok(());
-        }
+        let never_free = self.hits_what_never_moves(q, &placed);
         // the ego's whole box, grown by the widest clearance: a step where every obstacle's box
         // misses it is decided without a pair test
         let reach = if s.rules.active {
@@ -49,17 +64,28 @@ impl World {
                 .fold(Aabb::EMPTY, |acc, (_, p)| acc.merge(&p.aabb)),
             reach,
         );
-        let last = s.slices.len() - 1;
-        let mut open = Vec::new();
-        for t in steps {
-            let step = t.min(last);
-            let slice = &s.slices[step];
-            let near = slice.groups.iter().any(|g| g.0.overlaps(&whole));
-            let free =
-                !(s.fixed_links_hit[step] || near && self.hits_slice(&placed, slice, &mut open));
-            out.push(free);
+        PlacedEgo {
+            placed,
+            whole,
+            never_free,
         }
-        Ok(())
+    }
+
+    /// Whether the placed ego collides at step `t`: the answer of [`World::is_free`] (negated),
+    /// nothing counted (`open`: scratch space).
+    pub(crate) fn placed_collides(
+        &self,
+        ego: &PlacedEgo<'_>,
+        t: usize,
+        open: &mut Vec<(usize, usize, f32)>,
+    ) -> bool {
+        let s = &*self.scene;
+        let step = t.min(s.slices.len() - 1);
+        let slice = &s.slices[step];
+        ego.never_free
+            || s.fixed_links_hit[step]
+            || slice.groups.iter().any(|g| g.0.overlaps(&ego.whole))
+                && self.hits_slice(&ego.placed, slice, open)
     }
 
     /// Whether the placed ego touches the static geometry or itself (what is the same at every
