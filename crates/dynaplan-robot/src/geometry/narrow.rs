@@ -88,7 +88,20 @@ fn climbing_pair<'a>(
     (cx, sx): (Option<&'a ClimbingHull>, &'a dyn Shape),
     (cy, sy): (Option<&'a ClimbingHull>, &'a dyn Shape),
 ) -> Option<(&'a dyn SupportMap, &'a dyn SupportMap)> {
-    if cx.is_none() && cy.is_none() || sx.as_ball().is_some() || sy.as_ball().is_some() {
+    if cx.is_none() && cy.is_none() {
+        return None;
+    }
+    support_pair((cx, sx), (cy, sy))
+}
+
+/// The pair as the support maps parry's dispatcher hands to GJK for a closest-points query,
+/// a hull through its climbing form: `None` for a pair the dispatcher sends elsewhere (a
+/// ball, a shape without a support function).
+fn support_pair<'a>(
+    (cx, sx): (Option<&'a ClimbingHull>, &'a dyn Shape),
+    (cy, sy): (Option<&'a ClimbingHull>, &'a dyn Shape),
+) -> Option<(&'a dyn SupportMap, &'a dyn SupportMap)> {
+    if sx.as_ball().is_some() || sy.as_ball().is_some() {
         return None;
     }
     let gx: &dyn SupportMap = match cx {
@@ -100,6 +113,22 @@ fn climbing_pair<'a>(
         None => sy.as_support_map()?,
     };
     Some((gx, gy))
+}
+
+/// Calls `f` with the parry pose of `x`, the pose of `y` relative to it and the pair as the
+/// support maps of a closest-points query ([`support_pair`]), where parry decides that query
+/// by GJK.
+pub(crate) fn with_gjk_pair<A: Borrow<ExactShape>, B: Borrow<ExactShape>, R>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    f: impl FnOnce(&Pose, &Pose, &dyn SupportMap, &dyn SupportMap) -> R,
+) -> Option<R> {
+    with_parry(x, |px, sx| {
+        with_parry(y, |py, sy| {
+            let (gx, gy) = support_pair((climbing(x), sx), (climbing(y), sy))?;
+            Some(f(px, &px.inv_mul(py), gx, gy))
+        })
+    })
 }
 
 /// parry's answer for a pair. A pair parry cannot handle counts as colliding (the safe answer).
@@ -412,28 +441,38 @@ pub fn exact<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     }
 }
 
-/// Whether parry finds the two shapes at most `margin` apart (its closest-points query, which
-/// stops as soon as the answer is known).
+/// Whether parry finds the two shapes at most `margin` apart: its closest-points query, which
+/// stops as soon as the answer is known, and, where it returns witness points, their distance.
+/// (parry 0.31's GJK returns witnesses "within the margin" when it stalls, whatever their
+/// distance: regression test `regression_hulls_beyond_the_contact_distance_are_not_called_within_it`.)
 fn parry_within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
     margin: f32,
 ) -> bool {
-    with_parry(x, |px, sx| {
-        with_parry(y, |py, sy| {
-            if let Some((gx, gy)) = climbing_pair((climbing(x), sx), (climbing(y), sy)) {
-                let pos12 = px.inv_mul(py);
-                return !matches!(
-                    query::details::closest_points_support_map_support_map(&pos12, gx, gy, margin),
-                    query::ClosestPoints::Disjoint
-                );
-            }
-            !matches!(
-                query::closest_points(px, sx, py, sy, margin),
-                Ok(query::ClosestPoints::Disjoint)
-            )
+    with_gjk_pair(x, y, |_, pos12, gx, gy| {
+        // the second witness comes in the second shape's frame
+        let c = query::details::closest_points_support_map_support_map(pos12, gx, gy, margin);
+        closest_within(c.transform_by(&Pose::IDENTITY, pos12), margin)
+    })
+    .unwrap_or_else(|| {
+        with_parry(x, |px, sx| {
+            with_parry(y, |py, sy| {
+                query::closest_points(px, sx, py, sy, margin)
+                    .map_or(true, |c| closest_within(c, margin))
+            })
         })
     })
+}
+
+/// Whether a closest-points answer puts the shapes at most `margin` apart: overlapping, or
+/// witness points no farther apart than the margin (both in one frame).
+pub(crate) fn closest_within(c: query::ClosestPoints, margin: f32) -> bool {
+    match c {
+        query::ClosestPoints::Intersecting => true,
+        query::ClosestPoints::WithinMargin(p1, p2) => (p1 - p2).length() <= margin,
+        query::ClosestPoints::Disjoint => false,
+    }
 }
 
 #[cfg(test)]
