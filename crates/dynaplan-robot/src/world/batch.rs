@@ -9,9 +9,9 @@ use std::ops::{ControlFlow, Range};
 
 use super::{ShapeGroups, World, grow_box};
 use crate::error::Result;
-use crate::geometry::narrow;
 use crate::geometry::placed::{ExactShape, PlacedShape};
-use crate::geometry::primitives::Aabb;
+use crate::geometry::primitives::{Aabb, V3};
+use crate::geometry::{axis, narrow};
 
 /// The ego placed at one configuration, with what does not move with time (the static
 /// geometry, the ego's own links) tested: the part of a check that is the same at every step.
@@ -21,6 +21,17 @@ pub(crate) struct PlacedEgo<'w> {
     whole: Aabb,
     /// Whether the ego hits what never moves (then it collides at every step).
     never_free: bool,
+}
+
+impl PlacedEgo<'_> {
+    /// Storage for [`World::place_ego_into`], holding no ego yet.
+    pub(crate) fn empty() -> Self {
+        PlacedEgo {
+            placed: Vec::new(),
+            whole: Aabb::EMPTY,
+            never_free: false,
+        }
+    }
 }
 
 impl World {
@@ -35,22 +46,30 @@ impl World {
         }
         self.counters.add_collision_checks(steps.len() as u64);
         let ego = self.place_ego(q);
-        let mut open = Vec::new();
-        out.extend(steps.map(|t| !self.placed_collides(&ego, t, &mut open)));
+        let mut scratch = StepScratch::default();
+        out.extend(steps.map(|t| !self.placed_collides(&ego, t, &mut scratch)));
         Ok(())
     }
 
     /// The ego at `q` (validated) placed, and tested against what never moves.
     pub(crate) fn place_ego(&self, q: &[f64]) -> PlacedEgo<'_> {
+        let mut ego = PlacedEgo::empty();
+        self.place_ego_into(q, &mut ego);
+        ego
+    }
+
+    /// [`World::place_ego`] into `ego`, reusing its storage.
+    pub(crate) fn place_ego_into<'w>(&'w self, q: &[f64], ego: &mut PlacedEgo<'w>) {
         let s = &*self.scene;
-        let mut placed: Vec<(usize, PlacedShape<&ExactShape>)> = Vec::new();
+        ego.placed.clear();
+        let placed = &mut ego.placed;
         let _ = s
             .ego
             .for_each_placed_shape(q, &s.ego_frame, s.moving_from, |link, shape| {
                 placed.push((link, shape));
                 ControlFlow::Continue(())
             });
-        let never_free = self.hits_what_never_moves(q, &placed);
+        ego.never_free = self.hits_what_never_moves(q, &ego.placed);
         // the ego's whole box, grown by the widest clearance: a step where every obstacle's box
         // misses it is decided without a pair test
         let reach = if s.rules.active {
@@ -58,26 +77,21 @@ impl World {
         } else {
             (s.clearance as f32).max(0.0)
         };
-        let whole = grow_box(
-            &placed
+        ego.whole = grow_box(
+            &ego.placed
                 .iter()
                 .fold(Aabb::EMPTY, |acc, (_, p)| acc.merge(&p.aabb)),
             reach,
         );
-        PlacedEgo {
-            placed,
-            whole,
-            never_free,
-        }
     }
 
     /// Whether the placed ego collides at step `t`: the answer of [`World::is_free`] (negated),
-    /// nothing counted (`open`: scratch space).
+    /// nothing counted (`scratch`: what one step hands the next).
     pub(crate) fn placed_collides(
         &self,
         ego: &PlacedEgo<'_>,
         t: usize,
-        open: &mut Vec<(usize, usize, f32)>,
+        scratch: &mut StepScratch,
     ) -> bool {
         let s = &*self.scene;
         let step = t.min(s.slices.len() - 1);
@@ -85,7 +99,7 @@ impl World {
         ego.never_free
             || s.fixed_links_hit[step]
             || slice.groups.iter().any(|g| g.0.overlaps(&ego.whole))
-                && self.hits_slice(&ego.placed, slice, open)
+                && self.hits_slice(&ego.placed, slice, scratch)
     }
 
     /// Whether the placed ego touches the static geometry or itself (what is the same at every
@@ -105,22 +119,55 @@ impl World {
     }
 
     /// Whether the placed ego touches a moving obstacle of `slice` (one step's): every pair the
-    /// bounding and inner shapes settle first, then parry on the pairs they leave open, so that
-    /// a collision any cheap test finds costs no parry query (`open`: scratch space).
+    /// bounding and inner shapes settle first, then the pairs they leave open, each first
+    /// against the axis that separated it at an earlier step (`geometry::axis`), then by parry;
+    /// a collision any cheap test finds costs no parry query.
     fn hits_slice(
         &self,
         placed: &[(usize, PlacedShape<&ExactShape>)],
         slice: &ShapeGroups,
-        open: &mut Vec<(usize, usize, f32)>,
+        scratch: &mut StepScratch,
     ) -> bool {
         let s = &*self.scene;
+        let StepScratch { open, axes } = scratch;
         open.clear();
         let settled = placed.iter().enumerate().any(|(k, (link, shape))| {
             s.slice_settles_hit(*link, shape, slice, &mut |j, c| open.push((k, j, c)))
         });
-        settled
-            || open
-                .iter()
-                .any(|&(k, j, c)| narrow::exact(&placed[k].1, &slice.shapes[j], c))
+        if settled {
+            return true;
+        }
+        let width = slice.shapes.len();
+        if axes.len() < placed.len() * width {
+            axes.resize(placed.len() * width, None);
+        }
+        open.iter().any(|&(k, j, c)| {
+            let (x, y) = (&placed[k].1, &slice.shapes[j]);
+            if c <= 0.0 {
+                return narrow::exact(x, y, c);
+            }
+            let axis = &mut axes[k * width + j];
+            let margin = c + narrow::PARRY_DISTANCE_SLACK;
+            if let Some(d) = axis
+                && axis::separates(x, y, d, margin)
+            {
+                return false;
+            }
+            match axis::within_with_axis(x, y, margin) {
+                Some((near, d)) => {
+                    *axis = d;
+                    near
+                }
+                None => narrow::exact(x, y, c),
+            }
+        })
     }
+}
+
+/// What one step of a batched check hands the next: the pairs left open (scratch space) and,
+/// per pair of an ego shape and an obstacle shape, the direction that last separated them.
+#[derive(Default)]
+pub(crate) struct StepScratch {
+    open: Vec<(usize, usize, f32)>,
+    axes: Vec<Option<V3>>,
 }

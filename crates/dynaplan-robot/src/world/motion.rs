@@ -6,6 +6,7 @@
 //! the continuous-time model the step interval between consecutive poses is certified too
 //! ([`World::is_free_between`]), in time order with the poses.
 
+use super::batch::{PlacedEgo, StepScratch};
 use super::{TimeModel, World};
 use crate::cspace::{distance, interpolate_into, steps_for_distance};
 use crate::error::Result;
@@ -106,11 +107,16 @@ impl World {
         let mut checked = 0u64;
         let mut collision = None;
         let mut in_interval = false;
+        // each pose placed once and its pairs settled before parry, the axes that separated a
+        // pair at one pose tried first at the next (the batched check's step test)
+        let mut ego = PlacedEgo::empty();
+        let mut scratch = StepScratch::default();
         if self.time_model() == TimeModel::Discrete {
             for k in poses {
                 interpolate_into(from, to, k, steps, q);
                 checked += 1;
-                if self.collides_unchecked(q, t0 + k) {
+                self.place_ego_into(q, &mut ego);
+                if self.placed_collides(&ego, t0 + k, &mut scratch) {
                     collision = Some(k);
                     break;
                 }
@@ -127,7 +133,8 @@ impl World {
                 }
                 if poses.contains(&k) {
                     checked += 1;
-                    if self.collides_unchecked(q, t0 + k) {
+                    self.place_ego_into(q, &mut ego);
+                    if self.placed_collides(&ego, t0 + k, &mut scratch) {
                         collision = Some(k);
                         break;
                     }

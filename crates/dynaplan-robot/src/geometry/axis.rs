@@ -1,0 +1,108 @@
+//! Separating axes: a direction along which two placed shapes are proved apart by two support
+//! queries, remembered from GJK from one step of a batched check to the next.
+//!
+//! When GJK finds two convex shapes farther apart than a margin, it returns the direction `d`
+//! along which it proved it: `min_{q ∈ B} d·q − max_{p ∈ A} d·p > margin`. Between consecutive
+//! steps an obstacle moves a few centimetres, so the same direction usually still separates
+//! the pair, and checking that costs one support query per shape instead of a whole GJK run.
+//! A direction that fails to prove the separation proves nothing: GJK decides as before. The
+//! proof asks for a little more than the margin ([`guard`]), beyond the band in which GJK's
+//! own tolerance could answer either way, so that the answer is always the one GJK gives.
+
+use std::borrow::Borrow;
+
+use parry3d::math::Vector;
+use parry3d::query;
+use parry3d::query::gjk::{GJKResult, VoronoiSimplex};
+
+use super::narrow::with_gjk_pair;
+use super::placed::{ExactShape, PlacedShape, ShapeKind};
+use super::primitives::V3;
+
+/// How much farther apart than `margin` a separating axis must prove two shapes for GJK to
+/// answer "apart" too: GJK stops once its bounds agree within 0.34 % (parry's `sqrt(ε)`
+/// tolerance), so half a percent and 10 µm lie beyond its band.
+#[inline]
+pub fn guard(margin: f32) -> f32 {
+    margin.max(0.0) * 1.005 + 1e-5
+}
+
+/// `max_{p ∈ shape} d·p`: how far the shape reaches along `d` (world frame), `None` for a shape
+/// without a support function (a triangle mesh).
+pub fn reach<S: Borrow<ExactShape>>(shape: &PlacedShape<S>, d: &V3) -> Option<f32> {
+    match &shape.kind {
+        ShapeKind::Round(r) => Some(d.dot(&r.a).max(d.dot(&r.b)) + r.r * d.norm()),
+        ShapeKind::Box(b) => Some(
+            d.dot(&b.center)
+                + (0..3)
+                    .map(|i| d.dot(&b.rot.column(i)).abs() * b.half[i])
+                    .sum::<f32>(),
+        ),
+        ShapeKind::Exact(e) => {
+            let pose = e.pose();
+            let local = pose.rot.transpose() * d;
+            let dir = Vector::new(local.x, local.y, local.z);
+            let part = e.part.borrow();
+            let p = match &part.climbing {
+                Some(c) => parry3d::shape::SupportMap::local_support_point(c, dir),
+                None => part.shape.as_support_map()?.local_support_point(dir),
+            };
+            Some(d.dot(&pose.pos) + local.dot(&V3::new(p.x, p.y, p.z)))
+        }
+    }
+}
+
+/// Whether `d` (world frame, pointing from `x` toward `y`) proves the two shapes more than
+/// [`guard`]`(margin)` apart.
+#[inline]
+pub fn separates<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    d: &V3,
+    margin: f32,
+) -> bool {
+    let (Some(ax), Some(ay)) = (reach(x, d), reach(y, &-d)) else {
+        return false;
+    };
+    // min over y of d·q is −(reach of y along −d)
+    -ay - ax > guard(margin)
+}
+
+/// Whether parry finds the two shapes at most `margin` apart (its closest-points query, as
+/// `narrow::exact` asks it for a positive clearance), with the direction that separates them
+/// when they are farther apart (world frame, from `x` toward `y`): `None` when the pair is not
+/// one GJK decides.
+pub fn within_with_axis<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    margin: f32,
+) -> Option<(bool, Option<V3>)> {
+    with_gjk_pair(x, y, |pos1, pos12, gx, gy| {
+        let r = query::details::closest_points_support_map_support_map_with_params(
+            pos12,
+            gx,
+            gy,
+            margin,
+            &mut VoronoiSimplex::new(),
+            None,
+        );
+        let world = |dir: Vector| {
+            let w = pos1.rotation * dir;
+            Some(V3::new(w.x, w.y, w.z))
+        };
+        match r {
+            GJKResult::NoIntersection(dir) => (false, world(dir)),
+            // both witnesses in the first shape's frame: within only where they are (GJK
+            // stalls with witnesses beyond the margin, see `narrow::parry_within`)
+            GJKResult::ClosestPoints(p1, p2, _) => {
+                let gap = p2 - p1;
+                if gap.length() <= margin {
+                    (true, None)
+                } else {
+                    (false, gap.try_normalize().and_then(world))
+                }
+            }
+            _ => (true, None),
+        }
+    })
+}
