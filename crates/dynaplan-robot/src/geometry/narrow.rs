@@ -560,6 +560,47 @@ mod tests {
     }
 
     #[test]
+    fn a_remembered_separating_axis_proves_only_what_parry_finds_and_gjk_with_an_axis_agrees() {
+        use crate::geometry::axis;
+        use crate::geometry::primitives::V3;
+        let mut d = Draw(0x5eed_0034);
+        let (mut proved, mut tried) = (0, 0);
+        for i in 0..4000 {
+            let (ka, kb) = ((i % 5) as u8, (i / 5 % 5) as u8);
+            let (a, b) = (shape(ka, &mut d), shape(kb, &mut d));
+            let (fa, fb) = (pose(&mut d), pose(&mut d));
+            let (x, y) = (a.place(&fa), b.place(&fb));
+            let margin = d.next(0.0005, 0.02) as f32;
+            // the GJK query with its axis answers as the plain one
+            let Some((near, found)) = axis::within_with_axis(&x, &y, margin) else {
+                continue;
+            };
+            assert_eq!(near, parry_within(&x, &y, margin), "pair {i}");
+            let Some(dir) = found else { continue };
+            // the axis at the next step: the second shape moved a little
+            let moved = Frame {
+                rot: fb.rot,
+                pos: fb.pos + V3::new(0.01, -0.02, 0.015) * (d.next(-1.0, 1.0) as f32),
+            };
+            let y2 = b.place(&moved);
+            tried += 1;
+            if axis::separates(&x, &y2, &dir, margin) {
+                proved += 1;
+                let true_distance = parry_distance(&x, &y2);
+                assert!(
+                    true_distance > margin,
+                    "pair {i}: the axis proved more than {margin} but parry finds {true_distance}"
+                );
+                assert!(!parry_within(&x, &y2, margin), "pair {i}: GJK disagrees");
+            }
+        }
+        assert!(
+            tried > 500 && proved > tried / 4,
+            "{proved} proved of {tried}"
+        );
+    }
+
+    #[test]
     fn lower_distances_never_exceed_the_true_distance() {
         let mut d = Draw(0x9e37_79b9_7f4a_7c15);
         let mut tighter = 0;
