@@ -121,15 +121,18 @@ fn support_pair<'a>(
 pub(crate) fn with_gjk_pair<A: Borrow<ExactShape>, B: Borrow<ExactShape>, R>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
-    f: impl FnOnce(&Pose, &Pose, &dyn SupportMap, &dyn SupportMap) -> R,
+    f: impl FnOnce(&Pose, &Pose, GjkSide<'_>, GjkSide<'_>) -> R,
 ) -> Option<R> {
     with_parry(x, |px, sx| {
         with_parry(y, |py, sy| {
             let (gx, gy) = support_pair((climbing(x), sx), (climbing(y), sy))?;
-            Some(f(px, &px.inv_mul(py), gx, gy))
+            Some(f(px, &px.inv_mul(py), (sx, gx), (sy, gy)))
         })
     })
 }
+
+/// One shape of a GJK pair: the parry shape, and the support map GJK asks.
+pub(crate) type GjkSide<'a> = (&'a dyn Shape, &'a dyn SupportMap);
 
 /// parry's answer for a pair. A pair parry cannot handle counts as colliding (the safe answer).
 /// A pair with a cylinder is decided by parry's distance: parry 0.31's `intersection_test`
@@ -450,7 +453,7 @@ fn parry_within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     y: &PlacedShape<B>,
     margin: f32,
 ) -> bool {
-    with_gjk_pair(x, y, |_, pos12, gx, gy| {
+    with_gjk_pair(x, y, |_, pos12, (_, gx), (_, gy)| {
         // the second witness comes in the second shape's frame
         let c = query::details::closest_points_support_map_support_map(pos12, gx, gy, margin);
         closest_within(c.transform_by(&Pose::IDENTITY, pos12), margin)
@@ -560,7 +563,8 @@ mod tests {
     }
 
     #[test]
-    fn a_remembered_separating_axis_proves_only_what_parry_finds_and_gjk_with_an_axis_agrees() {
+    fn a_remembered_separating_axis_proves_only_what_parry_finds_and_gjk_asked_for_an_axis_agrees()
+    {
         use crate::geometry::axis;
         use crate::geometry::primitives::V3;
         let mut d = Draw(0x5eed_0034);
@@ -570,12 +574,28 @@ mod tests {
             let (a, b) = (shape(ka, &mut d), shape(kb, &mut d));
             let (fa, fb) = (pose(&mut d), pose(&mut d));
             let (x, y) = (a.place(&fa), b.place(&fb));
-            let margin = d.next(0.0005, 0.02) as f32;
+            // half the pairs asked for an overlap (no clearance), half within a margin
+            let overlap = i % 2 == 0;
+            let margin = if overlap {
+                1e-4
+            } else {
+                d.next(0.0005, 0.02) as f32
+            };
             // the GJK query with its axis answers as the plain one
-            let Some((near, found)) = axis::within_with_axis(&x, &y, margin) else {
+            let asked = if overlap {
+                axis::intersects_with_axis(&x, &y)
+            } else {
+                axis::within_with_axis(&x, &y, margin)
+            };
+            let Some((near, found)) = asked else {
                 continue;
             };
-            assert_eq!(near, parry_within(&x, &y, margin), "pair {i}");
+            let plain = if overlap {
+                parry_intersects(&x, &y)
+            } else {
+                parry_within(&x, &y, margin)
+            };
+            assert_eq!(near, plain, "pair {i}");
             let Some(dir) = found else { continue };
             // the axis at the next step: the second shape moved a little
             let moved = Frame {
@@ -592,6 +612,10 @@ mod tests {
                     "pair {i}: the axis proved more than {margin} but parry finds {true_distance}"
                 );
                 assert!(!parry_within(&x, &y2, margin), "pair {i}: GJK disagrees");
+                assert!(
+                    !parry_intersects(&x, &y2),
+                    "pair {i}: parry finds an overlap"
+                );
             }
         }
         assert!(

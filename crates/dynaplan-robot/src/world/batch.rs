@@ -143,17 +143,25 @@ impl World {
         }
         open.iter().any(|&(k, j, c)| {
             let (x, y) = (&placed[k].1, &slice.shapes[j]);
-            if c <= 0.0 {
-                return narrow::exact(x, y, c);
-            }
             let axis = &mut axes[k * width + j];
-            let margin = c + narrow::PARRY_DISTANCE_SLACK;
+            // what the axis must prove: the margin parry is asked about, or for an overlap
+            // test a tenth of a millimetre
+            let margin = if c > 0.0 {
+                c + narrow::PARRY_DISTANCE_SLACK
+            } else {
+                1e-4
+            };
             if let Some(d) = axis
                 && axis::separates(x, y, d, margin)
             {
                 return false;
             }
-            match axis::within_with_axis(x, y, margin) {
+            let asked = if c > 0.0 {
+                axis::within_with_axis(x, y, margin)
+            } else {
+                axis::intersects_with_axis(x, y)
+            };
+            match asked {
                 Some((near, d)) => {
                     *axis = d;
                     near
