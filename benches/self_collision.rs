@@ -7,6 +7,9 @@
 //! One iteration answers the same 1,000 seeded queries (random configurations within the
 //! limits at random steps); criterion's throughput is per query.
 //!
+//! A second group, `panda_motion`, validates short motions in the same worlds; its throughput
+//! is per pose checked.
+//!
 //! Run: `cargo bench --bench self_collision` (medians and the ratio in docs/benchmarks.md).
 
 mod common;
@@ -18,7 +21,7 @@ use common::random_q;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use dynaplan::robot::cspace::straight_line;
 use dynaplan::robot::{
-    AllowedCollisions, Cuboid, ObstacleArm, UrdfOptions, World, WorldBuilder, load_arm,
+    AllowedCollisions, Cuboid, ObstacleArm, TimeModel, UrdfOptions, World, WorldBuilder, load_arm,
 };
 use dynaplan::scenario::fixtures::fixture;
 use nalgebra::{Isometry3, Vector3};
@@ -28,8 +31,8 @@ use rand::{RngExt, SeedableRng};
 /// A query: a configuration at a step.
 type Query = (Vec<f64>, usize);
 
-/// The three worlds by name, and the queries.
-fn worlds() -> (Vec<(&'static str, World)>, Vec<Query>) {
+/// The three worlds by name (in time model `model`), and the queries.
+fn worlds(model: TimeModel) -> (Vec<(&'static str, World)>, Vec<Query>) {
     let urdf = fixture("robots/franka_panda/panda.urdf");
     let arm = Arc::new(load_arm(&urdf, &UrdfOptions::default()).unwrap());
     let mut rng = StdRng::seed_from_u64(16);
@@ -46,6 +49,7 @@ fn worlds() -> (Vec<(&'static str, World)>, Vec<Query>) {
             })
             .cuboid(Cuboid::axis_aligned([0.45, 0.4, 0.3], [0.1, 0.1, 0.3]))
             .horizon(40)
+            .time_model(model)
     };
     let srdf = AllowedCollisions::load_srdf(fixture("robots/franka_panda/panda.srdf")).unwrap();
     let worlds = vec![
@@ -63,7 +67,7 @@ fn worlds() -> (Vec<(&'static str, World)>, Vec<Query>) {
 }
 
 fn self_collision(c: &mut Criterion) {
-    let (worlds, queries) = worlds();
+    let (worlds, queries) = worlds(TimeModel::default());
     let mut group = c.benchmark_group("panda_is_free");
     group.throughput(Throughput::Elements(queries.len() as u64));
     for (name, world) in &worlds {
@@ -85,5 +89,50 @@ fn self_collision(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, self_collision);
+/// Short motions as a roadmap's edges are (each joint within 0.25 rad, about ten poses at the
+/// default speed), from random configurations at random steps, in the discrete time model: the
+/// configuration check per pose inside a motion validation, where consecutive poses share
+/// their separating axes. Throughput: the collision checks one pass counts.
+fn motion_validation(c: &mut Criterion) {
+    let (worlds, _) = worlds(TimeModel::Discrete);
+    let mut rng = StdRng::seed_from_u64(34);
+    let arm = worlds[0].1.ego().clone();
+    let motions: Vec<(Vec<f64>, Vec<f64>, usize)> = (0..300)
+        .map(|_| {
+            let a = random_q(&arm, &mut rng);
+            let b: Vec<f64> = a
+                .iter()
+                .zip(arm.chain().dofs())
+                .map(|(x, d)| (x + rng.random_range(-0.25..0.25)).clamp(d.lower, d.upper))
+                .collect();
+            (a, b, rng.random_range(0..30))
+        })
+        .collect();
+    let mut group = c.benchmark_group("panda_motion");
+    for (name, world) in &worlds {
+        let before = world.counts().collision_checks;
+        let free = motions
+            .iter()
+            .filter(|(a, b, t)| world.check_motion(a, b, *t).unwrap().is_free())
+            .count();
+        let checks = world.counts().collision_checks - before;
+        eprintln!(
+            "{name}: {free} of {} motions free, {checks} poses checked",
+            motions.len()
+        );
+        group.throughput(Throughput::Elements(checks));
+        group.bench_function(*name, |b| {
+            b.iter(|| {
+                let mut free = 0;
+                for (a, q, t) in &motions {
+                    free += world.check_motion(black_box(a), q, *t).unwrap().is_free() as usize;
+                }
+                free
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, self_collision, motion_validation);
 criterion_main!(benches);

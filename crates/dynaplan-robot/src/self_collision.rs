@@ -28,9 +28,9 @@ use std::path::Path;
 
 use crate::arm::Arm;
 use crate::error::{Result, RobotError};
-use crate::geometry::narrow;
+use crate::geometry::{axis, narrow};
 use crate::geometry::placed::{ExactShape, Frame, PlacedShape};
-use crate::geometry::primitives::Aabb;
+use crate::geometry::primitives::{Aabb, V3};
 
 /// Why a pair of links is allowed to touch (SRDF's `reason` attribute).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -343,6 +343,14 @@ thread_local! {
         const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
 }
 
+/// What the pair tests of one query hand the next: the pairs left open (scratch space) and the
+/// direction that last separated each pair.
+#[derive(Debug, Default)]
+pub(crate) struct PairScratch {
+    open: Vec<u32>,
+    axes: Vec<Option<V3>>,
+}
+
 /// The shape pairs a world tests for self-collision, compiled from an arm and its allow list.
 #[derive(Debug, Clone)]
 pub struct SelfCollisionCheck {
@@ -413,6 +421,49 @@ impl SelfCollisionCheck {
     /// Number of shape pairs checked.
     pub fn shape_pairs(&self) -> usize {
         self.pairs.len()
+    }
+
+    /// Whether the placed shapes of an arm (every shape, in its placement order) touch each
+    /// other in a checked pair: the answer of [`SelfCollisionCheck::collides`] without
+    /// obstacles, each pair settled by its boxes and bounds first, then the open ones against
+    /// the axis that separated them last time (kept in `scratch` from one pose to the next),
+    /// then by parry.
+    pub(crate) fn collides_among(
+        &self,
+        placed: &[(usize, PlacedShape<&ExactShape>)],
+        scratch: &mut PairScratch,
+    ) -> bool {
+        let PairScratch { open, axes } = scratch;
+        if axes.len() < self.pairs.len() {
+            axes.resize(self.pairs.len(), None);
+        }
+        open.clear();
+        let settled = self.pairs.iter().enumerate().any(|(i, &(a, b))| {
+            let (pa, pb) = (&placed[a as usize].1, &placed[b as usize].1);
+            pa.aabb.overlaps(&pb.aabb)
+                && narrow::settle(pa, pb, 0.0).unwrap_or_else(|| {
+                    open.push(i as u32);
+                    false
+                })
+        });
+        settled
+            || open.iter().any(|&i| {
+                let (a, b) = self.pairs[i as usize];
+                let (pa, pb) = (&placed[a as usize].1, &placed[b as usize].1);
+                let axis = &mut axes[i as usize];
+                if let Some(d) = axis
+                    && axis::separates(pa, pb, d, axis::OVERLAP_PROOF)
+                {
+                    return false;
+                }
+                match axis::intersects_with_axis(pa, pb) {
+                    Some((hit, d)) => {
+                        *axis = d;
+                        hit
+                    }
+                    None => narrow::exact(pa, pb, 0.0),
+                }
+            })
     }
 
     /// Whether `arm` at `q` (valid, root at `base`) touches an obstacle or itself: every shape

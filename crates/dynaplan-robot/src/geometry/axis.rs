@@ -27,6 +27,10 @@ pub fn guard(margin: f32) -> f32 {
     margin.max(0.0) * 1.005 + 1e-5
 }
 
+/// What an axis must prove for an overlap test (no clearance): the shapes more than a tenth
+/// of a millimetre apart.
+pub const OVERLAP_PROOF: f32 = 1e-4;
+
 /// `max_{p ∈ shape} d·p`: how far the shape reaches along `d` (world frame), `None` for a shape
 /// without a support function (a triangle mesh).
 pub fn reach<S: Borrow<ExactShape>>(shape: &PlacedShape<S>, d: &V3) -> Option<f32> {

@@ -11,16 +11,23 @@ use super::{ShapeGroups, World, grow_box};
 use crate::error::Result;
 use crate::geometry::placed::{ExactShape, PlacedShape};
 use crate::geometry::primitives::{Aabb, V3};
+use crate::self_collision::PairScratch;
 use crate::geometry::{axis, narrow};
 
 /// The ego placed at one configuration, with what does not move with time (the static
 /// geometry, the ego's own links) tested: the part of a check that is the same at every step.
 pub(crate) struct PlacedEgo<'w> {
+    /// The placed shapes with their links: every shape where self-collision is checked (in
+    /// placement order, as its pairs number them), else those of the moving links.
     placed: Vec<(usize, PlacedShape<&'w ExactShape>)>,
+    /// Where the moving links' shapes start in `placed`.
+    first_moving: usize,
     /// The ego's whole box grown by the widest clearance.
     whole: Aabb,
     /// Whether the ego hits what never moves (then it collides at every step).
     never_free: bool,
+    /// The self-collision pairs' scratch, kept from one pose to the next.
+    pairs: PairScratch,
 }
 
 impl PlacedEgo<'_> {
@@ -28,8 +35,10 @@ impl PlacedEgo<'_> {
     pub(crate) fn empty() -> Self {
         PlacedEgo {
             placed: Vec::new(),
+            first_moving: 0,
             whole: Aabb::EMPTY,
             never_free: false,
+            pairs: PairScratch::default(),
         }
     }
 }
@@ -58,18 +67,36 @@ impl World {
         ego
     }
 
-    /// [`World::place_ego`] into `ego`, reusing its storage.
+    /// [`World::place_ego`] into `ego`, reusing its storage (and the self-collision pairs'
+    /// separating axes of the pose before).
     pub(crate) fn place_ego_into<'w>(&'w self, q: &[f64], ego: &mut PlacedEgo<'w>) {
         let s = &*self.scene;
+        // every shape where the self-collision pairs need them
+        let from = if s.self_check.is_some() {
+            0
+        } else {
+            s.moving_from
+        };
         ego.placed.clear();
         let placed = &mut ego.placed;
         let _ = s
             .ego
-            .for_each_placed_shape(q, &s.ego_frame, s.moving_from, |link, shape| {
+            .for_each_placed_shape(q, &s.ego_frame, from, |link, shape| {
                 placed.push((link, shape));
                 ControlFlow::Continue(())
             });
-        ego.never_free = self.hits_what_never_moves(q, &ego.placed);
+        ego.first_moving = ego
+            .placed
+            .iter()
+            .position(|(link, _)| *link >= s.moving_from)
+            .unwrap_or(ego.placed.len());
+        let moving = &ego.placed[ego.first_moving..];
+        ego.never_free = moving
+            .iter()
+            .any(|(link, shape)| s.static_hits(*link, shape))
+            || s.self_check
+                .as_ref()
+                .is_some_and(|check| check.collides_among(&ego.placed, &mut ego.pairs));
         // the ego's whole box, grown by the widest clearance: a step where every obstacle's box
         // misses it is decided without a pair test
         let reach = if s.rules.active {
@@ -78,7 +105,7 @@ impl World {
             (s.clearance as f32).max(0.0)
         };
         ego.whole = grow_box(
-            &ego.placed
+            &ego.placed[ego.first_moving..]
                 .iter()
                 .fold(Aabb::EMPTY, |acc, (_, p)| acc.merge(&p.aabb)),
             reach,
@@ -99,23 +126,7 @@ impl World {
         ego.never_free
             || s.fixed_links_hit[step]
             || slice.groups.iter().any(|g| g.0.overlaps(&ego.whole))
-                && self.hits_slice(&ego.placed, slice, scratch)
-    }
-
-    /// Whether the placed ego touches the static geometry or itself (what is the same at every
-    /// step).
-    fn hits_what_never_moves(
-        &self,
-        q: &[f64],
-        placed: &[(usize, PlacedShape<&ExactShape>)],
-    ) -> bool {
-        let s = &*self.scene;
-        placed
-            .iter()
-            .any(|(link, shape)| s.static_hits(*link, shape))
-            || s.self_check.as_ref().is_some_and(|check| {
-                check.collides(&s.ego, q, &s.ego_frame, s.moving_from, |_, _| false)
-            })
+                && self.hits_slice(&ego.placed[ego.first_moving..], slice, scratch)
     }
 
     /// Whether the placed ego touches a moving obstacle of `slice` (one step's): every pair the
@@ -149,7 +160,7 @@ impl World {
             let margin = if c > 0.0 {
                 c + narrow::PARRY_DISTANCE_SLACK
             } else {
-                1e-4
+                axis::OVERLAP_PROOF
             };
             if let Some(d) = axis
                 && axis::separates(x, y, d, margin)
