@@ -68,7 +68,11 @@
 //! tested by specialised closed-form routines (`geometry/primitives.rs`); cylinders and meshes are
 //! first filtered by a bounding capsule (and an inner capsule that proves contact), then handed to
 //! parry3d, which is also the reference the specialised routines are property-tested against.
-//! Configurations are `f64`; the collision model works in `f32`.
+//! Convex hulls answer GJK's support queries by hill climbing over their vertex graph
+//! ([`geometry::hull::ClimbingHull`]: parry's vertex, found in a few dozen dot products), and a
+//! batched check or a motion tries each pair GJK would decide first along the axis that
+//! separated it at the step or pose before. Configurations are `f64`; the collision model works
+//! in `f32`.
 //!
 //! ## What is not here
 //!
