@@ -28,9 +28,9 @@ use std::path::Path;
 
 use crate::arm::Arm;
 use crate::error::{Result, RobotError};
-use crate::geometry::{axis, narrow};
 use crate::geometry::placed::{ExactShape, Frame, PlacedShape};
 use crate::geometry::primitives::{Aabb, V3};
+use crate::geometry::{axis, narrow};
 
 /// Why a pair of links is allowed to touch (SRDF's `reason` attribute).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]

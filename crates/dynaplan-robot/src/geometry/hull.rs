@@ -14,23 +14,9 @@ use parry3d::shape::{ConvexPolyhedron, SupportMap};
 
 use super::primitives::{Round, V3};
 
-/// Directions whose extreme vertices seed the climb: the axes and the cube's diagonals.
-const SEED_DIRECTIONS: [[f32; 3]; 14] = [
-    [1.0, 0.0, 0.0],
-    [-1.0, 0.0, 0.0],
-    [0.0, 1.0, 0.0],
-    [0.0, -1.0, 0.0],
-    [0.0, 0.0, 1.0],
-    [0.0, 0.0, -1.0],
-    [1.0, 1.0, 1.0],
-    [1.0, 1.0, -1.0],
-    [1.0, -1.0, 1.0],
-    [1.0, -1.0, -1.0],
-    [-1.0, 1.0, 1.0],
-    [-1.0, 1.0, -1.0],
-    [-1.0, -1.0, 1.0],
-    [-1.0, -1.0, -1.0],
-];
+/// Cells per edge of a cube face in the map of directions to their support vertices that
+/// seeds each climb (6 · 8 · 8 directions).
+const MAP_CELLS: usize = 8;
 
 /// Below this many vertices a scan is as fast as a climb.
 const SCAN_BELOW: usize = 24;
@@ -42,8 +28,10 @@ pub struct ClimbingHull {
     /// Neighbours of vertex `i`: `neighbours[starts[i]..starts[i + 1]]`.
     starts: Vec<u32>,
     neighbours: Vec<u32>,
-    /// The extreme vertex along each of [`SEED_DIRECTIONS`].
-    seeds: [u32; 14],
+    /// The support vertex of the centre direction of each cell of a cube map
+    /// ([`MAP_CELLS`]² cells on each of the six faces): where a climb along a direction in that
+    /// cell starts, a step or two from its end.
+    seeds: Vec<u32>,
 }
 
 impl ClimbingHull {
@@ -75,10 +63,9 @@ impl ClimbingHull {
         if starts.windows(2).any(|w| w[0] == w[1]) {
             return None;
         }
-        let mut seeds = [0u32; 14];
-        for (s, d) in seeds.iter_mut().zip(SEED_DIRECTIONS) {
-            *s = scan(Vector::new(d[0], d[1], d[2]), &points) as u32;
-        }
+        let seeds = (0..6 * MAP_CELLS * MAP_CELLS)
+            .map(|cell| scan(cell_direction(cell), &points) as u32)
+            .collect();
         Some(ClimbingHull {
             points,
             starts,
@@ -91,14 +78,9 @@ impl ClimbingHull {
     /// what a scan of every vertex returns.
     pub fn support_id(&self, dir: Vector) -> usize {
         let p = &self.points;
-        // the best seed
-        let (mut at, mut best) = (self.seeds[0] as usize, p[self.seeds[0] as usize].dot(dir));
-        for &s in &self.seeds[1..] {
-            let d = p[s as usize].dot(dir);
-            if d > best || (d == best && (s as usize) < at) {
-                (at, best) = (s as usize, d);
-            }
-        }
+        // the seed of the direction's cell
+        let mut at = self.seeds[direction_cell(dir)] as usize;
+        let mut best = p[at].dot(dir);
         // steepest ascent
         loop {
             let (mut next, mut next_dot) = (at, best);
@@ -148,6 +130,45 @@ impl SupportMap for ClimbingHull {
     #[inline]
     fn local_support_point(&self, dir: Vector) -> Vector {
         self.points[self.support_id(dir)]
+    }
+}
+
+/// The cell of the cube map a direction falls in: the face of its largest coordinate, then
+/// the other two coordinates over it on a [`MAP_CELLS`]² grid (a zero or non-finite direction
+/// falls in some cell: the climb finds the answer from any vertex).
+#[inline]
+fn direction_cell(d: Vector) -> usize {
+    let a = d.abs();
+    let (axis, u, v, m) = if a.x >= a.y && a.x >= a.z {
+        (0, d.y, d.z, d.x)
+    } else if a.y >= a.z {
+        (1, d.z, d.x, d.y)
+    } else {
+        (2, d.x, d.y, d.z)
+    };
+    let face = 2 * axis + usize::from(m < 0.0);
+    let n = MAP_CELLS as f32;
+    let cell = |c: f32| {
+        let x = ((c / m.abs() + 1.0) * 0.5 * n) as usize; // NaN and negatives cast to 0
+        x.min(MAP_CELLS - 1)
+    };
+    (face * MAP_CELLS + cell(u)) * MAP_CELLS + cell(v)
+}
+
+/// The centre direction of cube-map cell `cell` (the inverse of [`direction_cell`]).
+fn cell_direction(cell: usize) -> Vector {
+    let (face, i, j) = (
+        cell / (MAP_CELLS * MAP_CELLS),
+        cell / MAP_CELLS % MAP_CELLS,
+        cell % MAP_CELLS,
+    );
+    let c = |k: usize| (k as f32 + 0.5) / MAP_CELLS as f32 * 2.0 - 1.0;
+    let (u, v) = (c(i), c(j));
+    let m = if face % 2 == 0 { 1.0 } else { -1.0 };
+    match face / 2 {
+        0 => Vector::new(m, u, v),
+        1 => Vector::new(v, m, u),
+        _ => Vector::new(u, v, m),
     }
 }
 
@@ -370,6 +391,22 @@ mod tests {
                 .map(|p| p.length())
                 .fold(0.0f32, f32::max);
             assert!(outer.r < 0.7 * sphere, "outer {} sphere {sphere}", outer.r);
+        }
+    }
+
+    #[test]
+    fn every_cell_centre_maps_to_its_cell() {
+        for cell in 0..6 * MAP_CELLS * MAP_CELLS {
+            assert_eq!(direction_cell(cell_direction(cell)), cell);
+            assert_eq!(direction_cell(cell_direction(cell) * 3.5), cell);
+        }
+        // degenerate directions fall in some cell
+        for d in [
+            Vector::ZERO,
+            Vector::splat(f32::NAN),
+            Vector::new(f32::INFINITY, 0.0, 1.0),
+        ] {
+            assert!(direction_cell(d) < 6 * MAP_CELLS * MAP_CELLS);
         }
     }
 

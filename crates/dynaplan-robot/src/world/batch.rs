@@ -11,8 +11,8 @@ use super::{ShapeGroups, World, grow_box};
 use crate::error::Result;
 use crate::geometry::placed::{ExactShape, PlacedShape};
 use crate::geometry::primitives::{Aabb, V3};
-use crate::self_collision::PairScratch;
 use crate::geometry::{axis, narrow};
+use crate::self_collision::PairScratch;
 
 /// The ego placed at one configuration, with what does not move with time (the static
 /// geometry, the ego's own links) tested: the part of a check that is the same at every step.
