@@ -102,6 +102,84 @@ fn batched_steps_answer_and_count_as_the_scalar_check_in_every_kind_of_world() {
     assert!(blocked > 20, "only {blocked} waits blocked between steps");
 }
 
+/// A motion check (its poses placed once each, their pairs' separating axes and the step
+/// intervals' end bounds carried from one to the next) answers and counts as the motion checked
+/// one query at a time: `is_free_between` for each interval, then `is_free` for each pose, in
+/// time order, stopping at the first that fails.
+#[test]
+fn a_motion_answers_and_counts_as_its_intervals_and_poses_one_by_one() {
+    let mut worlds: Vec<(String, World)> = Vec::new();
+    for env in ["2arms", "kuka7", "kuka3arms"] {
+        worlds.push((env.to_string(), preset_world(env, 3)));
+    }
+    worlds.push((
+        "panda workcell".into(),
+        scene_world("scenes/panda_workcell.toml", None),
+    ));
+    let (mut free, mut in_interval, mut at_pose) = (0, 0, 0);
+    for (i, (name, world)) in worlds.iter().enumerate() {
+        let chain = world.ego().chain();
+        let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
+        let mut rng = ChaCha8Rng::seed_from_u64(40 + i as u64);
+        for _ in 0..40 {
+            let a: Vec<f64> = lo
+                .iter()
+                .zip(&hi)
+                .map(|(l, h)| l + (h - l) * rng.random::<f64>())
+                .collect();
+            // a short motion, as a roadmap edge is
+            let b: Vec<f64> = a
+                .iter()
+                .zip(lo.iter().zip(&hi))
+                .map(|(x, (l, h))| (x + rng.random_range(-0.3..0.3)).clamp(*l, *h))
+                .collect();
+            let t0 = rng.random_range(0..world.horizon());
+            let (batched, scalar) = (world.fork(), world.fork());
+            let m = batched.check_motion(&a, &b, t0).unwrap();
+            // the same motion, query by query
+            let steps = m.steps;
+            let mut expected = (None, false);
+            let mut prev = a.clone();
+            for k in 0..=steps {
+                let q: Vec<f64> = a
+                    .iter()
+                    .zip(&b)
+                    .map(|(x, y)| x + (y - x) * k as f64 / steps.max(1) as f64)
+                    .collect();
+                if k > 0 && !scalar.is_free_between(&prev, &q, t0 + k - 1).unwrap() {
+                    expected = (Some(k), true);
+                    break;
+                }
+                if !scalar.is_free(&q, t0 + k).unwrap() {
+                    expected = (Some(k), false);
+                    break;
+                }
+                prev = q;
+            }
+            assert_eq!(
+                (m.collision, m.in_interval),
+                expected,
+                "{name}: {a:?} → {b:?} at {t0}"
+            );
+            let (c, s) = (batched.counts(), scalar.counts());
+            assert_eq!(
+                (c.collision_checks, c.interval_checks, c.distance_queries),
+                (s.collision_checks, s.interval_checks, s.distance_queries),
+                "{name}: counts"
+            );
+            match expected {
+                (None, _) => free += 1,
+                (Some(_), true) => in_interval += 1,
+                (Some(_), false) => at_pose += 1,
+            }
+        }
+    }
+    assert!(
+        free > 10 && in_interval > 3 && at_pose > 10,
+        "free {free}, stopped between steps {in_interval}, at a pose {at_pose}"
+    );
+}
+
 #[test]
 fn a_bad_configuration_is_refused_before_anything_is_counted() {
     let world = scene_world("scenes/panda_workcell.toml", None);

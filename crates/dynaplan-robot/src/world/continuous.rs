@@ -25,7 +25,9 @@
 //! the model never certifies an interval in which the shapes touch, and rejects a free one only
 //! when its shapes pass that close; the gap between the thresholds bounds the splitting (a span
 //! is settled once `v (b − a)` is below 1 mm). Each placement of the arms (the two ends, then every middle) counts one
-//! distance query.
+//! distance query. Consecutive intervals of one wait or one motion share a step: the exact
+//! bounds computed at the end of one are the start's of the next ([`SharedEnd`]), the same
+//! numbers computed once.
 //!
 //! A broad phase comes first: the box swept by each ego shape (its box at the start, grown by
 //! the link's motion bound) against the box swept by each obstacle arm and the cuboids;
@@ -129,6 +131,18 @@ impl World {
 
     /// [`World::is_free_between`] on validated configurations.
     pub(crate) fn is_free_between_unchecked(&self, from: &[f64], to: &[f64], t: usize) -> bool {
+        self.is_free_between_sharing(from, to, t, None)
+    }
+
+    /// [`World::is_free_between_unchecked`], the bounds at the interval's ends shared with the
+    /// interval before and the one after through `shared` (a motion's consecutive intervals).
+    pub(crate) fn is_free_between_sharing(
+        &self,
+        from: &[f64],
+        to: &[f64],
+        t: usize,
+        shared: Option<&mut SharedEnd>,
+    ) -> bool {
         if self.scene.time_model == TimeModel::Discrete {
             return true;
         }
@@ -141,9 +155,15 @@ impl World {
         } else {
             0
         };
-        certify(scene, from, to, t, first..usize::MAX, None, &|| {
-            self.counters.add_distance_query()
-        })
+        certify(
+            scene,
+            (from, to),
+            t,
+            first..usize::MAX,
+            None,
+            &|| self.counters.add_distance_query(),
+            shared,
+        )
     }
 }
 
@@ -168,6 +188,7 @@ impl World {
             });
         let moving_at = placed.partition_point(|(link, _)| *link < scene.moving_from);
         let last_slice = scene.slices.len() - 1;
+        let mut shared = SharedEnd::default();
         for &t in steps {
             self.counters.add_interval_check();
             // the fixed links are settled once per interval when the world is built
@@ -178,12 +199,12 @@ impl World {
             };
             out.push(certify(
                 scene,
-                q,
-                q,
+                (q, q),
                 t,
                 first..usize::MAX,
                 Some(shapes),
                 &|| self.counters.add_distance_query(),
+                Some(&mut shared),
             ));
         }
         Ok(())
@@ -251,7 +272,15 @@ impl IntervalBoxes {
 /// every configuration shares.
 pub(crate) fn fixed_links_clear(scene: &Scene, t: usize) -> bool {
     let any_q = vec![0.0; scene.ego.dof()];
-    certify(scene, &any_q, &any_q, t, 0..scene.moving_from, None, &|| {})
+    certify(
+        scene,
+        (&any_q, &any_q),
+        t,
+        0..scene.moving_from,
+        None,
+        &|| {},
+        None,
+    )
 }
 
 /// The ego's shapes numbered in `needed` (ascending; shapes counted from the first of link
@@ -378,17 +407,53 @@ fn swept_pairs(
     pairs
 }
 
+/// The tight distance bounds at the end of the last interval certified, for the next one to
+/// start from: consecutive intervals share a step (the end of `[t, t + 1]` is the start of
+/// `[t + 1, t + 2]`), and with the ego at the same configuration there the bounds are the same
+/// numbers, so a wait over many steps or a motion's poses compute each once. Keyed by the ego
+/// shape (as placed from the interval's first link), the obstacle arm and its shape.
+#[derive(Default)]
+pub(crate) struct SharedEnd {
+    /// The step and the ego's first link the values hold for.
+    at: Option<(usize, usize)>,
+    /// The ego's configuration at that step.
+    q: Vec<f64>,
+    values: Vec<(BoundKey, f32)>,
+}
+
+/// A pair of shapes as [`SharedEnd`] knows it: the ego shape, the obstacle arm (`None`: a
+/// static shape) and its shape.
+type BoundKey = (usize, Option<usize>, usize);
+
 /// The conservative-advancement certificate of one step interval (see the module docs) for the
-/// ego's shapes on the links in `links`.
+/// ego's shapes on the links in `links`; `shared` carries the end bounds from one interval to the
+/// next.
 fn certify(
     scene: &Scene,
-    qa: &[f64],
-    qb: &[f64],
+    (qa, qb): (&[f64], &[f64]),
     t: usize,
     links: std::ops::Range<usize>,
     still: Option<&[(usize, PlacedShape<&ExactShape>)]>,
     query: &dyn Fn(),
+    shared: Option<&mut SharedEnd>,
 ) -> bool {
+    // the tight bounds the interval before left at this interval's start, if it ended here
+    let (prev, mut shared) = match shared {
+        Some(s) => {
+            let valid = s.at == Some((t, links.start)) && s.q == qa;
+            let prev = if valid {
+                std::mem::take(&mut s.values)
+            } else {
+                Vec::new()
+            };
+            s.at = Some((t + 1, links.start));
+            s.q.clear();
+            s.q.extend_from_slice(qb);
+            s.values.clear();
+            (prev, Some(s))
+        }
+        None => (Vec::new(), None),
+    };
     // the joint motion, on the stack for arms of up to 16 joints (no allocation per query)
     let mut dq_stack = [0.0f64; 16];
     let dq_heap;
@@ -474,7 +539,17 @@ fn certify(
     for (p, da, db) in &mut pairs {
         (*da, *db) = (coarse(&ends[0], p), coarse(&ends[1], p));
         if p.loose && !settled(p, *da, *db, 1.0) {
-            (*da, *db) = (tight(&ends[0], p), tight(&ends[1], p));
+            // the ego shape as placed from `links.start` (before the renumbering above)
+            let key = (needed.get(p.ego).copied().unwrap_or(p.ego), p.arm, p.shape);
+            let ta = prev
+                .iter()
+                .find(|(k, _)| *k == key)
+                .map_or_else(|| tight(&ends[0], p), |(_, v)| *v);
+            let tb = tight(&ends[1], p);
+            if let Some(s) = shared.as_mut() {
+                s.values.push((key, tb));
+            }
+            (*da, *db) = (ta, tb);
         }
         // at the steps themselves a closer pass is allowed: the end poses are the caller's
         // exact checks, and the gap from `AT_STEPS` up to `TOLERANCE` still bounds the splitting

@@ -7,6 +7,7 @@
 //! ([`World::is_free_between`]), in time order with the poses.
 
 use super::batch::{PlacedEgo, StepScratch};
+use super::continuous::SharedEnd;
 use super::{TimeModel, World};
 use crate::cspace::{distance, interpolate_into, steps_for_distance};
 use crate::error::Result;
@@ -124,9 +125,10 @@ impl World {
         } else {
             // every interval of the motion, with the poses asked for, in time order
             let mut prev = vec![0.0f64; n];
+            let mut shared = SharedEnd::default();
             for k in 0..=steps {
                 interpolate_into(from, to, k, steps, q);
-                if k > 0 && !self.is_free_between_unchecked(&prev, q, t0 + k - 1) {
+                if k > 0 && !self.is_free_between_sharing(&prev, q, t0 + k - 1, Some(&mut shared)) {
                     collision = Some(k);
                     in_interval = true;
                     break;
@@ -158,8 +160,9 @@ impl World {
         let mut checked = 0u64;
         let mut collision = None;
         let mut in_interval = false;
+        let mut shared = SharedEnd::default();
         for k in 0..=steps {
-            if k > 0 && !self.is_free_between_unchecked(q, q, from_t + k - 1) {
+            if k > 0 && !self.is_free_between_sharing(q, q, from_t + k - 1, Some(&mut shared)) {
                 collision = Some(k);
                 in_interval = true;
                 break;
