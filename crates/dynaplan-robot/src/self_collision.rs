@@ -456,6 +456,12 @@ impl SelfCollisionCheck {
                 {
                     return false;
                 }
+                if let Some(d) = axis::guess(pa, pb)
+                    && axis::separates(pa, pb, &d, axis::OVERLAP_PROOF)
+                {
+                    *axis = Some(d);
+                    return false;
+                }
                 match axis::intersects_with_axis(pa, pb) {
                     Some((hit, d)) => {
                         *axis = d;

@@ -17,7 +17,7 @@ use parry3d::query::gjk::{GJKResult, VoronoiSimplex};
 
 use super::narrow::with_gjk_pair;
 use super::placed::{ExactShape, PlacedShape, ShapeKind};
-use super::primitives::V3;
+use super::primitives::{V3, segment_segment_closest};
 
 /// How much farther apart than `margin` a separating axis must prove two shapes for GJK to
 /// answer "apart" too: GJK stops once its bounds agree within 0.34 % (parry's `sqrt(ε)`
@@ -53,6 +53,27 @@ pub fn reach<S: Borrow<ExactShape>>(shape: &PlacedShape<S>, d: &V3) -> Option<f3
             };
             Some(d.dot(&pose.pos) + local.dot(&V3::new(p.x, p.y, p.z)))
         }
+    }
+}
+
+/// A direction worth trying before GJK for a pair with no remembered axis: from the closest
+/// point of `x`'s core segment (its bounding round shape's) to `y`'s. `None` where a shape has
+/// no bounding round shape or the cores meet.
+pub fn guess<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+) -> Option<V3> {
+    let ((a1, b1), (a2, b2)) = (core_of(x)?, core_of(y)?);
+    let (c1, c2) = segment_segment_closest(a1, b1, a2, b2);
+    (c2 - c1).try_normalize(1e-9)
+}
+
+/// The core segment of a shape's bounding round shape (a box's centre).
+fn core_of<S: Borrow<ExactShape>>(p: &PlacedShape<S>) -> Option<(V3, V3)> {
+    match &p.kind {
+        ShapeKind::Round(r) => Some((r.a, r.b)),
+        ShapeKind::Box(b) => Some((b.center, b.center)),
+        ShapeKind::Exact(e) => Some((e.outer.a, e.outer.b)),
     }
 }
 

@@ -568,7 +568,7 @@ mod tests {
         use crate::geometry::axis;
         use crate::geometry::primitives::V3;
         let mut d = Draw(0x5eed_0034);
-        let (mut proved, mut tried) = (0, 0);
+        let (mut proved, mut tried, mut guessed) = (0, 0, 0);
         for i in 0..4000 {
             let (ka, kb) = ((i % 5) as u8, (i / 5 % 5) as u8);
             let (a, b) = (shape(ka, &mut d), shape(kb, &mut d));
@@ -596,6 +596,17 @@ mod tests {
                 parry_within(&x, &y, margin)
             };
             assert_eq!(near, plain, "pair {i}");
+            // the guessed direction between the cores proves only what parry finds
+            if let Some(g) = axis::guess(&x, &y)
+                && axis::separates(&x, &y, &g, margin)
+            {
+                guessed += 1;
+                assert!(
+                    parry_distance(&x, &y) > margin,
+                    "pair {i}: the guess proved too much"
+                );
+                assert!(!plain, "pair {i}: the guess proved a pair parry calls near");
+            }
             let Some(dir) = found else { continue };
             // the axis at the next step: the second shape moved a little
             let moved = Frame {

@@ -144,6 +144,14 @@ fn clamp01(x: f32) -> f32 {
 /// Squared distance between segments `[p1, q1]` and `[p2, q2]` (either may be a point).
 #[inline]
 pub fn segment_segment_distance_sq(p1: V3, q1: V3, p2: V3, q2: V3) -> f32 {
+    let (c1, c2) = segment_segment_closest(p1, q1, p2, q2);
+    (c1 - c2).norm_squared()
+}
+
+/// The closest points of segments `[p1, q1]` and `[p2, q2]` (either may be a point), one on
+/// each.
+#[inline(always)]
+pub fn segment_segment_closest(p1: V3, q1: V3, p2: V3, q2: V3) -> (V3, V3) {
     const EPS: f32 = 1e-12;
     let d1 = q1 - p1;
     let d2 = q2 - p2;
@@ -153,7 +161,7 @@ pub fn segment_segment_distance_sq(p1: V3, q1: V3, p2: V3, q2: V3) -> f32 {
     let f = d2.dot(&r);
     let (s, t);
     if a <= EPS && e <= EPS {
-        return r.dot(&r);
+        return (p1, p2);
     }
     if a <= EPS {
         s = 0.0;
@@ -186,9 +194,7 @@ pub fn segment_segment_distance_sq(p1: V3, q1: V3, p2: V3, q2: V3) -> f32 {
             }
         }
     }
-    let c1 = p1 + d1 * s;
-    let c2 = p2 + d2 * t;
-    (c1 - c2).norm_squared()
+    (p1 + d1 * s, p2 + d2 * t)
 }
 
 /// Squared distance from point `p` to the box `[-half, half]` (zero inside).

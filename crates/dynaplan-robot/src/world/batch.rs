@@ -167,6 +167,13 @@ impl World {
             {
                 return false;
             }
+            // no axis that works: the direction between the shapes' cores may
+            if let Some(d) = axis::guess(x, y)
+                && axis::separates(x, y, &d, margin)
+            {
+                *axis = Some(d);
+                return false;
+            }
             let asked = if c > 0.0 {
                 axis::within_with_axis(x, y, margin)
             } else {
