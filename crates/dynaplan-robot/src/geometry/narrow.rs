@@ -633,6 +633,10 @@ mod tests {
             tried > 500 && proved > tried / 4,
             "{proved} proved of {tried}"
         );
+        assert!(
+            guessed > 100,
+            "only {guessed} pairs proved apart by the guess"
+        );
     }
 
     #[test]
