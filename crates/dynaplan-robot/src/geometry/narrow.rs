@@ -11,8 +11,8 @@ use super::hull::ClimbingHull;
 
 use super::placed::{Exact, ExactShape, Frame, PlacedShape, ShapeKind, to_parry, translation_pose};
 use super::primitives::{
-    Obb, Round, round_box_distance, round_box_intersect, round_round_distance,
-    round_round_intersect,
+    Obb, Round, round_box_apart, round_box_distance, round_box_intersect, round_round_apart,
+    round_round_distance, round_round_intersect,
 };
 
 /// A temporary parry shape standing for a specialised one in a fallback query.
@@ -313,9 +313,9 @@ fn lower_distance_exceeds<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
         (ShapeKind::Exact(e), ShapeKind::Round(r)) => exact_round_exceeds(e, r, clearance),
         (ShapeKind::Round(r), ShapeKind::Exact(e)) => exact_round_exceeds(e, r, clearance),
         (ShapeKind::Exact(a), ShapeKind::Exact(b)) => {
-            round_round_distance(&a.outer, &b.outer) > clearance
-                || round_box_distance(&a.outer, &b.outer_box()) > clearance
-                || round_box_distance(&b.outer, &a.outer_box()) > clearance
+            round_round_apart(&a.outer, &b.outer, clearance)
+                || round_box_apart(&a.outer, &b.outer_box(), clearance)
+                || round_box_apart(&b.outer, &a.outer_box(), clearance)
         }
         _ => lower_distance(x, y) > clearance,
     }
@@ -324,8 +324,7 @@ fn lower_distance_exceeds<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 /// Whether [`exact_round_lower`] exceeds `clearance`, the round container tried first.
 #[inline]
 fn exact_round_exceeds<S: Borrow<ExactShape>>(e: &Exact<S>, r: &Round, clearance: f32) -> bool {
-    round_round_distance(&e.outer, r) > clearance
-        || round_box_distance(r, &e.outer_box()) > clearance
+    round_round_apart(&e.outer, r, clearance) || round_box_apart(r, &e.outer_box(), clearance)
 }
 
 /// The cheapest lower bound on the distance between two placed shapes: [`lower_distance`]

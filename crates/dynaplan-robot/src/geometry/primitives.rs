@@ -295,6 +295,22 @@ pub fn round_round_distance(x: &Round, y: &Round) -> f32 {
     (segment_segment_distance_sq(x.a, x.b, y.a, y.b).sqrt() - x.r - y.r).max(0.0)
 }
 
+/// Whether two round shapes are more than `gap` (≥ 0) apart: [`round_round_distance`]` > gap`
+/// without its square root.
+#[inline]
+pub fn round_round_apart(x: &Round, y: &Round, gap: f32) -> bool {
+    let reach = x.r + y.r + gap;
+    segment_segment_distance_sq(x.a, x.b, y.a, y.b) > reach * reach
+}
+
+/// Whether a round shape and a box are more than `gap` (≥ 0) apart:
+/// [`round_box_distance`]` > gap` without its square root.
+#[inline]
+pub fn round_box_apart(x: &Round, obb: &Obb, gap: f32) -> bool {
+    let reach = x.r + gap;
+    round_box_core_distance_sq(x, obb) > reach * reach
+}
+
 /// Whether a round shape and a box overlap (touching counts).
 #[inline]
 pub fn round_box_intersect(x: &Round, obb: &Obb) -> bool {
@@ -507,6 +523,24 @@ mod tests {
             let core = segment_segment_distance_sq(x.a, x.b, y.a, y.b).sqrt();
             if (core - x.r - y.r).abs() > PARRY_TOLERANCE {
                 prop_assert_eq!(round_round_intersect(&x, &y), narrow::parry_intersects(&px, &py));
+            }
+        }
+
+        #[test]
+        fn apart_without_a_square_root_agrees_with_the_distances(
+            x in arb_round(),
+            y in arb_round(),
+            b in arb_obb(),
+            gap in 0.0f32..0.1,
+        ) {
+            // away from the boundary, where rounding cannot tell them apart
+            let d = round_round_distance(&x, &y);
+            if (d - gap).abs() > 1e-5 {
+                prop_assert_eq!(round_round_apart(&x, &y, gap), d > gap);
+            }
+            let d = round_box_distance(&x, &b);
+            if (d - gap).abs() > 1e-5 {
+                prop_assert_eq!(round_box_apart(&x, &b, gap), d > gap);
             }
         }
 
