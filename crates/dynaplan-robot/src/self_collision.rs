@@ -462,7 +462,7 @@ impl SelfCollisionCheck {
                     *axis = Some(d);
                     return false;
                 }
-                match axis::intersects_with_axis(pa, pb) {
+                match narrow::gjk_intersects(pa, pb) {
                     Some((hit, d)) => {
                         *axis = d;
                         hit

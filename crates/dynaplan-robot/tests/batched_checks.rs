@@ -25,22 +25,26 @@ fn preset_world(env: &str, seed: u64) -> World {
     (*instance.world).clone()
 }
 
+/// A configuration drawn uniformly inside the ego's limits.
+fn random_configuration(world: &World, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let chain = world.ego().chain();
+    let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
+    lo.iter()
+        .zip(&hi)
+        .map(|(a, b)| a + (b - a) * rng.random::<f64>())
+        .collect()
+}
+
 /// Random configurations inside the limits, each at a random run of steps, both ways: the
 /// steps free and occupied, and the waits found blocked between steps.
 fn agree(name: &str, world: &World, seed: u64) -> (usize, usize, usize) {
-    let chain = world.ego().chain();
-    let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let horizon = world.horizon();
     let (mut free, mut hit) = (0, 0);
     let mut blocked = 0;
     let mut out = Vec::new();
     for _ in 0..60 {
-        let q: Vec<f64> = lo
-            .iter()
-            .zip(&hi)
-            .map(|(a, b)| a + (b - a) * rng.random::<f64>())
-            .collect();
+        let q = random_configuration(world, &mut rng);
         let a = rng.random_range(0..horizon + 3);
         let b = rng.random_range(a..horizon + 5);
         let (batched, scalar) = (world.fork(), world.fork());
@@ -122,11 +126,7 @@ fn a_motion_answers_and_counts_as_its_intervals_and_poses_one_by_one() {
         let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
         let mut rng = ChaCha8Rng::seed_from_u64(40 + i as u64);
         for _ in 0..40 {
-            let a: Vec<f64> = lo
-                .iter()
-                .zip(&hi)
-                .map(|(l, h)| l + (h - l) * rng.random::<f64>())
-                .collect();
+            let a = random_configuration(world, &mut rng);
             // a short motion, as a roadmap edge is
             let b: Vec<f64> = a
                 .iter()

@@ -8,14 +8,12 @@
 //! A direction that fails to prove the separation proves nothing: GJK decides as before. The
 //! proof asks for a little more than the margin ([`guard`]), beyond the band in which GJK's
 //! own tolerance could answer either way, so that the answer is always the one GJK gives.
+//! The directions come from `narrow::gjk_within` and `narrow::gjk_intersects`.
 
 use std::borrow::Borrow;
 
 use parry3d::math::Vector;
-use parry3d::query;
-use parry3d::query::gjk::{GJKResult, VoronoiSimplex};
 
-use super::narrow::with_gjk_pair;
 use super::placed::{ExactShape, PlacedShape, ShapeKind};
 use super::primitives::{V3, segment_segment_closest};
 
@@ -91,93 +89,4 @@ pub fn separates<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     };
     // min over y of d·q is −(reach of y along −d)
     -ay - ax > guard(margin)
-}
-
-/// Whether parry finds the two shapes at most `margin` apart (its closest-points query, as
-/// `narrow::exact` asks it for a positive clearance), with the direction that separates them
-/// when they are farther apart (world frame, from `x` toward `y`): `None` when the pair is not
-/// one GJK decides.
-pub fn within_with_axis<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
-    x: &PlacedShape<A>,
-    y: &PlacedShape<B>,
-    margin: f32,
-) -> Option<(bool, Option<V3>)> {
-    with_gjk_pair(x, y, |pos1, pos12, (_, gx), (_, gy)| {
-        let r = query::details::closest_points_support_map_support_map_with_params(
-            pos12,
-            gx,
-            gy,
-            margin,
-            &mut VoronoiSimplex::new(),
-            None,
-        );
-        let world = |dir| world_direction(pos1, dir);
-        match r {
-            GJKResult::NoIntersection(dir) => (false, world(dir)),
-            // both witnesses in the first shape's frame: within only where they are (GJK
-            // stalls with witnesses beyond the margin, see `narrow::parry_within`)
-            GJKResult::ClosestPoints(p1, p2, _) => {
-                let gap = p2 - p1;
-                if gap.length() <= margin {
-                    (true, None)
-                } else {
-                    (false, gap.try_normalize().and_then(world))
-                }
-            }
-            _ => (true, None),
-        }
-    })
-}
-
-/// Whether the two shapes overlap, as `narrow::exact` answers with no clearance (a pair with
-/// a cylinder by parry's distance, any other by its intersection test), with the direction
-/// that separates them when they do not (world frame, from `x` toward `y`): `None` when the
-/// pair is not one GJK decides.
-pub fn intersects_with_axis<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
-    x: &PlacedShape<A>,
-    y: &PlacedShape<B>,
-) -> Option<(bool, Option<V3>)> {
-    with_gjk_pair(x, y, |pos1, pos12, (sx, gx), (sy, gy)| {
-        if sx.as_cylinder().is_some() || sy.as_cylinder().is_some() {
-            let mut simplex = VoronoiSimplex::new();
-            let d = query::details::distance_support_map_support_map_with_params(
-                pos12,
-                gx,
-                gy,
-                &mut simplex,
-                None,
-            );
-            if d <= 0.0 {
-                return Some((true, None));
-            }
-            // the simplex holds the closest point of x − y to the origin: y lies along −it
-            let closest = simplex.project_origin_and_reduce();
-            Some((false, world_direction(pos1, -closest)))
-        } else if sx.as_cuboid().is_some() && sy.as_cuboid().is_some() {
-            None // parry's own box test, not GJK
-        } else {
-            let (hit, dir) = query::details::intersection_test_support_map_support_map_with_params(
-                pos12,
-                gx,
-                gy,
-                &mut VoronoiSimplex::new(),
-                None,
-            );
-            Some((
-                hit,
-                if hit {
-                    None
-                } else {
-                    world_direction(pos1, dir)
-                },
-            ))
-        }
-    })
-    .flatten()
-}
-
-/// A direction in the frame of the pose `pos1` as a unit world direction.
-fn world_direction(pos1: &parry3d::math::Pose, dir: Vector) -> Option<V3> {
-    let w = pos1.rotation * dir.try_normalize()?;
-    Some(V3::new(w.x, w.y, w.z))
 }

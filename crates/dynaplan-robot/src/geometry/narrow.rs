@@ -5,13 +5,14 @@ use std::borrow::Borrow;
 
 use parry3d::math::Pose;
 use parry3d::query;
+use parry3d::query::gjk::{GJKResult, VoronoiSimplex};
 use parry3d::shape::{Ball, Capsule, Cuboid, Shape, SupportMap};
 
 use super::hull::ClimbingHull;
 
 use super::placed::{Exact, ExactShape, Frame, PlacedShape, ShapeKind, to_parry, translation_pose};
 use super::primitives::{
-    Obb, Round, round_box_apart, round_box_distance, round_box_intersect, round_round_apart,
+    Obb, Round, V3, round_box_apart, round_box_distance, round_box_intersect, round_round_apart,
     round_round_distance, round_round_intersect,
 };
 
@@ -143,35 +144,110 @@ pub fn parry_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> bool {
-    parry_test(x, y, true)
+    gjk_intersects(x, y).map_or_else(
+        || {
+            with_parry(x, |px, sx| {
+                with_parry(y, |py, sy| {
+                    if sx.as_cylinder().is_some() || sy.as_cylinder().is_some() {
+                        query::distance(px, sx, py, sy).map_or(true, |d| d.distance <= 0.0)
+                    } else {
+                        query::intersection_test(px, sx, py, sy).map_or(true, |i| i.intersecting)
+                    }
+                })
+            })
+        },
+        |(hit, _)| hit,
+    )
 }
 
-/// parry's `intersection_test` for a pair, or (`cylinders_by_distance`, for a pair with a
-/// cylinder) whether parry's distance is zero.
-fn parry_test<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+/// Whether parry finds the two shapes at most `margin` apart by GJK (its closest-points query,
+/// within only where its witness points are: it returns witnesses "within the margin" when it
+/// stalls, whatever their distance; regression test
+/// `regression_hulls_beyond_the_contact_distance_are_not_called_within_it`), with the direction
+/// that separates them when they are farther apart (world frame, from `x` toward `y`, for
+/// `geometry::axis`): `None` for a pair parry's dispatcher sends elsewhere.
+pub(crate) fn gjk_within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
-    cylinders_by_distance: bool,
-) -> bool {
-    with_parry(x, |px, sx| {
-        with_parry(y, |py, sy| {
-            let climbs = climbing_pair((climbing(x), sx), (climbing(y), sy));
-            if cylinders_by_distance && (sx.as_cylinder().is_some() || sy.as_cylinder().is_some()) {
-                if let Some((gx, gy)) = climbs {
-                    let pos12 = px.inv_mul(py);
-                    return query::details::distance_support_map_support_map(&pos12, gx, gy) <= 0.0;
+    margin: f32,
+) -> Option<(bool, Option<V3>)> {
+    with_gjk_pair(x, y, |pos1, pos12, (_, gx), (_, gy)| {
+        let r = query::details::closest_points_support_map_support_map_with_params(
+            pos12,
+            gx,
+            gy,
+            margin,
+            &mut VoronoiSimplex::new(),
+            None,
+        );
+        let world = |dir| world_direction(pos1, dir);
+        match r {
+            GJKResult::NoIntersection(dir) => (false, world(dir)),
+            // both witnesses in the first shape's frame
+            GJKResult::ClosestPoints(p1, p2, _) => {
+                let gap = p2 - p1;
+                if gap.length() <= margin {
+                    (true, None)
+                } else {
+                    (false, gap.try_normalize().and_then(world))
                 }
-                return query::distance(px, sx, py, sy).map_or(true, |d| d.distance <= 0.0);
             }
-            if let Some((gx, gy)) = climbs {
-                let pos12 = px.inv_mul(py);
-                return query::details::intersection_test_support_map_support_map(&pos12, gx, gy);
-            }
-            query::intersection_test(px, sx, py, sy)
-                .map(|i| i.intersecting)
-                .unwrap_or(true)
-        })
+            _ => (true, None),
+        }
     })
+}
+
+/// Whether the two shapes overlap by GJK (a pair with a cylinder by parry's distance, see
+/// [`parry_intersects`], any other by its intersection test), with the direction that
+/// separates them when they do not (world frame, from `x` toward `y`, for `geometry::axis`):
+/// `None` for a pair parry's dispatcher sends elsewhere.
+pub(crate) fn gjk_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+) -> Option<(bool, Option<V3>)> {
+    with_gjk_pair(x, y, |pos1, pos12, (sx, gx), (sy, gy)| {
+        if sx.as_cylinder().is_some() || sy.as_cylinder().is_some() {
+            let mut simplex = VoronoiSimplex::new();
+            let d = query::details::distance_support_map_support_map_with_params(
+                pos12,
+                gx,
+                gy,
+                &mut simplex,
+                None,
+            );
+            if d <= 0.0 {
+                return Some((true, None));
+            }
+            // the simplex holds the closest point of x − y to the origin: y lies along −it
+            let closest = simplex.project_origin_and_reduce();
+            Some((false, world_direction(pos1, -closest)))
+        } else if sx.as_cuboid().is_some() && sy.as_cuboid().is_some() {
+            None // parry's own box test, not GJK
+        } else {
+            let (hit, dir) = query::details::intersection_test_support_map_support_map_with_params(
+                pos12,
+                gx,
+                gy,
+                &mut VoronoiSimplex::new(),
+                None,
+            );
+            Some((
+                hit,
+                if hit {
+                    None
+                } else {
+                    world_direction(pos1, dir)
+                },
+            ))
+        }
+    })
+    .flatten()
+}
+
+/// A direction in the frame of the pose `pos1` as a unit world direction.
+fn world_direction(pos1: &Pose, dir: parry3d::math::Vector) -> Option<V3> {
+    let w = pos1.rotation * dir.try_normalize()?;
+    Some(V3::new(w.x, w.y, w.z))
 }
 
 /// parry's distance for a pair (zero when they overlap). An unsupported pair reports zero.
@@ -444,32 +520,29 @@ pub fn exact<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 }
 
 /// Whether parry finds the two shapes at most `margin` apart: its closest-points query, which
-/// stops as soon as the answer is known, and, where it returns witness points, their distance.
-/// (parry 0.31's GJK returns witnesses "within the margin" when it stalls, whatever their
-/// distance: regression test `regression_hulls_beyond_the_contact_distance_are_not_called_within_it`.)
+/// stops as soon as the answer is known, and, where it returns witness points, their distance
+/// ([`gjk_within`] for the pairs GJK decides).
 fn parry_within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
     margin: f32,
 ) -> bool {
-    with_gjk_pair(x, y, |_, pos12, (_, gx), (_, gy)| {
-        // the second witness comes in the second shape's frame
-        let c = query::details::closest_points_support_map_support_map(pos12, gx, gy, margin);
-        closest_within(c.transform_by(&Pose::IDENTITY, pos12), margin)
-    })
-    .unwrap_or_else(|| {
-        with_parry(x, |px, sx| {
-            with_parry(y, |py, sy| {
-                query::closest_points(px, sx, py, sy, margin)
-                    .map_or(true, |c| closest_within(c, margin))
+    gjk_within(x, y, margin).map_or_else(
+        || {
+            with_parry(x, |px, sx| {
+                with_parry(y, |py, sy| {
+                    query::closest_points(px, sx, py, sy, margin)
+                        .map_or(true, |c| closest_within(c, margin))
+                })
             })
-        })
-    })
+        },
+        |(near, _)| near,
+    )
 }
 
 /// Whether a closest-points answer puts the shapes at most `margin` apart: overlapping, or
 /// witness points no farther apart than the margin (both in one frame).
-pub(crate) fn closest_within(c: query::ClosestPoints, margin: f32) -> bool {
+fn closest_within(c: query::ClosestPoints, margin: f32) -> bool {
     match c {
         query::ClosestPoints::Intersecting => true,
         query::ClosestPoints::WithinMargin(p1, p2) => (p1 - p2).length() <= margin,
@@ -582,9 +655,9 @@ mod tests {
             };
             // the GJK query with its axis answers as the plain one
             let asked = if overlap {
-                axis::intersects_with_axis(&x, &y)
+                gjk_intersects(&x, &y)
             } else {
-                axis::within_with_axis(&x, &y, margin)
+                gjk_within(&x, &y, margin)
             };
             let Some((near, found)) = asked else {
                 continue;
@@ -814,7 +887,12 @@ mod cylinders {
                 ))
             };
             let (x, y) = (a.place(&pose()), b.place(&pose()));
-            let (raw, ours) = (parry_test(&x, &y, false), parry_intersects(&x, &y));
+            let raw = with_parry(&x, |px, sx| {
+                with_parry(&y, |py, sy| {
+                    query::intersection_test(px, sx, py, sy).map_or(true, |i| i.intersecting)
+                })
+            });
+            let ours = parry_intersects(&x, &y);
             if raw == ours {
                 continue;
             }

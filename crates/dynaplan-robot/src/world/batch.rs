@@ -143,7 +143,10 @@ impl World {
         let StepScratch { open, axes } = scratch;
         open.clear();
         let settled = placed.iter().enumerate().any(|(k, (link, shape))| {
-            s.slice_settles_hit(*link, shape, slice, &mut |j, c| open.push((k, j, c)))
+            s.slice_settles_hit(*link, shape, slice, &mut |j, c| {
+                open.push((k, j, c));
+                false
+            })
         });
         if settled {
             return true;
@@ -175,9 +178,9 @@ impl World {
                 return false;
             }
             let asked = if c > 0.0 {
-                axis::within_with_axis(x, y, margin)
+                narrow::gjk_within(x, y, margin)
             } else {
-                axis::intersects_with_axis(x, y)
+                narrow::gjk_intersects(x, y)
             };
             match asked {
                 Some((near, d)) => {

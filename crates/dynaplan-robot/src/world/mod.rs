@@ -137,32 +137,11 @@ impl ShapeGroups {
         }
     }
 
+    /// Whether `shape` comes within `clearance` of a shape of the groups (touching counts; no
+    /// clearance: overlaps one).
     #[inline]
-    fn hits(&self, shape: &PlacedShape<&ExactShape>) -> bool {
-        self.groups.iter().any(|&(aabb, start, end)| {
-            shape.aabb.overlaps(&aabb)
-                && self.shapes[start..end]
-                    .iter()
-                    .any(|o| shape.aabb.overlaps(&o.aabb) && narrow::intersects(shape, o))
-        })
-    }
-
-    /// [`ShapeGroups::hits`] with a clearance the shape must keep.
     fn hits_within(&self, shape: &PlacedShape<&ExactShape>, clearance: f32) -> bool {
-        if clearance <= 0.0 {
-            return self.hits(shape);
-        }
-        let g = nalgebra::Vector3::repeat(clearance);
-        let grown = Aabb {
-            min: shape.aabb.min - g,
-            max: shape.aabb.max + g,
-        };
-        self.groups.iter().any(|&(aabb, start, end)| {
-            grown.overlaps(&aabb)
-                && self.shapes[start..end]
-                    .iter()
-                    .any(|o| grown.overlaps(&o.aabb) && narrow::within(shape, o, clearance))
-        })
+        self.hits_by(shape, clearance.max(0.0), |_| Some(clearance))
     }
 
     /// Whether `shape` hits some shape `i` of the groups within the clearance `rule(i)` (`None`:
@@ -174,35 +153,22 @@ impl ShapeGroups {
         widest: f32,
         rule: impl Fn(usize) -> Option<f32>,
     ) -> bool {
-        let grown = grow_box(&shape.aabb, widest);
-        self.groups.iter().any(|&(aabb, start, end)| {
-            grown.overlaps(&aabb)
-                && (start..end).any(|i| {
-                    let o = &self.shapes[i];
-                    match rule(i) {
-                        None => false,
-                        Some(c) if c <= 0.0 => {
-                            shape.aabb.overlaps(&o.aabb) && narrow::intersects(shape, o)
-                        }
-                        Some(c) => {
-                            grow_box(&shape.aabb, c).overlaps(&o.aabb)
-                                && narrow::within(shape, o, c)
-                        }
-                    }
-                })
+        self.settles_hit_by(shape, widest, rule, &mut |i, c| {
+            narrow::exact(shape, &self.shapes[i], c)
         })
     }
 
-    /// [`ShapeGroups::hits_by`] without parry: whether some pair is settled as touching
-    /// ([`narrow::settle`]), the pairs it leaves open handed to `open` (shape index,
-    /// clearance) for [`narrow::exact`].
+    /// [`ShapeGroups::hits_by`] with the pairs the bounds leave open handed to `open` (shape
+    /// index, clearance), which says whether they hit: every pair is settled by its boxes and
+    /// bounds ([`narrow::settle`]) as it comes, the open ones decided by `open` at once (parry:
+    /// `hits_by`) or set aside (`open` answering no) until no cheap test finds a hit.
     #[inline]
     fn settles_hit_by(
         &self,
         shape: &PlacedShape<&ExactShape>,
         widest: f32,
         rule: impl Fn(usize) -> Option<f32>,
-        open: &mut impl FnMut(usize, f32),
+        open: &mut impl FnMut(usize, f32) -> bool,
     ) -> bool {
         let grown = grow_box(&shape.aabb, widest);
         self.groups.iter().any(|&(aabb, start, end)| {
@@ -210,16 +176,8 @@ impl ShapeGroups {
                 && (start..end).any(|i| {
                     let o = &self.shapes[i];
                     let Some(c) = rule(i) else { return false };
-                    if !grow_box(&shape.aabb, c).overlaps(&o.aabb) {
-                        return false;
-                    }
-                    match narrow::settle(shape, o, c) {
-                        Some(hit) => hit,
-                        None => {
-                            open(i, c);
-                            false
-                        }
-                    }
+                    grow_box(&shape.aabb, c).overlaps(&o.aabb)
+                        && narrow::settle(shape, o, c).unwrap_or_else(|| open(i, c))
                 })
         })
     }
@@ -1019,26 +977,19 @@ impl Scene {
         shape: &PlacedShape<&ExactShape>,
         slice: &ShapeGroups,
     ) -> bool {
-        let r = &self.rules;
-        if r.active {
-            slice.hits_by(shape, r.widest, |j| {
-                let (k, l) = r.slice_owner[j];
-                self.pair_tested(link, Some((k, l)))
-                    .then(|| r.slice_clearance[j])
-            })
-        } else {
-            slice.hits_within(shape, self.clearance as f32)
-        }
+        self.slice_settles_hit(link, shape, slice, &mut |j, c| {
+            narrow::exact(shape, &slice.shapes[j], c)
+        })
     }
 
-    /// [`Scene::slice_hits`] without parry: whether some pair is settled as touching, the pairs
-    /// left open handed to `open` (shape index in `slice`, clearance) for [`narrow::exact`].
+    /// [`Scene::slice_hits`] with the pairs the bounds leave open handed to `open` (shape index
+    /// in `slice`, clearance), which says whether they hit ([`ShapeGroups::settles_hit_by`]).
     fn slice_settles_hit(
         &self,
         link: usize,
         shape: &PlacedShape<&ExactShape>,
         slice: &ShapeGroups,
-        open: &mut impl FnMut(usize, f32),
+        open: &mut impl FnMut(usize, f32) -> bool,
     ) -> bool {
         let r = &self.rules;
         if r.active {
