@@ -84,9 +84,22 @@ pub fn separates<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     d: &V3,
     margin: f32,
 ) -> bool {
-    let (Some(ax), Some(ay)) = (reach(x, d), reach(y, &-d)) else {
-        return false;
-    };
-    // min over y of d·q is −(reach of y along −d)
-    -ay - ax > guard(margin)
+    gap(x, y, d).is_some_and(|g| g > guard(margin))
 }
+
+/// The gap between the two shapes along `d` (world frame, from `x` toward `y`):
+/// `min_{q ∈ y} d·q − max_{p ∈ x} d·p`, at most their distance for a unit `d` (negative where
+/// their shadows on `d` overlap). `None` for a shape without a support function.
+#[inline]
+pub fn gap<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    d: &V3,
+) -> Option<f32> {
+    // min over y of d·q is −(reach of y along −d)
+    Some(-reach(y, &-d)? - reach(x, d)?)
+}
+
+/// What a distance bound from [`gap`] gives up against rounding (metres): the support points
+/// and dot products of shapes a metre or two from the origin carry errors near 10⁻⁷ m in f32.
+pub const ROUNDING_GUARD: f32 = 1e-5;

@@ -81,20 +81,6 @@ fn climbing<S: Borrow<ExactShape>>(p: &PlacedShape<S>) -> Option<&ClimbingHull> 
     }
 }
 
-/// The pair as the support maps parry's dispatcher would hand to GJK, a hull through its
-/// climbing form: `None` unless one of them climbs and both are support maps that the
-/// dispatcher sends to GJK (no ball), so that the answer is parry's, with the same support
-/// points found faster.
-fn climbing_pair<'a>(
-    (cx, sx): (Option<&'a ClimbingHull>, &'a dyn Shape),
-    (cy, sy): (Option<&'a ClimbingHull>, &'a dyn Shape),
-) -> Option<(&'a dyn SupportMap, &'a dyn SupportMap)> {
-    if cx.is_none() && cy.is_none() {
-        return None;
-    }
-    support_pair((cx, sx), (cy, sy))
-}
-
 /// The pair as the support maps parry's dispatcher hands to GJK for a closest-points query,
 /// a hull through its climbing form: `None` for a pair the dispatcher sends elsewhere (a
 /// ball, a shape without a support function).
@@ -255,17 +241,53 @@ pub fn parry_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> f32 {
+    if let Some((d, _)) = gjk_distance(x, y) {
+        return d.max(0.0);
+    }
     with_parry(x, |px, sx| {
         with_parry(y, |py, sy| {
-            if let Some((gx, gy)) = climbing_pair((climbing(x), sx), (climbing(y), sy)) {
-                let pos12 = px.inv_mul(py);
-                return query::details::distance_support_map_support_map(&pos12, gx, gy).max(0.0);
-            }
             query::distance(px, sx, py, sy)
                 .map(|d| d.distance.max(0.0))
                 .unwrap_or(0.0)
         })
     })
+}
+
+/// parry's distance for a pair its dispatcher decides by GJK (the very run of
+/// `distance_support_map_support_map`, a hull through its climbing form), with the direction of
+/// its witness points (world frame, from `x` toward `y`, for `geometry::axis`; `None` where
+/// they meet): `None` for a pair the dispatcher sends elsewhere (a ball, two boxes).
+pub(crate) fn gjk_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+) -> Option<(f32, Option<V3>)> {
+    with_gjk_pair(x, y, |pos1, pos12, (sx, gx), (sy, gy)| {
+        if sx.as_cuboid().is_some() && sy.as_cuboid().is_some() {
+            return None; // parry's own box distance, not GJK
+        }
+        // parry's start: toward −pos12's translation, normalised as it does
+        let dir = -pos12.translation;
+        let eps = parry3d::math::DEFAULT_EPSILON;
+        let start = if dir.length_squared() > eps * eps {
+            dir.normalize()
+        } else {
+            parry3d::math::Vector::X
+        };
+        let mut simplex = VoronoiSimplex::new();
+        simplex.reset(query::gjk::CsoPoint::from_shapes(pos12, gx, gy, start));
+        Some(
+            match query::gjk::closest_points(pos12, gx, gy, f32::MAX, true, &mut simplex) {
+                GJKResult::ClosestPoints(p1, p2, _) => (
+                    (p1 - p2).length(),
+                    (p2 - p1)
+                        .try_normalize()
+                        .and_then(|d| world_direction(pos1, d)),
+                ),
+                _ => (0.0, None),
+            },
+        )
+    })
+    .flatten()
 }
 
 /// Whether two placed shapes overlap (touching counts). Bounding boxes are not tested here.
@@ -448,17 +470,36 @@ pub fn bound_is_loose<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 
 /// A tighter lower bound than [`lower_distance`] for the pairs it bounds loosely: the larger of
 /// that bound and parry's distance between the exact shapes less [`PARRY_DISTANCE_SLACK`]
-/// (closed form, as there, for round shapes and round–box pairs). Costs one parry distance query for an exact pair.
-#[inline]
+/// (closed form, as there, for round shapes and round–box pairs), with the direction of
+/// parry's witness points where GJK found them (world frame, from `x` toward `y`), for
+/// [`axis_lower_distance`] at a nearby instant. Costs one parry distance query for an exact
+/// pair.
 pub fn refined_lower_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
-) -> f32 {
-    if bound_is_loose(x, y) {
-        lower_distance(x, y).max(parry_distance(x, y) - PARRY_DISTANCE_SLACK)
-    } else {
-        lower_distance(x, y)
+) -> (f32, Option<V3>) {
+    if !bound_is_loose(x, y) {
+        return (lower_distance(x, y), None);
     }
+    let (exact, axis) = match gjk_distance(x, y) {
+        Some((d, axis)) => (d.max(0.0), axis),
+        None => (parry_distance(x, y), None),
+    };
+    (lower_distance(x, y).max(exact - PARRY_DISTANCE_SLACK), axis)
+}
+
+/// A lower bound on the distance between two placed shapes from the gap between them along the
+/// unit direction `d` (from `x` toward `y`, `geometry::axis`), less [`PARRY_DISTANCE_SLACK`]
+/// and a guard against rounding: never above [`refined_lower_distance`] (the gap along any
+/// direction is at most the true distance, which parry's GJK distance never undercuts), so that
+/// a decision it makes is the one the refined bound would make. `None` for a shape without a
+/// support function.
+pub fn axis_lower_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    d: &V3,
+) -> Option<f32> {
+    Some(super::axis::gap(x, y, d)? - PARRY_DISTANCE_SLACK - super::axis::ROUNDING_GUARD)
 }
 
 /// Whether two placed shapes come within `clearance` of each other (touching counts; with a
@@ -721,7 +762,7 @@ mod tests {
             let (x, y) = (a.place(&pose(&mut d)), b.place(&pose(&mut d)));
             let truth = parry_distance(&x, &y);
             let lower = lower_distance(&x, &y);
-            let refined = refined_lower_distance(&x, &y);
+            let refined = refined_lower_distance(&x, &y).0;
             assert!(lower <= truth + 1e-5, "{ka}/{kb}: {lower} > {truth}");
             assert!(refined <= truth + 1e-5, "{ka}/{kb}: {refined} > {truth}");
             assert!(refined >= lower);
@@ -731,6 +772,53 @@ mod tests {
         }
         // the refinement says more than the closed form somewhere
         assert!(tighter > 100, "{tighter}");
+    }
+
+    /// The continuous-time certificate settles a pair by the gap along its last witness
+    /// direction only because that bound never exceeds the exact (refined) bound: a decision it
+    /// makes is the one the exact bound makes. Checked on random pairs one small motion after
+    /// the exact query that gave the direction, and that parry's distance through
+    /// `gjk_distance` is bit for bit parry's own dispatch.
+    #[test]
+    fn a_witness_axis_never_bounds_the_distance_above_the_refined_bound() {
+        let mut d = Draw(0x2545_f491_4f6c_dd1d);
+        let (mut tried, mut close) = (0, 0);
+        for i in 0..20_000 {
+            let (ka, kb) = ((i % 5) as u8, ((i / 5) % 5) as u8);
+            let (a, b) = (shape(ka, &mut d), shape(kb, &mut d));
+            let (fa, fb) = (pose(&mut d), pose(&mut d));
+            let (x, y) = (a.place(&fa), b.place(&fb));
+            if let Some((dist, _)) = gjk_distance(&x, &y) {
+                let own = with_parry(&x, |px, sx| {
+                    with_parry(&y, |py, sy| {
+                        query::distance(px, sx, py, sy).unwrap().distance
+                    })
+                });
+                assert_eq!(dist.max(0.0).to_bits(), own.max(0.0).to_bits(), "pair {i}");
+            }
+            let (_, Some(axis)) = refined_lower_distance(&x, &y) else {
+                continue;
+            };
+            let moved = Frame {
+                rot: fb.rot,
+                pos: fb.pos + V3::new(0.01, -0.02, 0.015) * (d.next(-1.0, 1.0) as f32),
+            };
+            let y2 = b.place(&moved);
+            let Some(along) = axis_lower_distance(&x, &y2, &axis) else {
+                continue;
+            };
+            let (refined, _) = refined_lower_distance(&x, &y2);
+            tried += 1;
+            assert!(along <= refined, "pair {i}: {along} > {refined}");
+            if along > refined - 2e-3 {
+                close += 1;
+            }
+        }
+        // the axis bound is worth asking: mostly within 2 mm of the exact one
+        assert!(
+            tried > 5_000 && close > tried / 2,
+            "{close} close of {tried}"
+        );
     }
 
     /// Regression: `within` with a positive clearance once answered from the bounding shapes of

@@ -13,7 +13,11 @@
 //! and meshes through their bounding round shapes and bounding boxes,
 //! `geometry::narrow::lower_distance`, and, where those would reject the pair, parry's
 //! distance between the exact shapes less 0.1 mm,
-//! `geometry::narrow::refined_lower_distance`). Inside the span the distance is at
+//! `geometry::narrow::refined_lower_distance`; that exact distance is asked only where a
+//! decision needs it: the gap along the direction of the pair's last witness points, two
+//! support queries and never above the exact bound, `geometry::narrow::axis_lower_distance`,
+//! settles most pairs first, with the decision the exact bound would make). Inside the span
+//! the distance is at
 //! least `max(da − v (s − a), db − v (b − s)) ≥ (da + db − v (b − a)) / 2` with `v = Dₑ + Dₒ`;
 //! a pair whose bound exceeds 0.1 mm is settled for the span, and a span with pairs left is
 //! split in two at its middle, where both arms are placed again. The interval is **certified**
@@ -40,9 +44,9 @@
 
 use super::{Scene, World};
 use crate::error::Result;
-use crate::geometry::narrow;
 use crate::geometry::placed::{ExactShape, PlacedShape};
 use crate::geometry::primitives::{Aabb, V3};
+use crate::geometry::{axis, narrow};
 
 /// A step interval in which the lower bound on two shapes' distance falls to this (metres,
 /// beyond the clearance) at some instant between its ends is rejected.
@@ -115,6 +119,9 @@ struct Pair {
     loose: bool,
     /// The distance the pair must keep (the world's clearance and the obstacle's own).
     clearance: f32,
+    /// The direction of the witness points of the pair's last exact distance (from the ego
+    /// shape toward the obstacle's), whose gap bounds the distance at a nearby instant.
+    axis: Option<V3>,
 }
 
 impl World {
@@ -360,6 +367,7 @@ fn swept_pairs(
                         speed: bound + boxes.link_bound[k][l],
                         loose: narrow::bound_is_loose(a, &sa.shapes[start + m]),
                         clearance: scene.rules.slice_clearance[start + m],
+                        axis: None,
                     };
                     pairs.push((pair, 0.0, 0.0));
                 }
@@ -381,6 +389,7 @@ fn swept_pairs(
                         speed: bound,
                         loose: narrow::bound_is_loose(a, cuboid),
                         clearance,
+                        axis: None,
                     };
                     pairs.push((pair, 0.0, 0.0));
                 }
@@ -418,7 +427,20 @@ pub(crate) struct SharedEnd {
     at: Option<(usize, usize)>,
     /// The ego's configuration at that step.
     q: Vec<f64>,
-    values: Vec<(BoundKey, f32)>,
+    values: Vec<EndBound>,
+}
+
+/// A pair's tight bound at a shared step.
+#[derive(Clone, Copy)]
+struct EndBound {
+    key: BoundKey,
+    /// The bound (beyond the pair's clearance).
+    value: f32,
+    /// Whether `value` is the final tight bound, or only a lower bound on it (from the
+    /// bounding boxes or a separating axis) that sufficed where it was computed.
+    exact: bool,
+    /// The pair's witness direction.
+    axis: Option<V3>,
 }
 
 /// A pair of shapes as [`SharedEnd`] knows it: the ego shape, the obstacle arm (`None`: a
@@ -522,14 +544,33 @@ fn certify(
     // lower bounds on a pair's distance at one instant: from the bounding round shapes first,
     // then (for exact shapes, where that settles nothing) the bounding boxes, and the exact
     // shapes where the bounding shapes alone would reject the pair
-    let coarse = |snap: &Snapshot, p: &Pair| snap.distance(p, statics, Bound::Coarse) - p.clearance;
-    let tight = |snap: &Snapshot, p: &Pair| {
-        let boxed = snap.distance(p, statics, Bound::Boxes) - p.clearance;
-        if boxed > TOLERANCE {
-            boxed
-        } else {
-            snap.distance(p, statics, Bound::Exact) - p.clearance
+    //
+    // The tight bound is the boxes' where it exceeds the tolerance, else the exact shapes'
+    // (parry's distance, `Exact`); that exact distance is computed only where a decision needs
+    // it: a lower bound on it (the boxes', or the gap along the pair's witness direction, which
+    // never exceeds it) that already settles the pair makes the same decision, since settling
+    // only gets easier as a bound grows. Such a lower bound is never carried into a later
+    // decision: a pair settled by it leaves the span, and one shared with the next interval is
+    // marked as not final (`EndBound::exact`).
+    let coarse = |snap: &Snapshot, p: &Pair| snap.ask(p, statics, &Bound::Coarse) - p.clearance;
+    // the boxes' bound, and whether it is the final tight bound
+    let boxed = |snap: &Snapshot, p: &Pair| {
+        let b = snap.ask(p, statics, &Bound::Boxes) - p.clearance;
+        (b, b > TOLERANCE)
+    };
+    // a lower bound on the exact one, from the boxes' bound `b` and the pair's axis (or, without
+    // one, the direction between the bounding shapes' cores)
+    let along = |snap: &Snapshot, p: &Pair, b: f32| {
+        snap.ask(p, statics, &Along(p.axis))
+            .map_or(b, |g| b.max(g - p.clearance))
+    };
+    // the exact bound, the pair's axis updated from its witnesses
+    let exact = |snap: &Snapshot, p: &mut Pair| {
+        let (d, axis) = snap.ask(p, statics, &ExactWithAxis);
+        if axis.is_some() {
+            p.axis = axis;
         }
+        d - p.clearance
     };
     // d(s) ≥ max(da − v (s − a), db − v (b − s)) ≥ (da + db − v (b − a)) / 2
     let settled =
@@ -541,13 +582,37 @@ fn certify(
         if p.loose && !settled(p, *da, *db, 1.0) {
             // the ego shape as placed from `links.start` (before the renumbering above)
             let key = (needed.get(p.ego).copied().unwrap_or(p.ego), p.arm, p.shape);
-            let ta = prev
-                .iter()
-                .find(|(k, _)| *k == key)
-                .map_or_else(|| tight(&ends[0], p), |(_, v)| *v);
-            let tb = tight(&ends[1], p);
+            let (mut ta, fa) = match prev.iter().find(|e| e.key == key) {
+                Some(e) => {
+                    p.axis = e.axis;
+                    (e.value, e.exact)
+                }
+                None => boxed(&ends[0], p),
+            };
+            let (mut tb, mut fb) = boxed(&ends[1], p);
+            if !(fa && fb) && !settled(p, ta, tb, 1.0) {
+                if !fa {
+                    ta = along(&ends[0], p, ta);
+                }
+                if !fb {
+                    tb = along(&ends[1], p, tb);
+                }
+                if !settled(p, ta, tb, 1.0) {
+                    if !fa {
+                        ta = exact(&ends[0], p);
+                    }
+                    if !fb {
+                        (tb, fb) = (exact(&ends[1], p), true);
+                    }
+                }
+            }
             if let Some(s) = shared.as_mut() {
-                s.values.push((key, tb));
+                s.values.push(EndBound {
+                    key,
+                    value: tb,
+                    exact: fb,
+                    axis: p.axis,
+                });
             }
             (*da, *db) = (ta, tb);
         }
@@ -602,10 +667,16 @@ fn certify(
         let half = span / 2.0;
         let mut late = Vec::with_capacity(left.len());
         for (p, da, db) in &mut left {
-            let both = |dm: f32| settled(p, *da, dm, half) && settled(p, dm, *db, half);
+            let (pair, ea, eb) = (*p, *da, *db);
+            let both = |dm: f32| settled(&pair, ea, dm, half) && settled(&pair, dm, eb, half);
             let mut dm = coarse(mid, p);
             if p.loose && !both(dm) {
-                dm = tight(mid, p);
+                let (b, fin) = boxed(mid, p);
+                dm = b;
+                if !fin {
+                    let g = along(mid, p, b);
+                    dm = if both(g) { g } else { exact(mid, p) };
+                }
             }
             if !both(dm) && dm <= TOLERANCE {
                 return false;
@@ -646,6 +717,17 @@ struct Snapshot<'s, 'a> {
     arms: Obstacles<'s, 'a>,
 }
 
+/// A question about one pair of placed shapes, asked of whatever form its shapes take.
+trait PairQuestion {
+    /// What the question answers.
+    type Answer;
+    /// The answer for the ego shape `x` and the obstacle shape `y`.
+    fn ask<A, B>(&self, x: &PlacedShape<A>, y: &PlacedShape<B>) -> Self::Answer
+    where
+        A: std::borrow::Borrow<ExactShape>,
+        B: std::borrow::Borrow<ExactShape>;
+}
+
 /// Which lower bound on a pair's distance to compute, cheapest first.
 #[derive(Clone, Copy)]
 enum Bound {
@@ -653,32 +735,70 @@ enum Bound {
     Coarse,
     /// [`narrow::lower_distance`]: bounding round shapes and boxes.
     Boxes,
-    /// [`narrow::refined_lower_distance`]: the exact shapes through parry.
-    Exact,
+}
+
+impl PairQuestion for Bound {
+    type Answer = f32;
+    fn ask<A, B>(&self, x: &PlacedShape<A>, y: &PlacedShape<B>) -> f32
+    where
+        A: std::borrow::Borrow<ExactShape>,
+        B: std::borrow::Borrow<ExactShape>,
+    {
+        match self {
+            Bound::Coarse => narrow::coarse_lower_distance(x, y),
+            Bound::Boxes => narrow::lower_distance(x, y),
+        }
+    }
+}
+
+/// [`narrow::refined_lower_distance`]: the exact shapes through parry, with the
+/// direction of the witness points.
+struct ExactWithAxis;
+
+impl PairQuestion for ExactWithAxis {
+    type Answer = (f32, Option<V3>);
+    fn ask<A, B>(&self, x: &PlacedShape<A>, y: &PlacedShape<B>) -> (f32, Option<V3>)
+    where
+        A: std::borrow::Borrow<ExactShape>,
+        B: std::borrow::Borrow<ExactShape>,
+    {
+        narrow::refined_lower_distance(x, y)
+    }
+}
+
+/// [`narrow::axis_lower_distance`] along a pair's axis, or without one along the direction
+/// between the shapes' bounding cores (`geometry::axis::guess`): a lower bound on the exact
+/// bound, `None` where there is no direction or a shape has no support function.
+struct Along(Option<V3>);
+
+impl PairQuestion for Along {
+    type Answer = Option<f32>;
+    fn ask<A, B>(&self, x: &PlacedShape<A>, y: &PlacedShape<B>) -> Option<f32>
+    where
+        A: std::borrow::Borrow<ExactShape>,
+        B: std::borrow::Borrow<ExactShape>,
+    {
+        let d = self.0.or_else(|| axis::guess(x, y))?;
+        narrow::axis_lower_distance(x, y, &d)
+    }
 }
 
 impl Snapshot<'_, '_> {
-    /// A lower bound on `pair`'s distance at this instant.
-    fn distance(&self, pair: &Pair, statics: &super::ShapeGroups, how: Bound) -> f32 {
-        fn bound<A, B>(x: &PlacedShape<A>, y: &PlacedShape<B>, how: Bound) -> f32
-        where
-            A: std::borrow::Borrow<ExactShape>,
-            B: std::borrow::Borrow<ExactShape>,
-        {
-            match how {
-                Bound::Coarse => narrow::coarse_lower_distance(x, y),
-                Bound::Boxes => narrow::lower_distance(x, y),
-                Bound::Exact => narrow::refined_lower_distance(x, y),
-            }
-        }
+    /// `question` asked of `pair`'s shapes at this instant.
+    fn ask<Q: PairQuestion>(
+        &self,
+        pair: &Pair,
+        statics: &super::ShapeGroups,
+        question: &Q,
+    ) -> Q::Answer {
         let e = &self.ego[pair.ego].1;
         match pair.arm {
-            None => bound(e, &statics.shapes[pair.shape], how),
+            None => question.ask(e, &statics.shapes[pair.shape]),
             Some(k) => match &self.arms {
                 Obstacles::Step(slice, starts) => {
-                    bound(e, &slice.shapes[starts[k].0 + pair.shape], how)
+                    question.ask(e, &slice.shapes[starts[k].0 + pair.shape])
                 }
-                Obstacles::Placed(arms) => bound(e, &arms[k][pair.shape].1, how),
+                Obstacles::Placed(arms) => question.ask(e, &arms[k][pair.shape].1),
             },
         }
     }
