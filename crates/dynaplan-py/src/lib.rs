@@ -17,6 +17,7 @@ mod expert;
 mod planning;
 mod problems;
 mod training;
+mod world;
 
 use pyo3::prelude::*;
 
@@ -33,6 +34,7 @@ fn _dynaplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<problems::PyProblemSet>()?;
     m.add_class::<planning::PyPlanner>()?;
     m.add_class::<planning::PyPlan>()?;
+    m.add_class::<world::PyWorld>()?;
     m.add_function(wrap_pyfunction!(problems::environments, m)?)?;
     m.add_function(wrap_pyfunction!(problems::generate, m)?)?;
     m.add_function(wrap_pyfunction!(planning::planners, m)?)?;

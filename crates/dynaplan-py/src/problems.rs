@@ -57,6 +57,91 @@ impl PyProblem {
         Ok(PyProblem::new(loaded.map_err(library)?))
     }
 
+    /// A problem between two configurations of `world`: a roadmap of `samples` random
+    /// configurations (free of the static geometry and of self-collision unless
+    /// `reject_static` is false; seeded by `seed`) with `start` and `goal` inserted as
+    /// vertices 0 and 1, connected to their `k` nearest neighbours (or within `radius`), the
+    /// start at step `start_time`. A configuration of the wrong length, with NaN, outside the
+    /// joint limits or in collision with the static geometry raises `DynaplanError`.
+    #[staticmethod]
+    #[pyo3(signature = (world, start, goal, samples=1000, k=None, radius=None, seed=0, reject_static=true, start_time=0, goal_test="hold-until-rest".to_string(), deadline=None))]
+    #[allow(clippy::too_many_arguments)] // the scene file's [plan] settings, one keyword each
+    fn from_configurations(
+        py: Python<'_>,
+        world: &crate::world::PyWorld,
+        start: Vec<f64>,
+        goal: Vec<f64>,
+        samples: usize,
+        k: Option<usize>,
+        radius: Option<f64>,
+        seed: u64,
+        reject_static: bool,
+        start_time: usize,
+        goal_test: String,
+        deadline: Option<usize>,
+    ) -> PyResult<PyProblem> {
+        let plan = scene_plan(
+            start,
+            goal,
+            samples,
+            k,
+            radius,
+            seed,
+            reject_static,
+            start_time,
+            &goal_test,
+            deadline,
+        )?;
+        let world = Arc::new(world.world.fork());
+        let source = dynaplan_scenario::CaseSource::Configurations;
+        let case = py
+            .detach(|| Case::between(source, world, &plan))
+            .map_err(library_err)?;
+        Ok(PyProblem::new(case))
+    }
+
+    /// This problem's world with another start and goal: [`Problem.from_configurations`] that
+    /// keeps where the problem came from (a preset's problem keeps its environment, so the
+    /// shipped models still fit).
+    #[pyo3(signature = (start, goal, samples=1000, k=None, radius=None, seed=0, reject_static=true, start_time=0, goal_test="hold-until-rest".to_string(), deadline=None))]
+    #[allow(clippy::too_many_arguments)] // the scene file's [plan] settings, one keyword each
+    fn with_configurations(
+        &self,
+        py: Python<'_>,
+        start: Vec<f64>,
+        goal: Vec<f64>,
+        samples: usize,
+        k: Option<usize>,
+        radius: Option<f64>,
+        seed: u64,
+        reject_static: bool,
+        start_time: usize,
+        goal_test: String,
+        deadline: Option<usize>,
+    ) -> PyResult<PyProblem> {
+        let plan = scene_plan(
+            start,
+            goal,
+            samples,
+            k,
+            radius,
+            seed,
+            reject_static,
+            start_time,
+            &goal_test,
+            deadline,
+        )?;
+        let case = py
+            .detach(|| self.inner.with_plan(&plan))
+            .map_err(library_err)?;
+        Ok(PyProblem::new(case))
+    }
+
+    /// The problem's world, with counters of its own, for checks of your own.
+    fn world(&self) -> crate::world::PyWorld {
+        crate::world::PyWorld::of(&self.inner.world)
+    }
+
     /// The environment preset the problem was drawn for (`None` for a scene).
     #[getter]
     fn env(&self) -> Option<String> {
@@ -368,5 +453,36 @@ pub fn generate(
     Ok(PyProblemSet {
         header,
         specs: Arc::new(specs),
+    })
+}
+
+/// The `[plan]` settings of a scene file from keyword arguments.
+#[allow(clippy::too_many_arguments)] // the scene file's [plan] settings, one each
+fn scene_plan(
+    start: Vec<f64>,
+    goal: Vec<f64>,
+    samples: usize,
+    k: Option<usize>,
+    radius: Option<f64>,
+    seed: u64,
+    reject_static: bool,
+    start_time: usize,
+    goal_test: &str,
+    deadline: Option<usize>,
+) -> PyResult<dynaplan_scenario::ScenePlan> {
+    Ok(dynaplan_scenario::ScenePlan {
+        start,
+        goal,
+        start_time,
+        roadmap: dynaplan_scenario::RoadmapSettings {
+            samples,
+            k,
+            radius,
+            reject_static,
+            seed,
+        },
+        step_seconds: None,
+        goal_test: goal_test.parse().map_err(library_err)?,
+        deadline,
     })
 }

@@ -12,6 +12,7 @@ use crate::error::{ProblemSetError, Result};
 use crate::file::ProblemSet;
 use crate::problem_spec::ProblemSpec;
 use crate::scene::{ArmLibrary, SceneFile, WorldSpec};
+use crate::scene_plan::ScenePlan;
 
 /// Changes to a problem's world and goal test asked for on top of what its file says.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -64,6 +65,8 @@ pub enum CaseSource {
         /// The file.
         path: PathBuf,
     },
+    /// A start and a goal configuration in a world given directly ([`Case::between`]).
+    Configurations,
 }
 
 /// A problem made concrete, with its world and what reports say about it.
@@ -129,19 +132,43 @@ impl Case {
                       there"
                 .into(),
         })?;
-        let mut spec = scene.world.clone();
-        overrides.apply_to_world(&mut spec);
-        let world = Arc::new(spec.build(library)?);
+        let world = Arc::new(scene_world(&scene, overrides, library)?);
+        let mut case = Case::between(
+            CaseSource::Scene {
+                path: path.to_path_buf(),
+            },
+            world,
+            plan,
+        )?;
+        if let Some(g) = overrides.goal_test {
+            case.problem = case.problem.with_goal_test(g);
+        }
+        Ok(case)
+    }
+
+    /// The world a scene file describes (its `[plan]` section, if any, not read), the
+    /// overrides applied: what `World.from_scene` gives Python callers.
+    pub fn world_of_scene(
+        path: &Path,
+        overrides: &WorldOverrides,
+        library: &ArmLibrary,
+    ) -> Result<World> {
+        scene_world(&SceneFile::load(path)?, overrides, library)
+    }
+
+    /// A problem between two configurations of `world`: a roadmap built by `plan`'s settings
+    /// with the start and the goal inserted (vertices 0 and 1), its start step, goal test and
+    /// deadline. Bad configurations (wrong dimension, NaN, outside the joint limits, in
+    /// collision with the static geometry) are refused with the one that is bad.
+    pub fn between(source: CaseSource, world: Arc<World>, plan: &ScenePlan) -> Result<Case> {
         let problem = plan
             .roadmap
             .builder()?
             .problem(world.clone(), &plan.start, &plan.goal, plan.start_time)?
-            .with_goal_test(overrides.goal_test.unwrap_or(plan.goal_test))
+            .with_goal_test(plan.goal_test)
             .with_deadline(plan.deadline);
         Ok(Case {
-            source: CaseSource::Scene {
-                path: path.to_path_buf(),
-            },
+            source,
             world,
             problem,
             sipp_arrival: None,
@@ -149,11 +176,17 @@ impl Case {
         })
     }
 
+    /// This case's world with another start and goal (and roadmap): [`Case::between`] from the
+    /// same source, for planning between configurations of a drawn problem's world.
+    pub fn with_plan(&self, plan: &ScenePlan) -> Result<Case> {
+        Case::between(self.source.clone(), Arc::new(self.world.fork()), plan)
+    }
+
     /// The environment preset the problem was drawn for (`None` for a scene).
     pub fn env(&self) -> Option<&str> {
         match &self.source {
             CaseSource::Preset { env, .. } => Some(env),
-            CaseSource::Scene { .. } => None,
+            CaseSource::Scene { .. } | CaseSource::Configurations => None,
         }
     }
 
@@ -166,6 +199,18 @@ impl Case {
             } => format!("problem {i} ({env})"),
             CaseSource::Preset { env, index: None } => format!("a problem of {env}"),
             CaseSource::Scene { path } => format!("scene {}", path.display()),
+            CaseSource::Configurations => "a problem between two configurations".to_string(),
         }
     }
+}
+
+/// The world of a loaded scene file, the overrides applied.
+fn scene_world(
+    scene: &SceneFile,
+    overrides: &WorldOverrides,
+    library: &ArmLibrary,
+) -> Result<World> {
+    let mut spec = scene.world.clone();
+    overrides.apply_to_world(&mut spec);
+    Ok(spec.build(library)?)
 }

@@ -5,7 +5,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 use dynaplan_core::Planner;
-use dynaplan_scenario::{ArmLibrary, Case};
+use std::sync::Arc;
+
+use dynaplan_scenario::{ArmLibrary, Case, CaseSource, RoadmapSettings, ScenePlan, WorldOverrides};
 
 /// A problem of a set, or a scene.
 #[derive(Args)]
@@ -20,6 +22,32 @@ pub struct SourceArgs {
     /// settings make the problem (instead of a problem set).
     #[arg(long)]
     scene: Option<PathBuf>,
+    /// Plan from this configuration instead (joint values, comma-separated; with --goal), in
+    /// the world of the set's problem or of the scene, on a roadmap of its own.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        requires = "goal"
+    )]
+    start: Option<Vec<f64>>,
+    /// Plan to this configuration instead (joint values, comma-separated; with --start).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        requires = "start"
+    )]
+    goal: Option<Vec<f64>>,
+    /// Random configurations of the roadmap between --start and --goal.
+    #[arg(long, default_value_t = 1000, requires = "start")]
+    samples: usize,
+    /// Nearest neighbours per vertex of that roadmap (default 50).
+    #[arg(long, requires = "start")]
+    k: Option<usize>,
+    /// Seed of that roadmap's samples.
+    #[arg(long, default_value_t = 0, requires = "start")]
+    roadmap_seed: u64,
 }
 
 impl SourceArgs {
@@ -36,14 +64,47 @@ impl SourceArgs {
     pub fn load(&self, world_args: &super::WorldArgs) -> Result<Case, Box<dyn std::error::Error>> {
         let overrides = world_args.overrides();
         let library = ArmLibrary::new();
+        let between = self.between(&overrides);
         if let Some(path) = &self.scene {
-            return Ok(Case::from_scene(path, &overrides, &library)?);
+            return Ok(match between {
+                // the scene's world alone: its [plan] section, if any, gives way
+                Some(plan) => Case::between(
+                    CaseSource::Scene { path: path.clone() },
+                    Arc::new(Case::world_of_scene(path, &overrides, &library)?),
+                    &plan,
+                )?,
+                None => Case::from_scene(path, &overrides, &library)?,
+            });
         }
         let path = self
             .problems
             .as_ref()
             .ok_or("give --problems FILE or --scene FILE")?;
-        Ok(Case::from_set(path, self.index, &overrides, &library)?)
+        let case = Case::from_set(path, self.index, &overrides, &library)?;
+        Ok(match between {
+            Some(plan) => case.with_plan(&plan)?,
+            None => case,
+        })
+    }
+
+    /// The problem between --start and --goal, when they are given.
+    fn between(&self, overrides: &WorldOverrides) -> Option<ScenePlan> {
+        let (start, goal) = (self.start.clone()?, self.goal.clone()?);
+        Some(ScenePlan {
+            start,
+            goal,
+            start_time: 0,
+            roadmap: RoadmapSettings {
+                samples: self.samples,
+                k: self.k,
+                radius: None,
+                reject_static: true,
+                seed: self.roadmap_seed,
+            },
+            step_seconds: None,
+            goal_test: overrides.goal_test.unwrap_or_default(),
+            deadline: None,
+        })
     }
 }
 
