@@ -590,7 +590,7 @@ fn certify(
                 None => boxed(&ends[0], p),
             };
             let (mut tb, mut fb) = boxed(&ends[1], p);
-            if !(fa && fb) && !settled(p, ta, tb, 1.0) {
+            if !(fa && fb || settled(p, ta, tb, 1.0)) {
                 if !fa {
                     ta = along(&ends[0], p, ta);
                 }
