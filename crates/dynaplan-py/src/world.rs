@@ -232,6 +232,59 @@ impl PyWorld {
         self.world.motion_steps(&q0, &q1).map_err(library)
     }
 
+    /// Whether the ego moving in a straight joint-space line from `q0` at the fractional time
+    /// `t0` to `q1` at `t1` (any speed up to the world's: a space-time segment, as an OMPL
+    /// planner over joints × time makes them) is free at `per_step` evenly spaced instants per
+    /// step and at both ends: a sampled check (`is_free_at` at each instant, counted as one
+    /// collision check each, in time order, stopping at the first collision), computed with
+    /// the GIL released. Refused where `t1 < t0` or the motion is faster than the world's speed
+    /// limit.
+    #[pyo3(signature = (q0, t0, q1, t1, per_step=8))]
+    fn segment_free(
+        &self,
+        py: Python<'_>,
+        q0: Vec<f64>,
+        t0: f64,
+        q1: Vec<f64>,
+        t1: f64,
+        per_step: usize,
+    ) -> PyResult<bool> {
+        let (t0, t1) = (self.time(t0)?, self.time(t1)?);
+        if t1 < t0 {
+            return Err(library(format!(
+                "the segment ends at time {t1}, before it starts ({t0})"
+            )));
+        }
+        if per_step == 0 {
+            return Err(library("per_step must be at least 1"));
+        }
+        let world = &*self.world;
+        let length = world.motion_length(&q0, &q1).map_err(library)?;
+        // the speed limit, with the rounding of a motion that takes exactly its steps
+        if length > world.speed() * (t1 - t0) * (1.0 + 1e-9) + 1e-12 {
+            return Err(library(format!(
+                "the segment covers {length:.6} in {:.6} steps, faster than the world's speed \
+                 limit of {} per step",
+                t1 - t0,
+                world.speed()
+            )));
+        }
+        let instants = ((t1 - t0) * per_step as f64).ceil() as usize + 1;
+        py.detach(|| {
+            let mut q = Vec::with_capacity(q0.len());
+            for i in 0..instants.max(2) {
+                let s = i as f64 / (instants.max(2) - 1) as f64;
+                q.clear();
+                q.extend(q0.iter().zip(&q1).map(|(a, b)| a + s * (b - a)));
+                if !world.is_free_at_time(&q, t0 + s * (t1 - t0))? {
+                    return Ok(false);
+                }
+            }
+            Ok(true)
+        })
+        .map_err(|e: dynaplan_robot::RobotError| library(e))
+    }
+
     /// The continuous-time certificate of one step interval: whether the ego moving in a
     /// straight line from `qa` (at step `t`) to `qb` (at `t + 1`) stays free while the
     /// obstacles move from their poses at `t` to those at `t + 1` (conservative advancement:

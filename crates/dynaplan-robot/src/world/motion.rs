@@ -70,7 +70,7 @@ impl World {
 
     /// The joint-space length of a motion from `from` to `to` (both validated), refused when
     /// it takes more than [`crate::limits::MAX_STEPS`] steps at the world's speed.
-    fn motion_length(&self, from: &[f64], to: &[f64]) -> Result<f64> {
+    pub fn motion_length(&self, from: &[f64], to: &[f64]) -> Result<f64> {
         self.validate(from)?;
         self.validate(to)?;
         let length = distance(from, to);
