@@ -281,6 +281,22 @@ impl Problem {
         Ok(p)
     }
 
+    /// The same world, checker (and counters), start step, goal test and deadline on another
+    /// roadmap, from its vertex `start` to its vertex `goal`: a search over a graph of one's
+    /// own (a post-processor's, say). No roadmap growth is attached.
+    pub fn on_roadmap(
+        &self,
+        roadmap: Arc<Roadmap>,
+        start: u32,
+        goal: u32,
+    ) -> Result<Problem, ProblemError> {
+        let mut p = Problem::new(roadmap, self.checker.clone(), start, goal, self.start_time)?;
+        p.observations.clone_from(&self.observations);
+        p.goal_test = self.goal_test;
+        p.deadline = self.deadline;
+        Ok(p)
+    }
+
     /// The same problem from `start` at step `start_time`.
     pub fn with_start(&self, start: u32, start_time: usize) -> Result<Problem, ProblemError> {
         let mut p = Problem::new(

@@ -201,10 +201,30 @@ struct Entry {
     params: Vec<PlannerParam>,
 }
 
-/// Planners by name, in registration order.
+/// Wraps a planner the registry made (the part before `+` in `sipp+shortcut`) in a
+/// post-processor, from the registry and the settings.
+pub type PostProcessorFactory = dyn Fn(
+        &PlannerRegistry,
+        &PlannerSettings,
+        Box<dyn Planner>,
+    ) -> Result<Box<dyn Planner>, Box<dyn std::error::Error + Send + Sync>>
+    + Send
+    + Sync;
+
+/// One registered post-processor.
+#[derive(Clone)]
+struct PostEntry {
+    suffix: String,
+    summary: String,
+    factory: Arc<PostProcessorFactory>,
+}
+
+/// Planners by name, in registration order, and the post-processors any of them can be wrapped
+/// in (`NAME+SUFFIX`).
 #[derive(Clone, Default)]
 pub struct PlannerRegistry {
     entries: Vec<Entry>,
+    post: Vec<PostEntry>,
 }
 
 impl std::fmt::Debug for PlannerRegistry {
@@ -265,6 +285,52 @@ impl PlannerRegistry {
         self
     }
 
+    /// Registers (or replaces) the post-processor `suffix`: `NAME+SUFFIX` then makes planner
+    /// `NAME` and wraps it with `factory` (`sipp+shortcut`). Post-processors chain
+    /// (`a+x+y` is `a+x` wrapped in `y`).
+    pub fn register_post_processor<F>(
+        &mut self,
+        suffix: &str,
+        summary: &str,
+        factory: F,
+    ) -> &mut Self
+    where
+        F: Fn(
+                &PlannerRegistry,
+                &PlannerSettings,
+                Box<dyn Planner>,
+            ) -> Result<Box<dyn Planner>, Box<dyn std::error::Error + Send + Sync>>
+            + Send
+            + Sync
+            + 'static,
+    {
+        let entry = PostEntry {
+            suffix: suffix.to_string(),
+            summary: summary.to_string(),
+            factory: Arc::new(factory),
+        };
+        match self.post.iter_mut().find(|e| e.suffix == suffix) {
+            Some(old) => *old = entry,
+            None => self.post.push(entry),
+        }
+        self
+    }
+
+    /// The post-processors' suffixes with their summaries, in registration order.
+    pub fn post_processors(&self) -> Vec<(&str, &str)> {
+        self.post
+            .iter()
+            .map(|e| (e.suffix.as_str(), e.summary.as_str()))
+            .collect()
+    }
+
+    /// `name` split into the planner it wraps and a registered post-processor, if it is one.
+    fn post_processed<'n>(&self, name: &'n str) -> Option<(&'n str, &PostEntry)> {
+        let (base, suffix) = name.rsplit_once('+')?;
+        let post = self.post.iter().find(|e| e.suffix == suffix)?;
+        Some((base, post))
+    }
+
     /// Declares the options planner `name` reads from [`PlannerSettings`] (replacing any it
     /// declared before); the command line and the Python package offer each of them, and their
     /// tests fail when one is missing. Unknown names are ignored.
@@ -275,12 +341,15 @@ impl PlannerRegistry {
         self
     }
 
-    /// The options planner `name` declared (none for an unknown name).
+    /// The options planner `name` declared (none for an unknown name; a post-processed one's
+    /// are those of the planner it wraps).
     pub fn params(&self, name: &str) -> &[PlannerParam] {
-        self.entries
-            .iter()
-            .find(|e| e.name == name)
-            .map_or(&[], |e| e.params.as_slice())
+        match self.entries.iter().find(|e| e.name == name) {
+            Some(e) => e.params.as_slice(),
+            None => self
+                .post_processed(name)
+                .map_or(&[], |(base, _)| self.params(base)),
+        }
     }
 
     /// The registered names, in registration order.
@@ -288,17 +357,23 @@ impl PlannerRegistry {
         self.entries.iter().map(|e| e.name.as_str()).collect()
     }
 
-    /// Whether `name` is registered.
+    /// Whether `name` is registered, or a registered planner with registered post-processors.
     pub fn contains(&self, name: &str) -> bool {
         self.entries.iter().any(|e| e.name == name)
+            || self
+                .post_processed(name)
+                .is_some_and(|(base, _)| self.contains(base))
     }
 
-    /// The one-line summary of planner `name`.
+    /// The one-line summary of planner `name` (of its last post-processor for `NAME+SUFFIX`).
     pub fn summary(&self, name: &str) -> Option<&str> {
-        self.entries
-            .iter()
-            .find(|e| e.name == name)
-            .map(|e| e.summary.as_str())
+        match self.entries.iter().find(|e| e.name == name) {
+            Some(e) => Some(e.summary.as_str()),
+            None => self
+                .post_processed(name)
+                .filter(|(base, _)| self.contains(base))
+                .map(|(_, post)| post.summary.as_str()),
+        }
     }
 
     /// Makes the planner called `name` with `settings`.
@@ -307,14 +382,25 @@ impl PlannerRegistry {
         name: &str,
         settings: &PlannerSettings,
     ) -> Result<Box<dyn Planner>, RegistryError> {
-        let entry = self
-            .entries
-            .iter()
-            .find(|e| e.name == name)
-            .ok_or_else(|| RegistryError::Unknown {
+        let Some(entry) = self.entries.iter().find(|e| e.name == name) else {
+            if let Some((base, post)) = self.post_processed(name)
+                && self.contains(base)
+            {
+                let inner = self.make(base, settings)?;
+                return (post.factory)(self, settings, inner).map_err(|source| {
+                    RegistryError::Unavailable {
+                        name: name.to_string(),
+                        source,
+                    }
+                });
+            }
+            let mut known: Vec<String> = self.entries.iter().map(|e| e.name.clone()).collect();
+            known.extend(self.post.iter().map(|e| format!("NAME+{}", e.suffix)));
+            return Err(RegistryError::Unknown {
                 name: name.to_string(),
-                known: self.entries.iter().map(|e| e.name.clone()).collect(),
-            })?;
+                known,
+            });
+        };
         (entry.factory)(self, settings).map_err(|source| RegistryError::Unavailable {
             name: name.to_string(),
             source,

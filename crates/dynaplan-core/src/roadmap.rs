@@ -191,6 +191,119 @@ impl Roadmap {
         Ok(roadmap)
     }
 
+    /// This roadmap with `vertices` (flattened) appended after its own, which keep their
+    /// indices, and the directed `edges` added (between any vertices, old or new; ones it has
+    /// already are kept as they are): a grown copy that a plan off the roadmap carries. Each
+    /// added edge's duration is computed as [`Roadmap::new`] computes it.
+    pub fn with_additions(
+        &self,
+        vertices: &[f64],
+        edges: &[(u32, u32)],
+    ) -> Result<Roadmap, RoadmapError> {
+        if !vertices.len().is_multiple_of(self.dof) {
+            return Err(RoadmapError::Shape {
+                values: vertices.len(),
+                dof: self.dof,
+            });
+        }
+        let n = self.len() + vertices.len() / self.dof;
+        if n > dynaplan_robot::limits::MAX_VERTICES {
+            return Err(RoadmapError::TooLarge(n));
+        }
+        if let Some(i) = (0..vertices.len() / self.dof).find(|&i| {
+            vertices[i * self.dof..(i + 1) * self.dof]
+                .iter()
+                .any(|v| !v.is_finite())
+        }) {
+            return Err(RoadmapError::NonFinite(self.len() + i));
+        }
+        let mut all = Vec::with_capacity(self.vertices.len() + vertices.len());
+        all.extend_from_slice(&self.vertices);
+        all.extend_from_slice(vertices);
+        let mut added: Vec<(u32, u32)> = edges.to_vec();
+        added.sort_unstable();
+        added.dedup();
+        let mut out_edges = Vec::with_capacity(self.edges.len() + added.len());
+        let mut offsets = Vec::with_capacity(n + 1);
+        offsets.push(0);
+        let mut next = added.iter().peekable();
+        for v in 0..n as u32 {
+            let old = if (v as usize) < self.len() {
+                self.neighbors(v)
+            } else {
+                &[]
+            };
+            let mut merged: Vec<Edge> = old.to_vec();
+            while let Some(&&(from, to)) = next.peek() {
+                if from != v {
+                    break;
+                }
+                next.next();
+                if to as usize >= n {
+                    return Err(RoadmapError::BadEdge {
+                        from: from as usize,
+                        to: to as usize,
+                        vertices: n,
+                    });
+                }
+                if old.binary_search_by_key(&to, |e| e.to).is_ok() {
+                    continue;
+                }
+                let d = self.dof;
+                let length = distance(
+                    &all[v as usize * d..(v as usize + 1) * d],
+                    &all[to as usize * d..(to as usize + 1) * d],
+                );
+                let steps = steps_for_distance(length, self.speed);
+                if steps > dynaplan_robot::limits::MAX_STEPS {
+                    return Err(RoadmapError::EdgeTooLong {
+                        from: v as usize,
+                        to: to as usize,
+                        length,
+                        speed: self.speed,
+                    });
+                }
+                merged.push(Edge {
+                    to,
+                    steps: steps.max(1) as u32,
+                    length,
+                });
+            }
+            merged.sort_unstable_by_key(|e| e.to);
+            out_edges.extend_from_slice(&merged);
+            offsets.push(out_edges.len());
+        }
+        if let Some(&&(from, to)) = next.peek() {
+            return Err(RoadmapError::BadEdge {
+                from: from as usize,
+                to: to as usize,
+                vertices: n,
+            });
+        }
+        let mut roadmap = Roadmap {
+            dof: self.dof,
+            vertices: all,
+            offsets,
+            edges: out_edges,
+            symmetric: false,
+            speed: self.speed,
+        };
+        // only the added edges can lack a reverse where this roadmap had every one
+        roadmap.symmetric = if self.symmetric {
+            added
+                .iter()
+                .all(|&(from, to)| roadmap.edge(to, from).is_some())
+        } else {
+            (0..n as u32).all(|v| {
+                roadmap
+                    .neighbors(v)
+                    .iter()
+                    .all(|e| roadmap.edge(e.to, v).is_some())
+            })
+        };
+        Ok(roadmap)
+    }
+
     /// Number of vertices.
     pub fn len(&self) -> usize {
         self.offsets.len() - 1
@@ -333,5 +446,68 @@ impl Ord for MinItem {
             .0
             .total_cmp(&self.0)
             .then_with(|| other.1.cmp(&self.1))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line() -> Roadmap {
+        // 0 – 1 – 2 on a line, both ways, each with a self-loop
+        let edges = [vec![0, 1], vec![0, 1, 2], vec![1, 2]];
+        Roadmap::new(2, vec![0.0, 0.0, 0.5, 0.0, 1.0, 0.0], &edges, 0.1).unwrap()
+    }
+
+    #[test]
+    fn additions_keep_the_roadmap_and_time_new_edges_as_a_new_roadmap_would() {
+        let old = line();
+        let grown = old
+            .with_additions(
+                &[0.5, 0.5],
+                &[(0, 2), (2, 0), (3, 3), (0, 3), (3, 0), (0, 1)],
+            )
+            .unwrap();
+        assert_eq!(grown.len(), 4);
+        assert_eq!(&grown.vertices()[..6], old.vertices());
+        for v in 0..3 {
+            for e in old.neighbors(v) {
+                assert_eq!(grown.edge(v, e.to), Some(e), "old edge {v} → {}", e.to);
+            }
+        }
+        // the same durations as a roadmap built with those edges from the start
+        let fresh = Roadmap::new(
+            2,
+            grown.vertices().to_vec(),
+            &[vec![0, 1, 2, 3], vec![0, 1, 2], vec![0, 1, 2], vec![0, 3]],
+            0.1,
+        )
+        .unwrap();
+        assert_eq!(grown, fresh);
+        assert_eq!(grown.edge(0, 2).unwrap().steps, 10);
+        assert!(grown.is_symmetric());
+        // one way only: no longer symmetric
+        assert!(!old.with_additions(&[], &[(0, 2)]).unwrap().is_symmetric());
+    }
+
+    #[test]
+    fn additions_refuse_what_a_new_roadmap_refuses() {
+        let old = line();
+        assert!(matches!(
+            old.with_additions(&[1.0], &[]),
+            Err(RoadmapError::Shape { .. })
+        ));
+        assert!(matches!(
+            old.with_additions(&[f64::NAN, 0.0], &[]),
+            Err(RoadmapError::NonFinite(3))
+        ));
+        assert!(matches!(
+            old.with_additions(&[], &[(0, 7)]),
+            Err(RoadmapError::BadEdge { to: 7, .. })
+        ));
+        assert!(matches!(
+            old.with_additions(&[], &[(9, 0)]),
+            Err(RoadmapError::BadEdge { from: 9, .. })
+        ));
     }
 }

@@ -10,6 +10,8 @@
 //! * [`BruteForce`]: exhaustive time-expanded search, the reference in tests;
 //!   [`WaitLimitedBruteForce`] the same under a limit on waits in a row (an upper bound on what
 //!   the rollout planners can solve under it).
+//! * [`Shortcut`]: space-time shortcuts off the roadmap for any planner's plans
+//!   (`sipp+shortcut`).
 //! * [`register`]: the planners above in a [`PlannerRegistry`] under their command-line names.
 //!
 //! The seams they plan through ([`Problem`], [`Roadmap`], [`run_planner`], [`validate_plan`], …)
@@ -55,12 +57,14 @@ pub mod dijkstra_h;
 pub mod lazy_sipp;
 mod queue;
 pub mod safe_intervals;
+pub mod shortcut;
 pub mod sipp;
 
 pub use brute_force::{BruteForce, WaitLimitedBruteForce};
 pub use dijkstra_h::{DijkstraH, StaticDistanceRanker};
 pub use lazy_sipp::LazySipp;
 pub use safe_intervals::{FOREVER, Interval, SafeIntervals};
+pub use shortcut::{Shortcut, ShortcutConfig};
 pub use sipp::Sipp;
 
 pub use dynaplan_core::{
@@ -113,6 +117,12 @@ pub fn register(registry: &mut PlannerRegistry) -> &mut PlannerRegistry {
                 }))
             },
         );
+    registry.register_post_processor(
+        "shortcut",
+        "space-time shortcuts: the plan's stretches replaced by straight motions off the roadmap \
+         (with waits), searched by lazy SIPP, until none helps",
+        |_, _, inner| Ok(Box::new(Shortcut::new(inner, ShortcutConfig::default()))),
+    );
     declare(registry)
 }
 

@@ -38,6 +38,11 @@ pub fn planner_help() -> String {
             registry.summary(name).unwrap_or_default()
         ));
     }
+    for (suffix, summary) in registry.post_processors() {
+        lines.push(format!(
+            "  NAME+{suffix} (any planner above, e.g. sipp+{suffix}): {summary}"
+        ));
+    }
     lines.join("\n")
 }
 

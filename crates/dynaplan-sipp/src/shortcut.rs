@@ -1,0 +1,277 @@
+//! Space-time shortcuts: a post-processor any planner can be wrapped in (`sipp+shortcut`,
+//! `hybrid+shortcut`), that leaves the roadmap to arrive earlier.
+//!
+//! A plan on a roadmap is optimal at best *on that roadmap*: its path bends where the roadmap's
+//! vertices lie, although a straight joint-space motion would often get there sooner. Each
+//! round of [`Shortcut`] builds a small graph around the plan — its waypoints' configurations,
+//! the poses it passes every [`ShortcutConfig::spacing`] steps along its motions, and points
+//! on the straight line from the start to the goal at the same spacing — with an edge between
+//! every two of them (straight motions at the speed limit) and a self-loop at each (a wait),
+//! and searches it with lazy SIPP in the problem's own world, time model, goal test and
+//! deadline. The plan it had is a path of that graph (its motions are edges between its
+//! waypoints' configurations, with the same durations), so the search arrives no later, and
+//! what it returns is checked as every plan of SIPP is: every pose at its step and, in the
+//! continuous model, every step interval certified. The rounds repeat around each better plan
+//! until one brings no gain or [`ShortcutConfig::rounds`] are spent; the plan is valid after
+//! every round (anytime).
+//!
+//! The plan returned carries a grown copy of the problem's roadmap ([`Plan::on_roadmap`]): the
+//! problem's vertices and edges, the new configurations it passes appended, and the edges it
+//! uses added, so the validator re-simulates it like any other plan.
+
+use std::sync::Arc;
+
+use dynaplan_core::cspace::{distance, interpolate_into, steps_for_distance};
+use dynaplan_core::{
+    Plan, PlanFailure, Planner, PlannerOutput, Problem, Roadmap, RoadmapError, Waypoint,
+};
+
+use crate::LazySipp;
+
+/// How [`Shortcut`] builds and searches its graphs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShortcutConfig {
+    /// Steps between the poses of the plan (and of the straight start–goal line) that become
+    /// vertices of the graph; smaller finds more shortcuts and costs more checks.
+    pub spacing: usize,
+    /// The longest straight motion of the graph, in steps at the speed limit: longer ones are
+    /// seldom free among moving obstacles, and each costs a check per pose.
+    pub span: usize,
+    /// Most rounds (graph, search) after the wrapped planner's plan.
+    pub rounds: usize,
+}
+
+impl Default for ShortcutConfig {
+    /// A pose every 2 steps, motions of up to 16 steps, at most 3 rounds.
+    fn default() -> Self {
+        ShortcutConfig {
+            spacing: 2,
+            span: 16,
+            rounds: 3,
+        }
+    }
+}
+
+/// A planner whose plans are shortened by space-time shortcuts (module docs).
+pub struct Shortcut {
+    inner: Box<dyn Planner>,
+    name: String,
+    config: ShortcutConfig,
+}
+
+impl Shortcut {
+    /// `inner`'s plans, shortened (named `INNER+shortcut`).
+    pub fn new(inner: Box<dyn Planner>, config: ShortcutConfig) -> Shortcut {
+        let name = format!("{}+shortcut", inner.name());
+        Shortcut {
+            inner,
+            name,
+            config,
+        }
+    }
+}
+
+impl Planner for Shortcut {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn plan(&self, problem: &Problem) -> PlannerOutput {
+        let first = self.inner.plan(problem);
+        let Ok(plan) = first.result else {
+            return first;
+        };
+        let mut expanded = first.expanded_states;
+        let roadmap = plan.roadmap_in(problem);
+        // the best plan so far, on the last round's graph (none yet: the plan as it came)
+        let mut best: Option<(RoundGraph, Plan)> = None;
+        for _ in 0..self.config.rounds {
+            let round = match &best {
+                None => shorten(problem, roadmap, None, &plan, &self.config),
+                Some((graph, on_it)) => {
+                    shorten(problem, &graph.roadmap, Some(graph), on_it, &self.config)
+                }
+            };
+            match round {
+                Ok((better, n)) => {
+                    expanded += n;
+                    match better {
+                        Some(b) => best = Some(b),
+                        None => break,
+                    }
+                }
+                Err(e) => return failed(e, expanded),
+            }
+        }
+        let result = match best {
+            None => Ok(plan),
+            Some((graph, on_it)) => match lift(roadmap, &graph, &on_it) {
+                Ok(p) => Ok(p),
+                Err(e) => return failed(e, expanded),
+            },
+        };
+        PlannerOutput {
+            result,
+            expanded_states: expanded,
+        }
+    }
+}
+
+/// The output for a graph that could not be built (a configuration the roadmap refuses).
+fn failed(e: RoadmapError, expanded_states: u64) -> PlannerOutput {
+    PlannerOutput {
+        result: Err(PlanFailure::Invalid(format!("shortcut: {e}"))),
+        expanded_states,
+    }
+}
+
+/// The graph of one round: its roadmap, and for each of its vertices the vertex of the
+/// roadmap the wrapped planner planned on that it stands for (`None`: a new configuration).
+struct RoundGraph {
+    roadmap: Roadmap,
+    origin: Vec<Option<u32>>,
+}
+
+/// One round: the graph around `plan` (on `roadmap`: the wrapped planner's, or the graph
+/// `before` of the round before) searched; the better plan on the new graph if it arrives
+/// earlier, and the states the search expanded.
+fn shorten(
+    problem: &Problem,
+    roadmap: &Roadmap,
+    before: Option<&RoundGraph>,
+    plan: &Plan,
+    config: &ShortcutConfig,
+) -> Result<(Option<(RoundGraph, Plan)>, u64), RoadmapError> {
+    let Some(arrival) = plan.arrival_time() else {
+        return Ok((None, 0));
+    };
+    let graph = round_graph(roadmap, before, plan, config)?;
+    let Ok(sub) = problem.on_roadmap(Arc::new(graph.roadmap.clone()), 0, 1) else {
+        return Ok((None, 0));
+    };
+    let out = LazySipp.plan(&sub);
+    match out.result {
+        Ok(p) if p.arrival_time().is_some_and(|a| a < arrival) => {
+            Ok((Some((graph, p)), out.expanded_states))
+        }
+        _ => Ok((None, out.expanded_states)),
+    }
+}
+
+/// The graph around `plan` (module docs): vertex 0 the start, 1 the goal, then the plan's
+/// other waypoints, the poses along its motions and the points of the start–goal line.
+fn round_graph(
+    roadmap: &Roadmap,
+    before: Option<&RoundGraph>,
+    plan: &Plan,
+    config: &ShortcutConfig,
+) -> Result<RoundGraph, RoadmapError> {
+    let dof = roadmap.dof();
+    let speed = roadmap.speed();
+    let spacing = config.spacing.max(1);
+    // what a vertex of `roadmap` stands for in the wrapped planner's roadmap
+    let origin_of = |v: u32| match before {
+        Some(g) => g.origin[v as usize],
+        None => Some(v),
+    };
+    let mut flat: Vec<f64> = Vec::new();
+    // each vertex of the new graph: its vertex in `roadmap` (if any), and its origin
+    let mut from: Vec<Option<u32>> = Vec::new();
+    let mut add = |q: &[f64], v: Option<u32>, flat: &mut Vec<f64>| {
+        if v.is_some() && from.contains(&v) {
+            return;
+        }
+        flat.extend_from_slice(q);
+        from.push(v);
+    };
+    let ws = &plan.waypoints;
+    let (start, goal) = (ws[0].vertex, ws[ws.len() - 1].vertex);
+    add(roadmap.vertex(start), Some(start), &mut flat);
+    add(roadmap.vertex(goal), Some(goal), &mut flat);
+    let mut q = vec![0.0; dof];
+    for pair in ws.windows(2) {
+        let (a, b) = (pair[0].vertex, pair[1].vertex);
+        add(roadmap.vertex(a), Some(a), &mut flat);
+        add(roadmap.vertex(b), Some(b), &mut flat);
+        if a == b {
+            continue;
+        }
+        let steps = pair[1].time.saturating_sub(pair[0].time);
+        for k in (spacing..steps).step_by(spacing) {
+            interpolate_into(roadmap.vertex(a), roadmap.vertex(b), k, steps, &mut q);
+            add(&q, None, &mut flat);
+        }
+    }
+    let (qs, qg) = (roadmap.vertex(start), roadmap.vertex(goal));
+    let line = steps_for_distance(distance(qs, qg), speed);
+    for k in (spacing..line).step_by(spacing) {
+        interpolate_into(qs, qg, k, line, &mut q);
+        add(&q, None, &mut flat);
+    }
+    // edges toward the goal: from each vertex to every one closer to the goal (in joint
+    // space) within the span, its self-loop, and the plan's own motions (which may lead away
+    // from the goal or be longer than the span), so that the plan is a path of the graph
+    let n = from.len();
+    let span = config.span as f64 * speed;
+    let at = |i: usize| &flat[i * dof..(i + 1) * dof];
+    let to_goal: Vec<f64> = (0..n).map(|i| distance(at(i), qg)).collect();
+    let mut adjacency: Vec<Vec<u32>> = (0..n)
+        .map(|i| {
+            (0..n)
+                .filter(|&j| j == i || to_goal[j] < to_goal[i] && distance(at(i), at(j)) <= span)
+                .map(|j| j as u32)
+                .collect()
+        })
+        .collect();
+    let index = |v: u32| from.iter().position(|f| *f == Some(v));
+    for pair in ws.windows(2) {
+        if let (Some(a), Some(b)) = (index(pair[0].vertex), index(pair[1].vertex)) {
+            adjacency[a].push(b as u32);
+        }
+    }
+    let origin = from.iter().map(|f| f.and_then(origin_of)).collect();
+    Ok(RoundGraph {
+        roadmap: Roadmap::new(dof, flat, &adjacency, speed)?,
+        origin,
+    })
+}
+
+/// `found` (a plan on a round's graph) as a plan on a grown copy of `roadmap` (the wrapped
+/// planner's): new configurations appended, the edges it uses added both ways.
+fn lift(roadmap: &Roadmap, graph: &RoundGraph, found: &Plan) -> Result<Plan, RoadmapError> {
+    let dof = roadmap.dof();
+    let mut extra: Vec<f64> = Vec::new();
+    let mut index: Vec<Option<u32>> = graph.origin.clone();
+    let mut waypoints = Vec::with_capacity(found.waypoints.len());
+    for w in &found.waypoints {
+        let v = w.vertex as usize;
+        let id = match index[v] {
+            Some(id) => id,
+            None => {
+                let id = (roadmap.len() + extra.len() / dof) as u32;
+                extra.extend_from_slice(graph.roadmap.vertex(w.vertex));
+                index[v] = Some(id);
+                id
+            }
+        };
+        waypoints.push(Waypoint {
+            vertex: id,
+            time: w.time,
+        });
+    }
+    let first_new = roadmap.len() as u32;
+    let mut edges: Vec<(u32, u32)> = Vec::new();
+    for pair in waypoints.windows(2) {
+        let (a, b) = (pair[0].vertex, pair[1].vertex);
+        if a != b {
+            edges.push((a, b));
+            edges.push((b, a));
+        }
+    }
+    // a new configuration can be waited at, as every roadmap vertex can
+    edges.extend((first_new..first_new + (extra.len() / dof) as u32).map(|v| (v, v)));
+    Ok(Plan::on_roadmap(
+        waypoints,
+        Arc::new(roadmap.with_additions(&extra, &edges)?),
+    ))
+}

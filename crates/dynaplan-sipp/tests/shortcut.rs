@@ -1,0 +1,119 @@
+//! Space-time shortcuts (`sipp+shortcut`): never later than the plan they shorten, every plan
+//! valid (the validator, and between the steps the independent sampled check), plans off the
+//! roadmap carry a grown copy of it, the same problem gives the same plan and counts, and the
+//! registry wraps any planner by name.
+
+use dynaplan_core::{Planner, TimeModel, run_planner, validate_plan};
+use dynaplan_sipp::{LazySipp, Shortcut, ShortcutConfig, Sipp};
+
+fn shortcut_of(inner: Box<dyn Planner>) -> Shortcut {
+    Shortcut::new(inner, ShortcutConfig::default())
+}
+
+fn check(env: &str, samples: usize, k: usize, cases: u64, model: TimeModel) {
+    let generator = dynaplan_testkit::generator_in(env, samples, k, model);
+    let sipp_short = shortcut_of(Box::new(Sipp));
+    let (mut solved, mut earlier) = (0, 0);
+    for seed in 0..cases {
+        let instance = dynaplan_testkit::any_problem(&generator, seed);
+        let problem = &instance.problem;
+        let sipp = run_planner(&Sipp, problem);
+        let short = run_planner(&sipp_short, problem);
+        assert_eq!(
+            sipp.result.is_ok(),
+            short.result.is_ok(),
+            "seed {seed}: the shortcut solves what its planner solves"
+        );
+        let (Ok(plan), Some(optimum)) = (&short.result, sipp.arrival_time()) else {
+            continue;
+        };
+        solved += 1;
+        let arrival = plan.arrival_time().unwrap();
+        assert!(
+            arrival <= optimum,
+            "seed {seed}: {arrival} > SIPP's {optimum}"
+        );
+        if arrival < optimum {
+            earlier += 1;
+            // off the roadmap: a grown copy of it, the problem's vertices first
+            let grown = plan
+                .roadmap
+                .as_ref()
+                .expect("a plan off the roadmap carries one");
+            let own = problem.roadmap();
+            assert!(grown.len() > own.len() || grown.edge_count() > own.edge_count());
+            assert_eq!(&grown.vertices()[..own.vertices().len()], own.vertices());
+        }
+        if let Err(e) = validate_plan(problem, plan) {
+            panic!("seed {seed}: the shortened plan is invalid: {e}");
+        }
+        if model == TimeModel::Continuous {
+            let hit =
+                dynaplan_eval::first_collision_between(&instance.world, problem, plan, 50).unwrap();
+            assert!(
+                hit.is_none(),
+                "seed {seed}: collides between steps at {hit:?}"
+            );
+        }
+        // the shortcut's own checks are counted with its planner's
+        assert!(short.stats.collision_checks >= sipp.stats.collision_checks);
+    }
+    assert!(solved >= cases / 2, "{solved} of {cases} solved");
+    // the shortcuts arrive earlier somewhere, so the checks above mean something
+    assert!(earlier > 0, "no plan shortened in {solved}");
+}
+
+#[test]
+fn shortcuts_never_arrive_later_and_every_plan_validates_on_2arms() {
+    check("2arms", 150, 15, 40, TimeModel::Discrete);
+}
+
+#[test]
+fn shortcuts_stay_free_between_the_steps_in_continuous_time_on_2arms() {
+    check("2arms", 150, 15, 30, TimeModel::Continuous);
+}
+
+#[test]
+fn shortcuts_never_arrive_later_and_every_plan_validates_on_kuka4() {
+    check("kuka4", 100, 10, 10, TimeModel::Continuous);
+}
+
+#[test]
+fn the_same_problem_gives_the_same_shortened_plan_and_counts() {
+    let generator = dynaplan_testkit::generator("2arms", 200, 20);
+    let planner = shortcut_of(Box::new(LazySipp));
+    for seed in [3, 11] {
+        let a = dynaplan_testkit::any_problem(&generator, seed);
+        let b = dynaplan_testkit::any_problem(&generator, seed);
+        let (x, y) = (
+            run_planner(&planner, &a.problem),
+            run_planner(&planner, &b.problem),
+        );
+        assert_eq!(x.result, y.result);
+        assert_eq!(x.stats.collision_checks, y.stats.collision_checks);
+        assert_eq!(x.stats.expanded_states, y.stats.expanded_states);
+    }
+}
+
+#[test]
+fn the_registry_wraps_any_planner_in_the_shortcut_by_name() {
+    let registry = dynaplan_sipp::registry();
+    let settings = dynaplan_core::PlannerSettings::default();
+    for name in ["sipp+shortcut", "lazy-sipp+shortcut", "dijkstra-h+shortcut"] {
+        assert!(registry.contains(name), "{name}");
+        assert_eq!(registry.make(name, &settings).unwrap().name(), name);
+    }
+    // chained: a shortened plan shortened again
+    assert!(registry.contains("sipp+shortcut+shortcut"));
+    assert_eq!(
+        registry.params("dijkstra-h+shortcut"),
+        registry.params("dijkstra-h")
+    );
+    for bad in ["nothing+shortcut", "sipp+nothing", "+shortcut"] {
+        assert!(!registry.contains(bad), "{bad}");
+        let Err(e) = registry.make(bad, &settings) else {
+            panic!("{bad} made a planner");
+        };
+        assert!(e.to_string().contains("NAME+shortcut"), "{e}");
+    }
+}
