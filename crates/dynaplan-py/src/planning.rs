@@ -207,6 +207,21 @@ impl PyPlan {
             .into_pyarray(py)
     }
 
+    /// Re-simulates the plan on its problem with the library's validator, on the roadmap it
+    /// was made on (a plan off the roadmap, `sipp+shortcut`'s, carries a grown copy): `None`
+    /// for a valid plan; raises `InvalidPlanError` saying what is wrong, or `DynaplanError`
+    /// when there is no plan.
+    fn validate(&self, py: Python<'_>) -> PyResult<()> {
+        let plan = self
+            .outcome
+            .result
+            .as_ref()
+            .map_err(|e| library(format!("no plan to validate: {e}")))?;
+        let problem = &self.problem.problem;
+        py.detach(|| validate_plan(problem, plan))
+            .map_err(|e| InvalidPlanError::new_err(e.to_string()))
+    }
+
     /// A short name of why no plan was found (`no_path`, `dead_end`, `goal_blocked_for_good`,
     /// `deadline_unreachable`, …; `None` on success).
     #[getter]

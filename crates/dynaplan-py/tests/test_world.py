@@ -196,3 +196,24 @@ def test_bad_input_raises_one_clear_error_each(problems):
         dynaplan.World.from_scene(Path("no-such-scene.toml"))
     with pytest.raises(dynaplan.DynaplanError, match="time model"):
         dynaplan.World.from_scene(SCENE, time_model="sometimes")
+
+
+def test_shortcut_plans_leave_the_roadmap_and_the_worlds_checks_accept_them(problems):
+    shortened = 0
+    for p in problems.problems():
+        sipp, short = dynaplan.plan(p, "sipp"), dynaplan.plan(p, "sipp+shortcut")
+        assert short.success and short.arrival <= sipp.arrival
+        short.validate()
+        if short.arrival < sipp.arrival:
+            shortened += 1
+        # the plan as configurations and steps, checked motion by motion by the World
+        world, qs, ws = p.world(), short.configurations(), short.waypoints()
+        for (qa, (va, ta)), (qb, (vb, tb)) in zip(zip(qs, ws), zip(qs[1:], ws[1:])):
+            if va == vb:
+                assert all(world.is_free(qa, t) for t in range(ta, tb + 1))
+            else:
+                assert world.motion_steps(qa, qb) == tb - ta
+                assert world.motion_free(qa, qb, int(ta))
+    assert shortened > 0
+    with pytest.raises(dynaplan.DynaplanError, match="unknown planner `sipp\\+nothing`"):
+        dynaplan.plan(problems[0], "sipp+nothing")
