@@ -39,8 +39,14 @@ pub fn bench_preset(env: &str) -> String {
 /// `n` accepted full-size problems of `env` (1000 samples, k = 50), seed 2026, drawn from
 /// [`bench_preset`]`(env)`.
 pub fn problems(env: &str, n: usize) -> Vec<(ProblemSpec, Problem)> {
+    problems_of(&bench_preset(env), n)
+}
+
+/// `n` accepted full-size problems of the shipped preset `preset` as it is (1000 samples,
+/// k = 50), seed 2026.
+pub fn problems_of(preset: &str, n: usize) -> Vec<(ProblemSpec, Problem)> {
     let library = Arc::new(ArmLibrary::new());
-    let env = Environment::load(&bench_preset(env), &library).expect("shipped preset");
+    let env = Environment::load(preset, &library).expect("shipped preset");
     let generator =
         ProblemGenerator::new(env, GeneratorConfig::default(), library).expect("generator");
     let accept = dynaplan::eval::acceptance(false);

@@ -126,7 +126,8 @@ def holds_the_goal(world, goal, arrival):
 
 
 def run(label, problem, seconds):
-    """Plans one problem with OMPL and checks the path; True unless a reported path fails."""
+    """Plans one problem with OMPL and checks the path: whether no reported path failed, and
+    the arrival over SIPP's (None without a path)."""
     world = problem.world()
     q = problem.vertices()
     start, goal = q[problem.start].tolist(), q[problem.goal].tolist()
@@ -135,7 +136,7 @@ def run(label, problem, seconds):
     sipp = dynaplan.plan(problem, "sipp")
     if path is None:
         print(f"{label}: OMPL found no path in {seconds} s; SIPP arrives at step {sipp.arrival}")
-        return True
+        return True, None
     arrival = path[-1][1]
     # the path again, through the world's checks at four times the planner's resolution
     check = problem.world()
@@ -148,7 +149,7 @@ def run(label, problem, seconds):
         f"{counts['collision_checks']} collision checks), SIPP on its roadmap at step "
         f"{sipp.arrival}; the path {'passes' if free else 'FAILS'} dynaplan's checks"
     )
-    return free
+    return free, arrival / sipp.arrival
 
 
 def main():
@@ -158,11 +159,19 @@ def main():
     parser.add_argument("--scene", help="also plan this scene file")
     args = parser.parse_args()
     ou.setLogLevel(ou.LOG_WARN)
-    ok = True
+    ok, ratios = True, []
     for i, p in enumerate(dynaplan.generate("2arms", count=args.count, seed=21, vertices=300, k=20)):
-        ok &= run(f"2arms problem {i}", p, args.seconds)
+        free, ratio = run(f"2arms problem {i}", p, args.seconds)
+        ok &= free
+        ratios.append(ratio)
+    solved = [r for r in ratios if r is not None]
+    print(
+        f"2arms: OMPL's RRT solved {len(solved)} of {len(ratios)} in {args.seconds} s each"
+        + (f", arriving at {sum(solved) / len(solved):.3f} of SIPP's arrival on its roadmap" if solved else "")
+    )
     if args.scene:
-        ok &= run(args.scene, dynaplan.Problem.from_scene(args.scene), args.seconds)
+        free, _ = run(args.scene, dynaplan.Problem.from_scene(args.scene), args.seconds)
+        ok &= free
     sys.stdout.flush()
     # OMPL's nanobind bindings report leaked instances at interpreter teardown (their
     # reference counting, not this script's): skip the teardown

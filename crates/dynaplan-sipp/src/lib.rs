@@ -64,7 +64,7 @@ pub use brute_force::{BruteForce, WaitLimitedBruteForce};
 pub use dijkstra_h::{DijkstraH, StaticDistanceRanker};
 pub use lazy_sipp::LazySipp;
 pub use safe_intervals::{FOREVER, Interval, SafeIntervals};
-pub use shortcut::{Shortcut, ShortcutConfig};
+pub use shortcut::{Shortcut, ShortcutConfig, Shortened, shorten};
 pub use sipp::Sipp;
 
 pub use dynaplan_core::{

@@ -42,12 +42,15 @@ pub struct ShortcutConfig {
 }
 
 impl Default for ShortcutConfig {
-    /// A pose every 2 steps, motions of up to 16 steps, at most 3 rounds.
+    /// A pose every 4 steps, motions of up to 12 steps, one round: what keeps the shortcut's
+    /// cost near a millisecond or two on 2arms and kuka7 (`benches/shortcuts.sh`,
+    /// `cargo bench --bench shortcut`); more rounds, a shorter spacing or a longer span arrive
+    /// earlier at more checks.
     fn default() -> Self {
         ShortcutConfig {
-            spacing: 2,
-            span: 16,
-            rounds: 3,
+            spacing: 4,
+            span: 12,
+            rounds: 1,
         }
     }
 }
@@ -81,48 +84,67 @@ impl Planner for Shortcut {
         let Ok(plan) = first.result else {
             return first;
         };
-        let mut expanded = first.expanded_states;
-        let roadmap = plan.roadmap_in(problem);
-        // the best plan so far, on the last round's graph (none yet: the plan as it came)
-        let mut best: Option<(RoundGraph, Plan)> = None;
-        for _ in 0..self.config.rounds {
-            let round = match &best {
-                None => shorten(problem, roadmap, None, &plan, &self.config),
-                Some((graph, on_it)) => {
-                    shorten(problem, &graph.roadmap, Some(graph), on_it, &self.config)
-                }
-            };
-            match round {
-                Ok((better, n)) => {
-                    expanded += n;
-                    match better {
-                        Some(b) => best = Some(b),
-                        None => break,
-                    }
-                }
-                Err(e) => return failed(e, expanded),
-            }
-        }
-        let result = match best {
-            None => Ok(plan),
-            Some((graph, on_it)) => match lift(roadmap, &graph, &on_it) {
-                Ok(p) => Ok(p),
-                Err(e) => return failed(e, expanded),
+        match shorten(problem, plan, &self.config) {
+            Ok(short) => PlannerOutput {
+                result: Ok(short.plan),
+                expanded_states: first.expanded_states + short.expanded_states,
             },
-        };
-        PlannerOutput {
-            result,
-            expanded_states: expanded,
+            Err(e) => PlannerOutput {
+                result: Err(PlanFailure::Invalid(format!("shortcut: {e}"))),
+                expanded_states: first.expanded_states,
+            },
         }
     }
 }
 
-/// The output for a graph that could not be built (a configuration the roadmap refuses).
-fn failed(e: RoadmapError, expanded_states: u64) -> PlannerOutput {
-    PlannerOutput {
-        result: Err(PlanFailure::Invalid(format!("shortcut: {e}"))),
-        expanded_states,
+/// A plan after [`shorten`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shortened {
+    /// The plan: the one given where no round arrived earlier, else one on a grown copy of
+    /// its roadmap.
+    pub plan: Plan,
+    /// States the rounds' searches expanded.
+    pub expanded_states: u64,
+    /// Rounds that arrived earlier than the round before.
+    pub improving_rounds: usize,
+}
+
+/// `plan` (a valid plan of `problem`, from any planner) shortened by up to `config.rounds`
+/// rounds (module docs); its checks are counted by the problem's checker. Fails only where a
+/// configuration of the plan cannot be a roadmap vertex (not finite, say).
+pub fn shorten(
+    problem: &Problem,
+    plan: Plan,
+    config: &ShortcutConfig,
+) -> Result<Shortened, RoadmapError> {
+    let mut expanded = 0;
+    let mut improving = 0;
+    // the best plan so far, on the last round's graph (none yet: the plan as it came)
+    let mut best: Option<(RoundGraph, Plan)> = None;
+    let roadmap = plan.roadmap_in(problem);
+    for _ in 0..config.rounds {
+        let (better, n) = match &best {
+            None => round(problem, roadmap, None, &plan, config)?,
+            Some((graph, on_it)) => round(problem, &graph.roadmap, Some(graph), on_it, config)?,
+        };
+        expanded += n;
+        match better {
+            Some(b) => {
+                best = Some(b);
+                improving += 1;
+            }
+            None => break,
+        }
     }
+    let plan = match best {
+        None => plan,
+        Some((graph, on_it)) => lift(roadmap, &graph, &on_it)?,
+    };
+    Ok(Shortened {
+        plan,
+        expanded_states: expanded,
+        improving_rounds: improving,
+    })
 }
 
 /// The graph of one round: its roadmap, and for each of its vertices the vertex of the
@@ -135,7 +157,7 @@ struct RoundGraph {
 /// One round: the graph around `plan` (on `roadmap`: the wrapped planner's, or the graph
 /// `before` of the round before) searched; the better plan on the new graph if it arrives
 /// earlier, and the states the search expanded.
-fn shorten(
+fn round(
     problem: &Problem,
     roadmap: &Roadmap,
     before: Option<&RoundGraph>,
