@@ -1,5 +1,5 @@
 //! What space-time shortcuts cost (issue 35): `dynaplan::sipp::shorten` alone, with its
-//! default settings, on SIPP's plans of 16 problems of the shipped 2arms and kuka7 presets (the
+//! default settings, on SIPP's plans of 40 problems of the shipped 2arms and kuka7 presets (the
 //! iiwa's convex hulls), in both time models. SIPP plans each problem once before the
 //! measurement; each iteration shortens the next problem's plan on a fresh fork of its counters,
 //! so the time per iteration is the shortcut's time per problem. The mean arrival against
@@ -17,7 +17,7 @@ use dynaplan::sipp::{ShortcutConfig, Sipp, shorten};
 
 mod common;
 
-const PROBLEMS: usize = 16;
+const PROBLEMS: usize = 40;
 
 /// The problems of `preset` in `model` with SIPP's plans.
 fn planned(preset: &str, model: TimeModel) -> Vec<(Problem, Plan)> {

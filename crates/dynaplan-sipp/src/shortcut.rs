@@ -42,10 +42,10 @@ pub struct ShortcutConfig {
 }
 
 impl Default for ShortcutConfig {
-    /// A pose every 4 steps, motions of up to 12 steps, one round: what keeps the shortcut's
-    /// cost near a millisecond or two on 2arms and kuka7 (`benches/shortcuts.sh`,
-    /// `cargo bench --bench shortcut`); more rounds, a shorter spacing or a longer span arrive
-    /// earlier at more checks.
+    /// A pose every 4 steps, motions of up to 12 steps, one round (measured in
+    /// `benches/shortcuts.sh` and `cargo bench --bench shortcut`: under a millisecond a
+    /// problem on 2arms, about 1 ms discrete and 3.7 ms continuous on kuka7); more rounds, a
+    /// shorter spacing or a longer span arrive earlier at more checks.
     fn default() -> Self {
         ShortcutConfig {
             spacing: 4,
