@@ -11,10 +11,12 @@ dynaplan's goal test asks (the goal pose held free until the obstacles rest) and
 SIPP's optimum on dynaplan's roadmap.
 
     pip install crates/dynaplan-py ompl==2.0.1
-    python crates/dynaplan-py/examples/ompl_space_time.py [COUNT] [SECONDS] [--scene FILE]
+    python crates/dynaplan-py/examples/ompl_space_time.py [COUNT] [ITERATIONS] [--scene FILE]
 
-COUNT random 2arms problems (default 5), SECONDS of planning per problem (default 2), and the
-scene file given, if any. Exits non-zero if a path OMPL reports fails dynaplan's own checks.
+COUNT random 2arms problems (default 5), at most ITERATIONS of RRT per problem (default 20000,
+a budget in iterations rather than seconds so that, with OMPL's random seed set, every run
+plans the same paths), and the scene file given, if any. Exits non-zero if a path OMPL reports
+fails dynaplan's own checks.
 """
 
 import argparse
@@ -49,19 +51,19 @@ class SpaceTimeMotions(ob.MotionValidator):
         return self.world.segment_free(q1, t1, q2, t2)
 
 
-def plan_with_ompl(world, start, goal, start_time, seconds):
+def plan_with_ompl(world, start, goal, start_time, iterations):
     """`plan_within` under growing time bounds (10, 20, 40 steps after the earliest arrival,
-    then three horizons), the budget shared among them: a late bound lets RRT arrive late."""
+    then three horizons), the iterations shared among them: a late bound lets RRT arrive late."""
     earliest = start_time + math.ceil(math.dist(start, goal) / world.speed)
     bounds = [earliest + 10, earliest + 20, earliest + 40, max(3 * world.horizon, earliest + 80)]
     for last in bounds:
-        path = plan_within(world, start, goal, start_time, last, seconds / len(bounds))
+        path = plan_within(world, start, goal, start_time, last, iterations // len(bounds))
         if path is not None:
             return path
     return None
 
 
-def plan_within(world, start, goal, start_time, last, seconds):
+def plan_within(world, start, goal, start_time, last, iterations):
     """RRT over joints × time (up to step `last`) from (start, start_time) to the goal
     configuration at every step it could be reached; the path as (configuration, time) pairs,
     or None. OMPL sees time scaled by the speed limit, so that a motion at the limit runs at
@@ -104,7 +106,13 @@ def plan_within(world, start, goal, start_time, last, seconds):
     planner.setRange(scale * RANGE_STEPS)
     planner.setProblemDefinition(pdef)
     planner.setup()
-    if not planner.solve(seconds) or not pdef.hasExactSolution():
+    done = [0]
+
+    def spent():
+        done[0] += 1
+        return done[0] > iterations
+
+    if not planner.solve(ob.PlannerTerminationCondition(spent)) or not pdef.hasExactSolution():
         return None
     path = pdef.getSolutionPath()
     return [
@@ -125,17 +133,17 @@ def holds_the_goal(world, goal, arrival):
     )
 
 
-def run(label, problem, seconds):
+def run(label, problem, iterations):
     """Plans one problem with OMPL and checks the path: whether no reported path failed, and
     the arrival over SIPP's (None without a path)."""
     world = problem.world()
     q = problem.vertices()
     start, goal = q[problem.start].tolist(), q[problem.goal].tolist()
-    path = plan_with_ompl(world, start, goal, problem.start_time, seconds)
+    path = plan_with_ompl(world, start, goal, problem.start_time, iterations)
     counts = world.counts()
     sipp = dynaplan.plan(problem, "sipp")
     if path is None:
-        print(f"{label}: OMPL found no path in {seconds} s; SIPP arrives at step {sipp.arrival}")
+        print(f"{label}: OMPL found no path in {iterations} iterations; SIPP arrives at step {sipp.arrival}")
         return True, None
     arrival = path[-1][1]
     # the path again, through the world's checks at four times the planner's resolution
@@ -155,22 +163,24 @@ def run(label, problem, seconds):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("count", nargs="?", type=int, default=5)
-    parser.add_argument("seconds", nargs="?", type=float, default=2.0)
+    parser.add_argument("iterations", nargs="?", type=int, default=20000)
+    parser.add_argument("--seed", type=int, default=1, help="OMPL's random seed")
     parser.add_argument("--scene", help="also plan this scene file")
     args = parser.parse_args()
     ou.setLogLevel(ou.LOG_WARN)
+    ou.RNG.setSeed(args.seed)
     ok, ratios = True, []
     for i, p in enumerate(dynaplan.generate("2arms", count=args.count, seed=21, vertices=300, k=20)):
-        free, ratio = run(f"2arms problem {i}", p, args.seconds)
+        free, ratio = run(f"2arms problem {i}", p, args.iterations)
         ok &= free
         ratios.append(ratio)
     solved = [r for r in ratios if r is not None]
     print(
-        f"2arms: OMPL's RRT solved {len(solved)} of {len(ratios)} in {args.seconds} s each"
+        f"2arms: OMPL's RRT solved {len(solved)} of {len(ratios)} in {args.iterations} iterations each"
         + (f", arriving at {sum(solved) / len(solved):.3f} of SIPP's arrival on its roadmap" if solved else "")
     )
     if args.scene:
-        free, _ = run(args.scene, dynaplan.Problem.from_scene(args.scene), args.seconds)
+        free, _ = run(args.scene, dynaplan.Problem.from_scene(args.scene), args.iterations)
         ok &= free
     sys.stdout.flush()
     # OMPL's nanobind bindings report leaked instances at interpreter teardown (their
