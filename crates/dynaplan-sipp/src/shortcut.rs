@@ -167,6 +167,15 @@ fn round(
     let Some(arrival) = plan.arrival_time() else {
         return Ok((None, 0));
     };
+    // a plan at the straight line's duration cannot arrive earlier: no graph, no search
+    let ws = &plan.waypoints;
+    let (qs, qg) = (
+        roadmap.vertex(ws[0].vertex),
+        roadmap.vertex(ws[ws.len() - 1].vertex),
+    );
+    if arrival <= ws[0].time + steps_for_distance(distance(qs, qg), roadmap.speed()) {
+        return Ok((None, 0));
+    }
     let graph = round_graph(roadmap, before, plan, config)?;
     let Ok(sub) = problem.on_roadmap(Arc::new(graph.roadmap.clone()), 0, 1) else {
         return Ok((None, 0));
