@@ -1,8 +1,9 @@
 //! What space-time shortcuts cost (issue 35): `dynaplan::sipp::shorten` alone, with its
 //! default settings, on SIPP's plans of 40 problems of the shipped 2arms and kuka7 presets (the
 //! iiwa's convex hulls), in both time models. SIPP plans each problem once before the
-//! measurement; each iteration shortens the next problem's plan on a fresh fork of its counters,
-//! so the time per iteration is the shortcut's time per problem. The mean arrival against
+//! measurement, the goal window known to both (as `sipp+shortcut` computes it once for the two);
+//! each iteration shortens the next problem's plan on a fresh fork of its counters, so the time
+//! per iteration is what the shortcut adds to SIPP per problem. The mean arrival against
 //! SIPP's optimum of those plans is printed once per set.
 //!
 //! `cargo bench --bench shortcut`
@@ -11,7 +12,7 @@ use std::cell::Cell;
 use std::sync::Arc;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dynaplan::core::{Plan, Planner, Problem};
+use dynaplan::core::{GoalTest, Plan, Planner, Problem, goal_window};
 use dynaplan::robot::TimeModel;
 use dynaplan::sipp::{ShortcutConfig, Sipp, shorten};
 
@@ -19,12 +20,18 @@ mod common;
 
 const PROBLEMS: usize = 40;
 
-/// The problems of `preset` in `model` with SIPP's plans.
+/// The problems of `preset` in `model` with SIPP's plans, each problem with its goal window
+/// known (as `Shortcut` shares it between the planner it wraps and its rounds).
 fn planned(preset: &str, model: TimeModel) -> Vec<(Problem, Plan)> {
     common::problems_of(preset, PROBLEMS)
         .iter()
         .map(|(spec, p)| common::with_checker(p, Arc::new(common::world_in(spec, model))))
         .filter_map(|p| {
+            let window = goal_window(&p).ok()?;
+            let p = match p.goal_test() {
+                GoalTest::HoldUntilRest => p.with_goal_hold(window.earliest),
+                GoalTest::Arrival => p,
+            };
             let plan = Sipp.plan(&p).result.ok()?;
             Some((p, plan))
         })

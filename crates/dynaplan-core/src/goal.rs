@@ -68,6 +68,9 @@ pub fn goal_window(problem: &Problem) -> Result<GoalWindow, PlanFailure> {
     let deadline = problem.deadline();
     let earliest = match problem.goal_test() {
         GoalTest::Arrival => t0,
+        GoalTest::HoldUntilRest if problem.goal_hold().is_some() => {
+            problem.goal_hold().unwrap_or(t0)
+        }
         GoalTest::HoldUntilRest => {
             let checker = problem.checker();
             let q = problem.roadmap().vertex(problem.goal());

@@ -66,6 +66,9 @@ pub struct Problem {
     observations: Option<Arc<dyn ObstacleObservations>>,
     goal_test: GoalTest,
     deadline: Option<usize>,
+    /// The goal window's earliest accepted arrival, when already known (see
+    /// [`Problem::with_goal_hold`]).
+    goal_hold: Option<usize>,
 }
 
 impl std::fmt::Debug for Problem {
@@ -122,6 +125,7 @@ impl Problem {
             observations: None,
             goal_test: GoalTest::default(),
             deadline: None,
+            goal_hold: None,
         })
     }
 
@@ -137,6 +141,20 @@ impl Problem {
         Ok(Problem::new(roadmap, world.clone(), start, goal, start_time)?.with_observations(world))
     }
 
+    /// The same problem with the earliest arrival its goal test accepts already known
+    /// ([`crate::GoalWindow::earliest`], from [`crate::goal_window`] on this problem or on one
+    /// with the same world, goal configuration, start step and goal test): `goal_window` then
+    /// answers with it instead of walking the goal pose back from the rest step again.
+    pub fn with_goal_hold(mut self, earliest: usize) -> Problem {
+        self.goal_hold = Some(earliest);
+        self
+    }
+
+    /// The earliest accepted arrival set by [`Problem::with_goal_hold`], if any.
+    pub fn goal_hold(&self) -> Option<usize> {
+        self.goal_hold
+    }
+
     /// The same problem, with what a learned planner reads of its obstacles.
     pub fn with_observations(mut self, observations: Arc<dyn ObstacleObservations>) -> Problem {
         self.observations = Some(observations);
@@ -145,6 +163,9 @@ impl Problem {
 
     /// The same problem under another goal test (default: [`GoalTest::HoldUntilRest`]).
     pub fn with_goal_test(mut self, goal_test: GoalTest) -> Problem {
+        if goal_test != self.goal_test {
+            self.goal_hold = None;
+        }
         self.goal_test = goal_test;
         self
     }

@@ -80,6 +80,16 @@ impl Planner for Shortcut {
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
+        // the goal window once, for the wrapped planner and every round (the same goal pose,
+        // world and start step: the same walk back from the rest step)
+        let known;
+        let problem = match dynaplan_core::goal_window(problem) {
+            Ok(window) if problem.goal_test() == dynaplan_core::GoalTest::HoldUntilRest => {
+                known = problem.clone().with_goal_hold(window.earliest);
+                &known
+            }
+            _ => problem,
+        };
         let first = self.inner.plan(problem);
         let Ok(plan) = first.result else {
             return first;
@@ -177,9 +187,13 @@ fn round(
         return Ok((None, 0));
     }
     let graph = round_graph(roadmap, before, plan, config)?;
-    let Ok(sub) = problem.on_roadmap(Arc::new(graph.roadmap.clone()), 0, 1) else {
+    let Ok(mut sub) = problem.on_roadmap(Arc::new(graph.roadmap.clone()), 0, 1) else {
         return Ok((None, 0));
     };
+    // the same goal pose, world and start step: the goal window's walk is known
+    if let Some(earliest) = problem.goal_hold() {
+        sub = sub.with_goal_hold(earliest);
+    }
     let out = LazySipp.plan(&sub);
     match out.result {
         Ok(p) if p.arrival_time().is_some_and(|a| a < arrival) => {

@@ -117,3 +117,32 @@ fn the_registry_wraps_any_planner_in_the_shortcut_by_name() {
         assert!(e.to_string().contains("NAME+shortcut"), "{e}");
     }
 }
+
+#[test]
+fn a_known_goal_window_is_not_walked_again_and_plans_the_same() {
+    let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
+    let mut walked = 0;
+    for seed in 0..8 {
+        // the paper's presets test the arrival alone: hold the goal until rest here
+        let p = dynaplan_testkit::any_problem(&generator, seed)
+            .problem
+            .with_goal_test(dynaplan_core::GoalTest::HoldUntilRest);
+        let Ok(window) = dynaplan_core::goal_window(&p.fork()) else {
+            continue;
+        };
+        let known = p.clone().with_goal_hold(window.earliest).fork();
+        let before = known.checker().counts();
+        assert_eq!(dynaplan_core::goal_window(&known), Ok(window));
+        assert_eq!(
+            known.checker().counts(),
+            before,
+            "seed {seed}: walked again"
+        );
+        // the same plan with and without it, fewer checks with it
+        let (a, b) = (run_planner(&Sipp, &p), run_planner(&Sipp, &known));
+        assert_eq!(a.result, b.result);
+        assert!(b.stats.collision_checks < a.stats.collision_checks);
+        walked += 1;
+    }
+    assert!(walked > 0);
+}
