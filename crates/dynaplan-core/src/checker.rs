@@ -77,6 +77,12 @@ pub trait CollisionChecker: Send + Sync {
     fn counts(&self) -> CheckCounts;
     /// The same checker with fresh counters.
     fn fork(&self) -> Arc<dyn CollisionChecker>;
+    /// The same checker in the discrete time model, counting into the same counters (a cheap
+    /// first search whose plan is then checked between the steps), where it can give one.
+    /// Default: none.
+    fn discrete_view(&self) -> Option<Arc<dyn CollisionChecker>> {
+        None
+    }
     /// Where the ego at `q` touches at step `t` (each link and what it touches), to explain a
     /// collision; not counted. Default: nothing known.
     fn contacts(&self, q: &[f64], t: usize) -> Result<Vec<Contact>, RobotError> {
@@ -142,6 +148,9 @@ impl CollisionChecker for World {
     }
     fn fork(&self) -> Arc<dyn CollisionChecker> {
         Arc::new(World::fork(self))
+    }
+    fn discrete_view(&self) -> Option<Arc<dyn CollisionChecker>> {
+        Some(Arc::new(World::discrete_view(self)))
     }
     fn contacts(&self, q: &[f64], t: usize) -> Result<Vec<Contact>, RobotError> {
         World::contacts(self, q, t)

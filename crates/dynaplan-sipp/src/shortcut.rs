@@ -23,7 +23,7 @@ use std::sync::Arc;
 
 use dynaplan_core::cspace::{distance, interpolate_into, steps_for_distance};
 use dynaplan_core::{
-    Plan, PlanFailure, Planner, PlannerOutput, Problem, Roadmap, RoadmapError, Waypoint,
+    Plan, PlanFailure, Planner, PlannerOutput, Problem, Roadmap, RoadmapError, TimeModel, Waypoint,
 };
 
 use crate::LazySipp;
@@ -194,13 +194,63 @@ fn round(
     if let Some(earliest) = problem.goal_hold() {
         sub = sub.with_goal_hold(earliest);
     }
-    let out = LazySipp.plan(&sub);
-    match out.result {
-        Ok(p) if p.arrival_time().is_some_and(|a| a < arrival) => {
-            Ok((Some((graph, p)), out.expanded_states))
+    let mut expanded = 0;
+    // in continuous time the discrete search first (the steps only, far cheaper): the discrete
+    // model is a relaxation of the continuous one, so its optimum is a lower bound, and a plan it
+    // finds that also holds between the steps is the continuous optimum of the graph
+    if sub.checker().time_model() == TimeModel::Continuous
+        && let Some(discrete) = sub.checker().discrete_view()
+        && let Ok(fast) = sub.with_checker(discrete)
+    {
+        let out = LazySipp.plan(&fast);
+        expanded += out.expanded_states;
+        match out.result {
+            Ok(p) if p.arrival_time().is_some_and(|a| a < arrival) => {
+                if holds_between_steps(&sub, &p) {
+                    return Ok((Some((graph, p)), expanded));
+                }
+            }
+            // nothing earlier in the relaxation: nothing earlier in continuous time
+            _ => return Ok((None, expanded)),
         }
-        _ => Ok((None, out.expanded_states)),
     }
+    let out = LazySipp.plan(&sub);
+    expanded += out.expanded_states;
+    match out.result {
+        Ok(p) if p.arrival_time().is_some_and(|a| a < arrival) => Ok((Some((graph, p)), expanded)),
+        _ => Ok((None, expanded)),
+    }
+}
+
+/// Whether `plan`, found by the discrete search of `problem`'s graph (every pose at its step
+/// free), also holds in `problem`'s continuous time model: every step interval of its motions
+/// and waits certified, and its arrival one the continuous goal test accepts. Counted.
+fn holds_between_steps(problem: &Problem, plan: &Plan) -> bool {
+    let Ok(window) = dynaplan_core::goal_window(problem) else {
+        return false;
+    };
+    if !plan.arrival_time().is_some_and(|a| window.accepts(a)) {
+        return false;
+    }
+    let checker = problem.checker();
+    let roadmap = problem.roadmap();
+    let (mut qa, mut qb) = (vec![0.0; roadmap.dof()], vec![0.0; roadmap.dof()]);
+    plan.waypoints.windows(2).all(|w| {
+        let (from, to) = (roadmap.vertex(w[0].vertex), roadmap.vertex(w[1].vertex));
+        let steps = w[1].time.saturating_sub(w[0].time);
+        (0..steps).all(|k| {
+            if w[0].vertex == w[1].vertex {
+                qa.copy_from_slice(from);
+                qb.copy_from_slice(from);
+            } else {
+                interpolate_into(from, to, k, steps, &mut qa);
+                interpolate_into(from, to, k + 1, steps, &mut qb);
+            }
+            checker
+                .is_free_between(&qa, &qb, w[0].time + k)
+                .unwrap_or(false)
+        })
+    })
 }
 
 /// The graph around `plan` (module docs): vertex 0 the start, 1 the goal, then the plan's

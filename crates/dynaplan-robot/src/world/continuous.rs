@@ -150,7 +150,7 @@ impl World {
         t: usize,
         shared: Option<&mut SharedEnd>,
     ) -> bool {
-        if self.scene.time_model == TimeModel::Discrete {
+        if self.time_model() == TimeModel::Discrete {
             return true;
         }
         self.counters.add_interval_check();
@@ -181,7 +181,7 @@ impl World {
     pub fn free_waiting(&self, q: &[f64], steps: &[usize], out: &mut Vec<bool>) -> Result<()> {
         self.validate(q)?;
         out.clear();
-        if self.scene.time_model == TimeModel::Discrete {
+        if self.time_model() == TimeModel::Discrete {
             out.extend(steps.iter().map(|_| true));
             return Ok(());
         }

@@ -366,6 +366,9 @@ impl Movers<'_> {
 pub struct World {
     scene: Arc<Scene>,
     counters: Arc<CheckCounters>,
+    /// Whether this is the discrete-time view of a continuous world
+    /// ([`World::discrete_view`]).
+    discrete_view: bool,
 }
 
 impl std::fmt::Debug for World {
@@ -938,6 +941,7 @@ impl WorldBuilder {
         Ok(World {
             scene: Arc::new(scene),
             counters: Arc::new(CheckCounters::new()),
+            discrete_view: false,
         })
     }
 }
@@ -1123,7 +1127,11 @@ impl World {
 
     /// How the time between steps is treated.
     pub fn time_model(&self) -> TimeModel {
-        self.scene.time_model
+        if self.discrete_view {
+            TimeModel::Discrete
+        } else {
+            self.scene.time_model
+        }
     }
 
     /// The distance (metres) the ego must keep from every obstacle.
@@ -1240,6 +1248,18 @@ impl World {
         World {
             scene: Arc::clone(&self.scene),
             counters: Arc::new(CheckCounters::new()),
+            discrete_view: self.discrete_view,
+        }
+    }
+
+    /// The same world in the paper's discrete time model (the steps only), counting into the
+    /// same counters: a cheap first search whose plan is then checked between the steps
+    /// (`dynaplan_sipp::shorten` does). The world itself where it is discrete already.
+    pub fn discrete_view(&self) -> World {
+        World {
+            scene: Arc::clone(&self.scene),
+            counters: Arc::clone(&self.counters),
+            discrete_view: true,
         }
     }
 
