@@ -146,3 +146,27 @@ fn a_known_goal_window_is_not_walked_again_and_plans_the_same() {
     }
     assert!(walked > 0);
 }
+
+/// In continuous time a round searches the discrete relaxation first; where its plan holds
+/// between the steps it is the continuous optimum of the round's graph. Checked against rounds
+/// searched in continuous time alone (a checker without a discrete view: the check cache).
+#[test]
+fn the_discrete_first_round_arrives_as_the_continuous_search_alone() {
+    let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
+    let config = ShortcutConfig::default();
+    let mut compared = 0;
+    for seed in 0..30 {
+        let p = dynaplan_testkit::any_problem(&generator, seed).problem;
+        let Ok(plan) = run_planner(&Sipp, &p).result else {
+            continue;
+        };
+        let alone = dynaplan_core::through_one_cache(&p).unwrap();
+        assert!(alone.checker().discrete_view().is_none());
+        let a = dynaplan_sipp::shorten(&p.fork(), plan.clone(), &config).unwrap();
+        let b = dynaplan_sipp::shorten(&alone, plan, &config).unwrap();
+        assert_eq!(a.plan.arrival_time(), b.plan.arrival_time(), "seed {seed}");
+        validate_plan(&p, &a.plan).unwrap();
+        compared += 1;
+    }
+    assert!(compared >= 15);
+}
