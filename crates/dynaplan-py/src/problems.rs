@@ -138,7 +138,7 @@ impl PyProblem {
     }
 
     /// The problem's world, with counters of its own, for checks of your own.
-    fn world(&self) -> crate::world::PyWorld {
+    pub(crate) fn world(&self) -> crate::world::PyWorld {
         crate::world::PyWorld::of(&self.inner.world)
     }
 
@@ -356,7 +356,7 @@ impl PyProblemSet {
         self.specs.len()
     }
 
-    fn __getitem__(&self, py: Python<'_>, index: isize) -> PyResult<PyProblem> {
+    pub(crate) fn __getitem__(&self, py: Python<'_>, index: isize) -> PyResult<PyProblem> {
         let n = self.specs.len() as isize;
         let i = if index < 0 { index + n } else { index };
         if !(0..n).contains(&i) {

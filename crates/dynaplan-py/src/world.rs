@@ -114,6 +114,22 @@ impl PyWorld {
         })
     }
 
+    /// The world of an environment preset (`dynaplan.environments()` lists them) as `seed`
+    /// draws it: that of the first problem `generate(env, 1, seed)` draws. `time_model`
+    /// overrides the preset's.
+    #[staticmethod]
+    #[pyo3(signature = (env, seed=0, time_model=None))]
+    fn from_preset(
+        py: Python<'_>,
+        env: String,
+        seed: u64,
+        time_model: Option<String>,
+    ) -> PyResult<PyWorld> {
+        let set = crate::problems::generate(py, env, 1, seed, false, 1000, 50, time_model, None)?;
+        let problem = set.__getitem__(py, 0)?;
+        Ok(problem.world())
+    }
+
     /// Degrees of freedom of the ego (the length of a configuration).
     #[getter]
     fn dof(&self) -> usize {

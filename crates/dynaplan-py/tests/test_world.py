@@ -217,3 +217,16 @@ def test_shortcut_plans_leave_the_roadmap_and_the_worlds_checks_accept_them(prob
     assert shortened > 0
     with pytest.raises(dynaplan.DynaplanError, match="unknown planner `sipp\\+nothing`"):
         dynaplan.plan(problems[0], "sipp+nothing")
+
+
+def test_a_presets_world_is_the_first_drawn_problems():
+    world = dynaplan.World.from_preset("2arms", seed=5, time_model="discrete")
+    p = dynaplan.generate("2arms", count=1, seed=5)[0]
+    assert world.time_model == "discrete" and world.dof == p.dof == 2
+    q = p.vertices()
+    same = p.world()
+    assert [world.is_free(v, t) for v in q[:50] for t in (0, 7)] == [
+        same.is_free(v, t) for v in q[:50] for t in (0, 7)
+    ]
+    with pytest.raises(dynaplan.DynaplanError):
+        dynaplan.World.from_preset("no-such-env")

@@ -8,7 +8,9 @@
 //! on the straight line from the start to the goal at the same spacing — with an edge between
 //! every two of them (straight motions at the speed limit) and a self-loop at each (a wait),
 //! and searches it with lazy SIPP in the problem's own world, time model, goal test and
-//! deadline. The plan it had is a path of that graph (its motions are edges between its
+//! deadline (in continuous time the discrete relaxation first: its optimum bounds the
+//! continuous one from below, so a discrete plan that also holds between the steps is the
+//! continuous optimum, and no earlier discrete plan means none at all). The plan it had is a path of that graph (its motions are edges between its
 //! waypoints' configurations, with the same durations), so the search arrives no later, and
 //! what it returns is checked as every plan of SIPP is: every pose at its step and, in the
 //! continuous model, every step interval certified. The rounds repeat around each better plan
@@ -43,8 +45,8 @@ pub struct ShortcutConfig {
 
 impl Default for ShortcutConfig {
     /// A pose every 4 steps, motions of up to 12 steps, one round (measured in
-    /// `benches/shortcuts.sh` and `cargo bench --bench shortcut`: under a millisecond a
-    /// problem on 2arms, about 1 ms discrete and 3.7 ms continuous on kuka7); more rounds, a
+    /// `benches/shortcuts.sh` and `cargo bench --bench shortcut`: under half a millisecond a
+    /// problem on 2arms, 0.7 ms discrete and 1.6 ms continuous on kuka7); more rounds, a
     /// shorter spacing or a longer span arrive earlier at more checks.
     fn default() -> Self {
         ShortcutConfig {
