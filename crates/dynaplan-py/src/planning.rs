@@ -129,13 +129,28 @@ impl PyPlanner {
 
 /// Writes `s` into `d` under the names of [`PlanStats`]'s fields.
 pub(crate) fn put_stats(d: &Bound<'_, PyDict>, s: &PlanStats) -> PyResult<()> {
-    d.set_item("collision_checks", s.collision_checks)?;
-    d.set_item("edge_checks", s.edge_checks)?;
-    d.set_item("paper_checks", s.paper_checks)?;
-    d.set_item("interval_checks", s.interval_checks)?;
-    d.set_item("distance_queries", s.distance_queries)?;
+    put_counts(
+        d,
+        &dynaplan_robot::CheckCounts {
+            collision_checks: s.collision_checks,
+            edge_checks: s.edge_checks,
+            paper_checks: s.paper_checks,
+            interval_checks: s.interval_checks,
+            distance_queries: s.distance_queries,
+        },
+    )?;
     d.set_item("expanded_states", s.expanded_states)?;
     d.set_item("wall_ms", s.wall_ms)
+}
+
+/// The check counts into `d` (`collision_checks`, `edge_checks`, `paper_checks`,
+/// `interval_checks`, `distance_queries`).
+pub(crate) fn put_counts(d: &Bound<'_, PyDict>, c: &dynaplan_robot::CheckCounts) -> PyResult<()> {
+    d.set_item("collision_checks", c.collision_checks)?;
+    d.set_item("edge_checks", c.edge_checks)?;
+    d.set_item("paper_checks", c.paper_checks)?;
+    d.set_item("interval_checks", c.interval_checks)?;
+    d.set_item("distance_queries", c.distance_queries)
 }
 
 /// Runs `work` on a pool of `threads` threads (all cores when `None`).

@@ -57,18 +57,20 @@ impl PyProblem {
         Ok(PyProblem::new(loaded.map_err(library)?))
     }
 
-    /// A problem between two configurations of `world`: a roadmap of `samples` random
-    /// configurations (free of the static geometry and of self-collision unless
-    /// `reject_static` is false; seeded by `seed`) with `start` and `goal` inserted as
-    /// vertices 0 and 1, connected to their `k` nearest neighbours (or within `radius`), the
-    /// start at step `start_time`. A configuration of the wrong length, with NaN, outside the
-    /// joint limits or in collision with the static geometry raises `DynaplanError`.
+    /// A problem between two configurations of `world` (a `World`, or a `Problem` whose world
+    /// it takes and whose source it keeps: a preset's problem keeps its environment, so the
+    /// shipped models still fit): a roadmap of `samples` random configurations (free of the
+    /// static geometry and of self-collision unless `reject_static` is false; seeded by `seed`)
+    /// with `start` and `goal` inserted as vertices 0 and 1, connected to their `k` nearest
+    /// neighbours (or within `radius`), the start at step `start_time`. A configuration of the
+    /// wrong length, with NaN, outside the joint limits or in collision with the static
+    /// geometry raises `DynaplanError`.
     #[staticmethod]
     #[pyo3(signature = (world, start, goal, samples=1000, k=None, radius=None, seed=0, reject_static=true, start_time=0, goal_test="hold-until-rest".to_string(), deadline=None))]
     #[allow(clippy::too_many_arguments)] // the scene file's [plan] settings, one keyword each
     fn from_configurations(
         py: Python<'_>,
-        world: &crate::world::PyWorld,
+        world: WorldOf<'_>,
         start: Vec<f64>,
         goal: Vec<f64>,
         samples: usize,
@@ -80,59 +82,31 @@ impl PyProblem {
         goal_test: String,
         deadline: Option<usize>,
     ) -> PyResult<PyProblem> {
-        let plan = scene_plan(
+        let plan = dynaplan_scenario::ScenePlan {
             start,
             goal,
-            samples,
-            k,
-            radius,
-            seed,
-            reject_static,
             start_time,
-            &goal_test,
+            roadmap: dynaplan_scenario::RoadmapSettings {
+                samples,
+                k,
+                radius,
+                reject_static,
+                seed,
+            },
+            step_seconds: None,
+            goal_test: goal_test.parse().map_err(library_err)?,
             deadline,
-        )?;
-        let world = Arc::new(world.world.fork());
-        let source = dynaplan_scenario::CaseSource::Configurations;
+        };
+        // a problem's world and source, or a world of its own
+        let (source, world) = match &world {
+            WorldOf::World(w) => (
+                dynaplan_scenario::CaseSource::Configurations,
+                w.world.clone(),
+            ),
+            WorldOf::Problem(p) => (p.inner.source.clone(), p.inner.world.clone()),
+        };
         let case = py
-            .detach(|| Case::between(source, world, &plan))
-            .map_err(library_err)?;
-        Ok(PyProblem::new(case))
-    }
-
-    /// This problem's world with another start and goal: [`Problem.from_configurations`] that
-    /// keeps where the problem came from (a preset's problem keeps its environment, so the
-    /// shipped models still fit).
-    #[pyo3(signature = (start, goal, samples=1000, k=None, radius=None, seed=0, reject_static=true, start_time=0, goal_test="hold-until-rest".to_string(), deadline=None))]
-    #[allow(clippy::too_many_arguments)] // the scene file's [plan] settings, one keyword each
-    fn with_configurations(
-        &self,
-        py: Python<'_>,
-        start: Vec<f64>,
-        goal: Vec<f64>,
-        samples: usize,
-        k: Option<usize>,
-        radius: Option<f64>,
-        seed: u64,
-        reject_static: bool,
-        start_time: usize,
-        goal_test: String,
-        deadline: Option<usize>,
-    ) -> PyResult<PyProblem> {
-        let plan = scene_plan(
-            start,
-            goal,
-            samples,
-            k,
-            radius,
-            seed,
-            reject_static,
-            start_time,
-            &goal_test,
-            deadline,
-        )?;
-        let case = py
-            .detach(|| self.inner.with_plan(&plan))
+            .detach(|| Case::between(source, Arc::new(world.fork()), &plan))
             .map_err(library_err)?;
         Ok(PyProblem::new(case))
     }
@@ -456,33 +430,11 @@ pub fn generate(
     })
 }
 
-/// The `[plan]` settings of a scene file from keyword arguments.
-#[allow(clippy::too_many_arguments)] // the scene file's [plan] settings, one each
-fn scene_plan(
-    start: Vec<f64>,
-    goal: Vec<f64>,
-    samples: usize,
-    k: Option<usize>,
-    radius: Option<f64>,
-    seed: u64,
-    reject_static: bool,
-    start_time: usize,
-    goal_test: &str,
-    deadline: Option<usize>,
-) -> PyResult<dynaplan_scenario::ScenePlan> {
-    Ok(dynaplan_scenario::ScenePlan {
-        start,
-        goal,
-        start_time,
-        roadmap: dynaplan_scenario::RoadmapSettings {
-            samples,
-            k,
-            radius,
-            reject_static,
-            seed,
-        },
-        step_seconds: None,
-        goal_test: goal_test.parse().map_err(library_err)?,
-        deadline,
-    })
+/// Where `Problem.from_configurations` takes its world from.
+#[derive(FromPyObject)]
+pub enum WorldOf<'py> {
+    /// A world of its own.
+    World(PyRef<'py, crate::world::PyWorld>),
+    /// A problem's world and source.
+    Problem(PyRef<'py, PyProblem>),
 }

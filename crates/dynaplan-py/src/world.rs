@@ -29,13 +29,8 @@ pub struct PyWorld {
 /// The counts of a world as a dict (`collision_checks`, `edge_checks`, `paper_checks`,
 /// `interval_checks`, `distance_queries`).
 fn counts_dict<'py>(py: Python<'py>, world: &World) -> PyResult<Bound<'py, PyDict>> {
-    let c = world.counts();
     let d = PyDict::new(py);
-    d.set_item("collision_checks", c.collision_checks)?;
-    d.set_item("edge_checks", c.edge_checks)?;
-    d.set_item("paper_checks", c.paper_checks)?;
-    d.set_item("interval_checks", c.interval_checks)?;
-    d.set_item("distance_queries", c.distance_queries)?;
+    crate::planning::put_counts(&d, &world.counts())?;
     Ok(d)
 }
 
@@ -221,10 +216,11 @@ impl PyWorld {
                     .collect::<PyResult<_>>()?
             }
         };
-        let rows: Vec<Vec<f64>> = view.outer_iter().map(|r| r.to_vec()).collect();
+        // one copy of the rows, the array's own memory not read with the GIL released
+        let flat: Vec<f64> = view.iter().copied().collect();
         let world = &*self.world;
         let answers = py.detach(|| {
-            rows.par_iter()
+            flat.par_chunks(dof.max(1))
                 .zip(&steps)
                 .enumerate()
                 .map(|(i, (q, &t))| world.is_free(q, t).map_err(|e| format!("row {i}: {e}")))

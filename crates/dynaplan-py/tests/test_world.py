@@ -154,7 +154,7 @@ def test_a_problem_between_configurations_plans_like_a_scene():
 def test_a_drawn_problems_world_takes_other_configurations(problems):
     p = problems[4]
     v = p.vertices()
-    other = p.with_configurations(v[5], v[9], samples=150, k=15, seed=1)
+    other = dynaplan.Problem.from_configurations(p, v[5], v[9], samples=150, k=15, seed=1)
     assert other.env == "2arms" and other.start == 0 and other.goal == 1
     assert np.array_equal(other.vertices()[0], v[5])
     plan = dynaplan.plan(other, "sipp")

@@ -237,17 +237,19 @@ fn holds_between_steps(problem: &Problem, plan: &Plan) -> bool {
     let checker = problem.checker();
     let roadmap = problem.roadmap();
     let (mut qa, mut qb) = (vec![0.0; roadmap.dof()], vec![0.0; roadmap.dof()]);
+    let mut free = Vec::new();
     plan.waypoints.windows(2).all(|w| {
         let (from, to) = (roadmap.vertex(w[0].vertex), roadmap.vertex(w[1].vertex));
         let steps = w[1].time.saturating_sub(w[0].time);
+        if w[0].vertex == w[1].vertex {
+            // a wait: its intervals as one batch (the world shares their end bounds)
+            let times: Vec<usize> = (w[0].time..w[1].time).collect();
+            return checker.free_waiting(from, &times, &mut free).is_ok()
+                && free.iter().all(|f| *f);
+        }
         (0..steps).all(|k| {
-            if w[0].vertex == w[1].vertex {
-                qa.copy_from_slice(from);
-                qb.copy_from_slice(from);
-            } else {
-                interpolate_into(from, to, k, steps, &mut qa);
-                interpolate_into(from, to, k + 1, steps, &mut qb);
-            }
+            interpolate_into(from, to, k, steps, &mut qa);
+            interpolate_into(from, to, k + 1, steps, &mut qb);
             checker
                 .is_free_between(&qa, &qb, w[0].time + k)
                 .unwrap_or(false)

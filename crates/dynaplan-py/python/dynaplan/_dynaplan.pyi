@@ -23,20 +23,7 @@ class Problem:
     def from_scene(path: _Path) -> Problem: ...
     @staticmethod
     def from_configurations(
-        world: World,
-        start: Sequence[float],
-        goal: Sequence[float],
-        samples: int = 1000,
-        k: Optional[int] = None,
-        radius: Optional[float] = None,
-        seed: int = 0,
-        reject_static: bool = True,
-        start_time: int = 0,
-        goal_test: str = "hold-until-rest",
-        deadline: Optional[int] = None,
-    ) -> Problem: ...
-    def with_configurations(
-        self,
+        world: Union[World, Problem],
         start: Sequence[float],
         goal: Sequence[float],
         samples: int = 1000,
