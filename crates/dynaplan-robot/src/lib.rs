@@ -108,5 +108,5 @@ pub use self_collision::{AllowListConfig, AllowedCollisions, DisableReason};
 pub use urdf::{PackageMap, UrdfOptions, load_arm, load_arm_from_str};
 pub use world::{
     CheckCounters, CheckCounts, Contact, Cuboid, MotionCheck, MovingShape, ObstacleArm, ObstacleId,
-    PoseKeyframe, TimeModel, Touched, World, WorldBuilder, describe_contacts,
+    PoseKeyframe, Progress, TimeModel, Touched, World, WorldBuilder, describe_contacts,
 };

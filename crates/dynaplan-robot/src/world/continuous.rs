@@ -86,6 +86,40 @@ impl std::str::FromStr for TimeModel {
     }
 }
 
+/// How the ego advances along its straight joint-space line during one step interval: the
+/// fraction of the line covered at fraction `s` of the interval. The planners' motions are
+/// linear in time ([`Progress::LINEAR`]); a jerk-limited trajectory speeds up and slows down
+/// along the same line. The certificate needs where the ego is at any instant and how fast it
+/// can move: `rate` bounds the law's derivative, so no point of an ego link moves farther than
+/// `rate · Dₑ · Δs` in a span `Δs` of the interval.
+#[derive(Clone, Copy)]
+pub struct Progress<'a> {
+    /// An upper bound on `d at(s) / ds` over the interval (1 for the linear law).
+    pub rate: f64,
+    /// The fraction of the line covered at `s ∈ [0, 1]`: `at(0) = 0`, `at(1) = 1`,
+    /// non-decreasing; `None`: `s` itself.
+    pub at: Option<&'a (dyn Fn(f64) -> f64 + Sync)>,
+}
+
+impl Progress<'_> {
+    /// Motion linear in time, the planners' model.
+    pub const LINEAR: Progress<'static> = Progress {
+        rate: 1.0,
+        at: None,
+    };
+
+    /// The fraction of the line covered at fraction `s` of the interval.
+    pub fn at(&self, s: f64) -> f64 {
+        self.at.map_or(s, |f| f(s))
+    }
+
+    /// Whether `rate` is a usable bound: finite and at least 1 (a law from 0 to 1 over the
+    /// interval has a mean rate of 1).
+    fn is_valid(&self) -> bool {
+        self.rate.is_finite() && self.rate >= 1.0 - 1e-9
+    }
+}
+
 fn grow(b: &Aabb, by: f32) -> Aabb {
     let g = V3::repeat(by);
     Aabb {
@@ -164,13 +198,59 @@ impl World {
         };
         certify(
             scene,
-            (from, to),
+            (from, to, &Progress::LINEAR),
             t,
             first..usize::MAX,
             None,
             &|| self.counters.add_distance_query(),
             shared,
         )
+    }
+}
+
+impl World {
+    /// Is the ego free between steps `t` and `t + 1` while moving along the straight line from
+    /// `from` (at `t`) to `to` (at `t + 1`) by the law `progress`, the obstacles moving from
+    /// their poses at `t` to those at `t + 1`? The certificate of the module docs with the
+    /// ego's motion bound scaled by `progress.rate` and the ego placed where the law puts it,
+    /// asked **whatever the world's time model** (what a timed trajectory is certified with).
+    /// The end poses are the caller's to check. Counts one interval check and its distance
+    /// queries.
+    pub fn is_free_between_along(
+        &self,
+        from: &[f64],
+        to: &[f64],
+        t: usize,
+        progress: &Progress<'_>,
+    ) -> Result<bool> {
+        self.validate(from)?;
+        self.validate(to)?;
+        if !progress.is_valid() {
+            return Err(crate::error::RobotError::spec(
+                "progress",
+                format!(
+                    "rate {} must be a finite bound of at least 1 on the law's derivative",
+                    progress.rate
+                ),
+            ));
+        }
+        self.counters.add_interval_check();
+        let scene = &*self.scene;
+        let last_slice = scene.slices.len() - 1;
+        let first = if scene.intervals[t.min(last_slice)].fixed_links_clear {
+            scene.moving_from
+        } else {
+            0
+        };
+        Ok(certify(
+            scene,
+            (from, to, progress),
+            t,
+            first..usize::MAX,
+            None,
+            &|| self.counters.add_distance_query(),
+            None,
+        ))
     }
 }
 
@@ -206,7 +286,7 @@ impl World {
             };
             out.push(certify(
                 scene,
-                (q, q),
+                (q, q, &Progress::LINEAR),
                 t,
                 first..usize::MAX,
                 Some(shapes),
@@ -281,7 +361,7 @@ pub(crate) fn fixed_links_clear(scene: &Scene, t: usize) -> bool {
     let any_q = vec![0.0; scene.ego.dof()];
     certify(
         scene,
-        (&any_q, &any_q),
+        (&any_q, &any_q, &Progress::LINEAR),
         t,
         0..scene.moving_from,
         None,
@@ -329,7 +409,7 @@ fn place_ego<'a>(
 fn swept_pairs(
     scene: &Scene,
     qa: &[f64],
-    motion: Option<&[f64]>,
+    (motion, rate): (Option<&[f64]>, f32),
     boxes: &IntervalBoxes,
     sa: &super::ShapeGroups,
     links: std::ops::Range<usize>,
@@ -364,7 +444,7 @@ fn swept_pairs(
                         ego: i,
                         arm: Some(k),
                         shape: m,
-                        speed: bound + boxes.link_bound[k][l],
+                        speed: rate * bound + boxes.link_bound[k][l],
                         loose: narrow::bound_is_loose(a, &sa.shapes[start + m]),
                         clearance: scene.rules.slice_clearance[start + m],
                         axis: None,
@@ -386,7 +466,7 @@ fn swept_pairs(
                         ego: i,
                         arm: None,
                         shape: c,
-                        speed: bound,
+                        speed: rate * bound,
                         loose: narrow::bound_is_loose(a, cuboid),
                         clearance,
                         axis: None,
@@ -452,7 +532,7 @@ type BoundKey = (usize, Option<usize>, usize);
 /// next.
 fn certify(
     scene: &Scene,
-    (qa, qb): (&[f64], &[f64]),
+    (qa, qb, law): (&[f64], &[f64], &Progress<'_>),
     t: usize,
     links: std::ops::Range<usize>,
     still: Option<&[(usize, PlacedShape<&ExactShape>)]>,
@@ -499,7 +579,15 @@ fn certify(
         &scene.slices[(t + 1).min(last_slice)],
     );
     let motion = ego_moves.then_some(dq);
-    let mut pairs = swept_pairs(scene, qa, motion, boxes, sa, links.clone(), still);
+    let mut pairs = swept_pairs(
+        scene,
+        qa,
+        (motion, law.rate as f32),
+        boxes,
+        sa,
+        links.clone(),
+        still,
+    );
     let statics = &scene.statics;
     if pairs.is_empty() {
         return true;
@@ -639,7 +727,7 @@ fn certify(
         }
         let m = 0.5 * (a + b);
         if ego_moves {
-            lerp_into(qa, qb, m, &mut q_mid);
+            lerp_into(qa, qb, law.at(m), &mut q_mid);
             place_ego(scene, &q_mid, links.start, &needed, &mut ego_mid);
         }
         // the obstacles at the interval's middle are placed already

@@ -21,7 +21,7 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 pub use contacts::{Contact, Touched, describe_contacts};
-pub use continuous::{TOLERANCE, TimeModel};
+pub use continuous::{Progress, TOLERANCE, TimeModel};
 pub use counters::{CheckCounters, CheckCounts, paper_check_units};
 pub use motion::MotionCheck;
 pub use moving::{MovingShape, PoseKeyframe};
