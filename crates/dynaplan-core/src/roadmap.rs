@@ -191,6 +191,34 @@ impl Roadmap {
         Ok(roadmap)
     }
 
+    /// The same vertices and edges with each edge's duration set by `steps(from, to, edge)`
+    /// (at least 1; a self-loop keeps its one step): a roadmap for another motion model than
+    /// the straight line at the speed limit, such as edges run from rest to rest under
+    /// acceleration limits. A duration `steps` returns as `Err` is refused as too long.
+    pub fn with_edge_steps<E>(
+        &self,
+        mut steps: impl FnMut(u32, u32, &Edge) -> Result<u32, E>,
+    ) -> Result<Roadmap, E> {
+        let mut out = self.clone();
+        for v in 0..self.len() as u32 {
+            let (lo, hi) = (self.offsets[v as usize], self.offsets[v as usize + 1]);
+            for e in &mut out.edges[lo..hi] {
+                if e.to != v {
+                    e.steps = steps(v, e.to, e)?.max(1);
+                }
+            }
+        }
+        // distances to a vertex are distances from it only if every reverse edge lasts as long
+        if out.symmetric {
+            out.symmetric = (0..out.len() as u32).all(|v| {
+                out.neighbors(v)
+                    .iter()
+                    .all(|e| out.edge(e.to, v).is_some_and(|r| r.steps == e.steps))
+            });
+        }
+        Ok(out)
+    }
+
     /// This roadmap with `vertices` (flattened) appended after its own, which keep their
     /// indices, and the directed `edges` added (between any vertices, old or new; ones it has
     /// already are kept as they are): a grown copy that a plan off the roadmap carries. Each

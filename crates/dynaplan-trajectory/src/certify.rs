@@ -59,9 +59,8 @@ pub fn first_violation(
                 world,
                 (from, to),
                 law,
-                *start_step,
-                *steps,
-                trajectory.step_seconds,
+                (*start_step, *steps, trajectory.step_seconds),
+                true,
             )?,
         };
         if let Some((step, between)) = found {
@@ -96,14 +95,14 @@ pub(crate) fn hold_violation(
 }
 
 /// The first contact of the ego moving from `a` to `b` by `law` (stretched to `steps` steps of
-/// `dt` seconds) from step `t0` (the pose at `t0` is the caller's): `(step, between)`.
+/// `dt` seconds) from step `t0` (the pose at `t0` is the caller's, and the pose at the end too
+/// unless `last_pose`): `(step, between)`.
 pub(crate) fn move_violation(
     world: &World,
     (a, b): (&[f64], &[f64]),
     law: &RestToRest,
-    t0: usize,
-    steps: usize,
-    dt: f64,
+    (t0, steps, dt): (usize, usize, f64),
+    last_pose: bool,
 ) -> Result<Option<(usize, bool)>, TimingError> {
     let lerp = |l: f64| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x + l * (y - x)).collect() };
     let mut la = 0.0;
@@ -135,7 +134,7 @@ pub(crate) fn move_violation(
         if !free {
             return Ok(Some((t, true)));
         }
-        if !world.is_free(&qb, t + 1)? {
+        if (last_pose || i + 1 < steps) && !world.is_free(&qb, t + 1)? {
             return Ok(Some((t + 1, false)));
         }
         la = lb;

@@ -11,18 +11,26 @@
 //!   sampled in seconds (positions, velocities, accelerations; JSON or CSV);
 //! - [`certify`]: its continuous-time certificate against the obstacles;
 //! - [`retime`]: [`time_plan`], the plan's schedule smoothed, certified, and repaired along its
-//!   path (waiting earlier or later) where the smoothing runs into an obstacle.
+//!   path (waiting earlier or later) where the smoothing runs into an obstacle;
+//! - [`rest_to_rest_checker`]: the collision checker of the rest-to-rest motion model, in which
+//!   any planner plans trajectories that stop at every vertex, certified as followed;
+//! - [`followable`](mod@followable): [`followable()`], all of it in turn — what leaves the
+//!   library is followable and certified, or a typed failure.
 
 pub mod certify;
 pub mod error;
+pub mod followable;
 pub mod limits;
 pub mod rest_to_rest;
+pub mod rest_to_rest_checker;
 pub mod retime;
 pub mod timed;
 
 pub use certify::{Violation, first_violation};
 pub use error::TimingError;
+pub use followable::followable;
 pub use limits::DynamicLimits;
 pub use rest_to_rest::{PathState, RestToRest};
-pub use retime::{Schedule, Timing, TimingConfig, TimingReport, time_plan};
-pub use timed::{Piece, TimedSample, TimedTrajectory};
+pub use rest_to_rest_checker::RestToRestChecker;
+pub use retime::{Schedule, Timing, TimingConfig, TimingReport, segment_law, time_plan};
+pub use timed::{LimitViolation, Piece, TimedSample, TimedTrajectory};

@@ -45,6 +45,9 @@ pub enum Schedule {
     /// The plan's schedule touched an obstacle once smoothed; the repair's earliest safe timing
     /// of the same path is given.
     Repaired,
+    /// No timing of the plan's path was free; the plan of a search in the rest-to-rest model
+    /// ([`crate::RestToRestChecker`]) is given, every edge run from rest to rest as certified.
+    Replanned,
 }
 
 /// What the time parametrisation did and what it cost.
@@ -182,15 +185,9 @@ fn segments_of(
             continue;
         }
         let (from, to) = (vertex(a.vertex)?, vertex(b.vertex)?);
-        let delta: Vec<f64> = from.iter().zip(&to).map(|(x, y)| y - x).collect();
-        let Some(along) = limits.along(&delta) else {
+        let Some((law, steps)) = segment_law(limits, (&from, &to), dt, segments.len())? else {
             continue; // two vertices at one configuration
         };
-        let index = segments.len();
-        let law = RestToRest::new(along, index)?;
-        // whole steps, with a slack against rounding a profile that fits exactly
-        let steps = ((law.minimum() / dt) * (1.0 - 1e-9)).ceil().max(1.0) as usize;
-        let law = law.stretched(steps as f64 * dt);
         segments.push(Segment {
             from,
             to,
@@ -200,6 +197,33 @@ fn segments_of(
         });
     }
     Ok((start, segments))
+}
+
+/// The rest-to-rest law of the straight motion `from → to` under `limits` and the whole steps
+/// of `dt` seconds it takes, the law stretched to them; `None` when nothing moves. `segment`
+/// names the motion in errors. Every part of the crate times a motion through this one
+/// function, so a search in the rest-to-rest model and the trajectory made of its plan agree.
+pub fn segment_law(
+    limits: &DynamicLimits,
+    (from, to): (&[f64], &[f64]),
+    dt: f64,
+    segment: usize,
+) -> Result<Option<(RestToRest, usize)>, TimingError> {
+    let delta: Vec<f64> = from.iter().zip(to).map(|(x, y)| y - x).collect();
+    let Some(along) = limits.along(&delta) else {
+        return Ok(None);
+    };
+    let law = RestToRest::new(along, segment)?;
+    // whole steps, with a slack against rounding a profile that fits exactly
+    let steps = ((law.minimum() / dt) * (1.0 - 1e-9)).ceil().max(1.0);
+    if steps > dynaplan_robot::limits::MAX_STEPS as f64 {
+        return Err(TimingError::Plan(format!(
+            "segment {segment} takes more than {} steps of {dt} s",
+            dynaplan_robot::limits::MAX_STEPS
+        )));
+    }
+    let steps = steps as usize;
+    Ok(Some((law.stretched(steps as f64 * dt), steps)))
 }
 
 /// The plan's own schedule, smoothed (module docs), with the goal held until `hold_until`.
@@ -321,7 +345,8 @@ fn repair(
                 let end = k + s.steps;
                 if end < span
                     && came[end][i + 1].is_none()
-                    && move_violation(world, (&s.from, &s.to), &s.law, t, s.steps, dt)?.is_none()
+                    && move_violation(world, (&s.from, &s.to), &s.law, (t, s.steps, dt), true)?
+                        .is_none()
                 {
                     came[end][i + 1] = Some(Came::Ran);
                 }

@@ -6,9 +6,12 @@
 //! [`RestToRest`] law stretched to exactly its steps, a hold keeps the ego still. Between
 //! pieces the ego is at rest, so velocity and acceleration are continuous (zero) where pieces
 //! meet and the whole trajectory keeps every joint's limits.
+//!
+//! [`World::is_free_at_time`]: dynaplan_robot::World::is_free_at_time
 
 use serde::{Deserialize, Serialize};
 
+use crate::limits::DynamicLimits;
 use crate::rest_to_rest::RestToRest;
 
 /// One piece of a [`TimedTrajectory`].
@@ -231,5 +234,86 @@ impl TimedTrajectory {
             out.push('\n');
         }
         out
+    }
+}
+
+/// A sample that breaks a joint's limit.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("at {time:.4} s joint `{joint}` has {kind} {value:.6e}, above its limit {limit:.6e}")]
+pub struct LimitViolation {
+    /// Seconds since the start.
+    pub time: f64,
+    /// The joint.
+    pub joint: String,
+    /// `speed`, `acceleration` or `jerk`.
+    pub kind: &'static str,
+    /// Its magnitude.
+    pub value: f64,
+    /// The limit.
+    pub limit: f64,
+}
+
+impl TimedTrajectory {
+    /// Checks `samples` (from [`TimedTrajectory::sample`]) against `limits`: every speed and
+    /// acceleration, and the jerk as the difference of consecutive accelerations over their
+    /// period (its mean there, never above its peak), each within a relative 1e-6 (jerk 1e-4,
+    /// the samples' rounding).
+    pub fn check_limits(
+        &self,
+        samples: &[TimedSample],
+        limits: &DynamicLimits,
+    ) -> Result<(), LimitViolation> {
+        let over = |time: f64, j: usize, kind: &'static str, value: f64, limit: f64, tol: f64| {
+            (value > limit * (1.0 + tol) + 1e-12).then(|| LimitViolation {
+                time,
+                joint: limits.joints[j].clone(),
+                kind,
+                value,
+                limit,
+            })
+        };
+        for s in samples {
+            for j in 0..limits.dof().min(s.velocities.len()) {
+                let v = s.velocities[j].abs();
+                let a = s.accelerations[j].abs();
+                if let Some(e) = over(s.time, j, "speed", v, limits.velocity[j], 1e-6)
+                    .or_else(|| over(s.time, j, "acceleration", a, limits.acceleration[j], 1e-6))
+                {
+                    return Err(e);
+                }
+            }
+        }
+        for w in samples.windows(2) {
+            let h = w[1].time - w[0].time;
+            if h <= 0.0 {
+                continue;
+            }
+            for j in 0..limits.dof().min(w[0].accelerations.len()) {
+                let jerk = (w[1].accelerations[j] - w[0].accelerations[j]).abs() / h;
+                if let Some(e) = over(w[0].time, j, "jerk", jerk, limits.jerk[j], 1e-4) {
+                    return Err(e);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The first sampled instant (world step, fractional) at which the ego touches an
+    /// obstacle, sampling `per_step` instants of every step with the world's direct test
+    /// ([`World::is_free_at_time`], independent of the certificate), on a fork of `world` (no
+    /// planner's counts change).
+    pub fn first_sampled_collision(
+        &self,
+        world: &dynaplan_robot::World,
+        per_step: usize,
+    ) -> Result<Option<f64>, dynaplan_robot::RobotError> {
+        let world = world.fork();
+        let period = self.step_seconds / per_step.max(1) as f64;
+        for s in self.sample(period) {
+            if !world.is_free_at_time(&s.positions, s.step)? {
+                return Ok(Some(s.step));
+            }
+        }
+        Ok(None)
     }
 }

@@ -1,73 +1,27 @@
-//! Every trajectory `time_plan` gives keeps its joints' velocity, acceleration and jerk limits
+//! Every trajectory `followable` gives keeps its joints' velocity, acceleration and jerk limits
 //! (checked on the sampled output) and is free of the obstacles it was planned for at every
 //! sampled instant (the world's direct test, independent of the certificate), on 2arms and
-//! kuka7 problems solved by SIPP.
+//! kuka7 problems solved by SIPP; where the plan's path has no safe timing, the search in the
+//! rest-to-rest model gives one whose own schedule is certified as it is.
 
 use dynaplan_core::trajectory::min_step_seconds;
 use dynaplan_core::{Planner, TimeModel, run_planner};
-use dynaplan_robot::World;
 use dynaplan_sipp::Sipp;
 use dynaplan_trajectory::{
-    DynamicLimits, Schedule, TimedTrajectory, TimingConfig, TimingError, time_plan,
+    DynamicLimits, Schedule, TimingConfig, TimingError, followable, time_plan,
 };
 
-/// Checks the limits on samples `period` seconds apart, the jerk by differences of the
-/// accelerations (their mean over each period, so never above the true peak).
-fn assert_keeps_limits(tr: &TimedTrajectory, limits: &DynamicLimits, period: f64, what: &str) {
-    let samples = tr.sample(period);
-    let tol = 1e-6;
-    for (n, s) in samples.iter().enumerate() {
-        for j in 0..limits.dof() {
-            let (v, a) = (s.velocities[j].abs(), s.accelerations[j].abs());
-            assert!(
-                v <= limits.velocity[j] * (1.0 + tol) + 1e-12,
-                "{what}: sample {n} joint {j} speed {v} > {}",
-                limits.velocity[j]
-            );
-            assert!(
-                a <= limits.acceleration[j] * (1.0 + tol) + 1e-9,
-                "{what}: sample {n} joint {j} acceleration {a} > {}",
-                limits.acceleration[j]
-            );
-        }
-    }
-    for (n, w) in samples.windows(2).enumerate() {
-        let h = w[1].time - w[0].time;
-        if h <= 0.0 {
-            continue;
-        }
-        for j in 0..limits.dof() {
-            let jerk = (w[1].accelerations[j] - w[0].accelerations[j]).abs() / h;
-            assert!(
-                jerk <= limits.jerk[j] * (1.0 + 1e-4),
-                "{what}: samples {n}-{} joint {j} jerk {jerk} > {}",
-                n + 1,
-                limits.jerk[j]
-            );
-        }
-    }
-}
-
-/// The sampled check: the ego at `per_step` instants of every step, the world's direct test.
-fn first_sampled_collision(tr: &TimedTrajectory, world: &World, per_step: usize) -> Option<f64> {
-    let world = world.fork();
-    let period = tr.step_seconds / per_step as f64;
-    tr.sample(period)
-        .into_iter()
-        .find(|s| !world.is_free_at_time(&s.positions, s.step).unwrap())
-        .map(|s| s.step)
-}
-
-fn check(env: &str, samples: usize, k: usize, cases: u64) {
+fn check(env: &str, samples: usize, k: usize, cases: u64) -> [usize; 3] {
     let generator = dynaplan_testkit::generator_in(env, samples, k, TimeModel::Continuous);
-    let (mut timed, mut repaired) = (0, 0);
+    let mut schedules = [0; 3];
+    let mut timed = 0;
     for seed in 0..cases {
         let instance = dynaplan_testkit::any_problem(&generator, seed);
         let problem = &instance.problem;
+        let world = &instance.world;
         let Ok(plan) = run_planner(&Sipp, problem).result else {
             continue;
         };
-        let world = &instance.world;
         let dofs = world.ego().chain().dofs();
         let limits = DynamicLimits::defaults(dofs).unwrap();
         let velocity: Vec<_> = dofs.iter().map(|d| d.max_velocity).collect();
@@ -76,7 +30,7 @@ fn check(env: &str, samples: usize, k: usize, cases: u64) {
             step_seconds: min_step_seconds(world.speed(), &velocity).unwrap(),
             goal_test: problem.goal_test(),
         };
-        let timing = match time_plan(&plan, plan.roadmap_in(problem), world, &config) {
+        let timing = match followable(&plan, problem, world, &config, Some(&Sipp)) {
             Ok(t) => t,
             Err(TimingError::NoSafeTiming(_)) => continue,
             Err(e) => panic!("seed {seed}: {e}"),
@@ -84,9 +38,11 @@ fn check(env: &str, samples: usize, k: usize, cases: u64) {
         timed += 1;
         let tr = &timing.trajectory;
         let what = format!("{env} seed {seed}");
-        assert_keeps_limits(tr, &limits, 1e-3, &what);
+        if let Err(e) = tr.check_limits(&tr.sample(1e-3), &limits) {
+            panic!("{what}: {e}");
+        }
         assert_eq!(
-            first_sampled_collision(tr, world, 40),
+            tr.first_sampled_collision(world, 40).unwrap(),
             None,
             "{what}: the timed trajectory touches an obstacle"
         );
@@ -98,18 +54,33 @@ fn check(env: &str, samples: usize, k: usize, cases: u64) {
         assert_eq!(at_goal.positions, roadmap.vertex(problem.goal()));
         assert!(at_goal.velocities.iter().all(|v| v.abs() < 1e-9));
         assert!(timing.report.arrival >= tr.start_step());
-        if timing.report.schedule == Schedule::Repaired {
-            repaired += 1;
-            assert!(timing.report.violation.is_some());
+        match timing.report.schedule {
+            Schedule::Plan => schedules[0] += 1,
+            Schedule::Repaired => {
+                schedules[1] += 1;
+                assert!(timing.report.violation.is_some());
+            }
+            Schedule::Replanned => {
+                schedules[2] += 1;
+                // the search in the rest-to-rest model certified the very motions it gives
+                assert_eq!(timing.report.violation, None, "{what}");
+                assert!(
+                    time_plan(&plan, plan.roadmap_in(problem), world, &config).is_err(),
+                    "{what}: replanned although the plan's path had a timing"
+                );
+            }
         }
     }
     assert!(timed >= cases as usize / 2, "{env}: only {timed} timed");
-    eprintln!("{env}: {timed} timed, {repaired} repaired");
+    eprintln!("{env}: {timed} timed, {schedules:?} kept / repaired / replanned");
+    schedules
 }
 
 #[test]
 fn timed_trajectories_keep_their_limits_and_stay_free_on_2arms() {
-    check("2arms", 150, 15, 20);
+    let [_, _, replanned] = check("2arms", 150, 15, 30);
+    // the seeds hold plans that no timing of their path makes safe
+    assert!(replanned > 0, "no plan needed the rest-to-rest search");
 }
 
 #[test]
@@ -160,4 +131,68 @@ fn bad_settings_are_refused_with_one_clear_error() {
         "{e}"
     );
     let _ = Sipp.name();
+}
+
+/// The limit check catches a trajectory timed for faster joints than it is checked against.
+#[test]
+fn the_limit_check_catches_a_trajectory_too_fast_for_its_joints() {
+    let (instance, plan) = dynaplan_testkit::solved_small("2arms");
+    let world = &instance.world;
+    let dofs = world.ego().chain().dofs();
+    let limits = DynamicLimits::defaults(dofs).unwrap();
+    let config = TimingConfig {
+        limits: limits.clone(),
+        step_seconds: 0.05,
+        goal_test: dynaplan_core::GoalTest::Arrival,
+    };
+    let tr = time_plan(&plan, instance.problem.roadmap(), world, &config)
+        .unwrap()
+        .trajectory;
+    let samples = tr.sample(1e-3);
+    assert!(tr.check_limits(&samples, &limits).is_ok());
+    for (kind, slower) in [
+        ("speed", limits.clone().with_velocity(&[0.1]).unwrap()),
+        (
+            "acceleration",
+            limits.clone().with_acceleration(&[0.1]).unwrap(),
+        ),
+        ("jerk", limits.clone().with_jerk(&[0.1]).unwrap()),
+    ] {
+        let e = tr.check_limits(&samples, &slower).unwrap_err();
+        assert_eq!(e.kind, kind, "{e}");
+    }
+}
+
+/// The Panda workcell (its scene file's problem): the datasheet's limits kept, free at every
+/// sampled instant, the goal held until the obstacles rest.
+#[test]
+fn the_panda_workcell_trajectory_keeps_the_datasheet_limits_and_stays_free() {
+    use dynaplan_scenario::{ArmLibrary, Case, WorldOverrides, fixtures::fixture};
+    let case = Case::from_scene(
+        &fixture("scenes/panda_workcell.toml"),
+        &WorldOverrides::default(),
+        &ArmLibrary::new(),
+    )
+    .unwrap();
+    let (world, problem) = (&case.world, &case.problem);
+    let plan = run_planner(&Sipp, problem).result.unwrap();
+    let dofs = world.ego().chain().dofs();
+    let limits = DynamicLimits::defaults(dofs).unwrap();
+    assert_eq!(limits.acceleration[1], 7.5, "the datasheet's joint 2");
+    assert_eq!(limits.jerk[6], 10000.0, "the datasheet's joint 7");
+    let velocity: Vec<_> = dofs.iter().map(|d| d.max_velocity).collect();
+    let config = TimingConfig {
+        limits: limits.clone(),
+        step_seconds: min_step_seconds(world.speed(), &velocity).unwrap(),
+        goal_test: problem.goal_test(),
+    };
+    let timing = followable(&plan, problem, world, &config, Some(&Sipp)).unwrap();
+    let tr = &timing.trajectory;
+    tr.check_limits(&tr.sample(1e-3), &limits).unwrap();
+    assert_eq!(tr.first_sampled_collision(world, 40).unwrap(), None);
+    assert_eq!(
+        tr.end_step(),
+        world.horizon() - 1,
+        "held until the rest step"
+    );
 }
