@@ -9,6 +9,8 @@
 //! * [`sipp`]: safe intervals, SIPP, lazy SIPP, Dijkstra-H, brute force.
 //! * [`gnn`]: GNN-TE in burn: the network, its planner, checkpoints (feature `gnn`).
 //! * [`eval`]: planners over problem sets, the paper's metrics, tables.
+//! * [`trajectory`]: plans made followable (velocity, acceleration and jerk limits, Ruckig's
+//!   profiles) and certified in continuous time.
 //! * [`train`]: training GNN-TE by imitation of SIPP and DAgger (feature `train`).
 //! * [`viz`]: pictures of plans (feature `viz`).
 //! * [`planners`]: every planner of the enabled crates by name, in one registry.
@@ -26,6 +28,7 @@ pub use dynaplan_scenario as scenario;
 pub use dynaplan_sipp as sipp;
 #[cfg(feature = "train")]
 pub use dynaplan_train as train;
+pub use dynaplan_trajectory as trajectory;
 #[cfg(feature = "viz")]
 pub use dynaplan_viz as viz;
 

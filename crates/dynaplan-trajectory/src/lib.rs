@@ -33,4 +33,4 @@ pub use limits::DynamicLimits;
 pub use rest_to_rest::{PathState, RestToRest};
 pub use rest_to_rest_checker::RestToRestChecker;
 pub use retime::{Schedule, Timing, TimingConfig, TimingReport, segment_law, time_plan};
-pub use timed::{LimitViolation, Piece, TimedSample, TimedTrajectory};
+pub use timed::{LimitViolation, Piece, SampledTrajectory, TimedSample, TimedTrajectory};

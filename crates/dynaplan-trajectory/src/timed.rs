@@ -209,10 +209,46 @@ impl TimedTrajectory {
             .map(|k| self.sample_at((k as f64 * period).min(total)))
             .collect()
     }
+}
 
-    /// `samples` as CSV: a header `time,step,<joint>_pos…,<joint>_vel…,<joint>_acc…`, then a
-    /// row per sample.
-    pub fn to_csv(&self, samples: &[TimedSample]) -> String {
+/// A timed trajectory sampled for a controller: what files and Python callers get.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SampledTrajectory {
+    /// The planning joints, in configuration order.
+    pub joints: Vec<String>,
+    /// Seconds per world step.
+    pub step_seconds: f64,
+    /// The world step of the first sample.
+    pub start_step: usize,
+    /// Seconds from the start to the arrival at the goal.
+    pub arrival_seconds: f64,
+    /// Seconds from the start to the last sample.
+    pub duration_seconds: f64,
+    /// Seconds between samples.
+    pub period: f64,
+    /// The samples, from the start to the end of the last piece.
+    pub samples: Vec<TimedSample>,
+}
+
+impl TimedTrajectory {
+    /// The trajectory sampled every `period` seconds ([`TimedTrajectory::sample`]).
+    pub fn sampled(&self, period: f64) -> SampledTrajectory {
+        SampledTrajectory {
+            joints: self.joints.clone(),
+            step_seconds: self.step_seconds,
+            start_step: self.start_step(),
+            arrival_seconds: self.arrival_seconds(),
+            duration_seconds: self.duration_seconds(),
+            period,
+            samples: self.sample(period),
+        }
+    }
+}
+
+impl SampledTrajectory {
+    /// CSV: a header `time,step,<joint>_pos…,<joint>_vel…,<joint>_acc…`, then a row per
+    /// sample.
+    pub fn to_csv(&self) -> String {
         use std::fmt::Write as _;
         let mut out = String::from("time,step");
         for suffix in ["pos", "vel", "acc"] {
@@ -221,7 +257,7 @@ impl TimedTrajectory {
             }
         }
         out.push('\n');
-        for s in samples {
+        for s in &self.samples {
             let _ = write!(out, "{},{}", s.time, s.step);
             for v in s
                 .positions

@@ -1,8 +1,15 @@
 //! `dynaplan plan`: plan one problem of a set, or a scene, with one planner; optionally write
 //! the plan as a joint trajectory in seconds.
 //!
+//! With `--followable` the plan is made a trajectory a controller can follow (the joints'
+//! velocity, acceleration and jerk limits kept, Ruckig's jerk-limited profiles), certified
+//! against the obstacles in continuous time and repaired where the smoothing runs into one
+//! (`dynaplan_trajectory::followable`); `--trajectory` then writes it sampled at `--rate` Hz
+//! with positions, velocities and accelerations.
+//!
 //! Exit status: 0 with a valid plan, [`EXIT_NO_PLAN`] (2) when the planner found none,
-//! [`EXIT_INVALID_PLAN`] (3) when its plan failed the validator, 1 for any other error. The
+//! [`EXIT_INVALID_PLAN`] (3) when its plan failed the validator, [`EXIT_NOT_FOLLOWABLE`] (4)
+//! when `--followable` found no safe timing, 1 for any other error. The
 //! report (text or `--json`) is printed on stdout either way, and the failure's one line on
 //! stderr.
 
@@ -38,6 +45,36 @@ pub struct PlanArgs {
     /// velocity limits allow at the world's speed).
     #[arg(long, value_name = "SECONDS")]
     step_seconds: Option<f64>,
+    /// Make the plan a followable trajectory: jerk-limited, certified in continuous time,
+    /// repaired where the smoothing runs into an obstacle (`--trajectory` writes it).
+    #[arg(long)]
+    followable: bool,
+    /// Acceleration limits with `--followable` (one for every joint, or one per joint, comma
+    /// separated; default: the Panda's datasheet, else 5 × the velocity limit per second).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "LIMITS",
+        allow_negative_numbers = true
+    )]
+    acceleration: Option<Vec<f64>>,
+    /// Jerk limits with `--followable` (as `--acceleration`; default: the Panda's datasheet,
+    /// else 10 × the acceleration limit per second).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "LIMITS",
+        allow_negative_numbers = true
+    )]
+    jerk: Option<Vec<f64>>,
+    /// Samples per second of the followable trajectory written by `--trajectory`.
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 1000.0,
+        allow_negative_numbers = true
+    )]
+    rate: f64,
     /// The latest step the robot may arrive at the goal (default: the scene's, or none).
     #[arg(long, value_name = "STEP")]
     deadline: Option<usize>,
@@ -51,6 +88,9 @@ pub struct PlanArgs {
 pub const EXIT_NO_PLAN: i32 = 2;
 /// The exit status of `dynaplan plan` when the planner's plan failed the validator.
 pub const EXIT_INVALID_PLAN: i32 = 3;
+/// The exit status of `dynaplan plan --followable` when no timing of the plan is both
+/// followable and collision-free.
+pub const EXIT_NOT_FOLLOWABLE: i32 = 4;
 
 #[derive(Serialize)]
 struct PlanReport {
@@ -74,6 +114,26 @@ struct PlanReport {
     valid: Option<bool>,
     #[serde(skip_serializing_if = "Option::is_none")]
     collides_between: Option<bool>,
+    /// With `--followable` and a valid plan: how it was made followable and what it cost.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    followable: Option<FollowableOut>,
+}
+
+/// The followable trajectory as reported.
+#[derive(Serialize)]
+struct FollowableOut {
+    /// How it was timed (`plan`, `repaired`, `replanned`).
+    schedule: dynaplan_trajectory::Schedule,
+    /// The step it arrives at the goal.
+    arrival_step: usize,
+    /// Seconds from the start to the arrival.
+    arrival_seconds: f64,
+    /// Seconds the plan takes with instant velocity changes.
+    plan_seconds: f64,
+    /// `arrival_seconds / plan_seconds`: the cost of feasibility.
+    arrival_ratio: f64,
+    /// Seconds per step.
+    step_seconds: f64,
 }
 
 /// Why there is no (valid) plan: a short name of the cause, its sentence, and its fields.
@@ -185,6 +245,7 @@ pub fn run(a: PlanArgs) -> CmdResult {
         plan: out.result.as_ref().ok().map(|p| PlanOut::of(p, problem)),
         stats: out.stats,
         valid: out.result.is_ok().then_some(valid.is_ok()),
+        followable: None,
         collides_between: match (&out.result, a.substeps) {
             (Ok(plan), Some(n)) if valid.is_ok() => Some(
                 dynaplan_eval::first_collision_between(&loaded.world, problem, plan, n)?.is_some(),
@@ -192,7 +253,52 @@ pub fn run(a: PlanArgs) -> CmdResult {
             _ => None,
         },
     };
-    if let (Some(path), Ok(plan), true) = (&a.trajectory, &out.result, valid.is_ok()) {
+    let mut report = report;
+    let mut followable_failed = None;
+    if let (true, Ok(plan), true) = (a.followable, &out.result, valid.is_ok()) {
+        match make_followable(&a, &loaded, problem, plan)? {
+            Ok((timing, limits)) => {
+                let r = &timing.report;
+                let dt = timing.trajectory.step_seconds;
+                report.followable = Some(FollowableOut {
+                    schedule: r.schedule,
+                    arrival_step: r.arrival,
+                    arrival_seconds: timing.trajectory.arrival_seconds(),
+                    plan_seconds: (r.plan_arrival - r.start_step) as f64 * dt,
+                    arrival_ratio: r.arrival_ratio(),
+                    step_seconds: dt,
+                });
+                if let Some(path) = &a.trajectory {
+                    let sampled = timing.trajectory.sampled(1.0 / a.rate);
+                    timing.trajectory.check_limits(&sampled.samples, &limits)?;
+                    let text = if path.extension().is_some_and(|e| e == "csv") {
+                        sampled.to_csv()
+                    } else {
+                        serde_json::to_string_pretty(&sampled)?
+                    };
+                    super::output::write_file(path, text)?;
+                    if !a.json {
+                        outln!(
+                            "wrote {} ({} samples at {} Hz, {:.3} s)",
+                            path.display(),
+                            sampled.samples.len(),
+                            a.rate,
+                            sampled.duration_seconds,
+                        );
+                    }
+                }
+            }
+            Err(e) => {
+                report.success = false;
+                report.failure = Some(FailureReport {
+                    kind: "not_followable".to_string(),
+                    message: e.to_string(),
+                    cause: serde_json::Value::String(e.to_string()),
+                });
+                followable_failed = Some(e);
+            }
+        }
+    } else if let (Some(path), Ok(plan), true) = (&a.trajectory, &out.result, valid.is_ok()) {
         let dofs = loaded.world.ego().chain().dofs();
         let trajectory = JointTrajectory::from_plan(
             plan,
@@ -218,7 +324,9 @@ pub fn run(a: PlanArgs) -> CmdResult {
         }
     }
     let failed = report.failure.as_ref().map(|f| PlanFailed {
-        code: if out.result.is_ok() {
+        code: if followable_failed.is_some() {
+            EXIT_NOT_FOLLOWABLE
+        } else if out.result.is_ok() {
             EXIT_INVALID_PLAN
         } else {
             EXIT_NO_PLAN
@@ -257,6 +365,20 @@ pub fn run(a: PlanArgs) -> CmdResult {
             .collect();
         outln!("  path: {}", path.join(" → "));
     }
+    if let Some(f) = &report.followable {
+        outln!(
+            "  followable: arrival at step {}, {:.3} s ({:.3} × the plan's {:.3} s), {}",
+            f.arrival_step,
+            f.arrival_seconds,
+            f.arrival_ratio,
+            f.plan_seconds,
+            match f.schedule {
+                dynaplan_trajectory::Schedule::Plan => "the plan's schedule smoothed",
+                dynaplan_trajectory::Schedule::Repaired => "repaired along its path",
+                dynaplan_trajectory::Schedule::Replanned => "replanned rest to rest",
+            }
+        );
+    }
     outln!(
         "  {} collision checks, {} edge checks, {} expanded states, {:.3} ms",
         report.stats.collision_checks,
@@ -265,4 +387,62 @@ pub fn run(a: PlanArgs) -> CmdResult {
         report.stats.wall_ms
     );
     failed.map_or(Ok(()), |f| Err(f.into()))
+}
+
+/// The followable trajectory of `plan` (`--followable`) with the limits it keeps; `Err` inside
+/// for a plan with no safe timing, outside for bad settings.
+fn make_followable(
+    a: &PlanArgs,
+    loaded: &dynaplan_scenario::Case,
+    problem: &dynaplan_core::Problem,
+    plan: &Plan,
+) -> Result<
+    Result<
+        (
+            dynaplan_trajectory::Timing,
+            dynaplan_trajectory::DynamicLimits,
+        ),
+        String,
+    >,
+    Box<dyn std::error::Error>,
+> {
+    use dynaplan_trajectory::{DynamicLimits, TimingConfig, TimingError, followable};
+    if !(a.rate.is_finite() && a.rate > 0.0) {
+        return Err(format!(
+            "--rate {} must be a positive number of samples per second",
+            a.rate
+        )
+        .into());
+    }
+    let dofs = loaded.world.ego().chain().dofs();
+    let mut limits = DynamicLimits::defaults(dofs)?;
+    if let Some(acc) = &a.acceleration {
+        limits = limits.with_acceleration(acc)?;
+    }
+    if let Some(jerk) = &a.jerk {
+        limits = limits.with_jerk(jerk)?;
+    }
+    let step_seconds = match a.step_seconds.or(loaded.step_seconds) {
+        Some(s) => s,
+        None => {
+            let velocity: Vec<Option<f64>> = dofs.iter().map(|d| d.max_velocity).collect();
+            dynaplan_core::trajectory::min_step_seconds(loaded.world.speed(), &velocity)?
+        }
+    };
+    let config = TimingConfig {
+        limits: limits.clone(),
+        step_seconds,
+        goal_test: problem.goal_test(),
+    };
+    match followable(
+        plan,
+        problem,
+        &loaded.world,
+        &config,
+        Some(&dynaplan_sipp::Sipp),
+    ) {
+        Ok(t) => Ok(Ok((t, limits))),
+        Err(e @ TimingError::NoSafeTiming(_)) => Ok(Err(e.to_string())),
+        Err(e) => Err(e.into()),
+    }
 }
