@@ -31,6 +31,8 @@ enum Command {
     Plan(commands::plan::PlanArgs),
     /// Run planners over a problem set and report success, path time and checks.
     Eval(commands::eval::EvalArgs),
+    /// Execute plans while the obstacles' predictions are revised, against a simulated truth.
+    Replan(commands::replan::ReplanArgs),
     /// Train GNN-TE by imitation of SIPP on a problem set, then DAgger.
     Train(commands::train::TrainArgs),
     /// Draw the paper's overall-performance figure from evaluation reports.
@@ -61,6 +63,7 @@ fn main() {
         Command::Plot(a) => commands::plot::run(a),
         Command::Plan(a) => commands::plan::run(a),
         Command::Eval(a) => commands::eval::run(a),
+        Command::Replan(a) => commands::replan::run(a),
         Command::Export(a) => commands::interop::export(a),
         Command::Import(a) => commands::interop::import(a),
     };

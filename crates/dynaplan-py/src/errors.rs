@@ -18,6 +18,13 @@ create_exception!(
     "A plan the validator rejects: it leaves the roadmap, collides, or misses the start or goal."
 );
 
+create_exception!(
+    _dynaplan,
+    NoSafeTimingError,
+    DynaplanError,
+    "A plan no timing makes both followable (velocity, acceleration and jerk limits) and collision-free."
+);
+
 /// `e` as a [`DynaplanError`] with its message.
 pub fn library(e: impl std::fmt::Display) -> PyErr {
     DynaplanError::new_err(e.to_string())

@@ -21,7 +21,7 @@ mod world;
 
 use pyo3::prelude::*;
 
-pub use errors::{DynaplanError, InvalidPlanError};
+pub use errors::{DynaplanError, InvalidPlanError, NoSafeTimingError};
 
 /// The extension module `dynaplan._dynaplan` (re-exported by the `dynaplan` package).
 #[pymodule]
@@ -29,6 +29,7 @@ fn _dynaplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("DynaplanError", py.get_type::<DynaplanError>())?;
     m.add("InvalidPlanError", py.get_type::<InvalidPlanError>())?;
+    m.add("NoSafeTimingError", py.get_type::<NoSafeTimingError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<problems::PyProblem>()?;
     m.add_class::<problems::PyProblemSet>()?;

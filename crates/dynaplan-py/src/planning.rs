@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
-use crate::errors::{InvalidPlanError, library};
+use crate::errors::{InvalidPlanError, NoSafeTimingError, library};
 use crate::problems::{Loaded, PyProblem};
 
 /// A planner made by name from dynaplan's registry (`planners()` lists the names), with the
@@ -315,6 +315,96 @@ impl PyPlan {
         )?;
         d.set_item("joint_names", t.joint_names.clone())?;
         d.set_item("step_seconds", t.step_seconds)?;
+        Ok(d)
+    }
+
+    /// The plan as a trajectory a controller can follow: every joint within its velocity,
+    /// acceleration and jerk limits (Ruckig's jerk-limited profiles, stopping at each vertex),
+    /// certified collision-free in continuous time, repaired along its path or replanned rest to
+    /// rest where the smoothing runs into an obstacle. A dict of `time` and `step` `[S]`,
+    /// `positions`, `velocities`, `accelerations` `[S, dof]` sampled at `rate` Hz,
+    /// `joint_names`, `step_seconds`, `arrival_seconds`, `arrival_step`, `arrival_ratio` (its
+    /// arrival over the plan's) and `schedule` (`plan`, `repaired`, `replanned`). Limits: one
+    /// value for every joint or one per joint (default: the Panda's datasheet, else 5 × the
+    /// velocity limit per second and 10 × that per second). Raises `NoSafeTimingError` when no
+    /// timing is safe, `DynaplanError` for bad limits.
+    #[pyo3(signature = (step_seconds=None, acceleration=None, jerk=None, rate=1000.0))]
+    fn followable<'py>(
+        &self,
+        py: Python<'py>,
+        step_seconds: Option<f64>,
+        acceleration: Option<Vec<f64>>,
+        jerk: Option<Vec<f64>>,
+        rate: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        use dynaplan_trajectory::{DynamicLimits, TimingConfig, TimingError, followable};
+        let plan = self
+            .outcome
+            .result
+            .as_ref()
+            .map_err(|e| library(format!("no plan to time: {e}")))?;
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(library(format!(
+                "rate {rate} must be a positive number of samples per second"
+            )));
+        }
+        let p = &self.problem;
+        let dofs = p.world.ego().chain().dofs();
+        let mut limits = DynamicLimits::defaults(dofs).map_err(library)?;
+        if let Some(a) = &acceleration {
+            limits = limits.with_acceleration(a).map_err(library)?;
+        }
+        if let Some(j) = &jerk {
+            limits = limits.with_jerk(j).map_err(library)?;
+        }
+        let dt = match step_seconds.or(p.step_seconds) {
+            Some(s) => s,
+            None => {
+                let v: Vec<Option<f64>> = dofs.iter().map(|d| d.max_velocity).collect();
+                dynaplan_core::trajectory::min_step_seconds(p.world.speed(), &v).map_err(library)?
+            }
+        };
+        let config = TimingConfig {
+            limits,
+            step_seconds: dt,
+            goal_test: p.problem.goal_test(),
+        };
+        let timing = py
+            .detach(|| {
+                followable(
+                    plan,
+                    &p.problem,
+                    &p.world,
+                    &config,
+                    Some(&dynaplan_sipp::Sipp),
+                )
+            })
+            .map_err(|e| match e {
+                TimingError::NoSafeTiming(_) => NoSafeTimingError::new_err(e.to_string()),
+                other => library(other),
+            })?;
+        let sampled = timing.trajectory.sampled(1.0 / rate);
+        let (n, dof) = (sampled.samples.len(), dofs.len());
+        let column = |f: &dyn Fn(&dynaplan_trajectory::TimedSample) -> &[f64]| {
+            let flat: Vec<f64> = sampled.samples.iter().flat_map(|s| f(s).to_vec()).collect();
+            Array2::from_shape_vec((n, dof), flat)
+                .map_err(library)
+                .map(|a| a.into_pyarray(py))
+        };
+        let d = PyDict::new(py);
+        let time: Vec<f64> = sampled.samples.iter().map(|s| s.time).collect();
+        let step: Vec<f64> = sampled.samples.iter().map(|s| s.step).collect();
+        d.set_item("time", time.into_pyarray(py))?;
+        d.set_item("step", step.into_pyarray(py))?;
+        d.set_item("positions", column(&|s| &s.positions)?)?;
+        d.set_item("velocities", column(&|s| &s.velocities)?)?;
+        d.set_item("accelerations", column(&|s| &s.accelerations)?)?;
+        d.set_item("joint_names", sampled.joints.clone())?;
+        d.set_item("step_seconds", dt)?;
+        d.set_item("arrival_seconds", sampled.arrival_seconds)?;
+        d.set_item("arrival_step", timing.report.arrival)?;
+        d.set_item("arrival_ratio", timing.report.arrival_ratio())?;
+        d.set_item("schedule", timing.report.schedule.name())?;
         Ok(d)
     }
 

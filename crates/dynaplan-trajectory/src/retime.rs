@@ -50,6 +50,26 @@ pub enum Schedule {
     Replanned,
 }
 
+impl Schedule {
+    /// The name used in files and reports (`plan`, `repaired`, `replanned`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Schedule::Plan => "plan",
+            Schedule::Repaired => "repaired",
+            Schedule::Replanned => "replanned",
+        }
+    }
+
+    /// What it means, for a report line.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Schedule::Plan => "the plan's schedule smoothed",
+            Schedule::Repaired => "repaired along its path",
+            Schedule::Replanned => "replanned rest to rest",
+        }
+    }
+}
+
 /// What the time parametrisation did and what it cost.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TimingReport {

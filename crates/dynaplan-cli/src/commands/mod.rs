@@ -12,6 +12,7 @@ pub mod plan;
 pub mod plot;
 pub mod progress;
 pub mod render;
+pub mod replan;
 pub mod robot;
 pub mod scene;
 pub mod source;

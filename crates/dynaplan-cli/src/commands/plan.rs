@@ -372,11 +372,7 @@ pub fn run(a: PlanArgs) -> CmdResult {
             f.arrival_seconds,
             f.arrival_ratio,
             f.plan_seconds,
-            match f.schedule {
-                dynaplan_trajectory::Schedule::Plan => "the plan's schedule smoothed",
-                dynaplan_trajectory::Schedule::Repaired => "repaired along its path",
-                dynaplan_trajectory::Schedule::Replanned => "replanned rest to rest",
-            }
+            f.schedule.describe()
         );
     }
     outln!(

@@ -13,6 +13,7 @@ imitation and evaluation into records — the Rust library, through its own API:
 from ._dynaplan import (
     DynaplanError,
     InvalidPlanError,
+    NoSafeTimingError,
     Plan,
     Planner,
     Problem,
@@ -33,6 +34,7 @@ from ._dynaplan import (
 __all__ = [
     "DynaplanError",
     "InvalidPlanError",
+    "NoSafeTimingError",
     "Plan",
     "Planner",
     "Problem",

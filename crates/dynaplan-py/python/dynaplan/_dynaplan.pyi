@@ -11,6 +11,9 @@ __version__: str
 class DynaplanError(Exception):
     """An error of the dynaplan library, with its message."""
 
+class NoSafeTimingError(DynaplanError):
+    """A plan no timing makes both followable and collision-free."""
+
 class InvalidPlanError(DynaplanError):
     """A plan the validator rejects."""
 
@@ -125,6 +128,13 @@ class Plan:
     def configurations(self) -> npt.NDArray[np.float64]: ...
     def stats(self) -> dict[str, Union[int, float]]: ...
     def trajectory(self, step_seconds: Optional[float] = None) -> dict[str, Any]: ...
+    def followable(
+        self,
+        step_seconds: Optional[float] = None,
+        acceleration: Optional[Sequence[float]] = None,
+        jerk: Optional[Sequence[float]] = None,
+        rate: float = 1000.0,
+    ) -> dict[str, Any]: ...
 
 class Planner:
     """A planner made by name from dynaplan's registry."""

@@ -1169,12 +1169,13 @@ impl World {
         self.one_step(Some(time))
     }
 
-    /// The one-step world of [`World::static_world`] (`None`) or [`World::frozen_at`].
-    fn one_step(&self, time: Option<f64>) -> Result<World> {
+    /// A builder with this world's ego, settings and cuboids, over `horizon` steps: no
+    /// obstacle arm, no shape, no per-obstacle rule yet.
+    fn builder_alike(&self, horizon: usize) -> WorldBuilder {
         let s = &*self.scene;
         let mut b = WorldBuilder::new(s.ego.clone())
             .ego_base(s.ego_base)
-            .horizon(1)
+            .horizon(horizon)
             .speed(s.speed)
             .clearance(s.clearance)
             .time_model(s.time_model)
@@ -1185,6 +1186,68 @@ impl World {
         for c in &s.cuboids {
             b = b.cuboid(c.clone());
         }
+        b
+    }
+
+    /// This world with its obstacle arms moving along `trajectories` instead (one per arm, in
+    /// order; each a configuration per step, held after its last): a revised prediction of
+    /// the same arms. Everything else — the ego, the static and moving shapes, the clearances,
+    /// the time model — is kept; the horizon grows to the longest trajectory. A prediction of
+    /// the wrong shape (another number of arms, a configuration of the wrong dimension, NaN,
+    /// outside the arm's limits) is refused, naming the arm and the step.
+    pub fn with_obstacle_trajectories(&self, trajectories: &[Vec<Vec<f64>>]) -> Result<World> {
+        let s = &*self.scene;
+        if trajectories.len() != s.obstacles.len() {
+            return Err(RobotError::spec(
+                "prediction",
+                format!(
+                    "{} trajectories given for the world's {} obstacle arms",
+                    trajectories.len(),
+                    s.obstacles.len()
+                ),
+            ));
+        }
+        let arms = s
+            .obstacles
+            .iter()
+            .zip(trajectories)
+            .map(|(o, t)| ObstacleArm {
+                arm: o.arm.clone(),
+                base: o.base,
+                trajectory: t.clone(),
+            })
+            .collect();
+        self.with_obstacle_arms(arms)
+    }
+
+    /// This world with `arms` as its obstacle arms (the first ones standing for its own, in
+    /// order, so that per-arm clearances and allowed contacts keep applying to them; any
+    /// further ones added without rules), everything else kept, the horizon grown to the
+    /// longest trajectory: [`World::with_obstacle_trajectories`] with room for more arms
+    /// (copies of a predicted arm early and late, say).
+    pub fn with_obstacle_arms(&self, arms: Vec<ObstacleArm>) -> Result<World> {
+        let s = &*self.scene;
+        let longest = arms.iter().map(|a| a.trajectory.len()).max().unwrap_or(0);
+        let mut b = self.builder_alike(s.horizon.max(longest));
+        for m in &s.shapes {
+            b = b.shape(m.clone());
+        }
+        for &(id, m) in &s.margins {
+            b = b.obstacle_clearance(id, m);
+        }
+        for (link, id) in &s.allowed_contacts {
+            b = b.allow_contact(link.clone(), *id);
+        }
+        for a in arms {
+            b = b.obstacle(a);
+        }
+        b.build()
+    }
+
+    /// The one-step world of [`World::static_world`] (`None`) or [`World::frozen_at`].
+    fn one_step(&self, time: Option<f64>) -> Result<World> {
+        let s = &*self.scene;
+        let mut b = self.builder_alike(1);
         // the shapes kept, renumbered
         let mut kept = vec![None; s.shapes.len()];
         for (i, m) in s.shapes.iter().enumerate() {

@@ -1,0 +1,213 @@
+//! `dynaplan replan`: execute plans while the obstacles' predictions are revised, against a
+//! simulated truth that deviates from them (their speed off by up to ±30%, a stop, a new goal,
+//! a random walk), and compare with the plan-once baseline and the omniscient SIPP.
+//!
+//! Per deviation kind, over the set's problems: the omniscient SIPP's solved count, the
+//! replanner's successes and collisions with the true obstacles (the independent sampled
+//! check), the plan-once baseline's, arrival against the omniscient optimum, and the revision
+//! latency (every revision, and those that replanned: p50 and p99, one thread). `--runs`
+//! writes every scenario as a JSON line as it finishes, so an interrupted run keeps what it did.
+
+use std::io::Write as _;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use clap::Args;
+use dynaplan_replan::{
+    DeviationKind, ReplanConfig, Replanner, ScenarioConfig, Summary, Truth, run_scenario,
+};
+use dynaplan_scenario::{ArmLibrary, ProblemSet, problem_seed};
+use serde::Serialize;
+
+use super::{CmdResult, outln, planner_named, print_json, progress};
+
+/// Arguments of `dynaplan replan`.
+#[derive(Args)]
+pub struct ReplanArgs {
+    /// Problem-set file.
+    #[arg(long)]
+    problems: PathBuf,
+    /// Only the first N problems.
+    #[arg(long)]
+    limit: Option<usize>,
+    /// Comma-separated deviation kinds (speed, stop, new-goal, random-walk).
+    #[arg(
+        long,
+        default_value = "speed,stop,new-goal,random-walk",
+        value_delimiter = ','
+    )]
+    deviations: Vec<DeviationKind>,
+    /// The planner that plans and replans (`--help` of `plan` lists them).
+    #[arg(long, default_value = "lazy-sipp")]
+    planner: String,
+    /// A revision every this many steps (besides the revision events).
+    #[arg(long, default_value_t = 5)]
+    every: usize,
+    /// No revision at the events (a stop, a start again, a new goal): every `--every` steps
+    /// only.
+    #[arg(long)]
+    no_events: bool,
+    /// Seed of the truths drawn (problem i's is derived from it and i).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Instants per step interval of the independent check against the truth.
+    #[arg(long, default_value_t = 20)]
+    substeps: usize,
+    /// Roadmap vertices a mid-edge configuration is joined to when replanning.
+    #[arg(long, default_value_t = 10)]
+    neighbours: usize,
+    /// Write every scenario's outcome as a JSON line, as it finishes.
+    #[arg(long)]
+    runs: Option<PathBuf>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    #[command(flatten)]
+    models: super::ModelArgs,
+    #[command(flatten)]
+    world: super::WorldArgs,
+}
+
+/// One row of the table.
+#[derive(Serialize)]
+struct Row {
+    deviation: DeviationKind,
+    #[serde(flatten)]
+    summary: Summary,
+}
+
+/// One scenario, as `--runs` writes it.
+#[derive(Serialize)]
+struct RunLine<'a> {
+    deviation: DeviationKind,
+    problem: usize,
+    #[serde(flatten)]
+    outcome: &'a dynaplan_replan::ScenarioOutcome,
+}
+
+/// Runs `dynaplan replan`.
+pub fn run(a: ReplanArgs) -> CmdResult {
+    if a.every == 0 {
+        return Err("--every must be at least 1 step".into());
+    }
+    if let Some(out) = &a.runs {
+        super::output::check_output(out, &[&a.problems])?;
+    }
+    let mut set = ProblemSet::read(&a.problems)?;
+    if let Some(n) = a.limit {
+        set.problems.truncate(n);
+    }
+    if set.is_empty() {
+        return Err(format!("{} holds no problem", a.problems.display()).into());
+    }
+    for spec in &mut set.problems {
+        a.world.apply(spec);
+    }
+    let planner: Arc<dyn dynaplan_core::Planner> =
+        Arc::from(planner_named(&a.planner, &set.header.env, &a.models)?);
+    let replanner = Replanner::new(
+        planner,
+        ReplanConfig {
+            neighbours: a.neighbours,
+            ..ReplanConfig::default()
+        },
+    );
+    let config = ScenarioConfig {
+        every: a.every,
+        on_events: !a.no_events,
+        substeps: a.substeps,
+    };
+    let library = ArmLibrary::new();
+    let instances = dynaplan_eval::load_instances(&set, &library)?;
+    let mut runs = match &a.runs {
+        Some(path) => Some(std::io::BufWriter::new(std::fs::File::create(path)?)),
+        None => None,
+    };
+    let mut rows = Vec::new();
+    for &kind in &a.deviations {
+        let pb = progress::bar(instances.len(), kind.name(), a.quiet);
+        let mut outcomes = Vec::with_capacity(instances.len());
+        for (i, instance) in instances.iter().enumerate() {
+            let truth = Truth::draw(&instance.world, kind, problem_seed(a.seed, i));
+            let out = run_scenario(
+                &instance.problem,
+                &instance.world,
+                &truth,
+                &replanner,
+                &config,
+            )
+            .map_err(|e| format!("problem {i}, deviation {}: {e}", kind.name()))?;
+            if let Some(w) = runs.as_mut() {
+                serde_json::to_writer(
+                    &mut *w,
+                    &RunLine {
+                        deviation: kind,
+                        problem: i,
+                        outcome: &out,
+                    },
+                )?;
+                w.write_all(b"\n")?;
+                w.flush()?;
+            }
+            outcomes.push(out);
+            pb.set_position(i as u64 + 1);
+        }
+        pb.finish_and_clear();
+        rows.push(Row {
+            deviation: kind,
+            summary: Summary::of(&outcomes),
+        });
+    }
+    if a.json {
+        return print_json(&serde_json::json!({
+            "env": set.header.env,
+            "planner": a.planner,
+            "every": a.every,
+            "events": !a.no_events,
+            "rows": rows,
+        }));
+    }
+    outln!(
+        "{} ({} problems), planner {}, a revision every {} steps{}",
+        set.header.env,
+        instances.len(),
+        a.planner,
+        a.every,
+        if a.no_events { "" } else { " and at events" }
+    );
+    outln!(
+        "{:<12} {:>6} {:>10} {:>9} {:>10} {:>9} {:>10} {:>8} {:>14} {:>14}",
+        "deviation",
+        "solved",
+        "replanned",
+        "collide",
+        "plan-once",
+        "collide",
+        "arrival",
+        "replans",
+        "latency p50/99",
+        "replan p50/99"
+    );
+    for r in &rows {
+        let s = &r.summary;
+        outln!(
+            "{:<12} {:>6} {:>10} {:>9} {:>10} {:>9} {:>10.3} {:>8} {:>6.2}/{:<7.2} {:>6.2}/{:<7.2}",
+            r.deviation.name(),
+            s.omniscient_solved,
+            format!("{} ({:.3})", s.replanning_success, s.success_vs_omniscient),
+            s.replanning_collisions,
+            s.plan_once_success,
+            s.plan_once_collisions,
+            s.arrival_vs_omniscient,
+            s.replans,
+            s.latency_p50_ms,
+            s.latency_p99_ms,
+            s.replan_p50_ms,
+            s.replan_p99_ms
+        );
+    }
+    Ok(())
+}

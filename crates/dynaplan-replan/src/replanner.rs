@@ -1,0 +1,392 @@
+//! Executing a plan while the obstacles' predictions are revised, replanning from wherever the
+//! robot is.
+//!
+//! A [`Session`] holds the robot's state: the step, its configuration, the schedule it follows
+//! (a configuration per step, straight lines between, as the planners plan). [`Session::revise`]
+//! takes the world as predicted at the current step: the rest of the schedule is checked
+//! against it (poses, the intervals between them in the world's time model, and the goal held
+//! until the obstacles rest where the goal test asks it), and only where that fails does the
+//! planner plan again — from the current configuration, inserted into the roadmap when the robot
+//! is mid-edge (joined to its [`ReplanConfig::neighbours`] nearest vertices and to both ends of
+//! the edge it is on), at the current step. What it already knows is kept: the roadmap (one
+//! copy, grown by one vertex a replan), the schedule while it stays valid. Where no plan reaches
+//! the goal, the robot makes for a refuge — the nearest place (its own first) that stays free
+//! until the obstacles rest, as predicted — and holds there until a later revision finds the
+//! goal again ([`ReplanConfig::refuges`]). [`Session::advance`] moves one step.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use dynaplan_core::cspace::{distance, interpolate_into};
+use dynaplan_core::{GoalTest, Plan, Planner, Problem, Roadmap};
+use dynaplan_robot::{RobotError, World};
+
+/// Why a session cannot go on.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ReplanError {
+    /// A revision dated before the current step (or after it).
+    #[error("a revision at step {given} while the robot is at step {now}: revisions are made now")]
+    RevisionNotNow {
+        /// The step the revision claims.
+        given: usize,
+        /// The robot's step.
+        now: usize,
+    },
+    /// A revised world of another robot.
+    #[error("the revised world's ego has {given} joints, the session's {dof}")]
+    Dimension {
+        /// The revised world's.
+        given: usize,
+        /// The session's.
+        dof: usize,
+    },
+    /// The world refused a prediction or a configuration.
+    #[error(transparent)]
+    Robot(#[from] RobotError),
+    /// The roadmap could not take the robot's configuration.
+    #[error("inserting the robot's configuration into the roadmap: {0}")]
+    Roadmap(String),
+}
+
+/// Settings of a [`Replanner`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReplanConfig {
+    /// Roadmap vertices a mid-edge configuration is joined to (besides the edge's ends).
+    pub neighbours: usize,
+    /// Where no plan reaches the goal as predicted: how many of the nearest vertices (after
+    /// the robot's own configuration) are tried as a refuge that stays free until the
+    /// obstacles rest.
+    pub refuges: usize,
+}
+
+impl Default for ReplanConfig {
+    fn default() -> Self {
+        ReplanConfig {
+            neighbours: 10,
+            refuges: 5,
+        }
+    }
+}
+
+/// A planner used to execute and replan (module docs).
+#[derive(Clone)]
+pub struct Replanner {
+    planner: Arc<dyn Planner>,
+    config: ReplanConfig,
+}
+
+/// What one revision did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Revision {
+    /// The step it was made at.
+    pub step: usize,
+    /// Whether the schedule held in the revised world.
+    pub still_valid: bool,
+    /// Whether the planner planned again.
+    pub replanned: bool,
+    /// Whether a plan was found (`true` when none was needed).
+    pub plan_found: bool,
+    /// Wall time of the revision: the check of the schedule and the replan (milliseconds).
+    pub latency_ms: f64,
+}
+
+impl Replanner {
+    /// `planner` with `config`.
+    pub fn new(planner: Arc<dyn Planner>, config: ReplanConfig) -> Replanner {
+        Replanner { planner, config }
+    }
+
+    /// The planner.
+    pub fn planner(&self) -> &dyn Planner {
+        self.planner.as_ref()
+    }
+
+    /// Starts executing `problem` in `world` (its first prediction): plans it once.
+    pub fn start(&self, problem: &Problem, world: Arc<World>) -> Result<Session, ReplanError> {
+        let roadmap = problem.roadmap_arc().clone();
+        let q = roadmap.vertex(problem.start()).to_vec();
+        let t = problem.start_time();
+        let mut session = Session {
+            replanner: self.clone(),
+            roadmap,
+            goal: problem.goal(),
+            goal_test: problem.goal_test(),
+            world,
+            step: t,
+            q: q.clone(),
+            schedule: Schedule::hold(&q, t),
+            executed: vec![q],
+            start_step: t,
+            revisions: Vec::new(),
+            first_plan: None,
+        };
+        let clock = Instant::now();
+        let found = session.replan()?;
+        session.first_plan = Some((found, clock.elapsed().as_secs_f64() * 1e3));
+        Ok(session)
+    }
+}
+
+/// A configuration per step from `start`, straight lines between, and the roadmap vertices
+/// it passes (their steps and configurations).
+#[derive(Debug, Clone)]
+struct Schedule {
+    start: usize,
+    poses: Vec<Vec<f64>>,
+    waypoints: Vec<(usize, Vec<f64>)>,
+}
+
+impl Schedule {
+    fn end(&self) -> usize {
+        self.start + self.poses.len() - 1
+    }
+
+    fn at(&self, t: usize) -> &[f64] {
+        let i = t.saturating_sub(self.start).min(self.poses.len() - 1);
+        &self.poses[i]
+    }
+
+    /// The schedule of `plan` on `roadmap`.
+    fn of(plan: &Plan, roadmap: &Roadmap) -> Schedule {
+        let ws = &plan.waypoints;
+        let mut poses = vec![roadmap.vertex(ws[0].vertex).to_vec()];
+        let mut q = poses[0].clone();
+        for w in ws.windows(2) {
+            let (a, b) = (roadmap.vertex(w[0].vertex), roadmap.vertex(w[1].vertex));
+            let n = w[1].time - w[0].time;
+            for k in 1..=n {
+                if w[0].vertex == w[1].vertex {
+                    q.copy_from_slice(a);
+                } else {
+                    interpolate_into(a, b, k, n, &mut q);
+                }
+                poses.push(q.clone());
+            }
+        }
+        Schedule {
+            start: ws[0].time,
+            poses,
+            waypoints: ws
+                .iter()
+                .map(|w| (w.time, roadmap.vertex(w.vertex).to_vec()))
+                .collect(),
+        }
+    }
+
+    /// A schedule holding `q` from step `t`.
+    fn hold(q: &[f64], t: usize) -> Schedule {
+        Schedule {
+            start: t,
+            poses: vec![q.to_vec()],
+            waypoints: vec![(t, q.to_vec())],
+        }
+    }
+
+    /// The configurations of the waypoints before and after step `t` (the ends of the edge
+    /// the robot is on at `t`).
+    fn around(&self, t: usize) -> impl Iterator<Item = &[f64]> {
+        let after = self.waypoints.partition_point(|(s, _)| *s <= t);
+        let before = after.checked_sub(1);
+        before
+            .into_iter()
+            .chain((after < self.waypoints.len()).then_some(after))
+            .map(|i| self.waypoints[i].1.as_slice())
+    }
+}
+
+/// A plan being executed (module docs).
+pub struct Session {
+    replanner: Replanner,
+    roadmap: Arc<Roadmap>,
+    goal: u32,
+    goal_test: GoalTest,
+    world: Arc<World>,
+    step: usize,
+    q: Vec<f64>,
+    schedule: Schedule,
+    executed: Vec<Vec<f64>>,
+    start_step: usize,
+    revisions: Vec<Revision>,
+    first_plan: Option<(bool, f64)>,
+}
+
+impl Session {
+    /// The robot's step.
+    pub fn step(&self) -> usize {
+        self.step
+    }
+
+    /// The robot's configuration.
+    pub fn configuration(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// The configurations the robot has been at, one per step from the start.
+    pub fn executed(&self) -> &[Vec<f64>] {
+        &self.executed
+    }
+
+    /// The step the robot started at.
+    pub fn start_step(&self) -> usize {
+        self.start_step
+    }
+
+    /// The revisions so far.
+    pub fn revisions(&self) -> &[Revision] {
+        &self.revisions
+    }
+
+    /// Whether the first plan was found, and its wall time (milliseconds).
+    pub fn first_plan(&self) -> (bool, f64) {
+        self.first_plan.unwrap_or((false, 0.0))
+    }
+
+    /// The goal configuration.
+    pub fn goal(&self) -> &[f64] {
+        self.roadmap.vertex(self.goal)
+    }
+
+    /// Whether the robot is at the goal with nothing left of its schedule.
+    pub fn arrived(&self) -> bool {
+        self.step >= self.schedule.end() && self.q == self.goal()
+    }
+
+    /// The step its schedule ends (arrives at the goal, or holds where no plan was found).
+    pub fn schedule_end(&self) -> usize {
+        self.schedule.end()
+    }
+
+    /// Moves one step along the schedule (holding at its end): the new configuration.
+    pub fn advance(&mut self) -> &[f64] {
+        self.step += 1;
+        self.q = self.schedule.at(self.step).to_vec();
+        self.executed.push(self.q.clone());
+        &self.q
+    }
+
+    /// The world as predicted at step `at`, which must be the robot's step: the schedule is
+    /// checked against it and the planner plans again where it fails (module docs).
+    pub fn revise(&mut self, at: usize, world: Arc<World>) -> Result<Revision, ReplanError> {
+        if at != self.step {
+            return Err(ReplanError::RevisionNotNow {
+                given: at,
+                now: self.step,
+            });
+        }
+        if world.dof() != self.world.dof() {
+            return Err(ReplanError::Dimension {
+                given: world.dof(),
+                dof: self.world.dof(),
+            });
+        }
+        let clock = Instant::now();
+        self.world = world;
+        let still_valid = self.schedule_holds()?;
+        let plan_found = still_valid || self.replan()?;
+        let revision = Revision {
+            step: at,
+            still_valid,
+            replanned: !still_valid,
+            plan_found,
+            latency_ms: clock.elapsed().as_secs_f64() * 1e3,
+        };
+        self.revisions.push(revision);
+        Ok(revision)
+    }
+
+    /// Whether the rest of the schedule is free in the current world, the goal held as the goal
+    /// test asks.
+    fn schedule_holds(&self) -> Result<bool, ReplanError> {
+        let w = &self.world;
+        let end = self.schedule.end().max(self.step);
+        let rest = w.horizon().saturating_sub(1);
+        let last = match self.goal_test {
+            GoalTest::HoldUntilRest => end.max(rest),
+            GoalTest::Arrival => end,
+        };
+        // a schedule that ends short of the goal (a hold where no plan was found) never holds
+        if self.schedule.at(end) != self.goal() {
+            return Ok(false);
+        }
+        for t in self.step..last {
+            let (a, b) = (self.schedule.at(t), self.schedule.at(t + 1));
+            if !w.is_free_between(a, b, t)? || !w.is_free(b, t + 1)? {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
+    /// Plans from the current configuration and step; `false` (the robot holding where it is)
+    /// where the planner finds nothing.
+    fn replan(&mut self) -> Result<bool, ReplanError> {
+        let (roadmap, start) = self.roadmap_from_here()?;
+        let problem = Problem::in_world(roadmap, self.world.clone(), start, self.goal, self.step)
+            .map_err(|e| ReplanError::Roadmap(e.to_string()))?
+            .with_goal_test(self.goal_test);
+        if let Ok(plan) = self.replanner.planner.plan(&problem).result {
+            self.schedule = Schedule::of(&plan, plan.roadmap_in(&problem));
+            return Ok(true);
+        }
+        // no way to the goal as predicted: a refuge instead, the nearest place (here first)
+        // that stays free until the obstacles rest, until a later revision finds the goal
+        let roadmap = problem.roadmap_arc().clone();
+        let mut near: Vec<(f64, u32)> = (0..roadmap.len() as u32)
+            .map(|v| (distance(roadmap.vertex(v), &self.q), v))
+            .collect();
+        near.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for &(_, refuge) in near.iter().take(self.replanner.config.refuges + 1) {
+            let escape = Problem::in_world(
+                roadmap.clone(),
+                self.world.clone(),
+                start,
+                refuge,
+                self.step,
+            )
+            .map_err(|e| ReplanError::Roadmap(e.to_string()))?
+            .with_goal_test(GoalTest::HoldUntilRest);
+            if let Ok(plan) = self.replanner.planner.plan(&escape).result {
+                self.schedule = Schedule::of(&plan, plan.roadmap_in(&escape));
+                return Ok(false);
+            }
+        }
+        self.schedule = Schedule::hold(&self.q, self.step);
+        Ok(false)
+    }
+
+    /// The roadmap with the current configuration as a vertex (the session's own roadmap when
+    /// the robot is at one of its vertices), and that vertex.
+    fn roadmap_from_here(&self) -> Result<(Arc<Roadmap>, u32), ReplanError> {
+        let r = &self.roadmap;
+        let n = r.len() as u32;
+        let mut by_distance: Vec<(f64, u32)> = (0..n)
+            .map(|v| (distance(r.vertex(v), &self.q), v))
+            .collect();
+        by_distance.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some(&(d, v)) = by_distance.first()
+            && d == 0.0
+        {
+            return Ok((r.clone(), v));
+        }
+        let here = n;
+        let mut edges: Vec<(u32, u32)> = vec![(here, here)];
+        let mut join = |v: u32| {
+            edges.push((here, v));
+            edges.push((v, here));
+        };
+        for &(_, v) in by_distance.iter().take(self.replanner.config.neighbours) {
+            join(v);
+        }
+        // both ends of the edge the robot is on: the vertices it left and heads for
+        for q in self.schedule.around(self.step) {
+            if let Some(&(_, v)) = by_distance.iter().find(|(_, v)| r.vertex(*v) == q) {
+                join(v);
+            }
+        }
+        let grown = r
+            .with_additions(&self.q, &edges)
+            .map_err(|e| ReplanError::Roadmap(e.to_string()))?;
+        Ok((Arc::new(grown), here))
+    }
+}
