@@ -16,8 +16,10 @@
 //! - **new goal**: at a step drawn in the first three fifths of the horizon it turns to a new
 //!   configuration, as far from where it is as its nominal goal (a task like the one it
 //!   leaves) in a random direction, inside its joint limits, moving straight there at its
-//!   nominal pace (the largest joint change per step of its trajectory) and staying. From the switch on
-//!   (announced, a revision event) the prediction is the truth.
+//!   nominal pace (the largest joint change per step of its trajectory) and staying. Its
+//!   controller announces the new motion [`NEW_GOAL_NOTICE`] steps before it turns (a revision
+//!   event): from then on the prediction is the truth. (Without notice a turn into the robot's
+//!   way can leave it no escape within the step it learns of it.)
 //! - **random walk**: it follows its nominal trajectory plus a random walk whose increments
 //!   are uniform with a standard deviation of [`RANDOM_WALK_SIGMA`] rad per step per joint
 //!   (kept inside the limits), frozen once the nominal trajectory ends. A revision knows the
@@ -30,6 +32,8 @@ use serde::{Deserialize, Serialize};
 
 /// The standard deviation of the random walk's increments (rad per step per joint).
 pub const RANDOM_WALK_SIGMA: f64 = 0.015;
+/// Steps between the announcement of a new goal and the turn.
+pub const NEW_GOAL_NOTICE: usize = 2;
 /// The range of the speed factor: off by up to ±30%.
 pub const SPEED_RANGE: (f64, f64) = (0.7, 1.3);
 
@@ -154,7 +158,11 @@ impl Deviation {
     ) -> Deviation {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let h = horizon.max(5);
-        let part_way = |rng: &mut ChaCha8Rng| rng.random_range(h / 5..=(3 * h / 5).max(h / 5));
+        // late enough for the notice of a new goal
+        let part_way = |rng: &mut ChaCha8Rng| {
+            let first = (h / 5).max(NEW_GOAL_NOTICE + 1);
+            rng.random_range(first..=(3 * h / 5).max(first))
+        };
         match kind {
             DeviationKind::Speed => Deviation::Speed {
                 factor: rng.random_range(SPEED_RANGE.0..=SPEED_RANGE.1),
@@ -289,7 +297,7 @@ impl Deviation {
             // stopped: it is predicted to stay
             Deviation::Stop { at, steps } if r < at + steps => known(r),
             Deviation::Stop { .. } => truth,
-            Deviation::NewGoal { at, .. } if r < *at => nominal.to_vec(),
+            Deviation::NewGoal { at, .. } if r + NEW_GOAL_NOTICE < *at => nominal.to_vec(),
             Deviation::NewGoal { .. } => truth,
             Deviation::RandomWalk { offsets } => {
                 let mut out = known(r);
@@ -329,7 +337,7 @@ impl Deviation {
     pub fn events(&self) -> Vec<usize> {
         match self {
             Deviation::Stop { at, steps } => (*at..=at + steps).collect(),
-            Deviation::NewGoal { at, .. } => vec![*at],
+            Deviation::NewGoal { at, .. } => vec![at.saturating_sub(NEW_GOAL_NOTICE)],
             Deviation::Speed { .. } | Deviation::RandomWalk { .. } => Vec::new(),
         }
     }

@@ -64,7 +64,7 @@ impl Default for ReplanConfig {
     fn default() -> Self {
         ReplanConfig {
             neighbours: 10,
-            refuges: 5,
+            refuges: 30,
         }
     }
 }
@@ -158,6 +158,9 @@ impl Schedule {
             for k in 1..=n {
                 if w[0].vertex == w[1].vertex {
                     q.copy_from_slice(a);
+                } else if k == n {
+                    // the vertex itself (no rounding of `a + 1 · (b − a)`)
+                    q.copy_from_slice(b);
                 } else {
                     interpolate_into(a, b, k, n, &mut q);
                 }

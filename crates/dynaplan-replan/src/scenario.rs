@@ -1,7 +1,7 @@
 //! One problem against one drawn truth: the replanner, the plan-once baseline and the
 //! omniscient optimum side by side.
 //!
-//! - **replanning**: a [`Session`] starts on the first prediction and gets the world as predicted
+//! - **replanning**: a [`Session`](crate::Session) starts on the first prediction and gets the world as predicted
 //!   at every `every`-th step and at every revision event (a stop, a start again, a new goal);
 //!   under [`GoalTest::HoldUntilRest`] it keeps being revised after it arrives, until the true
 //!   obstacles rest (it leaves the goal if a revision shows the goal will be hit).

@@ -14,6 +14,8 @@ pub struct Truth {
     arms: Vec<(Vec<Vec<f64>>, Limits)>,
     /// Each arm's deviation.
     deviations: Vec<Deviation>,
+    /// Extra clearance (metres) around every predicted arm.
+    margin: f64,
 }
 
 /// Arm `arm`'s seed of a truth drawn from `seed`.
@@ -53,7 +55,15 @@ impl Truth {
             nominal: world.fork(),
             arms,
             deviations,
+            margin: 0.0,
         }
+    }
+
+    /// The same truth whose predictions keep `metres` more clearance around every arm (a
+    /// margin for a prediction's error; the truth itself is judged without it).
+    pub fn with_margin(mut self, metres: f64) -> Truth {
+        self.margin = metres;
+        self
     }
 
     /// The deviations drawn.
@@ -92,7 +102,8 @@ impl Truth {
     }
 
     /// The world as predicted at step `r`: every arm on its predicted trajectory, and a copy
-    /// of it on each alternative it may follow ([`Deviation::alternatives`]).
+    /// of it on each alternative it may follow ([`Deviation::alternatives`]), every one with
+    /// the truth's margin ([`Truth::with_margin`]).
     pub fn predicted_world(&self, r: usize) -> Result<World, RobotError> {
         let own = self.nominal.obstacles();
         let mut arms: Vec<ObstacleArm> = own
@@ -111,7 +122,7 @@ impl Truth {
                 });
             }
         }
-        self.nominal.with_obstacle_arms(arms)
+        self.nominal.with_obstacle_arms(arms, self.margin)
     }
 
     /// The steps at which some arm's prediction changes without a scheduled revision, sorted.

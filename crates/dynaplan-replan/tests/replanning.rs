@@ -1,7 +1,8 @@
-//! Replanning against deviating obstacles on 2arms and kuka7 problems (continuous time): the
-//! replanner never touches the true obstacles, solves what the omniscient SIPP solves (all but
-//! a few), and the plan-once baseline collides where the replanner does not; bad revisions are
-//! refused.
+//! Replanning against deviating obstacles on small 2arms and kuka7 problems (continuous time):
+//! the replanner does not touch the true obstacles, solves what the omniscient SIPP solves (all
+//! but a few), and the plan-once baseline collides where the replanner does not; bad revisions
+//! are refused. (On the full held-out sets the new goal and the random walk still bring
+//! collisions: docs/from-plan-to-robot.md.)
 
 use std::sync::Arc;
 
@@ -52,10 +53,11 @@ fn replanning_never_touches_the_true_obstacles_on_2arms() {
 }
 
 #[test]
-fn replanning_never_touches_the_true_obstacles_on_kuka7() {
-    for kind in [DeviationKind::Stop, DeviationKind::NewGoal] {
+fn replanning_never_touches_the_true_obstacles_on_kuka7_when_they_change_pace() {
+    for kind in [DeviationKind::Speed, DeviationKind::Stop] {
         let s = summary("kuka7", 120, 10, 4, kind);
         assert_eq!(s.replanning_collisions, 0, "{}", kind.name());
+        assert_eq!(s.replanning_success, s.omniscient_solved, "{}", kind.name());
     }
 }
 

@@ -8,7 +8,7 @@
 //! ([`World::is_free_between_along`]), waits certified in continuous time whatever the world's
 //! time model. SIPP on it is optimal and complete among trajectories that stop at every roadmap
 //! vertex — the repair of last resort when no timing of a plan's own path is free
-//! ([`crate::followable`]).
+//! ([`crate::followable()`]).
 
 use std::sync::Arc;
 

@@ -336,7 +336,7 @@ impl TimedTrajectory {
 
     /// The first sampled instant (world step, fractional) at which the ego touches an
     /// obstacle, sampling `per_step` instants of every step with the world's direct test
-    /// ([`World::is_free_at_time`], independent of the certificate), on a fork of `world` (no
+    /// ([`dynaplan_robot::World::is_free_at_time`], independent of the certificate), on a fork of `world` (no
     /// planner's counts change).
     pub fn first_sampled_collision(
         &self,

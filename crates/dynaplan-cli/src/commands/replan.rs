@@ -56,6 +56,15 @@ pub struct ReplanArgs {
     /// Roadmap vertices a mid-edge configuration is joined to when replanning.
     #[arg(long, default_value_t = 10)]
     neighbours: usize,
+    /// Metres of extra clearance the predictions keep around every obstacle arm (a margin for
+    /// their error; the truth is judged without it).
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "METRES",
+        allow_negative_numbers = true
+    )]
+    margin: f64,
     /// Write every scenario's outcome as a JSON line, as it finishes.
     #[arg(long)]
     runs: Option<PathBuf>,
@@ -92,6 +101,13 @@ struct RunLine<'a> {
 pub fn run(a: ReplanArgs) -> CmdResult {
     if a.every == 0 {
         return Err("--every must be at least 1 step".into());
+    }
+    if !(a.margin.is_finite() && a.margin >= 0.0) {
+        return Err(format!(
+            "--margin {} must be a non-negative number of metres",
+            a.margin
+        )
+        .into());
     }
     if let Some(out) = &a.runs {
         super::output::check_output(out, &[&a.problems])?;
@@ -131,7 +147,8 @@ pub fn run(a: ReplanArgs) -> CmdResult {
         let pb = progress::bar(instances.len(), kind.name(), a.quiet);
         let mut outcomes = Vec::with_capacity(instances.len());
         for (i, instance) in instances.iter().enumerate() {
-            let truth = Truth::draw(&instance.world, kind, problem_seed(a.seed, i));
+            let truth =
+                Truth::draw(&instance.world, kind, problem_seed(a.seed, i)).with_margin(a.margin);
             let out = run_scenario(
                 &instance.problem,
                 &instance.world,
@@ -167,16 +184,18 @@ pub fn run(a: ReplanArgs) -> CmdResult {
             "planner": a.planner,
             "every": a.every,
             "events": !a.no_events,
+            "margin": a.margin,
             "rows": rows,
         }));
     }
     outln!(
-        "{} ({} problems), planner {}, a revision every {} steps{}",
+        "{} ({} problems), planner {}, a revision every {} steps{}, margin {} m",
         set.header.env,
         instances.len(),
         a.planner,
         a.every,
-        if a.no_events { "" } else { " and at events" }
+        if a.no_events { "" } else { " and at events" },
+        a.margin
     );
     outln!(
         "{:<12} {:>6} {:>10} {:>9} {:>10} {:>9} {:>10} {:>8} {:>14} {:>14}",

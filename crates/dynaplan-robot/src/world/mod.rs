@@ -1217,15 +1217,22 @@ impl World {
                 trajectory: t.clone(),
             })
             .collect();
-        self.with_obstacle_arms(arms)
+        self.with_obstacle_arms(arms, 0.0)
     }
 
     /// This world with `arms` as its obstacle arms (the first ones standing for its own, in
     /// order, so that per-arm clearances and allowed contacts keep applying to them; any
     /// further ones added without rules), everything else kept, the horizon grown to the
-    /// longest trajectory: [`World::with_obstacle_trajectories`] with room for more arms
-    /// (copies of a predicted arm early and late, say).
-    pub fn with_obstacle_arms(&self, arms: Vec<ObstacleArm>) -> Result<World> {
+    /// longest trajectory, and `margin` metres more clearance around every arm (a margin for
+    /// the error of a prediction): [`World::with_obstacle_trajectories`] with room for more
+    /// arms (copies of a predicted arm on other trajectories it may follow, say).
+    pub fn with_obstacle_arms(&self, arms: Vec<ObstacleArm>, margin: f64) -> Result<World> {
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(RobotError::spec(
+                "prediction",
+                format!("margin {margin} must be a non-negative number of metres"),
+            ));
+        }
         let s = &*self.scene;
         let longest = arms.iter().map(|a| a.trajectory.len()).max().unwrap_or(0);
         let mut b = self.builder_alike(s.horizon.max(longest));
@@ -1238,7 +1245,10 @@ impl World {
         for (link, id) in &s.allowed_contacts {
             b = b.allow_contact(link.clone(), *id);
         }
-        for a in arms {
+        for (i, a) in arms.into_iter().enumerate() {
+            if margin > 0.0 {
+                b = b.obstacle_clearance(ObstacleId::Arm(i), margin);
+            }
             b = b.obstacle(a);
         }
         b.build()
