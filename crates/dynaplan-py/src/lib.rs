@@ -16,6 +16,7 @@ mod evaluate;
 mod expert;
 mod planning;
 mod problems;
+mod replanning;
 mod training;
 mod world;
 
@@ -36,6 +37,8 @@ fn _dynaplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<planning::PyPlanner>()?;
     m.add_class::<planning::PyPlan>()?;
     m.add_class::<world::PyWorld>()?;
+    m.add_class::<replanning::PyTruth>()?;
+    m.add_class::<replanning::PyReplanner>()?;
     m.add_function(wrap_pyfunction!(problems::environments, m)?)?;
     m.add_function(wrap_pyfunction!(problems::generate, m)?)?;
     m.add_function(wrap_pyfunction!(planning::planners, m)?)?;
@@ -45,5 +48,6 @@ fn _dynaplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(expert::expert_decisions, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate::evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(training::train, m)?)?;
+    m.add_function(wrap_pyfunction!(replanning::replan_scenario, m)?)?;
     Ok(())
 }

@@ -26,6 +26,11 @@ pub struct PyPlanner {
 }
 
 impl PyPlanner {
+    /// The planner itself.
+    pub(crate) fn planner(&self) -> Arc<dyn Planner> {
+        self.planner.clone()
+    }
+
     /// The registry's planner `name` with `settings`.
     fn from_settings(
         py: Python<'_>,
