@@ -9,6 +9,8 @@
 //! * [`sipp`]: safe intervals, SIPP, lazy SIPP, Dijkstra-H, brute force.
 //! * [`gnn`]: GNN-TE in burn: the network, its planner, checkpoints (feature `gnn`).
 //! * [`eval`]: planners over problem sets, the paper's metrics, tables.
+//! * [`replan`]: replanning when the obstacles deviate from their predictions, against a
+//!   simulated truth.
 //! * [`trajectory`]: plans made followable (velocity, acceleration and jerk limits, Ruckig's
 //!   profiles) and certified in continuous time.
 //! * [`train`]: training GNN-TE by imitation of SIPP and DAgger (feature `train`).
@@ -22,6 +24,7 @@ pub use dynaplan_core as core;
 pub use dynaplan_eval as eval;
 #[cfg(feature = "gnn")]
 pub use dynaplan_gnn as gnn;
+pub use dynaplan_replan as replan;
 pub use dynaplan_roadmap as roadmap;
 pub use dynaplan_robot as robot;
 pub use dynaplan_scenario as scenario;

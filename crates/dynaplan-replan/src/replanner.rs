@@ -8,7 +8,10 @@
 //! until the obstacles rest where the goal test asks it), and only where that fails does the
 //! planner plan again — from the current configuration, inserted into the roadmap when the robot
 //! is mid-edge (joined to its [`ReplanConfig::neighbours`] nearest vertices and to both ends of
-//! the edge it is on), at the current step. What it already knows is kept: the roadmap (one
+//! the edge it is on), at the current step. A broken schedule is first **spliced**
+//! ([`ReplanConfig::splice`]): a plan to one of its own vertices past the conflict, arriving no
+//! later than it would have, and its own rest from there — a search to a nearby vertex, far
+//! cheaper than one to the goal; only where no splice is free does the planner plan to the goal. What it already knows is kept: the roadmap (one
 //! copy, grown by one vertex a replan), the schedule while it stays valid. Where no plan reaches
 //! the goal, the robot makes for a refuge — the nearest place (its own first) that stays free
 //! until the obstacles rest, as predicted — and holds there until a later revision finds the
@@ -58,6 +61,16 @@ pub struct ReplanConfig {
     /// the robot's own configuration) are tried as a refuge that stays free until the
     /// obstacles rest.
     pub refuges: usize,
+    /// Whether a broken schedule is first repaired by a splice (a plan to a vertex of the
+    /// schedule past its conflict, then the schedule's own rest) before the planner plans to
+    /// the goal again.
+    pub splice: bool,
+    /// The most search states one revision's searches to the goal (the splice's and the
+    /// goal's) may expand together, and its searches for a refuge as many again (a planner
+    /// that takes no such limit plans unbounded); `None`: every search runs to its end. A
+    /// search cut short counts as finding nothing, so the robot makes for a refuge: a bound on
+    /// the latency that costs completeness.
+    pub budget: Option<u64>,
 }
 
 impl Default for ReplanConfig {
@@ -65,6 +78,8 @@ impl Default for ReplanConfig {
         ReplanConfig {
             neighbours: 10,
             refuges: 30,
+            splice: true,
+            budget: None,
         }
     }
 }
@@ -120,6 +135,7 @@ impl Replanner {
             start_step: t,
             revisions: Vec::new(),
             first_plan: None,
+            budget_left: None,
         };
         let clock = Instant::now();
         let found = session.replan()?;
@@ -177,6 +193,20 @@ impl Schedule {
         }
     }
 
+    /// This schedule, then a wait at its last pose until step `time`, then `rest` from `time`
+    /// on.
+    fn then(mut self, time: usize, rest: &Schedule) -> Schedule {
+        let last = self.poses[self.poses.len() - 1].clone();
+        while self.end() < time {
+            self.poses.push(last.clone());
+        }
+        self.poses
+            .extend((time + 1..=rest.end()).map(|t| rest.at(t).to_vec()));
+        self.waypoints
+            .extend(rest.waypoints.iter().filter(|(t, _)| *t >= time).cloned());
+        self
+    }
+
     /// A schedule holding `q` from step `t`.
     fn hold(q: &[f64], t: usize) -> Schedule {
         Schedule {
@@ -212,9 +242,28 @@ pub struct Session {
     start_step: usize,
     revisions: Vec<Revision>,
     first_plan: Option<(bool, f64)>,
+    /// Expansions left to the current revision's searches.
+    budget_left: Option<u64>,
 }
 
 impl Session {
+    /// `problem` planned within what is left of the revision's budget; `None` once it is
+    /// spent.
+    fn search(&mut self, problem: &Problem) -> Option<Result<Plan, dynaplan_core::PlanFailure>> {
+        let planner = &self.replanner.planner;
+        let out = match self.budget_left {
+            None => planner.plan(problem),
+            Some(0) => return None,
+            Some(left) => planner
+                .plan_until(problem, &dynaplan_core::Termination::after_expansions(left))
+                .unwrap_or_else(|| planner.plan(problem)),
+        };
+        if let Some(left) = self.budget_left.as_mut() {
+            *left = left.saturating_sub(out.expanded_states.max(1));
+        }
+        Some(out.result)
+    }
+
     /// The robot's step.
     pub fn step(&self) -> usize {
         self.step
@@ -285,8 +334,10 @@ impl Session {
         }
         let clock = Instant::now();
         self.world = world;
+        self.budget_left = self.replanner.config.budget;
         let still_valid = self.schedule_holds()?;
         let plan_found = still_valid || self.replan()?;
+        self.budget_left = None;
         let revision = Revision {
             step: at,
             still_valid,
@@ -298,42 +349,120 @@ impl Session {
         Ok(revision)
     }
 
-    /// Whether the rest of the schedule is free in the current world, the goal held as the goal
-    /// test asks.
-    fn schedule_holds(&self) -> Result<bool, ReplanError> {
+    /// The last step the schedule must be free until: its end, or the rest step where the goal
+    /// is held until the obstacles rest.
+    fn last_checked(&self) -> usize {
+        let end = self.schedule.end().max(self.step);
+        match self.goal_test {
+            GoalTest::HoldUntilRest => end.max(self.world.horizon().saturating_sub(1)),
+            GoalTest::Arrival => end,
+        }
+    }
+
+    /// The first step from `from` at which the schedule is not free in the current world (the
+    /// step that ends the interval or the pose that is not), or `None` when it holds to its
+    /// last checked step, the goal held as the goal test asks. A schedule that ends short of
+    /// the goal (a refuge, a hold) never holds: it fails at its end.
+    fn first_conflict(&self, from: usize) -> Result<Option<usize>, ReplanError> {
         let w = &self.world;
         let end = self.schedule.end().max(self.step);
-        let rest = w.horizon().saturating_sub(1);
-        let last = match self.goal_test {
-            GoalTest::HoldUntilRest => end.max(rest),
-            GoalTest::Arrival => end,
-        };
-        // a schedule that ends short of the goal (a hold where no plan was found) never holds
-        if self.schedule.at(end) != self.goal() {
-            return Ok(false);
-        }
-        for t in self.step..last {
+        for t in from..self.last_checked() {
             let (a, b) = (self.schedule.at(t), self.schedule.at(t + 1));
             if !w.is_free_between(a, b, t)? || !w.is_free(b, t + 1)? {
-                return Ok(false);
+                return Ok(Some(t + 1));
             }
         }
-        Ok(true)
+        Ok((self.schedule.at(end) != self.goal()).then_some(end))
+    }
+
+    /// Whether the rest of the schedule is free in the current world.
+    fn schedule_holds(&self) -> Result<bool, ReplanError> {
+        Ok(self.first_conflict(self.step)?.is_none())
+    }
+
+    /// The **splice**: a plan from here to a vertex of the schedule past its first conflict,
+    /// arriving no later than the schedule does, waiting there, and the schedule's own rest from
+    /// then on, where all of it is free — a search to a nearby vertex instead of the goal. Tried
+    /// at the schedule's roadmap vertices in order; `false` where none works.
+    fn splice(&mut self) -> Result<bool, ReplanError> {
+        let Some(conflict) = self.first_conflict(self.step)? else {
+            return Ok(true);
+        };
+        if self.schedule.at(self.schedule.end()) != self.goal() {
+            return Ok(false);
+        }
+        let r = self.roadmap.clone();
+        let candidates: Vec<(usize, u32)> = self
+            .schedule
+            .waypoints
+            .iter()
+            .filter(|(t, _)| *t > conflict)
+            .filter_map(|(t, q)| {
+                let v = (0..r.len() as u32).find(|&v| r.vertex(v) == q.as_slice())?;
+                Some((*t, v))
+            })
+            .collect();
+        let mut tried = None;
+        for (time, vertex) in candidates {
+            // a vertex the schedule passes again later counts once
+            if tried == Some(vertex) {
+                continue;
+            }
+            tried = Some(vertex);
+            // the schedule's rest from this vertex must hold
+            if self.first_conflict(time)?.is_some() {
+                continue;
+            }
+            let (roadmap, start) = self.roadmap_from_here()?;
+            let problem = Problem::in_world(roadmap, self.world.clone(), start, vertex, self.step)
+                .map_err(|e| ReplanError::Roadmap(e.to_string()))?
+                .with_goal_test(GoalTest::Arrival)
+                .with_deadline(Some(time));
+            let Some(Ok(plan)) = self.search(&problem) else {
+                continue;
+            };
+            let head = Schedule::of(&plan, plan.roadmap_in(&problem));
+            if head.end() > time {
+                continue;
+            }
+            // wait at the vertex until the schedule is there
+            let q = r.vertex(vertex);
+            let waits_free = (head.end()..time).try_fold(true, |ok, t| {
+                Ok::<bool, ReplanError>(
+                    ok && self.world.is_free_between(q, q, t)? && self.world.is_free(q, t + 1)?,
+                )
+            })?;
+            if !waits_free {
+                continue;
+            }
+            self.schedule = head.then(time, &self.schedule);
+            return Ok(true);
+        }
+        Ok(false)
     }
 
     /// Plans from the current configuration and step; `false` (the robot holding where it is)
     /// where the planner finds nothing.
     fn replan(&mut self) -> Result<bool, ReplanError> {
+        if self.replanner.config.splice && self.splice()? {
+            return Ok(true);
+        }
         let (roadmap, start) = self.roadmap_from_here()?;
         let problem = Problem::in_world(roadmap, self.world.clone(), start, self.goal, self.step)
             .map_err(|e| ReplanError::Roadmap(e.to_string()))?
             .with_goal_test(self.goal_test);
-        if let Ok(plan) = self.replanner.planner.plan(&problem).result {
+        // a goal occupied from now on for good (an arm predicted to stay on it) is no search's
+        // goal: straight to a refuge
+        if !self.goal_occupied_for_good()?
+            && let Some(Ok(plan)) = self.search(&problem)
+        {
             self.schedule = Schedule::of(&plan, plan.roadmap_in(&problem));
             return Ok(true);
         }
         // no way to the goal as predicted: a refuge instead, the nearest place (here first)
-        // that stays free until the obstacles rest, until a later revision finds the goal
+        // that stays free until the obstacles rest, until a later revision finds the goal; the
+        // refuges' searches get a budget of their own
+        self.budget_left = self.replanner.config.budget;
         let roadmap = problem.roadmap_arc().clone();
         let mut near: Vec<(f64, u32)> = (0..roadmap.len() as u32)
             .map(|v| (distance(roadmap.vertex(v), &self.q), v))
@@ -349,13 +478,31 @@ impl Session {
             )
             .map_err(|e| ReplanError::Roadmap(e.to_string()))?
             .with_goal_test(GoalTest::HoldUntilRest);
-            if let Ok(plan) = self.replanner.planner.plan(&escape).result {
+            if let Some(Ok(plan)) = self.search(&escape) {
                 self.schedule = Schedule::of(&plan, plan.roadmap_in(&escape));
                 return Ok(false);
             }
         }
         self.schedule = Schedule::hold(&self.q, self.step);
         Ok(false)
+    }
+
+    /// Whether the goal pose is occupied at every step from now until the obstacles rest (and
+    /// so for good) as predicted: no plan can reach it, under either goal test. Walks back
+    /// from the rest step while it is occupied, one check a step.
+    fn goal_occupied_for_good(&self) -> Result<bool, ReplanError> {
+        let q = self.goal();
+        let rest = self.world.horizon().saturating_sub(1).max(self.step);
+        let mut t = rest;
+        loop {
+            if self.world.is_free(q, t)? {
+                return Ok(false);
+            }
+            if t <= self.step {
+                return Ok(true);
+            }
+            t -= 1;
+        }
     }
 
     /// The roadmap with the current configuration as a vertex (the session's own roadmap when

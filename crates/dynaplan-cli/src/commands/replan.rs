@@ -56,6 +56,14 @@ pub struct ReplanArgs {
     /// Roadmap vertices a mid-edge configuration is joined to when replanning.
     #[arg(long, default_value_t = 10)]
     neighbours: usize,
+    /// Replan to the goal at once, without first splicing a broken schedule (a plan to one of
+    /// its own vertices past the conflict).
+    #[arg(long)]
+    no_splice: bool,
+    /// The most search states a revision's searches to the goal may expand (and its searches
+    /// for a refuge as many again): a bound on the latency, at the cost of completeness.
+    #[arg(long, value_name = "STATES")]
+    search_budget: Option<u64>,
     /// Metres of extra clearance the predictions keep around every obstacle arm (a margin for
     /// their error; the truth is judged without it).
     #[arg(
@@ -128,6 +136,8 @@ pub fn run(a: ReplanArgs) -> CmdResult {
         planner,
         ReplanConfig {
             neighbours: a.neighbours,
+            splice: !a.no_splice,
+            budget: a.search_budget,
             ..ReplanConfig::default()
         },
     );
