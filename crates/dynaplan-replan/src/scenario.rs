@@ -220,6 +220,9 @@ pub struct Summary {
     pub replanning_success: usize,
     /// Replanning executions that touched a true obstacle.
     pub replanning_collisions: usize,
+    /// Those among the problems the omniscient SIPP solves (the others may leave no escape to
+    /// anyone who does not know the future: the start itself hit at once, say).
+    pub replanning_collisions_solvable: usize,
     /// Replanning successes over the omniscient SIPP's.
     pub success_vs_omniscient: f64,
     /// Mean arrival over the omniscient SIPP's, where both arrive.
@@ -291,6 +294,10 @@ impl Summary {
             replanning_collisions: outcomes
                 .iter()
                 .filter(|o| o.replanning.collision.is_some())
+                .count(),
+            replanning_collisions_solvable: outcomes
+                .iter()
+                .filter(|o| o.replanning.collision.is_some() && o.omniscient_arrival.is_some())
                 .count(),
             success_vs_omniscient: replanning_success as f64 / omniscient_solved.max(1) as f64,
             arrival_vs_omniscient: ratios.iter().sum::<f64>() / ratios.len().max(1) as f64,

@@ -208,11 +208,11 @@ pub fn run(a: ReplanArgs) -> CmdResult {
         a.margin
     );
     outln!(
-        "{:<12} {:>6} {:>10} {:>9} {:>10} {:>9} {:>10} {:>8} {:>14} {:>14}",
+        "{:<12} {:>6} {:>13} {:>9} {:>10} {:>9} {:>10} {:>8} {:>14} {:>14}",
         "deviation",
         "solved",
         "replanned",
-        "collide",
+        "collide*",
         "plan-once",
         "collide",
         "arrival",
@@ -223,11 +223,14 @@ pub fn run(a: ReplanArgs) -> CmdResult {
     for r in &rows {
         let s = &r.summary;
         outln!(
-            "{:<12} {:>6} {:>10} {:>9} {:>10} {:>9} {:>10.3} {:>8} {:>6.2}/{:<7.2} {:>6.2}/{:<7.2}",
+            "{:<12} {:>6} {:>13} {:>9} {:>10} {:>9} {:>10.3} {:>8} {:>6.2}/{:<7.2} {:>6.2}/{:<7.2}",
             r.deviation.name(),
             s.omniscient_solved,
             format!("{} ({:.3})", s.replanning_success, s.success_vs_omniscient),
-            s.replanning_collisions,
+            format!(
+                "{} ({})",
+                s.replanning_collisions, s.replanning_collisions_solvable
+            ),
             s.plan_once_success,
             s.plan_once_collisions,
             s.arrival_vs_omniscient,
@@ -238,5 +241,6 @@ pub fn run(a: ReplanArgs) -> CmdResult {
             s.replan_p99_ms
         );
     }
+    outln!("(collide*: all, and in brackets among the problems the omniscient SIPP solves)");
     Ok(())
 }
