@@ -8,10 +8,7 @@
 //! until the obstacles rest where the goal test asks it), and only where that fails does the
 //! planner plan again — from the current configuration, inserted into the roadmap when the robot
 //! is mid-edge (joined to its [`ReplanConfig::neighbours`] nearest vertices and to both ends of
-//! the edge it is on), at the current step. A broken schedule is first **spliced**
-//! ([`ReplanConfig::splice`]): a plan to one of its own vertices past the conflict, arriving no
-//! later than it would have, and its own rest from there — a search to a nearby vertex, far
-//! cheaper than one to the goal; only where no splice is free does the planner plan to the goal. What it already knows is kept: the roadmap (one
+//! the edge it is on), at the current step. What it already knows is kept: the roadmap (one
 //! copy, grown by one vertex a replan), the schedule while it stays valid. Where no plan reaches
 //! the goal, the robot makes for a refuge — the nearest place (its own first) that stays free
 //! until the obstacles rest, as predicted — and holds there until a later revision finds the
@@ -61,12 +58,8 @@ pub struct ReplanConfig {
     /// the robot's own configuration) are tried as a refuge that stays free until the
     /// obstacles rest.
     pub refuges: usize,
-    /// Whether a broken schedule is first repaired by a splice (a plan to a vertex of the
-    /// schedule past its conflict, then the schedule's own rest) before the planner plans to
-    /// the goal again.
-    pub splice: bool,
-    /// The most search states one revision's searches to the goal (the splice's and the
-    /// goal's) may expand together, and its searches for a refuge as many again (a planner
+    /// The most search states one revision's search to the goal may expand, and its searches
+    /// for a refuge together as many again (a planner
     /// that takes no such limit plans unbounded); `None`: every search runs to its end. A
     /// search cut short counts as finding nothing, so the robot makes for a refuge: a bound on
     /// the latency that costs completeness.
@@ -78,7 +71,6 @@ impl Default for ReplanConfig {
         ReplanConfig {
             neighbours: 10,
             refuges: 30,
-            splice: true,
             budget: None,
         }
     }
@@ -191,20 +183,6 @@ impl Schedule {
                 .map(|w| (w.time, roadmap.vertex(w.vertex).to_vec()))
                 .collect(),
         }
-    }
-
-    /// This schedule, then a wait at its last pose until step `time`, then `rest` from `time`
-    /// on.
-    fn then(mut self, time: usize, rest: &Schedule) -> Schedule {
-        let last = self.poses[self.poses.len() - 1].clone();
-        while self.end() < time {
-            self.poses.push(last.clone());
-        }
-        self.poses
-            .extend((time + 1..=rest.end()).map(|t| rest.at(t).to_vec()));
-        self.waypoints
-            .extend(rest.waypoints.iter().filter(|(t, _)| *t >= time).cloned());
-        self
     }
 
     /// A schedule holding `q` from step `t`.
@@ -380,73 +358,9 @@ impl Session {
         Ok(self.first_conflict(self.step)?.is_none())
     }
 
-    /// The **splice**: a plan from here to a vertex of the schedule past its first conflict,
-    /// arriving no later than the schedule does, waiting there, and the schedule's own rest from
-    /// then on, where all of it is free — a search to a nearby vertex instead of the goal. Tried
-    /// at the schedule's roadmap vertices in order; `false` where none works.
-    fn splice(&mut self) -> Result<bool, ReplanError> {
-        let Some(conflict) = self.first_conflict(self.step)? else {
-            return Ok(true);
-        };
-        if self.schedule.at(self.schedule.end()) != self.goal() {
-            return Ok(false);
-        }
-        let r = self.roadmap.clone();
-        let candidates: Vec<(usize, u32)> = self
-            .schedule
-            .waypoints
-            .iter()
-            .filter(|(t, _)| *t > conflict)
-            .filter_map(|(t, q)| {
-                let v = (0..r.len() as u32).find(|&v| r.vertex(v) == q.as_slice())?;
-                Some((*t, v))
-            })
-            .collect();
-        let mut tried = None;
-        for (time, vertex) in candidates {
-            // a vertex the schedule passes again later counts once
-            if tried == Some(vertex) {
-                continue;
-            }
-            tried = Some(vertex);
-            // the schedule's rest from this vertex must hold
-            if self.first_conflict(time)?.is_some() {
-                continue;
-            }
-            let (roadmap, start) = self.roadmap_from_here()?;
-            let problem = Problem::in_world(roadmap, self.world.clone(), start, vertex, self.step)
-                .map_err(|e| ReplanError::Roadmap(e.to_string()))?
-                .with_goal_test(GoalTest::Arrival)
-                .with_deadline(Some(time));
-            let Some(Ok(plan)) = self.search(&problem) else {
-                continue;
-            };
-            let head = Schedule::of(&plan, plan.roadmap_in(&problem));
-            if head.end() > time {
-                continue;
-            }
-            // wait at the vertex until the schedule is there
-            let q = r.vertex(vertex);
-            let waits_free = (head.end()..time).try_fold(true, |ok, t| {
-                Ok::<bool, ReplanError>(
-                    ok && self.world.is_free_between(q, q, t)? && self.world.is_free(q, t + 1)?,
-                )
-            })?;
-            if !waits_free {
-                continue;
-            }
-            self.schedule = head.then(time, &self.schedule);
-            return Ok(true);
-        }
-        Ok(false)
-    }
-
     /// Plans from the current configuration and step; `false` (the robot holding where it is)
     /// where the planner finds nothing.
     fn replan(&mut self) -> Result<bool, ReplanError> {
-        if self.replanner.config.splice && self.splice()? {
-            return Ok(true);
-        }
         let (roadmap, start) = self.roadmap_from_here()?;
         let problem = Problem::in_world(roadmap, self.world.clone(), start, self.goal, self.step)
             .map_err(|e| ReplanError::Roadmap(e.to_string()))?

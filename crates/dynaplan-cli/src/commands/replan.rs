@@ -56,10 +56,6 @@ pub struct ReplanArgs {
     /// Roadmap vertices a mid-edge configuration is joined to when replanning.
     #[arg(long, default_value_t = 10)]
     neighbours: usize,
-    /// Replan to the goal at once, without first splicing a broken schedule (a plan to one of
-    /// its own vertices past the conflict).
-    #[arg(long)]
-    no_splice: bool,
     /// The most search states a revision's searches to the goal may expand (and its searches
     /// for a refuge as many again): a bound on the latency, at the cost of completeness.
     #[arg(long, value_name = "STATES")]
@@ -136,7 +132,6 @@ pub fn run(a: ReplanArgs) -> CmdResult {
         planner,
         ReplanConfig {
             neighbours: a.neighbours,
-            splice: !a.no_splice,
             budget: a.search_budget,
             ..ReplanConfig::default()
         },
