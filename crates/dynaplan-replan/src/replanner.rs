@@ -311,11 +311,23 @@ impl Session {
             });
         }
         let clock = Instant::now();
-        self.world = world;
+        let before = (
+            std::mem::replace(&mut self.world, world),
+            self.schedule.clone(),
+        );
         self.budget_left = self.replanner.config.budget;
-        let still_valid = self.schedule_holds()?;
-        let plan_found = still_valid || self.replan()?;
+        let outcome = self
+            .schedule_holds()
+            .and_then(|valid| Ok((valid, valid || self.replan()?)));
         self.budget_left = None;
+        let (still_valid, plan_found) = match outcome {
+            Ok(o) => o,
+            Err(e) => {
+                // the world refused a check: the session stays as it was
+                (self.world, self.schedule) = before;
+                return Err(e);
+            }
+        };
         let revision = Revision {
             step: at,
             still_valid,
@@ -337,14 +349,14 @@ impl Session {
         }
     }
 
-    /// The first step from `from` at which the schedule is not free in the current world (the
+    /// The first step from now at which the schedule is not free in the current world (the
     /// step that ends the interval or the pose that is not), or `None` when it holds to its
     /// last checked step, the goal held as the goal test asks. A schedule that ends short of
     /// the goal (a refuge, a hold) never holds: it fails at its end.
-    fn first_conflict(&self, from: usize) -> Result<Option<usize>, ReplanError> {
+    fn first_conflict(&self) -> Result<Option<usize>, ReplanError> {
         let w = &self.world;
         let end = self.schedule.end().max(self.step);
-        for t in from..self.last_checked() {
+        for t in self.step..self.last_checked() {
             let (a, b) = (self.schedule.at(t), self.schedule.at(t + 1));
             if !w.is_free_between(a, b, t)? || !w.is_free(b, t + 1)? {
                 return Ok(Some(t + 1));
@@ -355,7 +367,7 @@ impl Session {
 
     /// Whether the rest of the schedule is free in the current world.
     fn schedule_holds(&self) -> Result<bool, ReplanError> {
-        Ok(self.first_conflict(self.step)?.is_none())
+        Ok(self.first_conflict()?.is_none())
     }
 
     /// Plans from the current configuration and step; `false` (the robot holding where it is)
