@@ -11,12 +11,14 @@
 //! - [`truth`]: the [`Truth`] of a world, its true and predicted worlds;
 //! - [`replanner`]: the [`Replanner`] and its step-by-step [`Session`]: revise, replan from
 //!   mid-edge (the current configuration inserted into the roadmap), advance;
+//! - [`refuge`]: where to go when the goal is out of reach as predicted;
 //! - [`execution`]: the independent sampled check of what the robot did against the truth;
 //! - [`scenario`]: one problem against one truth — the replanner, the plan-once baseline and
 //!   the omniscient SIPP side by side — and the [`Summary`] of many.
 
 pub mod deviation;
 pub mod execution;
+pub mod refuge;
 pub mod replanner;
 pub mod scenario;
 pub mod truth;

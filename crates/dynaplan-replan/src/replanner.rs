@@ -10,9 +10,10 @@
 //! is mid-edge (joined to its [`ReplanConfig::neighbours`] nearest vertices and to both ends of
 //! the edge it is on), at the current step. What it already knows is kept: the roadmap (one
 //! copy, grown by one vertex a replan), the schedule while it stays valid. Where no plan reaches
-//! the goal, the robot makes for a refuge — the nearest place (its own first) that stays free
-//! until the obstacles rest, as predicted — and holds there until a later revision finds the
-//! goal again ([`ReplanConfig::refuges`]). [`Session::advance`] moves one step.
+//! the goal, the robot makes for the nearest refuge — a vertex (its own place included) that
+//! stays free until the obstacles rest, as predicted, found by one search
+//! ([`crate::refuge::nearest_refuge`]) — and holds there until a later revision finds the goal
+//! again. [`Session::advance`] moves one step.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -54,12 +55,8 @@ pub enum ReplanError {
 pub struct ReplanConfig {
     /// Roadmap vertices a mid-edge configuration is joined to (besides the edge's ends).
     pub neighbours: usize,
-    /// Where no plan reaches the goal as predicted: how many of the nearest vertices (after
-    /// the robot's own configuration) are tried as a refuge that stays free until the
-    /// obstacles rest.
-    pub refuges: usize,
-    /// The most search states one revision's search to the goal may expand, and its searches
-    /// for a refuge together as many again (a planner
+    /// The most search states one revision's search to the goal may expand, and its search
+    /// for a refuge as many again (a planner
     /// that takes no such limit plans unbounded); `None`: every search runs to its end. A
     /// search cut short counts as finding nothing, so the robot makes for a refuge: a bound on
     /// the latency that costs completeness.
@@ -70,7 +67,6 @@ impl Default for ReplanConfig {
     fn default() -> Self {
         ReplanConfig {
             neighbours: 10,
-            refuges: 30,
             budget: None,
         }
     }
@@ -385,29 +381,20 @@ impl Session {
             self.schedule = Schedule::of(&plan, plan.roadmap_in(&problem));
             return Ok(true);
         }
-        // no way to the goal as predicted: a refuge instead, the nearest place (here first)
-        // that stays free until the obstacles rest, until a later revision finds the goal; the
-        // refuges' searches get a budget of their own
-        self.budget_left = self.replanner.config.budget;
+        // no way to the goal as predicted: the nearest refuge instead, a vertex that stays
+        // free until the obstacles rest (one search, with a budget of its own), until a later
+        // revision finds the goal
         let roadmap = problem.roadmap_arc().clone();
-        let mut near: Vec<(f64, u32)> = (0..roadmap.len() as u32)
-            .map(|v| (distance(roadmap.vertex(v), &self.q), v))
-            .collect();
-        near.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for &(_, refuge) in near.iter().take(self.replanner.config.refuges + 1) {
-            let escape = Problem::in_world(
-                roadmap.clone(),
-                self.world.clone(),
-                start,
-                refuge,
-                self.step,
-            )
-            .map_err(|e| ReplanError::Roadmap(e.to_string()))?
-            .with_goal_test(GoalTest::HoldUntilRest);
-            if let Some(Ok(plan)) = self.search(&escape) {
-                self.schedule = Schedule::of(&plan, plan.roadmap_in(&escape));
-                return Ok(false);
-            }
+        let refuge = crate::refuge::nearest_refuge(
+            &self.world,
+            &roadmap,
+            start,
+            self.step,
+            self.replanner.config.budget,
+        )?;
+        if let Some(plan) = refuge {
+            self.schedule = Schedule::of(&plan, &roadmap);
+            return Ok(false);
         }
         self.schedule = Schedule::hold(&self.q, self.step);
         Ok(false)

@@ -106,3 +106,43 @@ fn bad_revisions_are_refused_and_the_session_goes_on() {
     let r = session.revise(2, world).unwrap();
     assert_eq!(r.step, 2);
 }
+
+/// The nearest refuge is a plan the validator accepts as reaching a vertex held free until the
+/// obstacles rest, from any start step.
+#[test]
+fn the_nearest_refuge_is_held_free_until_rest() {
+    use dynaplan_core::{GoalTest, Problem, validate_plan};
+    let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
+    let mut found = 0;
+    for seed in 0..6 {
+        let instance = dynaplan_testkit::accepted(&generator, seed, false);
+        let (problem, world) = (&instance.problem, &instance.world);
+        for t0 in [0, 7, 15] {
+            let Some(plan) = dynaplan_replan::refuge::nearest_refuge(
+                world,
+                problem.roadmap(),
+                problem.start(),
+                t0,
+                None,
+            )
+            .unwrap() else {
+                continue;
+            };
+            found += 1;
+            let refuge = plan.waypoints.last().unwrap().vertex;
+            let as_problem = Problem::in_world(
+                problem.roadmap_arc().clone(),
+                world.clone(),
+                problem.start(),
+                refuge,
+                t0,
+            )
+            .unwrap()
+            .with_goal_test(GoalTest::HoldUntilRest);
+            if let Err(e) = validate_plan(&as_problem, &plan) {
+                panic!("seed {seed}, from step {t0}: {e}");
+            }
+        }
+    }
+    assert!(found >= 12, "{found} refuges found");
+}
