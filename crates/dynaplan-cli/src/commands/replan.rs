@@ -133,7 +133,6 @@ pub fn run(a: ReplanArgs) -> CmdResult {
         ReplanConfig {
             neighbours: a.neighbours,
             budget: a.search_budget,
-            ..ReplanConfig::default()
         },
     );
     let config = ScenarioConfig {
