@@ -323,7 +323,8 @@ impl Deviation {
         match self {
             Deviation::Stop { at, steps } if *at <= r && r < at + steps => {
                 let last = nominal.len() - 1;
-                let mut going_on = self.truth(nominal, limits)[..=r].to_vec();
+                let truth = self.truth(nominal, limits);
+                let mut going_on = truth[..=r.min(truth.len() - 1)].to_vec();
                 going_on.extend((1..=last.saturating_sub(*at)).map(|k| nominal[at + k].clone()));
                 vec![going_on]
             }
@@ -339,6 +340,36 @@ impl Deviation {
             Deviation::Stop { at, steps } => (*at..=at + steps).collect(),
             Deviation::NewGoal { at, .. } => vec![at.saturating_sub(NEW_GOAL_NOTICE)],
             Deviation::Speed { .. } | Deviation::RandomWalk { .. } => Vec::new(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression: a stop drawn after the nominal trajectory ends (a scene whose arm finishes
+    /// early in a long horizon) panicked when its alternative was asked for.
+    #[test]
+    fn a_stop_after_the_trajectory_ends_predicts_without_panicking() {
+        let nominal: Vec<Vec<f64>> = (0..10).map(|t| vec![t as f64 * 0.1, 0.0]).collect();
+        let limits = vec![(-3.0, 3.0); 2];
+        let stop = Deviation::Stop { at: 30, steps: 8 };
+        for r in [0, 29, 30, 33, 37, 38, 50] {
+            let p = stop.prediction(r, &nominal, &limits);
+            let alternatives = stop.alternatives(r, &nominal, &limits);
+            assert!(!p.is_empty());
+            for a in alternatives {
+                assert_eq!(a.last(), nominal.last(), "step {r}");
+            }
+        }
+        // every kind, every step, over a horizon far past the trajectory
+        for kind in DeviationKind::ALL {
+            let d = Deviation::draw(kind, 7, &nominal, &limits, 120);
+            for r in 0..130 {
+                let _ = d.prediction(r, &nominal, &limits);
+                let _ = d.alternatives(r, &nominal, &limits);
+            }
         }
     }
 }

@@ -13,9 +13,11 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use clap::Args;
+use dynaplan_core::Problem;
 use dynaplan_replan::{
     DeviationKind, ReplanConfig, Replanner, ScenarioConfig, Summary, Truth, run_scenario,
 };
+use dynaplan_robot::World;
 use dynaplan_scenario::{ArmLibrary, ProblemSet, problem_seed};
 use serde::Serialize;
 
@@ -25,8 +27,16 @@ use super::{CmdResult, outln, planner_named, print_json, progress};
 #[derive(Args)]
 pub struct ReplanArgs {
     /// Problem-set file.
+    #[arg(long, required_unless_present = "scene", conflicts_with = "scene")]
+    problems: Option<PathBuf>,
+    /// A scene file with a `[plan]` section instead: its one problem against `--truths`
+    /// truths drawn per deviation kind (the scene's obstacle arms deviate; its moving shapes
+    /// keep to their keyframes).
     #[arg(long)]
-    problems: PathBuf,
+    scene: Option<PathBuf>,
+    /// Truths drawn per deviation kind for `--scene`.
+    #[arg(long, default_value_t = 20)]
+    truths: usize,
     /// Only the first N problems.
     #[arg(long)]
     limit: Option<usize>,
@@ -101,6 +111,9 @@ struct RunLine<'a> {
     outcome: &'a dynaplan_replan::ScenarioOutcome,
 }
 
+/// A problem with its world (the first prediction), as the scenarios run it.
+type Scenario = (Problem, Arc<World>);
+
 /// Runs `dynaplan replan`.
 pub fn run(a: ReplanArgs) -> CmdResult {
     if a.every == 0 {
@@ -113,21 +126,68 @@ pub fn run(a: ReplanArgs) -> CmdResult {
         )
         .into());
     }
+    let inputs: Vec<&std::path::Path> = a
+        .problems
+        .iter()
+        .chain(&a.scene)
+        .map(PathBuf::as_path)
+        .collect();
     if let Some(out) = &a.runs {
-        super::output::check_output(out, &[&a.problems])?;
+        super::output::check_output(out, &inputs)?;
     }
-    let mut set = ProblemSet::read(&a.problems)?;
-    if let Some(n) = a.limit {
-        set.problems.truncate(n);
-    }
-    if set.is_empty() {
-        return Err(format!("{} holds no problem", a.problems.display()).into());
-    }
-    for spec in &mut set.problems {
-        a.world.apply(spec);
-    }
-    let planner: Arc<dyn dynaplan_core::Planner> =
-        Arc::from(planner_named(&a.planner, &set.header.env, &a.models)?);
+    let library = ArmLibrary::new();
+    // the problems, each with its world, and what the table calls them
+    let (label, env, cases): (String, Option<String>, Vec<Scenario>) = match (&a.problems, &a.scene)
+    {
+        (Some(path), _) => {
+            let mut set = ProblemSet::read(path)?;
+            if let Some(n) = a.limit {
+                set.problems.truncate(n);
+            }
+            if set.is_empty() {
+                return Err(format!("{} holds no problem", path.display()).into());
+            }
+            for spec in &mut set.problems {
+                a.world.apply(spec);
+            }
+            let instances = dynaplan_eval::load_instances(&set, &library)?;
+            (
+                format!("{} ({} problems)", set.header.env, instances.len()),
+                Some(set.header.env.clone()),
+                instances
+                    .into_iter()
+                    .map(|i| (i.problem, i.world))
+                    .collect(),
+            )
+        }
+        (None, Some(path)) => {
+            if a.truths == 0 {
+                return Err("--truths must be at least 1".into());
+            }
+            let case = dynaplan_scenario::Case::from_scene(path, &a.world.overrides(), &library)?;
+            if case.world.obstacles().is_empty() {
+                return Err(format!(
+                    "{}: the scene has no obstacle arm to deviate",
+                    path.display()
+                )
+                .into());
+            }
+            (
+                format!("{} ({} truths a deviation)", path.display(), a.truths),
+                None,
+                vec![(case.problem.clone(), case.world.clone()); a.truths],
+            )
+        }
+        (None, None) => return Err("give --problems or --scene".into()),
+    };
+    let planner: Arc<dyn dynaplan_core::Planner> = Arc::from(match &env {
+        Some(env) => planner_named(&a.planner, env, &a.models)?,
+        None => {
+            let mut settings = a.models.settings("");
+            settings.env = None;
+            dynaplan::planners().make(&a.planner, &settings)?
+        }
+    });
     let replanner = Replanner::new(
         planner,
         ReplanConfig {
@@ -140,27 +200,18 @@ pub fn run(a: ReplanArgs) -> CmdResult {
         on_events: !a.no_events,
         substeps: a.substeps,
     };
-    let library = ArmLibrary::new();
-    let instances = dynaplan_eval::load_instances(&set, &library)?;
     let mut runs = match &a.runs {
         Some(path) => Some(std::io::BufWriter::new(std::fs::File::create(path)?)),
         None => None,
     };
     let mut rows = Vec::new();
     for &kind in &a.deviations {
-        let pb = progress::bar(instances.len(), kind.name(), a.quiet);
-        let mut outcomes = Vec::with_capacity(instances.len());
-        for (i, instance) in instances.iter().enumerate() {
-            let truth =
-                Truth::draw(&instance.world, kind, problem_seed(a.seed, i)).with_margin(a.margin);
-            let out = run_scenario(
-                &instance.problem,
-                &instance.world,
-                &truth,
-                &replanner,
-                &config,
-            )
-            .map_err(|e| format!("problem {i}, deviation {}: {e}", kind.name()))?;
+        let pb = progress::bar(cases.len(), kind.name(), a.quiet);
+        let mut outcomes = Vec::with_capacity(cases.len());
+        for (i, (problem, world)) in cases.iter().enumerate() {
+            let truth = Truth::draw(world, kind, problem_seed(a.seed, i)).with_margin(a.margin);
+            let out = run_scenario(problem, world, &truth, &replanner, &config)
+                .map_err(|e| format!("problem {i}, deviation {}: {e}", kind.name()))?;
             if let Some(w) = runs.as_mut() {
                 serde_json::to_writer(
                     &mut *w,
@@ -184,7 +235,8 @@ pub fn run(a: ReplanArgs) -> CmdResult {
     }
     if a.json {
         return print_json(&serde_json::json!({
-            "env": set.header.env,
+            "problems": label,
+            "env": env,
             "planner": a.planner,
             "every": a.every,
             "events": !a.no_events,
@@ -193,9 +245,8 @@ pub fn run(a: ReplanArgs) -> CmdResult {
         }));
     }
     outln!(
-        "{} ({} problems), planner {}, a revision every {} steps{}, margin {} m",
-        set.header.env,
-        instances.len(),
+        "{}, planner {}, a revision every {} steps{}, margin {} m",
+        label,
         a.planner,
         a.every,
         if a.no_events { "" } else { " and at events" },
