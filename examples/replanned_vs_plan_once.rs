@@ -86,9 +86,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let true_world: World = truth.true_world()?;
         let until = true_world.horizon();
-        let mut blind = replanner.start(problem, world.clone())?;
-        let once = executed(&mut blind, &truth, 0, until);
         let mut session = replanner.start(problem, world.clone())?;
+        let once = executed(&mut session.clone(), &truth, 0, until);
         let replanned = executed(&mut session, &truth, 5, 4 * until);
         std::fs::create_dir_all(&out)?;
         let start = problem.start_time();

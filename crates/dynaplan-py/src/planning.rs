@@ -342,7 +342,7 @@ impl PyPlan {
         jerk: Option<Vec<f64>>,
         rate: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
-        use dynaplan_trajectory::{DynamicLimits, TimingConfig, TimingError, followable};
+        use dynaplan_trajectory::{TimingConfig, TimingError, followable};
         let plan = self
             .outcome
             .result
@@ -354,26 +354,15 @@ impl PyPlan {
             )));
         }
         let p = &self.problem;
-        let dofs = p.world.ego().chain().dofs();
-        let mut limits = DynamicLimits::defaults(dofs).map_err(library)?;
-        if let Some(a) = &acceleration {
-            limits = limits.with_acceleration(a).map_err(library)?;
-        }
-        if let Some(j) = &jerk {
-            limits = limits.with_jerk(j).map_err(library)?;
-        }
-        let dt = match step_seconds.or(p.step_seconds) {
-            Some(s) => s,
-            None => {
-                let v: Vec<Option<f64>> = dofs.iter().map(|d| d.max_velocity).collect();
-                dynaplan_core::trajectory::min_step_seconds(p.world.speed(), &v).map_err(library)?
-            }
-        };
-        let config = TimingConfig {
-            limits,
-            step_seconds: dt,
-            goal_test: p.problem.goal_test(),
-        };
+        let dof = p.world.dof();
+        let config = TimingConfig::for_world(
+            &p.world,
+            step_seconds.or(p.step_seconds),
+            (acceleration.as_deref(), jerk.as_deref()),
+            p.problem.goal_test(),
+        )
+        .map_err(library)?;
+        let dt = config.step_seconds;
         let timing = py
             .detach(|| {
                 followable(
@@ -389,7 +378,7 @@ impl PyPlan {
                 other => library(other),
             })?;
         let sampled = timing.trajectory.sampled(1.0 / rate);
-        let (n, dof) = (sampled.samples.len(), dofs.len());
+        let n = sampled.samples.len();
         let column = |f: &dyn Fn(&dynaplan_trajectory::TimedSample) -> &[f64]| {
             let flat: Vec<f64> = sampled.samples.iter().flat_map(|s| f(s).to_vec()).collect();
             Array2::from_shape_vec((n, dof), flat)

@@ -48,6 +48,20 @@ fn trajectories(arrays: &[PyReadonlyArray2<'_, f64>]) -> Vec<Vec<Vec<f64>>> {
         .collect()
 }
 
+/// The registry's planner `name` for `problem` (the learned ones with the shipped model of its
+/// environment).
+fn planner_for(name: &str, problem: &PyProblem) -> PyResult<Arc<dyn dynaplan_core::Planner>> {
+    let settings = dynaplan_core::PlannerSettings {
+        env: problem.inner.env().map(str::to_string),
+        ..dynaplan_core::PlannerSettings::default()
+    };
+    Ok(Arc::from(
+        dynaplan::planners()
+            .make(name, &settings)
+            .map_err(library)?,
+    ))
+}
+
 /// The obstacles of a problem's world as they happen when they deviate from their first
 /// prediction by `kind` (`speed`, `stop`, `new-goal`, `random-walk`), drawn from `seed`, and
 /// what a planner would predict of them at each step.
@@ -120,17 +134,7 @@ impl PyReplanner {
             Some(p) => p.extract::<String>(),
         };
         let planner: Arc<dyn dynaplan_core::Planner> = match (named, planner) {
-            (Ok(name), _) => {
-                let settings = dynaplan_core::PlannerSettings {
-                    env: problem.inner.env().map(str::to_string),
-                    ..dynaplan_core::PlannerSettings::default()
-                };
-                Arc::from(
-                    dynaplan::planners()
-                        .make(&name, &settings)
-                        .map_err(library)?,
-                )
-            }
+            (Ok(name), _) => planner_for(&name, problem)?,
             (Err(_), Some(p)) => p.cast::<PyPlanner>()?.get().planner(),
             (Err(e), None) => return Err(e),
         };
@@ -268,15 +272,7 @@ pub fn replan_scenario<'py>(
         return Err(library("every must be at least 1 step"));
     }
     let loaded = problem.inner.clone();
-    let settings = dynaplan_core::PlannerSettings {
-        env: loaded.env().map(str::to_string),
-        ..dynaplan_core::PlannerSettings::default()
-    };
-    let planner: Arc<dyn dynaplan_core::Planner> = Arc::from(
-        dynaplan::planners()
-            .make(&planner, &settings)
-            .map_err(library)?,
-    );
+    let planner = planner_for(&planner, problem)?;
     let out = py
         .detach(|| {
             let truth = Truth::draw(&loaded.world, kind, seed).with_margin(margin);

@@ -202,7 +202,8 @@ impl Schedule {
     }
 }
 
-/// A plan being executed (module docs).
+/// A plan being executed (module docs). A clone goes on from the same state on its own.
+#[derive(Clone)]
 pub struct Session {
     replanner: Replanner,
     roadmap: Arc<Roadmap>,
@@ -345,25 +346,22 @@ impl Session {
         }
     }
 
-    /// The first step from now at which the schedule is not free in the current world (the
-    /// step that ends the interval or the pose that is not), or `None` when it holds to its
-    /// last checked step, the goal held as the goal test asks. A schedule that ends short of
-    /// the goal (a refuge, a hold) never holds: it fails at its end.
-    fn first_conflict(&self) -> Result<Option<usize>, ReplanError> {
+    /// Whether the rest of the schedule is free in the current world to its last checked
+    /// step, the goal held as the goal test asks. A schedule that ends short of the goal (a
+    /// refuge, a hold) never holds.
+    fn schedule_holds(&self) -> Result<bool, ReplanError> {
         let w = &self.world;
         let end = self.schedule.end().max(self.step);
+        if self.schedule.at(end) != self.goal() {
+            return Ok(false);
+        }
         for t in self.step..self.last_checked() {
             let (a, b) = (self.schedule.at(t), self.schedule.at(t + 1));
             if !w.is_free_between(a, b, t)? || !w.is_free(b, t + 1)? {
-                return Ok(Some(t + 1));
+                return Ok(false);
             }
         }
-        Ok((self.schedule.at(end) != self.goal()).then_some(end))
-    }
-
-    /// Whether the rest of the schedule is free in the current world.
-    fn schedule_holds(&self) -> Result<bool, ReplanError> {
-        Ok(self.first_conflict()?.is_none())
+        Ok(true)
     }
 
     /// Plans from the current configuration and step; `false` (the robot holding where it is)
@@ -426,8 +424,13 @@ impl Session {
         let mut by_distance: Vec<(f64, u32)> = (0..n)
             .map(|v| (distance(r.vertex(v), &self.q), v))
             .collect();
-        by_distance.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if let Some(&(d, v)) = by_distance.first()
+        // the nearest ones first (only those are joined: no need to sort the rest)
+        let k = self.replanner.config.neighbours.min(by_distance.len());
+        if k > 0 && k < by_distance.len() {
+            by_distance.select_nth_unstable_by(k, |a, b| a.0.total_cmp(&b.0));
+        }
+        by_distance[..k].sort_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some(&(d, v)) = by_distance.iter().min_by(|a, b| a.0.total_cmp(&b.0))
             && d == 0.0
         {
             return Ok((r.clone(), v));
@@ -438,7 +441,7 @@ impl Session {
             edges.push((here, v));
             edges.push((v, here));
         };
-        for &(_, v) in by_distance.iter().take(self.replanner.config.neighbours) {
+        for &(_, v) in &by_distance[..k] {
             join(v);
         }
         // both ends of the edge the robot is on: the vertices it left and heads for

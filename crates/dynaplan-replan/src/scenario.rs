@@ -140,9 +140,9 @@ pub fn run_scenario(
         .result
         .ok()
         .and_then(|p| p.arrival_time());
-    // plan once, follow blindly
-    let once = replanner.start(problem, nominal.clone())?;
-    let mut blind = once;
+    // the first plan, made once: followed blindly by one copy, revised by the other
+    let mut session = replanner.start(problem, nominal.clone())?;
+    let mut blind = session.clone();
     let until = |s: &crate::replanner::Session| s.schedule_end().max(true_world.horizon());
     while blind.step() < until(&blind) {
         blind.advance();
@@ -156,7 +156,6 @@ pub fn run_scenario(
         config.substeps,
     )?;
     // replanning
-    let mut session = replanner.start(problem, nominal.clone())?;
     let events = if config.on_events {
         truth.events()
     } else {

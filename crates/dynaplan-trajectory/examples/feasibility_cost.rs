@@ -17,14 +17,13 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use dynaplan_core::trajectory::min_step_seconds;
 use dynaplan_core::{Problem, TimeModel, run_planner};
 use dynaplan_robot::World;
 use dynaplan_scenario::{
     ArmLibrary, Case, GeneratorConfig, WorldOverrides, fixtures::fixture, problem_seed,
 };
 use dynaplan_sipp::Sipp;
-use dynaplan_trajectory::{DynamicLimits, Schedule, TimingConfig, TimingError, followable};
+use dynaplan_trajectory::{Schedule, TimingConfig, TimingError, followable};
 
 const SEED: u64 = 2036;
 
@@ -51,14 +50,8 @@ impl Tally {
             return Ok(());
         };
         self.planned += 1;
-        let dofs = world.ego().chain().dofs();
-        let limits = DynamicLimits::defaults(dofs)?;
-        let velocity: Vec<_> = dofs.iter().map(|d| d.max_velocity).collect();
-        let config = TimingConfig {
-            limits: limits.clone(),
-            step_seconds: min_step_seconds(world.speed(), &velocity)?,
-            goal_test: problem.goal_test(),
-        };
+        let config = TimingConfig::for_world(world, None, (None, None), problem.goal_test())?;
+        let limits = config.limits.clone();
         let clock = Instant::now();
         let timing = followable(
             &plan,

@@ -36,6 +36,43 @@ pub struct TimingConfig {
     pub goal_test: GoalTest,
 }
 
+impl TimingConfig {
+    /// The settings for `world`'s ego: [`DynamicLimits::defaults`] with `acceleration` and
+    /// `jerk` replacing theirs where given (one value for every joint, or one per joint), one
+    /// step lasting `step_seconds`, or where `None` the shortest step at which the world's
+    /// speed keeps every URDF velocity limit ([`min_step_seconds`]).
+    ///
+    /// [`min_step_seconds`]: dynaplan_core::trajectory::min_step_seconds
+    pub fn for_world(
+        world: &dynaplan_robot::World,
+        step_seconds: Option<f64>,
+        (acceleration, jerk): (Option<&[f64]>, Option<&[f64]>),
+        goal_test: GoalTest,
+    ) -> Result<TimingConfig, TimingError> {
+        let dofs = world.ego().chain().dofs();
+        let mut limits = DynamicLimits::defaults(dofs)?;
+        if let Some(a) = acceleration {
+            limits = limits.with_acceleration(a)?;
+        }
+        if let Some(j) = jerk {
+            limits = limits.with_jerk(j)?;
+        }
+        let step_seconds = match step_seconds {
+            Some(s) => s,
+            None => {
+                let velocity: Vec<Option<f64>> = dofs.iter().map(|d| d.max_velocity).collect();
+                dynaplan_core::trajectory::min_step_seconds(world.speed(), &velocity)
+                    .map_err(|e| TimingError::Plan(e.to_string()))?
+            }
+        };
+        Ok(TimingConfig {
+            limits,
+            step_seconds,
+            goal_test,
+        })
+    }
+}
+
 /// How the certified trajectory was timed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

@@ -4,7 +4,6 @@
 //! kuka7 problems solved by SIPP; where the plan's path has no safe timing, the search in the
 //! rest-to-rest model gives one whose own schedule is certified as it is.
 
-use dynaplan_core::trajectory::min_step_seconds;
 use dynaplan_core::{Planner, TimeModel, run_planner};
 use dynaplan_sipp::Sipp;
 use dynaplan_trajectory::{
@@ -22,14 +21,9 @@ fn check(env: &str, samples: usize, k: usize, cases: u64) -> [usize; 3] {
         let Ok(plan) = run_planner(&Sipp, problem).result else {
             continue;
         };
-        let dofs = world.ego().chain().dofs();
-        let limits = DynamicLimits::defaults(dofs).unwrap();
-        let velocity: Vec<_> = dofs.iter().map(|d| d.max_velocity).collect();
-        let config = TimingConfig {
-            limits: limits.clone(),
-            step_seconds: min_step_seconds(world.speed(), &velocity).unwrap(),
-            goal_test: problem.goal_test(),
-        };
+        let config =
+            TimingConfig::for_world(world, None, (None, None), problem.goal_test()).unwrap();
+        let limits = config.limits.clone();
         let timing = match followable(&plan, problem, world, &config, Some(&Sipp)) {
             Ok(t) => t,
             Err(TimingError::NoSafeTiming(_)) => continue,
@@ -176,16 +170,10 @@ fn the_panda_workcell_trajectory_keeps_the_datasheet_limits_and_stays_free() {
     .unwrap();
     let (world, problem) = (&case.world, &case.problem);
     let plan = run_planner(&Sipp, problem).result.unwrap();
-    let dofs = world.ego().chain().dofs();
-    let limits = DynamicLimits::defaults(dofs).unwrap();
+    let config = TimingConfig::for_world(world, None, (None, None), problem.goal_test()).unwrap();
+    let limits = config.limits.clone();
     assert_eq!(limits.acceleration[1], 7.5, "the datasheet's joint 2");
     assert_eq!(limits.jerk[6], 10000.0, "the datasheet's joint 7");
-    let velocity: Vec<_> = dofs.iter().map(|d| d.max_velocity).collect();
-    let config = TimingConfig {
-        limits: limits.clone(),
-        step_seconds: min_step_seconds(world.speed(), &velocity).unwrap(),
-        goal_test: problem.goal_test(),
-    };
     let timing = followable(&plan, problem, world, &config, Some(&Sipp)).unwrap();
     let tr = &timing.trajectory;
     tr.check_limits(&tr.sample(1e-3), &limits).unwrap();

@@ -402,7 +402,7 @@ fn make_followable(
     >,
     Box<dyn std::error::Error>,
 > {
-    use dynaplan_trajectory::{DynamicLimits, TimingConfig, TimingError, followable};
+    use dynaplan_trajectory::{TimingConfig, TimingError, followable};
     if !(a.rate.is_finite() && a.rate > 0.0) {
         return Err(format!(
             "--rate {} must be a positive number of samples per second",
@@ -410,26 +410,13 @@ fn make_followable(
         )
         .into());
     }
-    let dofs = loaded.world.ego().chain().dofs();
-    let mut limits = DynamicLimits::defaults(dofs)?;
-    if let Some(acc) = &a.acceleration {
-        limits = limits.with_acceleration(acc)?;
-    }
-    if let Some(jerk) = &a.jerk {
-        limits = limits.with_jerk(jerk)?;
-    }
-    let step_seconds = match a.step_seconds.or(loaded.step_seconds) {
-        Some(s) => s,
-        None => {
-            let velocity: Vec<Option<f64>> = dofs.iter().map(|d| d.max_velocity).collect();
-            dynaplan_core::trajectory::min_step_seconds(loaded.world.speed(), &velocity)?
-        }
-    };
-    let config = TimingConfig {
-        limits: limits.clone(),
-        step_seconds,
-        goal_test: problem.goal_test(),
-    };
+    let config = TimingConfig::for_world(
+        &loaded.world,
+        a.step_seconds.or(loaded.step_seconds),
+        (a.acceleration.as_deref(), a.jerk.as_deref()),
+        problem.goal_test(),
+    )?;
+    let limits = config.limits.clone();
     match followable(
         plan,
         problem,

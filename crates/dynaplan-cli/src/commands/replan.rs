@@ -137,57 +137,51 @@ pub fn run(a: ReplanArgs) -> CmdResult {
     }
     let library = ArmLibrary::new();
     // the problems, each with its world, and what the table calls them
-    let (label, env, cases): (String, Option<String>, Vec<Scenario>) = match (&a.problems, &a.scene)
-    {
-        (Some(path), _) => {
-            let mut set = ProblemSet::read(path)?;
-            if let Some(n) = a.limit {
-                set.problems.truncate(n);
-            }
-            if set.is_empty() {
-                return Err(format!("{} holds no problem", path.display()).into());
-            }
-            for spec in &mut set.problems {
-                a.world.apply(spec);
-            }
-            let instances = dynaplan_eval::load_instances(&set, &library)?;
-            (
-                format!("{} ({} problems)", set.header.env, instances.len()),
-                Some(set.header.env.clone()),
-                instances
-                    .into_iter()
-                    .map(|i| (i.problem, i.world))
-                    .collect(),
-            )
-        }
-        (None, Some(path)) => {
-            if a.truths == 0 {
-                return Err("--truths must be at least 1".into());
-            }
-            let case = dynaplan_scenario::Case::from_scene(path, &a.world.overrides(), &library)?;
-            if case.world.obstacles().is_empty() {
-                return Err(format!(
-                    "{}: the scene has no obstacle arm to deviate",
-                    path.display()
+    let (label, planner, cases): (String, Box<dyn dynaplan_core::Planner>, Vec<Scenario>) =
+        match (&a.problems, &a.scene) {
+            (Some(path), _) => {
+                let mut set = ProblemSet::read(path)?;
+                if let Some(n) = a.limit {
+                    set.problems.truncate(n);
+                }
+                if set.is_empty() {
+                    return Err(format!("{} holds no problem", path.display()).into());
+                }
+                for spec in &mut set.problems {
+                    a.world.apply(spec);
+                }
+                let instances = dynaplan_eval::load_instances(&set, &library)?;
+                (
+                    format!("{} ({} problems)", set.header.env, instances.len()),
+                    planner_named(&a.planner, &set.header.env, &a.models)?,
+                    instances
+                        .into_iter()
+                        .map(|i| (i.problem, i.world))
+                        .collect(),
                 )
-                .into());
             }
-            (
-                format!("{} ({} truths a deviation)", path.display(), a.truths),
-                None,
-                vec![(case.problem.clone(), case.world.clone()); a.truths],
-            )
-        }
-        (None, None) => return Err("give --problems or --scene".into()),
-    };
-    let planner: Arc<dyn dynaplan_core::Planner> = Arc::from(match &env {
-        Some(env) => planner_named(&a.planner, env, &a.models)?,
-        None => {
-            let mut settings = a.models.settings("");
-            settings.env = None;
-            dynaplan::planners().make(&a.planner, &settings)?
-        }
-    });
+            (None, Some(path)) => {
+                if a.truths == 0 {
+                    return Err("--truths must be at least 1".into());
+                }
+                let case =
+                    dynaplan_scenario::Case::from_scene(path, &a.world.overrides(), &library)?;
+                if case.world.obstacles().is_empty() {
+                    return Err(format!(
+                        "{}: the scene has no obstacle arm to deviate",
+                        path.display()
+                    )
+                    .into());
+                }
+                (
+                    format!("{} ({} truths a deviation)", path.display(), a.truths),
+                    super::source::planner_for(&a.planner, &case, &a.models)?,
+                    vec![(case.problem.clone(), case.world.clone()); a.truths],
+                )
+            }
+            (None, None) => return Err("give --problems or --scene".into()),
+        };
+    let planner: Arc<dyn dynaplan_core::Planner> = Arc::from(planner);
     let replanner = Replanner::new(
         planner,
         ReplanConfig {
@@ -236,7 +230,6 @@ pub fn run(a: ReplanArgs) -> CmdResult {
     if a.json {
         return print_json(&serde_json::json!({
             "problems": label,
-            "env": env,
             "planner": a.planner,
             "every": a.every,
             "events": !a.no_events,
