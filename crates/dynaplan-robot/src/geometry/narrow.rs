@@ -217,14 +217,29 @@ pub(crate) fn gjk_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
                 &mut VoronoiSimplex::new(),
                 None,
             );
-            Some((
-                hit,
-                if hit {
-                    None
-                } else {
-                    world_direction(pos1, dir)
-                },
-            ))
+            if !hit {
+                return Some((false, world_direction(pos1, dir)));
+            }
+            // parry 0.31's test gives up, calling the pair intersecting, when its bound stalls
+            // short of a separating direction: two hulls millimetres apart can be "hit"
+            // (regression test `regression_hulls_millimetres_apart_are_not_called_intersecting`).
+            // Its distance query's witnesses give an axis; where that axis proves a gap, the
+            // pair is apart.
+            let mut simplex = VoronoiSimplex::new();
+            let d = query::details::distance_support_map_support_map_with_params(
+                pos12,
+                gx,
+                gy,
+                &mut simplex,
+                None,
+            );
+            if d > 0.0
+                && let Some(axis) = world_direction(pos1, -simplex.project_origin_and_reduce())
+                && super::axis::separates(x, y, &axis, 0.0)
+            {
+                return Some((false, Some(axis)));
+            }
+            Some((true, None))
         }
     })
     .flatten()
@@ -993,5 +1008,114 @@ mod cylinders {
         // parry's intersection test errs on some pairs; the distance-based answer does not
         assert!(parry_wrong > 0);
         assert_eq!(ours_wrong, 0);
+    }
+}
+
+#[cfg(test)]
+mod regression {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    use parry3d::math::Vector;
+
+    use super::*;
+    use crate::geometry::placed::Frame;
+
+    /// The largest gap between two point sets' convex hulls along any direction, searched
+    /// over a spiral of directions and refined by coordinate steps: a lower bound on their
+    /// distance (positive only where they are apart), independent of GJK.
+    fn widest_gap(a: &[Vector], b: &[Vector]) -> f32 {
+        let gap = |d: Vector| {
+            let d = d.normalize();
+            let far_a = a.iter().map(|p| d.dot(*p)).fold(f32::MIN, f32::max);
+            let near_b = b.iter().map(|p| d.dot(*p)).fold(f32::MAX, f32::min);
+            near_b - far_a
+        };
+        let n = 20_000;
+        let mut best = (f32::MIN, Vector::X);
+        for i in 0..n {
+            let z = 1.0 - 2.0 * (i as f32 + 0.5) / n as f32;
+            let r = (1.0 - z * z).sqrt();
+            let phi = i as f32 * 2.399_963;
+            let d = Vector::new(r * phi.cos(), r * phi.sin(), z);
+            let g = gap(d);
+            if g > best.0 {
+                best = (g, d);
+            }
+        }
+        let mut step = 0.01f32;
+        while step > 1e-7 {
+            let before = best.0;
+            for k in 0..6 {
+                let mut e = Vector::ZERO;
+                e[k / 2] = if k % 2 == 0 { step } else { -step };
+                let d = (best.1 + e).normalize();
+                let g = gap(d);
+                if g > best.0 {
+                    best = (g, d);
+                }
+            }
+            if best.0 <= before {
+                step *= 0.5;
+            }
+        }
+        best.0
+    }
+
+    /// Regression: in the Panda workcell, the ego's `panda_hand` and the second Panda's
+    /// `panda_link7` (convex hulls of 102 vertices each) lie 5.3 mm apart, yet parry 0.31's
+    /// intersection test called them intersecting (its GJK gave up when its bound stalled), so
+    /// the contact test and the distance disagreed: the certificate trusted the gap, the
+    /// sampled check reported a collision.
+    #[test]
+    fn regression_hulls_millimetres_apart_are_not_called_intersecting() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../dynaplan-scenario/fixtures/robots/franka_panda/panda.urdf");
+        let mut options = crate::UrdfOptions::default();
+        options.frozen.insert("panda_finger_joint1".into(), 0.02);
+        let arm = crate::load_arm(path, &options).unwrap();
+        let qa = [
+            -0.6884278117875496,
+            -0.06389008577706591,
+            -0.0471663260573207,
+            -1.9713738876128573,
+            -0.1932129094335782,
+            2.1210218438809254,
+            0.7354607173099004,
+        ];
+        let qb = [0.5816949152542372, 0.4, 0.0, -1.6, 0.0, 2.0, 0.8];
+        let base_b = Isometry3::from_parts(
+            Translation3::new(1.1, 0.0, 0.0),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI),
+        );
+        let a = arm.placed_shapes(&qa, &Frame::from_isometry(&Isometry3::identity()));
+        let b = arm.placed_shapes(&qb, &Frame::from_isometry(&base_b));
+        let names = arm.chain().link_names();
+        let link = |n: &str| names.iter().position(|l| l == n).unwrap();
+        let (hand, link7) = (link("panda_hand"), link("panda_link7"));
+        let x = &a.iter().find(|(l, _)| *l == hand).unwrap().1;
+        let y = &b.iter().find(|(l, _)| *l == link7).unwrap().1;
+        // the hulls' vertices in one frame, and a gap between them found without GJK
+        let gap = with_gjk_pair(x, y, |_, pos12, (sx, _), (sy, _)| {
+            let pa = sx.as_convex_polyhedron().unwrap().points().to_vec();
+            let pb: Vec<Vector> = sy
+                .as_convex_polyhedron()
+                .unwrap()
+                .points()
+                .iter()
+                .map(|p| *pos12 * *p)
+                .collect();
+            widest_gap(&pa, &pb)
+        })
+        .unwrap();
+        assert!(gap > 0.003, "the hulls are apart: a gap of {gap} m");
+        let d = distance(x, y);
+        assert!(d >= gap && d < 0.006, "distance {d}");
+        assert!(!intersects(x, y), "called intersecting {d} m apart");
+        assert!(!within(x, y, 0.0));
+        assert!(within(x, y, 0.006) && !within(x, y, 0.004));
+        // the arms as a whole agree with their distance
+        let (base_a, qa, qb) = (Isometry3::identity(), qa.to_vec(), qb.to_vec());
+        let between = arm.distance_to_arm(&base_a, &qa, &arm, &base_b, &qb).unwrap();
+        assert!(between > 0.0);
+        assert!(!arm.intersects_arm(&base_a, &qa, &arm, &base_b, &qb).unwrap());
     }
 }
