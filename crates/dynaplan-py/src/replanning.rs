@@ -101,6 +101,29 @@ impl PyTruth {
         arrays(py, &self.inner.predicted_trajectories(step))
     }
 
+    /// How far off each arm's prediction made at `step` can be at each step (radians, every
+    /// joint at most): a `[T]` array per arm whose prediction knows its error (a random
+    /// walk's reachable box, grown for at most `lookahead` steps ahead, `None`: all the way),
+    /// `None` for the others. What `Replanner.revise(..., spreads=...)` keeps clear of.
+    #[pyo3(signature = (step, lookahead=None))]
+    fn spreads<'py>(
+        &self,
+        py: Python<'py>,
+        step: usize,
+        lookahead: Option<usize>,
+    ) -> Vec<Option<Bound<'py, numpy::PyArray1<f64>>>> {
+        let predicted = self.inner.predicted_trajectories(step);
+        self.inner
+            .deviations()
+            .iter()
+            .zip(&predicted)
+            .map(|(d, t)| {
+                d.spread(step, t.len(), lookahead)
+                    .map(|s| s.into_pyarray(py))
+            })
+            .collect()
+    }
+
     /// The steps at which a prediction changes without a scheduled revision (a stop, a start
     /// again, a new goal announced).
     fn events(&self) -> Vec<usize> {
@@ -189,10 +212,13 @@ impl PyReplanner {
 
     /// The obstacle arms as predicted now (`step` must be the robot's step): a `[T, dof]` array
     /// per arm of the problem's world, plus any `alternatives` (`(arm, [T, dof])` pairs: other
-    /// trajectories an arm may follow, kept clear of too) and `margin` metres of clearance
-    /// around them all. A dict of `still_valid`, `replanned`, `plan_found`, `latency_ms`.
-    /// Raises `DynaplanError` for a revision in the past or a prediction of the wrong shape.
-    #[pyo3(signature = (step, trajectories, alternatives=Vec::new(), margin=0.0))]
+    /// trajectories an arm may follow, kept clear of too), `margin` metres of clearance
+    /// around them all, and `spreads` (one per arm of the world, each `None` or a `[T]` array:
+    /// how far off its prediction can be at each step, radians on every joint; `Truth.spreads`
+    /// gives them) kept clear of too. A dict of `still_valid`, `replanned`, `plan_found`,
+    /// `latency_ms`. Raises `DynaplanError` for a revision in the past or a prediction of the
+    /// wrong shape.
+    #[pyo3(signature = (step, trajectories, alternatives=Vec::new(), margin=0.0, spreads=None))]
     fn revise<'py>(
         &mut self,
         py: Python<'py>,
@@ -200,8 +226,24 @@ impl PyReplanner {
         trajectories: Vec<PyReadonlyArray2<'_, f64>>,
         alternatives: Vec<(usize, PyReadonlyArray2<'_, f64>)>,
         margin: f64,
+        spreads: Option<Vec<Option<numpy::PyReadonlyArray1<'_, f64>>>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let own = self.world.obstacles();
+        let spreads: Vec<(usize, Vec<f64>)> = match spreads {
+            None => Vec::new(),
+            Some(s) if s.len() != own.len() => {
+                return Err(library(format!(
+                    "{} spreads given for the world's {} obstacle arms",
+                    s.len(),
+                    own.len()
+                )));
+            }
+            Some(s) => s
+                .into_iter()
+                .enumerate()
+                .filter_map(|(i, x)| Some((i, x?.as_array().to_vec())))
+                .collect(),
+        };
         let main = self::trajectories(&trajectories);
         if main.len() != own.len() {
             return Err(library(format!(
@@ -235,7 +277,7 @@ impl PyReplanner {
         let r = py
             .detach(|| -> Result<_, String> {
                 let world = base
-                    .with_obstacle_arms(arms, margin)
+                    .with_predicted_arms(arms, spreads, margin)
                     .map_err(|e| e.to_string())?;
                 session
                     .revise(step, Arc::new(world))
@@ -252,12 +294,15 @@ impl PyReplanner {
 }
 
 /// One problem against a truth drawn for `kind` from `seed`: the replanner (a revision every
-/// `every` steps and at the events, predictions with `margin` metres of clearance), the
+/// `every` steps and at the events, predictions with `margin` metres of clearance and, where
+/// `spread` is given, kept clear of within their known error grown for that many steps ahead,
+/// `"all"` for all the way), the
 /// plan-once baseline and the omniscient SIPP, each judged against the true obstacles. A dict
 /// of `omniscient_arrival`, `replanning` and `plan_once` (each `reached`, `arrival`,
 /// `collision`), `latencies_ms`, `replans`.
 #[pyfunction]
-#[pyo3(signature = (problem, kind, seed=0, planner="lazy-sipp".to_string(), every=5, margin=0.0))]
+#[pyo3(signature = (problem, kind, seed=0, planner="lazy-sipp".to_string(), every=5, margin=0.0, spread=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn replan_scenario<'py>(
     py: Python<'py>,
     problem: &PyProblem,
@@ -266,8 +311,22 @@ pub fn replan_scenario<'py>(
     planner: String,
     every: usize,
     margin: f64,
+    spread: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind: DeviationKind = kind.parse().map_err(library)?;
+    // `None`: no spread; `Some(None)`: all the way; `Some(Some(n))`: n steps ahead
+    let spread: Option<Option<usize>> = match spread {
+        None => None,
+        Some(s) => match (s.extract::<String>(), s.extract::<usize>()) {
+            (Ok(all), _) if all == "all" => Some(None),
+            (_, Ok(n)) => Some(Some(n)),
+            _ => {
+                return Err(library(
+                    "spread must be a number of steps or \"all\"".to_string(),
+                ));
+            }
+        },
+    };
     if every == 0 {
         return Err(library("every must be at least 1 step"));
     }
@@ -275,7 +334,10 @@ pub fn replan_scenario<'py>(
     let planner = planner_for(&planner, problem)?;
     let out = py
         .detach(|| {
-            let truth = Truth::draw(&loaded.world, kind, seed).with_margin(margin);
+            let mut truth = Truth::draw(&loaded.world, kind, seed).with_margin(margin);
+            if let Some(lookahead) = spread {
+                truth = truth.with_spread(lookahead);
+            }
             let replanner = Replanner::new(planner, ReplanConfig::default());
             let config = ScenarioConfig {
                 every,

@@ -115,6 +115,12 @@ pub enum Deviation {
     },
 }
 
+/// The largest increment of the random walk (rad per step per joint): its increments are
+/// uniform in `[−b, b]`, `b = √3 σ`.
+pub fn random_walk_bound() -> f64 {
+    RANDOM_WALK_SIGMA * 3f64.sqrt()
+}
+
 /// A joint's limits.
 pub type Limits = Vec<(f64, f64)>;
 
@@ -205,7 +211,7 @@ impl Deviation {
                 }
             }
             DeviationKind::RandomWalk => {
-                let width = RANDOM_WALK_SIGMA * 3f64.sqrt();
+                let width = random_walk_bound();
                 let dof = nominal.first().map_or(0, Vec::len);
                 let mut offsets = vec![vec![0.0; dof]];
                 for t in 1..nominal.len() {
@@ -329,6 +335,31 @@ impl Deviation {
                 vec![going_on]
             }
             _ => Vec::new(),
+        }
+    }
+
+    /// How far off [`Self::prediction`] made at step `r` can be at each step (radians, every
+    /// joint at most), for an arm whose nominal trajectory has `steps` steps: the error the
+    /// prediction knows it has. For a random walk, its increments' bound times the steps
+    /// ahead of `r` (none at `r` and before; frozen where the walk ends), grown for at most
+    /// `lookahead` steps and held after (`None`: the whole reachable box); `None` for the
+    /// kinds whose predictions carry no such error (they are revised at their events
+    /// instead).
+    pub fn spread(&self, r: usize, steps: usize, lookahead: Option<usize>) -> Option<Vec<f64>> {
+        match self {
+            Deviation::RandomWalk { .. } => {
+                let width = random_walk_bound();
+                let end = steps.saturating_sub(1);
+                Some(
+                    (0..steps)
+                        .map(|t| {
+                            let ahead = t.min(end).saturating_sub(r);
+                            width * lookahead.map_or(ahead, |l| ahead.min(l)) as f64
+                        })
+                        .collect(),
+                )
+            }
+            _ => None,
         }
     }
 

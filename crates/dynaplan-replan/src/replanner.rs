@@ -22,6 +22,10 @@ use dynaplan_core::cspace::{distance, interpolate_into};
 use dynaplan_core::{GoalTest, Plan, Planner, Problem, Roadmap};
 use dynaplan_robot::{RobotError, World};
 
+/// The fractions of a prediction's spreads tried, in order, where no plan keeps clear of the
+/// whole set (the last, zero, is the best guess alone).
+pub const SHRUNK_SETS: [f64; 3] = [0.5, 0.25, 0.0];
+
 /// Why a session cannot go on.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -123,11 +127,14 @@ impl Replanner {
             start_step: t,
             revisions: Vec::new(),
             first_plan: None,
+            first_plan_in_set: false,
             budget_left: None,
+            last_plan_in_set: false,
         };
         let clock = Instant::now();
         let found = session.replan()?;
         session.first_plan = Some((found, clock.elapsed().as_secs_f64() * 1e3));
+        session.first_plan_in_set = session.last_plan_in_set;
         Ok(session)
     }
 }
@@ -217,8 +224,13 @@ pub struct Session {
     start_step: usize,
     revisions: Vec<Revision>,
     first_plan: Option<(bool, f64)>,
+    /// Whether the first plan kept clear of the whole first prediction.
+    first_plan_in_set: bool,
     /// Expansions left to the current revision's searches.
     budget_left: Option<u64>,
+    /// Whether the last replan kept clear of the whole predicted set (a plan to the goal or
+    /// a refuge in the world as given, not in its best guess; see `Session::replan`).
+    last_plan_in_set: bool,
 }
 
 impl Session {
@@ -267,6 +279,14 @@ impl Session {
     /// Whether the first plan was found, and its wall time (milliseconds).
     pub fn first_plan(&self) -> (bool, f64) {
         self.first_plan.unwrap_or((false, 0.0))
+    }
+
+    /// Whether the first plan (to the goal, or to a refuge) kept clear of the whole first
+    /// prediction — of every configuration of the obstacles' sets where they are sets
+    /// ([`World::has_spreads`]): a start from which the robot can be safe whatever they do
+    /// within them.
+    pub fn first_plan_in_set(&self) -> bool {
+        self.first_plan_in_set
     }
 
     /// The goal configuration.
@@ -364,49 +384,71 @@ impl Session {
         Ok(true)
     }
 
-    /// Plans from the current configuration and step; `false` (the robot holding where it is)
-    /// where the planner finds nothing.
+    /// Plans from the current configuration and step; `false` where no plan reaches the goal
+    /// (the robot making for a refuge, or holding where it is). Where the world's obstacles are
+    /// sets ([`World::has_spreads`]) and nothing keeps clear of the whole set, smaller sets
+    /// inside it are tried ([`SHRUNK_SETS`]: as much of the clearance as can be kept), down to
+    /// the best guess itself, rather than holding into the set.
     fn replan(&mut self) -> Result<bool, ReplanError> {
+        let world = self.world.clone();
+        self.last_plan_in_set = false;
+        if let Some(found) = self.replan_in(&world)? {
+            self.last_plan_in_set = true;
+            return Ok(found);
+        }
+        if world.has_spreads() {
+            for factor in SHRUNK_SETS {
+                let smaller = Arc::new(world.with_spreads_scaled(factor)?);
+                if let Some(found) = self.replan_in(&smaller)? {
+                    return Ok(found);
+                }
+            }
+        }
+        self.schedule = Schedule::hold(&self.q, self.step);
+        Ok(false)
+    }
+
+    /// Plans from the current configuration and step in `world`: `Some(true)` a plan to the
+    /// goal, `Some(false)` one to a refuge, `None` neither (the schedule left as it was).
+    fn replan_in(&mut self, world: &Arc<World>) -> Result<Option<bool>, ReplanError> {
         let (roadmap, start) = self.roadmap_from_here()?;
-        let problem = Problem::in_world(roadmap, self.world.clone(), start, self.goal, self.step)
+        let problem = Problem::in_world(roadmap, world.clone(), start, self.goal, self.step)
             .map_err(|e| ReplanError::Roadmap(e.to_string()))?
             .with_goal_test(self.goal_test);
         // a goal occupied from now on for good (an arm predicted to stay on it) is no search's
         // goal: straight to a refuge
-        if !self.goal_occupied_for_good()?
+        if !self.goal_occupied_for_good(world)?
             && let Some(Ok(plan)) = self.search(&problem)
         {
             self.schedule = Schedule::of(&plan, plan.roadmap_in(&problem));
-            return Ok(true);
+            return Ok(Some(true));
         }
         // no way to the goal as predicted: the nearest refuge instead, a vertex that stays
         // free until the obstacles rest (one search, with a budget of its own), until a later
         // revision finds the goal
         let roadmap = problem.roadmap_arc().clone();
         let refuge = crate::refuge::nearest_refuge(
-            &self.world,
+            world,
             &roadmap,
             start,
             self.step,
             self.replanner.config.budget,
         )?;
-        if let Some(plan) = refuge {
+        Ok(refuge.map(|plan| {
             self.schedule = Schedule::of(&plan, &roadmap);
-            return Ok(false);
-        }
-        self.schedule = Schedule::hold(&self.q, self.step);
-        Ok(false)
+            false
+        }))
     }
 
     /// Whether the goal pose is occupied at every step from now until the obstacles rest (and
     /// so for good) as predicted: no plan can reach it, under either goal test. Walks back
     /// from the rest step while it is occupied, one check a step.
-    fn goal_occupied_for_good(&self) -> Result<bool, ReplanError> {
+    fn goal_occupied_for_good(&self, world: &World) -> Result<bool, ReplanError> {
         let q = self.goal();
-        let rest = self.world.horizon().saturating_sub(1).max(self.step);
+        let rest = world.horizon().saturating_sub(1).max(self.step);
         let mut t = rest;
         loop {
-            if self.world.is_free(q, t)? {
+            if world.is_free(q, t)? {
                 return Ok(false);
             }
             if t <= self.step {

@@ -75,6 +75,10 @@ pub struct ScenarioOutcome {
     pub plan_once: RunOutcome,
     /// The wall time of the first plan (milliseconds).
     pub first_plan_ms: f64,
+    /// Whether the first plan kept clear of the whole first prediction (its sets, where the
+    /// predictions are sets): a start from which the robot can be kept safe.
+    #[serde(default)]
+    pub safe_start: bool,
     /// The wall time of each revision: the schedule checked, the replan where needed (ms).
     pub latencies_ms: Vec<f64>,
     /// The wall time of the revisions that replanned (ms).
@@ -141,7 +145,14 @@ pub fn run_scenario(
         .ok()
         .and_then(|p| p.arrival_time());
     // the first plan, made once: followed blindly by one copy, revised by the other
-    let mut session = replanner.start(problem, nominal.clone())?;
+    // planned against the first prediction as the truth gives it (its margin, its sets), not
+    // the bare nominal world: the first steps run before any revision
+    let first = if truth.shapes_predictions() {
+        Arc::new(truth.predicted_world(start)?)
+    } else {
+        nominal.clone()
+    };
+    let mut session = replanner.start(problem, first)?;
     let mut blind = session.clone();
     let until = |s: &crate::replanner::Session| s.schedule_end().max(true_world.horizon());
     while blind.step() < until(&blind) {
@@ -196,6 +207,7 @@ pub fn run_scenario(
         replanning,
         plan_once,
         first_plan_ms: session.first_plan().1,
+        safe_start: session.first_plan_in_set(),
         latencies_ms: revisions.iter().map(|r| r.latency_ms).collect(),
         replan_latencies_ms: revisions
             .iter()
@@ -222,6 +234,11 @@ pub struct Summary {
     /// Those among the problems the omniscient SIPP solves (the others may leave no escape to
     /// anyone who does not know the future: the start itself hit at once, say).
     pub replanning_collisions_solvable: usize,
+    /// Scenarios whose first plan kept clear of the whole first prediction
+    /// ([`ScenarioOutcome::safe_start`]).
+    pub safe_starts: usize,
+    /// Replanning executions that touched a true obstacle among those.
+    pub replanning_collisions_safe_start: usize,
     /// Replanning successes over the omniscient SIPP's.
     pub success_vs_omniscient: f64,
     /// Mean arrival over the omniscient SIPP's, where both arrive.
@@ -297,6 +314,11 @@ impl Summary {
             replanning_collisions_solvable: outcomes
                 .iter()
                 .filter(|o| o.replanning.collision.is_some() && o.omniscient_arrival.is_some())
+                .count(),
+            safe_starts: outcomes.iter().filter(|o| o.safe_start).count(),
+            replanning_collisions_safe_start: outcomes
+                .iter()
+                .filter(|o| o.replanning.collision.is_some() && o.safe_start)
                 .count(),
             success_vs_omniscient: replanning_success as f64 / omniscient_solved.max(1) as f64,
             arrival_vs_omniscient: ratios.iter().sum::<f64>() / ratios.len().max(1) as f64,

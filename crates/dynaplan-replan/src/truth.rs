@@ -16,6 +16,9 @@ pub struct Truth {
     deviations: Vec<Deviation>,
     /// Extra clearance (metres) around every predicted arm.
     margin: f64,
+    /// Whether predictions carry their error as a spread, and how many steps ahead it grows
+    /// (`Some(None)`: as far as it reaches).
+    spread: Option<Option<usize>>,
 }
 
 /// Arm `arm`'s seed of a truth drawn from `seed`.
@@ -56,6 +59,7 @@ impl Truth {
             arms,
             deviations,
             margin: 0.0,
+            spread: None,
         }
     }
 
@@ -64,6 +68,21 @@ impl Truth {
     pub fn with_margin(mut self, metres: f64) -> Truth {
         self.margin = metres;
         self
+    }
+
+    /// The same truth whose predictions are sets: each arm known to within the error its
+    /// prediction knows it has ([`Deviation::spread`]: a random walk's reachable box), grown
+    /// for at most `lookahead` steps ahead (`None`: all the way), kept clear of
+    /// ([`World::with_predicted_arms`]).
+    pub fn with_spread(mut self, lookahead: Option<usize>) -> Truth {
+        self.spread = Some(lookahead);
+        self
+    }
+
+    /// Whether its predictions add anything to the trajectories they predict (a margin, sets):
+    /// then even the first prediction differs from the nominal world.
+    pub fn shapes_predictions(&self) -> bool {
+        self.margin > 0.0 || self.spread.is_some()
     }
 
     /// The deviations drawn.
@@ -103,7 +122,8 @@ impl Truth {
 
     /// The world as predicted at step `r`: every arm on its predicted trajectory, and a copy
     /// of it on each alternative it may follow ([`Deviation::alternatives`]), every one with
-    /// the truth's margin ([`Truth::with_margin`]).
+    /// the truth's margin ([`Truth::with_margin`]) and, where asked ([`Truth::with_spread`]),
+    /// its prediction's spread.
     pub fn predicted_world(&self, r: usize) -> Result<World, RobotError> {
         let own = self.nominal.obstacles();
         let mut arms: Vec<ObstacleArm> = own
@@ -122,7 +142,16 @@ impl Truth {
                 });
             }
         }
-        self.nominal.with_obstacle_arms(arms, self.margin)
+        let spreads = match self.spread {
+            None => Vec::new(),
+            Some(lookahead) => arms
+                .iter()
+                .zip(&self.deviations)
+                .enumerate()
+                .filter_map(|(i, (a, d))| Some((i, d.spread(r, a.trajectory.len(), lookahead)?)))
+                .collect(),
+        };
+        self.nominal.with_predicted_arms(arms, spreads, self.margin)
     }
 
     /// The steps at which some arm's prediction changes without a scheduled revision, sorted.

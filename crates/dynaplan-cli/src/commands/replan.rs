@@ -79,6 +79,11 @@ pub struct ReplanArgs {
         allow_negative_numbers = true
     )]
     margin: f64,
+    /// Predictions as sets: each arm kept clear of within the error its prediction knows it
+    /// has (a random walk's reachable box, growing with how far ahead it reaches), grown for
+    /// at most this many steps ahead (`all`: as far as it reaches).
+    #[arg(long, value_name = "STEPS|all", value_parser = parse_lookahead)]
+    spread: Option<Lookahead>,
     /// Write every scenario's outcome as a JSON line, as it finishes.
     #[arg(long)]
     runs: Option<PathBuf>,
@@ -92,6 +97,28 @@ pub struct ReplanArgs {
     models: super::ModelArgs,
     #[command(flatten)]
     world: super::WorldArgs,
+}
+
+/// How far ahead a prediction's spread grows (`None`: all the way).
+#[derive(Debug, Clone, Copy)]
+struct Lookahead(Option<usize>);
+
+impl std::fmt::Display for Lookahead {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            None => write!(f, "all"),
+            Some(n) => write!(f, "{n}"),
+        }
+    }
+}
+
+fn parse_lookahead(s: &str) -> Result<Lookahead, String> {
+    if s == "all" {
+        return Ok(Lookahead(None));
+    }
+    s.parse::<usize>()
+        .map(|n| Lookahead(Some(n)))
+        .map_err(|_| format!("`{s}` is neither a number of steps nor `all`"))
 }
 
 /// One row of the table.
@@ -203,7 +230,10 @@ pub fn run(a: ReplanArgs) -> CmdResult {
         let pb = progress::bar(cases.len(), kind.name(), a.quiet);
         let mut outcomes = Vec::with_capacity(cases.len());
         for (i, (problem, world)) in cases.iter().enumerate() {
-            let truth = Truth::draw(world, kind, problem_seed(a.seed, i)).with_margin(a.margin);
+            let mut truth = Truth::draw(world, kind, problem_seed(a.seed, i)).with_margin(a.margin);
+            if let Some(Lookahead(l)) = a.spread {
+                truth = truth.with_spread(l);
+            }
             let out = run_scenario(problem, world, &truth, &replanner, &config)
                 .map_err(|e| format!("problem {i}, deviation {}: {e}", kind.name()))?;
             if let Some(w) = runs.as_mut() {
@@ -234,23 +264,27 @@ pub fn run(a: ReplanArgs) -> CmdResult {
             "every": a.every,
             "events": !a.no_events,
             "margin": a.margin,
+            "spread": a.spread.map(|l| l.to_string()),
             "rows": rows,
         }));
     }
     outln!(
-        "{}, planner {}, a revision every {} steps{}, margin {} m",
+        "{}, planner {}, a revision every {} steps{}, margin {} m{}",
         label,
         a.planner,
         a.every,
         if a.no_events { "" } else { " and at events" },
-        a.margin
+        a.margin,
+        a.spread
+            .map_or(String::new(), |l| format!(", spread over {l} steps ahead"))
     );
     outln!(
-        "{:<12} {:>6} {:>13} {:>9} {:>10} {:>9} {:>10} {:>8} {:>14} {:>14}",
+        "{:<12} {:>6} {:>13} {:>9} {:>11} {:>10} {:>9} {:>10} {:>8} {:>14} {:>14}",
         "deviation",
         "solved",
         "replanned",
         "collide*",
+        "safe-start",
         "plan-once",
         "collide",
         "arrival",
@@ -261,7 +295,7 @@ pub fn run(a: ReplanArgs) -> CmdResult {
     for r in &rows {
         let s = &r.summary;
         outln!(
-            "{:<12} {:>6} {:>13} {:>9} {:>10} {:>9} {:>10.3} {:>8} {:>6.2}/{:<7.2} {:>6.2}/{:<7.2}",
+            "{:<12} {:>6} {:>13} {:>9} {:>11} {:>10} {:>9} {:>10.3} {:>8} {:>6.2}/{:<7.2} {:>6.2}/{:<7.2}",
             r.deviation.name(),
             s.omniscient_solved,
             format!("{} ({:.3})", s.replanning_success, s.success_vs_omniscient),
@@ -269,6 +303,7 @@ pub fn run(a: ReplanArgs) -> CmdResult {
                 "{} ({})",
                 s.replanning_collisions, s.replanning_collisions_solvable
             ),
+            format!("{}/{}", s.replanning_collisions_safe_start, s.safe_starts),
             s.plan_once_success,
             s.plan_once_collisions,
             s.arrival_vs_omniscient,
@@ -279,6 +314,10 @@ pub fn run(a: ReplanArgs) -> CmdResult {
             s.replan_p99_ms
         );
     }
-    outln!("(collide*: all, and in brackets among the problems the omniscient SIPP solves)");
+    outln!(
+        "(collide*: all, and in brackets among the problems the omniscient SIPP solves; \
+         safe-start: collisions among the runs whose first plan kept clear of the whole first \
+         prediction, and how many those are)"
+    );
     Ok(())
 }

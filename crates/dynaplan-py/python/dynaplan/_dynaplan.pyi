@@ -215,6 +215,9 @@ class Truth:
     def __init__(self, problem: Problem, kind: str, seed: int = 0, margin: float = 0.0) -> None: ...
     def true_trajectories(self) -> list[npt.NDArray[np.float64]]: ...
     def predicted_trajectories(self, step: int) -> list[npt.NDArray[np.float64]]: ...
+    def spreads(
+        self, step: int, lookahead: Optional[int] = None
+    ) -> list[Optional[npt.NDArray[np.float64]]]: ...
     def events(self) -> list[int]: ...
 
 class Replanner:
@@ -236,6 +239,7 @@ class Replanner:
         trajectories: Sequence[npt.NDArray[np.float64]],
         alternatives: Sequence[tuple[int, npt.NDArray[np.float64]]] = (),
         margin: float = 0.0,
+        spreads: Optional[Sequence[Optional[npt.NDArray[np.float64]]]] = None,
     ) -> dict[str, Any]: ...
 
 def replan_scenario(
@@ -245,4 +249,5 @@ def replan_scenario(
     planner: str = "lazy-sipp",
     every: int = 5,
     margin: float = 0.0,
+    spread: Union[int, str, None] = None,
 ) -> dict[str, Any]: ...

@@ -1114,8 +1114,13 @@ mod regression {
         assert!(within(x, y, 0.006) && !within(x, y, 0.004));
         // the arms as a whole agree with their distance
         let (base_a, qa, qb) = (Isometry3::identity(), qa.to_vec(), qb.to_vec());
-        let between = arm.distance_to_arm(&base_a, &qa, &arm, &base_b, &qb).unwrap();
+        let between = arm
+            .distance_to_arm(&base_a, &qa, &arm, &base_b, &qb)
+            .unwrap();
         assert!(between > 0.0);
-        assert!(!arm.intersects_arm(&base_a, &qa, &arm, &base_b, &qb).unwrap());
+        assert!(
+            !arm.intersects_arm(&base_a, &qa, &arm, &base_b, &qb)
+                .unwrap()
+        );
     }
 }

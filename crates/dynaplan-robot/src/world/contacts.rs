@@ -107,7 +107,9 @@ impl World {
             }
             for (j, b) in slice.shapes.iter().enumerate() {
                 let (k, l) = r.slice_owner[j];
-                if s.pair_tested(*la, Some((k, l))) && within(b, r.slice_clearance[j]) {
+                if s.pair_tested(*la, Some((k, l)))
+                    && within(b, r.slice_clearance[j] + slice.spread_of(j))
+                {
                     let id = r.mover_ids[k];
                     let name = match id {
                         ObstacleId::Arm(i) => format!(

@@ -316,6 +316,9 @@ pub(crate) struct IntervalBoxes {
     /// Every obstacle shape placed at the middle of the interval, where the narrow phase
     /// splits first (laid out as a step's slice).
     middle: super::ShapeGroups,
+    /// The clearance each obstacle shape adds for its arm's spread over the interval (the
+    /// larger of its ends'), empty where no arm has one.
+    spread: Vec<f32>,
 }
 
 impl IntervalBoxes {
@@ -329,6 +332,11 @@ impl IntervalBoxes {
         let last_slice = slices.len() - 1;
         let (sa, sb) = (&slices[t.min(last_slice)], &slices[(t + 1).min(last_slice)]);
         let mut out = IntervalBoxes::default();
+        if !(sa.spread.is_empty() && sb.spread.is_empty()) {
+            out.spread = (0..sa.shapes.len())
+                .map(|j| sa.spread_of(j).max(sb.spread_of(j)))
+                .collect();
+        }
         for (k, (start, links)) in obstacle_shapes.iter().enumerate().take(movers.len()) {
             out.middle.push_group(movers.place_owned(k, t, 0.5));
             let bounds = movers.link_bounds(k, t);
@@ -446,7 +454,8 @@ fn swept_pairs(
                         shape: m,
                         speed: rate * bound + boxes.link_bound[k][l],
                         loose: narrow::bound_is_loose(a, &sa.shapes[start + m]),
-                        clearance: scene.rules.slice_clearance[start + m],
+                        clearance: scene.rules.slice_clearance[start + m]
+                            + boxes.spread.get(start + m).copied().unwrap_or(0.0),
                         axis: None,
                     };
                     pairs.push((pair, 0.0, 0.0));
@@ -914,14 +923,24 @@ impl World {
         let (mut c, mut theirs) = (Vec::new(), Vec::new());
         for k in 0..movers.len() {
             movers.place_into(k, t, frac, &mut c, &mut theirs);
-            // the mover's clearance: that of its shapes in a slice
-            let start = s.obstacle_shapes[k].0;
+            // the mover's clearance: that of its shapes in a slice, and the widest its spread
+            // adds to one of them at either end of the interval
+            let (start, ref links) = s.obstacle_shapes[k];
+            let last = s.slices.len() - 1;
+            let spread = (start..start + links.len())
+                .map(|j| {
+                    s.slices[t.min(last)]
+                        .spread_of(j)
+                        .max(s.slices[(t + 1).min(last)].spread_of(j))
+                })
+                .fold(0.0f32, f32::max);
             let clearance = s
                 .rules
                 .slice_clearance
                 .get(start)
                 .copied()
-                .unwrap_or(s.clearance as f32);
+                .unwrap_or(s.clearance as f32)
+                + spread;
             if ego.iter().any(|(la, a)| {
                 theirs.iter().any(|(lb, b)| {
                     s.pair_tested(*la, Some((k, *lb))) && narrow::within(a, b, clearance)

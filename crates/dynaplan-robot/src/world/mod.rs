@@ -123,6 +123,9 @@ struct ShapeGroups {
     shapes: Vec<PlacedShape<Arc<ExactShape>>>,
     /// `(bounding box, start, end)` of each group in `shapes`.
     groups: Vec<(Aabb, usize, usize)>,
+    /// The clearance each shape adds for its arm's spread ([`WorldBuilder::obstacle_spread`]),
+    /// empty where no arm has one.
+    spread: Vec<f32>,
 }
 
 impl ShapeGroups {
@@ -182,12 +185,63 @@ impl ShapeGroups {
         })
     }
 
+    /// The clearance shape `i` adds for its arm's spread (zero without one).
+    #[inline]
+    fn spread_of(&self, i: usize) -> f32 {
+        self.spread.get(i).copied().unwrap_or(0.0)
+    }
+
     fn distance(&self, shape: &PlacedShape<&ExactShape>) -> f32 {
         self.shapes
             .iter()
             .map(|o| narrow::distance(shape, o))
             .fold(f32::INFINITY, f32::min)
     }
+}
+
+/// Writes into every slice the clearance each obstacle arm's shape adds for the arm's spread
+/// ([`WorldBuilder::obstacle_spread`]: at step `t` the spread `spread[t]`, the last slice
+/// standing for every later step taking the largest from there on), the largest returned.
+fn fill_spreads(
+    slices: &mut [ShapeGroups],
+    obstacles: &[ObstacleArm],
+    obstacle_shapes: &[(usize, Vec<usize>)],
+    spreads: &[(usize, Vec<f64>)],
+) -> f32 {
+    let mut widest = 0.0f32;
+    let last = slices.len() - 1;
+    for &(arm, ref spread) in spreads {
+        let Some(&at_end) = spread.last() else {
+            continue;
+        };
+        let bounds = obstacles[arm].arm.motion_bounds();
+        let dof = obstacles[arm].arm.dof();
+        let (start, links) = &obstacle_shapes[arm];
+        let tail = spread[last.min(spread.len() - 1)..]
+            .iter()
+            .fold(at_end, |a, &b| a.max(b));
+        for (t, slice) in slices.iter_mut().enumerate() {
+            let u = if t == last {
+                tail
+            } else {
+                spread.get(t).copied().unwrap_or(at_end)
+            };
+            if u == 0.0 {
+                continue;
+            }
+            if slice.spread.is_empty() {
+                slice.spread = vec![0.0; slice.shapes.len()];
+            }
+            let box_ = vec![u; dof];
+            for (m, &l) in links.iter().enumerate() {
+                let grow = bounds.link_motion(l, &box_) as f32;
+                let j = start + m;
+                slice.spread[j] = slice.spread[j].max(grow);
+                widest = widest.max(slice.spread[j]);
+            }
+        }
+    }
+    widest
 }
 
 /// `b` grown by `by` on every side.
@@ -229,6 +283,8 @@ struct Scene {
     /// The rules as given to the builder (for the one-step worlds made of this one).
     margins: Vec<(ObstacleId, f64)>,
     allowed_contacts: Vec<(String, ObstacleId)>,
+    /// Each obstacle arm's spread, as given ([`WorldBuilder::obstacle_spread`]).
+    spreads: Vec<(usize, Vec<f64>)>,
     /// Each obstacle arm's first link that moves with its configuration.
     obstacle_moving_from: Vec<usize>,
     statics: ShapeGroups,
@@ -399,6 +455,7 @@ pub struct WorldBuilder {
     ignore_static_pairs: bool,
     margins: Vec<(ObstacleId, f64)>,
     allowed_contacts: Vec<(String, ObstacleId)>,
+    spreads: Vec<(usize, Vec<f64>)>,
 }
 
 impl WorldBuilder {
@@ -439,6 +496,7 @@ impl WorldBuilder {
             ignore_static_pairs: false,
             margins: Vec::new(),
             allowed_contacts: Vec::new(),
+            spreads: Vec::new(),
         }
     }
 
@@ -525,6 +583,18 @@ impl WorldBuilder {
     /// own is its [`Cuboid::clearance`]; this adds to it.
     pub fn obstacle_clearance(mut self, obstacle: ObstacleId, metres: f64) -> Self {
         self.margins.push((obstacle, metres));
+        self
+    }
+
+    /// Makes obstacle arm `arm`'s trajectory a prediction known to within `spread[t]` radians
+    /// on every joint at step `t` (held after its last; at and after the world's last step the
+    /// largest from there on): the arm may be at any configuration of that box around its
+    /// predicted one, and the ego keeps clear of all of them — each link's clearance grown by
+    /// how far the box lets that link move (the arm's motion bounds). A prediction whose error
+    /// grows with how far ahead it reaches is a spread growing with `t`: a set, not a
+    /// trajectory, to keep clear of.
+    pub fn obstacle_spread(mut self, arm: usize, spread: Vec<f64>) -> Self {
+        self.spreads.push((arm, spread));
         self
     }
 
@@ -632,7 +702,9 @@ impl WorldBuilder {
             .chain(&slice_clearance)
             .fold(world as f32, |a, &b| a.max(b));
         Ok(PairRules {
-            active: own.values().any(|&m| m != 0.0) || !self.allowed_contacts.is_empty(),
+            active: own.values().any(|&m| m != 0.0)
+                || !self.allowed_contacts.is_empty()
+                || !self.spreads.is_empty(),
             static_ids,
             static_clearance,
             static_allowed,
@@ -688,6 +760,34 @@ impl WorldBuilder {
         }
         if !iso_is_finite(&self.ego_base) {
             return Err(RobotError::spec("world", "ego base pose is not finite"));
+        }
+        for (arm, spread) in &self.spreads {
+            let ctx = format!("spread of obstacle arm {arm}");
+            if *arm >= self.obstacles.len() {
+                return Err(RobotError::spec(
+                    ctx,
+                    format!("the world has {} obstacle arms", self.obstacles.len()),
+                ));
+            }
+            if spread.len() > MAX_STEPS {
+                return Err(RobotError::spec(
+                    ctx,
+                    format!(
+                        "{} steps is more than the limit of {MAX_STEPS}",
+                        spread.len()
+                    ),
+                ));
+            }
+            if let Some((t, x)) = spread
+                .iter()
+                .enumerate()
+                .find(|(_, x)| !(x.is_finite() && **x >= 0.0 && within_extent(**x)))
+            {
+                return Err(RobotError::spec(
+                    format!("{ctx}, step {t}"),
+                    format!("{x} must be a non-negative number of radians"),
+                ));
+            }
         }
         for (i, o) in self.obstacles.iter().enumerate() {
             let ctx = format!("obstacle arm {i} (`{}`)", o.arm.name());
@@ -846,7 +946,14 @@ impl WorldBuilder {
                 (start, links)
             })
             .collect();
-        let rules = self.pair_rules(&obstacle_shapes)?;
+        let mut rules = self.pair_rules(&obstacle_shapes)?;
+        let widest_spread = fill_spreads(
+            &mut slices,
+            &self.obstacles,
+            &obstacle_shapes,
+            &self.spreads,
+        );
+        rules.widest += widest_spread;
         let movers = Movers {
             arms: &self.obstacles,
             bodies: &bodies,
@@ -915,6 +1022,7 @@ impl WorldBuilder {
             rules,
             margins: self.margins,
             allowed_contacts: self.allowed_contacts,
+            spreads: self.spreads,
             obstacle_moving_from,
             statics,
             slices,
@@ -1003,7 +1111,7 @@ impl Scene {
                 |j| {
                     let (k, l) = r.slice_owner[j];
                     self.pair_tested(link, Some((k, l)))
-                        .then(|| r.slice_clearance[j])
+                        .then(|| r.slice_clearance[j] + slice.spread_of(j))
                 },
                 open,
             )
@@ -1194,7 +1302,8 @@ impl World {
     /// the same arms. Everything else — the ego, the static and moving shapes, the clearances,
     /// the time model — is kept; the horizon grows to the longest trajectory. A prediction of
     /// the wrong shape (another number of arms, a configuration of the wrong dimension, NaN,
-    /// outside the arm's limits) is refused, naming the arm and the step.
+    /// outside the arm's limits) is refused, naming the arm and the step. The arms' spreads
+    /// ([`WorldBuilder::obstacle_spread`]) are kept too.
     pub fn with_obstacle_trajectories(&self, trajectories: &[Vec<Vec<f64>>]) -> Result<World> {
         let s = &*self.scene;
         if trajectories.len() != s.obstacles.len() {
@@ -1217,7 +1326,43 @@ impl World {
                 trajectory: t.clone(),
             })
             .collect();
-        self.with_obstacle_arms(arms, 0.0)
+        self.with_predicted_arms(arms, s.spreads.clone(), 0.0)
+    }
+
+    /// Whether some obstacle arm is known only to within a spread
+    /// ([`WorldBuilder::obstacle_spread`]).
+    pub fn has_spreads(&self) -> bool {
+        self.scene
+            .spreads
+            .iter()
+            .any(|(_, s)| s.iter().any(|&x| x > 0.0))
+    }
+
+    /// This world with every obstacle arm on its predicted trajectory exactly (the spreads
+    /// dropped, everything else kept): the best guess inside the set.
+    pub fn without_spreads(&self) -> Result<World> {
+        self.with_spreads_scaled(0.0)
+    }
+
+    /// This world with every spread scaled by `factor` (in `[0, 1]`: a smaller set inside the
+    /// one given; zero drops them), everything else kept.
+    pub fn with_spreads_scaled(&self, factor: f64) -> Result<World> {
+        if !(0.0..=1.0).contains(&factor) {
+            return Err(RobotError::spec(
+                "spread",
+                format!("a factor of {factor} is not in [0, 1]"),
+            ));
+        }
+        let spreads = if factor == 0.0 {
+            Vec::new()
+        } else {
+            self.scene
+                .spreads
+                .iter()
+                .map(|(arm, s)| (*arm, s.iter().map(|x| x * factor).collect()))
+                .collect()
+        };
+        self.with_predicted_arms(self.scene.obstacles.clone(), spreads, 0.0)
     }
 
     /// This world with `arms` as its obstacle arms (the first ones standing for its own, in
@@ -1227,6 +1372,17 @@ impl World {
     /// the error of a prediction): [`World::with_obstacle_trajectories`] with room for more
     /// arms (copies of a predicted arm on other trajectories it may follow, say).
     pub fn with_obstacle_arms(&self, arms: Vec<ObstacleArm>, margin: f64) -> Result<World> {
+        self.with_predicted_arms(arms, Vec::new(), margin)
+    }
+
+    /// [`World::with_obstacle_arms`] with each arm `i` of `spreads` (arm, spread) known only to
+    /// within its spread ([`WorldBuilder::obstacle_spread`]): a prediction as a set.
+    pub fn with_predicted_arms(
+        &self,
+        arms: Vec<ObstacleArm>,
+        spreads: Vec<(usize, Vec<f64>)>,
+        margin: f64,
+    ) -> Result<World> {
         if !(margin.is_finite() && margin >= 0.0) {
             return Err(RobotError::spec(
                 "prediction",
@@ -1250,6 +1406,9 @@ impl World {
                 b = b.obstacle_clearance(ObstacleId::Arm(i), margin);
             }
             b = b.obstacle(a);
+        }
+        for (arm, spread) in spreads {
+            b = b.obstacle_spread(arm, spread);
         }
         b.build()
     }
