@@ -69,6 +69,11 @@ impl RunOutcome {
 pub struct ScenarioOutcome {
     /// SIPP's arrival on the true trajectories (`None`: no plan exists on the roadmap).
     pub omniscient_arrival: Option<usize>,
+    /// Whether some motion on the roadmap keeps clear of the true obstacles throughout: the
+    /// omniscient SIPP's plan, or else a way to a refuge on the true trajectories
+    /// ([`crate::refuge::nearest_refuge`]). Where none does, no planner can avoid a collision.
+    #[serde(default)]
+    pub survivable: bool,
     /// The replanner's execution.
     pub replanning: RunOutcome,
     /// The plan-once baseline's execution.
@@ -144,6 +149,15 @@ pub fn run_scenario(
         .result
         .ok()
         .and_then(|p| p.arrival_time());
+    let survivable = omniscient_arrival.is_some()
+        || crate::refuge::nearest_refuge(
+            &true_world,
+            problem.roadmap(),
+            problem.start(),
+            start,
+            None,
+        )?
+        .is_some();
     // the first plan, made once: followed blindly by one copy, revised by the other
     // planned against the first prediction as the truth gives it (its margin, its sets), not
     // the bare nominal world: the first steps run before any revision
@@ -204,6 +218,7 @@ pub fn run_scenario(
     let revisions = session.revisions();
     Ok(ScenarioOutcome {
         omniscient_arrival,
+        survivable,
         replanning,
         plan_once,
         first_plan_ms: session.first_plan().1,
@@ -234,6 +249,11 @@ pub struct Summary {
     /// Those among the problems the omniscient SIPP solves (the others may leave no escape to
     /// anyone who does not know the future: the start itself hit at once, say).
     pub replanning_collisions_solvable: usize,
+    /// Scenarios in which some motion keeps clear of the true obstacles
+    /// ([`ScenarioOutcome::survivable`]).
+    pub survivable: usize,
+    /// Replanning executions that touched a true obstacle among those.
+    pub replanning_collisions_survivable: usize,
     /// Scenarios whose first plan kept clear of the whole first prediction
     /// ([`ScenarioOutcome::safe_start`]).
     pub safe_starts: usize,
@@ -314,6 +334,11 @@ impl Summary {
             replanning_collisions_solvable: outcomes
                 .iter()
                 .filter(|o| o.replanning.collision.is_some() && o.omniscient_arrival.is_some())
+                .count(),
+            survivable: outcomes.iter().filter(|o| o.survivable).count(),
+            replanning_collisions_survivable: outcomes
+                .iter()
+                .filter(|o| o.replanning.collision.is_some() && o.survivable)
                 .count(),
             safe_starts: outcomes.iter().filter(|o| o.safe_start).count(),
             replanning_collisions_safe_start: outcomes

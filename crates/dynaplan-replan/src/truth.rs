@@ -2,6 +2,8 @@
 //! the revised predictions a planner receives.
 
 use dynaplan_robot::{ObstacleArm, RobotError, World};
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
 
 use crate::deviation::{Deviation, DeviationKind, Limits};
 
@@ -21,6 +23,57 @@ pub struct Truth {
     spread: Option<Option<usize>>,
 }
 
+/// The most draws of a new goal that keeps clear of the ego's base ([`Truth::draw`]).
+pub const NEW_GOAL_DRAWS: u64 = 32;
+
+/// Configurations of the ego [`hits_ego_base`] samples for one that is free.
+const ROOM_SAMPLES: usize = 256;
+
+/// Whether obstacle arm `arm` of `world` on `trajectory` (the others on theirs) leaves the ego
+/// no room at some step from `from` on: runs into its links that never move
+/// ([`World::ego_base_hit`]), or touches every one of [`ROOM_SAMPLES`] configurations drawn
+/// over the ego's limits (an arm parked in the robot's base column, say). A world refusing
+/// the trajectory counts as leaving no room.
+fn hits_ego_base(world: &World, arm: usize, trajectory: &[Vec<f64>], from: usize) -> bool {
+    let mut all: Vec<Vec<Vec<f64>>> = world
+        .obstacles()
+        .iter()
+        .map(|o| o.trajectory.clone())
+        .collect();
+    all[arm] = trajectory.to_vec();
+    let Ok(w) = world.with_obstacle_trajectories(&all) else {
+        return true;
+    };
+    let end = w.horizon();
+    if from >= end {
+        return false;
+    }
+    if (from..end).any(|t| w.ego_base_hit(t)) {
+        return true;
+    }
+    // the steps at which some sampled configuration is free
+    let mut rng = ChaCha8Rng::seed_from_u64(0x0e90_ba5e);
+    let dofs = w.ego().chain().dofs();
+    let mut room = vec![false; end - from];
+    let mut free = Vec::new();
+    for _ in 0..ROOM_SAMPLES {
+        let q: Vec<f64> = dofs
+            .iter()
+            .map(|d| rng.random_range(d.lower..=d.upper))
+            .collect();
+        if w.free_steps(&q, from..end, &mut free).is_err() {
+            return true;
+        }
+        for (r, f) in room.iter_mut().zip(&free) {
+            *r |= *f;
+        }
+        if room.iter().all(|r| *r) {
+            return false;
+        }
+    }
+    true
+}
+
 /// Arm `arm`'s seed of a truth drawn from `seed`.
 fn arm_seed(seed: u64, arm: usize) -> u64 {
     let mut z = seed ^ (arm as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
@@ -31,7 +84,10 @@ fn arm_seed(seed: u64, arm: usize) -> u64 {
 
 impl Truth {
     /// Every obstacle arm of `world` deviating by `kind`, drawn from `seed` (each arm its own
-    /// draw). The world's moving rigid shapes keep to their keyframes.
+    /// draw). The world's moving rigid shapes keep to their keyframes. A new goal is drawn
+    /// again (up to [`NEW_GOAL_DRAWS`] times) while its motion would run the arm into the
+    /// ego's base ([`World::ego_base_hit`]): a task no cell gives an arm, and a collision no
+    /// motion of the robot could avoid.
     pub fn draw(world: &World, kind: DeviationKind, seed: u64) -> Truth {
         let arms: Vec<(Vec<Vec<f64>>, Limits)> = world
             .obstacles()
@@ -51,7 +107,23 @@ impl Truth {
             .iter()
             .enumerate()
             .map(|(i, (nominal, limits))| {
-                Deviation::draw(kind, arm_seed(seed, i), nominal, limits, world.horizon())
+                let draw = |attempt: u64| {
+                    let s = arm_seed(seed, i) ^ attempt.wrapping_mul(0xd1b5_4a32_d192_ed03);
+                    Deviation::draw(kind, s, nominal, limits, world.horizon())
+                };
+                if kind != DeviationKind::NewGoal {
+                    return draw(0);
+                }
+                (0..NEW_GOAL_DRAWS)
+                    .map(draw)
+                    .find(|d| {
+                        let from = match d {
+                            Deviation::NewGoal { at, .. } => *at,
+                            _ => 0,
+                        };
+                        !hits_ego_base(world, i, &d.truth(nominal, limits), from)
+                    })
+                    .unwrap_or_else(|| draw(0))
             })
             .collect();
         Truth {

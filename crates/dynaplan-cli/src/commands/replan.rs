@@ -279,7 +279,7 @@ pub fn run(a: ReplanArgs) -> CmdResult {
             .map_or(String::new(), |l| format!(", spread over {l} steps ahead"))
     );
     outln!(
-        "{:<12} {:>6} {:>13} {:>9} {:>11} {:>10} {:>9} {:>10} {:>8} {:>14} {:>14}",
+        "{:<12} {:>6} {:>13} {:>12} {:>11} {:>10} {:>9} {:>10} {:>8} {:>14} {:>14}",
         "deviation",
         "solved",
         "replanned",
@@ -295,13 +295,15 @@ pub fn run(a: ReplanArgs) -> CmdResult {
     for r in &rows {
         let s = &r.summary;
         outln!(
-            "{:<12} {:>6} {:>13} {:>9} {:>11} {:>10} {:>9} {:>10.3} {:>8} {:>6.2}/{:<7.2} {:>6.2}/{:<7.2}",
+            "{:<12} {:>6} {:>13} {:>12} {:>11} {:>10} {:>9} {:>10.3} {:>8} {:>6.2}/{:<7.2} {:>6.2}/{:<7.2}",
             r.deviation.name(),
             s.omniscient_solved,
             format!("{} ({:.3})", s.replanning_success, s.success_vs_omniscient),
             format!(
-                "{} ({})",
-                s.replanning_collisions, s.replanning_collisions_solvable
+                "{} ({}, {})",
+                s.replanning_collisions,
+                s.replanning_collisions_solvable,
+                s.replanning_collisions_survivable
             ),
             format!("{}/{}", s.replanning_collisions_safe_start, s.safe_starts),
             s.plan_once_success,
@@ -315,7 +317,8 @@ pub fn run(a: ReplanArgs) -> CmdResult {
         );
     }
     outln!(
-        "(collide*: all, and in brackets among the problems the omniscient SIPP solves; \
+        "(collide*: all, and in brackets among the problems the omniscient SIPP solves and \
+         among those where some motion avoids the true obstacles; \
          safe-start: collisions among the runs whose first plan kept clear of the whole first \
          prediction, and how many those are)"
     );

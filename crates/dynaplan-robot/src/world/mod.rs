@@ -1222,6 +1222,17 @@ impl World {
         &self.scene.shapes
     }
 
+    /// Whether an obstacle touches the ego's links that never move (its base, and the links
+    /// fixed to it) at step `t`, or, in the continuous model, during `[t, t + 1]`: then no
+    /// configuration of the ego is free then, whatever a planner does. Not counted.
+    pub fn ego_base_hit(&self, t: usize) -> bool {
+        let s = &*self.scene;
+        let i = t.min(s.fixed_links_hit.len() - 1);
+        s.fixed_links_hit[i]
+            || (s.time_model == TimeModel::Continuous
+                && !s.intervals[t.min(s.intervals.len() - 1)].fixed_links_clear)
+    }
+
     /// The horizon `T`: the obstacles move during steps `0..T` and rest from step `T − 1` on
     /// (plans may arrive later).
     pub fn horizon(&self) -> usize {
