@@ -2,11 +2,13 @@
 //! sharing every collision answer between them.
 
 use std::sync::Arc;
+use std::time::Instant;
 
 use crate::cache::CheckCache;
 use crate::plan::PlanFailure;
 use crate::planner::{Planner, PlannerOutput};
 use crate::problem::Problem;
+use crate::termination::Termination;
 
 /// Runs `first`; if it finds no plan, runs `then` on the same problem. Both see the problem
 /// through one [`CheckCache`], so `then` pays only for the checks `first` did not make. With a
@@ -68,5 +70,37 @@ impl Planner for Fallback {
             result: then.result,
             expanded_states: first.expanded_states + then.expanded_states,
         }
+    }
+
+    /// [`Fallback::plan`] within `until`: each stage under what the one before left of it (a
+    /// stage that takes no limit runs to its end).
+    fn plan_until(&self, problem: &Problem, until: &Termination) -> Option<PlannerOutput> {
+        let started = Instant::now();
+        let cached = match through_one_cache(problem) {
+            Ok(p) => p,
+            Err(out) => return Some(out),
+        };
+        let first = self
+            .first
+            .plan_until(&cached, until)
+            .unwrap_or_else(|| self.first.plan(&cached));
+        if matches!(first.result, Ok(_) | Err(PlanFailure::Invalid(_))) {
+            return Some(first);
+        }
+        let left = Termination {
+            attempts: until.attempts,
+            expansions: until
+                .expansions
+                .map(|n| n.saturating_sub(first.expanded_states)),
+            wall: until.wall.map(|w| w.saturating_sub(started.elapsed())),
+        };
+        let then = self
+            .then
+            .plan_until(&cached, &left)
+            .unwrap_or_else(|| self.then.plan(&cached));
+        Some(PlannerOutput {
+            result: then.result,
+            expanded_states: first.expanded_states + then.expanded_states,
+        })
     }
 }

@@ -89,6 +89,12 @@ impl TerminationClock {
         }
     }
 
+    /// Whether its wall time is spent (never without a wall limit): what a search asks between
+    /// the steps its budgets do not count (a state popped and found blocked, say).
+    pub fn out_of_time(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
     /// The limits this clock runs.
     pub fn limits(&self) -> &Termination {
         &self.limits

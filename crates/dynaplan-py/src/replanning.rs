@@ -143,15 +143,29 @@ pub struct PyReplanner {
 #[pymethods]
 impl PyReplanner {
     /// Starts executing `problem` with `planner` (a `Planner`, or a name; default
-    /// `lazy-sipp`): plans it once.
+    /// `lazy-sipp`): plans it once. `deadline_ms` bounds each revision's wall time (its
+    /// searches stop there; the robot keeps its old schedule while that is free, and
+    /// `unresolved` asks for a revision at the next step).
     #[new]
-    #[pyo3(signature = (problem, planner=None, neighbours=10))]
+    #[pyo3(signature = (problem, planner=None, neighbours=10, deadline_ms=None))]
     fn new(
         py: Python<'_>,
         problem: &PyProblem,
         planner: Option<Bound<'_, PyAny>>,
         neighbours: usize,
+        deadline_ms: Option<f64>,
     ) -> PyResult<PyReplanner> {
+        let deadline = match deadline_ms {
+            None => None,
+            Some(ms) if ms.is_finite() && ms > 0.0 => {
+                Some(std::time::Duration::from_secs_f64(ms / 1e3))
+            }
+            Some(ms) => {
+                return Err(library(format!(
+                    "deadline_ms {ms} must be a positive number of milliseconds"
+                )));
+            }
+        };
         let named = match &planner {
             None => Ok("lazy-sipp".to_string()),
             Some(p) => p.extract::<String>(),
@@ -165,6 +179,7 @@ impl PyReplanner {
             planner,
             ReplanConfig {
                 neighbours,
+                deadline,
                 ..ReplanConfig::default()
             },
         );
@@ -188,6 +203,13 @@ impl PyReplanner {
     #[getter]
     fn arrived(&self) -> bool {
         self.session.arrived()
+    }
+
+    /// Whether the last revision ran out of its deadline before it found a plan: revise again
+    /// at the next step.
+    #[getter]
+    fn unresolved(&self) -> bool {
+        self.session.unresolved()
     }
 
     /// The robot's configuration.

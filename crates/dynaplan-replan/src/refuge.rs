@@ -11,18 +11,21 @@
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::time::Instant;
 
 use dynaplan_core::{Plan, Roadmap, Waypoint};
 use dynaplan_robot::{RobotError, World};
 
 /// The earliest plan from vertex `start` of `roadmap` at step `t0` to a refuge (module docs),
-/// `None` when there is none or `budget` states (if any) were expanded first.
+/// `None` when there is none, or `budget` states (if any) were expanded first, or the
+/// `deadline` (if any) passed first.
 pub fn nearest_refuge(
     world: &World,
     roadmap: &Roadmap,
     start: u32,
     t0: usize,
     budget: Option<u64>,
+    deadline: Option<Instant>,
 ) -> Result<Option<Plan>, RobotError> {
     let rest = world.horizon().saturating_sub(1).max(t0);
     let n = roadmap.len();
@@ -55,6 +58,9 @@ pub fn nearest_refuge(
     seen[slot(start, t0)] = true;
     let mut expanded = 0u64;
     while let Some(Reverse((t, v))) = open.pop() {
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            return Ok(None);
+        }
         if safe(v)?.is_some_and(|s| s <= t) {
             return Ok(Some(rebuild(&parent, &slot, (v, t), t0, start)));
         }

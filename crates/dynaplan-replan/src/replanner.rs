@@ -16,11 +16,15 @@
 //! again. [`Session::advance`] moves one step.
 
 use std::sync::Arc;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use dynaplan_core::cspace::{distance, interpolate_into};
 use dynaplan_core::{GoalTest, Plan, Planner, Problem, Roadmap};
 use dynaplan_robot::{RobotError, World};
+
+/// The share of a revision's deadline ([`ReplanConfig::deadline`]) its searches to the goal
+/// leave to the search for a refuge.
+pub const REFUGE_SHARE: f64 = 0.5;
 
 /// The fractions of a prediction's spreads tried, in order, where no plan keeps clear of the
 /// whole set (the last, zero, is the best guess alone).
@@ -65,6 +69,12 @@ pub struct ReplanConfig {
     /// search cut short counts as finding nothing, so the robot makes for a refuge: a bound on
     /// the latency that costs completeness.
     pub budget: Option<u64>,
+    /// The most wall time one revision may take (its searches stop there); `None`: no limit.
+    /// A revision out of time with no new plan keeps the old schedule while its next step is
+    /// free as predicted (else holds), and asks for another revision at the next step
+    /// ([`Session::unresolved`]): a bound on the latency that costs completeness where the
+    /// searches need longer.
+    pub deadline: Option<Duration>,
 }
 
 impl Default for ReplanConfig {
@@ -72,6 +82,7 @@ impl Default for ReplanConfig {
         ReplanConfig {
             neighbours: 10,
             budget: None,
+            deadline: None,
         }
     }
 }
@@ -129,6 +140,9 @@ impl Replanner {
             first_plan: None,
             first_plan_in_set: false,
             budget_left: None,
+            deadline_at: None,
+            cut_short: false,
+            unresolved: false,
             last_plan_in_set: false,
         };
         let clock = Instant::now();
@@ -228,6 +242,12 @@ pub struct Session {
     first_plan_in_set: bool,
     /// Expansions left to the current revision's searches.
     budget_left: Option<u64>,
+    /// When the current revision's time is up.
+    deadline_at: Option<Instant>,
+    /// Whether a search of the current revision was cut short by its deadline.
+    cut_short: bool,
+    /// Whether the last revision ran out of time before it found a plan.
+    unresolved: bool,
     /// Whether the last replan kept clear of the whole predicted set (a plan to the goal or
     /// a refuge in the world as given, not in its best guess; see `Session::replan`).
     last_plan_in_set: bool,
@@ -238,13 +258,34 @@ impl Session {
     /// spent.
     fn search(&mut self, problem: &Problem) -> Option<Result<Plan, dynaplan_core::PlanFailure>> {
         let planner = &self.replanner.planner;
-        let out = match self.budget_left {
-            None => planner.plan(problem),
-            Some(0) => return None,
-            Some(left) => planner
-                .plan_until(problem, &dynaplan_core::Termination::after_expansions(left))
-                .unwrap_or_else(|| planner.plan(problem)),
+        // the searches to the goal leave a share of the deadline to the search for a refuge
+        let reserve = self
+            .replanner
+            .config
+            .deadline
+            .map_or(Duration::ZERO, |d| d.mul_f64(REFUGE_SHARE));
+        let wall = self
+            .deadline_at
+            .map(|d| d.saturating_duration_since(Instant::now() + reserve));
+        if self.budget_left == Some(0) || wall == Some(Duration::ZERO) {
+            self.cut_short |= wall == Some(Duration::ZERO);
+            return None;
+        }
+        let out = if self.budget_left.is_none() && wall.is_none() {
+            planner.plan(problem)
+        } else {
+            let until = dynaplan_core::Termination {
+                attempts: None,
+                expansions: self.budget_left,
+                wall,
+            };
+            planner
+                .plan_until(problem, &until)
+                .unwrap_or_else(|| planner.plan(problem))
         };
+        if matches!(out.result, Err(dynaplan_core::PlanFailure::OutOfTime { .. })) {
+            self.cut_short = true;
+        }
         if let Some(left) = self.budget_left.as_mut() {
             *left = left.saturating_sub(out.expanded_states.max(1));
         }
@@ -279,6 +320,13 @@ impl Session {
     /// Whether the first plan was found, and its wall time (milliseconds).
     pub fn first_plan(&self) -> (bool, f64) {
         self.first_plan.unwrap_or((false, 0.0))
+    }
+
+    /// Whether the last revision ran out of time ([`ReplanConfig::deadline`]) before it found a
+    /// plan: the robot keeps its old schedule (or holds) and wants another revision at the
+    /// next step.
+    pub fn unresolved(&self) -> bool {
+        self.unresolved
     }
 
     /// Whether the first plan (to the goal, or to a refuge) kept clear of the whole first
@@ -333,10 +381,14 @@ impl Session {
             self.schedule.clone(),
         );
         self.budget_left = self.replanner.config.budget;
+        self.deadline_at = self.replanner.config.deadline.map(|d| clock + d);
+        self.cut_short = false;
+        self.unresolved = false;
         let outcome = self
             .schedule_holds()
             .and_then(|valid| Ok((valid, valid || self.replan()?)));
         self.budget_left = None;
+        self.deadline_at = None;
         let (still_valid, plan_found) = match outcome {
             Ok(o) => o,
             Err(e) => {
@@ -404,6 +456,16 @@ impl Session {
                 }
             }
         }
+        if self.cut_short {
+            // out of time: the old schedule while its next step is free as predicted, else
+            // a hold where that is, and another try at the next step
+            self.unresolved = true;
+            let t = self.step;
+            let (a, b) = (self.schedule.at(t).to_vec(), self.schedule.at(t + 1).to_vec());
+            if world.is_free_between(&a, &b, t)? && world.is_free(&b, t + 1)? {
+                return Ok(false);
+            }
+        }
         self.schedule = Schedule::hold(&self.q, self.step);
         Ok(false)
     }
@@ -433,7 +495,11 @@ impl Session {
             start,
             self.step,
             self.replanner.config.budget,
+            self.deadline_at,
         )?;
+        if refuge.is_none() && self.deadline_at.is_some_and(|d| Instant::now() >= d) {
+            self.cut_short = true;
+        }
         Ok(refuge.map(|plan| {
             self.schedule = Schedule::of(&plan, &roadmap);
             false

@@ -156,6 +156,7 @@ pub fn run_scenario(
             problem.start(),
             start,
             None,
+            None,
         )?
         .is_some();
     // the first plan, made once: followed blindly by one copy, revised by the other
@@ -191,7 +192,9 @@ pub fn run_scenario(
     let mut prediction_ms = Vec::new();
     loop {
         let t = session.step();
-        if t > start && (t % config.every.max(1) == 0 || events.contains(&t)) {
+        if t > start
+            && (t % config.every.max(1) == 0 || events.contains(&t) || session.unresolved())
+        {
             let clock = Instant::now();
             let world = Arc::new(truth.predicted_world(t)?);
             prediction_ms.push(clock.elapsed().as_secs_f64() * 1e3);

@@ -124,6 +124,7 @@ fn the_nearest_refuge_is_held_free_until_rest() {
                 problem.start(),
                 t0,
                 None,
+                None,
             )
             .unwrap() else {
                 continue;

@@ -117,6 +117,11 @@ fn search(problem: &Problem, until: &Termination) -> SearchResult {
         if is_closed(v, t, false) {
             continue;
         }
+        // a wall limit holds between expansions too: a pop found blocked is checked, not
+        // expanded
+        if clock.out_of_time() {
+            return Ok((Err(clock.reached(0, expanded).unwrap_or(PlanFailure::NoPath)), expanded));
+        }
         // the lazy check of the motion into this state
         // the end pose first (remembered, and shared by every motion into it), then the
         // interior of the edge; the start pose was checked when the parent was popped

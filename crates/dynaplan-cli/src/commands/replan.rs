@@ -70,6 +70,11 @@ pub struct ReplanArgs {
     /// for a refuge as many again): a bound on the latency, at the cost of completeness.
     #[arg(long, value_name = "STATES")]
     search_budget: Option<u64>,
+    /// The most wall time one revision may take (milliseconds): its searches stop there, the
+    /// robot keeping its old schedule while that is free (else holding) and revising again at
+    /// the next step. A bound on the latency, at the cost of completeness.
+    #[arg(long, value_name = "MS")]
+    deadline: Option<f64>,
     /// Metres of extra clearance the predictions keep around every obstacle arm (a margin for
     /// their error; the truth is judged without it).
     #[arg(
@@ -146,6 +151,15 @@ pub fn run(a: ReplanArgs) -> CmdResult {
     if a.every == 0 {
         return Err("--every must be at least 1 step".into());
     }
+    let deadline = match a.deadline {
+        None => None,
+        Some(ms) if ms.is_finite() && ms > 0.0 => {
+            Some(std::time::Duration::from_secs_f64(ms / 1e3))
+        }
+        Some(ms) => {
+            return Err(format!("--deadline {ms} must be a positive number of milliseconds").into());
+        }
+    };
     if !(a.margin.is_finite() && a.margin >= 0.0) {
         return Err(format!(
             "--margin {} must be a non-negative number of metres",
@@ -214,6 +228,7 @@ pub fn run(a: ReplanArgs) -> CmdResult {
         ReplanConfig {
             neighbours: a.neighbours,
             budget: a.search_budget,
+            deadline,
         },
     );
     let config = ScenarioConfig {
