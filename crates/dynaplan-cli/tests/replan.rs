@@ -69,3 +69,52 @@ fn bad_settings_are_refused_in_one_line() {
         assert!(err.contains(says), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn sets_and_a_deadline_run_and_bad_ones_are_refused() {
+    let scene = scene();
+    let out = dynaplan(&[
+        "replan",
+        "--scene",
+        &scene,
+        "--truths",
+        "1",
+        "--deviations",
+        "random-walk",
+        "--spread",
+        "1",
+        "--deadline",
+        "4",
+        "--json",
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["spread"], "1");
+    assert!(report["rows"][0]["safe_starts"].is_number());
+    for (args, says) in [
+        (
+            vec!["--spread", "soon"],
+            "`soon` is neither a number of steps nor `all`",
+        ),
+        (
+            vec!["--deadline", "0"],
+            "--deadline 0 must be a positive number",
+        ),
+        (
+            vec!["--deadline=-3"],
+            "--deadline -3 must be a positive number",
+        ),
+    ] {
+        let mut all = vec!["replan", "--scene", &scene];
+        all.extend(args.iter().copied());
+        let out = dynaplan(&all);
+        assert_ne!(out.status.code(), Some(0), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}

@@ -59,3 +59,30 @@ def test_bad_revisions_raise_one_clear_error(problems):
         dynaplan.Truth(problem, "teleport")
     # nothing lost: the loop goes on
     assert r.revise(2, truth.predicted_trajectories(2))["plan_found"]
+
+
+def test_predictions_as_sets_and_a_deadline(problems):
+    problem = problems[3]
+    truth = dynaplan.Truth(problem, "random-walk", seed=4)
+    spreads = truth.spreads(5, lookahead=1)
+    assert len(spreads) == 1 and spreads[0].shape == (len(truth.predicted_trajectories(5)[0]),)
+    assert spreads[0][5] == 0.0 and spreads[0].max() > 0.0
+    assert dynaplan.Truth(problem, "stop", seed=4).spreads(5) == [None]
+    r = dynaplan.Replanner(problem, "lazy-sipp", deadline_ms=50.0)
+    for _ in range(5):
+        r.advance()
+    out = r.revise(5, truth.predicted_trajectories(5), spreads=spreads)
+    assert set(out) == {"still_valid", "replanned", "plan_found", "latency_ms"}
+    assert isinstance(r.unresolved, bool)
+    with pytest.raises(dynaplan.DynaplanError, match="2 spreads given"):
+        r.revise(5, truth.predicted_trajectories(5), spreads=[None, None])
+    bad = [spreads[0].copy()]
+    bad[0][7] = np.nan
+    with pytest.raises(dynaplan.DynaplanError, match="spread of obstacle arm 0, step 7"):
+        r.revise(5, truth.predicted_trajectories(5), spreads=bad)
+    with pytest.raises(dynaplan.DynaplanError, match="deadline_ms 0"):
+        dynaplan.Replanner(problem, deadline_ms=0.0)
+    s = dynaplan.replan_scenario(problem, "random-walk", seed=4, spread=1)
+    assert set(s["replanning"]) == {"reached", "arrival", "collision", "success"}
+    with pytest.raises(dynaplan.DynaplanError, match="spread must be"):
+        dynaplan.replan_scenario(problem, "random-walk", spread="soon")

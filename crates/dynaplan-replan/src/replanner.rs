@@ -283,7 +283,10 @@ impl Session {
                 .plan_until(problem, &until)
                 .unwrap_or_else(|| planner.plan(problem))
         };
-        if matches!(out.result, Err(dynaplan_core::PlanFailure::OutOfTime { .. })) {
+        if matches!(
+            out.result,
+            Err(dynaplan_core::PlanFailure::OutOfTime { .. })
+        ) {
             self.cut_short = true;
         }
         if let Some(left) = self.budget_left.as_mut() {
@@ -461,7 +464,10 @@ impl Session {
             // a hold where that is, and another try at the next step
             self.unresolved = true;
             let t = self.step;
-            let (a, b) = (self.schedule.at(t).to_vec(), self.schedule.at(t + 1).to_vec());
+            let (a, b) = (
+                self.schedule.at(t).to_vec(),
+                self.schedule.at(t + 1).to_vec(),
+            );
             if world.is_free_between(&a, &b, t)? && world.is_free(&b, t + 1)? {
                 return Ok(false);
             }

@@ -147,3 +147,138 @@ fn the_nearest_refuge_is_held_free_until_rest() {
     }
     assert!(found >= 12, "{found} refuges found");
 }
+
+/// The random walk's spread is a true bound of its error: at every revision, every true
+/// configuration lies within the predicted one plus the spread on every joint, the spread is
+/// zero now and grows no further than its lookahead.
+#[test]
+fn the_random_walk_stays_inside_its_predicted_spread() {
+    let generator = dynaplan_testkit::generator_in("kuka7", 120, 10, TimeModel::Continuous);
+    let instance = dynaplan_testkit::accepted(&generator, 1, false);
+    for seed in 0..12 {
+        let truth = Truth::draw(&instance.world, DeviationKind::RandomWalk, seed);
+        let real = &truth.true_trajectories()[0];
+        let d = &truth.deviations()[0];
+        for r in [0, 3, 11, 25] {
+            let predicted = &truth.predicted_trajectories(r)[0];
+            let spread = d.spread(r, predicted.len(), None).unwrap();
+            assert!(spread[..=r.min(spread.len() - 1)].iter().all(|s| *s == 0.0));
+            for (t, (p, q)) in predicted.iter().zip(real).enumerate() {
+                for (a, b) in p.iter().zip(q) {
+                    assert!(
+                        (a - b).abs() <= spread[t] + 1e-12,
+                        "seed {seed}, revision {r}, step {t}: off by {} beyond {}",
+                        (a - b).abs(),
+                        spread[t]
+                    );
+                }
+            }
+            let capped = d.spread(r, predicted.len(), Some(2)).unwrap();
+            let most = 2.0 * dynaplan_replan::deviation::random_walk_bound();
+            assert!(capped.iter().all(|s| *s <= most + 1e-12));
+        }
+        // the other kinds carry no spread
+        let stop = Truth::draw(&instance.world, DeviationKind::Stop, seed);
+        assert!(stop.deviations()[0].spread(0, 10, None).is_none());
+    }
+}
+
+/// Regression: a new goal drawn in a random direction could park the obstacle arm in the
+/// robot's base column, leaving no roadmap vertex free at rest (every kuka7 run of such a truth
+/// "collided", whatever the replanner did). A drawn new goal now leaves the robot room at every
+/// step.
+#[test]
+fn regression_a_new_goal_never_parks_the_arm_where_no_configuration_is_free() {
+    let generator = dynaplan_testkit::generator_in("kuka7", 200, 10, TimeModel::Continuous);
+    for seed in 0..60 {
+        let instance = dynaplan_testkit::accepted(&generator, seed, false);
+        let roadmap = instance.problem.roadmap();
+        let truth = Truth::draw(&instance.world, DeviationKind::NewGoal, seed);
+        let world = truth.true_world().unwrap();
+        for t in 0..world.horizon() {
+            assert!(!world.ego_base_hit(t), "seed {seed}, step {t}");
+        }
+        let rest = world.horizon() - 1;
+        let free = (0..roadmap.len() as u32)
+            .filter(|&v| world.is_free(roadmap.vertex(v), rest).unwrap())
+            .count();
+        assert!(free > 0, "seed {seed}: no vertex free at rest");
+    }
+}
+
+/// A random walk kept clear of its spread: where the first plan keeps clear of the whole first
+/// prediction, the replanner never touches the true obstacle (on these problems; capped sets
+/// guarantee nothing in general), and the first plan is made against the prediction as given.
+#[test]
+fn a_start_clear_of_the_random_walks_sets_is_not_hit() {
+    let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
+    let replanner = Replanner::new(Arc::new(LazySipp), ReplanConfig::default());
+    let mut safe = 0;
+    for seed in 0..16 {
+        let instance = dynaplan_testkit::accepted(&generator, seed, false);
+        let truth =
+            Truth::draw(&instance.world, DeviationKind::RandomWalk, seed).with_spread(Some(1));
+        let out = run_scenario(
+            &instance.problem,
+            &instance.world,
+            &truth,
+            &replanner,
+            &ScenarioConfig::default(),
+        )
+        .unwrap();
+        if out.safe_start {
+            safe += 1;
+            assert_eq!(out.replanning.collision, None, "seed {seed}");
+        }
+    }
+    assert!(safe >= 8, "{safe} safe starts");
+}
+
+/// A revision out of time: no plan, the robot keeps its old schedule while its next step is
+/// free (or holds), and the session asks for a revision at the next step; given time, the same
+/// revision replans.
+#[test]
+fn a_revision_out_of_time_keeps_the_schedule_and_asks_again() {
+    let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
+    let hurried = Replanner::new(
+        Arc::new(LazySipp),
+        ReplanConfig {
+            deadline: Some(std::time::Duration::from_nanos(1)),
+            ..ReplanConfig::default()
+        },
+    );
+    let patient = Replanner::new(Arc::new(LazySipp), ReplanConfig::default());
+    let mut tried = 0;
+    for seed in 0..40u64 {
+        let instance = dynaplan_testkit::accepted(&generator, seed, false);
+        let truth = Truth::draw(&instance.world, DeviationKind::Speed, seed);
+        let mut session = hurried
+            .start(&instance.problem, instance.world.clone())
+            .unwrap();
+        let mut other = patient
+            .start(&instance.problem, instance.world.clone())
+            .unwrap();
+        for _ in 0..5 {
+            session.advance();
+            other.advance();
+        }
+        let world = Arc::new(truth.predicted_world(5).unwrap());
+        let before = session.schedule_end();
+        let r = session.revise(5, world.clone()).unwrap();
+        if r.still_valid {
+            assert!(!session.unresolved());
+            continue;
+        }
+        tried += 1;
+        assert!(!r.plan_found && session.unresolved(), "seed {seed}");
+        // kept (its next step free) or holding where it is
+        let end = session.schedule_end();
+        assert!(
+            end == before || end == 5,
+            "seed {seed}: schedule ends at {end}"
+        );
+        let given_time = other.revise(5, world).unwrap();
+        assert!(!given_time.still_valid && !other.unresolved());
+    }
+    assert!(tried >= 2, "{tried} revisions needed a replan");
+}

@@ -120,7 +120,10 @@ fn search(problem: &Problem, until: &Termination) -> SearchResult {
         // a wall limit holds between expansions too: a pop found blocked is checked, not
         // expanded
         if clock.out_of_time() {
-            return Ok((Err(clock.reached(0, expanded).unwrap_or(PlanFailure::NoPath)), expanded));
+            return Ok((
+                Err(clock.reached(0, expanded).unwrap_or(PlanFailure::NoPath)),
+                expanded,
+            ));
         }
         // the lazy check of the motion into this state
         // the end pose first (remembered, and shared by every motion into it), then the

@@ -157,7 +157,9 @@ pub fn run(a: ReplanArgs) -> CmdResult {
             Some(std::time::Duration::from_secs_f64(ms / 1e3))
         }
         Some(ms) => {
-            return Err(format!("--deadline {ms} must be a positive number of milliseconds").into());
+            return Err(
+                format!("--deadline {ms} must be a positive number of milliseconds").into(),
+            );
         }
     };
     if !(a.margin.is_finite() && a.margin >= 0.0) {

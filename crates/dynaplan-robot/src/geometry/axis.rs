@@ -54,6 +54,32 @@ pub fn reach<S: Borrow<ExactShape>>(shape: &PlacedShape<S>, d: &V3) -> Option<f3
     }
 }
 
+/// A point of the shape farthest along `d` (world frame; `d` need not be unit): the point whose
+/// `d·p` is [`reach`]. `None` for a shape without a support function.
+pub fn support_point<S: Borrow<ExactShape>>(shape: &PlacedShape<S>, d: &V3) -> Option<V3> {
+    match &shape.kind {
+        ShapeKind::Round(r) => {
+            let end = if d.dot(&r.a) >= d.dot(&r.b) { r.a } else { r.b };
+            Some(end + d.try_normalize(0.0).unwrap_or_else(V3::zeros) * r.r)
+        }
+        ShapeKind::Box(b) => Some((0..3).fold(b.center, |p, i| {
+            let axis = b.rot.column(i).into_owned();
+            p + axis * b.half[i] * d.dot(&axis).signum()
+        })),
+        ShapeKind::Exact(e) => {
+            let pose = e.pose();
+            let local = pose.rot.transpose() * d;
+            let dir = Vector::new(local.x, local.y, local.z);
+            let part = e.part.borrow();
+            let p = match &part.climbing {
+                Some(c) => parry3d::shape::SupportMap::local_support_point(c, dir),
+                None => part.shape.as_support_map()?.local_support_point(dir),
+            };
+            Some(pose.pos + pose.rot * V3::new(p.x, p.y, p.z))
+        }
+    }
+}
+
 /// A direction worth trying before GJK for a pair with no remembered axis: from the closest
 /// point of `x`'s core segment (its bounding round shape's) to `y`'s. `None` where a shape has
 /// no bounding round shape or the cores meet.

@@ -173,9 +173,20 @@ pub(crate) fn gjk_within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
             GJKResult::ClosestPoints(p1, p2, _) => {
                 let gap = p2 - p1;
                 if gap.length() <= margin {
-                    (true, None)
-                } else {
-                    (false, gap.try_normalize().and_then(world))
+                    return (true, None);
+                }
+                // witnesses beyond the margin after a stall prove nothing by themselves: the
+                // gap along their direction does, or else the bounds of `distance_bounds`
+                // (regression test `regression_a_stalled_gjk_never_overstates_a_distance`)
+                let Some(dir) = gap.try_normalize().and_then(world) else {
+                    return (true, None);
+                };
+                if super::axis::separates(x, y, &dir, margin) {
+                    return (false, Some(dir));
+                }
+                match distance_bounds(x, y, &dir) {
+                    Some((lower, _, best)) if lower > margin => (false, Some(best)),
+                    _ => (true, None),
                 }
             }
             _ => (true, None),
@@ -223,18 +234,10 @@ pub(crate) fn gjk_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
             // parry 0.31's test gives up, calling the pair intersecting, when its bound stalls
             // short of a separating direction: two hulls millimetres apart can be "hit"
             // (regression test `regression_hulls_millimetres_apart_are_not_called_intersecting`).
-            // Its distance query's witnesses give an axis; where that axis proves a gap, the
-            // pair is apart.
-            let mut simplex = VoronoiSimplex::new();
-            let d = query::details::distance_support_map_support_map_with_params(
-                pos12,
-                gx,
-                gy,
-                &mut simplex,
-                None,
-            );
-            if d > 0.0
-                && let Some(axis) = world_direction(pos1, -simplex.project_origin_and_reduce())
+            // Its closest-points query's witnesses give an axis; where that axis proves a gap,
+            // the pair is apart.
+            if let Some((d, Some(axis))) = gjk_distance(x, y)
+                && d > 0.0
                 && super::axis::separates(x, y, &axis, 0.0)
             {
                 return Some((false, Some(axis)));
@@ -272,7 +275,36 @@ pub fn parry_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 /// `distance_support_map_support_map`, a hull through its climbing form), with the direction of
 /// its witness points (world frame, from `x` toward `y`, for `geometry::axis`; `None` where
 /// they meet): `None` for a pair the dispatcher sends elsewhere (a ball, two boxes).
+///
+/// Checked: where the gap along the witnesses' direction falls short of their distance by more
+/// than [`PARRY_DISTANCE_SLACK`], GJK stopped on a pair of points that are not the closest
+/// (parry 0.31 returns its last witnesses when its bound stalls: regression test
+/// `regression_a_stalled_gjk_never_overstates_a_distance`), and the distance is [`distance_bounds`]'
+/// instead — their upper bound where they agree within the slack, else the lower one.
 pub(crate) fn gjk_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+) -> Option<(f32, Option<V3>)> {
+    let (d, axis) = parry_gjk_distance(x, y)?;
+    let Some(a) = axis.filter(|_| d > 0.0) else {
+        return Some((d, axis));
+    };
+    // beyond GJK's own relative tolerance (a third of a percent: `axis::guard`) and the slack
+    match super::axis::gap(x, y, &a) {
+        Some(g) if g < d - PARRY_DISTANCE_SLACK - 0.005 * d => match distance_bounds(x, y, &a) {
+            Some((lower, upper, best)) if upper - lower <= PARRY_DISTANCE_SLACK => {
+                Some((upper, Some(best)))
+            }
+            Some((lower, _, best)) => Some((lower.max(lower_distance(x, y)).max(0.0), Some(best))),
+            None => Some((d, axis)),
+        },
+        _ => Some((d, axis)),
+    }
+}
+
+/// parry's own GJK run for a pair its dispatcher decides by GJK, as [`gjk_distance`] starts
+/// from: bit for bit `query::distance`.
+fn parry_gjk_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> Option<(f32, Option<V3>)> {
@@ -304,6 +336,73 @@ pub(crate) fn gjk_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     })
     .flatten()
 }
+
+/// Bounds on the distance between two shapes by Frank–Wolfe on their Minkowski difference,
+/// from parry's answer when it does not hold up: `(lower, upper, axis)`, `lower` the gap along
+/// `axis` (a proof: at most the distance), `upper` the length of a point of the difference (at
+/// least the distance), iterated until they agree within [`RECONCILED`] or
+/// [`RECONCILE_STEPS`] steps; `None` for a shape without a support function. Independent of
+/// GJK's termination: it needs only the shapes' support points.
+pub(crate) fn distance_bounds<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    toward: &V3,
+) -> Option<(f32, f32, V3)> {
+    use super::axis::{gap, support_point};
+    // z runs over x − y; the distance is min |z|
+    let mut z = support_point(x, toward)? - support_point(y, &-toward)?;
+    let mut best = (f32::MIN, *toward);
+    for _ in 0..RECONCILE_STEPS {
+        let upper = z.norm();
+        let Some(u) = (-z).try_normalize(0.0) else {
+            return Some((best.0.min(0.0), 0.0, best.1));
+        };
+        let lower = gap(x, y, &u)?;
+        if lower > best.0 {
+            best = (lower, u);
+        }
+        if upper - best.0 <= RECONCILED {
+            return Some((best.0, upper, best.1));
+        }
+        // the point of the difference least along z, and the step toward it that shortens z most
+        let s = support_point(x, &-z)? - support_point(y, &z)?;
+        let d = s - z;
+        let dd = d.norm_squared();
+        if dd == 0.0 {
+            return Some((best.0, upper, best.1));
+        }
+        z += d * (-z.dot(&d) / dd).clamp(0.0, 1.0);
+    }
+    // Frank–Wolfe creeps where the closest points lie on faces: the lower bound is polished by
+    // climbing the gap (a concave function of the direction, its maximum the distance) in
+    // shrinking coordinate steps from the best direction found
+    let upper = z.norm();
+    let mut step = 1e-2f32;
+    while step > 1e-7 && upper - best.0 > RECONCILED {
+        let before = best.0;
+        for k in 0..6 {
+            let mut e = V3::zeros();
+            e[k / 2] = if k % 2 == 0 { step } else { -step };
+            let Some(u) = (best.1 + e).try_normalize(0.0) else {
+                continue;
+            };
+            let g = gap(x, y, &u)?;
+            if g > best.0 {
+                best = (g, u);
+            }
+        }
+        if best.0 <= before {
+            step *= 0.5;
+        }
+    }
+    Some((best.0, upper, best.1))
+}
+
+/// How closely [`distance_bounds`] brings its bounds together (metres).
+pub const RECONCILED: f32 = 1e-6;
+
+/// The most steps [`distance_bounds`] takes.
+pub const RECONCILE_STEPS: usize = 400;
 
 /// Whether two placed shapes overlap (touching counts). Bounding boxes are not tested here.
 #[inline]
@@ -793,7 +892,7 @@ mod tests {
     /// direction only because that bound never exceeds the exact (refined) bound: a decision it
     /// makes is the one the exact bound makes. Checked on random pairs one small motion after
     /// the exact query that gave the direction, and that parry's distance through
-    /// `gjk_distance` is bit for bit parry's own dispatch.
+    /// `parry_gjk_distance` is bit for bit parry's own dispatch.
     #[test]
     fn a_witness_axis_never_bounds_the_distance_above_the_refined_bound() {
         let mut d = Draw(0x2545_f491_4f6c_dd1d);
@@ -803,7 +902,7 @@ mod tests {
             let (a, b) = (shape(ka, &mut d), shape(kb, &mut d));
             let (fa, fb) = (pose(&mut d), pose(&mut d));
             let (x, y) = (a.place(&fa), b.place(&fb));
-            if let Some((dist, _)) = gjk_distance(&x, &y) {
+            if let Some((dist, _)) = parry_gjk_distance(&x, &y) {
                 let own = with_parry(&x, |px, sx| {
                     with_parry(&y, |py, sy| {
                         query::distance(px, sx, py, sy).unwrap().distance
@@ -1061,10 +1160,10 @@ mod regression {
     }
 
     /// Regression: in the Panda workcell, the ego's `panda_hand` and the second Panda's
-    /// `panda_link7` (convex hulls of 102 vertices each) lie 5.3 mm apart, yet parry 0.31's
-    /// intersection test called them intersecting (its GJK gave up when its bound stalled), so
-    /// the contact test and the distance disagreed: the certificate trusted the gap, the
-    /// sampled check reported a collision.
+    /// `panda_link7` (convex hulls of 102 vertices each) lie 3.27 mm apart (parry 0.31's GJK
+    /// distance said 5.34 mm), yet parry's intersection test called them intersecting (its GJK
+    /// gave up when its bound stalled), so the contact test and the distance disagreed: the
+    /// certificate trusted the gap, the sampled check reported a collision.
     #[test]
     fn regression_hulls_millimetres_apart_are_not_called_intersecting() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -1107,11 +1206,16 @@ mod regression {
         })
         .unwrap();
         assert!(gap > 0.003, "the hulls are apart: a gap of {gap} m");
+        // parry's GJK says 5.34 mm here, a stall too: the distance is now bounded from below
+        // (within a tenth of a millimetre of the widest gap)
         let d = distance(x, y);
-        assert!(d >= gap && d < 0.006, "distance {d}");
+        assert!(
+            d > gap - 1e-4 && d < 0.006,
+            "distance {d}, widest gap {gap}"
+        );
         assert!(!intersects(x, y), "called intersecting {d} m apart");
         assert!(!within(x, y, 0.0));
-        assert!(within(x, y, 0.006) && !within(x, y, 0.004));
+        assert!(within(x, y, 0.004) && !within(x, y, 0.003));
         // the arms as a whole agree with their distance
         let (base_a, qa, qb) = (Isometry3::identity(), qa.to_vec(), qb.to_vec());
         let between = arm
@@ -1122,5 +1226,85 @@ mod regression {
             !arm.intersects_arm(&base_a, &qa, &arm, &base_b, &qb)
                 .unwrap()
         );
+    }
+
+    /// The Panda workcell's ego and second Panda (base 1.1 m away, turned half round) at `qa`
+    /// and `qb`: the two placed shapes of links `la` and `lb`.
+    fn workcell_pair(
+        qa: &[f64; 7],
+        qb: &[f64; 7],
+        la: &str,
+        lb: &str,
+        check: impl FnOnce(&PlacedShape<&ExactShape>, &PlacedShape<&ExactShape>),
+    ) {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../dynaplan-scenario/fixtures/robots/franka_panda/panda.urdf");
+        let mut options = crate::UrdfOptions::default();
+        options.frozen.insert("panda_finger_joint1".into(), 0.02);
+        let arm = crate::load_arm(path, &options).unwrap();
+        let base_b = Isometry3::from_parts(
+            Translation3::new(1.1, 0.0, 0.0),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI),
+        );
+        let a = arm.placed_shapes(qa, &Frame::from_isometry(&Isometry3::identity()));
+        let b = arm.placed_shapes(qb, &Frame::from_isometry(&base_b));
+        let names = arm.chain().link_names();
+        let link = |n: &str| names.iter().position(|l| l == n).unwrap();
+        let x = &a.iter().find(|(l, _)| *l == link(la)).unwrap().1;
+        let y = &b.iter().find(|(l, _)| *l == link(lb)).unwrap().1;
+        check(x, y);
+    }
+
+    /// The hulls' vertices of a GJK pair in `x`'s frame.
+    fn hull_points(
+        x: &PlacedShape<&ExactShape>,
+        y: &PlacedShape<&ExactShape>,
+    ) -> (Vec<Vector>, Vec<Vector>) {
+        with_gjk_pair(x, y, |_, pos12, (sx, _), (sy, _)| {
+            let pa = sx.as_convex_polyhedron().unwrap().points().to_vec();
+            let pb = sy
+                .as_convex_polyhedron()
+                .unwrap()
+                .points()
+                .iter()
+                .map(|p| *pos12 * *p)
+                .collect();
+            (pa, pb)
+        })
+        .unwrap()
+    }
+
+    /// Regression: in the Panda workcell the ego's `panda_rightfinger` (18 hull vertices) and
+    /// the second Panda's `panda_link6` (259) lie 4.235 mm apart, but parry 0.31's GJK stalled
+    /// on witnesses 5.853 mm apart and returned those: a distance 1.6 mm too large, which the
+    /// certificate trusts less 0.1 mm, and an intersection test that called the pair touching
+    /// (a replanned run "collided" there). The distance now holds up against the gap along its
+    /// own direction, and agrees with the widest gap found without GJK.
+    #[test]
+    fn regression_a_stalled_gjk_never_overstates_a_distance() {
+        let qa = [
+            -0.9550964706871615,
+            -0.38378297746997736,
+            0.2693544048753803,
+            -1.8762180226192702,
+            0.24137412264425212,
+            1.6933062720559766,
+            0.940927930269911,
+        ];
+        let qb = [0.35593220338983045, 0.4, 0.0, -1.6, 0.0, 2.0, 0.8];
+        workcell_pair(&qa, &qb, "panda_rightfinger", "panda_link6", |x, y| {
+            let (pa, pb) = hull_points(x, y);
+            let gap = widest_gap(&pa, &pb);
+            let d = distance(x, y);
+            assert!((d - gap).abs() < 1e-4, "distance {d}, widest gap {gap}");
+            assert!(!intersects(x, y));
+            let (lower, axis) = refined_lower_distance(x, y);
+            assert!(
+                lower <= gap + 1e-6,
+                "refined bound {lower} above the gap {gap}"
+            );
+            let axis = axis.unwrap();
+            assert!(crate::geometry::axis::gap(x, y, &axis).unwrap() > gap - 1e-4);
+        });
     }
 }
