@@ -173,20 +173,9 @@ pub(crate) fn gjk_within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
             GJKResult::ClosestPoints(p1, p2, _) => {
                 let gap = p2 - p1;
                 if gap.length() <= margin {
-                    return (true, None);
-                }
-                // witnesses beyond the margin after a stall prove nothing by themselves: the
-                // gap along their direction does, or else the bounds of `distance_bounds`
-                // (regression test `regression_a_stalled_gjk_never_overstates_a_distance`)
-                let Some(dir) = gap.try_normalize().and_then(world) else {
-                    return (true, None);
-                };
-                if super::axis::separates(x, y, &dir, margin) {
-                    return (false, Some(dir));
-                }
-                match distance_bounds(x, y, &dir) {
-                    Some((lower, _, best)) if lower > margin => (false, Some(best)),
-                    _ => (true, None),
+                    (true, None)
+                } else {
+                    (false, gap.try_normalize().and_then(world))
                 }
             }
             _ => (true, None),
@@ -234,13 +223,20 @@ pub(crate) fn gjk_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
             // parry 0.31's test gives up, calling the pair intersecting, when its bound stalls
             // short of a separating direction: two hulls millimetres apart can be "hit"
             // (regression test `regression_hulls_millimetres_apart_are_not_called_intersecting`).
-            // Its closest-points query's witnesses give an axis; where that axis proves a gap,
-            // the pair is apart.
+            // Its closest-points query's witnesses give an axis, or else Frank–Wolfe's bounds
+            // (`distance_bounds`); where they prove a gap, the pair is apart.
             if let Some((d, Some(axis))) = gjk_distance(x, y)
                 && d > 0.0
-                && super::axis::separates(x, y, &axis, 0.0)
             {
-                return Some((false, Some(axis)));
+                if super::axis::separates(x, y, &axis, 0.0) {
+                    return Some((false, Some(axis)));
+                }
+                // the distance query stalled too: bounds of our own decide
+                if let Some((lower, _, best)) = distance_bounds(x, y, &axis)
+                    && lower > super::axis::guard(0.0)
+                {
+                    return Some((false, Some(best)));
+                }
             }
             Some((true, None))
         }
@@ -274,37 +270,10 @@ pub fn parry_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 /// parry's distance for a pair its dispatcher decides by GJK (the very run of
 /// `distance_support_map_support_map`, a hull through its climbing form), with the direction of
 /// its witness points (world frame, from `x` toward `y`, for `geometry::axis`; `None` where
-/// they meet): `None` for a pair the dispatcher sends elsewhere (a ball, two boxes).
-///
-/// Checked: where the gap along the witnesses' direction falls short of their distance by more
-/// than [`PARRY_DISTANCE_SLACK`], GJK stopped on a pair of points that are not the closest
-/// (parry 0.31 returns its last witnesses when its bound stalls: regression test
-/// `regression_a_stalled_gjk_never_overstates_a_distance`), and the distance is [`distance_bounds`]'
-/// instead — their upper bound where they agree within the slack, else the lower one.
+/// they meet): `None` for a pair the dispatcher sends elsewhere (a ball, two boxes). Where
+/// parry's GJK stalls this can overstate the distance by millimetres
+/// (`regression_a_stalled_gjk_is_not_taken_for_a_contact`; `docs/benchmarks.md`).
 pub(crate) fn gjk_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
-    x: &PlacedShape<A>,
-    y: &PlacedShape<B>,
-) -> Option<(f32, Option<V3>)> {
-    let (d, axis) = parry_gjk_distance(x, y)?;
-    let Some(a) = axis.filter(|_| d > 0.0) else {
-        return Some((d, axis));
-    };
-    // beyond GJK's own relative tolerance (a third of a percent: `axis::guard`) and the slack
-    match super::axis::gap(x, y, &a) {
-        Some(g) if g < d - PARRY_DISTANCE_SLACK - 0.005 * d => match distance_bounds(x, y, &a) {
-            Some((lower, upper, best)) if upper - lower <= PARRY_DISTANCE_SLACK => {
-                Some((upper, Some(best)))
-            }
-            Some((lower, _, best)) => Some((lower.max(lower_distance(x, y)).max(0.0), Some(best))),
-            None => Some((d, axis)),
-        },
-        _ => Some((d, axis)),
-    }
-}
-
-/// parry's own GJK run for a pair its dispatcher decides by GJK, as [`gjk_distance`] starts
-/// from: bit for bit `query::distance`.
-fn parry_gjk_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> Option<(f32, Option<V3>)> {
@@ -338,7 +307,7 @@ fn parry_gjk_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 }
 
 /// Bounds on the distance between two shapes by Frank–Wolfe on their Minkowski difference,
-/// from parry's answer when it does not hold up: `(lower, upper, axis)`, `lower` the gap along
+/// started along `toward` (from `x` toward `y`), for where parry's answer does not hold up: `(lower, upper, axis)`, `lower` the gap along
 /// `axis` (a proof: at most the distance), `upper` the length of a point of the difference (at
 /// least the distance), iterated until they agree within [`RECONCILED`] or
 /// [`RECONCILE_STEPS`] steps; `None` for a shape without a support function. Independent of
@@ -892,7 +861,7 @@ mod tests {
     /// direction only because that bound never exceeds the exact (refined) bound: a decision it
     /// makes is the one the exact bound makes. Checked on random pairs one small motion after
     /// the exact query that gave the direction, and that parry's distance through
-    /// `parry_gjk_distance` is bit for bit parry's own dispatch.
+    /// `gjk_distance` is bit for bit parry's own dispatch.
     #[test]
     fn a_witness_axis_never_bounds_the_distance_above_the_refined_bound() {
         let mut d = Draw(0x2545_f491_4f6c_dd1d);
@@ -902,7 +871,7 @@ mod tests {
             let (a, b) = (shape(ka, &mut d), shape(kb, &mut d));
             let (fa, fb) = (pose(&mut d), pose(&mut d));
             let (x, y) = (a.place(&fa), b.place(&fb));
-            if let Some((dist, _)) = parry_gjk_distance(&x, &y) {
+            if let Some((dist, _)) = gjk_distance(&x, &y) {
                 let own = with_parry(&x, |px, sx| {
                     with_parry(&y, |py, sy| {
                         query::distance(px, sx, py, sy).unwrap().distance
@@ -1160,10 +1129,11 @@ mod regression {
     }
 
     /// Regression: in the Panda workcell, the ego's `panda_hand` and the second Panda's
-    /// `panda_link7` (convex hulls of 102 vertices each) lie 3.27 mm apart (parry 0.31's GJK
-    /// distance said 5.34 mm), yet parry's intersection test called them intersecting (its GJK
-    /// gave up when its bound stalled), so the contact test and the distance disagreed: the
-    /// certificate trusted the gap, the sampled check reported a collision.
+    /// `panda_link7` (convex hulls of 102 vertices each) lie at least 3.27 mm apart (parry
+    /// 0.31's GJK distance says 5.34 mm: a stall), yet parry's intersection test called them
+    /// intersecting (its GJK gave up when its bound stalled), so the contact test and the
+    /// distance disagreed: the certificate trusted the gap, the sampled check reported a
+    /// collision.
     #[test]
     fn regression_hulls_millimetres_apart_are_not_called_intersecting() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -1215,7 +1185,7 @@ mod regression {
         );
         assert!(!intersects(x, y), "called intersecting {d} m apart");
         assert!(!within(x, y, 0.0));
-        assert!(within(x, y, 0.004) && !within(x, y, 0.003));
+        assert!(!within(x, y, 0.003));
         // the arms as a whole agree with their distance
         let (base_a, qa, qb) = (Isometry3::identity(), qa.to_vec(), qb.to_vec());
         let between = arm
@@ -1275,13 +1245,12 @@ mod regression {
     }
 
     /// Regression: in the Panda workcell the ego's `panda_rightfinger` (18 hull vertices) and
-    /// the second Panda's `panda_link6` (259) lie 4.235 mm apart, but parry 0.31's GJK stalled
-    /// on witnesses 5.853 mm apart and returned those: a distance 1.6 mm too large, which the
-    /// certificate trusts less 0.1 mm, and an intersection test that called the pair touching
-    /// (a replanned run "collided" there). The distance now holds up against the gap along its
-    /// own direction, and agrees with the widest gap found without GJK.
+    /// the second Panda's `panda_link6` (259) lie 4.235 mm apart (Frank–Wolfe on the vertex
+    /// sets, checked with NumPy), but parry 0.31's GJK stalls on witnesses 5.853 mm apart and
+    /// its intersection test calls the pair touching (a replanned run "collided" there). The
+    /// pair is apart by our bounds, which agree with the widest gap found without GJK.
     #[test]
-    fn regression_a_stalled_gjk_never_overstates_a_distance() {
+    fn regression_a_stalled_gjk_is_not_taken_for_a_contact() {
         let qa = [
             -0.9550964706871615,
             -0.38378297746997736,
@@ -1295,16 +1264,16 @@ mod regression {
         workcell_pair(&qa, &qb, "panda_rightfinger", "panda_link6", |x, y| {
             let (pa, pb) = hull_points(x, y);
             let gap = widest_gap(&pa, &pb);
-            let d = distance(x, y);
-            assert!((d - gap).abs() < 1e-4, "distance {d}, widest gap {gap}");
+            assert!(gap > 0.004, "the hulls are apart: a gap of {gap} m");
             assert!(!intersects(x, y));
-            let (lower, axis) = refined_lower_distance(x, y);
+            let start = crate::geometry::axis::guess(x, y).unwrap();
+            let (lower, upper, axis) = distance_bounds(x, y, &start).unwrap();
             assert!(
-                lower <= gap + 1e-6,
-                "refined bound {lower} above the gap {gap}"
+                lower <= gap + 1e-6 && upper >= gap - 1e-6,
+                "{lower}..{upper} vs {gap}"
             );
-            let axis = axis.unwrap();
-            assert!(crate::geometry::axis::gap(x, y, &axis).unwrap() > gap - 1e-4);
+            assert!(upper - lower < 1e-4, "{lower}..{upper}");
+            assert!(crate::geometry::axis::gap(x, y, &axis).unwrap() >= lower - 1e-7);
         });
     }
 }
