@@ -15,6 +15,17 @@ fn dynaplan(args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// The JSON report of a `dynaplan` run that must succeed.
+fn report_of(args: &[&str]) -> serde_json::Value {
+    let out = dynaplan(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 fn scene() -> String {
     root()
         .join("fixtures/scenes/panda_workcell.toml")
@@ -24,7 +35,7 @@ fn scene() -> String {
 
 #[test]
 fn a_scene_replans_against_drawn_truths() {
-    let out = dynaplan(&[
+    let report = report_of(&[
         "replan",
         "--scene",
         &scene(),
@@ -35,12 +46,6 @@ fn a_scene_replans_against_drawn_truths() {
         "--json",
         "--quiet",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = report["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 2);
     for row in rows {
@@ -73,7 +78,7 @@ fn bad_settings_are_refused_in_one_line() {
 #[test]
 fn sets_and_a_deadline_run_and_bad_ones_are_refused() {
     let scene = scene();
-    let out = dynaplan(&[
+    let report = report_of(&[
         "replan",
         "--scene",
         &scene,
@@ -88,12 +93,6 @@ fn sets_and_a_deadline_run_and_bad_ones_are_refused() {
         "--json",
         "--quiet",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(report["spread"], "1");
     assert!(report["rows"][0]["safe_starts"].is_number());
     for (args, says) in [

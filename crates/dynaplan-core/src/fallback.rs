@@ -57,35 +57,31 @@ impl Planner for Fallback {
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
-        let cached = match through_one_cache(problem) {
-            Ok(p) => p,
-            Err(out) => return out,
-        };
-        let first = self.first.plan(&cached);
-        if matches!(first.result, Ok(_) | Err(PlanFailure::Invalid(_))) {
-            return first;
-        }
-        let then = self.then.plan(&cached);
-        PlannerOutput {
-            result: then.result,
-            expanded_states: first.expanded_states + then.expanded_states,
-        }
+        // without limits each stage plans as its own `plan` does
+        self.run(problem, &Termination::NEVER)
     }
 
-    /// [`Fallback::plan`] within `until`: each stage under what the one before left of it (a
-    /// stage that takes no limit runs to its end).
+    /// Each stage under what the one before left of `until` (a stage that takes no limit runs
+    /// to its end).
     fn plan_until(&self, problem: &Problem, until: &Termination) -> Option<PlannerOutput> {
+        Some(self.run(problem, until))
+    }
+}
+
+impl Fallback {
+    /// `first`, then `then` where it finds nothing, within `until`.
+    fn run(&self, problem: &Problem, until: &Termination) -> PlannerOutput {
         let started = Instant::now();
         let cached = match through_one_cache(problem) {
             Ok(p) => p,
-            Err(out) => return Some(out),
+            Err(out) => return out,
         };
         let first = self
             .first
             .plan_until(&cached, until)
             .unwrap_or_else(|| self.first.plan(&cached));
         if matches!(first.result, Ok(_) | Err(PlanFailure::Invalid(_))) {
-            return Some(first);
+            return first;
         }
         let left = Termination {
             attempts: until.attempts,
@@ -98,9 +94,9 @@ impl Planner for Fallback {
             .then
             .plan_until(&cached, &left)
             .unwrap_or_else(|| self.then.plan(&cached));
-        Some(PlannerOutput {
+        PlannerOutput {
             result: then.result,
             expanded_states: first.expanded_states + then.expanded_states,
-        })
+        }
     }
 }

@@ -112,15 +112,10 @@ impl PyTruth {
         step: usize,
         lookahead: Option<usize>,
     ) -> Vec<Option<Bound<'py, numpy::PyArray1<f64>>>> {
-        let predicted = self.inner.predicted_trajectories(step);
         self.inner
-            .deviations()
-            .iter()
-            .zip(&predicted)
-            .map(|(d, t)| {
-                d.spread(step, t.len(), lookahead)
-                    .map(|s| s.into_pyarray(py))
-            })
+            .spreads(step, lookahead)
+            .into_iter()
+            .map(|s| s.map(|s| s.into_pyarray(py)))
             .collect()
     }
 

@@ -216,14 +216,25 @@ impl Truth {
         }
         let spreads = match self.spread {
             None => Vec::new(),
-            Some(lookahead) => arms
-                .iter()
-                .zip(&self.deviations)
+            Some(lookahead) => self
+                .spreads(r, lookahead)
+                .into_iter()
                 .enumerate()
-                .filter_map(|(i, (a, d))| Some((i, d.spread(r, a.trajectory.len(), lookahead)?)))
+                .filter_map(|(i, s)| Some((i, s?)))
                 .collect(),
         };
         self.nominal.with_predicted_arms(arms, spreads, self.margin)
+    }
+
+    /// How far off each arm's prediction made at step `r` can be at each of its steps
+    /// ([`Deviation::spread`], grown for at most `lookahead` steps ahead), `None` for an arm
+    /// whose prediction carries no such error.
+    pub fn spreads(&self, r: usize, lookahead: Option<usize>) -> Vec<Option<Vec<f64>>> {
+        self.arms
+            .iter()
+            .zip(&self.deviations)
+            .map(|((nominal, _), d)| d.spread(r, nominal.len(), lookahead))
+            .collect()
     }
 
     /// The steps at which some arm's prediction changes without a scheduled revision, sorted.

@@ -11,28 +11,15 @@ use dynaplan_scenario::{ArmLibrary, SceneFile, fixtures::fixture};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
+mod common;
+use common::{preset_world, random_configuration};
+
 fn scene_world(path: &str, clearance: Option<f64>) -> World {
     let mut scene = SceneFile::load(&fixture(path)).unwrap();
     if let Some(c) = clearance {
         scene.world.clearance = c;
     }
     scene.world.build(&ArmLibrary::new()).unwrap()
-}
-
-fn preset_world(env: &str, seed: u64) -> World {
-    let generator = dynaplan_testkit::generator_in(env, 20, 5, TimeModel::Continuous);
-    let instance = dynaplan_testkit::any_problem(&generator, seed);
-    (*instance.world).clone()
-}
-
-/// A configuration drawn uniformly inside the ego's limits.
-fn random_configuration(world: &World, rng: &mut ChaCha8Rng) -> Vec<f64> {
-    let chain = world.ego().chain();
-    let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
-    lo.iter()
-        .zip(&hi)
-        .map(|(a, b)| a + (b - a) * rng.random::<f64>())
-        .collect()
 }
 
 /// Random configurations inside the limits, each at a random run of steps, both ways: the

@@ -4,24 +4,12 @@
 //! touches it (sound), agree with the exact world where the spread is zero, and refuse a
 //! spread that is not a non-negative number, or of an arm it does not have.
 
-use dynaplan_robot::{ObstacleArm, TimeModel, World};
+use dynaplan_robot::{ObstacleArm, World};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
-fn preset_world(env: &str, seed: u64) -> World {
-    let generator = dynaplan_testkit::generator_in(env, 20, 5, TimeModel::Continuous);
-    let instance = dynaplan_testkit::any_problem(&generator, seed);
-    (*instance.world).clone()
-}
-
-fn random_configuration(world: &World, rng: &mut ChaCha8Rng) -> Vec<f64> {
-    let chain = world.ego().chain();
-    let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
-    lo.iter()
-        .zip(&hi)
-        .map(|(a, b)| a + (b - a) * rng.random::<f64>())
-        .collect()
-}
+mod common;
+use common::{preset_world, random_configuration};
 
 /// `world`'s obstacle arm 0 with `spread`, its other arms as they are.
 fn spread_world(world: &World, spread: Vec<f64>) -> World {

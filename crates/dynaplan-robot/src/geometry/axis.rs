@@ -41,17 +41,28 @@ pub fn reach<S: Borrow<ExactShape>>(shape: &PlacedShape<S>, d: &V3) -> Option<f3
                     .sum::<f32>(),
         ),
         ShapeKind::Exact(e) => {
-            let pose = e.pose();
-            let local = pose.rot.transpose() * d;
-            let dir = Vector::new(local.x, local.y, local.z);
-            let part = e.part.borrow();
-            let p = match &part.climbing {
-                Some(c) => parry3d::shape::SupportMap::local_support_point(c, dir),
-                None => part.shape.as_support_map()?.local_support_point(dir),
-            };
-            Some(d.dot(&pose.pos) + local.dot(&V3::new(p.x, p.y, p.z)))
+            let (pose, local, p) = exact_support(e, d)?;
+            Some(d.dot(&pose.pos) + local.dot(&p))
         }
     }
+}
+
+/// An exact shape's pose, `d` in its frame, and its support point along `d` in its frame (its
+/// climbing form where it has one).
+#[inline]
+fn exact_support<S: Borrow<ExactShape>>(
+    e: &super::placed::Exact<S>,
+    d: &V3,
+) -> Option<(super::placed::Frame, V3, V3)> {
+    let pose = e.pose();
+    let local = pose.rot.transpose() * d;
+    let dir = Vector::new(local.x, local.y, local.z);
+    let part = e.part.borrow();
+    let p = match &part.climbing {
+        Some(c) => parry3d::shape::SupportMap::local_support_point(c, dir),
+        None => part.shape.as_support_map()?.local_support_point(dir),
+    };
+    Some((pose, local, V3::new(p.x, p.y, p.z)))
 }
 
 /// A point of the shape farthest along `d` (world frame; `d` need not be unit): the point whose
@@ -67,15 +78,8 @@ pub fn support_point<S: Borrow<ExactShape>>(shape: &PlacedShape<S>, d: &V3) -> O
             p + axis * b.half[i] * d.dot(&axis).signum()
         })),
         ShapeKind::Exact(e) => {
-            let pose = e.pose();
-            let local = pose.rot.transpose() * d;
-            let dir = Vector::new(local.x, local.y, local.z);
-            let part = e.part.borrow();
-            let p = match &part.climbing {
-                Some(c) => parry3d::shape::SupportMap::local_support_point(c, dir),
-                None => part.shape.as_support_map()?.local_support_point(dir),
-            };
-            Some(pose.pos + pose.rot * V3::new(p.x, p.y, p.z))
+            let (pose, _, p) = exact_support(e, d)?;
+            Some(pose.pos + pose.rot * p)
         }
     }
 }

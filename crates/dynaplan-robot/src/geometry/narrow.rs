@@ -685,9 +685,9 @@ mod tests {
     use crate::geometry::shape::{LinkShape, MeshMode, ShapeGeometry};
 
     /// A small deterministic generator (xorshift) for uniform numbers in `[lo, hi)`.
-    struct Draw(u64);
+    pub(super) struct Draw(pub(super) u64);
     impl Draw {
-        fn next(&mut self, lo: f64, hi: f64) -> f64 {
+        pub(super) fn next(&mut self, lo: f64, hi: f64) -> f64 {
             self.0 ^= self.0 << 13;
             self.0 ^= self.0 >> 7;
             self.0 ^= self.0 << 17;
@@ -1275,5 +1275,59 @@ mod regression {
             assert!(upper - lower < 1e-4, "{lower}..{upper}");
             assert!(crate::geometry::axis::gap(x, y, &axis).unwrap() >= lower - 1e-7);
         });
+    }
+
+    /// How often parry's GJK distance stalls between the iiwa's hulls, and by how much it then
+    /// overstates the distance: where the gap along its witnesses falls short of it beyond
+    /// 0.1 mm + 0.5 % (GJK's own tolerance), Frank–Wolfe's bounds are asked, and must hold
+    /// (their lower bound never above their upper one, nor above parry's distance). Prints the
+    /// counts `docs/benchmarks.md` quotes (`cargo test --release -p dynaplan-robot --lib
+    /// stalls -- --nocapture`).
+    #[test]
+    fn parry_stalls_on_the_iiwa_hulls_are_bounded_by_distance_bounds() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../dynaplan-scenario/fixtures/robots/kuka_iiwa/model.urdf");
+        let arm = crate::load_arm(path, &crate::UrdfOptions::default()).unwrap();
+        let chain = arm.chain();
+        let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
+        let mut draw = super::tests::Draw(0x005e_ed0f_57a1);
+        let base_b = Isometry3::translation(0.5, 0.1, 0.0);
+        let (mut asked, mut stalled, mut worst) = (0usize, 0usize, 0.0f32);
+        for _ in 0..2000 {
+            let q = |d: &mut super::tests::Draw| -> Vec<f64> {
+                lo.iter().zip(&hi).map(|(a, b)| d.next(*a, *b)).collect()
+            };
+            let (qa, qb) = (q(&mut draw), q(&mut draw));
+            let a = arm.placed_shapes(&qa, &Frame::from_isometry(&Isometry3::identity()));
+            let b = arm.placed_shapes(&qb, &Frame::from_isometry(&base_b));
+            for (_, x) in &a {
+                for (_, y) in &b {
+                    let Some((d, Some(axis))) = gjk_distance(x, y) else {
+                        continue;
+                    };
+                    if !(d > 0.0 && d < 0.1) {
+                        continue;
+                    }
+                    asked += 1;
+                    let g = crate::geometry::axis::gap(x, y, &axis).unwrap();
+                    if g >= d - PARRY_DISTANCE_SLACK - 0.005 * d {
+                        continue;
+                    }
+                    stalled += 1;
+                    let (lower, upper, _) = distance_bounds(x, y, &axis).unwrap();
+                    assert!(
+                        lower <= upper + 1e-6 && lower <= d + 1e-6,
+                        "{lower} {upper} {d}"
+                    );
+                    worst = worst.max(d - upper);
+                }
+            }
+        }
+        assert!(asked > 1000, "{asked} distances asked");
+        eprintln!(
+            "{stalled} of {asked} GJK distances under 10 cm stalled; parry's overstated the \
+             bounds' upper one by up to {:.3} mm",
+            worst * 1e3
+        );
     }
 }

@@ -3,8 +3,8 @@
 
 #![allow(dead_code)]
 
-use dynaplan_robot::World;
 use dynaplan_robot::cspace::interpolate_into;
+use dynaplan_robot::{TimeModel, World};
 use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 
@@ -82,4 +82,21 @@ pub fn interval_trial(w: &World, rng: &mut ChaCha8Rng) -> Trial {
     } else {
         Trial::Rejected
     }
+}
+
+/// The world of a problem of preset `env` (a small roadmap, continuous time), drawn from `seed`.
+pub fn preset_world(env: &str, seed: u64) -> World {
+    let generator = dynaplan_testkit::generator_in(env, 20, 5, TimeModel::Continuous);
+    let instance = dynaplan_testkit::any_problem(&generator, seed);
+    (*instance.world).clone()
+}
+
+/// A configuration drawn uniformly inside the ego's limits.
+pub fn random_configuration(world: &World, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let chain = world.ego().chain();
+    let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
+    lo.iter()
+        .zip(&hi)
+        .map(|(a, b)| a + (b - a) * rng.random::<f64>())
+        .collect()
 }
