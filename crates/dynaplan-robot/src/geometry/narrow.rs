@@ -173,14 +173,87 @@ pub(crate) fn gjk_within<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
             GJKResult::ClosestPoints(p1, p2, _) => {
                 let gap = p2 - p1;
                 if gap.length() <= margin {
-                    (true, None)
-                } else {
-                    (false, gap.try_normalize().and_then(world))
+                    return (true, None);
+                }
+                // witnesses farther apart than the margin prove nothing where GJK stalled
+                // (they overstate the distance by up to a centimetre on the iiwa's hulls): the
+                // gap along them, or else Frank–Wolfe's bounds, must prove it
+                let Some(dir) = gap.try_normalize().and_then(world) else {
+                    return (true, None);
+                };
+                match proved_apart(x, y, &dir, margin) {
+                    Some(axis) => (false, Some(axis)),
+                    None => (true, None),
                 }
             }
             _ => (true, None),
         }
     })
+}
+
+/// A direction along which the two shapes are proved more than `margin` apart, starting from
+/// `toward` (from `x` toward `y`): `toward` itself where the gap along it proves it, else the
+/// best axis of [`distance_bounds`] where their lower bound does; `None` where neither does.
+fn proved_apart<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    toward: &V3,
+    margin: f32,
+) -> Option<V3> {
+    let beyond = margin.max(0.0) + super::axis::ROUNDING_GUARD;
+    if super::axis::gap(x, y, toward)? > beyond {
+        return Some(*toward);
+    }
+    let (lower, _, best) = distance_bounds(x, y, toward)?;
+    (lower > beyond).then_some(best)
+}
+
+/// Whether GJK's distance `d` is confirmed by the gap `g` along its own witness direction:
+/// within its tolerance (0.34 % relative, rounded up to half a percent) and
+/// [`PARRY_DISTANCE_SLACK`]. Where it is not, GJK stalled.
+#[inline]
+fn gjk_converged(d: f32, g: f32) -> bool {
+    g >= d - PARRY_DISTANCE_SLACK - 0.005 * d
+}
+
+/// A proved lower bound on the distance between two shapes parry's dispatcher decides by GJK,
+/// with the direction that proves it (world frame, from `x` toward `y`; `None` where the
+/// shapes meet): the gap along GJK's witness direction where that confirms GJK's distance
+/// ([`gjk_converged`]), else the lower bound of [`distance_bounds`] started there (parry's
+/// distance overstates where its GJK stalls; `docs/benchmarks.md`). Never above the true
+/// distance (up to [`super::axis::ROUNDING_GUARD`]); `None` for a pair the dispatcher sends
+/// elsewhere (a ball, two boxes).
+pub(crate) fn proved_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+) -> Option<(f32, Option<V3>)> {
+    proved_distance_past(x, y, f32::INFINITY)
+}
+
+/// [`proved_distance`], except that where GJK stalled and the gap along its witness direction
+/// already exceeds `decide`, that gap is the answer (a proof too, looser; no Frank–Wolfe run):
+/// for a caller whose decision changes only at or below `decide`.
+pub(crate) fn proved_distance_past<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    decide: f32,
+) -> Option<(f32, Option<V3>)> {
+    use super::axis::{ROUNDING_GUARD, gap};
+    let (d, axis) = gjk_distance(x, y)?;
+    let Some(axis) = axis.filter(|_| d > 0.0) else {
+        return Some((0.0, None));
+    };
+    let Some(g) = gap(x, y, &axis) else {
+        return Some((0.0, None));
+    };
+    if gjk_converged(d, g) || g - ROUNDING_GUARD > decide {
+        return Some(((g - ROUNDING_GUARD).max(0.0), Some(axis)));
+    }
+    let Some((lower, _, best)) = distance_bounds(x, y, &axis) else {
+        return Some(((g - ROUNDING_GUARD).max(0.0), Some(axis)));
+    };
+    let (g, axis) = if lower > g { (lower, best) } else { (g, axis) };
+    Some(((g - ROUNDING_GUARD).max(0.0), Some(axis)))
 }
 
 /// Whether the two shapes overlap by GJK (a pair with a cylinder by parry's distance, see
@@ -193,20 +266,16 @@ pub(crate) fn gjk_intersects<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 ) -> Option<(bool, Option<V3>)> {
     with_gjk_pair(x, y, |pos1, pos12, (sx, gx), (sy, gy)| {
         if sx.as_cylinder().is_some() || sy.as_cylinder().is_some() {
-            let mut simplex = VoronoiSimplex::new();
-            let d = query::details::distance_support_map_support_map_with_params(
-                pos12,
-                gx,
-                gy,
-                &mut simplex,
-                None,
-            );
+            // parry's distance (the very query of its dispatch), its witness direction from x
+            // toward y; a stalled GJK overstates the distance, so the gap must be proved
+            let (d, dir) = gjk_distance(x, y)?;
             if d <= 0.0 {
                 return Some((true, None));
             }
-            // the simplex holds the closest point of x − y to the origin: y lies along −it
-            let closest = simplex.project_origin_and_reduce();
-            Some((false, world_direction(pos1, -closest)))
+            Some(match dir.and_then(|dir| proved_apart(x, y, &dir, 0.0)) {
+                Some(axis) => (false, Some(axis)),
+                None => (true, None),
+            })
         } else if sx.as_cuboid().is_some() && sy.as_cuboid().is_some() {
             None // parry's own box test, not GJK
         } else {
@@ -441,7 +510,10 @@ fn outer_box<S: Borrow<ExactShape>>(kind: &ShapeKind<S>) -> Option<super::primit
     }
 }
 
-/// Distance between two placed shapes, zero when they overlap.
+/// Distance between two placed shapes, zero when they overlap: exact in closed form for round
+/// shapes and round–box pairs, parry's for two boxes, and for a pair with an exact shape a
+/// proved lower bound within 0.1 mm and half a percent of it ([`proved_distance`]: never
+/// parry's stalled overstatement).
 pub fn distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
@@ -451,7 +523,7 @@ pub fn distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
         (ShapeKind::Round(a), ShapeKind::Box(b)) | (ShapeKind::Box(b), ShapeKind::Round(a)) => {
             round_box_distance(a, b)
         }
-        _ => parry_distance(x, y),
+        _ => proved_distance(x, y).map_or_else(|| parry_distance(x, y), |(d, _)| d),
     }
 }
 
@@ -531,8 +603,9 @@ fn exact_round_lower<S: Borrow<ExactShape>>(e: &Exact<S>, r: &Round) -> f32 {
     round_round_distance(&e.outer, r).max(round_box_distance(r, &e.outer_box()))
 }
 
-/// How far parry's distance may be trusted to overestimate (metres): what
-/// [`refined_lower_distance`] subtracts from it.
+/// How far parry's GJK distance may overestimate where it converged (metres), besides its
+/// relative tolerance: what [`refined_lower_distance`] subtracts from parry's distance between
+/// two boxes, and part of what confirms a GJK distance by its witness gap.
 pub const PARRY_DISTANCE_SLACK: f32 = 1e-4;
 
 /// Whether [`lower_distance`] of this pair may fall short of the true distance by more than
@@ -552,37 +625,51 @@ pub fn bound_is_loose<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
 }
 
 /// A tighter lower bound than [`lower_distance`] for the pairs it bounds loosely: the larger of
-/// that bound and parry's distance between the exact shapes less [`PARRY_DISTANCE_SLACK`]
-/// (closed form, as there, for round shapes and round–box pairs), with the direction of
-/// parry's witness points where GJK found them (world frame, from `x` toward `y`), for
-/// [`axis_lower_distance`] at a nearby instant. Costs one parry distance query for an exact
-/// pair.
+/// that bound and [`proved_distance`] (the gap along parry's witness direction, or
+/// Frank–Wolfe's bound where parry's GJK stalled; two boxes: parry's distance less
+/// [`PARRY_DISTANCE_SLACK`]; closed form, as there, for round shapes and round–box pairs), with
+/// the direction that proves it (world frame, from `x` toward `y`), for
+/// [`axis_lower_distance`] at a nearby instant. Costs one parry distance query and two support
+/// queries for an exact pair.
+#[cfg(test)]
 pub fn refined_lower_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
 ) -> (f32, Option<V3>) {
+    refined_lower_distance_past(x, y, f32::INFINITY)
+}
+
+/// [`refined_lower_distance`] for a caller whose decision changes only at or below `decide`
+/// (metres): where parry's GJK stalled, Frank–Wolfe tightens the bound only if the gap along
+/// GJK's witness direction is at most `decide` (a looser bound above it, still a proof).
+pub fn refined_lower_distance_past<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
+    x: &PlacedShape<A>,
+    y: &PlacedShape<B>,
+    decide: f32,
+) -> (f32, Option<V3>) {
     if !bound_is_loose(x, y) {
         return (lower_distance(x, y), None);
     }
-    let (exact, axis) = match gjk_distance(x, y) {
-        Some((d, axis)) => (d.max(0.0), axis),
-        None => (parry_distance(x, y), None),
+    let (exact, axis) = match proved_distance_past(x, y, decide) {
+        Some(proved) => proved,
+        None => (parry_distance(x, y) - PARRY_DISTANCE_SLACK, None),
     };
-    (lower_distance(x, y).max(exact - PARRY_DISTANCE_SLACK), axis)
+    (lower_distance(x, y).max(exact), axis)
 }
 
-/// A lower bound on the distance between two placed shapes from the gap between them along the
-/// unit direction `d` (from `x` toward `y`, `geometry::axis`), less [`PARRY_DISTANCE_SLACK`]
-/// and a guard against rounding: never above [`refined_lower_distance`] (the gap along any
-/// direction is at most the true distance, which parry's GJK distance never undercuts), so that
-/// a decision it makes is the one the refined bound would make. `None` for a shape without a
-/// support function.
+/// A lower bound on the distance between two placed shapes from the gap `g` between them along
+/// the unit direction `d` (from `x` toward `y`, `geometry::axis`), less GJK's tolerance (half a
+/// percent and [`PARRY_DISTANCE_SLACK`]) and a guard against rounding: not above
+/// [`refined_lower_distance`] (the gap along any direction is at most the true distance, which
+/// the refined bound undercuts by no more than that tolerance), so that a decision it makes is
+/// the one the refined bound would make. `None` for a shape without a support function.
 pub fn axis_lower_distance<A: Borrow<ExactShape>, B: Borrow<ExactShape>>(
     x: &PlacedShape<A>,
     y: &PlacedShape<B>,
     d: &V3,
 ) -> Option<f32> {
-    Some(super::axis::gap(x, y, d)? - PARRY_DISTANCE_SLACK - super::axis::ROUNDING_GUARD)
+    let g = super::axis::gap(x, y, d)?;
+    Some(g - 0.005 * g.max(0.0) - PARRY_DISTANCE_SLACK - super::axis::ROUNDING_GUARD)
 }
 
 /// Whether two placed shapes come within `clearance` of each other (touching counts; with a
@@ -1280,7 +1367,9 @@ mod regression {
     /// How often parry's GJK distance stalls between the iiwa's hulls, and by how much it then
     /// overstates the distance: where the gap along its witnesses falls short of it beyond
     /// 0.1 mm + 0.5 % (GJK's own tolerance), Frank–Wolfe's bounds are asked, and must hold
-    /// (their lower bound never above their upper one, nor above parry's distance). Prints the
+    /// (their lower bound never above their upper one, nor above parry's distance). Regression
+    /// for the overstatement itself: the refined lower bound and `distance` never exceed the
+    /// bounds' upper one, and a clearance between it and parry's distance is `within`. Prints the
     /// counts `docs/benchmarks.md` quotes (`cargo test --release -p dynaplan-robot --lib
     /// stalls -- --nocapture`).
     #[test]
@@ -1293,6 +1382,7 @@ mod regression {
         let mut draw = super::tests::Draw(0x005e_ed0f_57a1);
         let base_b = Isometry3::translation(0.5, 0.1, 0.0);
         let (mut asked, mut stalled, mut worst) = (0usize, 0usize, 0.0f32);
+        let mut overstated = 0usize;
         for _ in 0..2000 {
             let q = |d: &mut super::tests::Draw| -> Vec<f64> {
                 lo.iter().zip(&hi).map(|(a, b)| d.next(*a, *b)).collect()
@@ -1310,7 +1400,7 @@ mod regression {
                     }
                     asked += 1;
                     let g = crate::geometry::axis::gap(x, y, &axis).unwrap();
-                    if g >= d - PARRY_DISTANCE_SLACK - 0.005 * d {
+                    if gjk_converged(d, g) {
                         continue;
                     }
                     stalled += 1;
@@ -1320,13 +1410,30 @@ mod regression {
                         "{lower} {upper} {d}"
                     );
                     worst = worst.max(d - upper);
+                    // what the checks take for the distance never exceeds it (the bounds'
+                    // upper one is at least the distance)
+                    let (refined, _) = refined_lower_distance(x, y);
+                    let told = distance(x, y);
+                    assert!(refined <= upper + 1e-6, "refined {refined} > {upper}");
+                    assert!(told <= upper + 1e-6, "distance {told} > {upper}");
+                    if d - upper > 1e-3 {
+                        // a clearance between the true distance and parry's stalled one
+                        overstated += 1;
+                        let c = 0.5 * (upper + d);
+                        assert!(within(x, y, c), "{upper} ≤ {c} < parry's {d}: not within");
+                    }
                 }
             }
         }
         assert!(asked > 1000, "{asked} distances asked");
+        // the pairs where trusting parry's distance would have taken a contact for a clearance
+        assert!(
+            overstated > 10,
+            "{overstated} overstated by over a millimetre"
+        );
         eprintln!(
             "{stalled} of {asked} GJK distances under 10 cm stalled; parry's overstated the \
-             bounds' upper one by up to {:.3} mm",
+             bounds' upper one by up to {:.3} mm ({overstated} by over 1 mm)",
             worst * 1e3
         );
     }

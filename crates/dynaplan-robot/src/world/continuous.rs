@@ -11,9 +11,10 @@
 //! **Conservative advancement**: every pair of shapes still in question gets a lower bound
 //! `d` on its distance at both ends of a span `[a, b]` of the interval (closed form; cylinders
 //! and meshes through their bounding round shapes and bounding boxes,
-//! `geometry::narrow::lower_distance`, and, where those would reject the pair, parry's
-//! distance between the exact shapes less 0.1 mm,
-//! `geometry::narrow::refined_lower_distance`; that exact distance is asked only where a
+//! `geometry::narrow::lower_distance`, and, where those would reject the pair, the proved
+//! distance between the exact shapes (the gap along parry's witness direction, tightened by
+//! Frank–Wolfe where parry's GJK stalled and the bound would reject),
+//! `geometry::narrow::refined_lower_distance_past`; that exact distance is asked only where a
 //! decision needs it: the gap along the direction of the pair's last witness points, two
 //! support queries and never above the exact bound, `geometry::narrow::axis_lower_distance`,
 //! settles most pairs first, with the decision the exact bound would make). Inside the span
@@ -663,7 +664,8 @@ fn certify(
     };
     // the exact bound, the pair's axis updated from its witnesses
     let exact = |snap: &Snapshot, p: &mut Pair| {
-        let (d, axis) = snap.ask(p, statics, &ExactWithAxis);
+        let decide = p.clearance + TOLERANCE;
+        let (d, axis) = snap.ask(p, statics, &ExactWithAxis { decide });
         if axis.is_some() {
             p.axis = axis;
         }
@@ -848,9 +850,13 @@ impl PairQuestion for Bound {
     }
 }
 
-/// [`narrow::refined_lower_distance`]: the exact shapes through parry, with the
-/// direction of the witness points.
-struct ExactWithAxis;
+/// [`narrow::refined_lower_distance_past`]: the exact shapes through parry (tightened by
+/// Frank–Wolfe where GJK stalled and the bound would reject: at most the pair's clearance plus
+/// [`TOLERANCE`]), with the direction that proves it.
+struct ExactWithAxis {
+    /// The bound at or below which the pair may be rejected (metres).
+    decide: f32,
+}
 
 impl PairQuestion for ExactWithAxis {
     type Answer = (f32, Option<V3>);
@@ -859,7 +865,7 @@ impl PairQuestion for ExactWithAxis {
         A: std::borrow::Borrow<ExactShape>,
         B: std::borrow::Borrow<ExactShape>,
     {
-        narrow::refined_lower_distance(x, y)
+        narrow::refined_lower_distance_past(x, y, self.decide)
     }
 }
 
