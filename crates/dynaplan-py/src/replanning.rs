@@ -140,15 +140,17 @@ impl PyReplanner {
     /// Starts executing `problem` with `planner` (a `Planner`, or a name; default
     /// `lazy-sipp`): plans it once. `deadline_ms` bounds each revision's wall time (its
     /// searches stop there; the robot keeps its old schedule while that is free, and
-    /// `unresolved` asks for a revision at the next step).
+    /// `unresolved` asks for a revision at the next step). `retime` first retimes a broken
+    /// schedule's path (its waits searched again on the path alone) before planning anew.
     #[new]
-    #[pyo3(signature = (problem, planner=None, neighbours=10, deadline_ms=None))]
+    #[pyo3(signature = (problem, planner=None, neighbours=10, deadline_ms=None, retime=true))]
     fn new(
         py: Python<'_>,
         problem: &PyProblem,
         planner: Option<Bound<'_, PyAny>>,
         neighbours: usize,
         deadline_ms: Option<f64>,
+        retime: bool,
     ) -> PyResult<PyReplanner> {
         let deadline = match deadline_ms {
             None => None,
@@ -175,6 +177,7 @@ impl PyReplanner {
             ReplanConfig {
                 neighbours,
                 deadline,
+                retime,
                 ..ReplanConfig::default()
             },
         );
@@ -233,7 +236,7 @@ impl PyReplanner {
     /// around them all, and `spreads` (one per arm of the world, each `None` or a `[T]` array:
     /// how far off its prediction can be at each step, radians on every joint; `Truth.spreads`
     /// gives them) kept clear of too. A dict of `still_valid`, `replanned`, `plan_found`,
-    /// `latency_ms`. Raises `DynaplanError` for a revision in the past or a prediction of the
+    /// `retimed`, `latency_ms`. Raises `DynaplanError` for a revision in the past or a prediction of the
     /// wrong shape.
     #[pyo3(signature = (step, trajectories, alternatives=Vec::new(), margin=0.0, spreads=None))]
     fn revise<'py>(
@@ -305,6 +308,7 @@ impl PyReplanner {
         d.set_item("still_valid", r.still_valid)?;
         d.set_item("replanned", r.replanned)?;
         d.set_item("plan_found", r.plan_found)?;
+        d.set_item("retimed", r.retimed)?;
         d.set_item("latency_ms", r.latency_ms)?;
         Ok(d)
     }

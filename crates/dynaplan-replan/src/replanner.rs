@@ -26,6 +26,11 @@ use dynaplan_robot::{RobotError, World};
 /// leave to the search for a refuge.
 pub const REFUGE_SHARE: f64 = 0.5;
 
+/// States a retime ([`ReplanConfig::retime`]) may expand per step and per vertex of the path
+/// it retimes: room for waits about as long again as the motion, after which the planner
+/// searches the whole roadmap instead.
+pub const RETIME_EXPANSIONS: u64 = 1;
+
 /// The fractions of a prediction's spreads tried, in order, where no plan keeps clear of the
 /// whole set (the last, zero, is the best guess alone).
 pub const SHRUNK_SETS: [f64; 3] = [0.5, 0.25, 0.0];
@@ -75,6 +80,11 @@ pub struct ReplanConfig {
     /// ([`Session::unresolved`]): a bound on the latency that costs completeness where the
     /// searches need longer.
     pub deadline: Option<Duration>,
+    /// Whether a broken schedule is first **retimed**: the rest of its path kept, its waits
+    /// and arrival times searched again (lazy SIPP on the path alone, [`Session`]'s module
+    /// docs), before the planner searches the whole roadmap. A retimed schedule arrives no
+    /// earlier than a new plan would, and costs a few edge checks instead of a search.
+    pub retime: bool,
 }
 
 impl Default for ReplanConfig {
@@ -83,6 +93,7 @@ impl Default for ReplanConfig {
             neighbours: 10,
             budget: None,
             deadline: None,
+            retime: true,
         }
     }
 }
@@ -105,6 +116,8 @@ pub struct Revision {
     pub replanned: bool,
     /// Whether a plan was found (`true` when none was needed).
     pub plan_found: bool,
+    /// Whether the plan found is the old path retimed ([`ReplanConfig::retime`]).
+    pub retimed: bool,
     /// Wall time of the revision: the check of the schedule and the replan (milliseconds).
     pub latency_ms: f64,
 }
@@ -144,6 +157,7 @@ impl Replanner {
             cut_short: false,
             unresolved: false,
             last_plan_in_set: false,
+            last_retimed: false,
         };
         let clock = Instant::now();
         let found = session.replan()?;
@@ -251,13 +265,26 @@ pub struct Session {
     /// Whether the last replan kept clear of the whole predicted set (a plan to the goal or
     /// a refuge in the world as given, not in its best guess; see `Session::replan`).
     last_plan_in_set: bool,
+    /// Whether the last replan's plan to the goal is the old path retimed.
+    last_retimed: bool,
 }
 
 impl Session {
     /// `problem` planned within what is left of the revision's budget; `None` once it is
     /// spent.
     fn search(&mut self, problem: &Problem) -> Option<Result<Plan, dynaplan_core::PlanFailure>> {
-        let planner = &self.replanner.planner;
+        let planner = self.replanner.planner.clone();
+        self.search_with(planner.as_ref(), problem, None)
+    }
+
+    /// [`Session::search`] with `planner`, expanding at most `cap` states (besides the
+    /// revision's budget).
+    fn search_with(
+        &mut self,
+        planner: &dyn Planner,
+        problem: &Problem,
+        cap: Option<u64>,
+    ) -> Option<Result<Plan, dynaplan_core::PlanFailure>> {
         // the searches to the goal leave a share of the deadline to the search for a refuge
         let reserve = self
             .replanner
@@ -271,12 +298,16 @@ impl Session {
             self.cut_short |= wall == Some(Duration::ZERO);
             return None;
         }
-        let out = if self.budget_left.is_none() && wall.is_none() {
+        let expansions = match (self.budget_left, cap) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        let out = if expansions.is_none() && wall.is_none() {
             planner.plan(problem)
         } else {
             let until = dynaplan_core::Termination {
                 attempts: None,
-                expansions: self.budget_left,
+                expansions,
                 wall,
             };
             planner
@@ -387,6 +418,7 @@ impl Session {
         self.deadline_at = self.replanner.config.deadline.map(|d| clock + d);
         self.cut_short = false;
         self.unresolved = false;
+        self.last_retimed = false;
         let outcome = self
             .schedule_holds()
             .and_then(|valid| Ok((valid, valid || self.replan()?)));
@@ -405,6 +437,7 @@ impl Session {
             still_valid,
             replanned: !still_valid,
             plan_found,
+            retimed: self.last_retimed,
             latency_ms: clock.elapsed().as_secs_f64() * 1e3,
         };
         self.revisions.push(revision);
@@ -479,15 +512,18 @@ impl Session {
     /// Plans from the current configuration and step in `world`: `Some(true)` a plan to the
     /// goal, `Some(false)` one to a refuge, `None` neither (the schedule left as it was).
     fn replan_in(&mut self, world: &Arc<World>) -> Result<Option<bool>, ReplanError> {
+        // a goal occupied from now on for good (an arm predicted to stay on it) is no search's
+        // goal: straight to a refuge
+        let reachable = !self.goal_occupied_for_good(world)?;
+        if reachable && self.replanner.config.retime && self.retime(world)? {
+            self.last_retimed = true;
+            return Ok(Some(true));
+        }
         let (roadmap, start) = self.roadmap_from_here()?;
         let problem = Problem::in_world(roadmap, world.clone(), start, self.goal, self.step)
             .map_err(|e| ReplanError::Roadmap(e.to_string()))?
             .with_goal_test(self.goal_test);
-        // a goal occupied from now on for good (an arm predicted to stay on it) is no search's
-        // goal: straight to a refuge
-        if !self.goal_occupied_for_good(world)?
-            && let Some(Ok(plan)) = self.search(&problem)
-        {
+        if reachable && let Some(Ok(plan)) = self.search(&problem) {
             self.schedule = Schedule::of(&plan, plan.roadmap_in(&problem));
             return Ok(Some(true));
         }
@@ -510,6 +546,86 @@ impl Session {
             self.schedule = Schedule::of(&plan, &roadmap);
             false
         }))
+    }
+
+    /// Retimes the schedule in `world`: the configurations it passes from here to the goal
+    /// (the robot's own first, then each vertex ahead once) as a roadmap of their own, each
+    /// joined to itself (a wait) and to the next (the motion the schedule makes, in the steps it
+    /// takes), searched by lazy SIPP from now; `true` where that finds a plan (the new
+    /// schedule), `false` where the schedule does not end at the goal or no timing of its path
+    /// is free.
+    fn retime(&mut self, world: &Arc<World>) -> Result<bool, ReplanError> {
+        let Some((chain, steps)) = self.path_ahead() else {
+            return Ok(false);
+        };
+        let dof = self.q.len();
+        let n = chain.len() / dof;
+        let adjacency: Vec<Vec<u32>> = (0..n as u32)
+            .map(|i| {
+                if (i as usize) + 1 < n {
+                    vec![i, i + 1]
+                } else {
+                    vec![i]
+                }
+            })
+            .collect();
+        let Ok(roadmap) = Roadmap::new(dof, chain, &adjacency, self.roadmap.speed()) else {
+            return Ok(false);
+        };
+        let roadmap = Arc::new(
+            roadmap
+                .with_edge_steps(|from, _, _| {
+                    Ok::<u32, std::convert::Infallible>(steps[from as usize])
+                })
+                .unwrap_or_else(|never| match never {}),
+        );
+        let Ok(problem) =
+            Problem::in_world(roadmap.clone(), world.clone(), 0, n as u32 - 1, self.step)
+        else {
+            return Ok(false);
+        };
+        let problem = problem.with_goal_test(self.goal_test);
+        // a timing found in a few waits is what a retime is for; one that has to wait long, or
+        // none at all (an arm predicted to stay on the path), is left to the planner, which
+        // searches the same states and more: the chain search stops after RETIME_EXPANSIONS
+        // states a step and a vertex of the path
+        let path_steps: u64 = steps.iter().map(|&s| u64::from(s)).sum();
+        let cap = RETIME_EXPANSIONS * (path_steps + n as u64);
+        match self.search_with(&dynaplan_sipp::LazySipp, &problem, Some(cap)) {
+            Some(Ok(plan)) => {
+                self.schedule = Schedule::of(&plan, &roadmap);
+                Ok(true)
+            }
+            _ => Ok(false),
+        }
+    }
+
+    /// The schedule's path from the robot's configuration to the goal: the configurations
+    /// (flattened; the robot's first, consecutive repeats once) and the steps of each motion
+    /// between consecutive ones as the schedule makes it (from the last step at one to the first
+    /// at the next). `None` where the schedule does not end at the goal.
+    fn path_ahead(&self) -> Option<(Vec<f64>, Vec<u32>)> {
+        let end = self.schedule.end().max(self.step);
+        if self.schedule.at(end) != self.goal() {
+            return None;
+        }
+        let mut chain = self.q.clone();
+        let mut steps = Vec::new();
+        // (the last step at the current configuration, that configuration)
+        let mut last: (usize, &[f64]) = (self.step, &self.q);
+        for (t, q) in &self.schedule.waypoints {
+            if *t <= self.step {
+                continue;
+            }
+            if q.as_slice() == last.1 {
+                last.0 = *t;
+                continue;
+            }
+            steps.push((*t - last.0).max(1) as u32);
+            chain.extend_from_slice(q);
+            last = (*t, q);
+        }
+        Some((chain, steps))
     }
 
     /// Whether the goal pose is occupied at every step from now until the obstacles rest (and
@@ -568,5 +684,69 @@ impl Session {
             .with_additions(&self.q, &edges)
             .map_err(|e| ReplanError::Roadmap(e.to_string()))?;
         Ok((Arc::new(grown), here))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{DeviationKind, Truth};
+    use dynaplan_core::TimeModel;
+
+    /// A retimed revision keeps the rest of the old path (the same configurations, in order,
+    /// from where the robot is) and the new schedule holds in the revised world.
+    #[test]
+    fn a_retimed_schedule_keeps_the_path_and_holds() {
+        let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
+        let replanner = Replanner::new(Arc::new(dynaplan_sipp::LazySipp), ReplanConfig::default());
+        let mut retimed = 0;
+        for seed in 0..12u64 {
+            let instance = dynaplan_testkit::accepted(&generator, seed, false);
+            let truth = Truth::draw(&instance.world, DeviationKind::Speed, seed);
+            let mut session = replanner
+                .start(&instance.problem, instance.world.clone())
+                .unwrap();
+            while !session.arrived() && session.step() < 4 * instance.world.horizon() {
+                let t = session.step();
+                if t > 0 && t.is_multiple_of(3) {
+                    let before = session.clone();
+                    let world = Arc::new(truth.predicted_world(t).unwrap());
+                    let revision = session.revise(t, world).unwrap();
+                    if revision.retimed {
+                        retimed += 1;
+                        let (old, _) = before.path_ahead().unwrap();
+                        let (new, _) = session.path_ahead().unwrap();
+                        assert_eq!(old, new, "seed {seed} step {t}");
+                        assert!(session.schedule_holds().unwrap(), "seed {seed} step {t}");
+                    }
+                }
+                session.advance();
+            }
+        }
+        assert!(retimed > 0, "no revision retimed");
+    }
+
+    /// With retiming off, no revision is retimed.
+    #[test]
+    fn retiming_off_plans_anew() {
+        let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
+        let config = ReplanConfig {
+            retime: false,
+            ..ReplanConfig::default()
+        };
+        let replanner = Replanner::new(Arc::new(dynaplan_sipp::LazySipp), config);
+        for seed in 0..4u64 {
+            let instance = dynaplan_testkit::accepted(&generator, seed, false);
+            let truth = Truth::draw(&instance.world, DeviationKind::Speed, seed);
+            let out = crate::run_scenario(
+                &instance.problem,
+                &instance.world,
+                &truth,
+                &replanner,
+                &crate::ScenarioConfig::default(),
+            )
+            .unwrap();
+            assert_eq!(out.retimed, 0);
+        }
     }
 }

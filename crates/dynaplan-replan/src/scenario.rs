@@ -90,6 +90,9 @@ pub struct ScenarioOutcome {
     pub replan_latencies_ms: Vec<f64>,
     /// Revisions that replanned.
     pub replans: usize,
+    /// Replans whose plan is the old path retimed ([`crate::ReplanConfig::retime`]).
+    #[serde(default)]
+    pub retimed: usize,
     /// Revisions after which no plan was found (the robot held where it was).
     pub unplanned: usize,
     /// The time to build each revised world (ms): the prediction's side, not the planner's.
@@ -233,6 +236,7 @@ pub fn run_scenario(
             .map(|r| r.latency_ms)
             .collect(),
         replans: revisions.iter().filter(|r| r.replanned).count(),
+        retimed: revisions.iter().filter(|r| r.retimed).count(),
         unplanned: revisions.iter().filter(|r| !r.plan_found).count(),
         prediction_ms,
     })
@@ -274,6 +278,8 @@ pub struct Summary {
     pub revisions: usize,
     /// Revisions that replanned.
     pub replans: usize,
+    /// Replans whose plan is the old path retimed.
+    pub retimed: usize,
     /// Revision latency: median and 99th percentile (ms).
     pub latency_p50_ms: f64,
     /// The 99th percentile.
@@ -357,6 +363,7 @@ impl Summary {
                 .count(),
             revisions: all.len(),
             replans: outcomes.iter().map(|o| o.replans).sum(),
+            retimed: outcomes.iter().map(|o| o.retimed).sum(),
             latency_p50_ms: quantile(&all, 0.5),
             latency_p99_ms: quantile(&all, 0.99),
             replan_p50_ms: quantile(&replanned, 0.5),

@@ -75,6 +75,10 @@ pub struct ReplanArgs {
     /// the next step. A bound on the latency, at the cost of completeness.
     #[arg(long, value_name = "MS")]
     deadline: Option<f64>,
+    /// Replan a broken schedule with the planner straight away, without first retiming its
+    /// path (its waits and arrival times searched again on the path alone).
+    #[arg(long)]
+    no_retime: bool,
     /// Metres of extra clearance the predictions keep around every obstacle arm (a margin for
     /// their error; the truth is judged without it).
     #[arg(
@@ -231,6 +235,7 @@ pub fn run(a: ReplanArgs) -> CmdResult {
             neighbours: a.neighbours,
             budget: a.search_budget,
             deadline,
+            retime: !a.no_retime,
         },
     );
     let config = ScenarioConfig {
@@ -296,7 +301,7 @@ pub fn run(a: ReplanArgs) -> CmdResult {
             .map_or(String::new(), |l| format!(", spread over {l} steps ahead"))
     );
     outln!(
-        "{:<12} {:>6} {:>13} {:>12} {:>11} {:>10} {:>9} {:>10} {:>8} {:>14} {:>14}",
+        "{:<12} {:>6} {:>13} {:>12} {:>11} {:>10} {:>9} {:>10} {:>13} {:>14} {:>14}",
         "deviation",
         "solved",
         "replanned",
@@ -312,7 +317,7 @@ pub fn run(a: ReplanArgs) -> CmdResult {
     for r in &rows {
         let s = &r.summary;
         outln!(
-            "{:<12} {:>6} {:>13} {:>12} {:>11} {:>10} {:>9} {:>10.3} {:>8} {:>6.2}/{:<7.2} {:>6.2}/{:<7.2}",
+            "{:<12} {:>6} {:>13} {:>12} {:>11} {:>10} {:>9} {:>10.3} {:>13} {:>6.2}/{:<7.2} {:>6.2}/{:<7.2}",
             r.deviation.name(),
             s.omniscient_solved,
             format!("{} ({:.3})", s.replanning_success, s.success_vs_omniscient),
@@ -326,7 +331,7 @@ pub fn run(a: ReplanArgs) -> CmdResult {
             s.plan_once_success,
             s.plan_once_collisions,
             s.arrival_vs_omniscient,
-            s.replans,
+            format!("{} ({})", s.replans, s.retimed),
             s.latency_p50_ms,
             s.latency_p99_ms,
             s.replan_p50_ms,
@@ -337,7 +342,8 @@ pub fn run(a: ReplanArgs) -> CmdResult {
         "(collide*: all, and in brackets among the problems the omniscient SIPP solves and \
          among those where some motion avoids the true obstacles; \
          safe-start: collisions among the runs whose first plan kept clear of the whole first \
-         prediction, and how many those are)"
+         prediction, and how many those are; replans: in brackets those that retimed the old \
+         path)"
     );
     Ok(())
 }

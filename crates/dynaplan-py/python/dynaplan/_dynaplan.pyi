@@ -229,6 +229,7 @@ class Replanner:
         planner: Union[str, Planner, None] = None,
         neighbours: int = 10,
         deadline_ms: Optional[float] = None,
+        retime: bool = True,
     ) -> None: ...
     @property
     def step(self) -> int: ...
