@@ -86,7 +86,7 @@ pub use goal::{GoalWindow, goal_window, rest_step};
 pub use growth::RoadmapGrowth;
 pub use observations::ObstacleObservations;
 pub use plan::{Plan, PlanFailure, PlanStats, Waypoint};
-pub use planner::{PlanOutcome, Planner, PlannerOutput, run_planner};
+pub use planner::{PlanOutcome, Planner, PlannerOutput, ResumableSearch, run_planner};
 pub use problem::{Problem, ProblemError};
 pub use registry::{
     PlannerFactory, PlannerParam, PlannerRegistry, PlannerSettings, RegistryError, params,

@@ -31,6 +31,28 @@ pub trait Planner: Send + Sync {
         let _ = (problem, until);
         None
     }
+    /// A search of `problem` that stops where a termination condition is reached and goes on
+    /// from there when resumed ([`ResumableSearch`]); `None`: this planner's searches start
+    /// over each time (the default).
+    fn begin(&self, problem: &Problem) -> Option<Box<dyn ResumableSearch>> {
+        let _ = problem;
+        None
+    }
+}
+
+/// A search that stops where a termination condition is reached and, resumed, goes on from
+/// the states it had open: one search spread over several calls (a replanner's control steps,
+/// say) that ends where one uninterrupted search would.
+pub trait ResumableSearch: Send + Sync {
+    /// Searches on until a plan, a proof that there is none, or `until` is reached (its
+    /// expansions and wall time counted from this call): a [`PlanFailure::Budget`] or
+    /// [`PlanFailure::OutOfTime`] result means the search can be resumed. `expanded_states`
+    /// counts this call's expansions.
+    fn resume(&mut self, until: &crate::Termination) -> PlannerOutput;
+    /// The problem searched.
+    fn problem(&self) -> &Problem;
+    /// An independent copy: the same open states, going on on its own.
+    fn boxed_clone(&self) -> Box<dyn ResumableSearch>;
 }
 
 /// A plan (or failure) with what it cost.

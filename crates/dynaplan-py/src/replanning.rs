@@ -140,10 +140,12 @@ impl PyReplanner {
     /// Starts executing `problem` with `planner` (a `Planner`, or a name; default
     /// `lazy-sipp`): plans it once. `deadline_ms` bounds each revision's wall time (its
     /// searches stop there; the robot keeps its old schedule while that is free, and
-    /// `unresolved` asks for a revision at the next step). `retime` first retimes a broken
-    /// schedule's path (its waits searched again on the path alone) before planning anew.
+    /// `unresolved` asks for a revision at the next step; with `resume` a search cut short
+    /// goes on at the next steps' revisions from where it stopped). `retime` first retimes a
+    /// broken schedule's path (its waits searched again on the path alone) before planning
+    /// anew.
     #[new]
-    #[pyo3(signature = (problem, planner=None, neighbours=10, deadline_ms=None, retime=true))]
+    #[pyo3(signature = (problem, planner=None, neighbours=10, deadline_ms=None, retime=true, resume=false))]
     fn new(
         py: Python<'_>,
         problem: &PyProblem,
@@ -151,6 +153,7 @@ impl PyReplanner {
         neighbours: usize,
         deadline_ms: Option<f64>,
         retime: bool,
+        resume: bool,
     ) -> PyResult<PyReplanner> {
         let deadline = match deadline_ms {
             None => None,
@@ -178,6 +181,7 @@ impl PyReplanner {
                 neighbours,
                 deadline,
                 retime,
+                resume,
                 ..ReplanConfig::default()
             },
         );

@@ -26,6 +26,15 @@ use dynaplan_robot::{RobotError, World};
 /// leave to the search for a refuge.
 pub const REFUGE_SHARE: f64 = 0.5;
 
+/// Steps a search cut short by the deadline may go on for ([`Session`]'s continuation): the
+/// robot follows its old schedule (or holds) that long while the search, resumed at each
+/// step's revision, plans from where that leaves it.
+pub const LEAD_STEPS: usize = 20;
+
+/// The share of a revision's deadline a continued search leaves to the check of the plan it
+/// finds.
+pub const VERIFY_SHARE: f64 = 0.25;
+
 /// States a retime ([`ReplanConfig::retime`]) may expand per step and per vertex of the path
 /// it retimes: room for waits about as long again as the motion, after which the planner
 /// searches the whole roadmap instead.
@@ -85,6 +94,13 @@ pub struct ReplanConfig {
     /// docs), before the planner searches the whole roadmap. A retimed schedule arrives no
     /// earlier than a new plan would, and costs a few edge checks instead of a search.
     pub retime: bool,
+    /// Whether a search to the goal that the deadline cuts short goes on over the next steps
+    /// (the robot led along its old schedule, or holding, for up to [`LEAD_STEPS`] steps, the
+    /// search resumed at each step's revision from where the lead ends) rather than starting
+    /// over at each step; only where the planner's searches resume ([`Planner::begin`]:
+    /// lazy SIPP's do). Off by default: measured, it gains nothing on the held-out sets
+    /// (docs/from-plan-to-robot.md).
+    pub resume: bool,
 }
 
 impl Default for ReplanConfig {
@@ -94,6 +110,7 @@ impl Default for ReplanConfig {
             budget: None,
             deadline: None,
             retime: true,
+            resume: false,
         }
     }
 }
@@ -158,6 +175,8 @@ impl Replanner {
             unresolved: false,
             last_plan_in_set: false,
             last_retimed: false,
+            cut_in: None,
+            continuation: None,
         };
         let clock = Instant::now();
         let found = session.replan()?;
@@ -216,6 +235,26 @@ impl Schedule {
         }
     }
 
+    /// This schedule until `next` starts (at one of its steps, at its pose there), then
+    /// `next`.
+    fn then(&self, next: &Schedule) -> Schedule {
+        let keep = next.start.saturating_sub(self.start).min(self.poses.len());
+        let mut poses = self.poses[..keep].to_vec();
+        poses.extend(next.poses.iter().cloned());
+        let waypoints = self
+            .waypoints
+            .iter()
+            .filter(|(t, _)| *t < next.start)
+            .chain(&next.waypoints)
+            .cloned()
+            .collect();
+        Schedule {
+            start: self.start.min(next.start),
+            poses,
+            waypoints,
+        }
+    }
+
     /// A schedule holding `q` from step `t`.
     fn hold(q: &[f64], t: usize) -> Schedule {
         Schedule {
@@ -267,6 +306,31 @@ pub struct Session {
     last_plan_in_set: bool,
     /// Whether the last replan's plan to the goal is the old path retimed.
     last_retimed: bool,
+    /// The world whose search to the goal the current revision's deadline cut short.
+    cut_in: Option<Arc<World>>,
+    /// A search to the goal cut short by the deadline, going on over the next revisions.
+    continuation: Option<Continuation>,
+}
+
+/// A search to the goal that a deadline cut short ([`ReplanConfig::deadline`]), going on over
+/// the next revisions while the robot follows `lead` to where the search starts: its old
+/// schedule while that is free as predicted, then a hold.
+struct Continuation {
+    search: Box<dyn dynaplan_core::ResumableSearch>,
+    /// The robot's schedule until the search's start step (its last pose the search's start).
+    lead: Schedule,
+    /// The step the search starts from.
+    from: usize,
+}
+
+impl Clone for Continuation {
+    fn clone(&self) -> Self {
+        Continuation {
+            search: self.search.boxed_clone(),
+            lead: self.lead.clone(),
+            from: self.from,
+        }
+    }
 }
 
 impl Session {
@@ -286,11 +350,25 @@ impl Session {
         cap: Option<u64>,
     ) -> Option<Result<Plan, dynaplan_core::PlanFailure>> {
         // the searches to the goal leave a share of the deadline to the search for a refuge
+        let until = self.limits(cap, REFUGE_SHARE)?;
+        let out = if until == dynaplan_core::Termination::NEVER {
+            planner.plan(problem)
+        } else {
+            planner
+                .plan_until(problem, &until)
+                .unwrap_or_else(|| planner.plan(problem))
+        };
+        Some(self.spent(out))
+    }
+
+    /// What is left of the revision's budget and deadline (the share `keep` of the deadline
+    /// kept back), at most `cap` expansions; `None` once it is spent.
+    fn limits(&mut self, cap: Option<u64>, keep: f64) -> Option<dynaplan_core::Termination> {
         let reserve = self
             .replanner
             .config
             .deadline
-            .map_or(Duration::ZERO, |d| d.mul_f64(REFUGE_SHARE));
+            .map_or(Duration::ZERO, |d| d.mul_f64(keep));
         let wall = self
             .deadline_at
             .map(|d| d.saturating_duration_since(Instant::now() + reserve));
@@ -302,18 +380,19 @@ impl Session {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),
         };
-        let out = if expansions.is_none() && wall.is_none() {
-            planner.plan(problem)
-        } else {
-            let until = dynaplan_core::Termination {
-                attempts: None,
-                expansions,
-                wall,
-            };
-            planner
-                .plan_until(problem, &until)
-                .unwrap_or_else(|| planner.plan(problem))
-        };
+        Some(dynaplan_core::Termination {
+            attempts: None,
+            expansions,
+            wall,
+        })
+    }
+
+    /// A search's `out` counted against the revision: its expansions off the budget, a search
+    /// out of time marking the revision cut short.
+    fn spent(
+        &mut self,
+        out: dynaplan_core::PlannerOutput,
+    ) -> Result<Plan, dynaplan_core::PlanFailure> {
         if matches!(
             out.result,
             Err(dynaplan_core::PlanFailure::OutOfTime { .. })
@@ -323,7 +402,7 @@ impl Session {
         if let Some(left) = self.budget_left.as_mut() {
             *left = left.saturating_sub(out.expanded_states.max(1));
         }
-        Some(out.result)
+        out.result
     }
 
     /// The robot's step.
@@ -419,9 +498,14 @@ impl Session {
         self.cut_short = false;
         self.unresolved = false;
         self.last_retimed = false;
-        let outcome = self
-            .schedule_holds()
-            .and_then(|valid| Ok((valid, valid || self.replan()?)));
+        self.cut_in = None;
+        let outcome = match self.go_on() {
+            Ok(Some(found)) => Ok((false, found)),
+            Ok(None) => self
+                .schedule_holds()
+                .and_then(|valid| Ok((valid, valid || self.replan()?))),
+            Err(e) => Err(e),
+        };
         self.budget_left = None;
         self.deadline_at = None;
         let (still_valid, plan_found) = match outcome {
@@ -493,9 +577,13 @@ impl Session {
             }
         }
         if self.cut_short {
-            // out of time: the old schedule while its next step is free as predicted, else
-            // a hold where that is, and another try at the next step
+            // out of time: the search goes on over the next steps where the planner's can
+            // (the robot led to where it starts); else the old schedule while its next step is
+            // free as predicted, else a hold where that is, and another try at the next step
             self.unresolved = true;
+            if self.begin_continuation()? {
+                return Ok(false);
+            }
             let t = self.step;
             let (a, b) = (
                 self.schedule.at(t).to_vec(),
@@ -527,6 +615,9 @@ impl Session {
             self.schedule = Schedule::of(&plan, plan.roadmap_in(&problem));
             return Ok(Some(true));
         }
+        if self.cut_short && self.cut_in.is_none() {
+            self.cut_in = Some(world.clone());
+        }
         // no way to the goal as predicted: the nearest refuge instead, a vertex that stays
         // free until the obstacles rest (one search, with a budget of its own), until a later
         // revision finds the goal
@@ -546,6 +637,110 @@ impl Session {
             self.schedule = Schedule::of(&plan, &roadmap);
             false
         }))
+    }
+
+    /// Starts a continuation of the search the deadline cut short (in the world it searched):
+    /// the robot's lead for up to [`LEAD_STEPS`] steps (the old schedule while it is free as
+    /// predicted, then a hold while that is), and a search from where the lead ends, resumed
+    /// at the next revisions ([`Session::go_on`]). `false` where the planner's searches do not
+    /// resume or no step of a lead is free.
+    fn begin_continuation(&mut self) -> Result<bool, ReplanError> {
+        let Some(world) = self.cut_in.take() else {
+            return Ok(false);
+        };
+        if !self.replanner.config.resume {
+            return Ok(false);
+        }
+        let t = self.step;
+        let mut poses = vec![self.q.clone()];
+        // while the lead follows the old schedule, and the step of it where the lead is
+        let (mut following, mut at_old) = (true, t);
+        for s in t..t + LEAD_STEPS {
+            let a = poses[poses.len() - 1].clone();
+            if following {
+                let b = self.schedule.at(at_old + 1);
+                if world.is_free_between(&a, b, s)? && world.is_free(b, s + 1)? {
+                    poses.push(b.to_vec());
+                    at_old += 1;
+                    continue;
+                }
+                following = false;
+            }
+            if !(world.is_free_between(&a, &a, s)? && world.is_free(&a, s + 1)?) {
+                break;
+            }
+            poses.push(a);
+        }
+        if poses.len() < 2 {
+            return Ok(false);
+        }
+        let from = t + poses.len() - 1;
+        let q = poses[poses.len() - 1].clone();
+        let (roadmap, start) = self.roadmap_from(&q, at_old)?;
+        let Ok(problem) = Problem::in_world(roadmap, world, start, self.goal, from) else {
+            return Ok(false);
+        };
+        let problem = problem.with_goal_test(self.goal_test);
+        let Some(search) = self.replanner.planner.begin(&problem) else {
+            return Ok(false);
+        };
+        let lead = Schedule {
+            start: t,
+            poses,
+            waypoints: vec![(t, self.q.clone()), (from, q)],
+        };
+        self.schedule = lead.clone();
+        self.continuation = Some(Continuation { search, lead, from });
+        Ok(true)
+    }
+
+    /// Goes on with the continuation, if there is one: `Some(true)` its plan found and adopted
+    /// (the lead, then the plan, holding in the world as now predicted), `Some(false)` the
+    /// search still going (the robot on its lead, another revision asked for at the next
+    /// step), `None` no continuation — none, or dropped: the rest of the lead no longer free,
+    /// its end reached, the search ended without a plan or with one the world as now predicted
+    /// refuses — for the revision to check and replan as usual.
+    fn go_on(&mut self) -> Result<Option<bool>, ReplanError> {
+        let Some(mut c) = self.continuation.take() else {
+            return Ok(None);
+        };
+        if self.step >= c.from {
+            return Ok(None);
+        }
+        for t in self.step..c.from {
+            let (a, b) = (c.lead.at(t), c.lead.at(t + 1));
+            if !self.world.is_free_between(a, b, t)? || !self.world.is_free(b, t + 1)? {
+                return Ok(None);
+            }
+        }
+        // no refuge is searched while the search goes on: all but the share that checks a
+        // plan found
+        let Some(until) = self.limits(None, VERIFY_SHARE) else {
+            self.continuation = Some(c);
+            self.unresolved = true;
+            return Ok(Some(false));
+        };
+        let out = c.search.resume(&until);
+        match self.spent(out) {
+            Ok(plan) => {
+                let rest = Schedule::of(&plan, plan.roadmap_in(c.search.problem()));
+                self.schedule = c.lead.then(&rest);
+                if self.schedule_holds()? {
+                    return Ok(Some(true));
+                }
+                self.schedule = c.lead;
+                Ok(None)
+            }
+            Err(
+                dynaplan_core::PlanFailure::Budget(_)
+                | dynaplan_core::PlanFailure::OutOfTime { .. },
+            ) => {
+                self.continuation = Some(c);
+                self.unresolved = true;
+                Ok(Some(false))
+            }
+            Err(_) => Ok(None),
+        }
     }
 
     /// Retimes the schedule in `world`: the configurations it passes from here to the goal
@@ -649,11 +844,15 @@ impl Session {
     /// The roadmap with the current configuration as a vertex (the session's own roadmap when
     /// the robot is at one of its vertices), and that vertex.
     fn roadmap_from_here(&self) -> Result<(Arc<Roadmap>, u32), ReplanError> {
+        self.roadmap_from(&self.q, self.step)
+    }
+
+    /// [`Session::roadmap_from_here`] from `q`, the schedule's pose at step `at`.
+    fn roadmap_from(&self, q: &[f64], at: usize) -> Result<(Arc<Roadmap>, u32), ReplanError> {
         let r = &self.roadmap;
         let n = r.len() as u32;
-        let mut by_distance: Vec<(f64, u32)> = (0..n)
-            .map(|v| (distance(r.vertex(v), &self.q), v))
-            .collect();
+        let mut by_distance: Vec<(f64, u32)> =
+            (0..n).map(|v| (distance(r.vertex(v), q), v)).collect();
         // the nearest ones first (only those are joined: no need to sort the rest)
         let k = self.replanner.config.neighbours.min(by_distance.len());
         if k > 0 && k < by_distance.len() {
@@ -675,13 +874,13 @@ impl Session {
             join(v);
         }
         // both ends of the edge the robot is on: the vertices it left and heads for
-        for q in self.schedule.around(self.step) {
-            if let Some(&(_, v)) = by_distance.iter().find(|(_, v)| r.vertex(*v) == q) {
+        for end in self.schedule.around(at) {
+            if let Some(&(_, v)) = by_distance.iter().find(|(_, v)| r.vertex(*v) == end) {
                 join(v);
             }
         }
         let grown = r
-            .with_additions(&self.q, &edges)
+            .with_additions(q, &edges)
             .map_err(|e| ReplanError::Roadmap(e.to_string()))?;
         Ok((Arc::new(grown), here))
     }
@@ -724,6 +923,70 @@ mod tests {
             }
         }
         assert!(retimed > 0, "no revision retimed");
+    }
+
+    /// A search continued over the next steps ([`ReplanConfig::resume`]) plans from where its
+    /// lead ends: the robot follows the lead there, and the plan adopted holds.
+    #[test]
+    fn a_continued_search_plans_from_the_end_of_its_lead() {
+        let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
+        let replanner = Replanner::new(
+            Arc::new(dynaplan_sipp::LazySipp),
+            ReplanConfig {
+                resume: true,
+                ..ReplanConfig::default()
+            },
+        );
+        let mut continued = 0;
+        for seed in 0..16u64 {
+            let instance = dynaplan_testkit::accepted(&generator, seed, false);
+            let truth = Truth::draw(&instance.world, DeviationKind::Stop, seed);
+            let mut session = replanner
+                .start(&instance.problem, instance.world.clone())
+                .unwrap();
+            while !session.arrived() && session.step() < 4 * instance.world.horizon() {
+                let t = session.step();
+                if t > 0 && t.is_multiple_of(5) {
+                    let world = Arc::new(truth.predicted_world(t).unwrap());
+                    let mut probe = session.clone();
+                    probe.world = world.clone();
+                    // as if the revision's deadline had cut its search short
+                    probe.cut_in = Some(world.clone());
+                    if !probe.schedule_holds().unwrap() && probe.begin_continuation().unwrap() {
+                        let lead = probe.schedule.clone();
+                        let from = probe.continuation.as_ref().unwrap().from;
+                        assert!(from > t && from <= t + LEAD_STEPS);
+                        probe.advance();
+                        let r = probe.revise(t + 1, world.clone()).unwrap();
+                        if r.plan_found {
+                            continued += 1;
+                            assert!(probe.continuation.is_none());
+                            for s in t..=from {
+                                assert_eq!(probe.schedule.at(s), lead.at(s), "seed {seed}");
+                            }
+                            assert!(probe.schedule_holds().unwrap(), "seed {seed} step {t}");
+                        }
+                    }
+                    session.revise(t, world).unwrap();
+                }
+                session.advance();
+            }
+        }
+        assert!(continued > 0, "no search was continued");
+        // off, no continuation starts
+        let off = Replanner::new(
+            Arc::new(dynaplan_sipp::LazySipp),
+            ReplanConfig {
+                resume: false,
+                ..ReplanConfig::default()
+            },
+        );
+        let instance = dynaplan_testkit::accepted(&generator, 0, false);
+        let mut session = off
+            .start(&instance.problem, instance.world.clone())
+            .unwrap();
+        session.cut_in = Some(instance.world.clone());
+        assert!(!session.begin_continuation().unwrap());
     }
 
     /// With retiming off, no revision is retimed.

@@ -29,8 +29,16 @@
 //! ([`dynaplan_core::goal_window`], computed first): under the default hold-until-rest test an
 //! earlier arrival there is a state like any other, and the heuristic is raised to the first
 //! accepted step.
+//!
+//! The search is resumable ([`Planner::begin`]): stopped by a limit, it keeps its open list,
+//! its nodes and what it knows of each (vertex, step), and a later call goes on from the state
+//! it stopped at, so a search spread over many short calls ends with the plan and the
+//! expansions of one uninterrupted search (`tests/resumable.rs`).
 
-use dynaplan_core::{Plan, PlanFailure, Planner, PlannerOutput, Problem, Termination, Waypoint};
+use dynaplan_core::{
+    GoalWindow, Plan, PlanFailure, Planner, PlannerOutput, Problem, ResumableSearch, Termination,
+    Waypoint,
+};
 
 use crate::queue::{OpenList, SearchResult, into_output, step_heuristic};
 
@@ -38,6 +46,7 @@ use crate::queue::{OpenList, SearchResult, into_output, step_heuristic};
 #[derive(Debug, Clone, Copy, Default)]
 pub struct LazySipp;
 
+#[derive(Debug, Clone)]
 struct Node {
     vertex: u32,
     time: usize,
@@ -50,141 +59,298 @@ impl Planner for LazySipp {
     }
 
     fn plan(&self, problem: &Problem) -> PlannerOutput {
-        into_output(search(problem, &Termination::NEVER))
+        search(problem, &Termination::NEVER)
     }
 
     fn plan_until(&self, problem: &Problem, until: &Termination) -> Option<PlannerOutput> {
-        Some(into_output(search(problem, until)))
+        Some(search(problem, until))
+    }
+
+    fn begin(&self, problem: &Problem) -> Option<Box<dyn ResumableSearch>> {
+        Some(match LazySearch::new(problem) {
+            Ok(search) => Box::new(search),
+            Err(out) => Box::new(Finished {
+                problem: problem.clone(),
+                out,
+            }),
+        })
     }
 }
 
-/// The search, giving up when `until` is reached (its expansions and wall time).
-fn search(problem: &Problem, until: &Termination) -> SearchResult {
-    let clock = until.start();
-    let roadmap = problem.roadmap();
-    let checker = problem.checker();
-    let last = problem.horizon().saturating_sub(1);
-    let t0 = problem.start_time();
-    let goal = match dynaplan_core::goal_window(problem) {
-        Ok(w) => w,
-        Err(failure) => return Ok((Err(failure), 0)),
-    };
-    let h = step_heuristic(roadmap, problem.goal());
-    let Some(h0) = h[problem.start() as usize] else {
-        return Ok((Err(PlanFailure::NoPath), 0));
-    };
-    // closed[(v, t)] for t < last, and closed_static[v] for t ≥ last
-    let slots = last.saturating_sub(t0).max(1);
-    let mut closed = vec![false; roadmap.len() * slots];
-    let mut closed_static = vec![false; roadmap.len()];
-    let mut is_closed = |v: u32, t: usize, set: bool| -> bool {
-        let cell = if t >= last {
-            &mut closed_static[v as usize]
+/// One search of `problem`, giving up when `until` is reached.
+fn search(problem: &Problem, until: &Termination) -> PlannerOutput {
+    match LazySearch::new(problem) {
+        Ok(mut search) => search.resume(until),
+        Err(out) => out,
+    }
+}
+
+/// Where a search paused: a state popped and not yet checked (the wall time ran out), or one
+/// checked free and not yet expanded (a limit reached).
+#[derive(Debug, Clone, Copy)]
+enum Pending {
+    Pop(usize),
+    Expand(usize),
+}
+
+/// Lazy SIPP's search state: the open list, the nodes, what is known of each (vertex, step).
+/// Resumed ([`ResumableSearch::resume`]), it goes on from where its last limit stopped it.
+#[derive(Clone)]
+struct LazySearch {
+    problem: Problem,
+    goal: GoalWindow,
+    h: Vec<Option<usize>>,
+    /// The step from which the world is static (`T − 1`).
+    last: usize,
+    t0: usize,
+    /// closed[(v, t)] for t < last, and closed_static[v] for t ≥ last
+    slots: usize,
+    closed: Vec<bool>,
+    closed_static: Vec<bool>,
+    /// what is known of each (vertex, step): 0 unknown, 1 free, 2 in collision; steps from
+    /// `last` on share one cell (the world is static there)
+    cols: usize,
+    known: Vec<u8>,
+    nodes: Vec<Node>,
+    open: OpenList,
+    pending: Option<Pending>,
+    /// The result, once there is one (later calls return it again, expanding nothing).
+    done: Option<Result<Plan, PlanFailure>>,
+}
+
+/// A search that ended before it began (no goal window, a start that cannot reach the goal).
+#[derive(Clone)]
+struct Finished {
+    problem: Problem,
+    out: PlannerOutput,
+}
+
+impl ResumableSearch for Finished {
+    fn resume(&mut self, _until: &Termination) -> PlannerOutput {
+        PlannerOutput {
+            result: self.out.result.clone(),
+            expanded_states: 0,
+        }
+    }
+
+    fn problem(&self) -> &Problem {
+        &self.problem
+    }
+
+    fn boxed_clone(&self) -> Box<dyn ResumableSearch> {
+        Box::new(self.clone())
+    }
+}
+
+impl ResumableSearch for LazySearch {
+    fn resume(&mut self, until: &Termination) -> PlannerOutput {
+        if let Some(result) = &self.done {
+            return PlannerOutput {
+                result: result.clone(),
+                expanded_states: 0,
+            };
+        }
+        let out = into_output(self.run(until));
+        if !matches!(
+            out.result,
+            Err(PlanFailure::Budget(_) | PlanFailure::OutOfTime { .. })
+        ) {
+            self.done = Some(out.result.clone());
+        }
+        out
+    }
+
+    fn problem(&self) -> &Problem {
+        &self.problem
+    }
+
+    fn boxed_clone(&self) -> Box<dyn ResumableSearch> {
+        Box::new(self.clone())
+    }
+}
+
+impl LazySearch {
+    /// The search of `problem` before its first pop, or its output where it ends before
+    /// that.
+    fn new(problem: &Problem) -> Result<LazySearch, PlannerOutput> {
+        let roadmap = problem.roadmap();
+        let last = problem.horizon().saturating_sub(1);
+        let t0 = problem.start_time();
+        let fail = |failure| PlannerOutput {
+            result: Err(failure),
+            expanded_states: 0,
+        };
+        let goal = dynaplan_core::goal_window(problem).map_err(fail)?;
+        let h = step_heuristic(roadmap, problem.goal());
+        let Some(h0) = h[problem.start() as usize] else {
+            return Err(fail(PlanFailure::NoPath));
+        };
+        let slots = last.saturating_sub(t0).max(1);
+        let cols = last.saturating_sub(t0) + 1;
+        let mut open = OpenList::default();
+        open.push(t0, goal.heuristic(t0, h0), 0);
+        Ok(LazySearch {
+            problem: problem.clone(),
+            goal,
+            h,
+            last,
+            t0,
+            slots,
+            closed: vec![false; roadmap.len() * slots],
+            closed_static: vec![false; roadmap.len()],
+            cols,
+            known: vec![0u8; roadmap.len() * cols],
+            nodes: vec![Node {
+                vertex: problem.start(),
+                time: t0,
+                parent: None,
+            }],
+            open,
+            pending: None,
+            done: None,
+        })
+    }
+
+    /// Whether `(v, t)` is closed; closes it where `set`.
+    fn is_closed(&mut self, v: u32, t: usize, set: bool) -> bool {
+        let cell = if t >= self.last {
+            &mut self.closed_static[v as usize]
         } else {
-            &mut closed[v as usize * slots + (t - t0)]
+            &mut self.closed[v as usize * self.slots + (t - self.t0)]
         };
         let was = *cell;
         if set {
             *cell = true;
         }
         was
-    };
-    // what is known of each (vertex, step): 0 unknown, 1 free, 2 in collision; steps from
-    // `last` on share one cell (the world is static there)
-    let cols = last.saturating_sub(t0) + 1;
-    let mut known = vec![0u8; roadmap.len() * cols];
-    let mut point_free = |v: u32, t: usize| -> Result<bool, dynaplan_core::RobotError> {
-        let cell = &mut known[v as usize * cols + (t.min(last) - t0.min(last))];
-        if *cell == 0 {
-            *cell = if checker.is_free(roadmap.vertex(v), t)? {
-                1
-            } else {
-                2
-            };
+    }
+
+    /// Whether the pose of `v` at `t` is free (checked once).
+    fn point_free(&mut self, v: u32, t: usize) -> Result<bool, dynaplan_core::RobotError> {
+        let i = v as usize * self.cols + (t.min(self.last) - self.t0.min(self.last));
+        if self.known[i] == 0 {
+            let free = self
+                .problem
+                .checker()
+                .is_free(self.problem.roadmap().vertex(v), t)?;
+            self.known[i] = if free { 1 } else { 2 };
         }
-        Ok(*cell == 1)
-    };
-    let mut nodes = vec![Node {
-        vertex: problem.start(),
-        time: t0,
-        parent: None,
-    }];
-    let mut open = OpenList::default();
-    open.push(t0, goal.heuristic(t0, h0), 0);
-    let mut expanded = 0u64;
-    while let Some(id) = open.pop() {
-        let (v, t) = (nodes[id].vertex, nodes[id].time);
-        if is_closed(v, t, false) {
-            continue;
+        Ok(self.known[i] == 1)
+    }
+
+    /// The lazy check of the motion into node `id`: the end pose first (remembered, and
+    /// shared by every motion into it), then the interior of the edge; the start pose was
+    /// checked when the parent was popped.
+    fn motion_free(&mut self, id: usize) -> Result<bool, dynaplan_core::RobotError> {
+        let (v, t) = (self.nodes[id].vertex, self.nodes[id].time);
+        if !self.point_free(v, t)? {
+            return Ok(false);
         }
-        // a wall limit holds between expansions too: a pop found blocked is checked, not
-        // expanded
-        if clock.out_of_time() {
-            return Ok((
-                Err(clock.reached(0, expanded).unwrap_or(PlanFailure::NoPath)),
-                expanded,
-            ));
-        }
-        // the lazy check of the motion into this state
-        // the end pose first (remembered, and shared by every motion into it), then the
-        // interior of the edge; the start pose was checked when the parent was popped
-        let free = point_free(v, t)?
-            && match nodes[id].parent {
-                None => true,
-                Some(p) => {
-                    let (pv, pt) = (nodes[p].vertex, nodes[p].time);
-                    let qv = roadmap.vertex(v);
-                    if pv == v {
-                        // a wait: free between the two steps too (continuous model)
-                        checker.is_free_between(qv, qv, pt)?
-                    } else {
-                        checker
-                            .check_motion_interior(roadmap.vertex(pv), qv, pt)?
-                            .is_free()
-                    }
-                }
-            };
-        if !free {
-            if nodes[id].parent.is_none() {
-                return Ok((Err(PlanFailure::StartInCollision), expanded));
-            }
-            continue;
-        }
-        is_closed(v, t, true);
-        if v == problem.goal() && goal.accepts(t) {
-            return Ok((Ok(reconstruct(&nodes, id)), expanded));
-        }
-        if let Some(stop) = clock.reached(0, expanded) {
-            return Ok((Err(stop), expanded));
-        }
-        expanded += 1;
+        let Some(p) = self.nodes[id].parent else {
+            return Ok(true);
+        };
+        let (pv, pt) = (self.nodes[p].vertex, self.nodes[p].time);
+        let roadmap = self.problem.roadmap();
+        let checker = self.problem.checker();
+        let qv = roadmap.vertex(v);
+        Ok(if pv == v {
+            // a wait: free between the two steps too (continuous model)
+            checker.is_free_between(qv, qv, pt)?
+        } else {
+            checker
+                .check_motion_interior(roadmap.vertex(pv), qv, pt)?
+                .is_free()
+        })
+    }
+
+    /// Pushes the successors of node `id` (free, closed, not the goal).
+    fn expand(&mut self, id: usize) {
+        let (v, t) = (self.nodes[id].vertex, self.nodes[id].time);
+        let roadmap = self.problem.roadmap_arc().clone();
         for e in roadmap.neighbors(v) {
             if e.to == v {
                 continue;
             }
-            let Some(hu) = h[e.to as usize] else { continue };
+            let Some(hu) = self.h[e.to as usize] else {
+                continue;
+            };
             let arrival = t + e.steps as usize;
-            if is_closed(e.to, arrival, false) || goal.too_late(arrival + hu) {
+            if self.is_closed(e.to, arrival, false) || self.goal.too_late(arrival + hu) {
                 continue;
             }
-            nodes.push(Node {
+            self.nodes.push(Node {
                 vertex: e.to,
                 time: arrival,
                 parent: Some(id),
             });
-            open.push(arrival, goal.heuristic(arrival, hu), nodes.len() - 1);
+            self.open.push(
+                arrival,
+                self.goal.heuristic(arrival, hu),
+                self.nodes.len() - 1,
+            );
         }
-        let hv = h[v as usize].unwrap_or(0);
-        if t < last && !is_closed(v, t + 1, false) && !goal.too_late(t + 1 + hv) {
-            nodes.push(Node {
+        let hv = self.h[v as usize].unwrap_or(0);
+        if t < self.last && !self.is_closed(v, t + 1, false) && !self.goal.too_late(t + 1 + hv) {
+            self.nodes.push(Node {
                 vertex: v,
                 time: t + 1,
                 parent: Some(id),
             });
-            open.push(t + 1, goal.heuristic(t + 1, hv), nodes.len() - 1);
+            self.open
+                .push(t + 1, self.goal.heuristic(t + 1, hv), self.nodes.len() - 1);
         }
     }
-    Ok((Err(PlanFailure::NoPath), expanded))
+
+    /// The search from where it stands, giving up when `until` is reached (its expansions
+    /// and wall time, counted from this call).
+    fn run(&mut self, until: &Termination) -> SearchResult {
+        let clock = until.start();
+        let mut expanded = 0u64;
+        if let Some(Pending::Expand(id)) = self.pending {
+            self.pending = None;
+            expanded += 1;
+            self.expand(id);
+        }
+        loop {
+            let id = match self.pending.take() {
+                Some(Pending::Pop(id)) => id,
+                _ => match self.open.pop() {
+                    Some(id) => id,
+                    None => break,
+                },
+            };
+            let (v, t) = (self.nodes[id].vertex, self.nodes[id].time);
+            if self.is_closed(v, t, false) {
+                continue;
+            }
+            // a wall limit holds between expansions too: a pop found blocked is checked, not
+            // expanded
+            if clock.out_of_time() {
+                self.pending = Some(Pending::Pop(id));
+                return Ok((
+                    Err(clock.reached(0, expanded).unwrap_or(PlanFailure::NoPath)),
+                    expanded,
+                ));
+            }
+            if !self.motion_free(id)? {
+                if self.nodes[id].parent.is_none() {
+                    return Ok((Err(PlanFailure::StartInCollision), expanded));
+                }
+                continue;
+            }
+            self.is_closed(v, t, true);
+            if v == self.problem.goal() && self.goal.accepts(t) {
+                return Ok((Ok(reconstruct(&self.nodes, id)), expanded));
+            }
+            if let Some(stop) = clock.reached(0, expanded) {
+                self.pending = Some(Pending::Expand(id));
+                return Ok((Err(stop), expanded));
+            }
+            expanded += 1;
+            self.expand(id);
+        }
+        Ok((Err(PlanFailure::NoPath), expanded))
+    }
 }
 
 fn reconstruct(nodes: &[Node], mut id: usize) -> Plan {

@@ -10,7 +10,7 @@
 //! pushed later is still served first (the cursor moves back to it).
 
 /// A run of node indices served first in, first out.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 struct Fifo {
     items: Vec<usize>,
     head: usize,
@@ -23,7 +23,7 @@ impl Fifo {
 }
 
 /// The entries of one `f`, by `h`.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 struct Bucket {
     runs: Vec<Fifo>,
     /// No run below this `h` holds an entry.
@@ -43,7 +43,7 @@ impl Default for Bucket {
 
 /// A priority queue of node indices keyed by `(f, g)`: smallest `f`, then largest `g`, then
 /// first pushed.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub(crate) struct OpenList {
     /// `f` of `buckets[0]`.
     lo: usize,

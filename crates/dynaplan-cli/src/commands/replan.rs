@@ -79,6 +79,11 @@ pub struct ReplanArgs {
     /// path (its waits and arrival times searched again on the path alone).
     #[arg(long)]
     no_retime: bool,
+    /// With --deadline: a search cut short goes on at the next steps' revisions from where it
+    /// stopped (the robot led along its old schedule, or holding, meanwhile) instead of
+    /// starting over at each step.
+    #[arg(long)]
+    resume: bool,
     /// Metres of extra clearance the predictions keep around every obstacle arm (a margin for
     /// their error; the truth is judged without it).
     #[arg(
@@ -236,6 +241,7 @@ pub fn run(a: ReplanArgs) -> CmdResult {
             budget: a.search_budget,
             deadline,
             retime: !a.no_retime,
+            resume: a.resume,
         },
     );
     let config = ScenarioConfig {

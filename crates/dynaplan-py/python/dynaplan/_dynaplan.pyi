@@ -230,6 +230,7 @@ class Replanner:
         neighbours: int = 10,
         deadline_ms: Optional[float] = None,
         retime: bool = True,
+        resume: bool = False,
     ) -> None: ...
     @property
     def step(self) -> int: ...
