@@ -324,7 +324,7 @@ impl PyReplanner {
 /// `"all"` for all the way), the
 /// plan-once baseline and the omniscient SIPP, each judged against the true obstacles. A dict
 /// of `omniscient_arrival`, `replanning` and `plan_once` (each `reached`, `arrival`,
-/// `collision`), `latencies_ms`, `replans`.
+/// `collision`), `latencies_ms`, `replans`, `retimed` (the replans that retimed the old path).
 #[pyfunction]
 #[pyo3(signature = (problem, kind, seed=0, planner="lazy-sipp".to_string(), every=5, margin=0.0, spread=None))]
 #[allow(clippy::too_many_arguments)]
@@ -386,5 +386,6 @@ pub fn replan_scenario<'py>(
     }
     d.set_item("latencies_ms", out.latencies_ms.clone())?;
     d.set_item("replans", out.replans)?;
+    d.set_item("retimed", out.retimed)?;
     Ok(d)
 }

@@ -24,7 +24,7 @@ def test_the_loop_revises_and_reaches_the_goal(problems):
         t = r.step
         if t > 0 and (t % 5 == 0 or t in events):
             out = r.revise(t, truth.predicted_trajectories(t))
-            assert set(out) == {"still_valid", "replanned", "plan_found", "latency_ms"}
+            assert set(out) == {"still_valid", "replanned", "plan_found", "retimed", "latency_ms"}
         if r.arrived:
             break
         r.advance()
@@ -72,8 +72,13 @@ def test_predictions_as_sets_and_a_deadline(problems):
     for _ in range(5):
         r.advance()
     out = r.revise(5, truth.predicted_trajectories(5), spreads=spreads)
-    assert set(out) == {"still_valid", "replanned", "plan_found", "latency_ms"}
+    assert set(out) == {"still_valid", "replanned", "plan_found", "retimed", "latency_ms"}
     assert isinstance(r.unresolved, bool)
+    # the options: no retiming, a search cut short going on at the next steps
+    other = dynaplan.Replanner(problem, "lazy-sipp", deadline_ms=50.0, retime=False, resume=True)
+    for _ in range(5):
+        other.advance()
+    assert not other.revise(5, truth.predicted_trajectories(5), spreads=spreads)["retimed"]
     with pytest.raises(dynaplan.DynaplanError, match="2 spreads given"):
         r.revise(5, truth.predicted_trajectories(5), spreads=[None, None])
     bad = [spreads[0].copy()]
