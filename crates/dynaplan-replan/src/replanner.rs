@@ -6,14 +6,18 @@
 //! takes the world as predicted at the current step: the rest of the schedule is checked
 //! against it (poses, the intervals between them in the world's time model, and the goal held
 //! until the obstacles rest where the goal test asks it), and only where that fails does the
-//! planner plan again — from the current configuration, inserted into the roadmap when the robot
+//! planner plan again — first by retiming the old path ([`ReplanConfig::retime`]: the
+//! configurations still ahead as a chain of their own, lazy SIPP choosing its waits), then
+//! over the whole roadmap from the current configuration, inserted into the roadmap when the robot
 //! is mid-edge (joined to its [`ReplanConfig::neighbours`] nearest vertices and to both ends of
 //! the edge it is on), at the current step. What it already knows is kept: the roadmap (one
 //! copy, grown by one vertex a replan), the schedule while it stays valid. Where no plan reaches
 //! the goal, the robot makes for the nearest refuge — a vertex (its own place included) that
 //! stays free until the obstacles rest, as predicted, found by one search
 //! ([`crate::refuge::nearest_refuge`]) — and holds there until a later revision finds the goal
-//! again. [`Session::advance`] moves one step.
+//! again. With a deadline ([`ReplanConfig::deadline`]) a search cut short starts over at the
+//! next step, or with [`ReplanConfig::resume`] goes on from where it stopped while the robot
+//! follows a lead to where it starts. [`Session::advance`] moves one step.
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -312,6 +316,13 @@ pub struct Session {
     continuation: Option<Continuation>,
 }
 
+/// The path ahead of a schedule as a roadmap of its own, to retime
+/// ([`ReplanConfig::retime`]), and the most states its search may expand.
+struct Chain {
+    roadmap: Arc<Roadmap>,
+    cap: u64,
+}
+
 /// A search to the goal that a deadline cut short ([`ReplanConfig::deadline`]), going on over
 /// the next revisions while the robot follows `lead` to where the search starts: its old
 /// schedule while that is free as predicted, then a hold.
@@ -564,14 +575,22 @@ impl Session {
     fn replan(&mut self) -> Result<bool, ReplanError> {
         let world = self.world.clone();
         self.last_plan_in_set = false;
-        if let Some(found) = self.replan_in(&world)? {
+        // what does not depend on the world, made once for every set tried: the path ahead as
+        // a chain to retime, the roadmap with the robot's configuration in it (when needed)
+        let chain = if self.replanner.config.retime {
+            self.chain_ahead()
+        } else {
+            None
+        };
+        let mut here = None;
+        if let Some(found) = self.replan_in(&world, chain.as_ref(), &mut here)? {
             self.last_plan_in_set = true;
             return Ok(found);
         }
         if world.has_spreads() {
             for factor in SHRUNK_SETS {
                 let smaller = Arc::new(world.with_spreads_scaled(factor)?);
-                if let Some(found) = self.replan_in(&smaller)? {
+                if let Some(found) = self.replan_in(&smaller, chain.as_ref(), &mut here)? {
                     return Ok(found);
                 }
             }
@@ -599,15 +618,28 @@ impl Session {
 
     /// Plans from the current configuration and step in `world`: `Some(true)` a plan to the
     /// goal, `Some(false)` one to a refuge, `None` neither (the schedule left as it was).
-    fn replan_in(&mut self, world: &Arc<World>) -> Result<Option<bool>, ReplanError> {
+    /// `chain`: the path ahead to retime first; `here`: the roadmap from the robot's
+    /// configuration, made on first need and kept for the next world.
+    fn replan_in(
+        &mut self,
+        world: &Arc<World>,
+        chain: Option<&Chain>,
+        here: &mut Option<(Arc<Roadmap>, u32)>,
+    ) -> Result<Option<bool>, ReplanError> {
         // a goal occupied from now on for good (an arm predicted to stay on it) is no search's
         // goal: straight to a refuge
         let reachable = !self.goal_occupied_for_good(world)?;
-        if reachable && self.replanner.config.retime && self.retime(world)? {
+        if reachable
+            && let Some(chain) = chain
+            && self.retime(world, chain)?
+        {
             self.last_retimed = true;
             return Ok(Some(true));
         }
-        let (roadmap, start) = self.roadmap_from_here()?;
+        let (roadmap, start) = match here {
+            Some(made) => made.clone(),
+            None => here.insert(self.roadmap_from_here()?).clone(),
+        };
         let problem = Problem::in_world(roadmap, world.clone(), start, self.goal, self.step)
             .map_err(|e| ReplanError::Roadmap(e.to_string()))?
             .with_goal_test(self.goal_test);
@@ -743,16 +775,12 @@ impl Session {
         }
     }
 
-    /// Retimes the schedule in `world`: the configurations it passes from here to the goal
-    /// (the robot's own first, then each vertex ahead once) as a roadmap of their own, each
-    /// joined to itself (a wait) and to the next (the motion the schedule makes, in the steps it
-    /// takes), searched by lazy SIPP from now; `true` where that finds a plan (the new
-    /// schedule), `false` where the schedule does not end at the goal or no timing of its path
-    /// is free.
-    fn retime(&mut self, world: &Arc<World>) -> Result<bool, ReplanError> {
-        let Some((chain, steps)) = self.path_ahead() else {
-            return Ok(false);
-        };
+    /// The schedule's path from here to the goal as a roadmap of its own: the configurations
+    /// it passes (the robot's own first, then each vertex ahead once), each joined to itself (a
+    /// wait) and to the next (the motion the schedule makes, in the steps it takes); `None`
+    /// where the schedule does not end at the goal.
+    fn chain_ahead(&self) -> Option<Chain> {
+        let (chain, steps) = self.path_ahead()?;
         let dof = self.q.len();
         let n = chain.len() / dof;
         let adjacency: Vec<Vec<u32>> = (0..n as u32)
@@ -764,31 +792,35 @@ impl Session {
                 }
             })
             .collect();
-        let Ok(roadmap) = Roadmap::new(dof, chain, &adjacency, self.roadmap.speed()) else {
-            return Ok(false);
-        };
-        let roadmap = Arc::new(
-            roadmap
-                .with_edge_steps(|from, _, _| {
-                    Ok::<u32, std::convert::Infallible>(steps[from as usize])
-                })
-                .unwrap_or_else(|never| match never {}),
-        );
-        let Ok(problem) =
-            Problem::in_world(roadmap.clone(), world.clone(), 0, n as u32 - 1, self.step)
-        else {
-            return Ok(false);
-        };
-        let problem = problem.with_goal_test(self.goal_test);
+        let roadmap = Roadmap::new(dof, chain, &adjacency, self.roadmap.speed())
+            .ok()?
+            .with_edge_steps(|from, _, _| Ok::<u32, std::convert::Infallible>(steps[from as usize]))
+            .unwrap_or_else(|never| match never {});
         // a timing found in a few waits is what a retime is for; one that has to wait long, or
         // none at all (an arm predicted to stay on the path), is left to the planner, which
         // searches the same states and more: the chain search stops after RETIME_EXPANSIONS
         // states a step and a vertex of the path
         let path_steps: u64 = steps.iter().map(|&s| u64::from(s)).sum();
-        let cap = RETIME_EXPANSIONS * (path_steps + n as u64);
-        match self.search_with(&dynaplan_sipp::LazySipp, &problem, Some(cap)) {
+        Some(Chain {
+            roadmap: Arc::new(roadmap),
+            cap: RETIME_EXPANSIONS * (path_steps + n as u64),
+        })
+    }
+
+    /// Retimes the schedule in `world`: lazy SIPP on `chain` from now, within its cap; `true`
+    /// where that finds a plan (the new schedule), `false` where no timing of the path is
+    /// found.
+    fn retime(&mut self, world: &Arc<World>, chain: &Chain) -> Result<bool, ReplanError> {
+        let goal = chain.roadmap.len() as u32 - 1;
+        let Ok(problem) =
+            Problem::in_world(chain.roadmap.clone(), world.clone(), 0, goal, self.step)
+        else {
+            return Ok(false);
+        };
+        let problem = problem.with_goal_test(self.goal_test);
+        match self.search_with(&dynaplan_sipp::LazySipp, &problem, Some(chain.cap)) {
             Some(Ok(plan)) => {
-                self.schedule = Schedule::of(&plan, &roadmap);
+                self.schedule = Schedule::of(&plan, &chain.roadmap);
                 Ok(true)
             }
             _ => Ok(false),
@@ -892,36 +924,59 @@ mod tests {
     use crate::{DeviationKind, Truth};
     use dynaplan_core::TimeModel;
 
-    /// A retimed revision keeps the rest of the old path (the same configurations, in order,
-    /// from where the robot is) and the new schedule holds in the revised world.
-    #[test]
-    fn a_retimed_schedule_keeps_the_path_and_holds() {
+    /// Drives a session of `replanner` on each of `seeds`' held-out 2arms problems against a
+    /// `kind` truth, calling `at(seed, session, world)` at each `every`-th step (the world as
+    /// predicted then; `at` revises the session) until it arrives.
+    fn drive(
+        replanner: &Replanner,
+        kind: DeviationKind,
+        seeds: std::ops::Range<u64>,
+        every: usize,
+        mut at: impl FnMut(u64, &mut Session, Arc<World>),
+    ) {
         let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
-        let replanner = Replanner::new(Arc::new(dynaplan_sipp::LazySipp), ReplanConfig::default());
-        let mut retimed = 0;
-        for seed in 0..12u64 {
+        for seed in seeds {
             let instance = dynaplan_testkit::accepted(&generator, seed, false);
-            let truth = Truth::draw(&instance.world, DeviationKind::Speed, seed);
+            let truth = Truth::draw(&instance.world, kind, seed);
             let mut session = replanner
                 .start(&instance.problem, instance.world.clone())
                 .unwrap();
             while !session.arrived() && session.step() < 4 * instance.world.horizon() {
                 let t = session.step();
-                if t > 0 && t.is_multiple_of(3) {
-                    let before = session.clone();
-                    let world = Arc::new(truth.predicted_world(t).unwrap());
-                    let revision = session.revise(t, world).unwrap();
-                    if revision.retimed {
-                        retimed += 1;
-                        let (old, _) = before.path_ahead().unwrap();
-                        let (new, _) = session.path_ahead().unwrap();
-                        assert_eq!(old, new, "seed {seed} step {t}");
-                        assert!(session.schedule_holds().unwrap(), "seed {seed} step {t}");
-                    }
+                if t > 0 && t.is_multiple_of(every) {
+                    at(
+                        seed,
+                        &mut session,
+                        Arc::new(truth.predicted_world(t).unwrap()),
+                    );
                 }
                 session.advance();
             }
         }
+    }
+
+    /// A retimed revision keeps the rest of the old path (the same configurations, in order,
+    /// from where the robot is) and the new schedule holds in the revised world.
+    #[test]
+    fn a_retimed_schedule_keeps_the_path_and_holds() {
+        let replanner = Replanner::new(Arc::new(dynaplan_sipp::LazySipp), ReplanConfig::default());
+        let mut retimed = 0;
+        drive(
+            &replanner,
+            DeviationKind::Speed,
+            0..12,
+            3,
+            |seed, session, world| {
+                let (t, before) = (session.step(), session.clone());
+                if session.revise(t, world).unwrap().retimed {
+                    retimed += 1;
+                    let (old, _) = before.path_ahead().unwrap();
+                    let (new, _) = session.path_ahead().unwrap();
+                    assert_eq!(old, new, "seed {seed} step {t}");
+                    assert!(session.schedule_holds().unwrap(), "seed {seed} step {t}");
+                }
+            },
+        );
         assert!(retimed > 0, "no revision retimed");
     }
 
@@ -929,7 +984,6 @@ mod tests {
     /// lead ends: the robot follows the lead there, and the plan adopted holds.
     #[test]
     fn a_continued_search_plans_from_the_end_of_its_lead() {
-        let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
         let replanner = Replanner::new(
             Arc::new(dynaplan_sipp::LazySipp),
             ReplanConfig {
@@ -938,40 +992,35 @@ mod tests {
             },
         );
         let mut continued = 0;
-        for seed in 0..16u64 {
-            let instance = dynaplan_testkit::accepted(&generator, seed, false);
-            let truth = Truth::draw(&instance.world, DeviationKind::Stop, seed);
-            let mut session = replanner
-                .start(&instance.problem, instance.world.clone())
-                .unwrap();
-            while !session.arrived() && session.step() < 4 * instance.world.horizon() {
+        drive(
+            &replanner,
+            DeviationKind::Stop,
+            0..16,
+            5,
+            |seed, session, world| {
                 let t = session.step();
-                if t > 0 && t.is_multiple_of(5) {
-                    let world = Arc::new(truth.predicted_world(t).unwrap());
-                    let mut probe = session.clone();
-                    probe.world = world.clone();
-                    // as if the revision's deadline had cut its search short
-                    probe.cut_in = Some(world.clone());
-                    if !probe.schedule_holds().unwrap() && probe.begin_continuation().unwrap() {
-                        let lead = probe.schedule.clone();
-                        let from = probe.continuation.as_ref().unwrap().from;
-                        assert!(from > t && from <= t + LEAD_STEPS);
-                        probe.advance();
-                        let r = probe.revise(t + 1, world.clone()).unwrap();
-                        if r.plan_found {
-                            continued += 1;
-                            assert!(probe.continuation.is_none());
-                            for s in t..=from {
-                                assert_eq!(probe.schedule.at(s), lead.at(s), "seed {seed}");
-                            }
-                            assert!(probe.schedule_holds().unwrap(), "seed {seed} step {t}");
+                let mut probe = session.clone();
+                probe.world = world.clone();
+                // as if the revision's deadline had cut its search short
+                probe.cut_in = Some(world.clone());
+                if !probe.schedule_holds().unwrap() && probe.begin_continuation().unwrap() {
+                    let lead = probe.schedule.clone();
+                    let from = probe.continuation.as_ref().unwrap().from;
+                    assert!(from > t && from <= t + LEAD_STEPS);
+                    probe.advance();
+                    let r = probe.revise(t + 1, world.clone()).unwrap();
+                    if r.plan_found {
+                        continued += 1;
+                        assert!(probe.continuation.is_none());
+                        for s in t..=from {
+                            assert_eq!(probe.schedule.at(s), lead.at(s), "seed {seed}");
                         }
+                        assert!(probe.schedule_holds().unwrap(), "seed {seed} step {t}");
                     }
-                    session.revise(t, world).unwrap();
                 }
-                session.advance();
-            }
-        }
+                session.revise(t, world).unwrap();
+            },
+        );
         assert!(continued > 0, "no search was continued");
         // off, no continuation starts
         let off = Replanner::new(
@@ -981,6 +1030,7 @@ mod tests {
                 ..ReplanConfig::default()
             },
         );
+        let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
         let instance = dynaplan_testkit::accepted(&generator, 0, false);
         let mut session = off
             .start(&instance.problem, instance.world.clone())
