@@ -10,6 +10,10 @@
 //!
 //! [`CollisionChecker::counts`] reports the wrapped checker's counts: the checks actually
 //! made. A cache belongs to one problem; [`CollisionChecker::fork`] gives an empty one.
+//!
+//! A cache can go on from an earlier one ([`CheckCache::continuing`]) where the checker it
+//! wraps answers as the earlier one's did from some step on, shifted in time: a replanner's
+//! world whose revised prediction says what the last one said.
 
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, MutexGuard};
@@ -56,6 +60,13 @@ impl Memory {
         let id = self.ids.len() as Id;
         self.ids.insert(self.scratch.clone().into_boxed_slice(), id);
         id
+    }
+
+    /// The number of configuration `q` where it has one.
+    fn find(&mut self, q: &[f64]) -> Option<Id> {
+        self.scratch.clear();
+        self.scratch.extend(q.iter().map(|x| x.to_bits()));
+        self.ids.get(self.scratch.as_slice()).copied()
     }
 
     /// Records a motion check's result and the poses it implies.
@@ -143,7 +154,23 @@ impl Memory {
 /// A [`CollisionChecker`] that answers repeated (and implied) queries from memory.
 pub struct CheckCache {
     inner: Arc<dyn CollisionChecker>,
-    memory: Mutex<Memory>,
+    memory: Arc<Mutex<Memory>>,
+    /// An earlier cache's memory whose answers hold here from a step on, shifted in time.
+    earlier: Option<Earlier>,
+}
+
+/// An earlier cache's memory ([`CheckCache::continuing`]): a query at step `t ≥ from` is
+/// answered as it answered at `t − shift`.
+struct Earlier {
+    memory: Arc<Mutex<Memory>>,
+    shift: usize,
+    from: usize,
+}
+
+/// The memory behind `lock` (it holds plain answers; a panic elsewhere cannot leave it
+/// inconsistent).
+fn locked(lock: &Mutex<Memory>) -> MutexGuard<'_, Memory> {
+    lock.lock().unwrap_or_else(|e| e.into_inner())
 }
 
 impl std::fmt::Debug for CheckCache {
@@ -159,7 +186,31 @@ impl CheckCache {
     pub fn new(inner: Arc<dyn CollisionChecker>) -> CheckCache {
         CheckCache {
             inner,
-            memory: Mutex::new(Memory::default()),
+            memory: Arc::new(Mutex::new(Memory::default())),
+            earlier: None,
+        }
+    }
+
+    /// An empty cache in front of `inner` that also knows what `earlier` learned, shifted in
+    /// time: for a checker that from step `from` on answers every query at `from + k` as
+    /// `earlier`'s did at `from − shift + k` (a world whose revised prediction says what the
+    /// old one said, one step later say: `World::agrees_with`). A query at a step `t ≥ from`
+    /// (a motion or wait from `t` on) is then answered by what `earlier` knew at `t − shift`,
+    /// and remembered here; `earlier`'s own memory is read, not what it carried from before.
+    /// The caller vouches for the agreement: the answers are `earlier`'s.
+    pub fn continuing(
+        inner: Arc<dyn CollisionChecker>,
+        earlier: &CheckCache,
+        shift: usize,
+        from: usize,
+    ) -> CheckCache {
+        CheckCache {
+            earlier: (from >= shift).then(|| Earlier {
+                memory: Arc::clone(&earlier.memory),
+                shift,
+                from,
+            }),
+            ..CheckCache::new(inner)
         }
     }
 
@@ -168,13 +219,16 @@ impl CheckCache {
         self.memory().poses.len()
     }
 
-    /// One query: its key (`key`, numbering its configurations), the answer from memory if
-    /// `recall` knows it, else the wrapped checker's (`ask`, made without holding the lock),
-    /// which `learn` records.
+    /// One query from step `t` on: its key (`key`, numbering its configurations), the answer
+    /// from memory if `recall` knows it, else from the earlier cache's (`carried`, given its
+    /// memory and the shift, where `t` is late enough), else the wrapped checker's (`ask`,
+    /// made without holding the lock); `learn` records what was not known here.
     fn remembered<K: Copy, V: Copy>(
         &self,
+        t: usize,
         key: impl FnOnce(&mut Memory) -> K,
         recall: impl FnOnce(&Memory, K) -> Option<V>,
+        carried: impl FnOnce(&mut Memory, usize) -> Option<V>,
         ask: impl FnOnce() -> Result<V, RobotError>,
         learn: impl FnOnce(&mut Memory, K, V),
     ) -> Result<V, RobotError> {
@@ -186,14 +240,21 @@ impl CheckCache {
             }
             key
         };
-        let answer = ask()?;
+        let known = self
+            .earlier
+            .as_ref()
+            .filter(|e| t >= e.from)
+            .and_then(|e| carried(&mut locked(&e.memory), e.shift));
+        let answer = match known {
+            Some(answer) => answer,
+            None => ask()?,
+        };
         learn(&mut self.memory(), key, answer);
         Ok(answer)
     }
 
     fn memory(&self) -> MutexGuard<'_, Memory> {
-        // the memory holds plain answers; a panic elsewhere cannot leave it inconsistent
-        self.memory.lock().unwrap_or_else(|e| e.into_inner())
+        locked(&self.memory)
     }
 }
 
@@ -212,8 +273,13 @@ impl CollisionChecker for CheckCache {
     }
     fn is_free(&self, q: &[f64], t: usize) -> Result<bool, RobotError> {
         self.remembered(
+            t,
             |m| (m.id(q), t),
             |m, key| m.poses.get(&key).copied(),
+            |e, d| {
+                let key = (e.find(q)?, t - d);
+                e.poses.get(&key).copied()
+            },
             || self.inner.is_free(q, t),
             |m, key, free| {
                 m.poses.insert(key, free);
@@ -222,8 +288,13 @@ impl CollisionChecker for CheckCache {
     }
     fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck, RobotError> {
         self.remembered(
+            t0,
             |m| (m.id(from), m.id(to), t0),
             |m, key| m.motions.get(&key).copied(),
+            |e, d| {
+                let key = (e.find(from)?, e.find(to)?, t0 - d);
+                e.motions.get(&key).copied()
+            },
             || self.inner.check_motion(from, to, t0),
             |m, (a, b, t0), check| m.learn_motion(a, b, t0, check),
         )
@@ -235,8 +306,13 @@ impl CollisionChecker for CheckCache {
         t0: usize,
     ) -> Result<MotionCheck, RobotError> {
         self.remembered(
+            t0,
             |m| (m.id(from), m.id(to), t0),
             |m, key| m.interiors.get(&key).copied(),
+            |e, d| {
+                let key = (e.find(from)?, e.find(to)?, t0 - d);
+                e.interiors.get(&key).copied()
+            },
             || self.inner.check_motion_interior(from, to, t0),
             |m, key, check| {
                 m.interiors.insert(key, check);
@@ -246,16 +322,26 @@ impl CollisionChecker for CheckCache {
     fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck, RobotError> {
         let continuous = self.inner.time_model() == TimeModel::Continuous;
         self.remembered(
+            from_t,
             |m| m.id(q),
             |m, id| m.wait(id, from_t, to_t, continuous),
+            |e, d| {
+                e.find(q)
+                    .and_then(|id| e.wait(id, from_t - d, to_t.saturating_sub(d), continuous))
+            },
             || self.inner.check_wait(q, from_t, to_t),
             |m, id, check| m.learn_wait(id, from_t, check),
         )
     }
     fn is_free_between(&self, from: &[f64], to: &[f64], t: usize) -> Result<bool, RobotError> {
         self.remembered(
+            t,
             |m| (m.id(from), m.id(to), t),
             |m, key| m.intervals.get(&key).copied(),
+            |e, d| {
+                let key = (e.find(from)?, e.find(to)?, t - d);
+                e.intervals.get(&key).copied()
+            },
             || self.inner.is_free_between(from, to, t),
             |m, key, free| {
                 m.intervals.insert(key, free);

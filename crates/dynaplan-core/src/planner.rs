@@ -53,6 +53,14 @@ pub trait ResumableSearch: Send + Sync {
     fn problem(&self) -> &Problem;
     /// An independent copy: the same open states, going on on its own.
     fn boxed_clone(&self) -> Box<dyn ResumableSearch>;
+    /// Whether the search has proved `(vertex, time)` reachable from its start (a state it
+    /// reached by a motion found free) or, from the step the world rests on, `vertex` at a
+    /// step with the same future; `false` where it does not know, the default. What lets a
+    /// search that found no plan answer for the states it reached: none of them has one.
+    fn reached(&self, vertex: u32, time: usize) -> bool {
+        let _ = (vertex, time);
+        false
+    }
 }
 
 /// A plan (or failure) with what it cost.

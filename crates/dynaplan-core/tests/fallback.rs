@@ -130,3 +130,68 @@ fn dijkstra_h_then_lazy_sipp_is_complete_optimal_on_failures_and_never_pays_twic
     }
     assert!(fell_back > 0, "some problems need the fallback");
 }
+
+/// A cache that goes on from an earlier one ([`CheckCache::continuing`]) in a world one step
+/// later (the same prediction, delayed: an arm predicted to resume one step later) answers
+/// the shifted queries as that world does without asking it, and asks it what lies before.
+#[test]
+fn a_continuing_cache_answers_a_world_one_step_later_from_the_earlier_memory() {
+    let g = generator("2arms", 60, 8);
+    let instance = any_problem(&g, 3);
+    let (p, before) = (&instance.problem, instance.world.clone());
+    let delayed: Vec<Vec<Vec<f64>>> = before
+        .obstacles()
+        .iter()
+        .map(|o| {
+            let mut t = o.trajectory.clone();
+            t.insert(0, t[0].clone());
+            t
+        })
+        .collect();
+    let later = Arc::new(before.with_obstacle_trajectories(&delayed).unwrap());
+    let from = 6;
+    assert!(later.agrees_with(from + 1, &before, from), "the premise");
+    let earlier = CheckCache::new(Arc::new(before.fork()));
+    let r = p.roadmap();
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut queries = Vec::new();
+    for _ in 0..300 {
+        let a = rng.random_range(0..r.len() as u32);
+        let edges = r.neighbors(a);
+        let b = edges[rng.random_range(0..edges.len())].to;
+        queries.push((
+            rng.random_range(0..4u8),
+            a,
+            b,
+            rng.random_range(from..p.horizon() + 3),
+        ));
+    }
+    let ask = |c: &dyn dynaplan_core::CollisionChecker, kind: u8, a: u32, b: u32, t: usize| {
+        let (qa, qb) = (r.vertex(a), r.vertex(b));
+        match kind {
+            0 => format!("{:?}", c.is_free(qa, t).unwrap()),
+            1 => format!("{:?}", c.check_motion(qa, qb, t).unwrap()),
+            2 => format!("{:?}", c.check_motion_interior(qa, qb, t).unwrap()),
+            _ => format!("{:?}", c.check_wait(qa, t, t + 2).unwrap()),
+        }
+    };
+    for &(kind, a, b, t) in &queries {
+        ask(&earlier, kind, a, b, t);
+    }
+    let inner = Arc::new(later.fork());
+    let going_on = CheckCache::continuing(inner.clone(), &earlier, 1, from + 1);
+    let reference = later.fork();
+    for &(kind, a, b, t) in &queries {
+        assert_eq!(
+            ask(&going_on, kind, a, b, t + 1),
+            ask(&reference, kind, a, b, t + 1),
+            "query {kind} {a}->{b} at {}",
+            t + 1
+        );
+    }
+    assert_eq!(inner.counts().collision_checks, 0, "all known, shifted");
+    assert_eq!(inner.counts().edge_checks, 0);
+    // before the step it goes on from, the world is asked
+    dynaplan_core::CollisionChecker::is_free(&going_on, r.vertex(0), from).unwrap();
+    assert_eq!(inner.counts().collision_checks, 1);
+}

@@ -18,6 +18,7 @@
 
 pub mod deviation;
 pub mod execution;
+mod memory;
 pub mod refuge;
 pub mod replanner;
 pub mod scenario;

@@ -13,14 +13,15 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::time::Instant;
 
-use dynaplan_core::{Plan, Roadmap, Waypoint};
-use dynaplan_robot::{RobotError, World};
+use dynaplan_core::{CollisionChecker, Plan, Roadmap, Waypoint};
+use dynaplan_robot::RobotError;
 
 /// The earliest plan from vertex `start` of `roadmap` at step `t0` to a refuge (module docs),
 /// `None` when there is none, or `budget` states (if any) were expanded first, or the
-/// `deadline` (if any) passed first.
+/// `deadline` (if any) passed first. `world`: the world (or a cache in front of it, which a
+/// search to the goal just before may have filled).
 pub fn nearest_refuge(
-    world: &World,
+    world: &dyn CollisionChecker,
     roadmap: &Roadmap,
     start: u32,
     t0: usize,

@@ -26,6 +26,8 @@ use dynaplan_core::cspace::{distance, interpolate_into};
 use dynaplan_core::{GoalTest, Plan, Planner, Problem, Roadmap};
 use dynaplan_robot::{RobotError, World};
 
+use crate::memory::{CarriedChecks, CheckedSteps, Failures};
+
 /// The share of a revision's deadline ([`ReplanConfig::deadline`]) its searches to the goal
 /// leave to the search for a refuge.
 pub const REFUGE_SHARE: f64 = 0.5;
@@ -105,6 +107,11 @@ pub struct ReplanConfig {
     /// lazy SIPP's do). Off by default: measured, it gains nothing on the held-out sets
     /// (docs/from-plan-to-robot.md).
     pub resume: bool,
+    /// Whether a session carries what it found from one revision to the next where the
+    /// revised world agrees with an earlier one from now on (`crate::memory`): the steps of
+    /// its schedule found free, its searches' checks, and the searches that found no plan.
+    /// The memories are exact (the same revisions, found sooner); off, for comparisons.
+    pub remember: bool,
 }
 
 impl Default for ReplanConfig {
@@ -115,6 +122,7 @@ impl Default for ReplanConfig {
             deadline: None,
             retime: true,
             resume: false,
+            remember: true,
         }
     }
 }
@@ -181,6 +189,10 @@ impl Replanner {
             last_retimed: false,
             cut_in: None,
             continuation: None,
+            checked: None,
+            failures: Failures::default(),
+            carried: CarriedChecks::default(),
+            recalled: Recalled::default(),
         };
         let clock = Instant::now();
         let found = session.replan()?;
@@ -314,6 +326,23 @@ pub struct Session {
     cut_in: Option<Arc<World>>,
     /// A search to the goal cut short by the deadline, going on over the next revisions.
     continuation: Option<Continuation>,
+    /// The steps of schedules found free in the last revision's world.
+    checked: Option<CheckedSteps>,
+    /// The latest searches to the goal that found no plan.
+    failures: Failures,
+    /// The check caches of the latest searches.
+    carried: CarriedChecks,
+    /// How often the memories above answered.
+    recalled: Recalled,
+}
+
+/// How often a session's memories answered (`crate::memory`): what its tests count.
+#[derive(Debug, Clone, Copy, Default)]
+struct Recalled {
+    /// Steps of a schedule known free, not checked again.
+    steps: usize,
+    /// Searches to the goal known to fail, not run.
+    failures: usize,
 }
 
 /// The path ahead of a schedule as a roadmap of its own, to retime
@@ -350,6 +379,29 @@ impl Session {
     fn search(&mut self, problem: &Problem) -> Option<Result<Plan, dynaplan_core::PlanFailure>> {
         let planner = self.replanner.planner.clone();
         self.search_with(planner.as_ref(), problem, None)
+    }
+
+    /// [`Session::search`] to the goal in `world`: a search that finds no plan (exhausted, not
+    /// cut short) is remembered where the planner's searches can say what they reached
+    /// ([`Planner::begin`]), to answer later replans from the states it reached
+    /// (`crate::memory`).
+    fn search_to_goal(
+        &mut self,
+        problem: &Problem,
+        world: &Arc<World>,
+    ) -> Option<Result<Plan, dynaplan_core::PlanFailure>> {
+        let planner = self.replanner.planner.clone();
+        let Some(mut search) = planner.begin(problem) else {
+            return self.search(problem);
+        };
+        let until = self.limits(None, REFUGE_SHARE)?;
+        let out = search.resume(&until);
+        if self.replanner.config.remember
+            && matches!(out.result, Err(dynaplan_core::PlanFailure::NoPath))
+        {
+            self.failures.remember(search, world.clone());
+        }
+        Some(self.spent(out))
     }
 
     /// [`Session::search`] with `planner`, expanding at most `cap` states (besides the
@@ -552,19 +604,39 @@ impl Session {
     /// Whether the rest of the schedule is free in the current world to its last checked
     /// step, the goal held as the goal test asks. A schedule that ends short of the goal (a
     /// refuge, a hold) never holds.
-    fn schedule_holds(&self) -> Result<bool, ReplanError> {
-        let w = &self.world;
+    /// Steps found free in an earlier revision's world that agrees with this one from now on
+    /// are not asked again (`crate::memory`).
+    fn schedule_holds(&mut self) -> Result<bool, ReplanError> {
+        let w = self.world.clone();
         let end = self.schedule.end().max(self.step);
         if self.schedule.at(end) != self.goal() {
             return Ok(false);
         }
+        let remember = self.replanner.config.remember;
+        let known = self
+            .checked
+            .take()
+            .filter(|_| remember)
+            .and_then(|c| c.shift_for(&w, self.step).map(|d| (c, d)));
+        let mut checked = remember.then(|| CheckedSteps::new(w.clone(), self.step));
+        let mut holds = true;
         for t in self.step..self.last_checked() {
             let (a, b) = (self.schedule.at(t), self.schedule.at(t + 1));
-            if !w.is_free_between(a, b, t)? || !w.is_free(b, t + 1)? {
-                return Ok(false);
+            let recalled = known
+                .as_ref()
+                .is_some_and(|(c, d)| c.knows_free(a, b, t, *d));
+            self.recalled.steps += usize::from(recalled);
+            let free = recalled || (w.is_free_between(a, b, t)? && w.is_free(b, t + 1)?);
+            if !free {
+                holds = false;
+                break;
+            }
+            if let Some(c) = &mut checked {
+                c.insert(a, b, t);
             }
         }
-        Ok(true)
+        self.checked = checked;
+        Ok(holds)
     }
 
     /// Plans from the current configuration and step; `false` where no plan reaches the goal
@@ -640,10 +712,20 @@ impl Session {
             Some(made) => made.clone(),
             None => here.insert(self.roadmap_from_here()?).clone(),
         };
+        let checks = self
+            .carried
+            .cache_for(world, self.step, self.replanner.config.remember);
         let problem = Problem::in_world(roadmap, world.clone(), start, self.goal, self.step)
-            .map_err(|e| ReplanError::Roadmap(e.to_string()))?
-            .with_goal_test(self.goal_test);
-        if reachable && let Some(Ok(plan)) = self.search(&problem) {
+            .and_then(|p| p.with_goal_test(self.goal_test).with_checker(checks))
+            .map_err(|e| ReplanError::Roadmap(e.to_string()))?;
+        let known_out_of_reach = reachable
+            && self.replanner.config.remember
+            && self.failures.known(world, &problem, &self.roadmap);
+        self.recalled.failures += usize::from(known_out_of_reach);
+        if reachable
+            && !known_out_of_reach
+            && let Some(Ok(plan)) = self.search_to_goal(&problem, world)
+        {
             self.schedule = Schedule::of(&plan, plan.roadmap_in(&problem));
             return Ok(Some(true));
         }
@@ -654,8 +736,10 @@ impl Session {
         // free until the obstacles rest (one search, with a budget of its own), until a later
         // revision finds the goal
         let roadmap = problem.roadmap_arc().clone();
+        // through the searches' check cache: the search to the goal just before asked most of
+        // what this one asks
         let refuge = crate::refuge::nearest_refuge(
-            world,
+            problem.checker(),
             &roadmap,
             start,
             self.step,
@@ -1037,6 +1121,36 @@ mod tests {
             .unwrap();
         session.cut_in = Some(instance.world.clone());
         assert!(!session.begin_continuation().unwrap());
+    }
+
+    /// The memories are exact: a session that remembers (schedule steps found free, its
+    /// searches' checks, searches that found no plan) revises as a copy of it that forgets
+    /// ([`ReplanConfig::remember`] off) before each revision, and the memories answer some of
+    /// the revisions.
+    #[test]
+    fn remembered_checks_and_failures_revise_as_a_session_that_forgets() {
+        let replanner = Replanner::new(Arc::new(dynaplan_sipp::LazySipp), ReplanConfig::default());
+        let mut recalled = Recalled::default();
+        for kind in [DeviationKind::Stop, DeviationKind::NewGoal] {
+            drive(&replanner, kind, 0..40, 1, |seed, session, world| {
+                let (t, before) = (session.step(), session.recalled);
+                let mut forgets = session.clone();
+                forgets.replanner.config.remember = false;
+                let a = session.revise(t, world.clone()).unwrap();
+                let b = forgets.revise(t, world).unwrap();
+                let flags = |r: Revision| (r.still_valid, r.replanned, r.plan_found, r.retimed);
+                assert_eq!(flags(a), flags(b), "{kind:?} seed {seed} step {t}");
+                assert_eq!(session.schedule.start, forgets.schedule.start);
+                assert_eq!(
+                    session.schedule.poses, forgets.schedule.poses,
+                    "seed {seed}"
+                );
+                recalled.steps += session.recalled.steps - before.steps;
+                recalled.failures += session.recalled.failures - before.failures;
+            });
+        }
+        assert!(recalled.steps > 0, "no schedule step was recalled");
+        assert!(recalled.failures > 0, "no failed search was recalled");
     }
 
     /// With retiming off, no revision is retimed.

@@ -167,6 +167,20 @@ impl ResumableSearch for LazySearch {
     fn boxed_clone(&self) -> Box<dyn ResumableSearch> {
         Box::new(self.clone())
     }
+
+    /// The states closed (popped, and the motion into them found free); from the step the
+    /// world rests on (`T − 1`), where every step of a vertex has the same future, the
+    /// vertex closed at any of them.
+    fn reached(&self, vertex: u32, time: usize) -> bool {
+        let v = vertex as usize;
+        v < self.problem.roadmap().len()
+            && time >= self.t0
+            && if time >= self.last {
+                self.closed_static[v]
+            } else {
+                self.closed[v * self.slots + (time - self.t0)]
+            }
+    }
 }
 
 impl LazySearch {

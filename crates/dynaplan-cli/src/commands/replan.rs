@@ -84,6 +84,11 @@ pub struct ReplanArgs {
     /// starting over at each step.
     #[arg(long)]
     resume: bool,
+    /// Carry nothing from one revision to the next: no schedule steps found free, no checks
+    /// of the searches, no searches that found no plan (the same revisions, found later; for
+    /// comparisons).
+    #[arg(long)]
+    forget: bool,
     /// Metres of extra clearance the predictions keep around every obstacle arm (a margin for
     /// their error; the truth is judged without it).
     #[arg(
@@ -242,6 +247,7 @@ pub fn run(a: ReplanArgs) -> CmdResult {
             deadline,
             retime: !a.no_retime,
             resume: a.resume,
+            remember: !a.forget,
         },
     );
     let config = ScenarioConfig {

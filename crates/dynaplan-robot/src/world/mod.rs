@@ -7,6 +7,7 @@
 //! places the ego's shapes and walks a two-level bounding-box hierarchy (per obstacle arm, then
 //! per shape) before any narrow-phase test.
 
+mod agreement;
 mod batch;
 mod contacts;
 mod continuous;
