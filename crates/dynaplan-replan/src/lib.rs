@@ -12,6 +12,8 @@
 //! - [`replanner`]: the [`Replanner`] and its step-by-step [`Session`]: revise, replan from
 //!   mid-edge (the current configuration inserted into the roadmap), advance;
 //! - [`refuge`]: where to go when the goal is out of reach as predicted;
+//! - `memory` (private): what a session carries from one revision to the next where the
+//!   revised world agrees with an earlier one from now on;
 //! - [`execution`]: the independent sampled check of what the robot did against the truth;
 //! - [`scenario`]: one problem against one truth — the replanner, the plan-once baseline and
 //!   the omniscient SIPP side by side — and the [`Summary`] of many.

@@ -11,7 +11,10 @@
 //! over the whole roadmap from the current configuration, inserted into the roadmap when the robot
 //! is mid-edge (joined to its [`ReplanConfig::neighbours`] nearest vertices and to both ends of
 //! the edge it is on), at the current step. What it already knows is kept: the roadmap (one
-//! copy, grown by one vertex a replan), the schedule while it stays valid. Where no plan reaches
+//! copy, grown by one vertex a replan), the schedule while it stays valid, and — where a
+//! revised world agrees with an earlier one from now on ([`ReplanConfig::remember`]) — the
+//! schedule steps found free, the searches' checks and the searches that found no plan
+//! (`crate::memory`). Where no plan reaches
 //! the goal, the robot makes for the nearest refuge — a vertex (its own place included) that
 //! stays free until the obstacles rest, as predicted, found by one search
 //! ([`crate::refuge::nearest_refuge`]) — and holds there until a later revision finds the goal

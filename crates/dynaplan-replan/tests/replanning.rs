@@ -119,7 +119,7 @@ fn the_nearest_refuge_is_held_free_until_rest() {
         let (problem, world) = (&instance.problem, &instance.world);
         for t0 in [0, 7, 15] {
             let Some(plan) = dynaplan_replan::refuge::nearest_refuge(
-                world,
+                world.as_ref(),
                 problem.roadmap(),
                 problem.start(),
                 t0,
