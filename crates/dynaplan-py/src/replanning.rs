@@ -143,9 +143,11 @@ impl PyReplanner {
     /// `unresolved` asks for a revision at the next step; with `resume` a search cut short
     /// goes on at the next steps' revisions from where it stopped). `retime` first retimes a
     /// broken schedule's path (its waits searched again on the path alone) before planning
-    /// anew.
+    /// anew. `remember` carries what a revision found (schedule steps found free, the
+    /// searches' checks, searches that found no plan) to later revisions whose world agrees
+    /// from then on: the same revisions, found sooner; off, for comparisons.
     #[new]
-    #[pyo3(signature = (problem, planner=None, neighbours=10, deadline_ms=None, retime=true, resume=false))]
+    #[pyo3(signature = (problem, planner=None, neighbours=10, deadline_ms=None, retime=true, resume=false, remember=true))]
     fn new(
         py: Python<'_>,
         problem: &PyProblem,
@@ -154,6 +156,7 @@ impl PyReplanner {
         deadline_ms: Option<f64>,
         retime: bool,
         resume: bool,
+        remember: bool,
     ) -> PyResult<PyReplanner> {
         let deadline = match deadline_ms {
             None => None,
@@ -182,6 +185,7 @@ impl PyReplanner {
                 deadline,
                 retime,
                 resume,
+                remember,
                 ..ReplanConfig::default()
             },
         );

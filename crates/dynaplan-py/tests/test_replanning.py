@@ -79,6 +79,16 @@ def test_predictions_as_sets_and_a_deadline(problems):
     for _ in range(5):
         other.advance()
     assert not other.revise(5, truth.predicted_trajectories(5), spreads=spreads)["retimed"]
+    # remembering or not, the same revisions
+    runs = [dynaplan.Replanner(problem, "lazy-sipp", remember=m) for m in (True, False)]
+    for step in range(1, 25):
+        outs = []
+        for run in runs:
+            run.advance()
+            if step % 3 == 0:
+                out = run.revise(step, truth.predicted_trajectories(step))
+                outs.append({k: v for k, v in out.items() if k != "latency_ms"})
+        assert len(set(map(str, outs))) <= 1, step
     with pytest.raises(dynaplan.DynaplanError, match="2 spreads given"):
         r.revise(5, truth.predicted_trajectories(5), spreads=[None, None])
     bad = [spreads[0].copy()]

@@ -231,6 +231,7 @@ class Replanner:
         deadline_ms: Optional[float] = None,
         retime: bool = True,
         resume: bool = False,
+        remember: bool = True,
     ) -> None: ...
     @property
     def step(self) -> int: ...
