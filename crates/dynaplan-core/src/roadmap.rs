@@ -408,6 +408,13 @@ impl Roadmap {
     /// Shortest-path distance from every vertex to `goal` under `metric`, ignoring obstacles and
     /// time (Dijkstra on the reversed graph; `f64::INFINITY` where the goal is unreachable).
     pub fn distances_to(&self, goal: u32, metric: EdgeMetric) -> Vec<f64> {
+        self.distances_to_any(&[goal], metric)
+    }
+
+    /// Shortest-path distance from every vertex to the nearest of `targets` under `metric`,
+    /// ignoring obstacles and time ([`Roadmap::distances_to`] from several targets at once;
+    /// targets that are not vertices are ignored).
+    pub fn distances_to_any(&self, targets: &[u32], metric: EdgeMetric) -> Vec<f64> {
         let n = self.len();
         let weight = |e: &Edge| match metric {
             EdgeMetric::Steps => e.steps as f64,
@@ -426,12 +433,11 @@ impl Roadmap {
             rev
         });
         let mut dist = vec![f64::INFINITY; n];
-        if goal as usize >= n {
-            return dist;
-        }
-        dist[goal as usize] = 0.0;
         let mut heap = BinaryHeap::new();
-        heap.push(MinItem(0.0, goal));
+        for &goal in targets.iter().filter(|&&g| (g as usize) < n) {
+            dist[goal as usize] = 0.0;
+            heap.push(MinItem(0.0, goal));
+        }
         while let Some(MinItem(d, v)) = heap.pop() {
             if d > dist[v as usize] {
                 continue;

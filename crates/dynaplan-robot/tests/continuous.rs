@@ -180,3 +180,55 @@ fn a_clearance_is_kept_at_the_steps_and_between() {
     );
     assert!(WorldBuilder::new(a).clearance(-1.0).build().is_err());
 }
+
+/// Regression (issue 36, replanning latency): the planners' interior check certified each
+/// interval of a motion before the pose after it, so a motion into an obstacle paid for
+/// certifying every interval up to the pose that collides, most of them close to the obstacle.
+/// The interior check now places every interior pose first: its verdict is the time-ordered
+/// one's (every interior pose free and every interval certified), a colliding pose is reported
+/// as the first one, and such a rejection asks no interval at all.
+#[test]
+fn regression_an_interior_check_rejects_at_a_colliding_pose_before_certifying_intervals() {
+    let arm = iiwa();
+    let mut rng = ChaCha8Rng::seed_from_u64(36);
+    let (mut at_pose, mut agreed) = (0, 0);
+    for _ in 0..20 {
+        let w = random_world(arm.clone(), pose(0.52, 0.1, std::f64::consts::PI), &mut rng);
+        for _ in 0..20 {
+            let mut q = || -> Vec<f64> { (0..7).map(|_| rng.random_range(0.0..3.1)).collect() };
+            let (a, b) = (q(), q());
+            let t0 = rng.random_range(0..4);
+            let steps = w.motion_steps(&a, &b).unwrap();
+            let at = |k: usize| -> Vec<f64> {
+                let s = k as f64 / steps as f64;
+                a.iter().zip(&b).map(|(x, y)| x + s * (y - x)).collect()
+            };
+            // the verdict asked in time order, pose by pose and interval by interval
+            let first_pose = (1..steps).find(|&k| !w.is_free(&at(k), t0 + k).unwrap());
+            let intervals_free =
+                (1..=steps).all(|k| w.is_free_between(&at(k - 1), &at(k), t0 + k - 1).unwrap());
+            let before = w.counts();
+            let m = w.check_motion_interior(&a, &b, t0).unwrap();
+            let asked = w.counts().since(&before);
+            assert_eq!(m.steps, steps);
+            assert_eq!(
+                m.is_free(),
+                first_pose.is_none() && intervals_free,
+                "{a:?} → {b:?} at {t0}"
+            );
+            agreed += 1;
+            if let Some(k) = first_pose {
+                at_pose += 1;
+                assert_eq!((m.collision, m.in_interval), (Some(k), false));
+                assert_eq!(
+                    asked.interval_checks, 0,
+                    "intervals asked before a colliding pose"
+                );
+            }
+        }
+    }
+    assert!(
+        at_pose >= 10,
+        "only {at_pose} of {agreed} motions collide at a pose"
+    );
+}

@@ -30,6 +30,15 @@
 //! earlier arrival there is a state like any other, and the heuristic is raised to the first
 //! accepted step.
 //!
+//! From `T − 1` on every check is asked at `T − 1` itself (the same answer in a world at rest,
+//! and one entry of a check cache for every later step). And a search that keeps running into
+//! the world at rest grows the **goal's basin at rest** beside it ([`crate::goal_basin`]: the
+//! vertices joined to the goal by motions free at rest, found backwards from the goal one motion
+//! check per state at rest popped, after [`BASIN_AFTER`] of them are closed); once the basin is
+//! known, states that cannot reach it are dropped — exactly those with no way to the goal, so
+//! the plan found is the same, and a search with no plan because an obstacle rests around the
+//! goal ends without closing every vertex the robot can reach at rest.
+//!
 //! The search is resumable ([`Planner::begin`]): stopped by a limit, it keeps its open list,
 //! its nodes and what it knows of each (vertex, step), and a later call goes on from the state
 //! it stopped at, so a search spread over many short calls ends with the plan and the
@@ -40,7 +49,14 @@ use dynaplan_core::{
     Waypoint,
 };
 
+use crate::goal_basin::GoalBasin;
 use crate::queue::{OpenList, SearchResult, into_output, step_heuristic};
+
+/// States at rest a search closes before it starts growing the goal's basin at rest
+/// ([`crate::goal_basin`]; from then on one motion check of the basin per state at rest
+/// popped): a search that finds the goal soon after rest pays nothing for it, and one that
+/// finds it before rest nothing at all.
+pub const BASIN_AFTER: u64 = 64;
 
 /// Lazy SIPP (lazy A* on the time-expanded roadmap).
 #[derive(Debug, Clone, Copy, Default)]
@@ -116,6 +132,11 @@ struct LazySearch {
     pending: Option<Pending>,
     /// The result, once there is one (later calls return it again, expanding nothing).
     done: Option<Result<Plan, PlanFailure>>,
+    /// The goal's basin at rest, grown as the search pops states at rest (`None` while it
+    /// is being grown, briefly).
+    basin: Option<GoalBasin>,
+    /// States at rest closed so far.
+    closed_at_rest: u64,
 }
 
 /// A search that ended before it began (no goal window, a start that cannot reach the goal).
@@ -222,6 +243,8 @@ impl LazySearch {
             open,
             pending: None,
             done: None,
+            basin: Some(GoalBasin::new(roadmap, problem.goal())),
+            closed_at_rest: 0,
         })
     }
 
@@ -243,10 +266,12 @@ impl LazySearch {
     fn point_free(&mut self, v: u32, t: usize) -> Result<bool, dynaplan_core::RobotError> {
         let i = v as usize * self.cols + (t.min(self.last) - self.t0.min(self.last));
         if self.known[i] == 0 {
+            // from the step the world rests on every step is asked as that one (the same
+            // answer, and a check cache hit for every later step)
             let free = self
                 .problem
                 .checker()
-                .is_free(self.problem.roadmap().vertex(v), t)?;
+                .is_free(self.problem.roadmap().vertex(v), t.min(self.last))?;
             self.known[i] = if free { 1 } else { 2 };
         }
         Ok(self.known[i] == 1)
@@ -272,9 +297,40 @@ impl LazySearch {
             checker.is_free_between(qv, qv, pt)?
         } else {
             checker
-                .check_motion_interior(roadmap.vertex(pv), qv, pt)?
+                .check_motion_interior(roadmap.vertex(pv), qv, pt.min(self.last))?
                 .is_free()
         })
+    }
+
+    /// Whether `(v, t)` is known to have no way to the goal (the goal's basin at rest,
+    /// once complete).
+    fn outside_basin(&self, v: u32, t: usize) -> bool {
+        self.basin
+            .as_ref()
+            .is_some_and(|b| b.excludes(v, t, self.last))
+    }
+
+    /// Grows the goal's basin at rest by one motion check, once the search has closed
+    /// [`BASIN_AFTER`] states at rest (called for each state at rest popped).
+    fn grow_basin(&mut self) -> Result<(), dynaplan_core::RobotError> {
+        if self.closed_at_rest < BASIN_AFTER {
+            return Ok(());
+        }
+        let Some(mut basin) = self.basin.take().filter(|b| !b.is_complete()) else {
+            return Ok(());
+        };
+        let roadmap = self.problem.roadmap_arc().clone();
+        let last = self.last;
+        let grown = basin.advance(&roadmap, |u, v| {
+            Ok(self.point_free(u, last)?
+                && self
+                    .problem
+                    .checker()
+                    .check_motion_interior(roadmap.vertex(u), roadmap.vertex(v), last)?
+                    .is_free())
+        });
+        self.basin = Some(basin);
+        grown
     }
 
     /// Pushes the successors of node `id` (free, closed, not the goal).
@@ -289,7 +345,10 @@ impl LazySearch {
                 continue;
             };
             let arrival = t + e.steps as usize;
-            if self.is_closed(e.to, arrival, false) || self.goal.too_late(arrival + hu) {
+            if self.is_closed(e.to, arrival, false)
+                || self.goal.too_late(arrival + hu)
+                || self.outside_basin(e.to, arrival)
+            {
                 continue;
             }
             self.nodes.push(Node {
@@ -304,7 +363,11 @@ impl LazySearch {
             );
         }
         let hv = self.h[v as usize].unwrap_or(0);
-        if t < self.last && !self.is_closed(v, t + 1, false) && !self.goal.too_late(t + 1 + hv) {
+        if t < self.last
+            && !self.is_closed(v, t + 1, false)
+            && !self.goal.too_late(t + 1 + hv)
+            && !self.outside_basin(v, t + 1)
+        {
             self.nodes.push(Node {
                 vertex: v,
                 time: t + 1,
@@ -334,7 +397,7 @@ impl LazySearch {
                 },
             };
             let (v, t) = (self.nodes[id].vertex, self.nodes[id].time);
-            if self.is_closed(v, t, false) {
+            if self.is_closed(v, t, false) || self.outside_basin(v, t) {
                 continue;
             }
             // a wall limit holds between expansions too: a pop found blocked is checked, not
@@ -346,6 +409,9 @@ impl LazySearch {
                     expanded,
                 ));
             }
+            if t >= self.last {
+                self.grow_basin()?;
+            }
             if !self.motion_free(id)? {
                 if self.nodes[id].parent.is_none() {
                     return Ok((Err(PlanFailure::StartInCollision), expanded));
@@ -353,6 +419,7 @@ impl LazySearch {
                 continue;
             }
             self.is_closed(v, t, true);
+            self.closed_at_rest += u64::from(t >= self.last);
             if v == self.problem.goal() && self.goal.accepts(t) {
                 return Ok((Ok(reconstruct(&self.nodes, id)), expanded));
             }

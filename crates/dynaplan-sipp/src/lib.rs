@@ -54,6 +54,7 @@
 
 pub mod brute_force;
 pub mod dijkstra_h;
+mod goal_basin;
 pub mod lazy_sipp;
 mod queue;
 pub mod safe_intervals;

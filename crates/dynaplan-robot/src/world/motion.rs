@@ -4,7 +4,11 @@
 //! `k = 0..=Δ` (`qa + k/Δ · (qb − qa)`) is checked at time `t₀ + k`, stopping at the first
 //! collision. Each motion counts one edge check plus one collision check per pose checked. In
 //! the continuous-time model the step interval between consecutive poses is certified too
-//! ([`World::is_free_between`]), in time order with the poses.
+//! ([`World::is_free_between`]): in time order with the poses for a whole motion
+//! ([`World::check_motion`], whose first collision is the motion's first), after every pose for
+//! an interior ([`World::check_motion_interior`], the planners' lazy check: a pose in collision
+//! costs one placement where certifying the intervals before it costs many, most near the
+//! obstacle).
 
 use super::batch::{PlacedEgo, StepScratch};
 use super::continuous::SharedEnd;
@@ -51,12 +55,17 @@ impl World {
     pub fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck> {
         let length = self.motion_length(from, to)?;
         let steps = self.steps_for_distance(length);
-        Ok(self.check_poses(from, to, t0, (length, steps), 0..=steps))
+        self.counters().add_edge_check(length);
+        let continuous = self.time_model() == TimeModel::Continuous;
+        Ok(self.check_poses((from, to, t0), steps, 0..=steps, continuous))
     }
 
     /// Checks only the interior poses `1..Δ` of the motion from `from` to `to` starting at
     /// `t0`, for planners that already know both end poses are free at their times (a motion
-    /// of one step has no interior pose and costs only its edge check).
+    /// of one step has no interior pose and costs only its edge check). In the continuous
+    /// model the poses are checked before the intervals: a colliding pose is reported (the
+    /// first in time, `in_interval` false) without asking the intervals, which may fail
+    /// earlier; where every pose is free, the first interval not certified is.
     pub fn check_motion_interior(
         &self,
         from: &[f64],
@@ -65,7 +74,14 @@ impl World {
     ) -> Result<MotionCheck> {
         let length = self.motion_length(from, to)?;
         let steps = self.steps_for_distance(length);
-        Ok(self.check_poses(from, to, t0, (length, steps), 1..=steps.saturating_sub(1)))
+        self.counters().add_edge_check(length);
+        let at_poses = self.check_poses((from, to, t0), steps, 1..=steps.saturating_sub(1), false);
+        if self.time_model() == TimeModel::Discrete || !at_poses.is_free() {
+            return Ok(at_poses);
+        }
+        // every pose free: the intervals alone (an empty range of poses)
+        #[allow(clippy::reversed_empty_ranges)]
+        Ok(self.check_poses((from, to, t0), steps, 1..=0, true))
     }
 
     /// The joint-space length of a motion from `from` to `to` (both validated), refused when
@@ -87,15 +103,17 @@ impl World {
         Ok(length)
     }
 
+    /// Checks `poses` of the `steps`-step motion from `from` at `t0` to `to` and, where
+    /// `intervals` (the continuous model), every interval between its poses `0..=steps`, in
+    /// time order with them; stops at the first collision. Counts the poses placed (the edge
+    /// check is the caller's to count).
     fn check_poses(
         &self,
-        from: &[f64],
-        to: &[f64],
-        t0: usize,
-        (length, steps): (f64, usize),
+        (from, to, t0): (&[f64], &[f64], usize),
+        steps: usize,
         poses: std::ops::RangeInclusive<usize>,
+        intervals: bool,
     ) -> MotionCheck {
-        self.counters().add_edge_check(length);
         let n = self.dof();
         let mut stack = [0.0f64; STACK_DOF];
         let mut heap = Vec::new();
@@ -112,7 +130,7 @@ impl World {
         // pair at one pose tried first at the next (the batched check's step test)
         let mut ego = PlacedEgo::empty();
         let mut scratch = StepScratch::default();
-        if self.time_model() == TimeModel::Discrete {
+        if !intervals {
             for k in poses {
                 interpolate_into(from, to, k, steps, q);
                 checked += 1;
