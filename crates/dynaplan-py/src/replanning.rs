@@ -148,6 +148,7 @@ impl PyReplanner {
     /// from then on: the same revisions, found sooner; off, for comparisons.
     #[new]
     #[pyo3(signature = (problem, planner=None, neighbours=10, deadline_ms=None, retime=true, resume=false, remember=true))]
+    #[allow(clippy::too_many_arguments)] // one keyword argument per setting of `ReplanConfig`
     fn new(
         py: Python<'_>,
         problem: &PyProblem,

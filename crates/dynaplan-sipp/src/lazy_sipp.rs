@@ -32,7 +32,7 @@
 //!
 //! From `T − 1` on every check is asked at `T − 1` itself (the same answer in a world at rest,
 //! and one entry of a check cache for every later step). And a search that keeps running into
-//! the world at rest grows the **goal's basin at rest** beside it ([`crate::goal_basin`]: the
+//! the world at rest grows the **goal's basin at rest** beside it (`goal_basin`: the
 //! vertices joined to the goal by motions free at rest, found backwards from the goal one motion
 //! check per state at rest popped, after [`BASIN_AFTER`] of them are closed); once the basin is
 //! known, states that cannot reach it are dropped — exactly those with no way to the goal, so
@@ -53,7 +53,7 @@ use crate::goal_basin::GoalBasin;
 use crate::queue::{OpenList, SearchResult, into_output, step_heuristic};
 
 /// States at rest a search closes before it starts growing the goal's basin at rest
-/// ([`crate::goal_basin`]; from then on one motion check of the basin per state at rest
+/// (the module docs; from then on one motion check of the basin per state at rest
 /// popped): a search that finds the goal soon after rest pays nothing for it, and one that
 /// finds it before rest nothing at all.
 pub const BASIN_AFTER: u64 = 64;
