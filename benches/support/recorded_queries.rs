@@ -36,6 +36,8 @@ impl Recorder {
         Recorder { world, queries }
     }
 
+    /// Records `poses` of the motion and, with `intervals`, its intervals, in time order, as
+    /// the world walks them: whether all were free (it stops at the first that is not).
     fn walk(
         &self,
         from: &[f64],
@@ -43,14 +45,14 @@ impl Recorder {
         t0: usize,
         steps: usize,
         poses: std::ops::RangeInclusive<usize>,
-    ) {
-        let continuous = self.world.time_model() == TimeModel::Continuous;
+        intervals: bool,
+    ) -> bool {
         let mut q = vec![0.0; from.len()];
         let mut prev = from.to_vec();
         let mut log = self.queries.lock().unwrap();
         for k in 0..=steps {
             interpolate_into(from, to, k, steps, &mut q);
-            if continuous && k > 0 {
+            if intervals && k > 0 {
                 log.intervals.push((prev.clone(), q.clone(), t0 + k - 1));
                 if !self
                     .world
@@ -58,17 +60,18 @@ impl Recorder {
                     .is_free_between(&prev, &q, t0 + k - 1)
                     .unwrap()
                 {
-                    return;
+                    return false;
                 }
             }
             if poses.contains(&k) {
                 log.points.push((q.clone(), t0 + k));
                 if !self.world.fork().is_free(&q, t0 + k).unwrap() {
-                    return;
+                    return false;
                 }
             }
             prev.copy_from_slice(&q);
         }
+        true
     }
 }
 
@@ -91,7 +94,8 @@ impl CollisionChecker for Recorder {
     }
     fn check_motion(&self, from: &[f64], to: &[f64], t0: usize) -> Result<MotionCheck, RobotError> {
         let steps = self.world.motion_steps(from, to)?;
-        self.walk(from, to, t0, steps, 0..=steps);
+        let continuous = self.world.time_model() == TimeModel::Continuous;
+        self.walk(from, to, t0, steps, 0..=steps, continuous);
         self.world.check_motion(from, to, t0)
     }
     fn check_motion_interior(
@@ -100,13 +104,20 @@ impl CollisionChecker for Recorder {
         to: &[f64],
         t0: usize,
     ) -> Result<MotionCheck, RobotError> {
+        // as the world walks an interior: every interior pose first, then (all free) the
+        // intervals
         let steps = self.world.motion_steps(from, to)?;
-        self.walk(from, to, t0, steps, 1..=steps.saturating_sub(1));
+        let continuous = self.world.time_model() == TimeModel::Continuous;
+        if self.walk(from, to, t0, steps, 1..=steps.saturating_sub(1), false) && continuous {
+            #[allow(clippy::reversed_empty_ranges)]
+            self.walk(from, to, t0, steps, 1..=0, true);
+        }
         self.world.check_motion_interior(from, to, t0)
     }
     fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck, RobotError> {
         let steps = to_t.saturating_sub(from_t);
-        self.walk(q, q, from_t, steps, 0..=steps);
+        let continuous = self.world.time_model() == TimeModel::Continuous;
+        self.walk(q, q, from_t, steps, 0..=steps, continuous);
         self.world.check_wait(q, from_t, to_t)
     }
     fn is_free_between(&self, from: &[f64], to: &[f64], t: usize) -> Result<bool, RobotError> {
