@@ -132,8 +132,8 @@ struct LazySearch {
     pending: Option<Pending>,
     /// The result, once there is one (later calls return it again, expanding nothing).
     done: Option<Result<Plan, PlanFailure>>,
-    /// The goal's basin at rest, grown as the search pops states at rest (`None` while it
-    /// is being grown, briefly).
+    /// The goal's basin at rest, grown as the search pops states at rest (`None` only while
+    /// [`LazySearch::grow_basin`] holds it).
     basin: Option<GoalBasin>,
     /// States at rest closed so far.
     closed_at_rest: u64,
@@ -313,10 +313,11 @@ impl LazySearch {
     /// Grows the goal's basin at rest by one motion check, once the search has closed
     /// [`BASIN_AFTER`] states at rest (called for each state at rest popped).
     fn grow_basin(&mut self) -> Result<(), dynaplan_core::RobotError> {
-        if self.closed_at_rest < BASIN_AFTER {
+        if self.closed_at_rest < BASIN_AFTER || self.basin.as_ref().is_none_or(|b| b.is_complete())
+        {
             return Ok(());
         }
-        let Some(mut basin) = self.basin.take().filter(|b| !b.is_complete()) else {
+        let Some(mut basin) = self.basin.take() else {
             return Ok(());
         };
         let roadmap = self.problem.roadmap_arc().clone();
@@ -449,4 +450,30 @@ fn reconstruct(nodes: &[Node], mut id: usize) -> Plan {
     }
     rev.reverse();
     Plan::new(rev).compact()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression: growing a basin already complete took it out of the search and dropped it,
+    /// so the pruning stopped at the next state at rest popped inside the basin.
+    #[test]
+    fn regression_a_complete_basin_stays_with_the_search() {
+        let generator =
+            dynaplan_testkit::generator_in("2arms", 60, 6, dynaplan_core::TimeModel::Discrete);
+        let problem = dynaplan_testkit::any_problem(&generator, 3).problem;
+        let Ok(mut search) = LazySearch::new(&problem) else {
+            panic!("the search begins");
+        };
+        search.closed_at_rest = BASIN_AFTER;
+        let mut calls = 0;
+        while !search.basin.as_ref().is_some_and(GoalBasin::is_complete) {
+            search.grow_basin().unwrap();
+            calls += 1;
+            assert!(calls < 1_000_000, "the basin never completes");
+        }
+        search.grow_basin().unwrap();
+        assert!(search.basin.as_ref().is_some_and(GoalBasin::is_complete));
+    }
 }
