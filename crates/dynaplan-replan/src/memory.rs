@@ -29,8 +29,9 @@ use std::sync::Arc;
 use dynaplan_core::{CheckCache, CollisionChecker, Problem, ResumableSearch, Roadmap};
 use dynaplan_robot::World;
 
-/// The failed searches kept (the latest ones; one per predicted set a replan tries).
-pub(crate) const FAILURES_KEPT: usize = 4;
+/// The memories of each kind kept, failed searches and check caches (the latest ones: one per
+/// predicted set a replan tries).
+pub(crate) const KEPT: usize = 4;
 
 /// The shift `d` such that `world` from `now` on is `then` (a world remembered at step `from`)
 /// from `now − d` on: none (the same prediction), or `now − from` (a prediction one step
@@ -73,7 +74,7 @@ impl CarriedChecks {
             Some((cache, d)) => CheckCache::continuing(inner, cache, d, now),
             None => CheckCache::new(inner),
         });
-        if self.kept.len() == FAILURES_KEPT {
+        if self.kept.len() == KEPT {
             self.kept.remove(0);
         }
         self.kept.push((world.clone(), now, cache.clone()));
@@ -145,9 +146,9 @@ impl Clone for Failures {
 
 impl Failures {
     /// Keeps `search` (which found no plan in `world`), the oldest given up past
-    /// [`FAILURES_KEPT`].
+    /// [`KEPT`].
     pub(crate) fn remember(&mut self, search: Box<dyn ResumableSearch>, world: Arc<World>) {
-        if self.kept.len() == FAILURES_KEPT {
+        if self.kept.len() == KEPT {
             self.kept.remove(0);
         }
         self.kept.push((search, world));
