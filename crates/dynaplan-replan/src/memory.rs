@@ -82,12 +82,27 @@ impl CarriedChecks {
     }
 }
 
+/// How a remembered world's answers carry over to a world revised at step `now`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Carry {
+    /// The revised world from `now` on is the remembered one from `now − d` on.
+    Shifted(usize),
+    /// The two rest alike (every obstacle resting in the same place, the same statics and
+    /// rules), though not before: a question at or after the revised world's rest step (this
+    /// one) answers as the remembered world's at its own. An arm predicted stopped is predicted
+    /// so at each step, its alternative going on one step later each time to end where it
+    /// ended: a schedule's steps once both rest are the same questions.
+    AtRest(usize),
+}
+
 /// The steps of schedules found free in one world (module docs).
 #[derive(Clone)]
 pub(crate) struct CheckedSteps {
     world: Arc<World>,
     /// The first step checked in `world`.
     from: usize,
+    /// The step `world` rests from: steps after it are remembered as it.
+    rest: usize,
     free: HashSet<StepKey>,
 }
 
@@ -99,30 +114,46 @@ fn key(a: &[f64], b: &[f64], t: usize) -> StepKey {
     (bits(a), bits(b), t)
 }
 
+/// The step `world` rests from: nothing moves from it on.
+fn rest_step(world: &World) -> usize {
+    world.horizon().saturating_sub(1)
+}
+
 impl CheckedSteps {
     /// None checked yet in `world`, from step `from` on.
     pub(crate) fn new(world: Arc<World>, from: usize) -> CheckedSteps {
         CheckedSteps {
+            rest: rest_step(&world),
             world,
             from,
             free: HashSet::new(),
         }
     }
 
-    /// The shift `d` such that `world` from `now` on is this memory's world from `now − d`
-    /// on, where there is one (none, or the robot holding behind a stopped arm: one a step).
-    pub(crate) fn shift_for(&self, world: &World, now: usize) -> Option<usize> {
-        shift_between(world, now, &self.world, self.from)
+    /// How this memory answers for `world` revised at `now`, where it does: shifted (none,
+    /// or the robot holding behind a stopped arm: one a step), or at rest only.
+    pub(crate) fn carry_for(&self, world: &World, now: usize) -> Option<Carry> {
+        if let Some(d) = shift_between(world, now, &self.world, self.from) {
+            return Some(Carry::Shifted(d));
+        }
+        let rest = rest_step(world);
+        world
+            .agrees_with(rest, &self.world, self.rest)
+            .then_some(Carry::AtRest(rest))
     }
 
-    /// Whether the step `a` at `t` → `b` at `t + 1` was found free `shift` steps earlier.
-    pub(crate) fn knows_free(&self, a: &[f64], b: &[f64], t: usize, shift: usize) -> bool {
-        t >= shift && self.free.contains(&key(a, b, t - shift))
+    /// Whether the step `a` at `t` → `b` at `t + 1` is known free by `carry`.
+    pub(crate) fn knows_free(&self, a: &[f64], b: &[f64], t: usize, carry: Carry) -> bool {
+        match carry {
+            Carry::Shifted(d) => t >= d && self.free.contains(&key(a, b, (t - d).min(self.rest))),
+            Carry::AtRest(rest) => t >= rest && self.free.contains(&key(a, b, self.rest)),
+        }
     }
 
-    /// Remembers the step `a` at `t` → `b` at `t + 1` as free.
+    /// Remembers the step `a` at `t` → `b` at `t + 1` as free (from the rest step on, as the
+    /// rest step: the same question).
     pub(crate) fn insert(&mut self, a: &[f64], b: &[f64], t: usize) {
-        self.free.insert(key(a, b, t));
+        self.free.insert(key(a, b, t.min(self.rest)));
     }
 }
 
@@ -203,4 +234,45 @@ fn within(roadmap: &Arc<Roadmap>, base: &Arc<Roadmap>, other: &Arc<Roadmap>) -> 
                         .filter(|back| back.to == here)
                         .all(|back| has(other, e.to, here, back.steps)))
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{DeviationKind, Truth};
+    use dynaplan_robot::TimeModel;
+
+    /// A speed revised: the other arm keeps to its path at another pace, so the two worlds
+    /// differ before they rest and agree once both do — schedule steps from the rest step on
+    /// carry over, and no step before it.
+    #[test]
+    fn steps_at_rest_carry_over_to_a_world_that_rests_alike_and_no_others() {
+        let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
+        let instance = dynaplan_testkit::accepted(&generator, 3, false);
+        let truth = Truth::draw(&instance.world, DeviationKind::Speed, 3);
+        let first = Arc::new(truth.predicted_world(0).unwrap());
+        let revised = Arc::new(truth.predicted_world(5).unwrap());
+        let (a, b) = (vec![0.1; first.dof()], vec![0.2; first.dof()]);
+        let (rest, revised_rest) = (rest_step(&first), rest_step(&revised));
+        let mut steps = CheckedSteps::new(first.clone(), 0);
+        steps.insert(&a, &b, 1);
+        steps.insert(&a, &b, rest + 4);
+        let carry = steps.carry_for(&revised, 5);
+        assert_eq!(carry, Some(Carry::AtRest(revised_rest)));
+        let carry = carry.unwrap();
+        for t in [revised_rest, revised_rest + 1, revised_rest + 30] {
+            assert!(steps.knows_free(&a, &b, t, carry), "step {t}");
+        }
+        assert!(!steps.knows_free(&b, &a, revised_rest, carry));
+        for t in [1, revised_rest - 1] {
+            assert!(
+                !steps.knows_free(&a, &b, t, carry),
+                "step {t} is before rest"
+            );
+        }
+        // a world resting elsewhere (the arm turned to a new goal) carries nothing
+        let turned = Truth::draw(&instance.world, DeviationKind::NewGoal, 3);
+        let elsewhere = turned.true_world().unwrap();
+        assert_eq!(steps.carry_for(&elsewhere, 5), None);
+    }
 }

@@ -620,24 +620,48 @@ impl Session {
             .checked
             .take()
             .filter(|_| remember)
-            .and_then(|c| c.shift_for(&w, self.step).map(|d| (c, d)));
+            .and_then(|c| c.carry_for(&w, self.step).map(|carry| (c, carry)));
         let mut checked = remember.then(|| CheckedSteps::new(w.clone(), self.step));
+        let last = self.last_checked();
+        let recalled = |t: usize| {
+            known.as_ref().is_some_and(|(c, carry)| {
+                c.knows_free(self.schedule.at(t), self.schedule.at(t + 1), t, *carry)
+            })
+        };
+        // the steps not recalled checked in runs, each run's placements shared
         let mut holds = true;
-        for t in self.step..self.last_checked() {
-            let (a, b) = (self.schedule.at(t), self.schedule.at(t + 1));
-            let recalled = known
-                .as_ref()
-                .is_some_and(|(c, d)| c.knows_free(a, b, t, *d));
-            self.recalled.steps += usize::from(recalled);
-            let free = recalled || (w.is_free_between(a, b, t)? && w.is_free(b, t + 1)?);
-            if !free {
+        let mut recalled_steps = 0;
+        let mut t = self.step;
+        while t < last {
+            if recalled(t) {
+                recalled_steps += 1;
+                if let Some(c) = &mut checked {
+                    c.insert(self.schedule.at(t), self.schedule.at(t + 1), t);
+                }
+                t += 1;
+                continue;
+            }
+            let mut end = t + 1;
+            while end < last && !recalled(end) {
+                end += 1;
+            }
+            let path: Vec<&[f64]> = (t..=end).map(|s| self.schedule.at(s)).collect();
+            let blocked = w.first_blocked_step(&path, t)?;
+            if let Some(c) = &mut checked {
+                for (k, pair) in path.windows(2).enumerate() {
+                    if blocked.is_some_and(|b| k >= b) {
+                        break;
+                    }
+                    c.insert(pair[0], pair[1], t + k);
+                }
+            }
+            if blocked.is_some() {
                 holds = false;
                 break;
             }
-            if let Some(c) = &mut checked {
-                c.insert(a, b, t);
-            }
+            t = end;
         }
+        self.recalled.steps += recalled_steps;
         self.checked = checked;
         Ok(holds)
     }

@@ -167,6 +167,73 @@ fn a_motion_answers_and_counts_as_its_intervals_and_poses_one_by_one() {
     );
 }
 
+/// A path of one configuration a step (a replanner's schedule: motions and waits) checked in
+/// one call (`World::first_blocked_step`, the ego placed once a step and the end bounds shared)
+/// answers and counts as `is_free_between` then `is_free` at each step in turn, stopping at
+/// the first that fails.
+#[test]
+fn a_path_answers_and_counts_as_its_steps_one_by_one() {
+    let mut worlds: Vec<(String, World)> = Vec::new();
+    for env in ["2arms", "kuka7"] {
+        worlds.push((env.to_string(), preset_world(env, 5)));
+    }
+    worlds.push((
+        "panda workcell".into(),
+        scene_world("scenes/panda_workcell.toml", None),
+    ));
+    let (mut free, mut blocked) = (0, 0);
+    for (i, (name, world)) in worlds.iter().enumerate() {
+        let chain = world.ego().chain();
+        let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
+        let mut rng = ChaCha8Rng::seed_from_u64(70 + i as u64);
+        for _ in 0..30 {
+            // a few short motions and waits, a configuration a step
+            let mut path = vec![random_configuration(world, &mut rng)];
+            for _ in 0..rng.random_range(1..5) {
+                let a = path.last().unwrap().clone();
+                let b: Vec<f64> = a
+                    .iter()
+                    .zip(lo.iter().zip(&hi))
+                    .map(|(x, (l, h))| (x + rng.random_range(-0.2..0.2)).clamp(*l, *h))
+                    .collect();
+                let steps = rng.random_range(1..6);
+                for k in 1..=steps {
+                    let f = k as f64 / steps as f64;
+                    path.push(a.iter().zip(&b).map(|(x, y)| x + f * (y - x)).collect());
+                }
+                for _ in 0..rng.random_range(0..3) {
+                    path.push(b.clone());
+                }
+            }
+            let t0 = rng.random_range(0..world.horizon() + 2);
+            let (batched, scalar) = (world.fork(), world.fork());
+            let refs: Vec<&[f64]> = path.iter().map(|q| q.as_slice()).collect();
+            let found = batched.first_blocked_step(&refs, t0).unwrap();
+            let expected = path.windows(2).enumerate().position(|(k, p)| {
+                !(scalar.is_free_between(&p[0], &p[1], t0 + k).unwrap()
+                    && scalar.is_free(&p[1], t0 + k + 1).unwrap())
+            });
+            assert_eq!(
+                found,
+                expected,
+                "{name}: a path of {} steps at {t0}",
+                path.len()
+            );
+            let (c, s) = (batched.counts(), scalar.counts());
+            assert_eq!(
+                (c.collision_checks, c.interval_checks, c.distance_queries),
+                (s.collision_checks, s.interval_checks, s.distance_queries),
+                "{name}: counts"
+            );
+            match found {
+                None => free += 1,
+                Some(_) => blocked += 1,
+            }
+        }
+    }
+    assert!(free > 5 && blocked > 5, "free {free}, blocked {blocked}");
+}
+
 #[test]
 fn a_bad_configuration_is_refused_before_anything_is_counted() {
     let world = scene_world("scenes/panda_workcell.toml", None);
@@ -177,6 +244,12 @@ fn a_bad_configuration_is_refused_before_anything_is_counted() {
     nan[2] = f64::NAN;
     assert!(world.free_steps(&nan, 0..5, &mut out).is_err());
     assert_eq!(world.counts().collision_checks, 0);
+    // a path with a bad configuration anywhere in it
+    let fine = vec![0.0; world.dof()];
+    assert!(world.first_blocked_step(&[&fine, &fine, &nan], 0).is_err());
+    assert!(world.first_blocked_step(&[&fine, &short], 0).is_err());
+    assert_eq!(world.counts().collision_checks, 0);
+    assert_eq!(world.counts().interval_checks, 0);
     // an empty run counts nothing and answers nothing
     world
         .free_steps(&vec![0.0; world.dof()], 3..3, &mut out)

@@ -24,6 +24,8 @@ use dynaplan_core::{EdgeMetric, Roadmap};
 pub(crate) struct GoalBasin {
     /// Whether each vertex is known to reach the goal at rest.
     inside: Vec<bool>,
+    /// How many vertices are inside.
+    len: usize,
     /// Vertices of the basin whose edges in are still to be tried.
     queue: VecDeque<u32>,
     /// The vertex whose edges in are being tried, and the next of them.
@@ -45,12 +47,18 @@ impl GoalBasin {
         inside[goal as usize] = true;
         GoalBasin {
             inside,
+            len: 1,
             queue: VecDeque::from([goal]),
             current: None,
             into: None,
             complete: false,
             to_basin: Vec::new(),
         }
+    }
+
+    /// How many vertices are known to be inside (the goal included).
+    pub(crate) fn len(&self) -> usize {
+        self.len
     }
 
     /// Whether the basin is known: every vertex outside it is out of the goal's reach at rest.
@@ -100,6 +108,7 @@ impl GoalBasin {
             }
             if free(u, v)? {
                 self.inside[u as usize] = true;
+                self.len += 1;
                 self.queue.push_back(u);
             }
             return Ok(());

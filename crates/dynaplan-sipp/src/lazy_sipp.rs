@@ -33,8 +33,10 @@
 //! From `T − 1` on every check is asked at `T − 1` itself (the same answer in a world at rest,
 //! and one entry of a check cache for every later step). And a search that keeps running into
 //! the world at rest grows the **goal's basin at rest** beside it (`goal_basin`: the
-//! vertices joined to the goal by motions free at rest, found backwards from the goal one motion
-//! check per state at rest popped, after [`BASIN_AFTER`] of them are closed); once the basin is
+//! vertices joined to the goal by motions free at rest, found backwards from the goal: the
+//! goal's own edges at the first state at rest popped, until one of them is free
+//! ([`SMALL_BASIN`]), then one motion check per state at rest popped, after [`BASIN_AFTER`] of
+//! them are closed); once the basin is
 //! known, states that cannot reach it are dropped — exactly those with no way to the goal, so
 //! the plan found is the same, and a search with no plan because an obstacle rests around the
 //! goal ends without closing every vertex the robot can reach at rest.
@@ -57,6 +59,12 @@ use crate::queue::{OpenList, SearchResult, into_output, step_heuristic};
 /// popped): a search that finds the goal soon after rest pays nothing for it, and one that
 /// finds it before rest nothing at all.
 pub const BASIN_AFTER: u64 = 64;
+
+/// A basin of at most this many vertices (the goal alone) is grown at the first state at rest
+/// popped, check after check, until it completes or grows past it: a goal walled off at rest is
+/// known after its own edges are tried, before the search closes states at rest that cannot
+/// reach it.
+pub const SMALL_BASIN: usize = 1;
 
 /// Lazy SIPP (lazy A* on the time-expanded roadmap).
 #[derive(Debug, Clone, Copy, Default)]
@@ -310,28 +318,44 @@ impl LazySearch {
             .is_some_and(|b| b.excludes(v, t, self.last))
     }
 
-    /// Grows the goal's basin at rest by one motion check, once the search has closed
-    /// [`BASIN_AFTER`] states at rest (called for each state at rest popped).
+    /// Grows the goal's basin at rest (called for each state at rest popped): while it has at
+    /// most [`SMALL_BASIN`] vertices, until it completes or grows past that; after
+    /// [`BASIN_AFTER`] states at rest are closed, by one motion check.
     fn grow_basin(&mut self) -> Result<(), dynaplan_core::RobotError> {
-        if self.closed_at_rest < BASIN_AFTER || self.basin.as_ref().is_none_or(|b| b.is_complete())
-        {
-            return Ok(());
-        }
         let Some(mut basin) = self.basin.take() else {
             return Ok(());
         };
         let roadmap = self.problem.roadmap_arc().clone();
         let last = self.last;
-        let grown = basin.advance(&roadmap, |u, v| {
-            Ok(self.point_free(u, last)?
-                && self
-                    .problem
-                    .checker()
-                    .check_motion_interior(roadmap.vertex(u), roadmap.vertex(v), last)?
-                    .is_free())
-        });
+        let mut grown = Ok(());
+        if !basin.is_complete() {
+            if basin.len() <= SMALL_BASIN {
+                while grown.is_ok() && !basin.is_complete() && basin.len() <= SMALL_BASIN {
+                    grown = basin.advance(&roadmap, |u, v| self.free_at_rest(u, v, last));
+                }
+            } else if self.closed_at_rest >= BASIN_AFTER {
+                grown = basin.advance(&roadmap, |u, v| self.free_at_rest(u, v, last));
+            }
+        }
         self.basin = Some(basin);
         grown
+    }
+
+    /// Whether `u`'s pose and the motion from it to `v` are free in the world at rest (at
+    /// `last`).
+    fn free_at_rest(
+        &mut self,
+        u: u32,
+        v: u32,
+        last: usize,
+    ) -> Result<bool, dynaplan_core::RobotError> {
+        let roadmap = self.problem.roadmap_arc().clone();
+        Ok(self.point_free(u, last)?
+            && self
+                .problem
+                .checker()
+                .check_motion_interior(roadmap.vertex(u), roadmap.vertex(v), last)?
+                .is_free())
     }
 
     /// Pushes the successors of node `id` (free, closed, not the goal).

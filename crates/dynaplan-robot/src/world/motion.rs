@@ -170,6 +170,40 @@ impl World {
         }
     }
 
+    /// The first step of `path` (one configuration a step, `path[k]` at step `t0 + k`) that is
+    /// not free: the index `k` of the first step interval from `path[k]` to `path[k + 1]` not
+    /// certified (the continuous model) or, that one free, of the first pose `path[k + 1]` at
+    /// `t0 + k + 1` in collision; `None` where every one is free (`path[0]` itself is the
+    /// caller's to know). The answers and counts of [`World::is_free_between`] then
+    /// [`World::is_free`] at each step in turn, the ego placed once a step and the bounds at
+    /// each shared step computed once (a schedule checked from now on). Every configuration is
+    /// validated first.
+    pub fn first_blocked_step(&self, path: &[&[f64]], t0: usize) -> Result<Option<usize>> {
+        for q in path {
+            self.validate(q)?;
+        }
+        let mut ego = PlacedEgo::empty();
+        let mut scratch = StepScratch::default();
+        let mut shared = SharedEnd::default();
+        let mut checked = 0u64;
+        let mut blocked = None;
+        for (k, pair) in path.windows(2).enumerate() {
+            let (a, b) = (pair[0], pair[1]);
+            if !self.is_free_between_sharing(a, b, t0 + k, Some(&mut shared)) {
+                blocked = Some(k);
+                break;
+            }
+            checked += 1;
+            self.place_ego_into(b, &mut ego);
+            if self.placed_collides(&ego, t0 + k + 1, &mut scratch) {
+                blocked = Some(k);
+                break;
+            }
+        }
+        self.counters().add_collision_checks(checked);
+        Ok(blocked)
+    }
+
     /// Checks the ego waiting at `q` from step `from_t` to step `to_t` (both included).
     pub fn check_wait(&self, q: &[f64], from_t: usize, to_t: usize) -> Result<MotionCheck> {
         self.validate(q)?;
