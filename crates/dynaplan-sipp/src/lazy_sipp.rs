@@ -342,7 +342,11 @@ impl LazySearch {
     }
 
     /// Whether `u`'s pose and the motion from it to `v` are free in the world at rest (at
-    /// `last`).
+    /// `last`). Nothing moves there, so the motion is asked the other way, from `v` (a vertex
+    /// of the basin) back to `u`: the same poses (up to the rounding of their interpolation),
+    /// and the interior check certifies its intervals from the basin's end first, where a
+    /// basin walled off has its obstacle (the other arm resting around the goal), so a blocked
+    /// motion is found at its first intervals instead of its last.
     fn free_at_rest(
         &mut self,
         u: u32,
@@ -354,7 +358,7 @@ impl LazySearch {
             && self
                 .problem
                 .checker()
-                .check_motion_interior(roadmap.vertex(u), roadmap.vertex(v), last)?
+                .check_motion_interior(roadmap.vertex(v), roadmap.vertex(u), last)?
                 .is_free())
     }
 
