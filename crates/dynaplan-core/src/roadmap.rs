@@ -261,6 +261,12 @@ impl Roadmap {
             } else {
                 &[]
             };
+            if next.peek().is_none_or(|&&(from, _)| from != v) {
+                // nothing added here: the old list as it is (sorted already)
+                out_edges.extend_from_slice(old);
+                offsets.push(out_edges.len());
+                continue;
+            }
             let mut merged: Vec<Edge> = old.to_vec();
             while let Some(&&(from, to)) = next.peek() {
                 if from != v {
@@ -415,6 +421,9 @@ impl Roadmap {
     /// ignoring obstacles and time ([`Roadmap::distances_to`] from several targets at once;
     /// targets that are not vertices are ignored).
     pub fn distances_to_any(&self, targets: &[u32], metric: EdgeMetric) -> Vec<f64> {
+        if metric == EdgeMetric::Steps {
+            return self.steps_to_any(targets);
+        }
         let n = self.len();
         let weight = |e: &Edge| match metric {
             EdgeMetric::Steps => e.steps as f64,
@@ -462,6 +471,73 @@ impl Roadmap {
     }
 }
 
+impl Roadmap {
+    /// [`Roadmap::distances_to_any`] in steps: edge durations are whole steps, so the vertices
+    /// are settled from a ring of buckets, one per distance (Dial's algorithm: as many buckets
+    /// as the longest edge has steps, plus one), instead of a heap. The same distances.
+    fn steps_to_any(&self, targets: &[u32]) -> Vec<f64> {
+        let n = self.len();
+        // the reversed graph, unless the roadmap is its own reverse
+        let rev: Option<Vec<Vec<(u32, u64)>>> = (!self.symmetric).then(|| {
+            let mut rev = vec![Vec::new(); n];
+            for v in 0..n {
+                for e in self.neighbors(v as u32) {
+                    if e.to as usize != v {
+                        rev[e.to as usize].push((v as u32, u64::from(e.steps)));
+                    }
+                }
+            }
+            rev
+        });
+        let longest = self.edges.iter().map(|e| e.steps).max().unwrap_or(0) as usize;
+        let mut ring: Vec<Vec<u32>> = vec![Vec::new(); longest + 1];
+        let size = ring.len() as u64;
+        let mut dist = vec![u64::MAX; n];
+        let mut pending = 0usize;
+        for &goal in targets.iter().filter(|&&g| (g as usize) < n) {
+            dist[goal as usize] = 0;
+            ring[0].push(goal);
+            pending += 1;
+        }
+        let mut d = 0u64;
+        while pending > 0 {
+            let slot = (d % size) as usize;
+            while let Some(v) = ring[slot].pop() {
+                pending -= 1;
+                if dist[v as usize] != d {
+                    continue; // settled nearer since it was pushed
+                }
+                let mut relax = |u: u32, w: u64| {
+                    let nd = d + w;
+                    if nd < dist[u as usize] {
+                        dist[u as usize] = nd;
+                        ring[(nd % size) as usize].push(u);
+                        pending += 1;
+                    }
+                };
+                match &rev {
+                    Some(rev) => rev[v as usize].iter().for_each(|&(u, w)| relax(u, w)),
+                    None => self
+                        .neighbors(v)
+                        .iter()
+                        .filter(|e| e.to != v)
+                        .for_each(|e| relax(e.to, u64::from(e.steps))),
+                }
+            }
+            d += 1;
+        }
+        dist.into_iter()
+            .map(|d| {
+                if d == u64::MAX {
+                    f64::INFINITY
+                } else {
+                    d as f64
+                }
+            })
+            .collect()
+    }
+}
+
 /// Heap item ordered by smallest distance first, then smallest vertex.
 #[derive(PartialEq)]
 struct MinItem(f64, u32);
@@ -491,6 +567,56 @@ mod tests {
         // 0 – 1 – 2 on a line, both ways, each with a self-loop
         let edges = [vec![0, 1], vec![0, 1, 2], vec![1, 2]];
         Roadmap::new(2, vec![0.0, 0.0, 0.5, 0.0, 1.0, 0.0], &edges, 0.1).unwrap()
+    }
+
+    /// The step distances (a ring of buckets) are the shortest paths in steps: against
+    /// Bellman–Ford on random roadmaps, directed and symmetric, with edges of 1 to 12 steps
+    /// and several targets.
+    #[test]
+    fn step_distances_are_the_shortest_paths_in_steps() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(5);
+        for round in 0..40 {
+            let n = rng.random_range(2..60);
+            let vertices: Vec<f64> = (0..2 * n).map(|_| rng.random_range(0.0..1.0)).collect();
+            let symmetric = round % 2 == 0;
+            let mut lists = vec![Vec::new(); n];
+            for _ in 0..rng.random_range(0..4 * n) {
+                let (a, b) = (rng.random_range(0..n), rng.random_range(0..n));
+                lists[a].push(b as u32);
+                if symmetric {
+                    lists[b].push(a as u32);
+                }
+            }
+            let roadmap = Roadmap::new(2, vertices, &lists, 0.1)
+                .unwrap()
+                .with_edge_steps(|a, b, _| {
+                    Ok::<u32, std::convert::Infallible>(1 + (a * 7 + b * 3) % 12)
+                })
+                .unwrap();
+            let targets: Vec<u32> = (0..rng.random_range(1..4))
+                .map(|_| rng.random_range(0..n as u32 + 2)) // some not vertices
+                .collect();
+            let mut expected = vec![f64::INFINITY; n];
+            for &t in targets.iter().filter(|&&t| (t as usize) < n) {
+                expected[t as usize] = 0.0;
+            }
+            for _ in 0..n {
+                for v in 0..n as u32 {
+                    for e in roadmap.neighbors(v) {
+                        let via = expected[e.to as usize] + e.steps as f64;
+                        if e.to != v && via < expected[v as usize] {
+                            expected[v as usize] = via;
+                        }
+                    }
+                }
+            }
+            assert_eq!(
+                roadmap.distances_to_any(&targets, EdgeMetric::Steps),
+                expected,
+                "round {round}"
+            );
+        }
     }
 
     #[test]

@@ -6,6 +6,13 @@
 //! actions *wait one step* and *run an edge* (the world's motion check, certified between the
 //! steps in the continuous model), ending at the first state whose vertex is free from then on
 //! until the rest step (checked by walking back from the rest step once per vertex reached).
+//!
+//! The motions are checked lazily: a state's successors are queued unchecked, each with the
+//! state it would be reached from, and a motion is checked when its candidate is popped — in
+//! time order, then vertex, then the order the states it comes from were reached, so the first
+//! free one is the one an eager search (checking every motion out of a state as it is
+//! expanded) would have kept: the same refuge by the same way, without checking the motions
+//! that arrive after it is found.
 //! After the rest step nothing moves, so any free state reached then is a refuge: the search
 //! ends.
 
@@ -54,14 +61,32 @@ pub fn nearest_refuge(
     let slot = |v: u32, t: usize| v as usize * slots + (t.min(rest) - t0);
     let mut parent: Vec<Option<(u32, usize)>> = vec![None; n * slots];
     let mut seen = vec![false; n * slots];
+    // the candidate states, each with the state it would be reached from: `(step, vertex,
+    // from step, from vertex)`, the start reached from itself
     let mut open = BinaryHeap::new();
-    open.push(Reverse((t0, start)));
-    seen[slot(start, t0)] = true;
+    open.push(Reverse((t0, start, t0, start)));
     let mut expanded = 0u64;
-    while let Some(Reverse((t, v))) = open.pop() {
+    while let Some(Reverse((t, v, pt, pv))) = open.pop() {
         if deadline.is_some_and(|d| Instant::now() >= d) {
             return Ok(None);
         }
+        if seen[slot(v, t)] {
+            continue;
+        }
+        // the motion into the state, checked now (the start is where the robot is)
+        if t > t0 {
+            let (from, q) = (roadmap.vertex(pv), roadmap.vertex(v));
+            let free = if pv == v {
+                world.is_free_between(q, q, pt)? && world.is_free(q, t)?
+            } else {
+                world.check_motion_interior(from, q, pt)?.is_free() && world.is_free(q, t)?
+            };
+            if !free {
+                continue;
+            }
+            parent[slot(v, t)] = Some((pv, pt));
+        }
+        seen[slot(v, t)] = true;
         if safe(v)?.is_some_and(|s| s <= t) {
             return Ok(Some(rebuild(&parent, &slot, (v, t), t0, start)));
         }
@@ -70,23 +95,15 @@ pub fn nearest_refuge(
             continue;
         }
         expanded += 1;
-        let q = roadmap.vertex(v);
-        if !seen[slot(v, t + 1)] && world.is_free_between(q, q, t)? && world.is_free(q, t + 1)? {
-            seen[slot(v, t + 1)] = true;
-            parent[slot(v, t + 1)] = Some((v, t));
-            open.push(Reverse((t + 1, v)));
+        if !seen[slot(v, t + 1)] {
+            open.push(Reverse((t + 1, v, t, v)));
         }
         for e in roadmap.neighbors(v) {
             let arrival = t + e.steps as usize;
             if e.to == v || arrival > rest || seen[slot(e.to, arrival)] {
                 continue;
             }
-            let qu = roadmap.vertex(e.to);
-            if world.check_motion_interior(q, qu, t)?.is_free() && world.is_free(qu, arrival)? {
-                seen[slot(e.to, arrival)] = true;
-                parent[slot(e.to, arrival)] = Some((v, t));
-                open.push(Reverse((arrival, e.to)));
-            }
+            open.push(Reverse((arrival, e.to, t, v)));
         }
     }
     Ok(None)

@@ -26,7 +26,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use dynaplan_core::cspace::{distance, interpolate_into};
-use dynaplan_core::{GoalTest, Plan, Planner, Problem, Roadmap};
+use dynaplan_core::{CheckCache, GoalTest, Plan, Planner, Problem, Roadmap};
 use dynaplan_robot::{RobotError, World};
 
 use crate::memory::{CarriedChecks, CheckedSteps, Failures};
@@ -728,9 +728,14 @@ impl Session {
         // a goal occupied from now on for good (an arm predicted to stay on it) is no search's
         // goal: straight to a refuge
         let reachable = !self.goal_occupied_for_good(world)?;
+        // one check cache for the retime and the searches after it: they ask the same goal
+        // pose back from the rest step, and the path's motions
+        let checks = self
+            .carried
+            .cache_for(world, self.step, self.replanner.config.remember);
         if reachable
             && let Some(chain) = chain
-            && self.retime(world, chain)?
+            && self.retime(world, chain, &checks)?
         {
             self.last_retimed = true;
             return Ok(Some(true));
@@ -739,9 +744,6 @@ impl Session {
             Some(made) => made.clone(),
             None => here.insert(self.roadmap_from_here()?).clone(),
         };
-        let checks = self
-            .carried
-            .cache_for(world, self.step, self.replanner.config.remember);
         let problem = Problem::in_world(roadmap, world.clone(), start, self.goal, self.step)
             .and_then(|p| p.with_goal_test(self.goal_test).with_checker(checks))
             .map_err(|e| ReplanError::Roadmap(e.to_string()))?;
@@ -921,14 +923,23 @@ impl Session {
     /// Retimes the schedule in `world`: lazy SIPP on `chain` from now, within its cap; `true`
     /// where that finds a plan (the new schedule), `false` where no timing of the path is
     /// found.
-    fn retime(&mut self, world: &Arc<World>, chain: &Chain) -> Result<bool, ReplanError> {
+    fn retime(
+        &mut self,
+        world: &Arc<World>,
+        chain: &Chain,
+        checks: &Arc<CheckCache>,
+    ) -> Result<bool, ReplanError> {
         let goal = chain.roadmap.len() as u32 - 1;
         let Ok(problem) =
-            Problem::in_world(chain.roadmap.clone(), world.clone(), 0, goal, self.step)
+            Problem::in_world(chain.roadmap.clone(), world.clone(), 0, goal, self.step).and_then(
+                |p| {
+                    p.with_goal_test(self.goal_test)
+                        .with_checker(checks.clone())
+                },
+            )
         else {
             return Ok(false);
         };
-        let problem = problem.with_goal_test(self.goal_test);
         match self.search_with(&dynaplan_sipp::LazySipp, &problem, Some(chain.cap)) {
             Some(Ok(plan)) => {
                 self.schedule = Schedule::of(&plan, &chain.roadmap);

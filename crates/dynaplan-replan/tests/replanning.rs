@@ -148,6 +148,125 @@ fn the_nearest_refuge_is_held_free_until_rest() {
     assert!(found >= 12, "{found} refuges found");
 }
 
+/// The refuge search as it was before its checks were lazy (issue 36): every motion out of a
+/// state checked as the state is expanded. The reference the lazy search must agree with.
+fn eager_refuge(
+    world: &dyn dynaplan_core::CollisionChecker,
+    roadmap: &dynaplan_core::Roadmap,
+    start: u32,
+    t0: usize,
+) -> Option<Vec<(u32, usize)>> {
+    use std::cmp::Reverse;
+    let rest = world.horizon().saturating_sub(1).max(t0);
+    let slots = rest - t0 + 1;
+    let slot = |v: u32, t: usize| v as usize * slots + (t.min(rest) - t0);
+    let safe = |v: u32| {
+        let q = roadmap.vertex(v);
+        world.is_free(q, rest).unwrap().then(|| {
+            let mut t = rest;
+            while t > t0
+                && world.is_free(q, t - 1).unwrap()
+                && world.is_free_between(q, q, t - 1).unwrap()
+            {
+                t -= 1;
+            }
+            t
+        })
+    };
+    let mut parent = vec![None; roadmap.len() * slots];
+    let mut seen = vec![false; roadmap.len() * slots];
+    let mut open = std::collections::BinaryHeap::new();
+    open.push(Reverse((t0, start)));
+    seen[slot(start, t0)] = true;
+    while let Some(Reverse((t, v))) = open.pop() {
+        if safe(v).is_some_and(|s| s <= t) {
+            let mut way = vec![(v, t)];
+            while let Some(p) = parent[slot(way.last().unwrap().0, way.last().unwrap().1)] {
+                way.push(p);
+            }
+            way.reverse();
+            return Some(way);
+        }
+        if t >= rest {
+            continue;
+        }
+        let q = roadmap.vertex(v);
+        if !seen[slot(v, t + 1)]
+            && world.is_free_between(q, q, t).unwrap()
+            && world.is_free(q, t + 1).unwrap()
+        {
+            seen[slot(v, t + 1)] = true;
+            parent[slot(v, t + 1)] = Some((v, t));
+            open.push(Reverse((t + 1, v)));
+        }
+        for e in roadmap.neighbors(v) {
+            let arrival = t + e.steps as usize;
+            if e.to == v || arrival > rest || seen[slot(e.to, arrival)] {
+                continue;
+            }
+            let qu = roadmap.vertex(e.to);
+            if world.check_motion_interior(q, qu, t).unwrap().is_free()
+                && world.is_free(qu, arrival).unwrap()
+            {
+                seen[slot(e.to, arrival)] = true;
+                parent[slot(e.to, arrival)] = Some((v, t));
+                open.push(Reverse((arrival, e.to)));
+            }
+        }
+    }
+    None
+}
+
+/// The refuge search checks a motion only when its state comes up in time order, and keeps
+/// the one an eager search would (the first free motion into the state, in the order the
+/// states it comes from were reached): the same refuge by the same way as the eager search,
+/// with no more motion checks. Against the arm's new goals, from several steps.
+#[test]
+fn the_lazy_refuge_search_finds_the_eager_ones_refuge_with_fewer_checks() {
+    let generator = dynaplan_testkit::generator_in("2arms", 150, 15, TimeModel::Continuous);
+    let (mut compared, mut fewer, mut checks) = (0, 0, (0, 0));
+    for seed in 0..8 {
+        let instance = dynaplan_testkit::accepted(&generator, seed, false);
+        let truth = Truth::draw(&instance.world, DeviationKind::NewGoal, seed);
+        let world = truth.true_world().unwrap();
+        let roadmap = instance.problem.roadmap();
+        for (start, t0) in [(instance.problem.start(), 0), (instance.problem.goal(), 5)]
+            .into_iter()
+            .chain((0..4).map(|k| (k * 37 % roadmap.len() as u32, 3 + 4 * k as usize)))
+        {
+            let (lazy_world, eager_world) = (world.fork(), world.fork());
+            let lazy = dynaplan_replan::refuge::nearest_refuge(
+                &lazy_world,
+                roadmap,
+                start,
+                t0,
+                None,
+                None,
+            )
+            .unwrap()
+            .map(|p| {
+                p.waypoints
+                    .iter()
+                    .map(|w| (w.vertex, w.time))
+                    .collect::<Vec<_>>()
+            });
+            let eager = eager_refuge(&eager_world, roadmap, start, t0);
+            assert_eq!(lazy, eager, "seed {seed}: from {start} at {t0}");
+            let (l, e) = (lazy_world.counts(), eager_world.counts());
+            assert!(l.edge_checks <= e.edge_checks, "seed {seed}: {l:?} {e:?}");
+            compared += 1;
+            fewer += usize::from(l.edge_checks < e.edge_checks);
+            checks = (checks.0 + l.edge_checks, checks.1 + e.edge_checks);
+        }
+    }
+    // most searches end at their start (a refuge already); of the others, some check less
+    assert!(
+        fewer >= 4 && checks.0 < checks.1,
+        "fewer checks in {fewer} of {compared} searches; {checks:?} motion checks in all"
+    );
+    eprintln!("{compared} searches, {fewer} with fewer checks; motion checks {checks:?}");
+}
+
 /// The random walk's spread is a true bound of its error: at every revision, every true
 /// configuration lies within the predicted one plus the spread on every joint, the spread is
 /// zero now and grows no further than its lookahead.
