@@ -21,7 +21,6 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use rustc_hash::FxBuildHasher;
 
 use crate::checker::CollisionChecker;
-use dynaplan_robot::world::INTERIOR_STRIDE;
 use dynaplan_robot::{CheckCounts, MotionCheck, RobotError, TimeModel};
 
 /// A configuration's number in the cache: each distinct bit pattern gets one when first queried.
@@ -75,9 +74,6 @@ impl Memory {
         self.motions.insert((from, to, t0), m);
         // the interior is poses 1..steps (and, in the continuous model, every interval): a
         // collision at the last pose itself leaves it free
-        // what the interior check would answer, where the whole motion's check (in time
-        // order) says: free, free but for its end pose, or in collision at an interior pose the
-        // interior check's first pass places (every pose before it being free)
         let interior = match m.collision {
             None => Some(MotionCheck {
                 collision: None,
@@ -87,8 +83,8 @@ impl Memory {
                 collision: None,
                 ..m
             }),
-            Some(k) if k > 0 && !m.in_interval && k % INTERIOR_STRIDE == 0 => Some(m),
-            Some(_) => None,
+            Some(0) => None,
+            Some(_) => Some(m),
         };
         if let Some(i) = interior {
             self.interiors.insert((from, to, t0), i);

@@ -185,9 +185,8 @@ fn a_clearance_is_kept_at_the_steps_and_between() {
 /// interval of a motion before the pose after it, so a motion into an obstacle paid for
 /// certifying every interval up to the pose that collides, most of them close to the obstacle.
 /// The interior check now places every interior pose first: its verdict is the time-ordered
-/// one's (every interior pose free and every interval certified), the colliding pose reported
-/// is the first in the order it places them (`interior_pose_order`: every fourth first), and
-/// such a rejection asks no interval at all.
+/// one's (every interior pose free and every interval certified), a colliding pose is reported
+/// as the first one, and such a rejection asks no interval at all.
 #[test]
 fn regression_an_interior_check_rejects_at_a_colliding_pose_before_certifying_intervals() {
     let arm = iiwa();
@@ -206,8 +205,6 @@ fn regression_an_interior_check_rejects_at_a_colliding_pose_before_certifying_in
             };
             // the verdict asked in time order, pose by pose and interval by interval
             let first_pose = (1..steps).find(|&k| !w.is_free(&at(k), t0 + k).unwrap());
-            let reported = dynaplan_robot::world::interior_pose_order(steps)
-                .find(|&k| !w.is_free(&at(k), t0 + k).unwrap());
             let intervals_free =
                 (1..=steps).all(|k| w.is_free_between(&at(k - 1), &at(k), t0 + k - 1).unwrap());
             let before = w.counts();
@@ -220,9 +217,9 @@ fn regression_an_interior_check_rejects_at_a_colliding_pose_before_certifying_in
                 "{a:?} → {b:?} at {t0}"
             );
             agreed += 1;
-            if first_pose.is_some() {
+            if let Some(k) = first_pose {
                 at_pose += 1;
-                assert_eq!((m.collision, m.in_interval), (reported, false));
+                assert_eq!((m.collision, m.in_interval), (Some(k), false));
                 assert_eq!(
                     asked.interval_checks, 0,
                     "intervals asked before a colliding pose"

@@ -237,10 +237,10 @@ fn motion_duration_and_first_collision() {
     assert_eq!(m.steps, steps);
     assert_eq!(m.collision, first);
     assert!(m.collision.is_some(), "the scene's swing collides");
-    // the interior check skips both end poses and places the others every fourth first: the
-    // first colliding one in that order, and Δ − 1 checks for a free motion
+    // the interior check skips both end poses: same first collision when it is inside, and
+    // Δ − 1 checks for a free motion
     let inner = w.check_motion_interior(&a, &b, 0).unwrap();
-    let first_inner = dynaplan_robot::world::interior_pose_order(steps).find(|&k| {
+    let first_inner = (1..steps).find(|&k| {
         let s = k as f64 / steps as f64;
         let q = [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])];
         !w.is_free(&q, k).unwrap()

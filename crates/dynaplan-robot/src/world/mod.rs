@@ -24,7 +24,7 @@ use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 pub use contacts::{Contact, Touched, describe_contacts};
 pub use continuous::{Progress, TOLERANCE, TimeModel};
 pub use counters::{CheckCounters, CheckCounts, paper_check_units};
-pub use motion::{INTERIOR_STRIDE, MotionCheck, interior_pose_order};
+pub use motion::MotionCheck;
 pub use moving::{MovingShape, PoseKeyframe};
 pub use rules::ObstacleId;
 use rules::PairRules;

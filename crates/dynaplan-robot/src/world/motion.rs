@@ -8,8 +8,7 @@
 //! ([`World::check_motion`], whose first collision is the motion's first), after every pose for
 //! an interior ([`World::check_motion_interior`], the planners' lazy check: a pose in collision
 //! costs one placement where certifying the intervals before it costs many, most near the
-//! obstacle; its poses are placed every [`INTERIOR_STRIDE`]-th first, so an obstacle in the way
-//! is met in a fraction of the placements).
+//! obstacle).
 
 use super::batch::{PlacedEgo, StepScratch};
 use super::continuous::SharedEnd;
@@ -19,20 +18,6 @@ use crate::error::Result;
 
 /// Largest number of degrees of freedom interpolated in a stack buffer.
 const STACK_DOF: usize = 16;
-
-/// The stride of an interior check's first pass over its poses
-/// ([`World::check_motion_interior`]): every pose whose index is a multiple of it first, then
-/// the others in time order. An obstacle in a motion's way covers several consecutive poses, so
-/// the first pass meets it in a fraction of the placements a scan in time order makes.
-pub const INTERIOR_STRIDE: usize = 4;
-
-/// The order an interior check places the poses `1..steps` of a `steps`-step motion in: those
-/// whose index is a multiple of [`INTERIOR_STRIDE`] first, then the others, each in time order.
-pub fn interior_pose_order(steps: usize) -> impl Iterator<Item = usize> {
-    let last = steps.saturating_sub(1);
-    let coarse = (1..=last).filter(|k| k % INTERIOR_STRIDE == 0);
-    coarse.chain((1..=last).filter(|k| k % INTERIOR_STRIDE != 0))
-}
 
 /// The outcome of a motion check.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -77,12 +62,10 @@ impl World {
 
     /// Checks only the interior poses `1..Δ` of the motion from `from` to `to` starting at
     /// `t0`, for planners that already know both end poses are free at their times (a motion
-    /// of one step has no interior pose and costs only its edge check). The poses are placed
-    /// in [`interior_pose_order`] (every [`INTERIOR_STRIDE`]-th first) and the first of them
-    /// found in collision is reported (`in_interval` false; not always the first in time: the
-    /// verdict is what the planners ask). In the continuous model the poses are checked before
-    /// the intervals, which are not asked where a pose collides (they may fail earlier); where
-    /// every pose is free, the first interval not certified is reported.
+    /// of one step has no interior pose and costs only its edge check). In the continuous
+    /// model the poses are checked before the intervals: a colliding pose is reported (the
+    /// first in time, `in_interval` false) without asking the intervals, which may fail
+    /// earlier; where every pose is free, the first interval not certified is.
     pub fn check_motion_interior(
         &self,
         from: &[f64],
@@ -92,7 +75,7 @@ impl World {
         let length = self.motion_length(from, to)?;
         let steps = self.steps_for_distance(length);
         self.counters().add_edge_check(length);
-        let at_poses = self.poses_in_order((from, to, t0), steps, interior_pose_order(steps));
+        let at_poses = self.check_poses((from, to, t0), steps, 1..=steps.saturating_sub(1), false);
         if self.time_model() == TimeModel::Discrete || !at_poses.is_free() {
             return Ok(at_poses);
         }
@@ -120,47 +103,6 @@ impl World {
         Ok(length)
     }
 
-    /// Checks the poses `order` of the `steps`-step motion from `from` at `t0` to `to`, in that
-    /// order, stopping at the first in collision (reported). Counts the poses placed (the edge
-    /// check is the caller's to count).
-    fn poses_in_order(
-        &self,
-        (from, to, t0): (&[f64], &[f64], usize),
-        steps: usize,
-        order: impl Iterator<Item = usize>,
-    ) -> MotionCheck {
-        let n = self.dof();
-        let mut stack = [0.0f64; STACK_DOF];
-        let mut heap = Vec::new();
-        let q: &mut [f64] = if n <= STACK_DOF {
-            &mut stack[..n]
-        } else {
-            heap.resize(n, 0.0);
-            &mut heap
-        };
-        let mut checked = 0u64;
-        let mut collision = None;
-        // each pose placed once and its pairs settled before parry, the axes that separated a
-        // pair at one pose tried first at the next (the batched check's step test)
-        let mut ego = PlacedEgo::empty();
-        let mut scratch = StepScratch::default();
-        for k in order {
-            interpolate_into(from, to, k, steps, q);
-            checked += 1;
-            self.place_ego_into(q, &mut ego);
-            if self.placed_collides(&ego, t0 + k, &mut scratch) {
-                collision = Some(k);
-                break;
-            }
-        }
-        self.counters().add_collision_checks(checked);
-        MotionCheck {
-            steps,
-            collision,
-            in_interval: false,
-        }
-    }
-
     /// Checks `poses` of the `steps`-step motion from `from` at `t0` to `to` and, where
     /// `intervals` (the continuous model), every interval between its poses `0..=steps`, in
     /// time order with them; stops at the first collision. Counts the poses placed (the edge
@@ -172,9 +114,6 @@ impl World {
         poses: std::ops::RangeInclusive<usize>,
         intervals: bool,
     ) -> MotionCheck {
-        if !intervals {
-            return self.poses_in_order((from, to, t0), steps, poses);
-        }
         let n = self.dof();
         let mut stack = [0.0f64; STACK_DOF];
         let mut heap = Vec::new();
@@ -191,17 +130,9 @@ impl World {
         // pair at one pose tried first at the next (the batched check's step test)
         let mut ego = PlacedEgo::empty();
         let mut scratch = StepScratch::default();
-        // every interval of the motion, with the poses asked for, in time order
-        let mut prev = vec![0.0f64; n];
-        let mut shared = SharedEnd::default();
-        for k in 0..=steps {
-            interpolate_into(from, to, k, steps, q);
-            if k > 0 && !self.is_free_between_sharing(&prev, q, t0 + k - 1, Some(&mut shared)) {
-                collision = Some(k);
-                in_interval = true;
-                break;
-            }
-            if poses.contains(&k) {
+        if !intervals {
+            for k in poses {
+                interpolate_into(from, to, k, steps, q);
                 checked += 1;
                 self.place_ego_into(q, &mut ego);
                 if self.placed_collides(&ego, t0 + k, &mut scratch) {
@@ -209,7 +140,27 @@ impl World {
                     break;
                 }
             }
-            prev.copy_from_slice(q);
+        } else {
+            // every interval of the motion, with the poses asked for, in time order
+            let mut prev = vec![0.0f64; n];
+            let mut shared = SharedEnd::default();
+            for k in 0..=steps {
+                interpolate_into(from, to, k, steps, q);
+                if k > 0 && !self.is_free_between_sharing(&prev, q, t0 + k - 1, Some(&mut shared)) {
+                    collision = Some(k);
+                    in_interval = true;
+                    break;
+                }
+                if poses.contains(&k) {
+                    checked += 1;
+                    self.place_ego_into(q, &mut ego);
+                    if self.placed_collides(&ego, t0 + k, &mut scratch) {
+                        collision = Some(k);
+                        break;
+                    }
+                }
+                prev.copy_from_slice(q);
+            }
         }
         self.counters().add_collision_checks(checked);
         MotionCheck {
