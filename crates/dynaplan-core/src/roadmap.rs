@@ -425,22 +425,7 @@ impl Roadmap {
             return self.steps_to_any(targets);
         }
         let n = self.len();
-        let weight = |e: &Edge| match metric {
-            EdgeMetric::Steps => e.steps as f64,
-            EdgeMetric::Length => e.length,
-        };
-        // the reversed graph, unless the roadmap is its own reverse
-        let rev: Option<Vec<Vec<(u32, f64)>>> = (!self.symmetric).then(|| {
-            let mut rev = vec![Vec::new(); n];
-            for v in 0..n {
-                for e in self.neighbors(v as u32) {
-                    if e.to as usize != v {
-                        rev[e.to as usize].push((v as u32, weight(e)));
-                    }
-                }
-            }
-            rev
-        });
+        let into = self.in_edges();
         let mut dist = vec![f64::INFINITY; n];
         let mut heap = BinaryHeap::new();
         for &goal in targets.iter().filter(|&&g| (g as usize) < n) {
@@ -451,23 +436,49 @@ impl Roadmap {
             if d > dist[v as usize] {
                 continue;
             }
-            let mut relax = |u: u32, w: f64| {
-                let nd = d + w;
+            into.each(self, v, |u, e| {
+                let nd = d + e.length;
                 if nd < dist[u as usize] {
                     dist[u as usize] = nd;
                     heap.push(MinItem(nd, u));
                 }
-            };
-            match &rev {
-                Some(rev) => rev[v as usize].iter().for_each(|&(u, w)| relax(u, w)),
-                None => self
-                    .neighbors(v)
-                    .iter()
-                    .filter(|e| e.to != v)
-                    .for_each(|e| relax(e.to, weight(e))),
-            }
+            });
         }
         dist
+    }
+
+    /// The edges into each vertex, to walk the roadmap backwards.
+    fn in_edges(&self) -> InEdges {
+        // the reversed graph, unless the roadmap is its own reverse
+        InEdges((!self.symmetric).then(|| {
+            let mut rev = vec![Vec::new(); self.len()];
+            for v in 0..self.len() as u32 {
+                for e in self.neighbors(v) {
+                    if e.to != v {
+                        rev[e.to as usize].push((v, *e));
+                    }
+                }
+            }
+            rev
+        }))
+    }
+}
+
+/// The edges into each vertex of a roadmap, each with its source (`None`: the roadmap is its
+/// own reverse, and the edges out of a vertex stand for the edges into it).
+struct InEdges(Option<Vec<Vec<(u32, Edge)>>>);
+
+impl InEdges {
+    /// Calls `f(u, e)` for each edge `e` from another vertex `u` into `v` of `roadmap`.
+    fn each(&self, roadmap: &Roadmap, v: u32, mut f: impl FnMut(u32, &Edge)) {
+        match &self.0 {
+            Some(rev) => rev[v as usize].iter().for_each(|(u, e)| f(*u, e)),
+            None => roadmap
+                .neighbors(v)
+                .iter()
+                .filter(|e| e.to != v)
+                .for_each(|e| f(e.to, e)),
+        }
     }
 }
 
@@ -477,18 +488,7 @@ impl Roadmap {
     /// as the longest edge has steps, plus one), instead of a heap. The same distances.
     fn steps_to_any(&self, targets: &[u32]) -> Vec<f64> {
         let n = self.len();
-        // the reversed graph, unless the roadmap is its own reverse
-        let rev: Option<Vec<Vec<(u32, u64)>>> = (!self.symmetric).then(|| {
-            let mut rev = vec![Vec::new(); n];
-            for v in 0..n {
-                for e in self.neighbors(v as u32) {
-                    if e.to as usize != v {
-                        rev[e.to as usize].push((v as u32, u64::from(e.steps)));
-                    }
-                }
-            }
-            rev
-        });
+        let into = self.in_edges();
         let longest = self.edges.iter().map(|e| e.steps).max().unwrap_or(0) as usize;
         let mut ring: Vec<Vec<u32>> = vec![Vec::new(); longest + 1];
         let size = ring.len() as u64;
@@ -507,22 +507,14 @@ impl Roadmap {
                 if dist[v as usize] != d {
                     continue; // settled nearer since it was pushed
                 }
-                let mut relax = |u: u32, w: u64| {
-                    let nd = d + w;
+                into.each(self, v, |u, e| {
+                    let nd = d + u64::from(e.steps);
                     if nd < dist[u as usize] {
                         dist[u as usize] = nd;
                         ring[(nd % size) as usize].push(u);
                         pending += 1;
                     }
-                };
-                match &rev {
-                    Some(rev) => rev[v as usize].iter().for_each(|&(u, w)| relax(u, w)),
-                    None => self
-                        .neighbors(v)
-                        .iter()
-                        .filter(|e| e.to != v)
-                        .for_each(|e| relax(e.to, u64::from(e.steps))),
-                }
+                });
             }
             d += 1;
         }

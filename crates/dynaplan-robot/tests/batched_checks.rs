@@ -22,6 +22,28 @@ fn scene_world(path: &str, clearance: Option<f64>) -> World {
     scene.world.build(&ArmLibrary::new()).unwrap()
 }
 
+/// A configuration within `reach` radians of `a` on every joint, inside the limits: the other
+/// end of a short motion, as a roadmap edge is.
+fn nearby(world: &World, a: &[f64], reach: f64, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let chain = world.ego().chain();
+    let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
+    a.iter()
+        .zip(lo.iter().zip(&hi))
+        .map(|(x, (l, h))| (x + rng.random_range(-reach..reach)).clamp(*l, *h))
+        .collect()
+}
+
+/// Asserts that the check in one call (`batched`) counted the poses, intervals and distance
+/// queries the same checks one by one (`scalar`) did.
+fn assert_same_counts(name: &str, batched: &World, scalar: &World) {
+    let (c, s) = (batched.counts(), scalar.counts());
+    assert_eq!(
+        (c.collision_checks, c.interval_checks, c.distance_queries),
+        (s.collision_checks, s.interval_checks, s.distance_queries),
+        "{name}: counts"
+    );
+}
+
 /// Random configurations inside the limits, each at a random run of steps, both ways: the
 /// steps free and occupied, and the waits found blocked between steps.
 fn agree(name: &str, world: &World, seed: u64) -> (usize, usize, usize) {
@@ -109,17 +131,10 @@ fn a_motion_answers_and_counts_as_its_intervals_and_poses_one_by_one() {
     ));
     let (mut free, mut in_interval, mut at_pose) = (0, 0, 0);
     for (i, (name, world)) in worlds.iter().enumerate() {
-        let chain = world.ego().chain();
-        let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
         let mut rng = ChaCha8Rng::seed_from_u64(40 + i as u64);
         for _ in 0..40 {
             let a = random_configuration(world, &mut rng);
-            // a short motion, as a roadmap edge is
-            let b: Vec<f64> = a
-                .iter()
-                .zip(lo.iter().zip(&hi))
-                .map(|(x, (l, h))| (x + rng.random_range(-0.3..0.3)).clamp(*l, *h))
-                .collect();
+            let b = nearby(world, &a, 0.3, &mut rng);
             let t0 = rng.random_range(0..world.horizon());
             let (batched, scalar) = (world.fork(), world.fork());
             let m = batched.check_motion(&a, &b, t0).unwrap();
@@ -148,12 +163,7 @@ fn a_motion_answers_and_counts_as_its_intervals_and_poses_one_by_one() {
                 expected,
                 "{name}: {a:?} → {b:?} at {t0}"
             );
-            let (c, s) = (batched.counts(), scalar.counts());
-            assert_eq!(
-                (c.collision_checks, c.interval_checks, c.distance_queries),
-                (s.collision_checks, s.interval_checks, s.distance_queries),
-                "{name}: counts"
-            );
+            assert_same_counts(name, &batched, &scalar);
             match expected {
                 (None, _) => free += 1,
                 (Some(_), true) => in_interval += 1,
@@ -183,19 +193,13 @@ fn a_path_answers_and_counts_as_its_steps_one_by_one() {
     ));
     let (mut free, mut blocked) = (0, 0);
     for (i, (name, world)) in worlds.iter().enumerate() {
-        let chain = world.ego().chain();
-        let (lo, hi) = (chain.lower_limits(), chain.upper_limits());
         let mut rng = ChaCha8Rng::seed_from_u64(70 + i as u64);
         for _ in 0..30 {
             // a few short motions and waits, a configuration a step
             let mut path = vec![random_configuration(world, &mut rng)];
             for _ in 0..rng.random_range(1..5) {
                 let a = path.last().unwrap().clone();
-                let b: Vec<f64> = a
-                    .iter()
-                    .zip(lo.iter().zip(&hi))
-                    .map(|(x, (l, h))| (x + rng.random_range(-0.2..0.2)).clamp(*l, *h))
-                    .collect();
+                let b = nearby(world, &a, 0.2, &mut rng);
                 let steps = rng.random_range(1..6);
                 for k in 1..=steps {
                     let f = k as f64 / steps as f64;
@@ -219,12 +223,7 @@ fn a_path_answers_and_counts_as_its_steps_one_by_one() {
                 "{name}: a path of {} steps at {t0}",
                 path.len()
             );
-            let (c, s) = (batched.counts(), scalar.counts());
-            assert_eq!(
-                (c.collision_checks, c.interval_checks, c.distance_queries),
-                (s.collision_checks, s.interval_checks, s.distance_queries),
-                "{name}: counts"
-            );
+            assert_same_counts(name, &batched, &scalar);
             match found {
                 None => free += 1,
                 Some(_) => blocked += 1,

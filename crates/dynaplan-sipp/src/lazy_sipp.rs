@@ -328,14 +328,13 @@ impl LazySearch {
         let roadmap = self.problem.roadmap_arc().clone();
         let last = self.last;
         let mut grown = Ok(());
-        if !basin.is_complete() {
-            if basin.len() <= SMALL_BASIN {
-                while grown.is_ok() && !basin.is_complete() && basin.len() <= SMALL_BASIN {
-                    grown = basin.advance(&roadmap, |u, v| self.free_at_rest(u, v, last));
-                }
-            } else if self.closed_at_rest >= BASIN_AFTER {
-                grown = basin.advance(&roadmap, |u, v| self.free_at_rest(u, v, last));
+        if basin.len() <= SMALL_BASIN {
+            while grown.is_ok() && !basin.is_complete() && basin.len() <= SMALL_BASIN {
+                grown = basin.advance(&roadmap, |u, v| self.free_at_rest(&roadmap, u, v, last));
             }
+        } else if self.closed_at_rest >= BASIN_AFTER {
+            // (nothing once the basin is complete)
+            grown = basin.advance(&roadmap, |u, v| self.free_at_rest(&roadmap, u, v, last));
         }
         self.basin = Some(basin);
         grown
@@ -349,11 +348,11 @@ impl LazySearch {
     /// motion is found at its first intervals instead of its last.
     fn free_at_rest(
         &mut self,
+        roadmap: &dynaplan_core::Roadmap,
         u: u32,
         v: u32,
         last: usize,
     ) -> Result<bool, dynaplan_core::RobotError> {
-        let roadmap = self.problem.roadmap_arc().clone();
         Ok(self.point_free(u, last)?
             && self
                 .problem
