@@ -39,12 +39,28 @@
 //! them are closed); once the basin is
 //! known, states that cannot reach it are dropped — exactly those with no way to the goal, so
 //! the plan found is the same, and a search with no plan because an obstacle rests around the
-//! goal ends without closing every vertex the robot can reach at rest.
+//! goal ends without closing every vertex the robot can reach at rest. The basin grows in
+//! order of its vertices' steps to the goal at rest, so while it grows it also bounds the cost
+//! of every state at rest from below (exact for a vertex in it, the basin's radius for one
+//! outside) — a sharper heuristic than the roadmap's distance where an obstacle resting between
+//! the robot and the goal makes the way round long. A state queued before its bound rose is
+//! queued again at its bound before it is checked, so states still close in the order of a
+//! consistent heuristic and the arrival is still SIPP's; a motion at rest the basin found free
+//! is not asked again.
+//!
+//! A motion departing before rest and arriving after it that collides at a pose at or after the
+//! rest step meets the same collision at every later departure (the same pose, later, in the
+//! world at rest): the search remembers, per edge, the first departure that does, and drops
+//! later departures along that edge without a check. Where an obstacle rests across an edge the
+//! robot could take from a vertex where it waits before rest, that is one check instead of one
+//! per step waited.
 //!
 //! The search is resumable ([`Planner::begin`]): stopped by a limit, it keeps its open list,
 //! its nodes and what it knows of each (vertex, step), and a later call goes on from the state
 //! it stopped at, so a search spread over many short calls ends with the plan and the
 //! expansions of one uninterrupted search (`tests/resumable.rs`).
+
+use std::collections::HashMap;
 
 use dynaplan_core::{
     GoalWindow, Plan, PlanFailure, Planner, PlannerOutput, Problem, ResumableSearch, Termination,
@@ -75,6 +91,9 @@ struct Node {
     vertex: u32,
     time: usize,
     parent: Option<usize>,
+    /// The heuristic it was queued with (`f − g`): a state at rest queued before the basin
+    /// grew is queued again when its bound has risen.
+    h: usize,
 }
 
 impl Planner for LazySipp {
@@ -145,6 +164,10 @@ struct LazySearch {
     basin: Option<GoalBasin>,
     /// States at rest closed so far.
     closed_at_rest: u64,
+    /// For each edge found blocked at rest, the first departure step that meets that
+    /// collision (its pose `k` at or after the rest step): later departures are blocked
+    /// without a check.
+    blocked_at_rest: HashMap<(u32, u32), usize>,
 }
 
 /// A search that ended before it began (no goal window, a start that cannot reach the goal).
@@ -231,7 +254,8 @@ impl LazySearch {
         let slots = last.saturating_sub(t0).max(1);
         let cols = last.saturating_sub(t0) + 1;
         let mut open = OpenList::default();
-        open.push(t0, goal.heuristic(t0, h0), 0);
+        let first = goal.heuristic(t0, h0);
+        open.push(t0, first, 0);
         Ok(LazySearch {
             problem: problem.clone(),
             goal,
@@ -247,12 +271,14 @@ impl LazySearch {
                 vertex: problem.start(),
                 time: t0,
                 parent: None,
+                h: first,
             }],
             open,
             pending: None,
             done: None,
             basin: Some(GoalBasin::new(roadmap, problem.goal())),
             closed_at_rest: 0,
+            blocked_at_rest: HashMap::new(),
         })
     }
 
@@ -303,11 +329,44 @@ impl LazySearch {
         Ok(if pv == v {
             // a wait: free between the two steps too (continuous model)
             checker.is_free_between(qv, qv, pt)?
+        } else if pt >= self.last && self.basin.as_ref().is_some_and(|b| b.joined_by(pv, v)) {
+            // a motion at rest the basin found free (asked from its end: the same poses)
+            true
+        } else if self
+            .blocked_at_rest
+            .get(&(pv, v))
+            .is_some_and(|&from| pt >= from)
+        {
+            // a departure late enough to meet a collision the edge has at rest
+            false
         } else {
-            checker
-                .check_motion_interior(roadmap.vertex(pv), qv, pt.min(self.last))?
-                .is_free()
+            let check = checker.check_motion_interior(roadmap.vertex(pv), qv, pt.min(self.last))?;
+            if let Some(k) = check.collision {
+                // a collision at a pose at or after the rest step (or in an interval from one)
+                // is met by every departure that reaches that pose as late: the same pose in
+                // the same world at rest
+                let k = k - usize::from(check.in_interval);
+                if pt.min(self.last) + k >= self.last {
+                    let from = self.last.saturating_sub(k);
+                    let known = self.blocked_at_rest.entry((pv, v)).or_insert(from);
+                    *known = (*known).min(from);
+                }
+            }
+            check.is_free()
         })
+    }
+
+    /// The heuristic of `(v, t)` (`None`: the goal is out of reach): the roadmap's steps to the
+    /// goal, at rest raised to what the goal's basin knows of them (a lower bound, exact once
+    /// `v` is in it: the module docs), and to the goal window's first step.
+    fn heuristic(&self, v: u32, t: usize) -> Option<usize> {
+        let mut h = self.h[v as usize]?;
+        if t >= self.last
+            && let Some(basin) = &self.basin
+        {
+            h = h.max(basin.steps_at_rest(v));
+        }
+        Some(self.goal.heuristic(t, h))
     }
 
     /// Whether `(v, t)` is known to have no way to the goal (the goal's basin at rest,
@@ -369,41 +428,51 @@ impl LazySearch {
             if e.to == v {
                 continue;
             }
-            let Some(hu) = self.h[e.to as usize] else {
+            let arrival = t + e.steps as usize;
+            let Some(h) = self.heuristic(e.to, arrival) else {
                 continue;
             };
-            let arrival = t + e.steps as usize;
             if self.is_closed(e.to, arrival, false)
-                || self.goal.too_late(arrival + hu)
+                || self.goal.too_late(arrival + h)
                 || self.outside_basin(e.to, arrival)
             {
                 continue;
             }
-            self.nodes.push(Node {
-                vertex: e.to,
-                time: arrival,
-                parent: Some(id),
-            });
-            self.open.push(
-                arrival,
-                self.goal.heuristic(arrival, hu),
-                self.nodes.len() - 1,
-            );
+            self.queue(e.to, arrival, id, h);
         }
-        let hv = self.h[v as usize].unwrap_or(0);
         if t < self.last
             && !self.is_closed(v, t + 1, false)
-            && !self.goal.too_late(t + 1 + hv)
             && !self.outside_basin(v, t + 1)
+            && let Some(h) = self.heuristic(v, t + 1)
+            && !self.goal.too_late(t + 1 + h)
         {
-            self.nodes.push(Node {
-                vertex: v,
-                time: t + 1,
-                parent: Some(id),
-            });
-            self.open
-                .push(t + 1, self.goal.heuristic(t + 1, hv), self.nodes.len() - 1);
+            self.queue(v, t + 1, id, h);
         }
+    }
+
+    /// Queues node `id` again where its heuristic has risen since it was queued; whether it
+    /// was.
+    fn requeue_if_risen(&mut self, id: usize) -> bool {
+        let (v, t) = (self.nodes[id].vertex, self.nodes[id].time);
+        match self.heuristic(v, t) {
+            Some(h) if h > self.nodes[id].h => {
+                self.nodes[id].h = h;
+                self.open.push(t, h, id);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// Queues the state `(vertex, time)` reached from node `parent`, with heuristic `h`.
+    fn queue(&mut self, vertex: u32, time: usize, parent: usize, h: usize) {
+        self.nodes.push(Node {
+            vertex,
+            time,
+            parent: Some(parent),
+            h,
+        });
+        self.open.push(time, h, self.nodes.len() - 1);
     }
 
     /// The search from where it stands, giving up when `until` is reached (its expansions
@@ -437,8 +506,17 @@ impl LazySearch {
                     expanded,
                 ));
             }
+            // the basin's bound may have risen since a state at rest was queued: it is queued
+            // again at its bound now (nothing checked), so that states close in the order of
+            // their bounds now; the basin grows once a state is up to date
             if t >= self.last {
+                if self.requeue_if_risen(id) {
+                    continue;
+                }
                 self.grow_basin()?;
+                if self.requeue_if_risen(id) {
+                    continue;
+                }
             }
             if !self.motion_free(id)? {
                 if self.nodes[id].parent.is_none() {
@@ -482,6 +560,38 @@ fn reconstruct(nodes: &[Node], mut id: usize) -> Plan {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every departure the at-rest memo drops does collide: each edge it holds is blocked for
+    /// every departure from the one it names up to the rest step (asked of the world itself).
+    #[test]
+    fn departures_dropped_for_a_collision_at_rest_do_collide() {
+        let mut dropped = 0;
+        for (env, model) in [
+            ("2arms", dynaplan_core::TimeModel::Continuous),
+            ("2arms", dynaplan_core::TimeModel::Discrete),
+            ("kuka7", dynaplan_core::TimeModel::Continuous),
+        ] {
+            let generator = dynaplan_testkit::generator_in(env, 150, 8, model);
+            for seed in 0..12 {
+                let problem = dynaplan_testkit::any_problem(&generator, seed).problem;
+                let Ok(mut search) = LazySearch::new(&problem) else {
+                    continue;
+                };
+                let _plan = search.run(&Termination::NEVER).unwrap();
+                let (roadmap, checker) = (problem.roadmap(), problem.checker());
+                for (&(u, v), &from) in &search.blocked_at_rest {
+                    for t in from..=search.last {
+                        let check = checker
+                            .check_motion_interior(roadmap.vertex(u), roadmap.vertex(v), t)
+                            .unwrap();
+                        assert!(!check.is_free(), "{env} seed {seed}: {u} → {v} at {t}");
+                        dropped += 1;
+                    }
+                }
+            }
+        }
+        assert!(dropped > 0, "the memo held no edge");
+    }
 
     /// Regression: growing a basin already complete took it out of the search and dropped it,
     /// so the pruning stopped at the next state at rest popped inside the basin.

@@ -39,7 +39,7 @@ fn regression_a_goal_walled_off_at_rest_is_given_up_without_exploring_the_roadma
     for model in [TimeModel::Discrete, TimeModel::Continuous] {
         let generator = dynaplan_testkit::generator_in("2arms", 400, 10, model);
         let (mut failed, mut pruned) = (0, 0);
-        for seed in 0..80 {
+        for seed in 0..240 {
             let instance = dynaplan_testkit::any_problem(&generator, seed);
             let rest = instance.problem.horizon() - 1;
             // planned from the step the world rests on: every state is at rest
