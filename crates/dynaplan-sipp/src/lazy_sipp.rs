@@ -562,10 +562,11 @@ mod tests {
     use super::*;
 
     /// Every departure the at-rest memo drops does collide: each edge it holds is blocked for
-    /// every departure from the one it names up to the rest step (asked of the world itself).
+    /// every departure from the one it names up to the rest step (asked of the world itself),
+    /// and the pose it names (`k = rest − from`), or the interval after it, is blocked at rest.
     #[test]
     fn departures_dropped_for_a_collision_at_rest_do_collide() {
-        let mut dropped = 0;
+        let (mut dropped, mut witnessed) = (0, 0);
         for (env, model) in [
             ("2arms", dynaplan_core::TimeModel::Continuous),
             ("2arms", dynaplan_core::TimeModel::Discrete),
@@ -580,17 +581,34 @@ mod tests {
                 let _plan = search.run(&Termination::NEVER).unwrap();
                 let (roadmap, checker) = (problem.roadmap(), problem.checker());
                 for (&(u, v), &from) in &search.blocked_at_rest {
+                    let (qu, qv) = (roadmap.vertex(u), roadmap.vertex(v));
                     for t in from..=search.last {
-                        let check = checker
-                            .check_motion_interior(roadmap.vertex(u), roadmap.vertex(v), t)
-                            .unwrap();
+                        let check = checker.check_motion_interior(qu, qv, t).unwrap();
                         assert!(!check.is_free(), "{env} seed {seed}: {u} → {v} at {t}");
                         dropped += 1;
+                    }
+                    // the witness itself (unknown where the departure it names is 0)
+                    if from > 0 {
+                        let k = search.last - from;
+                        let steps = checker.check_motion_interior(qu, qv, 0).unwrap().steps;
+                        let (mut a, mut b) = (vec![0.0; qu.len()], vec![0.0; qu.len()]);
+                        dynaplan_core::cspace::interpolate_into(qu, qv, k, steps, &mut a);
+                        dynaplan_core::cspace::interpolate_into(qu, qv, k + 1, steps, &mut b);
+                        let at_rest = search.last;
+                        assert!(
+                            !checker.is_free(&a, at_rest).unwrap()
+                                || !checker.is_free_between(&a, &b, at_rest).unwrap(),
+                            "{env} seed {seed}: {u} → {v}, pose {k} free at rest"
+                        );
+                        witnessed += 1;
                     }
                 }
             }
         }
-        assert!(dropped > 0, "the memo held no edge");
+        assert!(
+            dropped > 0 && witnessed > 0,
+            "the memo held no edge ({witnessed} witnessed)"
+        );
     }
 
     /// Regression: growing a basin already complete took it out of the search and dropped it,
