@@ -1,19 +1,17 @@
 //! The network's contracts: shapes, the temporal encoding, permutation invariance, padding,
-//! determinism, learning on one problem, checkpoints, and the planner's plans.
+//! determinism, checkpoints, and the planner's plans (learning on one problem: learning.rs).
 
 mod common;
 
 use std::sync::Arc;
 
-use burn::module::{Module, ModuleVisitor, Param};
-use burn::optim::{AdamConfig, GradientsParams};
-use burn::tensor::{Device, Tensor};
+use burn::module::Module;
+use burn::tensor::Device;
 use dynaplan_core::{Planner, Problem, Roadmap, run_planner, validate_plan};
 use dynaplan_gnn::{
     ComputeBackend, GnnTe, GnnTeConfig, GnnTePlanner, GraphInput, GraphTensors, Manifest,
-    decisions, imitation_loss, load_checkpoint, save_checkpoint,
+    load_checkpoint, save_checkpoint,
 };
-use dynaplan_sipp::Sipp;
 
 use common::{config_for, problem};
 
@@ -157,56 +155,6 @@ fn relabelling_the_vertices_relabels_the_scores() {
             assert!((sa - sb).abs() < 1e-4, "edge {v}→{}: {sa} vs {sb}", e.to);
         }
     }
-}
-
-struct CountParams(usize);
-impl ModuleVisitor for CountParams {
-    fn visit_float<const D: usize>(&mut self, _: &Param<Tensor<D>>) {
-        self.0 += 1;
-    }
-}
-
-#[test]
-fn a_few_adam_steps_on_one_problem_drive_the_imitation_loss_down() {
-    let p = problem("2arms", 80, 10, 5);
-    let plan = run_planner(&Sipp, &p).result.unwrap();
-    let config = config_for(&p);
-    let device = ComputeBackend::Flex.device().autodiff();
-    // The initialisation is drawn lazily from a global generator that other
-    // tests share, so it differs per run: at a step of 5e-3 one CI run spiked
-    // in its last steps (stop 23). A smaller step, more steps and a robust
-    // summary of the tail.
-    device.seed(11);
-    let mut model = config.init(&device);
-    let input = GraphInput::from_problem(&p).unwrap();
-    let expert = decisions(&input, &plan).unwrap();
-    assert!(!expert.is_empty());
-    let g = GraphTensors::new(&input, config.width, config.te_base, &device);
-    let mut optim = AdamConfig::new().init();
-    let mut losses = Vec::new();
-    for step in 0..60 {
-        let enc = model.encode(&g, &config, 2);
-        let loss = imitation_loss(&model, &config, &enc, &expert);
-        losses.push(loss.clone().into_scalar::<f32>());
-        let grads = GradientsParams::from_grads(loss.backward(), &model);
-        if step == 0 {
-            let mut count = CountParams(0);
-            model.visit(&mut count);
-            assert_eq!(grads.len(), count.0, "every parameter gets a gradient");
-        }
-        model = optim.step(2e-3, model, grads);
-    }
-    // the median of the last ten: a run whose Adam steps spike at the very end (one did, the
-    // loss down to a tenth and then up to 2.5× the start in its last three steps) still shows
-    // the loss driven down
-    let first = losses[0];
-    let mut tail = losses[losses.len() - 10..].to_vec();
-    tail.sort_by(f32::total_cmp);
-    let median = (tail[4] + tail[5]) / 2.0;
-    assert!(
-        median < 0.5 * first,
-        "loss {first} → {median} (median of the last 10): {losses:?}"
-    );
 }
 
 #[test]
