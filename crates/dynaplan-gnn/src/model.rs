@@ -27,7 +27,7 @@
 //! `[N, C] × [C, C]` products and a gather instead of an `[N·K, 3C] × [3C, C]` product.
 
 use burn::config::Config;
-use burn::module::Module;
+use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::{Bool, Device, Int, Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 
@@ -257,6 +257,20 @@ impl GnnTeConfig {
         })
     }
 
+    /// Initialises the network from `seed`: the same seed gives the same weights.
+    ///
+    /// burn draws initial weights lazily, from the device's global generator, when a weight is
+    /// first read. This seeds the generator and reads every weight at once, serialised with
+    /// every other seeded initialisation. A plain [`init`](Self::init) in another thread that
+    /// reads its weights meanwhile still draws from the same generator.
+    pub fn init_seeded(&self, device: &Device, seed: u64) -> GnnTe {
+        let _guard = SEEDED_INIT.lock().unwrap_or_else(|e| e.into_inner());
+        device.seed(seed);
+        let model = self.init(device);
+        model.visit(&mut Materialise);
+        model
+    }
+
     /// Initialises the network.
     pub fn init(&self, device: &Device) -> GnnTe {
         let c = self.width;
@@ -283,6 +297,18 @@ impl GnnTeConfig {
             edge_update: MlpConfig::new(vec![3 * c, c, c]).init(device),
             scorer: MlpConfig::new(scorer).init(device),
         }
+    }
+}
+
+/// Serialises seeded initialisations (burn's generator is global to the device).
+static SEEDED_INIT: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Reads every parameter once, which makes burn draw the lazily initialised ones.
+struct Materialise;
+
+impl ModuleVisitor for Materialise {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        let _ = param.val();
     }
 }
 

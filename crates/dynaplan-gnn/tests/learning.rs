@@ -2,9 +2,9 @@
 //!
 //! Alone in its test binary on purpose: burn draws initial weights lazily from the device's
 //! global generator, so a test sharing the process with others that initialise networks gets a
-//! different initialisation on each run (one CI run diverged that way, stop 46). Here the
-//! generator is seeded and every weight drawn before the first step, so every run takes the
-//! same steps.
+//! different initialisation on each run (one CI run diverged that way, stop 46). Here
+//! [`GnnTeConfig::init_seeded`](dynaplan_gnn::GnnTeConfig::init_seeded) draws every weight
+//! before the first step, so every run takes the same steps.
 
 mod common;
 
@@ -26,24 +26,13 @@ impl ModuleVisitor for CountParams {
     }
 }
 
-/// Reads every parameter once, which makes burn draw the lazily initialised ones now.
-struct Materialise;
-
-impl ModuleVisitor for Materialise {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        let _ = param.val();
-    }
-}
-
 #[test]
 fn a_few_adam_steps_on_one_problem_drive_the_imitation_loss_down() {
     let p = problem("2arms", 80, 10, 5);
     let plan = run_planner(&Sipp, &p).result.unwrap();
     let config = config_for(&p);
     let device = ComputeBackend::Flex.device().autodiff();
-    device.seed(11);
-    let mut model = config.init(&device);
-    model.visit(&mut Materialise);
+    let mut model = config.init_seeded(&device, 11);
     let input = GraphInput::from_problem(&p).unwrap();
     let expert = decisions(&input, &plan).unwrap();
     assert!(!expert.is_empty());
@@ -75,6 +64,6 @@ fn a_few_adam_steps_on_one_problem_drive_the_imitation_loss_down() {
 /// Adam steps taken.
 const STEPS: usize = 100;
 /// Adam's step size: the trainer's default. At twice that, the loss fell as far but
-/// oscillated (up to half the start) in its last steps; at this one, initialisations seeded
+/// oscillated on the way (back up to half the start); at this one, initialisations seeded
 /// 1 to 6 all ended below a tenth of the start.
 const LEARNING_RATE: f64 = 1e-3;

@@ -14,11 +14,11 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use burn::module::{Module, ModuleVisitor, Param};
+use burn::module::Module;
 use burn::optim::{
     AdamConfig, GradientsAccumulator, GradientsParams, ModuleOptimizer, OptimizerRecord,
 };
-use burn::tensor::{Device, Tensor};
+use burn::tensor::Device;
 use dynaplan_gnn::{
     CheckpointError, ComputeBackend, GnnTe, GnnTeConfig, GraphTensors, Manifest, imitation_loss,
     load_checkpoint, save_checkpoint,
@@ -30,18 +30,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::dagger::RoundLog;
 use crate::demonstration::Demonstration;
-
-/// Serialises seeded initialisations (burn's generator is global to the device).
-static INIT: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-/// Reads every parameter once, which makes burn draw the lazily initialised ones.
-struct Materialise;
-
-impl ModuleVisitor for Materialise {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        let _ = param.val();
-    }
-}
 
 /// How to train.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -186,15 +174,7 @@ impl Trainer {
     ) -> Result<Trainer, TrainError> {
         check(&config)?;
         let device = training_device(backend)?;
-        let model = {
-            // burn draws initial weights lazily from the device's global generator: seed it
-            // and draw every weight now, with no other initialisation in between
-            let _guard = INIT.lock().unwrap_or_else(|e| e.into_inner());
-            device.seed(config.seed);
-            let model = model_config.init(&device);
-            model.visit(&mut Materialise);
-            model
-        };
+        let model = model_config.init_seeded(&device, config.seed);
         Ok(Trainer {
             model,
             optimiser: AdamConfig::new().init(),
